@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+# Debian's VTK config needs the C language enabled (its MPI target fails otherwise).
+project(kinframe VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(KINFRAME_WERROR "Treat warnings as errors" OFF)
+option(KINFRAME_BUILD_TESTS "Build the tests" ON)
+option(KINFRAME_BUILD_GUI "Build the Qt GUI and the VTK scene" ON)
+option(KINFRAME_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+add_library(kinframe_warnings INTERFACE)
+target_compile_options(kinframe_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(KINFRAME_WERROR)
+  target_compile_options(kinframe_warnings INTERFACE -Werror)
+endif()
+
+set(KINFRAME_RESOURCES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
+set(KINFRAME_REAL_SAMPLES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/real_samples"
+    CACHE PATH "Folder of real device recordings used by reader tests (skipped when absent)")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(TBB REQUIRED)
+
+add_subdirectory(core)
+
+if(KINFRAME_BUILD_GUI)
+  find_package(Qt6 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts Svg)
+  find_package(VTK REQUIRED COMPONENTS
+    CommonCore CommonDataModel CommonColor CommonTransforms
+    FiltersSources FiltersCore FiltersGeneral
+    RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType
+    InteractionStyle IOImage)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+  add_subdirectory(widgets)
+endif()
+
+find_package(CLI11 REQUIRED)
+add_subdirectory(app)
+
+if(KINFRAME_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,80 @@
+// kinframe: the desktop program.
+
+#include "MainWindow.h"
+#include "kinframe/version.h"
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QSurfaceFormat>
+#include <QTimer>
+
+#include <cstdio>
+
+int main(int argc, char** argv) {
+    // VTK needs a core-profile 3.2 context with depth and stencil buffers.
+    QSurfaceFormat fmt = QSurfaceFormat::defaultFormat();
+    fmt.setRenderableType(QSurfaceFormat::OpenGL);
+    fmt.setVersion(3, 2);
+    fmt.setProfile(QSurfaceFormat::CoreProfile);
+    fmt.setDepthBufferSize(24);
+    fmt.setStencilBufferSize(8);
+    fmt.setSamples(0);
+    QSurfaceFormat::setDefaultFormat(fmt);
+
+    QApplication app(argc, argv);
+    QApplication::setApplicationName(QStringLiteral("KinFrame"));
+    QApplication::setOrganizationName(QStringLiteral("KinFrame"));
+    QApplication::setApplicationVersion(QString::fromLatin1(kinframe::kVersion));
+
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "KinFrame: Kinect segment frames and joint angles against a marker-based reference."));
+    parser.addHelpOption();
+    parser.addVersionOption();
+    QCommandLineOption smoke(QStringLiteral("smoke-test"),
+                             QStringLiteral("Open the window, render, save a screenshot of the "
+                                            "whole window to OUT.png and exit."),
+                             QStringLiteral("OUT.png"));
+    QCommandLineOption size(QStringLiteral("size"),
+                            QStringLiteral("Window size WxH (default 1400x900)."),
+                            QStringLiteral("WxH"));
+    parser.addOption(smoke);
+    parser.addOption(size);
+    parser.addPositionalArgument(QStringLiteral("SESSION"),
+                                 QStringLiteral("Session folder to open."), QStringLiteral("[SESSION]"));
+    parser.process(app);
+
+    kinframe::app::MainWindow window;
+    if (parser.isSet(size)) {
+        const QStringList wh = parser.value(size).split(QLatin1Char('x'));
+        bool okW = false;
+        bool okH = false;
+        const int w = wh.value(0).toInt(&okW);
+        const int h = wh.value(1).toInt(&okH);
+        if (wh.size() != 2 || !okW || !okH || w < 200 || h < 200) {
+            std::fprintf(stderr, "kinframe: --size expects WxH with both at least 200, found %s\n",
+                         qPrintable(parser.value(size)));
+            return 2;
+        }
+        window.resize(w, h);
+    }
+    const QStringList args = parser.positionalArguments();
+    if (!args.isEmpty()) {
+        window.openSession(args.front());
+    }
+    window.show();
+
+    if (parser.isSet(smoke)) {
+        const QString out = parser.value(smoke);
+        QTimer::singleShot(700, &window, [&window, out] {
+            const QPixmap shot = window.grab();
+            const bool saved = shot.save(out, "PNG");
+            if (!saved) {
+                std::fprintf(stderr, "kinframe: could not write %s\n", qPrintable(out));
+            }
+            QApplication::exit(saved ? 0 : 1);
+        });
+    }
+    return QApplication::exec();
+}

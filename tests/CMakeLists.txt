@@ -1,0 +1,56 @@
+include(GoogleTest)
+
+set(KINFRAME_TEST_TEMP "${CMAKE_BINARY_DIR}/Testing/Temporary")
+set(KINFRAME_BASELINES "${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+set(KINFRAME_FIXTURES "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+
+# Core never includes Qt or VTK (STYLE.md, One-way layers).
+add_test(NAME core_includes_no_qt_or_vtk
+         COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${CMAKE_SOURCE_DIR}/core
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_includes.cmake)
+set_tests_properties(core_includes_no_qt_or_vtk PROPERTIES LABELS core)
+
+# Unit tests of core.
+file(GLOB KINFRAME_UNIT_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
+add_executable(test_core ${KINFRAME_UNIT_SOURCES})
+target_link_libraries(test_core PRIVATE kinframe_core GTest::gtest_main kinframe_warnings
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(test_core PRIVATE
+  KINFRAME_FIXTURES_DIR="${KINFRAME_FIXTURES}"
+  KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}")
+gtest_discover_tests(test_core PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
+if(KINFRAME_BUILD_GUI)
+  add_library(kinframe_snapshot STATIC snapshot/snapshot.cpp)
+  target_include_directories(kinframe_snapshot PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/snapshot")
+  target_link_libraries(kinframe_snapshot PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
+                        PRIVATE kinframe_warnings)
+
+  set(KINFRAME_SNAPSHOT_DEFS
+    KINFRAME_BASELINES_DIR="${KINFRAME_BASELINES}"
+    KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}"
+    KINFRAME_GUI_EXE="$<TARGET_FILE:kinframe>"
+    KINFRAME_CLI_EXE="$<TARGET_FILE:kinframe-cli>")
+
+  add_executable(test_render snapshot/test_render.cpp)
+  target_link_libraries(test_render PRIVATE kinframe_scene kinframe_snapshot GTest::gtest_main
+                        kinframe_warnings)
+  target_compile_definitions(test_render PRIVATE ${KINFRAME_SNAPSHOT_DEFS})
+  gtest_discover_tests(test_render PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+  add_executable(test_window snapshot/test_window.cpp)
+  target_link_libraries(test_window PRIVATE kinframe_snapshot GTest::gtest_main kinframe_warnings)
+  target_compile_definitions(test_window PRIVATE ${KINFRAME_SNAPSHOT_DEFS})
+  add_dependencies(test_window kinframe)
+  gtest_discover_tests(test_window PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60)
+
+  add_executable(test_cli cli/test_cli.cpp)
+  target_link_libraries(test_cli PRIVATE kinframe_core kinframe_snapshot GTest::gtest_main kinframe_warnings)
+  target_compile_definitions(test_cli PRIVATE ${KINFRAME_SNAPSHOT_DEFS})
+  add_dependencies(test_cli kinframe-cli)
+  gtest_discover_tests(test_cli PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60)
+endif()
+
+if(KINFRAME_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
