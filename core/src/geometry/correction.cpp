@@ -77,10 +77,11 @@ FrameSeries calcTwoPointSeries(Method m, std::span<const Vec3> n, BranchMode mod
         const Mat3 R = makeTwoPointFrame(n[k], tp.t);
         if (prevBranch >= 0 && tp.branch != prevBranch) {
             out.flags[k] |= kFlagBranchSwitch;
+            // Against an inherited start branch (§4.4) the exact correction applies whatever
+            // the mode, so the series shares the static sample's branch convention.
             if (mode == BranchMode::Thesis && havePrev) {
                 A = prevC.transpose() * R;  // seed eqs 52-53: C(k) = C(k−1)
-            } else if (mode == BranchMode::Exact ||
-                       (mode == BranchMode::Thesis && !havePrev)) {
+            } else if (mode == BranchMode::Exact || !havePrev) {
                 // Both branches are bases for the same n: J is a pure rotation about ζ.
                 const TwoPoint old = calcTwoPointInBranch(m, n[k], prevBranch);
                 if (old.valid) {

@@ -1,0 +1,108 @@
+#pragma once
+// The body model as data (METHODS.md §2-§4, §6): labels, derived points, segment definitions
+// and joints, loaded from resources/models/body.json and a segment preset such as thesis.json.
+
+#include "kinframe/geometry/correction.h"
+#include "kinframe/geometry/methods.h"
+#include "kinframe/util/result.h"
+
+#include <array>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace kinframe {
+
+/// A difference of two points, p[from] − p[to], by index into a point array.
+struct PointDiff {
+    int from = -1;
+    int to = -1;
+    [[nodiscard]] Vec3 calc(std::span<const Vec3> p) const {
+        return p[static_cast<size_t>(from)] - p[static_cast<size_t>(to)];
+    }
+};
+
+/// A three-point definition (§4.1) over one skeleton's points.
+struct ThreePointDef {
+    std::array<int, 2> ends{-1, -1};  // the origin is their centroid
+    PointDiff zeta;
+    PointDiff a;
+    ThreePointKind kind = ThreePointKind::Eta;
+    double s = 1.0;
+};
+
+struct SegmentDef {
+    std::string name;
+    ThreePointDef mb;       // indices into BodyModel::mbLabels
+    ThreePointDef kinect;   // indices into BodyModel::kinectLabels
+    PointDiff kinectN;      // the two-point n (proximal-pointing)
+    int cluster = -1;       // index into BodyModel::clusters, or −1 (trunk, head)
+    std::vector<int> landmarks;  // anatomical markers rebuilt from the cluster (§5)
+};
+
+struct JointDef {
+    std::string name;
+    int parent = -1;  // segment indices
+    int child = -1;
+};
+
+struct ClusterDef {
+    std::string name;
+    std::array<int, 4> markers{};  // indices into mbLabels
+};
+
+/// How a derived MB point is computed from others (§3).
+struct DerivedPoint {
+    enum class Kind { Mean, BellRight, BellLeft };
+    int index = -1;
+    Kind kind = Kind::Mean;
+    std::vector<int> inputs;  // for Mean
+};
+
+struct BodyModel {
+    std::string name;                        // the preset's name, e.g. "thesis"
+    std::vector<std::string> mbLabels;       // anatomical, then cluster, then derived points
+    int anatomicalCount = 0;                 // the first labels are the anatomical markers
+    int measuredCount = 0;                   // anatomical + cluster markers (read from files)
+    std::vector<DerivedPoint> derived;       // in evaluation order
+    std::vector<ClusterDef> clusters;
+    std::vector<std::string> kinectLabels;   // thesis labels in SDK JointType order
+    std::vector<std::string> kinectSdkNames; // SDK names, same order
+    std::vector<SegmentDef> segments;
+    std::vector<JointDef> joints;
+    std::array<int, 4> pelvis{};             // RASI, LASI, RPSI, LPSI for Bell's HJC
+
+    /// Index of an MB label, or nullopt.
+    [[nodiscard]] std::optional<int> findMbIndex(const std::string& label) const;
+    /// Index of a Kinect label (thesis label or SDK name), or nullopt.
+    [[nodiscard]] std::optional<int> findKinectIndex(const std::string& label) const;
+    /// Index of a segment by name, or nullopt.
+    [[nodiscard]] std::optional<int> findSegment(const std::string& name) const;
+    /// Index of a joint by name, or nullopt.
+    [[nodiscard]] std::optional<int> findJoint(const std::string& name) const;
+    /// Index of a cluster by name ("RTH" …), or nullopt.
+    [[nodiscard]] std::optional<int> findCluster(const std::string& name) const;
+};
+
+/// Loads body.json and <preset>.json from modelsDir; errors name the file and the key at fault.
+Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string& preset);
+
+/// The models folder of the source tree's resources (set at build time).
+std::string getDefaultModelsDir();
+
+/// Fills the derived entries of points (size mbLabels.size()) from the measured ones; a derived
+/// point with a non-finite input is NaN.
+void calcDerivedPoints(const BodyModel& model, std::span<Vec3> points);
+
+/// Bell et al. (1990) hip joint centres from RASI, LASI, RPSI, LPSI (§3): {right, left}.
+std::array<Vec3, 2> calcBellHipJointCentres(const Vec3& rasi, const Vec3& lasi, const Vec3& rpsi,
+                                            const Vec3& lpsi);
+
+/// A segment frame from a three-point definition; flags get kFlagInvalid or kFlagIllConditioned.
+Frame calcThreePointFrame(const ThreePointDef& def, std::span<const Vec3> points, unsigned& flags);
+
+/// u(n) of a segment's two-point vector over Kinect joints; NaN when shorter than kMinNorm.
+Vec3 calcTwoPointDirection(const SegmentDef& seg, std::span<const Vec3> kinectPoints);
+
+}  // namespace kinframe

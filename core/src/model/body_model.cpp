@@ -1,0 +1,323 @@
+#include "kinframe/model/body_model.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <limits>
+
+namespace kinframe {
+
+namespace {
+
+using nlohmann::json;
+
+Result<json> readJson(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) {
+        return makeError("cannot open file", path);
+    }
+    try {
+        return json::parse(f);
+    } catch (const json::parse_error& e) {
+        Error err;
+        err.file = path;
+        err.message = std::string("not valid JSON: ") + e.what();
+        return err;
+    }
+}
+
+// Looks a label up or fails with the JSON context named.
+struct Resolver {
+    const BodyModel& model;
+    const std::string& file;
+    std::string error;
+
+    int mb(const std::string& label, const std::string& where) {
+        if (auto i = model.findMbIndex(label)) {
+            return *i;
+        }
+        if (error.empty()) {
+            error = where + ": unknown marker-based point \"" + label + "\"";
+        }
+        return 0;
+    }
+    int kinect(const std::string& label, const std::string& where) {
+        if (auto i = model.findKinectIndex(label)) {
+            return *i;
+        }
+        if (error.empty()) {
+            error = where + ": unknown Kinect joint \"" + label + "\"";
+        }
+        return 0;
+    }
+};
+
+template <class F> PointDiff readDiff(const json& j, F&& resolve) {
+    if (!j.is_array() || j.size() != 2) {
+        throw std::invalid_argument("expected a pair of labels [A, B]");
+    }
+    return PointDiff{resolve(j.at(0).get<std::string>()), resolve(j.at(1).get<std::string>())};
+}
+
+template <class F> ThreePointDef readThreePoint(const json& j, F&& resolve) {
+    ThreePointDef d;
+    const PointDiff ends = readDiff(j.at("ends"), resolve);
+    d.ends = {ends.from, ends.to};
+    d.zeta = readDiff(j.at("zeta"), resolve);
+    d.a = readDiff(j.at("a"), resolve);
+    const std::string kind = j.at("kind").get<std::string>();
+    if (kind != "eta" && kind != "xi") {
+        throw std::invalid_argument("kind must be \"eta\" or \"xi\", found \"" + kind + "\"");
+    }
+    d.kind = kind == "eta" ? ThreePointKind::Eta : ThreePointKind::Xi;
+    d.s = j.at("s").get<double>();
+    if (d.s != 1.0 && d.s != -1.0) {
+        throw std::invalid_argument("s must be 1 or -1");
+    }
+    return d;
+}
+
+}  // namespace
+
+std::optional<int> BodyModel::findMbIndex(const std::string& label) const {
+    for (size_t i = 0; i < mbLabels.size(); ++i) {
+        if (mbLabels[i] == label) {
+            return static_cast<int>(i);
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<int> BodyModel::findKinectIndex(const std::string& label) const {
+    for (size_t i = 0; i < kinectLabels.size(); ++i) {
+        if (kinectLabels[i] == label || kinectSdkNames[i] == label) {
+            return static_cast<int>(i);
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<int> BodyModel::findSegment(const std::string& n) const {
+    for (size_t i = 0; i < segments.size(); ++i) {
+        if (segments[i].name == n) {
+            return static_cast<int>(i);
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<int> BodyModel::findJoint(const std::string& n) const {
+    for (size_t i = 0; i < joints.size(); ++i) {
+        if (joints[i].name == n) {
+            return static_cast<int>(i);
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<int> BodyModel::findCluster(const std::string& n) const {
+    for (size_t i = 0; i < clusters.size(); ++i) {
+        if (clusters[i].name == n) {
+            return static_cast<int>(i);
+        }
+    }
+    return std::nullopt;
+}
+
+std::string getDefaultModelsDir() { return std::string(KINFRAME_RESOURCES_DIR) + "/models"; }
+
+Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string& preset) {
+    const std::string bodyPath = modelsDir + "/body.json";
+    const std::string presetPath = modelsDir + "/" + preset + ".json";
+    auto body = readJson(bodyPath);
+    if (!body) {
+        return body.error();
+    }
+    auto pre = readJson(presetPath);
+    if (!pre) {
+        return pre.error();
+    }
+    BodyModel m;
+    std::string file = bodyPath;
+    try {
+        const json& b = *body;
+        for (const auto& l : b.at("anatomical_markers")) {
+            m.mbLabels.push_back(l.get<std::string>());
+        }
+        m.anatomicalCount = static_cast<int>(m.mbLabels.size());
+        for (const auto& [name, markers] : b.at("clusters").items()) {
+            ClusterDef c;
+            c.name = name;
+            if (markers.size() != 4) {
+                return makeError("cluster " + name + ": expected 4 markers", bodyPath);
+            }
+            for (size_t i = 0; i < 4; ++i) {
+                c.markers[i] = static_cast<int>(m.mbLabels.size());
+                m.mbLabels.push_back(markers.at(i).get<std::string>());
+            }
+            m.clusters.push_back(c);
+        }
+        m.measuredCount = static_cast<int>(m.mbLabels.size());
+        for (const auto& d : b.at("derived")) {
+            m.mbLabels.push_back(d.at("name").get<std::string>());
+        }
+        for (const auto& kj : b.at("kinect_joints")) {
+            m.kinectLabels.push_back(kj.at(0).get<std::string>());
+            m.kinectSdkNames.push_back(kj.at(1).get<std::string>());
+        }
+        if (m.kinectLabels.size() != 25) {
+            return makeError("expected 25 Kinect joints", bodyPath);
+        }
+        Resolver res{m, file, {}};
+        const char* pelvisLabels[4] = {"RASI", "LASI", "RPSI", "LPSI"};
+        for (size_t i = 0; i < 4; ++i) {
+            m.pelvis[i] = res.mb(pelvisLabels[i], "pelvis");
+        }
+        size_t derivedIndex = static_cast<size_t>(m.measuredCount);
+        for (const auto& d : b.at("derived")) {
+            DerivedPoint dp;
+            dp.index = static_cast<int>(derivedIndex++);
+            const std::string name = d.at("name").get<std::string>();
+            if (d.contains("mean")) {
+                dp.kind = DerivedPoint::Kind::Mean;
+                for (const auto& in : d.at("mean")) {
+                    const int idx = res.mb(in.get<std::string>(), "derived " + name);
+                    if (idx >= dp.index) {
+                        return makeError("derived " + name + " uses a point defined after it", bodyPath);
+                    }
+                    dp.inputs.push_back(idx);
+                }
+            } else if (d.contains("bell")) {
+                const std::string side = d.at("bell").get<std::string>();
+                if (side != "right" && side != "left") {
+                    return makeError("derived " + name + ": bell must be \"right\" or \"left\"", bodyPath);
+                }
+                dp.kind = side == "right" ? DerivedPoint::Kind::BellRight : DerivedPoint::Kind::BellLeft;
+            } else {
+                return makeError("derived " + name + ": expected \"mean\" or \"bell\"", bodyPath);
+            }
+            m.derived.push_back(dp);
+        }
+        if (!res.error.empty()) {
+            return makeError(res.error, bodyPath);
+        }
+
+        file = presetPath;
+        const json& p = *pre;
+        if (p.value("format", "") != "kinframe-model") {
+            return makeError("expected \"format\": \"kinframe-model\"", presetPath);
+        }
+        m.name = p.at("name").get<std::string>();
+        for (const auto& s : p.at("segments")) {
+            SegmentDef seg;
+            seg.name = s.at("name").get<std::string>();
+            const std::string where = "segment " + seg.name;
+            auto mbResolve = [&](const std::string& l) { return res.mb(l, where); };
+            auto kResolve = [&](const std::string& l) { return res.kinect(l, where); };
+            seg.mb = readThreePoint(s.at("mb"), mbResolve);
+            seg.kinect = readThreePoint(s.at("kinect"), kResolve);
+            seg.kinectN = readDiff(s.at("kinect").at("n"), kResolve);
+            if (s.contains("cluster")) {
+                const auto c = m.findCluster(s.at("cluster").get<std::string>());
+                if (!c) {
+                    return makeError(where + ": unknown cluster", presetPath);
+                }
+                seg.cluster = *c;
+            }
+            for (const auto& l : s.value("landmarks", json::array())) {
+                seg.landmarks.push_back(mbResolve(l.get<std::string>()));
+            }
+            m.segments.push_back(seg);
+        }
+        if (!res.error.empty()) {
+            return makeError(res.error, presetPath);
+        }
+        file = bodyPath;
+        for (const auto& j : b.at("joints")) {
+            JointDef jd;
+            jd.name = j.at("name").get<std::string>();
+            const auto parent = m.findSegment(j.at("parent").get<std::string>());
+            const auto child = m.findSegment(j.at("child").get<std::string>());
+            if (!parent || !child) {
+                return makeError("joint " + jd.name + ": parent or child is not a segment of preset " +
+                                     m.name, bodyPath);
+            }
+            jd.parent = *parent;
+            jd.child = *child;
+            m.joints.push_back(jd);
+        }
+    } catch (const std::exception& e) {
+        return makeError(std::string("malformed model: ") + e.what(), file);
+    }
+    return m;
+}
+
+std::array<Vec3, 2> calcBellHipJointCentres(const Vec3& rasi, const Vec3& lasi, const Vec3& rpsi,
+                                            const Vec3& lpsi) {
+    // METHODS.md §3, seed appendix B eqs 54-63.
+    const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    const auto xi = findUnit(rasi - lasi);
+    const Vec3 midPsi = 0.5 * (rpsi + lpsi);
+    const Vec3 v3 = (rasi - midPsi).cross(lasi - midPsi);
+    if (!xi) {
+        return {nan, nan};
+    }
+    const auto eta = findUnit(v3.cross(*xi));
+    if (!eta) {
+        return {nan, nan};
+    }
+    const Vec3 zeta = xi->cross(*eta);
+    Mat3 Rp;
+    Rp.col(0) = *eta;
+    Rp.col(1) = zeta;
+    Rp.col(2) = *xi;
+    const Vec3 origin = 0.5 * (rasi + lasi);
+    const double pw = (rasi - lasi).norm();
+    return {Rp * Vec3(-0.19 * pw, -0.30 * pw, 0.36 * pw) + origin,
+            Rp * Vec3(-0.19 * pw, -0.30 * pw, -0.36 * pw) + origin};
+}
+
+void calcDerivedPoints(const BodyModel& model, std::span<Vec3> p) {
+    bool bellDone = false;
+    std::array<Vec3, 2> hjc{};
+    for (const DerivedPoint& d : model.derived) {
+        Vec3& out = p[static_cast<size_t>(d.index)];
+        if (d.kind == DerivedPoint::Kind::Mean) {
+            Vec3 sum = Vec3::Zero();
+            for (int i : d.inputs) {
+                sum += p[static_cast<size_t>(i)];
+            }
+            out = sum / static_cast<double>(d.inputs.size());
+        } else {
+            if (!bellDone) {
+                const auto& pv = model.pelvis;
+                hjc = calcBellHipJointCentres(p[static_cast<size_t>(pv[0])], p[static_cast<size_t>(pv[1])],
+                                              p[static_cast<size_t>(pv[2])], p[static_cast<size_t>(pv[3])]);
+                bellDone = true;
+            }
+            out = d.kind == DerivedPoint::Kind::BellRight ? hjc[0] : hjc[1];
+        }
+    }
+}
+
+Frame calcThreePointFrame(const ThreePointDef& def, std::span<const Vec3> points, unsigned& flags) {
+    const ThreePointFrame tp = calcThreePoint(def.zeta.calc(points), def.a.calc(points), def.kind, def.s);
+    Frame f;
+    if (!tp.valid) {
+        flags |= kFlagInvalid;
+        return makeInvalidFrame();
+    }
+    if (tp.conditioning < kIllConditioned) {
+        flags |= kFlagIllConditioned;
+    }
+    f.R = tp.R;
+    f.origin = 0.5 * (points[static_cast<size_t>(def.ends[0])] + points[static_cast<size_t>(def.ends[1])]);
+    return f;
+}
+
+Vec3 calcTwoPointDirection(const SegmentDef& seg, std::span<const Vec3> kinectPoints) {
+    const auto n = findUnit(seg.kinectN.calc(kinectPoints));
+    return n ? *n : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+}
+
+}  // namespace kinframe

@@ -1,0 +1,106 @@
+#include "kinframe/model/segment_frames.h"
+
+namespace kinframe {
+
+StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3> joints) {
+    StaticReference ref;
+    unsigned flags = 0;
+    const Frame tp = calcThreePointFrame(seg.kinect, joints, flags);
+    const Vec3 n = calcTwoPointDirection(seg, joints);
+    ref.valid = tp.isValid() && n.allFinite();
+    if (ref.valid) {
+        ref.n = n;
+        ref.R_tp = tp.R;
+    }
+    return ref;
+}
+
+namespace {
+
+std::span<const Vec3> sampleAt(std::span<const Vec3> joints, size_t k, size_t perSample) {
+    return joints.subspan(k * perSample, perSample);
+}
+
+}  // namespace
+
+FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3> joints,
+                                    size_t samples, const SegmentSettings& settings,
+                                    const StaticReference& staticRef) {
+    const size_t perSample = samples == 0 ? 0 : joints.size() / samples;
+    FrameSeries out;
+    if (settings.method == Method::TP) {
+        out.R.resize(samples);
+        out.flags.assign(samples, 0u);
+        for (size_t k = 0; k < samples; ++k) {
+            out.R[k] = calcThreePointFrame(seg.kinect, sampleAt(joints, k, perSample), out.flags[k]).R;
+        }
+        return out;
+    }
+    std::vector<Vec3> n(samples);
+    for (size_t k = 0; k < samples; ++k) {
+        n[k] = calcTwoPointDirection(seg, sampleAt(joints, k, perSample));
+    }
+    StaticReference ref = staticRef;
+    if (!ref.valid) {
+        for (size_t k = 0; k < samples && !ref.valid; ++k) {
+            ref = makeStaticReference(seg, sampleAt(joints, k, perSample));
+        }
+    }
+    const bool aligned = settings.align != AlignMode::Off || settings.method == Method::PT;
+    const Method base = settings.method == Method::PT ? Method::EB : settings.method;
+    SeriesStart start;
+    Mat3 alignment = Mat3::Identity();
+    if (aligned && ref.valid) {
+        // §4.4: the alignment angle is taken at the reference sample, in its branch; the series
+        // starts in that branch.
+        const TwoPoint atRef = calcTwoPoint(base, ref.n);
+        if (atRef.valid) {
+            start.branch = atRef.branch;
+            alignment = calcAlignment(settings.method == Method::PT && settings.align == AlignMode::Off
+                                          ? AlignMode::Static
+                                          : settings.align,
+                                      makeTwoPointFrame(ref.n, atRef.t), ref.R_tp);
+        }
+    }
+    if (settings.method == Method::PT) {
+        // PT: frame 0 is the EB frame after static alignment (§4.2), then η is transported.
+        FrameSeries eb = calcTwoPointSeries(Method::EB, n, BranchMode::Exact, start);
+        size_t first = 0;
+        while (first < samples && !eb.R[first].allFinite()) {
+            ++first;
+        }
+        out.R.assign(samples, makeNanMatrix());
+        out.flags.assign(samples, kFlagInvalid);
+        if (first < samples) {
+            const FrameSeries pt = calcParallelTransport(std::span<const Vec3>(n).subspan(first),
+                                                         eb.R[first] * alignment);
+            for (size_t k = first; k < samples; ++k) {
+                out.R[k] = pt.R[k - first];
+                out.flags[k] = pt.flags[k - first];
+            }
+        }
+        return out;
+    }
+    out = calcTwoPointSeries(settings.method, n, settings.branch, start);
+    if (aligned) {
+        for (Mat3& R : out.R) {
+            R = R * alignment;
+        }
+    }
+    return out;
+}
+
+FrameQuality summariseFlags(std::span<const unsigned> flags) {
+    FrameQuality q;
+    q.samples = static_cast<int>(flags.size());
+    for (unsigned f : flags) {
+        q.invalid += (f & kFlagInvalid) ? 1 : 0;
+        q.illConditioned += (f & kFlagIllConditioned) ? 1 : 0;
+        q.branchSwitches += (f & kFlagBranchSwitch) ? 1 : 0;
+        q.held += (f & kFlagHeld) ? 1 : 0;
+        q.gimbal += (f & kFlagGimbal) ? 1 : 0;
+    }
+    return q;
+}
+
+}  // namespace kinframe
