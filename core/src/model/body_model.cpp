@@ -97,32 +97,20 @@ std::optional<int> BodyModel::findKinectIndex(const std::string& label) const {
     return std::nullopt;
 }
 
-std::optional<int> BodyModel::findSegment(const std::string& n) const {
-    for (size_t i = 0; i < segments.size(); ++i) {
-        if (segments[i].name == n) {
+namespace {
+template <class T> std::optional<int> findByName(const std::vector<T>& items, const std::string& n) {
+    for (size_t i = 0; i < items.size(); ++i) {
+        if (items[i].name == n) {
             return static_cast<int>(i);
         }
     }
     return std::nullopt;
 }
+}  // namespace
 
-std::optional<int> BodyModel::findJoint(const std::string& n) const {
-    for (size_t i = 0; i < joints.size(); ++i) {
-        if (joints[i].name == n) {
-            return static_cast<int>(i);
-        }
-    }
-    return std::nullopt;
-}
-
-std::optional<int> BodyModel::findCluster(const std::string& n) const {
-    for (size_t i = 0; i < clusters.size(); ++i) {
-        if (clusters[i].name == n) {
-            return static_cast<int>(i);
-        }
-    }
-    return std::nullopt;
-}
+std::optional<int> BodyModel::findSegment(const std::string& n) const { return findByName(segments, n); }
+std::optional<int> BodyModel::findJoint(const std::string& n) const { return findByName(joints, n); }
+std::optional<int> BodyModel::findCluster(const std::string& n) const { return findByName(clusters, n); }
 
 std::string getDefaultModelsDir() { return std::string(KINFRAME_RESOURCES_DIR) + "/models"; }
 
