@@ -1,0 +1,53 @@
+#pragma once
+// Missing samples, gap filling and resampling (METHODS.md §7).
+
+#include "kinframe/util/result.h"
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace kinframe {
+
+/// A run of missing samples [first, last] of one point.
+struct Gap {
+    size_t first = 0;
+    size_t last = 0;
+    double durationS = 0.0;  // from the last valid sample before to the first valid after
+};
+
+/// What gap filling did to one point.
+struct GapReport {
+    size_t missing = 0;         // samples filled
+    std::vector<Gap> gaps;      // every run of missing samples
+    [[nodiscard]] std::vector<Gap> longerThan(double seconds) const;
+};
+
+/// True for a missing sample: all three coordinates exactly 0, or any NaN (METHODS.md §7).
+bool isMissingSample(double x, double y, double z);
+
+/// Fills the missing samples of one point (3 coordinates, interleaved xyz per sample) in place:
+/// interior gaps by the not-a-knot spline through all valid samples, leading and trailing gaps
+/// by holding the nearest valid value. missing (size = samples) marks the gaps. An error names
+/// the point when fewer than 2 samples are valid.
+Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double> xyz,
+                                std::span<const unsigned char> missing, const std::string& pointName);
+
+/// A stream resampled onto a uniform grid.
+struct Resampled {
+    double t0 = 0.0;
+    double rateHz = 100.0;
+    size_t samples = 0;
+    std::vector<double> values;  // samples × channels, sample-major
+    size_t duplicatesDropped = 0;
+};
+
+/// Resamples channels (sample-major, channels per sample) given at increasing timestamps onto
+/// t0 + k/rateHz up to the last timestamp, by not-a-knot splines. Equal timestamps: the later
+/// sample is dropped. A decreasing timestamp is an error naming its sample index (0-based)
+/// plus firstLine, so a reader can pass the line of its first data row.
+Result<Resampled> resampleUniform(std::span<const double> times, std::span<const double> values,
+                                  size_t channels, double rateHz, int firstLine = 0,
+                                  const std::string& file = {});
+
+}  // namespace kinframe

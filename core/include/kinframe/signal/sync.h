@@ -1,0 +1,50 @@
+#pragma once
+// Synchronisation helpers (METHODS.md §7): normalised cross-correlation over a lag window,
+// displacement magnitudes, automatic start/end events, feature scaling, time normalisation.
+
+#include "kinframe/geometry/frame.h"
+#include "kinframe/util/result.h"
+
+#include <span>
+#include <vector>
+
+namespace kinframe {
+
+/// Best normalised cross-correlation of x and y over lags −maxLag … maxLag (samples).
+/// At lag L, x[i] is paired with y[i + L] over their overlap (at least 3 samples) and the
+/// Pearson correlation of the pairs is taken. correlation is NaN when no lag has a defined one.
+struct CrossCorrelation {
+    double correlation = 0.0;
+    int lag = 0;
+};
+CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y, int maxLag);
+
+/// |p(k) − p(0)| for a point trajectory (invariant to each device's global frame).
+std::vector<double> calcDisplacementMagnitude(std::span<const Vec3> p);
+
+/// A start and end time in one stream's clock (seconds).
+struct EventPair {
+    double startS = 0.0;
+    double endS = 0.0;
+};
+
+/// Proposes events on a representative point sampled at times: the displacement from the mean
+/// position over the first 0.5 s; start = first sample above 10 % of the peak, end = the last.
+Result<EventPair> proposeEvents(std::span<const double> times, std::span<const Vec3> p);
+
+/// Index of the coordinate (0 x, 1 y, 2 z) with the largest range: the representative
+/// trajectory of seed 4.1.
+int findLargestRangeAxis(std::span<const Vec3> p);
+
+/// Per-coordinate min-max scaling to [0, 1] (display only; a flat coordinate becomes 0).
+std::vector<double> scaleMinMax(std::span<const double> x);
+
+/// Not-a-knot spline through (times, values) evaluated at start + (p/100)(end − start),
+/// p = 0 … 100 (101 samples). Errors when the events lie outside the samples.
+Result<std::vector<double>> normaliseTime(std::span<const double> times, std::span<const double> values,
+                                          const EventPair& events);
+
+/// The 101 times of time normalisation for an event pair.
+std::vector<double> makeNormalisedTimes(const EventPair& events);
+
+}  // namespace kinframe

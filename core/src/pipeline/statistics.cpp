@@ -1,0 +1,165 @@
+#include "kinframe/pipeline/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kinframe {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}
+
+MeanSdCurve calcMeanSd(std::span<const std::vector<double>> curves) {
+    MeanSdCurve out;
+    out.n = static_cast<int>(curves.size());
+    if (curves.empty()) {
+        return out;
+    }
+    const size_t len = curves.front().size();
+    out.mean.assign(len, 0.0);
+    out.sd.assign(len, kNaN);
+    for (const auto& c : curves) {
+        for (size_t i = 0; i < len; ++i) {
+            out.mean[i] += c[i];
+        }
+    }
+    for (double& m : out.mean) {
+        m /= static_cast<double>(curves.size());
+    }
+    if (curves.size() >= 2) {
+        for (size_t i = 0; i < len; ++i) {
+            double ss = 0.0;
+            for (const auto& c : curves) {
+                const double d = c[i] - out.mean[i];
+                ss += d * d;
+            }
+            out.sd[i] = std::sqrt(ss / static_cast<double>(curves.size() - 1));
+        }
+    }
+    return out;
+}
+
+MeanSdCurve calcCohortCurve(std::span<const std::vector<double>> subjectMeans,
+                            std::span<const std::vector<double>> subjectSds, BandMode band) {
+    MeanSdCurve out = calcMeanSd(subjectMeans);
+    if (band == BandMode::Thesis && !subjectSds.empty()) {
+        const MeanSdCurve sds = calcMeanSd(subjectSds);
+        out.sd = sds.mean;
+    }
+    return out;
+}
+
+double calcRmse(std::span<const double> a, std::span<const double> b) {
+    const size_t n = std::min(a.size(), b.size());
+    if (n == 0) {
+        return kNaN;
+    }
+    double ss = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        const double d = a[i] - b[i];
+        ss += d * d;
+    }
+    return std::sqrt(ss / static_cast<double>(n));
+}
+
+Summary summarise(std::span<const double> values) {
+    Summary s;
+    double sum = 0.0;
+    for (double v : values) {
+        if (std::isfinite(v)) {
+            sum += v;
+            ++s.n;
+        } else {
+            ++s.excluded;
+        }
+    }
+    if (s.n == 0) {
+        s.mean = kNaN;
+        s.sd = kNaN;
+        return s;
+    }
+    s.mean = sum / s.n;
+    if (s.n < 2) {
+        s.sd = kNaN;
+        return s;
+    }
+    double ss = 0.0;
+    for (double v : values) {
+        if (std::isfinite(v)) {
+            ss += (v - s.mean) * (v - s.mean);
+        }
+    }
+    s.sd = std::sqrt(ss / (s.n - 1));
+    return s;
+}
+
+double calcPercentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double pos = (q / 100.0) * static_cast<double>(v.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(pos));
+    const size_t hi = std::min(lo + 1, v.size() - 1);
+    const double frac = pos - static_cast<double>(lo);
+    return v[lo] + (v[hi] - v[lo]) * frac;
+}
+
+std::vector<bool> findOutlierCurves(std::span<const std::vector<double>> curves) {
+    std::vector<bool> out(curves.size(), false);
+    if (curves.size() < 4) {
+        return out;  // quartiles of fewer than four distances say nothing
+    }
+    const size_t len = curves.front().size();
+    std::vector<double> median(len);
+    std::vector<double> column(curves.size());
+    for (size_t i = 0; i < len; ++i) {
+        for (size_t s = 0; s < curves.size(); ++s) {
+            column[s] = curves[s][i];
+        }
+        median[i] = calcPercentile(column, 50.0);
+    }
+    std::vector<double> dist(curves.size());
+    for (size_t s = 0; s < curves.size(); ++s) {
+        dist[s] = calcRmse(curves[s], median);
+    }
+    const double q1 = calcPercentile(dist, 25.0);
+    const double q3 = calcPercentile(dist, 75.0);
+    const double limit = q3 + 3.0 * (q3 - q1);
+    for (size_t s = 0; s < curves.size(); ++s) {
+        out[s] = dist[s] > limit;
+    }
+    return out;
+}
+
+std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores) {
+    std::stable_sort(scores.begin(), scores.end(), [](const MethodScore& a, const MethodScore& b) {
+        const bool fa = std::isfinite(a.meanR);
+        const bool fb = std::isfinite(b.meanR);
+        if (fa != fb) {
+            return fa;
+        }
+        if (fa && a.meanR != b.meanR) {
+            return a.meanR > b.meanR;
+        }
+        return a.meanRmse < b.meanRmse;
+    });
+    return scores;
+}
+
+std::string labelCorrelation(double r) {
+    if (!std::isfinite(r)) {
+        return "n/a";
+    }
+    const double a = std::abs(r);
+    if (a < 0.25) {
+        return "none";
+    }
+    if (a < 0.5) {
+        return "poor";
+    }
+    if (a < 0.75) {
+        return "moderate to good";
+    }
+    return "very good to excellent";
+}
+
+}  // namespace kinframe

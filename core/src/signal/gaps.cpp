@@ -1,0 +1,186 @@
+#include "kinframe/signal/gaps.h"
+
+#include "kinframe/signal/spline.h"
+
+#include <cmath>
+
+namespace kinframe {
+
+bool isMissingSample(double x, double y, double z) {
+    if (std::isnan(x) || std::isnan(y) || std::isnan(z)) {
+        return true;
+    }
+    return x == 0.0 && y == 0.0 && z == 0.0;
+}
+
+std::vector<Gap> GapReport::longerThan(double seconds) const {
+    std::vector<Gap> out;
+    for (const Gap& g : gaps) {
+        if (g.durationS > seconds) {
+            out.push_back(g);
+        }
+    }
+    return out;
+}
+
+Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double> xyz,
+                                std::span<const unsigned char> missing, const std::string& pointName) {
+    const size_t n = times.size();
+    GapReport report;
+    std::vector<double> tv;
+    std::vector<size_t> valid;
+    tv.reserve(n);
+    valid.reserve(n);
+    for (size_t k = 0; k < n; ++k) {
+        if (!missing[k]) {
+            valid.push_back(k);
+            tv.push_back(times[k]);
+        }
+    }
+    if (valid.size() == n) {
+        return report;
+    }
+    if (valid.size() < 2) {
+        return makeError("point " + pointName + " has " + std::to_string(valid.size()) +
+                         " valid samples of " + std::to_string(n) + "; at least 2 are needed");
+    }
+    // Runs of missing samples, for the quality report.
+    for (size_t k = 0; k < n;) {
+        if (!missing[k]) {
+            ++k;
+            continue;
+        }
+        Gap g;
+        g.first = k;
+        while (k < n && missing[k]) {
+            ++k;
+        }
+        g.last = k - 1;
+        const double before = g.first > 0 ? times[g.first - 1] : times[g.first];
+        const double after = k < n ? times[k] : times[g.last];
+        g.durationS = after - before;
+        report.missing += g.last - g.first + 1;
+        report.gaps.push_back(g);
+    }
+    auto factor = SplineFactor::make(tv, SplineEnd::NotAKnot);
+    if (!factor) {
+        Error e = factor.error();
+        e.message = "point " + pointName + ": " + e.message;
+        return e;
+    }
+    std::vector<double> yv(valid.size());
+    std::vector<double> slopes(valid.size());
+    for (size_t c = 0; c < 3; ++c) {
+        for (size_t i = 0; i < valid.size(); ++i) {
+            yv[i] = xyz[3 * valid[i] + c];
+            if (!std::isfinite(yv[i])) {
+                return makeError("point " + pointName + ": sample " + std::to_string(valid[i]) +
+                                 " is not finite");
+            }
+        }
+        factor->solveSlopes(yv, slopes);
+        // Each gap lies inside one piece: between the valid samples around it.
+        size_t piece = 0;
+        for (const Gap& g : report.gaps) {
+            while (piece + 1 < valid.size() && valid[piece + 1] < g.first) {
+                ++piece;
+            }
+            for (size_t k = g.first; k <= g.last; ++k) {
+                double v = 0.0;
+                if (k < valid.front()) {
+                    v = yv.front();  // leading gap: hold
+                } else if (k > valid.back()) {
+                    v = yv.back();   // trailing gap: hold
+                } else {
+                    v = factor->evalPiece(piece, times[k], yv, slopes);
+                }
+                xyz[3 * k + c] = v;
+            }
+        }
+    }
+    return report;
+}
+
+Result<Resampled> resampleUniform(std::span<const double> times, std::span<const double> values,
+                                  size_t channels, double rateHz, int firstLine,
+                                  const std::string& file) {
+    const size_t n = times.size();
+    if (channels == 0 || values.size() != n * channels) {
+        return makeError("resample: values do not match times × channels", file);
+    }
+    std::vector<size_t> keep;
+    keep.reserve(n);
+    Resampled out;
+    out.rateHz = rateHz;
+    for (size_t k = 0; k < n; ++k) {
+        if (!std::isfinite(times[k])) {
+            Error e;
+            e.file = file;
+            e.line = firstLine > 0 ? firstLine + static_cast<int>(k) : 0;
+            e.expected = "a finite timestamp";
+            e.found = "a non-finite value at sample " + std::to_string(k);
+            return e;
+        }
+        if (!keep.empty()) {
+            const double prev = times[keep.back()];
+            if (times[k] == prev) {
+                ++out.duplicatesDropped;
+                continue;
+            }
+            if (times[k] < prev) {
+                Error e;
+                e.file = file;
+                e.line = firstLine > 0 ? firstLine + static_cast<int>(k) : 0;
+                e.expected = "a timestamp after " + std::to_string(prev);
+                e.found = std::to_string(times[k]) + " at sample " + std::to_string(k);
+                return e;
+            }
+        }
+        keep.push_back(k);
+    }
+    if (keep.size() < 2) {
+        return makeError("resample: fewer than 2 distinct timestamps", file);
+    }
+    out.t0 = times[keep.front()];
+    const double span = times[keep.back()] - out.t0;
+    out.samples = static_cast<size_t>(std::floor(span * rateHz + 1e-9)) + 1;
+    std::vector<double> grid(out.samples);
+    for (size_t k = 0; k < out.samples; ++k) {
+        grid[k] = out.t0 + static_cast<double>(k) / rateHz;
+    }
+    std::vector<double> tk(keep.size()), yk(keep.size()), slopes(keep.size());
+    for (size_t i = 0; i < keep.size(); ++i) {
+        tk[i] = times[keep[i]];
+    }
+    auto factor = SplineFactor::make(tk, SplineEnd::NotAKnot);
+    if (!factor) {
+        Error e = factor.error();
+        e.file = file;
+        return e;
+    }
+    // The piece of every grid time, shared by all channels.
+    std::vector<size_t> piece(out.samples);
+    for (size_t k = 0, i = 0; k < out.samples; ++k) {
+        while (i + 2 < tk.size() && grid[k] >= tk[i + 1]) {
+            ++i;
+        }
+        piece[k] = i;
+    }
+    out.values.assign(out.samples * channels, 0.0);
+    for (size_t c = 0; c < channels; ++c) {
+        for (size_t i = 0; i < keep.size(); ++i) {
+            yk[i] = values[keep[i] * channels + c];
+            if (!std::isfinite(yk[i])) {
+                return makeError("resample: channel " + std::to_string(c) + " sample " +
+                                 std::to_string(keep[i]) + " is not finite", file);
+            }
+        }
+        factor->solveSlopes(yk, slopes);
+        for (size_t k = 0; k < out.samples; ++k) {
+            out.values[k * channels + c] = factor->evalPiece(piece[k], grid[k], yk, slopes);
+        }
+    }
+    return out;
+}
+
+}  // namespace kinframe

@@ -1,0 +1,138 @@
+#include "kinframe/signal/sync.h"
+
+#include "kinframe/signal/correlation.h"
+#include "kinframe/signal/spline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kinframe {
+
+
+CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y, int maxLag) {
+    CrossCorrelation best;
+    best.correlation = std::numeric_limits<double>::quiet_NaN();
+    const long nx = static_cast<long>(x.size());
+    const long ny = static_cast<long>(y.size());
+    for (long lag = -maxLag; lag <= maxLag; ++lag) {
+        // x[i] with y[i + lag]
+        const long i0 = std::max(0L, -lag);
+        const long i1 = std::min(nx, ny - lag);
+        if (i1 - i0 < 3) {
+            continue;
+        }
+        const double r = calcPearson(x.subspan(static_cast<size_t>(i0), static_cast<size_t>(i1 - i0)),
+                                 y.subspan(static_cast<size_t>(i0 + lag), static_cast<size_t>(i1 - i0)));
+        if (std::isfinite(r) && (!std::isfinite(best.correlation) || r > best.correlation)) {
+            best.correlation = r;
+            best.lag = static_cast<int>(lag);
+        }
+    }
+    return best;
+}
+
+std::vector<double> calcDisplacementMagnitude(std::span<const Vec3> p) {
+    std::vector<double> d(p.size(), 0.0);
+    for (size_t k = 0; k < p.size(); ++k) {
+        d[k] = (p[k] - p[0]).norm();
+    }
+    return d;
+}
+
+Result<EventPair> proposeEvents(std::span<const double> times, std::span<const Vec3> p) {
+    if (times.size() != p.size() || times.size() < 3) {
+        return makeError("event proposal needs at least 3 samples");
+    }
+    Vec3 mean = Vec3::Zero();
+    size_t count = 0;
+    for (size_t k = 0; k < p.size() && times[k] - times[0] <= 0.5 + 1e-12; ++k) {
+        mean += p[k];
+        ++count;
+    }
+    mean /= static_cast<double>(count);
+    std::vector<double> d(p.size());
+    double peak = 0.0;
+    for (size_t k = 0; k < p.size(); ++k) {
+        d[k] = (p[k] - mean).norm();
+        peak = std::max(peak, d[k]);
+    }
+    if (!(peak > 0.0) || !std::isfinite(peak)) {
+        return makeError("event proposal: the representative point does not move");
+    }
+    const double threshold = 0.1 * peak;
+    size_t first = p.size();
+    size_t last = 0;
+    for (size_t k = 0; k < p.size(); ++k) {
+        if (d[k] > threshold) {
+            first = std::min(first, k);
+            last = k;
+        }
+    }
+    return EventPair{times[first], times[last]};
+}
+
+int findLargestRangeAxis(std::span<const Vec3> p) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -lo;
+    for (const Vec3& v : p) {
+        if (v.allFinite()) {
+            lo = lo.cwiseMin(v);
+            hi = hi.cwiseMax(v);
+        }
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    return axis;
+}
+
+std::vector<double> scaleMinMax(std::span<const double> x) {
+    std::vector<double> out(x.size(), 0.0);
+    if (x.empty()) {
+        return out;
+    }
+    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+    const double range = *hi - *lo;
+    if (range > 0.0) {
+        for (size_t i = 0; i < x.size(); ++i) {
+            out[i] = (x[i] - *lo) / range;
+        }
+    }
+    return out;
+}
+
+std::vector<double> makeNormalisedTimes(const EventPair& e) {
+    std::vector<double> t(101);
+    for (int p = 0; p <= 100; ++p) {
+        t[static_cast<size_t>(p)] = e.startS + (p / 100.0) * (e.endS - e.startS);
+    }
+    return t;
+}
+
+Result<std::vector<double>> normaliseTime(std::span<const double> times, std::span<const double> values,
+                                          const EventPair& events) {
+    if (times.empty() || !(events.endS > events.startS)) {
+        Error e;
+        e.expected = "an end event after the start event";
+        e.found = "start " + std::to_string(events.startS) + " s, end " + std::to_string(events.endS) + " s";
+        return e;
+    }
+    const double tol = 1e-9;
+    if (events.startS < times.front() - tol || events.endS > times.back() + tol) {
+        Error e;
+        e.expected = "events within the recording (" + std::to_string(times.front()) + " … " +
+                     std::to_string(times.back()) + " s)";
+        e.found = std::to_string(events.startS) + " … " + std::to_string(events.endS) + " s";
+        return e;
+    }
+    auto s = CubicSpline::make(times, values, SplineEnd::NotAKnot);
+    if (!s) {
+        return s.error();
+    }
+    const auto t = makeNormalisedTimes(events);
+    std::vector<double> out(t.size());
+    s->evalSorted(t, out);
+    return out;
+}
+
+}  // namespace kinframe

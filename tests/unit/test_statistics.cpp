@@ -1,0 +1,90 @@
+// Statistics of METHODS.md §8 against numpy and hand-computed cases.
+
+#include "fixtures.h"
+#include "kinframe/pipeline/statistics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace kinframe;
+
+TEST(Statistics, PearsonAndRmseMatchNumpy) {
+    for (const auto& row : test::loadFixture("signal_goldens.json").at("correlation")) {
+        const auto a = row.at("a").get<std::vector<double>>();
+        const auto b = row.at("b").get<std::vector<double>>();
+        EXPECT_NEAR(calcPearson(a, b), row.at("r").get<double>(), 1e-12);
+        EXPECT_NEAR(calcRmse(a, b), row.at("rmse").get<double>(), 1e-12);
+    }
+}
+
+TEST(Statistics, PercentilesMatchNumpy) {
+    const auto g = test::loadFixture("signal_goldens.json").at("percentile");
+    const auto v = g.at("values").get<std::vector<double>>();
+    for (size_t i = 0; i < g.at("q").size(); ++i) {
+        EXPECT_NEAR(calcPercentile(v, g.at("q")[i]), g.at("p")[i].get<double>(), 1e-12);
+    }
+}
+
+TEST(Statistics, FlatCurveHasNoCorrelation) {
+    const std::vector<double> flat(101, 12.5);
+    std::vector<double> ramp(101);
+    for (size_t i = 0; i < ramp.size(); ++i) {
+        ramp[i] = static_cast<double>(i);
+    }
+    EXPECT_TRUE(std::isnan(calcPearson(flat, ramp)));
+    EXPECT_EQ(labelCorrelation(calcPearson(flat, ramp)), "n/a");
+    // Summaries leave n/a out and say how many.
+    const std::vector<double> rs = {0.9, NAN, 0.7};
+    const Summary s = summarise(rs);
+    EXPECT_EQ(s.n, 2);
+    EXPECT_EQ(s.excluded, 1);
+    EXPECT_NEAR(s.mean, 0.8, 1e-15);
+    EXPECT_NEAR(s.sd, std::sqrt(0.02), 1e-15);  // sample SD of {0.9, 0.7}
+}
+
+TEST(Statistics, MeanSdAndCohortBandsByHand) {
+    // Two subjects, two trials each, curves of 2 samples.
+    const std::vector<std::vector<double>> s1 = {{1, 2}, {3, 4}};
+    const std::vector<std::vector<double>> s2 = {{5, 6}, {9, 6}};
+    const MeanSdCurve m1 = calcMeanSd(s1);
+    const MeanSdCurve m2 = calcMeanSd(s2);
+    EXPECT_EQ(m1.mean, (std::vector<double>{2, 3}));
+    EXPECT_NEAR(m1.sd[0], std::sqrt(2.0), 1e-15);
+    EXPECT_NEAR(m2.sd[0], std::sqrt(8.0), 1e-15);
+    EXPECT_EQ(m2.sd[1], 0.0);
+    const std::vector<std::vector<double>> means = {m1.mean, m2.mean};
+    const std::vector<std::vector<double>> sds = {m1.sd, m2.sd};
+    const MeanSdCurve thesis = calcCohortCurve(means, sds, BandMode::Thesis);
+    const MeanSdCurve between = calcCohortCurve(means, sds, BandMode::Between);
+    EXPECT_EQ(thesis.mean, (std::vector<double>{4.5, 4.5}));
+    EXPECT_NEAR(thesis.sd[0], (std::sqrt(2.0) + std::sqrt(8.0)) / 2, 1e-15);
+    EXPECT_NEAR(between.sd[0], std::sqrt(2 * 2.5 * 2.5), 1e-15);  // SD of {2, 7}
+    EXPECT_TRUE(std::isnan(calcMeanSd(std::vector<std::vector<double>>{{1.0}}).sd[0]));
+}
+
+TEST(Statistics, OutliersAboveQ3PlusThreeIqr) {
+    std::vector<std::vector<double>> curves;
+    for (int s = 0; s < 8; ++s) {
+        curves.push_back(std::vector<double>(101, 10.0 + 0.1 * s));
+    }
+    curves.push_back(std::vector<double>(101, 40.0));  // far away
+    const auto flags = findOutlierCurves(curves);
+    for (int s = 0; s < 8; ++s) {
+        EXPECT_FALSE(flags[static_cast<size_t>(s)]);
+    }
+    EXPECT_TRUE(flags[8]);
+}
+
+TEST(Statistics, RankingAndLabels) {
+    const auto ranked = rankMethods({{"HH", 0.8, 5}, {"TP", 0.9, 7}, {"SF", NAN, 1}, {"EB", 0.9, 6}});
+    ASSERT_EQ(ranked.size(), 4u);
+    EXPECT_EQ(ranked[0].method, "EB");  // tie on r broken by the smaller RMSE
+    EXPECT_EQ(ranked[1].method, "TP");
+    EXPECT_EQ(ranked[2].method, "HH");
+    EXPECT_EQ(ranked[3].method, "SF");
+    EXPECT_EQ(labelCorrelation(0.2), "none");
+    EXPECT_EQ(labelCorrelation(-0.3), "poor");
+    EXPECT_EQ(labelCorrelation(0.5), "moderate to good");
+    EXPECT_EQ(labelCorrelation(0.75), "very good to excellent");
+}
