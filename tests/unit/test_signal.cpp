@@ -310,3 +310,37 @@ TEST(Sync, TimeNormalisationGives101SamplesBetweenTheEvents) {
     const auto scaled = scaleMinMax(std::vector<double>{2.0, 4.0, 3.0});
     EXPECT_EQ(scaled, (std::vector<double>{0.0, 1.0, 0.5}));
 }
+
+TEST(Sync, TheKinectThatFollowsTheClusterIsChosen) {
+    // The cluster and Kinect 2 follow the same smooth excursion (Kinect 2 with a small lag);
+    // Kinect 1 is noisy.
+    const int n = 400;
+    std::vector<std::vector<Vec3>> cluster(2), kinects(2);
+    uint64_t s = 99;
+    auto noise = [&s] {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return (static_cast<double>(s >> 11) * 0x1.0p-53 - 0.5) * 0.2;
+    };
+    for (int k = 0; k < n; ++k) {
+        const double d = 0.5 * (1 - std::cos(2 * M_PI * k / n));
+        const double dl = 0.5 * (1 - std::cos(2 * M_PI * std::max(0, k - 6) / n));
+        cluster[0].push_back(Vec3(0, 0.5 * d, 1));
+        cluster[1].push_back(Vec3(0.05, 0.5 * d, 1.02));
+        kinects[0].push_back(Vec3(noise(), 0.5 * d + noise(), 2));
+        kinects[1].push_back(Vec3(1, 2 + 0.5 * dl, 0));
+    }
+    const KinectChoice c = chooseKinect(cluster, kinects);
+    EXPECT_EQ(c.chosen, 1);
+    ASSERT_EQ(c.correlations.size(), 2u);
+    EXPECT_GT(c.correlations[1], 0.999);
+    EXPECT_LT(c.correlations[0], c.correlations[1]);
+}
+
+TEST(GapFill, KinectUntrackedJointsAreGapsAndInferredAreCounted) {
+    const std::vector<double> xyz = {0.1, 0.2, 2.0, 0.1, 0.2, 2.0, 0, 0, 0, 0.1, 0.2, 2.1};
+    const std::vector<int> states = {2, 0, 2, 1};
+    size_t inferred = 0;
+    const auto mask = makeKinectMissingMask(xyz, states, &inferred);
+    EXPECT_EQ(mask, (std::vector<unsigned char>{0, 1, 1, 0}));
+    EXPECT_EQ(inferred, 1u);
+}

@@ -13,6 +13,20 @@ bool isMissingSample(double x, double y, double z) {
     return x == 0.0 && y == 0.0 && z == 0.0;
 }
 
+std::vector<unsigned char> makeKinectMissingMask(std::span<const double> xyz, std::span<const int> states,
+                                                 size_t* inferred) {
+    std::vector<unsigned char> mask(states.size(), 0);
+    size_t count = 0;
+    for (size_t k = 0; k < states.size(); ++k) {
+        mask[k] = states[k] == kNotTracked || isMissingSample(xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]);
+        count += (!mask[k] && states[k] == kInferred) ? 1 : 0;
+    }
+    if (inferred != nullptr) {
+        *inferred = count;
+    }
+    return mask;
+}
+
 std::vector<Gap> GapReport::longerThan(double seconds) const {
     std::vector<Gap> out;
     for (const Gap& g : gaps) {

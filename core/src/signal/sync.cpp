@@ -40,6 +40,34 @@ std::vector<double> calcDisplacementMagnitude(std::span<const Vec3> p) {
     return d;
 }
 
+KinectChoice chooseKinect(std::span<const std::vector<Vec3>> clusterMarkers,
+                          std::span<const std::vector<Vec3>> kinectJoints) {
+    KinectChoice choice;
+    std::vector<std::vector<double>> markers;
+    for (const auto& m : clusterMarkers) {
+        markers.push_back(calcDisplacementMagnitude(m));
+    }
+    double best = -std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < kinectJoints.size(); ++k) {
+        const std::vector<double> joint = calcDisplacementMagnitude(kinectJoints[k]);
+        double r = std::numeric_limits<double>::quiet_NaN();
+        for (const auto& m : markers) {
+            const size_t shorter = std::min(m.size(), joint.size());
+            const int maxLag = static_cast<int>(0.25 * static_cast<double>(shorter));
+            const double c = calcMaxCrossCorrelation(joint, m, maxLag).correlation;
+            if (std::isfinite(c) && (!std::isfinite(r) || c > r)) {
+                r = c;
+            }
+        }
+        choice.correlations.push_back(r);
+        if (std::isfinite(r) && r > best) {
+            best = r;
+            choice.chosen = static_cast<int>(k);
+        }
+    }
+    return choice;
+}
+
 Result<EventPair> proposeEvents(std::span<const double> times, std::span<const Vec3> p) {
     if (times.size() != p.size() || times.size() < 3) {
         return makeError("event proposal needs at least 3 samples");

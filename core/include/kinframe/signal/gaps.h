@@ -26,6 +26,15 @@ struct GapReport {
 /// True for a missing sample: all three coordinates exactly 0, or any NaN (METHODS.md §7).
 bool isMissingSample(double x, double y, double z);
 
+/// Kinect tracking states (FORMATS.md): 0 not tracked, 1 inferred, 2 tracked.
+inline constexpr int kNotTracked = 0;
+inline constexpr int kInferred = 1;
+
+/// Missing mask of one Kinect joint: untracked (state 0) or all-zero/NaN samples are gaps;
+/// inferred samples are kept and counted in *inferred.
+std::vector<unsigned char> makeKinectMissingMask(std::span<const double> xyz, std::span<const int> states,
+                                                 size_t* inferred);
+
 /// Fills the missing samples of one point (3 coordinates, interleaved xyz per sample) in place:
 /// interior gaps by the not-a-knot spline through all valid samples, leading and trailing gaps
 /// by holding the nearest valid value. missing (size = samples) marks the gaps. An error names

@@ -19,6 +19,19 @@ struct CrossCorrelation {
 };
 CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y, int maxLag);
 
+/// Which Kinect follows the reference best (METHODS.md §7, Kinect choice).
+struct KinectChoice {
+    int chosen = -1;                     // index into the Kinect streams, −1 when none correlates
+    std::vector<double> correlations;    // per Kinect: best over the cluster's markers and lags
+};
+
+/// On cropped 100 Hz streams: for each Kinect, the normalised cross-correlation between the
+/// displacement magnitude of its representative joint and that of each marker of the
+/// representative cluster, maximised over lags up to ±25 % of the shorter length and over the
+/// markers; the Kinect with the higher maximum is chosen.
+KinectChoice chooseKinect(std::span<const std::vector<Vec3>> clusterMarkers,
+                          std::span<const std::vector<Vec3>> kinectJoints);
+
 /// |p(k) − p(0)| for a point trajectory (invariant to each device's global frame).
 std::vector<double> calcDisplacementMagnitude(std::span<const Vec3> p);
 
