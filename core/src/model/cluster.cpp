@@ -36,6 +36,7 @@ Result<ClusterCalibration> calibrateCluster(const BodyModel& model, const Segmen
     ClusterCalibration cal;
     cal.landmarkIndices = segment.landmarks;
     cal.landmarksLocal.assign(segment.landmarks.size(), Vec3::Zero());
+    cal.markersLocal.fill(Vec3::Zero());  // Eigen does not zero-initialise
     std::vector<Mat3> Ui;
     for (size_t k = 0; k < staticPoints.size() && k < R_segment.size(); ++k) {
         const std::span<const Vec3> p(staticPoints[k]);

@@ -1,0 +1,69 @@
+#pragma once
+// A plain recording as every reader returns it (STYLE.md: the file model stays at the IO
+// boundary): labels, rate, times, samples in metres, missing mask, events, warnings.
+
+#include "kinframe/geometry/frame.h"
+#include "kinframe/util/result.h"
+
+#include <string>
+#include <vector>
+
+namespace kinframe::io {
+
+struct RecordingEvent {
+    std::string name;
+    double timeS = 0.0;
+};
+
+struct Recording {
+    std::string format;                 // "qtm-tsv", "c3d", "trc", "kinframe-kinect", "ntu-skeleton", "kinectreader-csv"
+    std::string file;
+    std::vector<std::string> labels;
+    double rateHz = 0.0;                // nominal rate (Kinect streams are irregular: see times)
+    int firstFrame = 1;                 // number of the first frame in the source file
+    std::vector<double> times;          // seconds, one per frame
+    std::vector<Vec3> samples;          // frames × labels, frame-major, metres
+    std::vector<unsigned char> missing; // frames × labels
+    std::vector<int> states;            // Kinect tracking states (frames × labels), else empty
+    std::vector<RecordingEvent> events;
+    std::vector<std::string> warnings;
+    std::string sensor;                 // Kinect sensor name where the file says it
+    int firstDataLine = 0;              // text formats: line of the first data row
+
+    [[nodiscard]] size_t frameCount() const { return times.size(); }
+    [[nodiscard]] size_t labelCount() const { return labels.size(); }
+    [[nodiscard]] const Vec3& at(size_t frame, size_t label) const { return samples[frame * labels.size() + label]; }
+    [[nodiscard]] bool isMissing(size_t frame, size_t label) const { return missing[frame * labels.size() + label] != 0; }
+    /// Number of missing samples of one label.
+    [[nodiscard]] size_t countMissing(size_t label) const;
+};
+
+/// Reads any supported recording, choosing the reader by content (then extension).
+Result<Recording> readRecording(const std::string& path);
+
+/// The format a file's content looks like, or "" when unknown.
+std::string sniffFormat(const std::string& path);
+
+/// Readers of each format (by path, and from memory for tests and fuzzing).
+Result<Recording> readQtmTsv(const std::string& path);
+Result<Recording> parseQtmTsv(std::string_view text, const std::string& name);
+Result<Recording> readTrc(const std::string& path);
+Result<Recording> parseTrc(std::string_view text, const std::string& name);
+Result<Recording> readKinectCsv(const std::string& path);
+Result<Recording> parseKinectCsv(std::string_view text, const std::string& name);
+Result<Recording> readNtuSkeleton(const std::string& path, int body = -1);
+Result<Recording> parseNtuSkeleton(std::string_view text, const std::string& name, int body = -1);
+Result<Recording> readKinectReaderCsv(const std::string& path);
+Result<Recording> parseKinectReaderCsv(std::string_view text, const std::string& name);
+Result<Recording> readC3d(const std::string& path);
+Result<Recording> parseC3d(std::string_view bytes, const std::string& name);
+
+/// Writers (atomic: temporary file in the same folder, fsync, rename).
+Status writeTrc(const Recording& r, const std::string& path);
+Status writeKinectCsv(const Recording& r, const std::string& path);
+Status writeQtmTsv(const Recording& r, const std::string& path);
+
+/// The 25 Kinect SDK joint names in JointType order.
+const std::vector<std::string>& getKinectJointNames();
+
+}  // namespace kinframe::io

@@ -1,0 +1,217 @@
+// Qualisys QTM 3D TSV export (FORMATS.md): header keys, optional Frame/Time line, mm → m.
+
+#include "kinframe/io/recording.h"
+#include "kinframe/io/text.h"
+
+#include <cmath>
+#include <limits>
+
+namespace kinframe::io {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool looksNumeric(std::string_view s) {
+    s = trim(s);
+    return !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-' || s[0] == '+' || s[0] == '.');
+}
+
+Result<Recording> parseQtm(LineReader& in) {
+    Recording r;
+    r.format = "qtm-tsv";
+    r.file = in.name();
+    long long claimedFrames = -1;
+    long long claimedMarkers = -1;
+    bool haveFrameTimeHeader = false;
+    std::vector<std::string_view> f;
+    std::string_view line;
+    bool pendingData = false;
+    std::vector<std::pair<std::string, long long>> eventFrames;
+    std::vector<double> eventTimes;
+    while (in.next(line)) {
+        if (trim(line).empty()) {
+            continue;
+        }
+        splitFields(line, '\t', f);
+        const std::string_view key = trim(f[0]);
+        if (looksNumeric(key)) {
+            pendingData = true;
+            break;
+        }
+        auto intValue = [&](long long& out) -> Status {
+            if (f.size() < 2 || !parseInt(f[1], out) || out < 0) {
+                return in.makeErrorAt(columnOf(line, f, 1), "a non-negative integer after " + std::string(key),
+                                      f.size() < 2 ? "nothing" : quote(f[1]));
+            }
+            return Ok{};
+        };
+        if (key == "NO_OF_FRAMES") {
+            if (auto s = intValue(claimedFrames); !s) {
+                return s.error();
+            }
+        } else if (key == "NO_OF_MARKERS") {
+            if (auto s = intValue(claimedMarkers); !s) {
+                return s.error();
+            }
+        } else if (key == "FREQUENCY") {
+            if (f.size() < 2 || !parseDouble(f[1], r.rateHz) || !(r.rateHz > 0) || !std::isfinite(r.rateHz)) {
+                return in.makeErrorAt(columnOf(line, f, 1), "a positive FREQUENCY",
+                                      f.size() < 2 ? "nothing" : quote(f[1]));
+            }
+        } else if (key == "MARKER_NAMES") {
+            r.labels.clear();
+            for (size_t i = 1; i < f.size(); ++i) {
+                if (i + 1 == f.size() && trim(f[i]).empty()) {
+                    break;  // trailing separator
+                }
+                r.labels.emplace_back(trim(f[i]));
+            }
+        } else if (key == "EVENT") {
+            // EVENT <name> <frame> <time>
+            long long frame = 0;
+            double t = 0;
+            if (f.size() < 4 || !parseInt(f[2], frame) || !parseDouble(f[3], t)) {
+                return in.makeErrorAt(columnOf(line, f, 1), "EVENT name, frame and time", quote(line));
+            }
+            r.events.push_back({std::string(trim(f[1])), t});
+        } else if (key == "Frame") {
+            haveFrameTimeHeader = true;
+            r.firstDataLine = in.lineNumber() + 1;
+            break;
+        }
+        // Other keys (NO_OF_CAMERAS, DESCRIPTION, TIME_STAMP, DATA_INCLUDED, TRAJECTORY_TYPES,
+        // FILE_VERSION, ANALOG…) carry nothing KinFrame needs.
+    }
+    if (r.labels.empty()) {
+        Error e;
+        e.file = in.name();
+        e.line = in.lineNumber();
+        e.expected = "a MARKER_NAMES line before the data";
+        e.found = pendingData || haveFrameTimeHeader ? "data" : "the end of the file";
+        return e;
+    }
+    if (claimedMarkers >= 0 && static_cast<size_t>(claimedMarkers) != r.labels.size()) {
+        Error e;
+        e.file = in.name();
+        e.expected = "NO_OF_MARKERS (" + std::to_string(claimedMarkers) + ") names in MARKER_NAMES";
+        e.found = std::to_string(r.labels.size());
+        return e;
+    }
+    if (!(r.rateHz > 0)) {
+        return makeError("no FREQUENCY line in the header", in.name());
+    }
+    const size_t m = r.labels.size();
+    const size_t coords = 3 * m;
+    if (claimedFrames > 0) {
+        const size_t cap = static_cast<size_t>(std::min<long long>(claimedFrames, 1 << 22));
+        r.times.reserve(cap);
+        r.samples.reserve(cap * m);
+        r.missing.reserve(cap * m);
+    }
+    int withFrameTime = haveFrameTimeHeader ? 1 : -1;  // −1: decided by the first data row
+    bool first = true;
+    while (pendingData || in.next(line)) {
+        pendingData = false;
+        if (trim(line).empty()) {
+            continue;
+        }
+        if (first && r.firstDataLine == 0) {
+            r.firstDataLine = in.lineNumber();
+        }
+        splitFields(line, '\t', f);
+        size_t n = f.size();
+        if (n > 0 && trim(f[n - 1]).empty() && (n == coords + 1 || n == coords + 3)) {
+            --n;  // trailing separator
+        }
+        if (withFrameTime < 0) {
+            withFrameTime = n == coords + 2 ? 1 : 0;
+        }
+        const size_t expectCols = coords + (withFrameTime ? 2 : 0);
+        if (n != expectCols) {
+            return in.makeErrorAt(columnOf(line, f, std::min(n, expectCols)),
+                                  std::to_string(expectCols) + " tab-separated fields",
+                                  std::to_string(n));
+        }
+        const size_t frameIndex = r.times.size();
+        if (claimedFrames >= 0 && static_cast<long long>(frameIndex) >= claimedFrames) {
+            return in.makeErrorAt(1, "no more than NO_OF_FRAMES (" + std::to_string(claimedFrames) + ") data rows",
+                                  "another row");
+        }
+        double t = static_cast<double>(frameIndex) / r.rateHz;
+        size_t c0 = 0;
+        if (withFrameTime) {
+            long long frameNo = 0;
+            if (!parseInt(f[0], frameNo)) {
+                return in.makeErrorAt(columnOf(line, f, 0), "a frame number", quote(f[0]));
+            }
+            if (first) {
+                r.firstFrame = static_cast<int>(std::clamp<long long>(frameNo, -(1LL << 30), 1LL << 30));
+            }
+            if (!parseDouble(f[1], t) || !std::isfinite(t)) {
+                return in.makeErrorAt(columnOf(line, f, 1), "a time in seconds", quote(f[1]));
+            }
+            c0 = 2;
+        }
+        if (!r.times.empty() && !(t > r.times.back())) {
+            return in.makeErrorAt(columnOf(line, f, c0 == 2 ? 1 : 0), "a time after " + std::to_string(r.times.back()),
+                                  std::to_string(t));
+        }
+        r.times.push_back(t);
+        for (size_t j = 0; j < m; ++j) {
+            double v[3];
+            bool empty = false;
+            for (size_t c = 0; c < 3; ++c) {
+                const std::string_view field = f[c0 + 3 * j + c];
+                if (trim(field).empty()) {
+                    empty = true;
+                    v[c] = kNaN;
+                } else if (!parseDouble(field, v[c])) {
+                    return in.makeErrorAt(columnOf(line, f, c0 + 3 * j + c),
+                                          "a coordinate in mm for " + r.labels[j], quote(field));
+                }
+            }
+            const bool miss = empty || std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]) ||
+                              (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
+            if (!miss && (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))) {
+                return in.makeErrorAt(columnOf(line, f, c0 + 3 * j), "a finite coordinate", "infinity");
+            }
+            r.missing.push_back(miss ? 1 : 0);
+            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
+        }
+        first = false;
+    }
+    if (r.times.empty()) {
+        return makeError("no data rows", in.name());
+    }
+    if (claimedFrames >= 0 && static_cast<long long>(r.times.size()) < claimedFrames) {
+        r.warnings.push_back("NO_OF_FRAMES says " + std::to_string(claimedFrames) + " but the file has " +
+                             std::to_string(r.times.size()) + " data rows");
+    }
+    return r;
+}
+
+}  // namespace
+
+Result<Recording> readQtmTsv(const std::string& path) {
+    auto in = LineReader::open(path);
+    if (!in) {
+        return in.error();
+    }
+    return parseQtm(*in);
+}
+
+Result<Recording> parseQtmTsv(std::string_view text, const std::string& name) {
+    LineReader in = LineReader::fromMemory(text, name);
+    return parseQtm(in);
+}
+
+size_t Recording::countMissing(size_t label) const {
+    size_t n = 0;
+    for (size_t k = 0; k < times.size(); ++k) {
+        n += missing[k * labels.size() + label] ? 1 : 0;
+    }
+    return n;
+}
+
+}  // namespace kinframe::io
