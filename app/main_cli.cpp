@@ -1,6 +1,9 @@
 // kinframe-cli: batch processing and offscreen pictures, without a window.
 
+#include "kinframe/io/recording.h"
 #include "kinframe/version.h"
+
+#include <nlohmann/json.hpp>
 
 #ifdef KINFRAME_WITH_SCENE
 #include "kinframe/scene/scene.h"
@@ -36,11 +39,75 @@ bool parseSize(const std::string& s, int& w, int& h) {
 
 }  // namespace
 
+// `info FILE [--json]`: what a recording holds.
+int runInfo(const std::string& file, bool asJson) {
+    auto rec = kinframe::io::readRecording(file);
+    if (!rec) {
+        std::cerr << "kinframe-cli info: " << rec.error().str() << '\n';
+        return 1;
+    }
+    const auto& r = *rec;
+    const double duration = r.times.empty() ? 0.0 : r.times.back() - r.times.front();
+    if (asJson) {
+        nlohmann::json j;
+        j["file"] = file;
+        j["format"] = r.format;
+        j["rate_hz"] = r.rateHz;
+        j["frames"] = r.frameCount();
+        j["first_frame"] = r.firstFrame;
+        j["duration_s"] = duration;
+        j["labels"] = nlohmann::json::array();
+        for (size_t i = 0; i < r.labelCount(); ++i) {
+            nlohmann::json l;
+            l["name"] = r.labels[i];
+            l["missing"] = r.countMissing(i);
+            j["labels"].push_back(l);
+        }
+        j["events"] = nlohmann::json::array();
+        for (const auto& e : r.events) {
+            j["events"].push_back({{"name", e.name}, {"time_s", e.timeS}});
+        }
+        j["warnings"] = r.warnings;
+        if (!r.sensor.empty()) {
+            j["sensor"] = r.sensor;
+        }
+        std::cout << j.dump(2) << '\n';
+        return 0;
+    }
+    std::cout << file << '\n'
+              << "  format    " << r.format << '\n'
+              << "  rate      " << r.rateHz << " Hz\n"
+              << "  frames    " << r.frameCount() << " (first " << r.firstFrame << ", " << duration << " s)\n"
+              << "  labels    " << r.labelCount() << '\n';
+    for (size_t i = 0; i < r.labelCount(); ++i) {
+        const size_t miss = r.countMissing(i);
+        std::cout << "    " << r.labels[i];
+        if (miss > 0) {
+            std::cout << "  (" << miss << " missing)";
+        }
+        std::cout << '\n';
+    }
+    for (const auto& e : r.events) {
+        std::cout << "  event     " << e.name << " at " << e.timeS << " s\n";
+    }
+    for (const auto& w : r.warnings) {
+        std::cout << "  warning   " << w << '\n';
+    }
+    return 0;
+}
+
 int main(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
     app.set_version_flag("--version", std::string("kinframe-cli ") + kinframe::kVersion);
     app.require_subcommand(1);
+
+    auto* info = app.add_subcommand("info", "Print what a recording holds: format, rate, frames, labels, "
+                                            "missing samples, events, warnings");
+    std::string infoFile;
+    bool infoJson = false;
+    info->add_option("FILE", infoFile, "A QTM TSV, C3D, TRC or Kinect recording")->required();
+    info->add_flag("--json", infoJson, "Print JSON");
 
 #ifdef KINFRAME_WITH_SCENE
     auto* snap = app.add_subcommand("snapshot", "Render a picture of the 3D view offscreen (PNG)");
@@ -63,6 +130,9 @@ int main(int argc, char** argv) {
         return code == 0 ? 0 : 2;
     }
 
+    if (info->parsed()) {
+        return runInfo(infoFile, infoJson);
+    }
 #ifdef KINFRAME_WITH_SCENE
     if (snap->parsed()) {
         int w = 0;

@@ -17,7 +17,8 @@ target_link_libraries(test_core PRIVATE kinframe_core GTest::gtest_main kinframe
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(test_core PRIVATE
   KINFRAME_FIXTURES_DIR="${KINFRAME_FIXTURES}"
-  KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}")
+  KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}"
+  KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}")
 gtest_discover_tests(test_core PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 if(KINFRAME_BUILD_GUI)

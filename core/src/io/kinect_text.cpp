@@ -1,0 +1,408 @@
+// Kinect v2 text recordings (FORMATS.md): KinFrame Kinect CSV (read and write), NTU RGB+D
+// .skeleton, Microsoft KinectReader CSV. Joints always in SDK JointType order.
+
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/io/recording.h"
+#include "kinframe/io/text.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace kinframe::io {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr size_t kJoints = 25;
+
+void pushJoint(Recording& r, double x, double y, double z, int state) {
+    const bool miss = state == 0 || std::isnan(x) || std::isnan(y) || std::isnan(z) || (x == 0 && y == 0 && z == 0);
+    r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(x, y, z));
+    r.missing.push_back(miss ? 1 : 0);
+    r.states.push_back(state);
+}
+
+Recording makeKinectRecording(const std::string& format, const std::string& file) {
+    Recording r;
+    r.format = format;
+    r.file = file;
+    r.labels = getKinectJointNames();
+    r.rateHz = 30.0;
+    return r;
+}
+
+Result<Recording> parseKinframe(LineReader& in) {
+    Recording r = makeKinectRecording("kinframe-kinect", in.name());
+    std::string_view line;
+    std::vector<std::string_view> f;
+    // Header comments, then the column line.
+    std::vector<int> colX(kJoints, -1), colState(kJoints, -1);
+    int colTime = -1;
+    size_t columns = 0;
+    bool sawMagic = false;
+    while (in.next(line)) {
+        if (line.empty()) {
+            continue;
+        }
+        if (line[0] == '#') {
+            if (line.find("kinframe-kinect") != std::string_view::npos) {
+                sawMagic = true;
+            }
+            const auto p = line.find("sensor:");
+            if (p != std::string_view::npos) {
+                r.sensor = std::string(trim(line.substr(p + 7)));
+            }
+            continue;
+        }
+        splitFields(line, ',', f);
+        columns = f.size();
+        while (columns > 0 && trim(f[columns - 1]).empty()) {
+            --columns;
+        }
+        for (size_t i = 0; i < columns; ++i) {
+            const std::string_view name = trim(f[i]);
+            if (name == "time_s") {
+                colTime = static_cast<int>(i);
+                continue;
+            }
+            const auto dot = name.rfind('.');
+            if (dot == std::string_view::npos) {
+                return in.makeErrorAt(columnOf(line, f, i), "a column Joint.x/.y/.z/.state", quote(name));
+            }
+            const std::string joint(name.substr(0, dot));
+            const std::string_view comp = name.substr(dot + 1);
+            for (size_t j = 0; j < kJoints; ++j) {
+                if (r.labels[j] == joint) {
+                    if (comp == "x") {
+                        colX[j] = static_cast<int>(i);
+                    } else if (comp == "state") {
+                        colState[j] = static_cast<int>(i);
+                    }
+                }
+            }
+        }
+        break;
+    }
+    if (!sawMagic && colTime < 0) {
+        return makeError("not a KinFrame Kinect CSV (no \"# kinframe-kinect\" line or time_s column)", in.name());
+    }
+    if (colTime < 0) {
+        return in.makeErrorAt(1, "a time_s column", quote(line));
+    }
+    for (size_t j = 0; j < kJoints; ++j) {
+        if (colX[j] < 0 || colState[j] < 0) {
+            return in.makeErrorAt(1, "columns " + r.labels[j] + ".x … " + r.labels[j] + ".state", "none");
+        }
+    }
+    bool first = true;
+    while (in.next(line)) {
+        if (trim(line).empty()) {
+            continue;
+        }
+        if (first) {
+            r.firstDataLine = in.lineNumber();
+            first = false;
+        }
+        splitFields(line, ',', f);
+        size_t n = f.size();
+        if (n == columns + 1 && trim(f[n - 1]).empty()) {
+            --n;
+        }
+        if (n != columns) {
+            return in.makeErrorAt(columnOf(line, f, std::min(n, columns)), std::to_string(columns) + " fields",
+                                  std::to_string(n));
+        }
+        double t = 0;
+        if (!parseDouble(f[static_cast<size_t>(colTime)], t) || !std::isfinite(t)) {
+            return in.makeErrorAt(columnOf(line, f, static_cast<size_t>(colTime)), "a time in seconds",
+                                  quote(f[static_cast<size_t>(colTime)]));
+        }
+        r.times.push_back(t);
+        for (size_t j = 0; j < kJoints; ++j) {
+            double v[3];
+            const size_t c0 = static_cast<size_t>(colX[j]);
+            for (size_t c = 0; c < 3; ++c) {
+                if (!parseDouble(f[c0 + c], v[c]) || std::isinf(v[c])) {
+                    return in.makeErrorAt(columnOf(line, f, c0 + c), "a coordinate in metres", quote(f[c0 + c]));
+                }
+            }
+            long long st = 0;
+            const size_t cs = static_cast<size_t>(colState[j]);
+            if (!parseInt(f[cs], st) || st < 0 || st > 2) {
+                return in.makeErrorAt(columnOf(line, f, cs), "a tracking state 0, 1 or 2", quote(f[cs]));
+            }
+            pushJoint(r, v[0], v[1], v[2], static_cast<int>(st));
+        }
+    }
+    if (r.times.empty()) {
+        return makeError("no data rows", in.name());
+    }
+    return r;
+}
+
+Result<Recording> parseNtu(LineReader& in, int body) {
+    Recording r = makeKinectRecording("ntu-skeleton", in.name());
+    std::string_view line;
+    std::vector<std::string_view> f;
+    auto nextInt = [&](const char* what, long long& v) -> Status {
+        if (!in.next(line)) {
+            Error e;
+            e.file = in.name();
+            e.line = in.lineNumber() + 1;
+            e.expected = what;
+            e.found = "the end of the file";
+            return e;
+        }
+        splitWhitespace(line, f);
+        if (f.empty() || !parseInt(f[0], v) || v < 0) {
+            return in.makeErrorAt(1, what, quote(line));
+        }
+        return Ok{};
+    };
+    long long frames = 0;
+    if (auto s = nextInt("a frame count", frames); !s) {
+        return s.error();
+    }
+    // Bodies by ID: each frame's joints per body; the body tracked longest is kept.
+    struct BodyTrack {
+        std::string id;
+        std::vector<Vec3> joints;
+        std::vector<int> states;
+        std::vector<size_t> frames;
+    };
+    std::vector<BodyTrack> bodies;
+    for (long long k = 0; k < frames; ++k) {
+        long long count = 0;
+        if (auto s = nextInt("a body count", count); !s) {
+            if (k > 0 && s.error().found == "the end of the file") {
+                r.warnings.push_back("the header says " + std::to_string(frames) + " frames, the file has " +
+                                     std::to_string(k));
+                frames = k;
+                break;
+            }
+            return s.error();
+        }
+        if (count > 6) {
+            return in.makeErrorAt(1, "at most 6 bodies", std::to_string(count));
+        }
+        for (long long b = 0; b < count; ++b) {
+            if (!in.next(line)) {
+                return makeError("truncated body header", in.name());
+            }
+            splitWhitespace(line, f);
+            if (f.size() != 10) {
+                return in.makeErrorAt(1, "a body line of 10 fields", std::to_string(f.size()));
+            }
+            const std::string id(f[0]);
+            long long jc = 0;
+            if (auto s = nextInt("a joint count of 25", jc); !s) {
+                return s.error();
+            }
+            if (jc != 25) {
+                return in.makeErrorAt(1, "a joint count of 25", std::to_string(jc));
+            }
+            BodyTrack* track = nullptr;
+            for (auto& t : bodies) {
+                if (t.id == id) {
+                    track = &t;
+                }
+            }
+            if (track == nullptr) {
+                bodies.push_back({id, {}, {}, {}});
+                track = &bodies.back();
+            }
+            track->frames.push_back(static_cast<size_t>(k));
+            for (size_t j = 0; j < kJoints; ++j) {
+                if (!in.next(line)) {
+                    return makeError("truncated joint list", in.name());
+                }
+                splitWhitespace(line, f);
+                if (f.size() != 12) {
+                    return in.makeErrorAt(1, "a joint line of 12 fields", std::to_string(f.size()));
+                }
+                double v[3];
+                for (size_t c = 0; c < 3; ++c) {
+                    if (!parseDouble(f[c], v[c]) || std::isinf(v[c])) {
+                        return in.makeErrorAt(columnOf(line, f, c), "a coordinate in metres", quote(f[c]));
+                    }
+                }
+                long long st = 0;
+                if (!parseInt(f[11], st) || st < 0 || st > 2) {
+                    return in.makeErrorAt(columnOf(line, f, 11), "a tracking state 0, 1 or 2", quote(f[11]));
+                }
+                track->joints.push_back(Vec3(v[0], v[1], v[2]));
+                track->states.push_back(static_cast<int>(st));
+            }
+        }
+    }
+    if (bodies.empty()) {
+        return makeError("no body in any frame", in.name());
+    }
+    size_t pick = 0;
+    if (body >= 0) {
+        if (static_cast<size_t>(body) >= bodies.size()) {
+            return makeError("body " + std::to_string(body) + " asked for, the file has " +
+                                 std::to_string(bodies.size()), in.name());
+        }
+        pick = static_cast<size_t>(body);
+    } else {
+        for (size_t b = 1; b < bodies.size(); ++b) {
+            if (bodies[b].frames.size() > bodies[pick].frames.size()) {
+                pick = b;
+            }
+        }
+        if (bodies.size() > 1) {
+            r.warnings.push_back(std::to_string(bodies.size()) + " bodies; kept the one tracked longest (" +
+                                 bodies[pick].id + ")");
+        }
+    }
+    const BodyTrack& t = bodies[pick];
+    size_t next = 0;
+    for (long long k = 0; k < frames; ++k) {
+        r.times.push_back(static_cast<double>(k) / 30.0);
+        const bool present = next < t.frames.size() && t.frames[next] == static_cast<size_t>(k);
+        for (size_t j = 0; j < kJoints; ++j) {
+            if (present) {
+                const Vec3& p = t.joints[next * kJoints + j];
+                pushJoint(r, p.x(), p.y(), p.z(), t.states[next * kJoints + j]);
+            } else {
+                pushJoint(r, kNaN, kNaN, kNaN, 0);
+            }
+        }
+        next += present ? 1 : 0;
+    }
+    return r;
+}
+
+Result<Recording> parseKinectReader(LineReader& in) {
+    Recording r = makeKinectRecording("kinectreader-csv", in.name());
+    std::string_view line;
+    std::vector<std::string_view> f;
+    long long t0 = 0;
+    bool first = true;
+    while (in.next(line)) {
+        if (trim(line).empty()) {
+            continue;
+        }
+        splitFields(line, ',', f);
+        size_t n = f.size();
+        if (n > 0 && trim(f[n - 1]).empty()) {
+            --n;
+        }
+        if (n != 1 + 4 * kJoints) {
+            return in.makeErrorAt(columnOf(line, f, std::min(n, 1 + 4 * kJoints)), "101 fields (ticks, 25 × x y z state)",
+                                  std::to_string(n));
+        }
+        long long ticks = 0;
+        if (!parseInt(f[0], ticks)) {
+            return in.makeErrorAt(1, "a timestamp in 100 ns ticks", quote(f[0]));
+        }
+        if (first) {
+            t0 = ticks;
+            r.firstDataLine = in.lineNumber();
+            first = false;
+        }
+        const double t = static_cast<double>(ticks - t0) * 1e-7;
+        if (!r.times.empty() && !(t > r.times.back())) {
+            return in.makeErrorAt(1, "a timestamp after the previous row's", quote(f[0]));
+        }
+        r.times.push_back(t);
+        for (size_t j = 0; j < kJoints; ++j) {
+            double v[3];
+            for (size_t c = 0; c < 3; ++c) {
+                const size_t idx = 1 + 4 * j + c;
+                if (!parseDouble(f[idx], v[c]) || std::isinf(v[c])) {
+                    return in.makeErrorAt(columnOf(line, f, idx), "a coordinate in metres", quote(f[idx]));
+                }
+            }
+            long long st = 0;
+            const size_t idx = 1 + 4 * j + 3;
+            if (!parseInt(f[idx], st) || st < 0 || st > 2) {
+                return in.makeErrorAt(columnOf(line, f, idx), "a tracking state 0, 1 or 2", quote(f[idx]));
+            }
+            pushJoint(r, v[0], v[1], v[2], static_cast<int>(st));
+        }
+    }
+    if (r.times.empty()) {
+        return makeError("no data rows", in.name());
+    }
+    if (r.times.size() > 1) {
+        r.rateHz = std::round(static_cast<double>(r.times.size() - 1) / (r.times.back() - r.times.front()));
+    }
+    return r;
+}
+
+template <class F> Result<Recording> fromPath(const std::string& path, F&& parse) {
+    auto in = LineReader::open(path);
+    if (!in) {
+        return in.error();
+    }
+    return parse(*in);
+}
+
+}  // namespace
+
+const std::vector<std::string>& getKinectJointNames() {
+    static const std::vector<std::string> names = {
+        "SpineBase",     "SpineMid",   "Neck",      "Head",      "ShoulderLeft", "ElbowLeft",   "WristLeft",
+        "HandLeft",      "ShoulderRight", "ElbowRight", "WristRight", "HandRight", "HipLeft",   "KneeLeft",
+        "AnkleLeft",     "FootLeft",   "HipRight",  "KneeRight", "AnkleRight",   "FootRight",   "SpineShoulder",
+        "HandTipLeft",   "ThumbLeft",  "HandTipRight", "ThumbRight"};
+    return names;
+}
+
+Result<Recording> readKinectCsv(const std::string& path) {
+    return fromPath(path, [](LineReader& in) { return parseKinframe(in); });
+}
+Result<Recording> parseKinectCsv(std::string_view text, const std::string& name) {
+    LineReader in = LineReader::fromMemory(text, name);
+    return parseKinframe(in);
+}
+Result<Recording> readNtuSkeleton(const std::string& path, int body) {
+    return fromPath(path, [body](LineReader& in) { return parseNtu(in, body); });
+}
+Result<Recording> parseNtuSkeleton(std::string_view text, const std::string& name, int body) {
+    LineReader in = LineReader::fromMemory(text, name);
+    return parseNtu(in, body);
+}
+Result<Recording> readKinectReaderCsv(const std::string& path) {
+    return fromPath(path, [](LineReader& in) { return parseKinectReader(in); });
+}
+Result<Recording> parseKinectReaderCsv(std::string_view text, const std::string& name) {
+    LineReader in = LineReader::fromMemory(text, name);
+    return parseKinectReader(in);
+}
+
+Status writeKinectCsv(const Recording& r, const std::string& path) {
+    if (r.labels.size() != kJoints) {
+        return makeError("a Kinect CSV needs the 25 SDK joints", path);
+    }
+    std::string out = "# kinframe-kinect 1\n";
+    if (!r.sensor.empty()) {
+        out += "# sensor: " + r.sensor + "\n";
+    }
+    out += "time_s";
+    for (const auto& l : r.labels) {
+        out += "," + l + ".x," + l + ".y," + l + ".z," + l + ".state";
+    }
+    out += "\n";
+    char buf[96];
+    for (size_t k = 0; k < r.frameCount(); ++k) {
+        std::snprintf(buf, sizeof buf, "%.6f", r.times[k]);
+        out += buf;
+        for (size_t j = 0; j < kJoints; ++j) {
+            const Vec3& p = r.at(k, j);
+            const int state = r.states.empty() ? (r.isMissing(k, j) ? 0 : 2) : r.states[k * kJoints + j];
+            if (r.isMissing(k, j) || !p.allFinite()) {
+                std::snprintf(buf, sizeof buf, ",0.0000,0.0000,0.0000,%d", state);
+            } else {
+                std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%d", p.x(), p.y(), p.z(), state);
+            }
+            out += buf;
+        }
+        out += "\n";
+    }
+    return writeFileAtomically(path, out);
+}
+
+}  // namespace kinframe::io
