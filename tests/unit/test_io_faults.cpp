@@ -1,0 +1,268 @@
+// Fault injection for every reader (STYLE.md, Tests): empty files, truncation at many points,
+// garbage, wrong counts, NaN and huge numbers, BOM, CRLF, lying headers. Each gives a clear
+// error naming the file, or a recording with warnings; never a crash.
+
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/io/recording.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+
+using namespace kinframe;
+using namespace kinframe::io;
+
+namespace {
+
+using Parser = std::function<Result<Recording>(std::string_view, const std::string&)>;
+
+Recording makeMarkers(size_t frames, size_t markers) {
+    Recording r;
+    r.rateHz = 100.0;
+    for (size_t j = 0; j < markers; ++j) {
+        r.labels.push_back("M " + std::to_string(j));
+    }
+    for (size_t k = 0; k < frames; ++k) {
+        r.times.push_back(static_cast<double>(k) / 100.0);
+        for (size_t j = 0; j < markers; ++j) {
+            const bool gap = (k == 3 && j == 1);
+            r.samples.push_back(gap ? Vec3(NAN, NAN, NAN) : Vec3(0.1 * j + 0.001 * k, 0.5, 1.0 + 0.01 * j));
+            r.missing.push_back(gap ? 1 : 0);
+        }
+    }
+    return r;
+}
+
+Recording makeKinect(size_t frames) {
+    Recording r;
+    r.labels = getKinectJointNames();
+    r.sensor = "kinect1";
+    for (size_t k = 0; k < frames; ++k) {
+        r.times.push_back(0.5 + static_cast<double>(k) / 30.0);
+        for (size_t j = 0; j < 25; ++j) {
+            r.samples.push_back(Vec3(0.01 * j, 0.02 * j - 0.3, 2.5));
+            r.missing.push_back(0);
+            r.states.push_back(2);
+        }
+    }
+    return r;
+}
+
+std::string writeAndRead(const std::function<Status(const std::string&)>& writer, const std::string& name) {
+    const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/faults";
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/" + name;
+    EXPECT_TRUE(writer(path).ok());
+    return *readWholeFile(path);
+}
+
+std::string ntuText() {
+    std::string s = "2\r\n";
+    for (int f = 0; f < 2; ++f) {
+        s += "1\r\n72057594037931648 0 1 1 1 1 0 -0.11 0.14 2\r\n25\r\n";
+        for (int j = 0; j < 25; ++j) {
+            s += "0.2 " + std::to_string(0.05 * j) + " 3.8 276 190 1032 514 -0.17 0.04 0.97 -0.15 2\r\n";
+        }
+    }
+    return s;
+}
+
+std::string kinectReaderText() {
+    std::string s;
+    for (int f = 0; f < 3; ++f) {
+        s += std::to_string(89810293609LL + 333333LL * f);
+        for (int j = 0; j < 25; ++j) {
+            s += ",0.01,-0.36," + std::to_string(2.6 + 0.01 * j) + ",2";
+        }
+        s += ",\r\n";
+    }
+    return s;
+}
+
+// Every mutation of a valid text must give a recording or an error naming the file.
+void checkMutations(const std::string& valid, const Parser& parse, const std::string& format) {
+    const std::string name = "input." + format;
+    auto ok = parse(valid, name);
+    ASSERT_TRUE(ok.ok()) << format << ": " << ok.error().str();
+    auto expectSane = [&](const std::string& text, const std::string& what) {
+        auto r = parse(text, name);
+        if (!r.ok()) {
+            EXPECT_NE(r.error().str().find(name), std::string::npos) << format << " " << what << ": " << r.error().str();
+        } else {
+            EXPECT_EQ(r->samples.size(), r->frameCount() * r->labelCount()) << format << " " << what;
+            EXPECT_EQ(r->missing.size(), r->samples.size());
+        }
+    };
+    expectSane("", "empty");
+    expectSane("\n\n\n", "blank lines");
+    for (size_t cut = 1; cut < valid.size(); cut += std::max<size_t>(1, valid.size() / 97)) {
+        expectSane(valid.substr(0, cut), "truncated at " + std::to_string(cut));
+    }
+    std::string garbage = valid;
+    for (size_t i = 7; i < garbage.size(); i += 53) {
+        garbage[i] = static_cast<char>(0x80 + (i % 90));
+    }
+    expectSane(garbage, "garbage bytes");
+    expectSane("\xEF\xBB\xBF" + valid, "BOM");
+    std::string lf;
+    for (char c : valid) {
+        if (c != '\r') {
+            lf += c;
+        }
+    }
+    expectSane(lf, "LF only");
+    std::string crlf;
+    for (char c : lf) {
+        if (c == '\n') {
+            crlf += '\r';
+        }
+        crlf += c;
+    }
+    expectSane(crlf, "CRLF");
+    // A number replaced by NaN, a huge number, text.
+    for (const char* bad : {"nan", "1e999", "-1e400", "abc", "", "0x1p3"}) {
+        std::string t = valid;
+        const auto p = t.rfind("0.5");
+        if (p != std::string::npos) {
+            t.replace(p, 3, bad);
+        }
+        expectSane(t, std::string("value ") + bad);
+    }
+}
+
+}  // namespace
+
+TEST(ReaderFaults, QtmTsv) {
+    const std::string valid = writeAndRead([](const std::string& p) { return writeQtmTsv(makeMarkers(6, 3), p); }, "a.tsv");
+    checkMutations(valid, parseQtmTsv, "tsv");
+    // The writer's gap (0.000 triple) reads back as missing.
+    auto r = parseQtmTsv(valid, "a.tsv");
+    ASSERT_TRUE(r.ok());
+    EXPECT_TRUE(r->isMissing(3, 1));
+    EXPECT_EQ(r->labels[1], "M 1");
+    EXPECT_NEAR(r->at(2, 2).x(), 0.202, 1e-12);
+    // Header claiming more frames: a warning. More data than claimed, or a wrong marker count: errors.
+    std::string more = valid;
+    more.replace(more.find("NO_OF_FRAMES\t6"), 14, "NO_OF_FRAMES\t9");
+    auto w = parseQtmTsv(more, "a.tsv");
+    ASSERT_TRUE(w.ok());
+    ASSERT_EQ(w->warnings.size(), 1u);
+    std::string fewer = valid;
+    fewer.replace(fewer.find("NO_OF_FRAMES\t6"), 14, "NO_OF_FRAMES\t4");
+    auto e = parseQtmTsv(fewer, "a.tsv");
+    ASSERT_FALSE(e.ok());
+    EXPECT_NE(e.error().str().find("NO_OF_FRAMES"), std::string::npos) << e.error().str();
+    std::string markers = valid;
+    markers.replace(markers.find("NO_OF_MARKERS\t3"), 15, "NO_OF_MARKERS\t4");
+    EXPECT_FALSE(parseQtmTsv(markers, "a.tsv").ok());
+    // A bad value names line and column.
+    std::string bad = valid;
+    const auto p = bad.find("202.000");
+    ASSERT_NE(p, std::string::npos);
+    bad.replace(p, 7, "20x.000");
+    auto be = parseQtmTsv(bad, "a.tsv");
+    ASSERT_FALSE(be.ok());
+    EXPECT_GT(be.error().line, 10);
+    EXPECT_GT(be.error().column, 1);
+    EXPECT_NE(be.error().str().find("expected a coordinate in mm for M 2, found \"20x.000\""), std::string::npos)
+        << be.error().str();
+}
+
+TEST(ReaderFaults, QtmTsvVariants) {
+    // FILE_VERSION and EVENT lines, no TRAJECTORY_TYPES, no Frame/Time line, empty fields as gaps.
+    const std::string text =
+        "FILE_VERSION\t2\nNO_OF_FRAMES\t3\nNO_OF_MARKERS\t2\nFREQUENCY\t50\n"
+        "EVENT\tstart\t2\t0.02\nMARKER_NAMES\tA B\tC\n"
+        "1.0\t2.0\t3.0\t4.0\t5.0\t6.0\n\t\t\t4.1\t5.1\t6.1\n1.2\t2.2\t3.2\t4.2\t5.2\t6.2\t\n";
+    auto r = parseQtmTsv(text, "old.tsv");
+    ASSERT_TRUE(r.ok()) << r.error().str();
+    EXPECT_EQ(r->frameCount(), 3u);
+    EXPECT_EQ(r->labels[0], "A B");
+    EXPECT_TRUE(r->isMissing(1, 0));
+    EXPECT_NEAR(r->times[2], 0.04, 1e-15);
+    ASSERT_EQ(r->events.size(), 1u);
+    EXPECT_EQ(r->events[0].name, "start");
+}
+
+TEST(ReaderFaults, Trc) {
+    const std::string valid = writeAndRead([](const std::string& p) { return writeTrc(makeMarkers(5, 3), p); }, "a.trc");
+    checkMutations(valid, parseTrc, "trc");
+    auto r = parseTrc(valid, "a.trc");
+    ASSERT_TRUE(r.ok());
+    EXPECT_TRUE(r->isMissing(3, 1));
+    EXPECT_NEAR(r->at(1, 2).z(), 1.02, 1e-12);
+    // Comma-separated after a spreadsheet round trip.
+    std::string comma = valid;
+    for (char& c : comma) {
+        if (c == '\t') {
+            c = ',';
+        }
+    }
+    auto c = parseTrc(comma, "a.trc");
+    ASSERT_TRUE(c.ok()) << c.error().str();
+    EXPECT_EQ(c->frameCount(), 5u);
+}
+
+TEST(ReaderFaults, KinframeKinectCsv) {
+    const std::string valid = writeAndRead([](const std::string& p) { return writeKinectCsv(makeKinect(4), p); }, "k.csv");
+    checkMutations(valid, parseKinectCsv, "csv");
+    auto r = parseKinectCsv(valid, "k.csv");
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->sensor, "kinect1");
+    EXPECT_EQ(r->labelCount(), 25u);
+    EXPECT_NEAR(r->times[1], 0.5 + 1.0 / 30.0, 1e-6);
+    std::string badState = valid;
+    badState.replace(badState.rfind(",2"), 2, ",7");
+    auto e = parseKinectCsv(badState, "k.csv");
+    ASSERT_FALSE(e.ok());
+    EXPECT_NE(e.error().str().find("tracking state"), std::string::npos);
+}
+
+TEST(ReaderFaults, NtuSkeleton) {
+    checkMutations(ntuText(), [](std::string_view t, const std::string& n) { return parseNtuSkeleton(t, n); }, "skeleton");
+    std::string lying = ntuText();
+    lying.replace(0, 1, "5");
+    auto r = parseNtuSkeleton(lying, "a.skeleton");
+    ASSERT_TRUE(r.ok()) << r.error().str();
+    EXPECT_EQ(r->frameCount(), 2u);
+    EXPECT_FALSE(r->warnings.empty());
+}
+
+TEST(ReaderFaults, KinectReaderCsv) {
+    checkMutations(kinectReaderText(), parseKinectReaderCsv, "csv");
+    auto r = parseKinectReaderCsv(kinectReaderText(), "l.csv");
+    ASSERT_TRUE(r.ok());
+    EXPECT_NEAR(r->times[1], 0.0333333, 1e-9);
+}
+
+TEST(ReaderFaults, C3dTruncatedAndCorrupted) {
+    const std::string path = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/c3d/btk_Eb015pi.c3d";
+    if (!std::filesystem::exists(path)) {
+        GTEST_SKIP() << "real sample not found: " << path;
+    }
+    const std::string bytes = *readWholeFile(path);
+    auto full = parseC3d(bytes, "e.c3d");
+    ASSERT_TRUE(full.ok());
+    for (size_t cut = 0; cut < bytes.size(); cut += 997) {
+        auto r = parseC3d(std::string_view(bytes).substr(0, cut), "e.c3d");
+        if (r.ok()) {
+            EXPECT_LE(r->frameCount(), full->frameCount());
+            if (r->frameCount() < full->frameCount()) {
+                EXPECT_FALSE(r->warnings.empty()) << "cut " << cut;
+            }
+        } else {
+            EXPECT_NE(r.error().str().find("e.c3d"), std::string::npos);
+        }
+    }
+    // Corrupt every byte of the header and parameter section in turn.
+    for (size_t i = 0; i < 1536; i += 3) {
+        std::string c = bytes;
+        c[i] = static_cast<char>(c[i] ^ 0xA5);
+        auto r = parseC3d(c, "e.c3d");
+        if (r.ok()) {
+            EXPECT_EQ(r->samples.size(), r->frameCount() * r->labelCount());
+        }
+    }
+    EXPECT_FALSE(parseC3d("", "e.c3d").ok());
+}
