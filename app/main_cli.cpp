@@ -1,6 +1,7 @@
 // kinframe-cli: batch processing and offscreen pictures, without a window.
 
 #include "kinframe/io/recording.h"
+#include "kinframe/sim/simulator.h"
 #include "kinframe/version.h"
 
 #include <nlohmann/json.hpp>
@@ -109,6 +110,19 @@ int main(int argc, char** argv) {
     info->add_option("FILE", infoFile, "A QTM TSV, C3D, TRC or Kinect recording")->required();
     info->add_flag("--json", infoJson, "Print JSON");
 
+    auto* sim = app.add_subcommand("simulate", "Write a synthetic session with ground truth");
+    kinframe::sim::SimulationOptions simOptions;
+    std::string simPreset;
+    sim->add_option("--out", simOptions.outDir, "Output session folder")->required();
+    sim->add_option("--preset", simPreset, "demo (2 subjects x 10 movements x 5) or mini");
+    sim->add_option("--subjects", simOptions.subjects, "Number of subjects")->check(CLI::Range(1, 200));
+    sim->add_option("--seed", simOptions.seed, "Random seed (same seed, same bytes)");
+    sim->add_option("--repetitions", simOptions.repetitions, "Repetitions per movement")->check(CLI::Range(1, 20));
+    sim->add_option("--movements", simOptions.movements, "Movement ids (default: all ten)");
+    sim->add_flag("--ideal", simOptions.ideal, "No noise, artefacts, misplacement, gaps or Kinect errors");
+    bool simQuiet = false;
+    sim->add_flag("--quiet", simQuiet, "Print nothing but errors");
+
 #ifdef KINFRAME_WITH_SCENE
     auto* snap = app.add_subcommand("snapshot", "Render a picture of the 3D view offscreen (PNG)");
     bool demoScene = false;
@@ -132,6 +146,41 @@ int main(int argc, char** argv) {
 
     if (info->parsed()) {
         return runInfo(infoFile, infoJson);
+    }
+    if (sim->parsed()) {
+        if (!simPreset.empty()) {
+            auto preset = kinframe::sim::makePreset(simPreset);
+            if (!preset) {
+                std::cerr << "kinframe-cli simulate: " << preset.error().str() << '\n';
+                return 2;
+            }
+            // Explicit options override the preset's.
+            auto o = *preset;
+            o.outDir = simOptions.outDir;
+            o.ideal = simOptions.ideal;
+            if (sim->count("--subjects") > 0) {
+                o.subjects = simOptions.subjects;
+            }
+            if (sim->count("--seed") > 0) {
+                o.seed = simOptions.seed;
+            }
+            if (sim->count("--repetitions") > 0) {
+                o.repetitions = simOptions.repetitions;
+            }
+            if (sim->count("--movements") > 0) {
+                o.movements = simOptions.movements;
+            }
+            simOptions = o;
+        }
+        if (!simQuiet) {
+            simOptions.progress = [](const std::string& dir) { std::cout << "wrote " << dir << '\n'; };
+        }
+        const auto st = kinframe::sim::simulateSession(simOptions);
+        if (!st) {
+            std::cerr << "kinframe-cli simulate: " << st.error().str() << '\n';
+            return 1;
+        }
+        return 0;
     }
 #ifdef KINFRAME_WITH_SCENE
     if (snap->parsed()) {

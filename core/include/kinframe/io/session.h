@@ -1,0 +1,90 @@
+#pragma once
+// The session manifest (session.json) and the user's edits (kinframe.json), FORMATS.md.
+
+#include "kinframe/model/segment_frames.h"
+#include "kinframe/pipeline/statistics.h"
+#include "kinframe/signal/sync.h"
+#include "kinframe/util/result.h"
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace kinframe::io {
+
+struct TrialRef {
+    std::string movement;
+    int repetition = 1;
+    std::string mb;                   // absolute paths once loaded
+    std::vector<std::string> kinect;  // one or two streams
+    std::string truth;                // optional
+};
+
+struct SubjectRef {
+    std::string id;
+    std::string staticMb;
+    std::vector<std::string> staticKinect;
+    std::vector<TrialRef> trials;
+};
+
+struct Session {
+    std::string folder;  // absolute
+    std::string name;
+    std::string model = "thesis";
+    std::vector<SubjectRef> subjects;
+    std::map<std::string, std::string> markerMap;  // KinFrame label → the lab's label
+
+    /// "S01/shoulder_flexion/1"
+    static std::string makeTrialKey(const std::string& subject, const TrialRef& t);
+    /// Path of the edits file beside the manifest.
+    [[nodiscard]] std::string getEditsPath() const { return folder + "/kinframe.json"; }
+};
+
+/// Loads a session folder or its session.json; paths are resolved against the folder and
+/// checked to exist. Errors name the manifest and the entry at fault.
+Result<Session> loadSession(const std::string& folderOrManifest);
+
+/// Writes a manifest (atomically) with paths relative to the session folder.
+Status saveSession(const Session& s);
+
+/// Events of one trial in each stream's own clock.
+struct TrialEvents {
+    std::optional<EventPair> mb;
+    std::optional<EventPair> kinect1;
+    std::optional<EventPair> kinect2;
+    std::string source = "manual";  // or "auto"
+    bool operator==(const TrialEvents&) const = default;
+};
+
+/// Session-wide processing settings.
+struct Settings {
+    std::string filter = "wavelet";  // or "butterworth"
+    BandMode band = BandMode::Thesis;
+    std::string euler = "ZYX";
+    bool operator==(const Settings&) const = default;
+};
+
+/// Everything the user edits (kinframe.json). Unknown keys are kept verbatim and written back.
+struct Edits {
+    std::map<std::string, TrialEvents> events;
+    std::map<std::string, SegmentSettings> methods;     // segment name or side-less ("thigh")
+    std::map<std::string, std::string> kinectChoice;    // trial key → "kinect1" / "kinect2"
+    std::vector<std::string> excludedSubjects;
+    std::vector<std::string> excludedTrials;
+    Settings settings;
+    std::string preservedJson = "{}";  // unknown top-level keys, as JSON text
+    std::string readOnlyReason;        // set for a file of a newer version: never overwritten
+
+    /// The settings for a segment: its own entry, else the side-less one, else the default.
+    [[nodiscard]] SegmentSettings getSegmentSettings(const std::string& segment) const;
+    bool operator==(const Edits&) const = default;
+};
+
+/// Loads kinframe.json; a missing file gives the defaults. Errors name the file and key.
+Result<Edits> loadEdits(const std::string& path);
+
+/// Saves atomically (temporary file, fsync, rename), with the unknown keys preserved.
+Status saveEdits(const Edits& edits, const std::string& path);
+
+}  // namespace kinframe::io

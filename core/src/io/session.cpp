@@ -1,0 +1,346 @@
+#include "kinframe/io/session.h"
+
+#include "kinframe/geometry/euler.h"
+#include "kinframe/io/atomic_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace kinframe::io {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string Session::makeTrialKey(const std::string& subject, const TrialRef& t) {
+    return subject + "/" + t.movement + "/" + std::to_string(t.repetition);
+}
+
+namespace {
+
+Error manifestError(const std::string& file, const std::string& where, const std::string& what) {
+    Error e;
+    e.file = file;
+    e.message = where + ": " + what;
+    return e;
+}
+
+}  // namespace
+
+Result<Session> loadSession(const std::string& folderOrManifest) {
+    fs::path manifest(folderOrManifest);
+    if (fs::is_directory(manifest)) {
+        manifest /= "session.json";
+    }
+    const std::string file = manifest.string();
+    auto text = readWholeFile(file);
+    if (!text) {
+        return makeError("no session manifest (session.json) here", file);
+    }
+    json j;
+    try {
+        j = json::parse(*text);
+    } catch (const json::parse_error& e) {
+        Error err;
+        err.file = file;
+        err.message = std::string("not valid JSON: ") + e.what();
+        return err;
+    }
+    Session s;
+    s.folder = fs::absolute(manifest.parent_path()).lexically_normal().string();
+    if (!s.folder.empty() && s.folder.back() == '/') {
+        s.folder.pop_back();
+    }
+    auto resolve = [&](const std::string& rel, const std::string& where) -> Result<std::string> {
+        const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(s.folder) / rel;
+        if (!fs::exists(p)) {
+            return manifestError(file, where, "file not found: " + p.string());
+        }
+        return p.string();
+    };
+    try {
+        if (j.value("format", "") != "kinframe-session") {
+            return manifestError(file, "format", "expected \"kinframe-session\"");
+        }
+        if (j.value("version", 0) != 1) {
+            return manifestError(file, "version", "expected 1, found " + j.value("version", json(nullptr)).dump());
+        }
+        s.name = j.value("name", fs::path(s.folder).filename().string());
+        s.model = j.value("model", "thesis");
+        if (j.contains("marker_map")) {
+            for (const auto& [k, v] : j.at("marker_map").items()) {
+                s.markerMap[k] = v.get<std::string>();
+            }
+        }
+        for (const auto& sj : j.at("subjects")) {
+            SubjectRef sub;
+            sub.id = sj.at("id").get<std::string>();
+            const std::string where = "subject " + sub.id;
+            if (sj.contains("static")) {
+                const auto& st = sj.at("static");
+                auto mb = resolve(st.at("mb").get<std::string>(), where + " static mb");
+                if (!mb) {
+                    return mb.error();
+                }
+                sub.staticMb = *mb;
+                for (const auto& k : st.value("kinect", json::array())) {
+                    auto kp = resolve(k.get<std::string>(), where + " static kinect");
+                    if (!kp) {
+                        return kp.error();
+                    }
+                    sub.staticKinect.push_back(*kp);
+                }
+            }
+            for (const auto& tj : sj.at("trials")) {
+                TrialRef t;
+                t.movement = tj.at("movement").get<std::string>();
+                t.repetition = tj.at("repetition").get<int>();
+                const std::string tw = Session::makeTrialKey(sub.id, t);
+                auto mb = resolve(tj.at("mb").get<std::string>(), tw + " mb");
+                if (!mb) {
+                    return mb.error();
+                }
+                t.mb = *mb;
+                for (const auto& k : tj.at("kinect")) {
+                    auto kp = resolve(k.get<std::string>(), tw + " kinect");
+                    if (!kp) {
+                        return kp.error();
+                    }
+                    t.kinect.push_back(*kp);
+                }
+                if (t.kinect.empty() || t.kinect.size() > 2) {
+                    return manifestError(file, tw, "expected one or two Kinect files");
+                }
+                if (tj.contains("truth")) {
+                    auto tp = resolve(tj.at("truth").get<std::string>(), tw + " truth");
+                    if (!tp) {
+                        return tp.error();
+                    }
+                    t.truth = *tp;
+                }
+                sub.trials.push_back(t);
+            }
+            s.subjects.push_back(sub);
+        }
+    } catch (const json::exception& e) {
+        return manifestError(file, "manifest", std::string("malformed: ") + e.what());
+    }
+    if (s.subjects.empty()) {
+        return manifestError(file, "subjects", "the session has no subject");
+    }
+    return s;
+}
+
+Status saveSession(const Session& s) {
+    auto rel = [&](const std::string& p) { return fs::relative(p, s.folder).generic_string(); };
+    json j;
+    j["format"] = "kinframe-session";
+    j["version"] = 1;
+    j["name"] = s.name;
+    j["model"] = s.model;
+    j["subjects"] = json::array();
+    for (const auto& sub : s.subjects) {
+        json sj;
+        sj["id"] = sub.id;
+        if (!sub.staticMb.empty()) {
+            json kin = json::array();
+            for (const auto& k : sub.staticKinect) {
+                kin.push_back(rel(k));
+            }
+            sj["static"] = {{"mb", rel(sub.staticMb)}, {"kinect", kin}};
+        }
+        sj["trials"] = json::array();
+        for (const auto& t : sub.trials) {
+            json tj;
+            tj["movement"] = t.movement;
+            tj["repetition"] = t.repetition;
+            tj["mb"] = rel(t.mb);
+            tj["kinect"] = json::array();
+            for (const auto& k : t.kinect) {
+                tj["kinect"].push_back(rel(k));
+            }
+            if (!t.truth.empty()) {
+                tj["truth"] = rel(t.truth);
+            }
+            sj["trials"].push_back(tj);
+        }
+        j["subjects"].push_back(sj);
+    }
+    if (!s.markerMap.empty()) {
+        j["marker_map"] = s.markerMap;
+    }
+    return writeFileAtomically(s.folder + "/session.json", j.dump(2) + "\n");
+}
+
+SegmentSettings Edits::getSegmentSettings(const std::string& segment) const {
+    if (auto it = methods.find(segment); it != methods.end()) {
+        return it->second;
+    }
+    const auto us = segment.find('_');
+    if (us != std::string::npos) {
+        if (auto it = methods.find(segment.substr(us + 1)); it != methods.end()) {
+            return it->second;
+        }
+    }
+    return {};
+}
+
+namespace {
+const char* const kKnownKeys[] = {"format", "version", "events", "methods", "kinect_choice", "excluded", "settings"};
+
+Result<EventPair> readPair(const json& j, const std::string& file, const std::string& where) {
+    if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
+        return manifestError(file, where, "expected [start, end] in seconds");
+    }
+    const EventPair p{j[0].get<double>(), j[1].get<double>()};
+    if (!(p.endS > p.startS)) {
+        return manifestError(file, where, "the end event must come after the start event");
+    }
+    return p;
+}
+}  // namespace
+
+Result<Edits> loadEdits(const std::string& path) {
+    Edits e;
+    if (!fs::exists(path)) {
+        return e;
+    }
+    auto text = readWholeFile(path);
+    if (!text) {
+        return text.error();
+    }
+    json j;
+    try {
+        j = json::parse(*text);
+    } catch (const json::parse_error& err) {
+        return manifestError(path, "kinframe.json", std::string("not valid JSON: ") + err.what());
+    }
+    try {
+        if (!j.is_object() || j.value("format", "") != "kinframe-edits") {
+            return manifestError(path, "format", "expected \"kinframe-edits\"");
+        }
+        const int version = j.value("version", 1);
+        if (version > 1) {
+            e.readOnlyReason = path + " was written by a newer KinFrame (version " + std::to_string(version) +
+                               "); it is read but never overwritten";
+        }
+        json preserved = json::object();
+        for (const auto& [k, v] : j.items()) {
+            bool known = false;
+            for (const char* kk : kKnownKeys) {
+                known = known || k == kk;
+            }
+            if (!known) {
+                preserved[k] = v;
+            }
+        }
+        e.preservedJson = preserved.dump();
+        for (const auto& [key, ev] : j.value("events", json::object()).items()) {
+            TrialEvents te;
+            te.source = ev.value("source", "manual");
+            if (te.source != "manual" && te.source != "auto") {
+                return manifestError(path, "events." + key + ".source", "expected \"manual\" or \"auto\"");
+            }
+            for (const char* stream : {"mb", "kinect1", "kinect2"}) {
+                if (ev.contains(stream)) {
+                    auto p = readPair(ev.at(stream), path, "events." + key + "." + stream);
+                    if (!p) {
+                        return p.error();
+                    }
+                    (std::string(stream) == "mb" ? te.mb : std::string(stream) == "kinect1" ? te.kinect1 : te.kinect2) = *p;
+                }
+            }
+            e.events[key] = te;
+        }
+        for (const auto& [seg, m] : j.value("methods", json::object()).items()) {
+            SegmentSettings st;
+            const std::string where = "methods." + seg;
+            const auto method = findMethod(m.value("method", "TP"));
+            const auto align = findAlignMode(m.value("align", "off"));
+            const auto branch = findBranchMode(m.value("branch", "exact"));
+            if (!method) {
+                return manifestError(path, where + ".method", "expected one of TP HH EB SP SF PM PT");
+            }
+            if (!align) {
+                return manifestError(path, where + ".align", "expected off, quadrant or static");
+            }
+            if (!branch) {
+                return manifestError(path, where + ".branch", "expected none, thesis or exact");
+            }
+            st.method = *method;
+            st.align = *align;
+            st.branch = *branch;
+            e.methods[seg] = st;
+        }
+        for (const auto& [key, v] : j.value("kinect_choice", json::object()).items()) {
+            const std::string c = v.get<std::string>();
+            if (c != "kinect1" && c != "kinect2") {
+                return manifestError(path, "kinect_choice." + key, "expected \"kinect1\" or \"kinect2\"");
+            }
+            e.kinectChoice[key] = c;
+        }
+        if (j.contains("excluded")) {
+            e.excludedSubjects = j.at("excluded").value("subjects", std::vector<std::string>{});
+            e.excludedTrials = j.at("excluded").value("trials", std::vector<std::string>{});
+        }
+        if (j.contains("settings")) {
+            const auto& s = j.at("settings");
+            e.settings.filter = s.value("filter", "wavelet");
+            if (e.settings.filter != "wavelet" && e.settings.filter != "butterworth") {
+                return manifestError(path, "settings.filter", "expected \"wavelet\" or \"butterworth\"");
+            }
+            const std::string band = s.value("band", "thesis");
+            if (band != "thesis" && band != "between") {
+                return manifestError(path, "settings.band", "expected \"thesis\" or \"between\"");
+            }
+            e.settings.band = band == "thesis" ? BandMode::Thesis : BandMode::Between;
+            e.settings.euler = s.value("euler", "ZYX");
+            if (!findEulerSequence(e.settings.euler)) {
+                return manifestError(path, "settings.euler", "expected one of the 12 Euler sequences, e.g. ZYX");
+            }
+        }
+    } catch (const json::exception& err) {
+        return manifestError(path, "kinframe.json", std::string("malformed: ") + err.what());
+    }
+    return e;
+}
+
+Status saveEdits(const Edits& e, const std::string& path) {
+    if (!e.readOnlyReason.empty()) {
+        return makeError(e.readOnlyReason, path);
+    }
+    json j = json::parse(e.preservedJson.empty() ? "{}" : e.preservedJson);
+    j["format"] = "kinframe-edits";
+    j["version"] = 1;
+    json events = json::object();
+    for (const auto& [key, te] : e.events) {
+        json ev;
+        if (te.mb) {
+            ev["mb"] = {te.mb->startS, te.mb->endS};
+        }
+        if (te.kinect1) {
+            ev["kinect1"] = {te.kinect1->startS, te.kinect1->endS};
+        }
+        if (te.kinect2) {
+            ev["kinect2"] = {te.kinect2->startS, te.kinect2->endS};
+        }
+        ev["source"] = te.source;
+        events[key] = ev;
+    }
+    j["events"] = events;
+    json methods = json::object();
+    for (const auto& [seg, st] : e.methods) {
+        methods[seg] = {{"method", std::string(toString(st.method))},
+                        {"align", std::string(toString(st.align))},
+                        {"branch", std::string(toString(st.branch))}};
+    }
+    j["methods"] = methods;
+    j["kinect_choice"] = e.kinectChoice;
+    j["excluded"] = {{"subjects", e.excludedSubjects}, {"trials", e.excludedTrials}};
+    j["settings"] = {{"filter", e.settings.filter},
+                     {"band", e.settings.band == BandMode::Thesis ? "thesis" : "between"},
+                     {"euler", e.settings.euler}};
+    return writeFileAtomically(path, j.dump(2) + "\n");
+}
+
+}  // namespace kinframe::io
