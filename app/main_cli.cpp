@@ -1,6 +1,9 @@
 // kinframe-cli: batch processing and offscreen pictures, without a window.
 
 #include "kinframe/io/recording.h"
+#include "kinframe/io/session.h"
+#include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/exports.h"
 #include "kinframe/sim/simulator.h"
 #include "kinframe/version.h"
 
@@ -12,7 +15,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <unistd.h>
 #include <iostream>
 #include <string>
 
@@ -39,6 +45,168 @@ bool parseSize(const std::string& s, int& w, int& h) {
 }
 
 }  // namespace
+
+// Progress on a terminal as a bar, otherwise as plain lines.
+kinframe::pipeline::ProgressFn makeProgress(bool quiet) {
+    if (quiet) {
+        return {};
+    }
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    return [tty](size_t done, size_t total, const std::string& what) {
+        if (tty) {
+            const int width = 40;
+            const int filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
+            std::fprintf(stderr, "\r[%s%s] %zu/%zu %-40.40s", std::string(static_cast<size_t>(filled), '#').c_str(),
+                         std::string(static_cast<size_t>(width - filled), '.').c_str(), done, total, what.c_str());
+            if (done == total) {
+                std::fprintf(stderr, "\n");
+            }
+        } else {
+            std::fprintf(stderr, "processed %zu/%zu %s\n", done, total, what.c_str());
+        }
+    };
+}
+
+double peakRssMb() {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    while (std::getline(f, line)) {
+        if (line.rfind("VmHWM:", 0) == 0) {
+            return std::stod(line.substr(6)) / 1024.0;
+        }
+    }
+    return 0.0;
+}
+
+struct ProcessArgs {
+    std::string session;
+    std::string out;
+    std::vector<std::string> methods;
+    std::string filter;
+    std::string band;
+    std::string euler;
+    int jobs = 0;
+    bool keepGoing = false;
+    bool quiet = false;
+    bool timing = false;
+};
+
+// `process SESSION --out DIR …`: the whole pipeline and its exports.
+int runProcess(const ProcessArgs& a) {
+    using namespace kinframe;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto session = io::loadSession(a.session);
+    if (!session) {
+        std::cerr << "kinframe-cli process: " << session.error().str() << '\n';
+        return 1;
+    }
+    auto edits = io::loadEdits(session->getEditsPath());
+    if (!edits) {
+        std::cerr << "kinframe-cli process: " << edits.error().str() << '\n';
+        return 1;
+    }
+    for (const auto& m : a.methods) {
+        const auto eq = m.find('=');
+        const auto method = eq == std::string::npos ? std::nullopt : findMethod(m.substr(eq + 1));
+        if (!method) {
+            std::cerr << "kinframe-cli process: --method expects SEGMENT=METHOD (TP HH EB SP SF PM PT), found " << m << '\n';
+            return 2;
+        }
+        SegmentSettings st = edits->getSegmentSettings(m.substr(0, eq));
+        st.method = *method;
+        edits->methods[m.substr(0, eq)] = st;
+    }
+    if (!a.band.empty()) {
+        edits->settings.band = a.band == "between" ? BandMode::Between : BandMode::Thesis;
+    }
+    if (!a.euler.empty()) {
+        if (!findEulerSequence(a.euler)) {
+            std::cerr << "kinframe-cli process: --euler expects one of the 12 sequences (e.g. ZYX), found " << a.euler << '\n';
+            return 2;
+        }
+        edits->settings.euler = a.euler;
+    }
+    pipeline::ProcessingOptions options;
+    options.filter = a.filter.empty() ? edits->settings.filter : a.filter;
+    options.jobs = a.jobs;
+    auto data = pipeline::prepareSession(*session, *edits, options, a.keepGoing, makeProgress(a.quiet));
+    if (!data) {
+        std::cerr << "kinframe-cli process: " << data.error().str() << '\n';
+        return 1;
+    }
+    for (const auto& f : data->failures) {
+        std::cerr << "kinframe-cli process: " << f.key << ": " << f.error.str() << '\n';
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
+    pipeline::Analysis analysis(shared);
+    pipeline::AnalysisSettings settings = pipeline::makeAnalysisSettings(shared->model, *edits);
+    analysis.recompute(settings);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (auto st = pipeline::writeExports(analysis, a.out); !st) {
+        std::cerr << "kinframe-cli process: " << st.error().str() << '\n';
+        return 1;
+    }
+    const auto t3 = std::chrono::steady_clock::now();
+    auto secs = [](auto d) { return std::chrono::duration<double>(d).count(); };
+    if (!a.quiet) {
+        std::cout << "processed " << shared->trials.size() << " trials of " << shared->subjects.size() << " subjects into "
+                  << a.out << '\n';
+    }
+    if (a.timing) {
+        const double total = secs(t3 - t0);
+        std::printf("wall %.2f s (load+prepare %.2f, analysis %.2f, exports %.2f); input %.1f MB, %.1f MB/s; "
+                    "%.1f trials/s; peak RSS %.0f MB\n",
+                    total, secs(t1 - t0), secs(t2 - t1), secs(t3 - t2), shared->inputBytes / 1e6,
+                    shared->inputBytes / 1e6 / secs(t1 - t0), static_cast<double>(shared->trials.size()) / total, peakRssMb());
+    }
+    return shared->failures.empty() ? 0 : 1;
+}
+
+// `events auto SESSION`: propose events for every trial that has none.
+int runEventsAuto(const std::string& folder) {
+    using namespace kinframe;
+    auto session = io::loadSession(folder);
+    if (!session) {
+        std::cerr << "kinframe-cli events auto: " << session.error().str() << '\n';
+        return 1;
+    }
+    auto edits = io::loadEdits(session->getEditsPath());
+    if (!edits) {
+        std::cerr << "kinframe-cli events auto: " << edits.error().str() << '\n';
+        return 1;
+    }
+    auto model = loadBodyModel(getDefaultModelsDir(), session->model);
+    auto movements = loadMovements(getDefaultMovementsPath());
+    if (!model || !movements) {
+        std::cerr << "kinframe-cli events auto: " << (!model ? model.error().str() : movements.error().str()) << '\n';
+        return 1;
+    }
+    int proposed = 0;
+    int failed = 0;
+    for (const auto& s : session->subjects) {
+        for (const auto& t : s.trials) {
+            const std::string key = io::Session::makeTrialKey(s.id, t);
+            if (edits->events.count(key) != 0) {
+                continue;
+            }
+            auto ev = pipeline::proposeTrialEvents(*session, *model, *movements, s.id, t, {});
+            if (!ev) {
+                std::cerr << "kinframe-cli events auto: " << key << ": " << ev.error().str() << '\n';
+                ++failed;
+                continue;
+            }
+            edits->events[key] = *ev;
+            ++proposed;
+        }
+    }
+    if (auto st = io::saveEdits(*edits, session->getEditsPath()); !st) {
+        std::cerr << "kinframe-cli events auto: " << st.error().str() << '\n';
+        return 1;
+    }
+    std::cout << "proposed events for " << proposed << " trials in " << session->getEditsPath() << '\n';
+    return failed == 0 ? 0 : 1;
+}
 
 // `info FILE [--json]`: what a recording holds.
 int runInfo(const std::string& file, bool asJson) {
@@ -110,6 +278,26 @@ int main(int argc, char** argv) {
     info->add_option("FILE", infoFile, "A QTM TSV, C3D, TRC or Kinect recording")->required();
     info->add_flag("--json", infoJson, "Print JSON");
 
+    auto* proc = app.add_subcommand("process", "Run the whole pipeline on a session and write the exports");
+    ProcessArgs pa;
+    proc->add_option("SESSION", pa.session, "Session folder (or its session.json)")->required();
+    proc->add_option("--out", pa.out, "Output folder for curves, cohort, stats, ranking, quality, summary")->required();
+    proc->add_option("--method", pa.methods, "SEGMENT=METHOD, e.g. R_thigh=EB or thigh=EB (repeatable)");
+    proc->add_option("--filter", pa.filter, "wavelet (default) or butterworth")->check(CLI::IsMember({"wavelet", "butterworth"}));
+    proc->add_option("--band", pa.band, "thesis (mean of subject SDs) or between (SD of subject means)")
+        ->check(CLI::IsMember({"thesis", "between"}));
+    proc->add_option("--euler", pa.euler, "Euler/Cardan sequence, default ZYX");
+    proc->add_option("--jobs", pa.jobs, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
+    proc->add_flag("--keep-going", pa.keepGoing, "Process the other trials when one fails (exit 1 still)");
+    proc->add_flag("--quiet", pa.quiet, "No progress output");
+    proc->add_flag("--timing", pa.timing, "Print wall time, throughput and peak memory");
+
+    auto* events = app.add_subcommand("events", "Synchronisation events");
+    auto* eventsAuto = events->add_subcommand("auto", "Propose events for every trial that has none (kinframe.json)");
+    std::string eventsSession;
+    eventsAuto->add_option("SESSION", eventsSession, "Session folder")->required();
+    events->require_subcommand(1);
+
     auto* sim = app.add_subcommand("simulate", "Write a synthetic session with ground truth");
     kinframe::sim::SimulationOptions simOptions;
     std::string simPreset;
@@ -146,6 +334,12 @@ int main(int argc, char** argv) {
 
     if (info->parsed()) {
         return runInfo(infoFile, infoJson);
+    }
+    if (proc->parsed()) {
+        return runProcess(pa);
+    }
+    if (eventsAuto->parsed()) {
+        return runEventsAuto(eventsSession);
     }
     if (sim->parsed()) {
         if (!simPreset.empty()) {

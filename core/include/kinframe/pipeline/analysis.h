@@ -1,0 +1,104 @@
+#pragma once
+// Cohort analysis (METHODS.md §6, §8): frames per method, relative rotations, angles, subject
+// and cohort curves, r and RMSE tables, outliers, ranking and recommendation. Frames and angles
+// are cached per trial and setting, so a change of one segment's method recomputes only what
+// depends on it.
+
+#include "kinframe/geometry/euler.h"
+#include "kinframe/pipeline/session_data.h"
+#include "kinframe/pipeline/statistics.h"
+
+#include <array>
+#include <atomic>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace kinframe::pipeline {
+
+/// The statistics rows: every Kinect segment with one method, and "selected".
+inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP", "SF", "PM", "PT", "selected"};
+
+/// What the analysis depends on besides the prepared data.
+struct AnalysisSettings {
+    std::vector<SegmentSettings> selected;  // per segment of the model
+    EulerSequence euler;                    // default ZYX
+    BandMode band = BandMode::Thesis;
+    bool excludeOutliers = true;
+};
+
+/// Settings from the session's edits (per-segment choices, Euler sequence, band).
+AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& edits);
+
+struct CohortCurveRow {
+    int movement = 0;
+    int joint = 0;
+    std::string system;  // "mb" or "kinect"
+    std::string method;  // "" for mb
+    int axis = 0;        // 0 ξ, 1 ζ, 2 η
+    MeanSdCurve curve;
+};
+
+struct StatRow {
+    int movement = 0;
+    int joint = 0;
+    std::string method;
+    int axis = 0;
+    Summary r;
+    Summary rmse;
+    std::vector<std::string> outliers;  // subjects left out
+};
+
+struct RankingRow {
+    std::string segment;
+    std::string joint;
+    std::string movement;  // "" for the recommendation over all the joint's movements
+    std::string method;
+    int rank = 0;
+    double meanR = 0.0;
+    double meanRmse = 0.0;
+    bool recommended = false;
+    std::string note;
+};
+
+struct CohortTables {
+    std::vector<CohortCurveRow> curves;  // analysed joint of each movement
+    std::vector<StatRow> stats;          // every movement × joint × method × axis
+    std::vector<RankingRow> ranking;
+    std::map<std::string, std::string> recommendation;  // segment → method
+};
+
+class Analysis {
+  public:
+    explicit Analysis(std::shared_ptr<const SessionData> data);
+    ~Analysis();
+
+    /// Recomputes the tables for settings, reusing every cached frame and angle series that
+    /// the change leaves valid. Returns false when cancelled (the tables are then unchanged).
+    bool recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel = nullptr);
+
+    [[nodiscard]] const CohortTables& getTables() const { return m_tables; }
+    [[nodiscard]] const SessionData& getData() const { return *m_data; }
+    [[nodiscard]] const AnalysisSettings& getSettings() const { return m_settings; }
+
+    /// MB angles of a trial in degrees: joints × 3 axes × 101 (index (j·3 + axis)·101 + p).
+    [[nodiscard]] const std::vector<double>& getMbAngles(size_t trial) const;
+    /// Kinect angles of a trial for a method row ("TP" … "selected"), same layout.
+    [[nodiscard]] std::vector<double> getKinectAngles(size_t trial, const std::string& methodRow) const;
+    /// Kinect frames of a trial, one segment, its selected settings (101 rotations).
+    [[nodiscard]] std::vector<Mat3> getKinectFrames(size_t trial, size_t segment, const SegmentSettings& s) const;
+    /// Per-trial flag counts of the Kinect frames of the selected settings (quality report).
+    [[nodiscard]] FrameQuality getKinectQuality(size_t trial) const;
+    /// Gimbal-locked samples of the MB angles of a trial.
+    [[nodiscard]] int getMbGimbalCount(size_t trial) const;
+
+  private:
+    struct Cache;
+    std::shared_ptr<const SessionData> m_data;
+    std::unique_ptr<Cache> m_cache;
+    AnalysisSettings m_settings;
+    CohortTables m_tables;
+};
+
+}  // namespace kinframe::pipeline

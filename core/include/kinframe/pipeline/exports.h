@@ -1,0 +1,20 @@
+#pragma once
+// The exports of `kinframe-cli process --out DIR` (FORMATS.md): curves.csv, cohort.csv,
+// stats.csv, ranking.csv, quality.csv and summary.json, each written atomically.
+
+#include "kinframe/pipeline/analysis.h"
+
+#include <string>
+
+namespace kinframe::pipeline {
+
+/// Writes every export into outDir (created if needed).
+Status writeExports(const Analysis& analysis, const std::string& outDir);
+
+/// The statistics table as CSV text (also the GUI's "export table").
+std::string formatStatsCsv(const Analysis& analysis);
+
+/// "mean ± sd" with the given decimals, or "n/a".
+std::string formatMeanSd(const Summary& s, int decimals);
+
+}  // namespace kinframe::pipeline

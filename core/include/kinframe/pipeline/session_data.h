@@ -1,0 +1,124 @@
+#pragma once
+// Trial processing (METHODS.md §7 order) and the cache of every trial's normalised metric
+// positions and marker-based frames, from which methods, angles and statistics are
+// recomputed without touching the files again.
+
+#include "kinframe/io/session.h"
+#include "kinframe/model/body_model.h"
+#include "kinframe/model/cluster.h"
+#include "kinframe/model/movements.h"
+#include "kinframe/model/segment_frames.h"
+#include "kinframe/signal/sync.h"
+#include "kinframe/signal/wavelet.h"
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace kinframe::pipeline {
+
+/// Processing parameters (saved with the results).
+struct ProcessingOptions {
+    std::string filter = "wavelet";  // or "butterworth" (cut-off by residual analysis)
+    WaveletFilter mbWavelet{"db4", 3};
+    WaveletFilter kinectWavelet{"db4", 6};
+    ClusterFit clusterFit = ClusterFit::Basis3;
+    bool keepFullRate = false;  // keep the 100 Hz streams (the GUI's playback)
+    int jobs = 0;               // 0: all cores
+};
+
+/// What processing did to a trial (the quality report).
+struct TrialQuality {
+    size_t mbSamplesFilled = 0;
+    size_t kinectSamplesFilled = 0;
+    size_t kinectInferred = 0;
+    size_t kinectDuplicates = 0;
+    std::vector<std::string> longGaps;  // "RTH2: 0.62 s at 3.10 s"
+    std::vector<std::string> warnings;
+};
+
+/// A stream on a uniform 100 Hz grid in its own clock.
+struct UniformStream {
+    double t0 = 0.0;
+    size_t samples = 0;
+    size_t points = 0;
+    std::vector<Vec3> data;  // samples × points
+    [[nodiscard]] double timeAt(size_t k) const { return t0 + static_cast<double>(k) / 100.0; }
+    [[nodiscard]] double endTime() const { return samples == 0 ? t0 : timeAt(samples - 1); }
+};
+
+struct PreparedTrial {
+    std::string key;
+    std::string subject;
+    std::string movement;
+    int repetition = 1;
+    int subjectIndex = 0;
+    int movementIndex = -1;
+    bool excluded = false;
+
+    EventPair mbEvents;
+    std::vector<EventPair> kinectEvents;  // per stream, own clock
+    bool eventsAuto = false;
+    int chosenKinect = 0;
+    bool choiceOverridden = false;
+    std::vector<double> kinectCorrelation;
+
+    std::vector<Vec3> mbNorm;      // 101 × mbLabels (derived points and rebuilt landmarks included)
+    std::vector<Mat3> mbFrames;    // 101 × segments
+    std::vector<unsigned> mbFlags; // 101 × segments
+    std::vector<Vec3> kinectNorm;  // 101 × 25, the chosen sensor
+
+    TrialQuality quality;
+    std::string truthPath;
+
+    // Full-rate streams for display (ProcessingOptions::keepFullRate).
+    UniformStream mbFull;                 // all MB labels incl. derived
+    std::vector<UniformStream> kinectFull;
+};
+
+struct PreparedSubject {
+    std::string id;
+    std::vector<ClusterCalibration> calibration;            // per segment (empty for trunk, head)
+    std::vector<bool> calibrated;                            // per segment
+    std::vector<std::vector<StaticReference>> staticRef;     // per sensor, per segment
+    std::vector<Vec3> staticMbFirst;                         // first static MB sample (all labels)
+    std::vector<std::vector<Vec3>> staticKinectFirst;        // per sensor, 25 joints
+};
+
+/// Progress: done of total, and what was just finished.
+using ProgressFn = std::function<void(size_t done, size_t total, const std::string& what)>;
+
+/// A failure of one trial that did not stop the others (--keep-going).
+struct TrialFailure {
+    std::string key;
+    Error error;
+};
+
+/// Everything loaded and prepared for a session.
+struct SessionData {
+    io::Session session;
+    BodyModel model;
+    std::vector<MovementDef> movements;
+    ProcessingOptions options;
+    std::vector<PreparedSubject> subjects;
+    std::vector<PreparedTrial> trials;
+    std::vector<TrialFailure> failures;
+    double inputBytes = 0;
+};
+
+/// Loads and prepares every trial. With keepGoing, a trial that fails is reported in
+/// failures and the rest are prepared; otherwise the first failure is returned. cancel may be
+/// null; when it becomes true the load stops with an error "cancelled".
+Result<SessionData> prepareSession(const io::Session& session, const io::Edits& edits,
+                                   const ProcessingOptions& options, bool keepGoing = false,
+                                   const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+/// Proposes events for one trial's streams (MB and each Kinect) without a cache: used by
+/// `events auto`. Returns the pair per stream in each stream's clock.
+Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const BodyModel& model,
+                                           const std::vector<MovementDef>& movements,
+                                           const std::string& subject, const io::TrialRef& trial,
+                                           const ProcessingOptions& options);
+
+}  // namespace kinframe::pipeline

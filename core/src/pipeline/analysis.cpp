@@ -1,0 +1,421 @@
+#include "kinframe/pipeline/analysis.h"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <set>
+#include <tuple>
+
+namespace kinframe::pipeline {
+
+namespace {
+
+constexpr size_t kP = 101;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+using Key = std::tuple<int, int, int>;
+Key makeKey(const SegmentSettings& s) {
+    return {static_cast<int>(s.method), static_cast<int>(s.align), static_cast<int>(s.branch)};
+}
+
+SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, const std::string& row) {
+    SegmentSettings s = a.selected[segment];
+    if (row != "selected") {
+        s.method = *findMethod(row);
+    }
+    return s;
+}
+
+}  // namespace
+
+AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& edits) {
+    AnalysisSettings a;
+    for (const SegmentDef& s : model.segments) {
+        a.selected.push_back(edits.getSegmentSettings(s.name));
+    }
+    a.euler = findEulerSequence(edits.settings.euler).value_or(EulerSequence{});
+    a.band = edits.settings.band;
+    return a;
+}
+
+struct Analysis::Cache {
+    struct Trial {
+        std::vector<std::map<Key, FrameSeries>> frames;                       // per segment
+        std::vector<std::map<std::pair<Key, Key>, std::vector<double>>> angles;  // per joint
+        std::vector<double> mb;
+        int mbGimbal = 0;
+    };
+    std::vector<Trial> trials;
+    std::string euler;
+};
+
+Analysis::Analysis(std::shared_ptr<const SessionData> data) : m_data(std::move(data)), m_cache(std::make_unique<Cache>()) {
+    m_cache->trials.resize(m_data->trials.size());
+    for (auto& t : m_cache->trials) {
+        t.frames.resize(m_data->model.segments.size());
+        t.angles.resize(m_data->model.joints.size());
+    }
+}
+
+Analysis::~Analysis() = default;
+
+namespace {
+
+// Angles (degrees, unwrapped) of R_parentᵀ R_child per axis: 3 × 101.
+std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride, size_t parentOffset,
+                               std::span<const Mat3> child, size_t childStride, size_t childOffset,
+                               const EulerSequence& seq, int* gimbal) {
+    std::vector<double> out(3 * kP, NAN);
+    for (size_t p = 0; p < kP; ++p) {
+        const Mat3& Rp = parent[p * parentStride + parentOffset];
+        const Mat3& Rc = child[p * childStride + childOffset];
+        if (!Rp.allFinite() || !Rc.allFinite()) {
+            continue;
+        }
+        const EulerAngles e = decomposeEuler(Rp.transpose() * Rc, seq);
+        if (e.gimbal && gimbal != nullptr) {
+            ++*gimbal;
+        }
+        const auto a = reportPerAxis(e, seq);
+        for (size_t k = 0; k < 3; ++k) {
+            out[k * kP + p] = a[k];
+        }
+    }
+    for (size_t k = 0; k < 3; ++k) {
+        unwrapInPlace(std::span<double>(out).subspan(k * kP, kP));
+        for (size_t p = 0; p < kP; ++p) {
+            out[k * kP + p] *= kRadToDeg;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+const std::vector<double>& Analysis::getMbAngles(size_t trial) const { return m_cache->trials[trial].mb; }
+
+int Analysis::getMbGimbalCount(size_t trial) const { return m_cache->trials[trial].mbGimbal; }
+
+std::vector<Mat3> Analysis::getKinectFrames(size_t trial, size_t segment, const SegmentSettings& s) const {
+    auto& cache = m_cache->trials[trial].frames[segment];
+    auto it = cache.find(makeKey(s));
+    if (it != cache.end()) {
+        return it->second.R;
+    }
+    const PreparedTrial& t = m_data->trials[trial];
+    const PreparedSubject& subj = m_data->subjects[static_cast<size_t>(t.subjectIndex)];
+    StaticReference ref;
+    if (static_cast<size_t>(t.chosenKinect) < subj.staticRef.size()) {
+        ref = subj.staticRef[static_cast<size_t>(t.chosenKinect)][segment];
+    }
+    FrameSeries fs = calcKinectSegmentSeries(m_data->model.segments[segment], t.kinectNorm, kP, s, ref);
+    return cache.emplace(makeKey(s), std::move(fs)).first->second.R;
+}
+
+FrameQuality Analysis::getKinectQuality(size_t trial) const {
+    FrameQuality total;
+    for (size_t s = 0; s < m_data->model.segments.size(); ++s) {
+        (void)getKinectFrames(trial, s, m_settings.selected[s]);
+        const auto& fs = m_cache->trials[trial].frames[s].at(makeKey(m_settings.selected[s]));
+        const FrameQuality q = summariseFlags(fs.flags);
+        total.samples += q.samples;
+        total.invalid += q.invalid;
+        total.illConditioned += q.illConditioned;
+        total.branchSwitches += q.branchSwitches;
+        total.held += q.held;
+    }
+    return total;
+}
+
+std::vector<double> Analysis::getKinectAngles(size_t trial, const std::string& row) const {
+    const BodyModel& model = m_data->model;
+    std::vector<double> out(model.joints.size() * 3 * kP, NAN);
+    for (size_t j = 0; j < model.joints.size(); ++j) {
+        const JointDef& jd = model.joints[j];
+        const SegmentSettings ps = rowSettings(m_settings, static_cast<size_t>(jd.parent), row);
+        const SegmentSettings cs = rowSettings(m_settings, static_cast<size_t>(jd.child), row);
+        auto& cache = m_cache->trials[trial].angles[j];
+        const auto key = std::make_pair(makeKey(ps), makeKey(cs));
+        auto it = cache.find(key);
+        if (it == cache.end()) {
+            const auto Rp = getKinectFrames(trial, static_cast<size_t>(jd.parent), ps);
+            const auto Rc = getKinectFrames(trial, static_cast<size_t>(jd.child), cs);
+            it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr)).first;
+        }
+        std::copy(it->second.begin(), it->second.end(), out.begin() + static_cast<long>(j * 3 * kP));
+    }
+    return out;
+}
+
+bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel) {
+    const SessionData& d = *m_data;
+    const BodyModel& model = d.model;
+    const size_t S = model.segments.size();
+    const size_t J = model.joints.size();
+    const size_t T = d.trials.size();
+    if (settings.selected.size() != S) {
+        throw std::logic_error("Analysis::recompute: one SegmentSettings per segment expected");
+    }
+    const AnalysisSettings previous = m_settings;
+    m_settings = settings;
+    if (m_cache->euler != settings.euler.name()) {
+        for (auto& t : m_cache->trials) {
+            for (auto& a : t.angles) {
+                a.clear();
+            }
+            t.mb.clear();
+        }
+        m_cache->euler = settings.euler.name();
+    }
+    auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
+
+    // Ranking variants: the child segment of each analysed joint takes every method.
+    std::set<int> analysedJoints;
+    for (const MovementDef& m : d.movements) {
+        if (auto j = model.findJoint(m.joint)) {
+            analysedJoints.insert(*j);
+        }
+    }
+    // Phase 1: fill the caches (per trial, in parallel; each trial owns its cache).
+    std::vector<std::vector<double>> rowAngles(T * kMethodRows.size());
+    std::vector<std::vector<std::vector<double>>> rankAngles(T);  // per trial: per method (analysed joint only)
+    tbb::parallel_for(size_t(0), T, [&](size_t ti) {
+        if (cancelled()) {
+            return;
+        }
+        const PreparedTrial& t = d.trials[ti];
+        auto& c = m_cache->trials[ti];
+        if (c.mb.empty()) {
+            c.mb.assign(J * 3 * kP, NAN);
+            c.mbGimbal = 0;
+            for (size_t j = 0; j < J; ++j) {
+                const JointDef& jd = model.joints[j];
+                const auto a = calcAngles(t.mbFrames, S, static_cast<size_t>(jd.parent), t.mbFrames, S,
+                                          static_cast<size_t>(jd.child), settings.euler, &c.mbGimbal);
+                std::copy(a.begin(), a.end(), c.mb.begin() + static_cast<long>(j * 3 * kP));
+            }
+        }
+        for (size_t r = 0; r < kMethodRows.size(); ++r) {
+            rowAngles[ti * kMethodRows.size() + r] = getKinectAngles(ti, kMethodRows[r]);
+        }
+        const auto joint = model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
+        if (joint) {
+            const JointDef& jd = model.joints[static_cast<size_t>(*joint)];
+            const SegmentSettings ps = settings.selected[static_cast<size_t>(jd.parent)];
+            const auto Rp = getKinectFrames(ti, static_cast<size_t>(jd.parent), ps);
+            for (Method m : kAllMethods) {
+                SegmentSettings cs = settings.selected[static_cast<size_t>(jd.child)];
+                cs.method = m;
+                auto& cache = c.angles[static_cast<size_t>(*joint)];
+                const auto key = std::make_pair(makeKey(ps), makeKey(cs));
+                auto it = cache.find(key);
+                if (it == cache.end()) {
+                    const auto Rc = getKinectFrames(ti, static_cast<size_t>(jd.child), cs);
+                    it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, settings.euler, nullptr)).first;
+                }
+                rankAngles[ti].push_back(it->second);
+            }
+        }
+    });
+    if (cancelled()) {
+        m_settings = previous;
+        return false;
+    }
+
+    // Trials by movement and subject (excluded ones left out).
+    const size_t M = d.movements.size();
+    const size_t NS = d.subjects.size();
+    std::vector<std::vector<std::vector<size_t>>> bySubject(M, std::vector<std::vector<size_t>>(NS));
+    for (size_t ti = 0; ti < T; ++ti) {
+        const PreparedTrial& t = d.trials[ti];
+        if (!t.excluded) {
+            bySubject[static_cast<size_t>(t.movementIndex)][static_cast<size_t>(t.subjectIndex)].push_back(ti);
+        }
+    }
+    CohortTables tables;
+    std::mutex mutex;
+    // One curve of a trial: kinect row r (or MB when r < 0), joint j, axis a.
+    auto curveOf = [&](size_t ti, int r, size_t j, int a) {
+        const std::vector<double>& src = r < 0 ? m_cache->trials[ti].mb
+                                               : rowAngles[ti * kMethodRows.size() + static_cast<size_t>(r)];
+        const size_t off = (j * 3 + static_cast<size_t>(a)) * kP;
+        return std::vector<double>(src.begin() + static_cast<long>(off), src.begin() + static_cast<long>(off + kP));
+    };
+    struct SubjectCurves {
+        std::vector<std::string> ids;
+        std::vector<std::vector<double>> mean, sd;
+    };
+    auto subjectCurves = [&](size_t m, const std::function<std::vector<double>(size_t)>& curve) {
+        SubjectCurves sc;
+        for (size_t s = 0; s < NS; ++s) {
+            const auto& trials = bySubject[m][s];
+            if (trials.empty()) {
+                continue;
+            }
+            std::vector<std::vector<double>> cs;
+            for (size_t ti : trials) {
+                cs.push_back(curve(ti));
+            }
+            const MeanSdCurve ms = calcMeanSd(cs);
+            sc.ids.push_back(d.subjects[s].id);
+            sc.mean.push_back(ms.mean);
+            sc.sd.push_back(ms.n >= 2 ? ms.sd : std::vector<double>(kP, 0.0));
+        }
+        return sc;
+    };
+    tbb::parallel_for(size_t(0), M * J, [&](size_t mj) {
+        const size_t m = mj / J;
+        const size_t j = mj % J;
+        const bool analysed = model.joints[j].name == d.movements[m].joint;
+        std::vector<CohortCurveRow> curves;
+        std::vector<StatRow> stats;
+        for (int a = 0; a < 3; ++a) {
+            const SubjectCurves mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, j, a); });
+            if (mb.ids.empty()) {
+                continue;
+            }
+            const std::vector<bool> mbOut = findOutlierCurves(mb.mean);
+            if (analysed) {
+                curves.push_back({static_cast<int>(m), static_cast<int>(j), "mb", "", a,
+                                  calcCohortCurve(mb.mean, mb.sd, settings.band)});
+            }
+            for (size_t r = 0; r < kMethodRows.size(); ++r) {
+                const SubjectCurves k = subjectCurves(m, [&](size_t ti) { return curveOf(ti, static_cast<int>(r), j, a); });
+                const std::vector<bool> kOut = findOutlierCurves(k.mean);
+                StatRow row;
+                row.movement = static_cast<int>(m);
+                row.joint = static_cast<int>(j);
+                row.method = kMethodRows[r];
+                row.axis = a;
+                std::vector<double> rs, rmses;
+                std::vector<std::vector<double>> keptMb, keptMbSd, keptK, keptKSd;
+                for (size_t s = 0; s < k.ids.size(); ++s) {
+                    if (settings.excludeOutliers && (mbOut[s] || kOut[s])) {
+                        row.outliers.push_back(k.ids[s]);
+                        continue;
+                    }
+                    rs.push_back(calcPearson(k.mean[s], mb.mean[s]));
+                    rmses.push_back(calcRmse(k.mean[s], mb.mean[s]));
+                    keptK.push_back(k.mean[s]);
+                    keptKSd.push_back(k.sd[s]);
+                }
+                row.r = summarise(rs);
+                row.rmse = summarise(rmses);
+                stats.push_back(row);
+                if (analysed && !keptK.empty()) {
+                    curves.push_back({static_cast<int>(m), static_cast<int>(j), "kinect", kMethodRows[r], a,
+                                      calcCohortCurve(keptK, keptKSd, settings.band)});
+                }
+            }
+        }
+        std::lock_guard lock(mutex);
+        tables.curves.insert(tables.curves.end(), curves.begin(), curves.end());
+        tables.stats.insert(tables.stats.end(), stats.begin(), stats.end());
+    });
+    auto order = [](const auto& a, const auto& b) {
+        return std::tie(a.movement, a.joint, a.axis) < std::tie(b.movement, b.joint, b.axis);
+    };
+    std::stable_sort(tables.stats.begin(), tables.stats.end(), [&](const StatRow& a, const StatRow& b) {
+        if (order(a, b) != order(b, a)) {
+            return order(a, b);
+        }
+        return std::find(kMethodRows.begin(), kMethodRows.end(), a.method) <
+               std::find(kMethodRows.begin(), kMethodRows.end(), b.method);
+    });
+    std::stable_sort(tables.curves.begin(), tables.curves.end(), order);
+
+    // Ranking and recommendation (METHODS.md §8).
+    for (size_t s = 0; s < S; ++s) {
+        const std::string& seg = model.segments[s].name;
+        int joint = -1;
+        for (int j : analysedJoints) {
+            if (model.joints[static_cast<size_t>(j)].child == static_cast<int>(s)) {
+                joint = j;
+            }
+        }
+        if (joint < 0) {
+            RankingRow row;
+            row.segment = seg;
+            row.method = std::string(toString(settings.selected[s].method));
+            row.recommended = true;
+            row.note = "no movement analyses a joint with this segment as child; the selected method is kept";
+            tables.ranking.push_back(row);
+            tables.recommendation[seg] = row.method;
+            continue;
+        }
+        const std::string& jname = model.joints[static_cast<size_t>(joint)].name;
+        std::vector<double> overallR(std::size(kAllMethods), 0.0), overallRmse(std::size(kAllMethods), 0.0);
+        std::vector<int> overallN(std::size(kAllMethods), 0);
+        for (size_t m = 0; m < M; ++m) {
+            if (d.movements[m].joint != jname) {
+                continue;
+            }
+            std::vector<MethodScore> scores;
+            for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
+                double rSum = 0, eSum = 0;
+                int n = 0;
+                for (int a = 0; a < 3; ++a) {
+                    const SubjectCurves mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, static_cast<size_t>(joint), a); });
+                    const SubjectCurves k = subjectCurves(m, [&](size_t ti) {
+                        const auto& src = rankAngles[ti][mi];
+                        return std::vector<double>(src.begin() + a * static_cast<long>(kP), src.begin() + (a + 1) * static_cast<long>(kP));
+                    });
+                    std::vector<double> rs, es;
+                    for (size_t si = 0; si < k.ids.size(); ++si) {
+                        rs.push_back(calcPearson(k.mean[si], mb.mean[si]));
+                        es.push_back(calcRmse(k.mean[si], mb.mean[si]));
+                    }
+                    const Summary r = summarise(rs);
+                    const Summary e = summarise(es);
+                    if (r.n > 0) {
+                        rSum += r.mean;
+                        eSum += e.mean;
+                        ++n;
+                    }
+                }
+                const std::string name(toString(kAllMethods[mi]));
+                scores.push_back({name, n ? rSum / n : NAN, n ? eSum / n : NAN});
+                if (n > 0) {
+                    overallR[mi] += rSum / n;
+                    overallRmse[mi] += eSum / n;
+                    ++overallN[mi];
+                }
+            }
+            const auto ranked = rankMethods(scores);
+            for (size_t i = 0; i < ranked.size(); ++i) {
+                RankingRow row;
+                row.segment = seg;
+                row.joint = jname;
+                row.movement = d.movements[m].id;
+                row.method = ranked[i].method;
+                row.rank = static_cast<int>(i + 1);
+                row.meanR = ranked[i].meanR;
+                row.meanRmse = ranked[i].meanRmse;
+                tables.ranking.push_back(row);
+            }
+        }
+        std::vector<MethodScore> overall;
+        for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
+            overall.push_back({std::string(toString(kAllMethods[mi])), overallN[mi] ? overallR[mi] / overallN[mi] : NAN,
+                               overallN[mi] ? overallRmse[mi] / overallN[mi] : NAN});
+        }
+        const auto ranked = rankMethods(overall);
+        for (size_t i = 0; i < ranked.size(); ++i) {
+            RankingRow row;
+            row.segment = seg;
+            row.joint = jname;
+            row.method = ranked[i].method;
+            row.rank = static_cast<int>(i + 1);
+            row.meanR = ranked[i].meanR;
+            row.meanRmse = ranked[i].meanRmse;
+            row.recommended = i == 0;
+            row.note = "mean r over the joint's three axes and its movements";
+            tables.ranking.push_back(row);
+        }
+        tables.recommendation[seg] = ranked.front().method;
+    }
+    m_tables = std::move(tables);
+    return true;
+}
+
+}  // namespace kinframe::pipeline
