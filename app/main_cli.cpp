@@ -86,6 +86,10 @@ struct ProcessArgs {
     std::string band;
     std::string euler;
     int jobs = 0;
+    std::string wavelet = "db4";
+    int mbLevel = 3;
+    int kinectLevel = 5;
+    std::string clusterFit = "basis3";
     bool keepGoing = false;
     bool quiet = false;
     bool timing = false;
@@ -129,6 +133,9 @@ int runProcess(const ProcessArgs& a) {
     pipeline::ProcessingOptions options;
     options.filter = a.filter.empty() ? edits->settings.filter : a.filter;
     options.jobs = a.jobs;
+    options.mbWavelet = {a.wavelet, a.mbLevel};
+    options.kinectWavelet = {a.wavelet, a.kinectLevel};
+    options.clusterFit = a.clusterFit == "svd" ? ClusterFit::Svd : ClusterFit::Basis3;
     auto data = pipeline::prepareSession(*session, *edits, options, a.keepGoing, makeProgress(a.quiet));
     if (!data) {
         std::cerr << "kinframe-cli process: " << data.error().str() << '\n';
@@ -287,6 +294,11 @@ int main(int argc, char** argv) {
     proc->add_option("--band", pa.band, "thesis (mean of subject SDs) or between (SD of subject means)")
         ->check(CLI::IsMember({"thesis", "between"}));
     proc->add_option("--euler", pa.euler, "Euler/Cardan sequence, default ZYX");
+    proc->add_option("--wavelet", pa.wavelet, "Daubechies wavelet db1 … db10 (default db4)");
+    proc->add_option("--mb-level", pa.mbLevel, "Wavelet level for the marker data (default 3)")->check(CLI::Range(1, 12));
+    proc->add_option("--kinect-level", pa.kinectLevel, "Wavelet level for the Kinect data (default 5)")->check(CLI::Range(1, 12));
+    proc->add_option("--cluster-fit", pa.clusterFit, "basis3 (the seed's 3-marker basis) or svd (all visible markers)")
+        ->check(CLI::IsMember({"basis3", "svd"}));
     proc->add_option("--jobs", pa.jobs, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
     proc->add_flag("--keep-going", pa.keepGoing, "Process the other trials when one fails (exit 1 still)");
     proc->add_flag("--quiet", pa.quiet, "No progress output");

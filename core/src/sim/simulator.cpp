@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 namespace kinframe::sim {
 
@@ -287,8 +288,10 @@ Pose makePose(const Subject& s, const TrialPlan& plan, double t) {
         p.knee[0] = rotZYX(kneeRest + f, ct[0] * f, ct[1] * f);
         p.hip[0] = rotZYX(-0.05 * f, 0, 0);
     } else if (m == "hip_rotation") {
+        // With the knee at 90°, as the shoulder rotation is done with the elbow at 90°.
         const double r = A * (30 * lobeIn(u, 0, 0.5) - 30 * lobeIn(u, 0.5, 1.0)) * kDeg;
         p.hip[0] = rotZYX(ct[0] * std::abs(r), r, ct[1] * r);
+        p.knee[0] = rotZYX(-90 * kDeg * (rampIn(u, -0.25, 0.0) - rampIn(u, 1.0, 1.25)), 0, 0);
     }
     p.trunk = rotZYX(sway1, 0, trunkLean);
     p.head = rotZYX(-0.5 * sway1, 0, -0.5 * trunkLean);
@@ -338,9 +341,12 @@ Subject makeSubject(int index, Rng& rng, bool ideal, const BodyModel& model) {
         s.clusterArtefactDir[c.name] = dir.normalized();
     }
     // Two sensors 2.5 m in front, 0.7 m high, one to each side, facing the subject.
-    const double yaw1 = rng.uniform(15, 35);
-    const double yaw2 = -rng.uniform(15, 35);
-    const double yaws[2] = {yaw1, yaw2};
+    // One sensor nearly in front (10-20° of yaw), the other well off-axis (30-40°), on either
+    // side at random: the farther off-axis one is the noisier, so the choice of Kinect matters.
+    const double nearYaw = rng.uniform(10, 20);
+    const double farYaw = rng.uniform(30, 40);
+    const bool firstNear = rng.uniform() < 0.5;
+    const double yaws[2] = {firstNear ? nearYaw : farYaw, -(firstNear ? farYaw : nearYaw)};
     for (int k = 0; k < 2; ++k) {
         SensorPose& sp = s.sensors[static_cast<size_t>(k)];
         sp.yawDeg = yaws[k];
@@ -353,7 +359,7 @@ Subject makeSubject(int index, Rng& rng, bool ideal, const BodyModel& model) {
         sp.R_lab_camera.col(0) = xc;
         sp.R_lab_camera.col(1) = yc;
         sp.R_lab_camera.col(2) = zc;
-        sp.noiseScale = 0.6 + 2.0 * std::pow(std::abs(yaws[k]) / 35.0, 2);
+        sp.noiseScale = 0.5 + 3.0 * std::pow((std::abs(yaws[k]) - 10.0) / 30.0, 2);
         for (size_t j = 0; j < 25; ++j) {
             Vec3 dir(rng.normal(), rng.normal(), rng.normal());
             Vec3 off = dir.normalized() * rng.uniform(0.01, 0.04);
@@ -512,7 +518,21 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
         std::array<Vec3, 25> spike{};
         const double noiseUpper = 0.005 * sp.noiseScale;
         const double noiseLower = rng.uniform(0.010, 0.015) * sp.noiseScale;
-        const double drift = rng.uniform(0.03, 0.10);
+        const double drift = rng.uniform(0.03, 0.10) * std::sqrt(sp.noiseScale);
+        // Slow tracking wobble (0.3-1.2 Hz), larger on the off-axis sensor: an error that, unlike
+        // white noise, survives the low-pass filter.
+        struct Wobble {
+            Vec3 amplitude, phase;
+            double freqHz;
+        };
+        std::array<std::array<Wobble, 3>, 25> wobble{};
+        for (auto& joint : wobble) {
+            for (auto& w : joint) {
+                w.freqHz = rng.uniform(0.3, 1.2);
+                w.amplitude = Vec3(rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0)) * 0.004 * sp.noiseScale;
+                w.phase = Vec3(rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI));
+            }
+        }
         for (double tm = -lead[k]; tm <= T + trail[k]; tm += 1.0 / kKinectRate) {
             double tau = tm;  // body time (MB clock)
             if (!ideal) {
@@ -533,6 +553,11 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
                     p += s.kinectOffset[k][j];
                     const double sd = isLowerBody(j) ? noiseLower : noiseUpper;
                     p += Vec3(rng.normal(), rng.normal(), rng.normal()) * sd;
+                    for (const Wobble& w : wobble[j]) {
+                        for (int c = 0; c < 3; ++c) {
+                            p[c] += w.amplitude[c] * std::sin(2 * M_PI * w.freqHz * tau + w.phase[c]);
+                        }
+                    }
                     if (spikeLeft[j] == 0 && rng.uniform() < 0.01 / 2.0) {
                         spikeLeft[j] = 1 + static_cast<int>(rng.uniform(0, 3));
                         Vec3 dir(rng.normal(), rng.normal(), rng.normal());
@@ -559,7 +584,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
                 kr.missing.push_back(0);
                 kr.states.push_back(state);
                 if (static_cast<int>(j) == repJoint && tau >= 0 && tau <= T) {
-                    errSq[k] += (p - joints[j]).squaredNorm();
+                    // The error a displacement-based choice can see: all but the constant offset.
+                    errSq[k] += (p - joints[j] - (ideal ? Vec3::Zero() : s.kinectOffset[k][j])).squaredNorm();
                     ++errN[k];
                 }
                 if (static_cast<int>(j) == repJoint) {
@@ -603,11 +629,45 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
         }
         csv += "\n";
         const EulerSequence zyx = *findEulerSequence("ZYX");
+        // Limb segments carry the preset's frame rigidly: the frame the preset builds from the
+        // landmarks in the rest pose, fixed to the bone (what the clusters track). Trunk and head
+        // frames are built from their landmarks at every sample, as the pipeline does.
+        const Mat3 B2L = (Mat3() << 1, 0, 0, 0, 0, -1, 0, 1, 0).finished();
+        TrialPlan restPlan;
+        restPlan.movement = "";
+        const Pose restPose = makePose(s, restPlan, 0.0);
+        const Segments restSeg = placeSegments(s, restPose);
+        const Positions restPos = placeAll(s, model, restPose, lm, 0.0, true);
+        std::vector<Vec3> restPts(model.mbLabels.size(), Vec3::Zero());
+        for (size_t j = 0; j < nm; ++j) {
+            restPts[j] = bodyToLab(restPos.mbTrue[j]);
+        }
+        calcDerivedPoints(model, restPts);
+        auto boneOf = [&](const Segments& g, const SegmentDef& seg) -> std::optional<Mat3> {
+            if (seg.cluster < 0) {
+                return std::nullopt;
+            }
+            const auto [R, o] = clusterSegment(g, model.clusters[static_cast<size_t>(seg.cluster)].name);
+            (void)o;
+            return Mat3(B2L * R);
+        };
+        std::vector<Mat3> offset(model.segments.size(), Mat3::Identity());
+        for (size_t sIdx = 0; sIdx < model.segments.size(); ++sIdx) {
+            if (const auto bone = boneOf(restSeg, model.segments[sIdx])) {
+                unsigned flags = 0;
+                offset[sIdx] = bone->transpose() * calcThreePointFrame(model.segments[sIdx].mb, restPts, flags).R;
+            }
+        }
         std::vector<Mat3> R(model.segments.size());
         for (size_t k = 0; k < truePoints.size(); ++k) {
+            const Segments g = placeSegments(s, makePose(s, plan, mb.times[k]));
             for (size_t sIdx = 0; sIdx < model.segments.size(); ++sIdx) {
-                unsigned flags = 0;
-                R[sIdx] = calcThreePointFrame(model.segments[sIdx].mb, truePoints[k], flags).R;
+                if (const auto bone = boneOf(g, model.segments[sIdx])) {
+                    R[sIdx] = *bone * offset[sIdx];
+                } else {
+                    unsigned flags = 0;
+                    R[sIdx] = calcThreePointFrame(model.segments[sIdx].mb, truePoints[k], flags).R;
+                }
             }
             std::snprintf(buf, sizeof buf, "%.5f", mb.times[k]);
             csv += buf;

@@ -22,7 +22,9 @@ namespace kinframe::pipeline {
 struct ProcessingOptions {
     std::string filter = "wavelet";  // or "butterworth" (cut-off by residual analysis)
     WaveletFilter mbWavelet{"db4", 3};
-    WaveletFilter kinectWavelet{"db4", 6};
+    // (deviation) level 5, not the seed's 6: at the 100 Hz the Kinect is resampled to, level 6
+    // keeps only 0-0.78 Hz and visibly lags a 3-5 s movement.
+    WaveletFilter kinectWavelet{"db4", 5};
     ClusterFit clusterFit = ClusterFit::Basis3;
     bool keepFullRate = false;  // keep the 100 Hz streams (the GUI's playback)
     int jobs = 0;               // 0: all cores

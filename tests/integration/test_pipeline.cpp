@@ -1,0 +1,257 @@
+// End-to-end tests against the simulator's ground truth (sessions generated in the build folder).
+
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/io/session.h"
+#include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/exports.h"
+#include "kinframe/sim/simulator.h"
+#include "truth.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace kinframe;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTemp = std::string(KINFRAME_TEST_TEMP) + "/pipeline";
+
+// Generates a session once per test run.
+std::string makeSession(const std::string& name, const std::string& preset, bool ideal, int subjects = 0) {
+    const std::string dir = kTemp + "/" + name;
+    if (fs::exists(dir + "/session.json")) {
+        return dir;
+    }
+    auto o = sim::makePreset(preset);
+    EXPECT_TRUE(o.ok());
+    o->outDir = dir;
+    o->ideal = ideal;
+    if (subjects > 0) {
+        o->subjects = subjects;
+    }
+    const auto st = sim::simulateSession(*o);
+    EXPECT_TRUE(st.ok()) << st.error().str();
+    return dir;
+}
+
+struct Processed {
+    std::shared_ptr<const pipeline::SessionData> data;
+    std::unique_ptr<pipeline::Analysis> analysis;
+};
+
+Processed process(const std::string& dir, io::Edits edits = {}) {
+    auto session = io::loadSession(dir);
+    EXPECT_TRUE(session.ok()) << session.error().str();
+    auto data = pipeline::prepareSession(*session, edits, {});
+    EXPECT_TRUE(data.ok()) << data.error().str();
+    Processed p;
+    p.data = std::make_shared<const pipeline::SessionData>(std::move(*data));
+    p.analysis = std::make_unique<pipeline::Analysis>(p.data);
+    p.analysis->recompute(pipeline::makeAnalysisSettings(p.data->model, edits));
+    return p;
+}
+
+std::vector<double> slice(const std::vector<double>& angles, size_t joint, int axis) {
+    const size_t off = (joint * 3 + static_cast<size_t>(axis)) * 101;
+    return std::vector<double>(angles.begin() + static_cast<long>(off), angles.begin() + static_cast<long>(off + 101));
+}
+
+double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
+    double m = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        m = std::max(m, std::abs(a[i] - b[i]));
+    }
+    return m;
+}
+
+double rmseWithoutOffset(const std::vector<double>& a, const std::vector<double>& b) {
+    double mean = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        mean += (a[i] - b[i]) / static_cast<double>(a.size());
+    }
+    double ss = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        ss += std::pow(a[i] - b[i] - mean, 2);
+    }
+    return std::sqrt(ss / static_cast<double>(a.size()));
+}
+
+}  // namespace
+
+TEST(PipelineIdeal, MarkerBasedAnglesEqualTheTruthAndKinectTpCorrelates) {
+    const std::string dir = makeSession("ideal", "mini", true);
+    const Processed p = process(dir);
+    const auto& d = *p.data;
+    ASSERT_EQ(d.trials.size(), 6u);
+    for (size_t ti = 0; ti < d.trials.size(); ++ti) {
+        const auto& t = d.trials[ti];
+        const test::Truth truth = test::readTruth(t.truthPath);
+        const auto& mv = d.movements[static_cast<size_t>(t.movementIndex)];
+        const size_t joint = static_cast<size_t>(*d.model.findJoint(mv.joint));
+        const auto mb = p.analysis->getMbAngles(ti);
+        const auto tp = p.analysis->getKinectAngles(ti, "TP");
+        for (int axis = 0; axis < 3; ++axis) {
+            const auto want = truth.normalised(mv.joint + "." + kAxisNames[axis], t.mbEvents.startS, t.mbEvents.endS);
+            EXPECT_LT(maxAbsDiff(slice(mb, joint, axis), want), 0.5) << t.key << " " << kAxisNames[axis];
+        }
+        const auto want = truth.normalised(mv.joint + "." + kAxisNames[mv.primaryAxis], t.mbEvents.startS, t.mbEvents.endS);
+        EXPECT_GT(calcPearson(slice(tp, joint, mv.primaryAxis), want), 0.99) << t.key;
+        // The proposed events of the ideal streams are the true ones.
+        EXPECT_NEAR(t.mbEvents.startS, truth.events.at("mb").first, 0.011) << t.key;
+        EXPECT_NEAR(t.mbEvents.endS, truth.events.at("mb").second, 0.011) << t.key;
+    }
+}
+
+TEST(PipelineIdeal, ProcessingTwiceGivesIdenticalExports) {
+    const std::string dir = makeSession("ideal", "mini", true);
+    const Processed a = process(dir);
+    const Processed b = process(dir);
+    ASSERT_TRUE(pipeline::writeExports(*a.analysis, kTemp + "/twice_a").ok());
+    ASSERT_TRUE(pipeline::writeExports(*b.analysis, kTemp + "/twice_b").ok());
+    for (const char* f : {"curves.csv", "cohort.csv", "stats.csv", "ranking.csv", "quality.csv", "summary.json"}) {
+        EXPECT_EQ(*io::readWholeFile(kTemp + "/twice_a/" + f), *io::readWholeFile(kTemp + "/twice_b/" + f)) << f;
+    }
+}
+
+TEST(PipelineNoisy, AnglesEventsAndKinectChoiceAgainstTheTruth) {
+    const std::string dir = makeSession("noisy", "demo", false, 1);
+    const Processed p = process(dir);
+    const auto& d = *p.data;
+    ASSERT_EQ(d.trials.size(), 50u);
+    int chosenRight = 0;
+    for (size_t ti = 0; ti < d.trials.size(); ++ti) {
+        const auto& t = d.trials[ti];
+        const test::Truth truth = test::readTruth(t.truthPath);
+        const auto& mv = d.movements[static_cast<size_t>(t.movementIndex)];
+        const size_t joint = static_cast<size_t>(*d.model.findJoint(mv.joint));
+        const auto want = truth.normalised(mv.joint + "." + kAxisNames[mv.primaryAxis], t.mbEvents.startS, t.mbEvents.endS);
+        EXPECT_LT(rmseWithoutOffset(slice(p.analysis->getMbAngles(ti), joint, mv.primaryAxis), want), 3.0) << t.key;
+        EXPECT_NEAR(t.mbEvents.startS, truth.events.at("mb").first, 0.05) << t.key;
+        EXPECT_NEAR(t.mbEvents.endS, truth.events.at("mb").second, 0.05) << t.key;
+        const int better = truth.kinectError.at("kinect1") <= truth.kinectError.at("kinect2") ? 0 : 1;
+        chosenRight += t.chosenKinect == better ? 1 : 0;
+    }
+    EXPECT_GE(chosenRight, 45) << "the Kinect with the smaller error must be chosen in 90 % of trials";
+}
+
+TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShould) {
+    const std::string dir = makeSession("demo", "demo", false);
+    const Processed base = process(dir);
+    ASSERT_TRUE(pipeline::writeExports(*base.analysis, kTemp + "/demo_out").ok());
+    for (const char* f : {"curves.csv", "cohort.csv", "stats.csv", "ranking.csv", "quality.csv", "summary.json"}) {
+        EXPECT_TRUE(fs::exists(kTemp + "/demo_out/" + std::string(f))) << f;
+    }
+    const auto& tables = base.analysis->getTables();
+    EXPECT_EQ(tables.stats.size(), 10u * 10u * pipeline::kMethodRows.size() * 3u);
+    // Change the right thigh's method: only the "selected" rows of the joints with R_thigh change.
+    io::Edits edits;
+    edits.methods["R_thigh"] = {Method::EB, AlignMode::Off, BranchMode::Exact};
+    auto settings = pipeline::makeAnalysisSettings(base.data->model, edits);
+    pipeline::Analysis changed(base.data);
+    changed.recompute(settings);
+    const auto& after = changed.getTables().stats;
+    ASSERT_EQ(after.size(), tables.stats.size());
+    int differing = 0;
+    for (size_t i = 0; i < after.size(); ++i) {
+        const auto& a = tables.stats[i];
+        const auto& b = after[i];
+        const std::string joint = base.data->model.joints[static_cast<size_t>(a.joint)].name;
+        const bool mayChange = a.method == "selected" && (joint == "R_hip" || joint == "R_knee");
+        const bool same = (a.r.mean == b.r.mean || (std::isnan(a.r.mean) && std::isnan(b.r.mean))) &&
+                          (a.rmse.mean == b.rmse.mean || (std::isnan(a.rmse.mean) && std::isnan(b.rmse.mean)));
+        if (!mayChange) {
+            EXPECT_TRUE(same) << a.method << " " << joint;
+        }
+        differing += same ? 0 : 1;
+    }
+    EXPECT_GT(differing, 0);
+}
+
+TEST(PipelineErrors, EventOutsideTheRecordingNamesTheFile) {
+    const std::string src = makeSession("ideal", "mini", true);
+    const std::string dir = kTemp + "/bad_event";
+    fs::remove_all(dir);
+    fs::copy(src, dir, fs::copy_options::recursive);
+    io::Edits edits;
+    edits.events["S01/elbow_flexion/1"] = {EventPair{1.0, 99.0}, EventPair{1.0, 2.0}, EventPair{1.0, 2.0}, "manual"};
+    auto session = io::loadSession(dir);
+    ASSERT_TRUE(session.ok());
+    auto data = pipeline::prepareSession(*session, edits, {});
+    ASSERT_FALSE(data.ok());
+    EXPECT_NE(data.error().str().find("elbow_flexion/1/mb.tsv"), std::string::npos) << data.error().str();
+    EXPECT_NE(data.error().str().find("within the recording"), std::string::npos) << data.error().str();
+    // --keep-going: the other trials are still processed.
+    auto kept = pipeline::prepareSession(*session, edits, {}, true);
+    ASSERT_TRUE(kept.ok());
+    EXPECT_EQ(kept->trials.size(), 5u);
+    ASSERT_EQ(kept->failures.size(), 1u);
+    EXPECT_EQ(kept->failures[0].key, "S01/elbow_flexion/1");
+}
+
+TEST(PipelineErrors, MissingFileAndMissingClusterMarker) {
+    const std::string src = makeSession("ideal", "mini", true);
+    const std::string dir = kTemp + "/bad_files";
+    fs::remove_all(dir);
+    fs::copy(src, dir, fs::copy_options::recursive);
+    fs::remove(dir + "/S01/knee_flexion/2/kinect2.csv");
+    auto missing = io::loadSession(dir);
+    ASSERT_FALSE(missing.ok());
+    EXPECT_NE(missing.error().str().find("knee_flexion/2/kinect2.csv"), std::string::npos) << missing.error().str();
+    EXPECT_NE(missing.error().str().find("session.json"), std::string::npos);
+    fs::copy(src + "/S01/knee_flexion/2/kinect2.csv", dir + "/S01/knee_flexion/2/kinect2.csv");
+    // Rename a cluster marker in the static trial.
+    std::string text = *io::readWholeFile(dir + "/S01/static/mb.tsv");
+    for (size_t p = text.find("RTH3"); p != std::string::npos; p = text.find("RTH3", p)) {
+        text.replace(p, 4, "XTH3");
+    }
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/S01/static/mb.tsv", text).ok());
+    auto session = io::loadSession(dir);
+    ASSERT_TRUE(session.ok());
+    auto data = pipeline::prepareSession(*session, {}, {});
+    ASSERT_FALSE(data.ok());
+    EXPECT_NE(data.error().str().find("static/mb.tsv"), std::string::npos) << data.error().str();
+    EXPECT_NE(data.error().str().find("RTH3"), std::string::npos) << data.error().str();
+}
+
+TEST(Simulator, SameSeedSameBytes) {
+    auto o = sim::makePreset("mini");
+    ASSERT_TRUE(o.ok());
+    o->movements = {"elbow_flexion"};
+    o->repetitions = 1;
+    o->outDir = kTemp + "/det_a";
+    fs::remove_all(o->outDir);
+    ASSERT_TRUE(sim::simulateSession(*o).ok());
+    o->outDir = kTemp + "/det_b";
+    fs::remove_all(o->outDir);
+    ASSERT_TRUE(sim::simulateSession(*o).ok());
+    for (const char* f : {"S01/static/mb.tsv", "S01/elbow_flexion/1/mb.tsv", "S01/elbow_flexion/1/kinect1.csv",
+                          "S01/elbow_flexion/1/truth.csv", "S01/subject.json"}) {
+        EXPECT_EQ(*io::readWholeFile(kTemp + "/det_a/" + f), *io::readWholeFile(kTemp + "/det_b/" + f)) << f;
+    }
+}
+
+TEST(Simulator, CommittedMiniSessionMatchesTheSimulator) {
+    const std::string committed = std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini";
+    ASSERT_TRUE(fs::exists(committed + "/session.json")) << "sample_sessions/mini is missing";
+    auto o = sim::makePreset("mini");
+    o->outDir = kTemp + "/mini_regenerated";
+    fs::remove_all(o->outDir);
+    ASSERT_TRUE(sim::simulateSession(*o).ok());
+    size_t compared = 0;
+    for (const auto& e : fs::recursive_directory_iterator(committed)) {
+        if (!e.is_regular_file() || e.path().filename() == "kinframe.json") {
+            continue;
+        }
+        const std::string rel = fs::relative(e.path(), committed).string();
+        if (rel == "session.json") {
+            continue;  // absolute folder differs; its content is checked by loading it
+        }
+        EXPECT_EQ(*io::readWholeFile(e.path().string()), *io::readWholeFile(o->outDir + "/" + rel)) << rel;
+        ++compared;
+    }
+    EXPECT_GT(compared, 20u);
+    EXPECT_TRUE(io::loadSession(committed).ok());
+}
