@@ -11,6 +11,7 @@ option(KINFRAME_WERROR "Treat warnings as errors" OFF)
 option(KINFRAME_BUILD_TESTS "Build the tests" ON)
 option(KINFRAME_BUILD_GUI "Build the Qt GUI and the VTK scene" ON)
 option(KINFRAME_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(KINFRAME_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -41,6 +42,10 @@ if(KINFRAME_BUILD_GUI)
     InteractionStyle IOImage)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
   add_subdirectory(widgets)
+endif()
+
+if(KINFRAME_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 find_package(CLI11 REQUIRED)

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Benchmarks that print figures: geometry, signal and reader micro-benchmarks, then the seed's
+# cohort (28 subjects × 51 trials × 3 streams), generated once into the build folder, processed
+# by kinframe-cli (wall seconds, input MB/s, trials/s, peak RSS) and recomputed in process.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bash "$here/scripts/build.sh" release
+build="$here/build/release"
+subjects="${KINFRAME_BENCH_SUBJECTS:-28}"
+cohort="$build/bench/cohort_${subjects}"
+
+echo "== geometry"; "$build/tests/bench/bench_geometry" --benchmark_min_time=0.2
+echo "== signal"; "$build/tests/bench/bench_signal" --benchmark_min_time=0.2
+echo "== readers"
+(cd "$build" && KINFRAME_REAL_SAMPLES_DIR="$here/../shared/real_samples" \
+  "$build/tests/bench/bench_io" --benchmark_filter='Throughput')
+(cd "$build" && "$build/tests/bench/bench_io" --benchmark_filter='LargeTsv')
+
+if [ ! -f "$cohort/session.json" ]; then
+  echo "== generating a $subjects-subject cohort into $cohort (once)"
+  "$build/app/kinframe-cli" simulate --preset demo --subjects "$subjects" --seed 28 --out "$cohort" --quiet
+fi
+echo "== process the cohort (warm page cache: one untimed read first)"
+cat "$cohort"/*/*/*/* "$cohort"/*/static/* > /dev/null
+"$build/app/kinframe-cli" process "$cohort" --out "$build/bench/cohort_out" --quiet --timing
+echo "== recompute after one method change"
+KINFRAME_BENCH_SESSION="$cohort" "$build/tests/bench/bench_pipeline"
