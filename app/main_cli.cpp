@@ -11,6 +11,7 @@
 
 #ifdef KINFRAME_WITH_SCENE
 #include "kinframe/scene/scene.h"
+#include "kinframe/scene/trial_scene.h"
 #endif
 
 #include <CLI/CLI.hpp>
@@ -330,6 +331,16 @@ int main(int argc, char** argv) {
     std::string size = "800x600";
     std::string camera = "oblique";
     snap->add_flag("--demo-scene", demoScene, "Render the fixed demo scene (grid, axes, figure)");
+    std::string snapSession, snapSubject, snapMovement;
+    int snapTrial = 1;
+    int snapFrame = 0;
+    bool snapSideBySide = false;
+    snap->add_option("SESSION", snapSession, "Session folder (the 3D view of one trial at one frame)");
+    snap->add_option("--subject", snapSubject, "Subject id, e.g. S01");
+    snap->add_option("--movement", snapMovement, "Movement id, e.g. elbow_flexion");
+    snap->add_option("--trial", snapTrial, "Repetition number")->check(CLI::PositiveNumber);
+    snap->add_option("--frame", snapFrame, "Marker-based frame (0-based, 100 Hz)")->check(CLI::NonNegativeNumber);
+    snap->add_flag("--side-by-side", snapSideBySide, "Draw the Kinect skeleton beside the marker-based one");
     snap->add_option("--out", out, "Output PNG file")->required();
     snap->add_option("--size", size, "Image size WxH")->capture_default_str();
     snap->add_option("--camera", camera, "Camera preset: front, side, top, oblique")
@@ -396,9 +407,9 @@ int main(int argc, char** argv) {
             std::cerr << "kinframe-cli snapshot: --size expects WxH, found " << size << '\n';
             return 2;
         }
-        if (!demoScene) {
-            std::cerr << "kinframe-cli snapshot: give --demo-scene (session snapshots need a "
-                         "session reader, not built yet)\n";
+        if (!demoScene && (snapSession.empty() || snapSubject.empty() || snapMovement.empty())) {
+            std::cerr << "kinframe-cli snapshot: give --demo-scene, or SESSION with --subject, --movement, "
+                         "--trial and --frame\n";
             return 2;
         }
         using kinframe::scene::CameraPreset;
@@ -406,8 +417,63 @@ int main(int argc, char** argv) {
                                     : camera == "side" ? CameraPreset::Side
                                     : camera == "top"  ? CameraPreset::Top
                                                        : CameraPreset::Oblique;
-        const auto status =
-            kinframe::scene::renderToPng(kinframe::scene::makeDemoScene(), preset, w, h, out);
+        kinframe::scene::SceneContent content = kinframe::scene::makeDemoScene();
+        if (!demoScene) {
+            using namespace kinframe;
+            auto session = io::loadSession(snapSession);
+            if (!session) {
+                std::cerr << "kinframe-cli snapshot: " << session.error().str() << '\n';
+                return 1;
+            }
+            auto edits = io::loadEdits(session->getEditsPath());
+            if (!edits) {
+                std::cerr << "kinframe-cli snapshot: " << edits.error().str() << '\n';
+                return 1;
+            }
+            // Only the subject's static trial and the one trial asked for.
+            io::Session one = *session;
+            one.subjects.clear();
+            for (const auto& sub : session->subjects) {
+                if (sub.id != snapSubject) {
+                    continue;
+                }
+                io::SubjectRef r = sub;
+                r.trials.clear();
+                for (const auto& t : sub.trials) {
+                    if (t.movement == snapMovement && t.repetition == snapTrial) {
+                        r.trials.push_back(t);
+                    }
+                }
+                if (!r.trials.empty()) {
+                    one.subjects.push_back(r);
+                }
+            }
+            if (one.subjects.empty()) {
+                std::cerr << "kinframe-cli snapshot: no trial " << snapSubject << "/" << snapMovement << "/" << snapTrial
+                          << " in " << snapSession << '\n';
+                return 1;
+            }
+            pipeline::ProcessingOptions po;
+            po.keepFullRate = true;
+            po.filter = edits->settings.filter;
+            auto data = pipeline::prepareSession(one, *edits, po);
+            if (!data) {
+                std::cerr << "kinframe-cli snapshot: " << data.error().str() << '\n';
+                return 1;
+            }
+            const auto settings = pipeline::makeAnalysisSettings(data->model, *edits);
+            const auto view = scene::makeTrialView(*data, 0, settings.selected);
+            const auto& t = data->trials.front();
+            if (static_cast<size_t>(snapFrame) >= t.mbFull.samples) {
+                std::cerr << "kinframe-cli snapshot: --frame " << snapFrame << " is past the trial's " << t.mbFull.samples
+                          << " frames\n";
+                return 1;
+            }
+            scene::TrialSceneOptions so;
+            so.sideBySide = snapSideBySide;
+            content = scene::makeTrialScene(view, t.mbFull.timeAt(static_cast<size_t>(snapFrame)), so);
+        }
+        const auto status = kinframe::scene::renderToPng(content, preset, w, h, out);
         if (!status) {
             std::cerr << "kinframe-cli snapshot: " << status.error().str() << '\n';
             return 1;

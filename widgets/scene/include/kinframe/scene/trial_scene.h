@@ -1,0 +1,40 @@
+#pragma once
+// What the 3D view shows of a trial: the marker-based skeleton (grey) and the Kinect skeleton
+// (coloured), registered into the lab frame, each segment with its frame triad. Built from
+// core data only (no VTK, no Qt), shared by the GUI and `kinframe-cli snapshot`.
+
+#include "kinframe/geometry/fit.h"
+#include "kinframe/pipeline/session_data.h"
+#include "kinframe/scene/scene.h"
+
+#include <vector>
+
+namespace kinframe::scene {
+
+/// Display data of one trial, computed once when the trial is selected.
+struct TrialView {
+    const pipeline::SessionData* data = nullptr;
+    size_t trial = 0;
+    RigidFit registration;               // Kinect camera space → lab (static trial fit)
+    std::vector<Mat3> kinectFrames;      // kinect samples × segments, selected settings
+    std::vector<Vec3> kinectLab;         // kinect samples × 25 joints in the lab frame
+    size_t kinectSamples = 0;
+};
+
+/// Precomputes a trial's display data; requires SessionData prepared with keepFullRate.
+TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
+                        const std::vector<SegmentSettings>& selected);
+
+struct TrialSceneOptions {
+    bool showTriads = true;
+    bool showMarkers = true;
+    bool sideBySide = false;  // Kinect skeleton shifted 1 m to the subject's left
+};
+
+/// The scene at a time of the MB clock; the Kinect sample is found through the events.
+SceneContent makeTrialScene(const TrialView& view, double mbTimeS, const TrialSceneOptions& options = {});
+
+/// The Kinect-clock time that corresponds to an MB-clock time (linear through the events).
+double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS);
+
+}  // namespace kinframe::scene

@@ -1,0 +1,179 @@
+#include "kinframe/scene/trial_scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kinframe::scene {
+
+namespace {
+
+const Color kKinectColor{0.95, 0.55, 0.15};
+
+// Kinect joint (thesis label) ↔ MB joint centre pairs used to register the two skeletons.
+const std::pair<const char*, const char*> kRegistrationPairs[] = {
+    {"RH", "RHJC"}, {"LH", "LHJC"}, {"RK", "RKNE"}, {"LK", "LKNE"}, {"RA", "RANK"}, {"LA", "LANK"},
+    {"RS", "RSHO"}, {"LS", "LSHO"}, {"RE", "RELB"}, {"LE", "LELB"}, {"RW", "RWR"},  {"LW", "LWR"}};
+
+// Sticks of the marker-based skeleton between derived points.
+const std::pair<const char*, const char*> kMbSticks[] = {
+    {"HEAD", "MIDCLAVC7"}, {"MIDCLAVC7", "MIDSTRNT8"}, {"MIDSTRNT8", "PELVIS"}, {"PELVIS", "RHJC"},
+    {"PELVIS", "LHJC"},    {"RHJC", "RKNE"},           {"RKNE", "RANK"},        {"LHJC", "LKNE"},
+    {"LKNE", "LANK"},      {"MIDCLAVC7", "RSHO"},      {"RSHO", "RELB"},        {"RELB", "RWR"},
+    {"MIDCLAVC7", "LSHO"}, {"LSHO", "LELB"},           {"LELB", "LWR"}};
+
+// The Kinect SDK's bones (thesis labels).
+const std::pair<const char*, const char*> kKinectBones[] = {
+    {"H", "N"},   {"N", "SS"},   {"SS", "SM"},  {"SM", "SB"},   {"SS", "RS"},  {"RS", "RE"},  {"RE", "RW"},
+    {"RW", "RHN"}, {"RHN", "RHT"}, {"RW", "RT"}, {"SS", "LS"},  {"LS", "LE"},  {"LE", "LW"},  {"LW", "LHN"},
+    {"LHN", "LHT"}, {"LW", "LT"}, {"SB", "RH"}, {"RH", "RK"},  {"RK", "RA"},  {"RA", "RF"},  {"SB", "LH"},
+    {"LH", "LK"}, {"LK", "LA"},  {"LA", "LF"}};
+
+size_t sampleAt(double t0, size_t samples, double t) {
+    const double k = std::round((t - t0) * 100.0);
+    return static_cast<size_t>(std::clamp(k, 0.0, static_cast<double>(samples == 0 ? 0 : samples - 1)));
+}
+
+}  // namespace
+
+double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS) {
+    const EventPair& m = t.mbEvents;
+    const EventPair& k = t.kinectEvents[static_cast<size_t>(t.chosenKinect)];
+    const double scale = (k.endS - k.startS) / (m.endS - m.startS);
+    return k.startS + (mbTimeS - m.startS) * scale;
+}
+
+TrialView makeTrialView(const pipeline::SessionData& data, size_t trial, const std::vector<SegmentSettings>& selected) {
+    TrialView v;
+    v.data = &data;
+    v.trial = trial;
+    const pipeline::PreparedTrial& t = data.trials[trial];
+    const pipeline::PreparedSubject& subj = data.subjects[static_cast<size_t>(t.subjectIndex)];
+    const BodyModel& model = data.model;
+    const size_t k = static_cast<size_t>(t.chosenKinect);
+    // Registration: least-squares rigid fit of the Kinect joints to the MB joint centres over
+    // the first static sample.
+    if (k < subj.staticKinectFirst.size() && !subj.staticMbFirst.empty()) {
+        std::vector<Vec3> src, dst;
+        for (const auto& [kj, mj] : kRegistrationPairs) {
+            const auto ki = model.findKinectIndex(kj);
+            const auto mi = model.findMbIndex(mj);
+            if (ki && mi) {
+                src.push_back(subj.staticKinectFirst[k][static_cast<size_t>(*ki)]);
+                dst.push_back(subj.staticMbFirst[static_cast<size_t>(*mi)]);
+            }
+        }
+        v.registration = calcRigidFit(src, dst);
+    }
+    if (k >= t.kinectFull.size()) {
+        return v;
+    }
+    const pipeline::UniformStream& ks = t.kinectFull[k];
+    v.kinectSamples = ks.samples;
+    v.kinectLab.resize(ks.data.size());
+    for (size_t i = 0; i < ks.data.size(); ++i) {
+        v.kinectLab[i] = v.registration.valid ? Vec3(v.registration.R * ks.data[i] + v.registration.t) : ks.data[i];
+    }
+    const size_t S = model.segments.size();
+    v.kinectFrames.assign(ks.samples * S, makeNanMatrix());
+    for (size_t s = 0; s < S; ++s) {
+        StaticReference ref;
+        if (k < subj.staticRef.size()) {
+            ref = subj.staticRef[k][s];
+        }
+        const FrameSeries fs = calcKinectSegmentSeries(model.segments[s], ks.data, ks.samples, selected[s], ref);
+        for (size_t i = 0; i < ks.samples; ++i) {
+            v.kinectFrames[i * S + s] = v.registration.valid ? Mat3(v.registration.R * fs.R[i]) : fs.R[i];
+        }
+    }
+    return v;
+}
+
+SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialSceneOptions& o) {
+    SceneContent c;
+    c.showTriads = o.showTriads;
+    if (v.data == nullptr) {
+        return c;
+    }
+    const pipeline::SessionData& d = *v.data;
+    const pipeline::PreparedTrial& t = d.trials[v.trial];
+    const pipeline::PreparedSubject& subj = d.subjects[static_cast<size_t>(t.subjectIndex)];
+    const BodyModel& model = d.model;
+    const size_t L = model.mbLabels.size();
+    const size_t S = model.segments.size();
+    const Vec3 shift = o.sideBySide ? Vec3(0.0, 1.0, 0.0) : Vec3::Zero();
+
+    // Marker-based skeleton at the nearest 100 Hz sample.
+    if (t.mbFull.samples > 0) {
+        const size_t k = sampleAt(t.mbFull.t0, t.mbFull.samples, mbTimeS);
+        std::vector<Vec3> pts(t.mbFull.data.begin() + static_cast<long>(k * L),
+                              t.mbFull.data.begin() + static_cast<long>((k + 1) * L));
+        std::vector<ClusterPose> poses(S);
+        for (size_t s = 0; s < S; ++s) {
+            if (subj.calibrated[s]) {
+                poses[s] = calcClusterPose(model, model.segments[s], subj.calibration[s], pts, d.options.clusterFit);
+            }
+        }
+        Skeleton markers;
+        markers.color = kReferenceGrey;
+        markers.pointRadius = 0.007;
+        if (o.showMarkers) {
+            markers.points.assign(pts.begin(), pts.begin() + model.measuredCount);
+            c.skeletons.push_back(markers);
+        }
+        Skeleton joints;
+        joints.color = kReferenceGrey;
+        joints.pointRadius = 0.014;
+        joints.stickRadius = 0.007;
+        for (const auto& [a, b] : kMbSticks) {
+            const auto ia = model.findMbIndex(a);
+            const auto ib = model.findMbIndex(b);
+            if (!ia || !ib) {
+                continue;
+            }
+            joints.points.push_back(pts[static_cast<size_t>(*ia)]);
+            joints.points.push_back(pts[static_cast<size_t>(*ib)]);
+            const int n = static_cast<int>(joints.points.size());
+            joints.sticks.push_back({n - 2, n - 1});
+        }
+        c.skeletons.push_back(joints);
+        for (size_t s = 0; s < S; ++s) {
+            unsigned flags = 0;
+            const SegmentDef& seg = model.segments[s];
+            Frame f = calcThreePointFrame(seg.mb, pts, flags);
+            if (subj.calibrated[s] && poses[s].valid) {
+                f.R = poses[s].R;
+            }
+            if (f.isValid()) {
+                c.triads.push_back({f, 0.10});
+            }
+        }
+    }
+    // Kinect skeleton at the corresponding Kinect time.
+    if (v.kinectSamples > 0) {
+        const pipeline::UniformStream& ks = t.kinectFull[static_cast<size_t>(t.chosenKinect)];
+        const size_t k = sampleAt(ks.t0, ks.samples, mapToKinectTime(t, mbTimeS));
+        Skeleton sk;
+        sk.color = kKinectColor;
+        sk.pointRadius = 0.016;
+        sk.stickRadius = 0.008;
+        for (size_t j = 0; j < 25; ++j) {
+            sk.points.push_back(v.kinectLab[k * 25 + j] + shift);
+        }
+        for (const auto& [a, b] : kKinectBones) {
+            sk.sticks.push_back({*model.findKinectIndex(a), *model.findKinectIndex(b)});
+        }
+        c.skeletons.push_back(sk);
+        for (size_t s = 0; s < S; ++s) {
+            const SegmentDef& seg = model.segments[s];
+            const Vec3 origin = 0.5 * (sk.points[static_cast<size_t>(seg.kinect.ends[0])] +
+                                       sk.points[static_cast<size_t>(seg.kinect.ends[1])]);
+            const Frame f{v.kinectFrames[k * S + s], origin};
+            if (f.isValid()) {
+                c.triads.push_back({f, 0.10});
+            }
+        }
+    }
+    return c;
+}
+
+}  // namespace kinframe::scene
