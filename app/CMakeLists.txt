@@ -6,6 +6,12 @@ if(KINFRAME_BUILD_GUI)
   target_compile_definitions(kinframe-cli PRIVATE KINFRAME_WITH_SCENE)
 
   set(CMAKE_AUTOMOC ON)
-  add_executable(kinframe main_gui.cpp MainWindow.cpp MainWindow.h)
-  target_link_libraries(kinframe PRIVATE kinframe_widgets Qt6::Widgets kinframe_warnings)
+  # The application's controllers and window, shared by the executable and the GUI tests.
+  add_library(kinframe_app STATIC
+    MainWindow.cpp MainWindow.h SessionController.cpp SessionController.h
+    Panels.cpp Panels.h Views.cpp Views.h)
+  target_include_directories(kinframe_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(kinframe_app PUBLIC kinframe_widgets Qt6::Widgets Qt6::Charts Qt6::Svg PRIVATE kinframe_warnings)
+  add_executable(kinframe main_gui.cpp)
+  target_link_libraries(kinframe PRIVATE kinframe_app kinframe_warnings)
 endif()

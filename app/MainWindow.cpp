@@ -1,22 +1,31 @@
 #include "MainWindow.h"
 
+#include "Panels.h"
 #include "kinframe/geometry/methods.h"
 #include "kinframe/version.h"
+#include "kinframe/widgets/CurvePlot.h"
 #include "kinframe/widgets/VtkView.h"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
 #include <QStyle>
+#include <QSvgGenerator>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QToolButton>
@@ -26,27 +35,63 @@
 namespace kinframe::app {
 
 namespace {
-const char* const kSegments[] = {"head",    "chest",   "abdomen",   "R_arm",   "R_forearm", "R_thigh",
-                                 "R_leg",   "L_arm",   "L_forearm", "L_thigh", "L_leg"};
-
-QLabel* makePlaceholder(const QString& text) {
-    auto* l = new QLabel(text);
-    l->setAlignment(Qt::AlignCenter);
-    l->setWordWrap(true);
-    l->setEnabled(false);
-    return l;
-}
+QString qs(const std::string& s) { return QString::fromStdString(s); }
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_controller(new SessionController(this)) {
     setWindowTitle(QStringLiteral("KinFrame"));
     setObjectName(QStringLiteral("KinFrameMainWindow"));
     setCentralWidget(buildCentre());
     buildDocks();
     buildMenus();
+    m_progress = new QProgressBar;
+    m_progress->setMaximumWidth(240);
+    m_progress->setVisible(false);
+    m_cancel = new QPushButton(tr("Cancel"));
+    m_cancel->setVisible(false);
+    statusBar()->addPermanentWidget(m_progress);
+    statusBar()->addPermanentWidget(m_cancel);
     statusBar()->showMessage(tr("No session open. File ▸ Open session… to start."));
+    connect(m_cancel, &QPushButton::clicked, m_controller, &SessionController::cancel);
+    connect(m_controller, &SessionController::progress, this, [this](int done, int total, const QString& what) {
+        m_progress->setRange(0, total);
+        m_progress->setValue(done);
+        statusBar()->showMessage(tr("Loading %1").arg(what));
+    });
+    connect(m_controller, &SessionController::busyChanged, this, [this](bool busy) {
+        m_progress->setVisible(busy);
+        m_cancel->setVisible(busy);
+        if (busy) {
+            m_progress->setRange(0, 0);
+        }
+    });
+    connect(m_controller, &SessionController::failed, this, [this](const QString& msg) {
+        statusBar()->showMessage(tr("Could not open the session: %1").arg(msg));
+    });
+    connect(m_controller, &SessionController::saveFailed, this,
+            [this](const QString& msg) { statusBar()->showMessage(tr("Not saved: %1").arg(msg)); });
+    connect(m_controller, &SessionController::loaded, this, &MainWindow::onLoaded);
+    connect(m_controller, &SessionController::analysisUpdated, this, &MainWindow::onAnalysisUpdated);
+    m_timer.setInterval(20);
+    connect(&m_timer, &QTimer::timeout, this, [this] {
+        const auto* d = m_controller->getData();
+        if (d == nullptr || m_trial < 0) {
+            return;
+        }
+        const auto& full = d->trials[static_cast<size_t>(m_trial)].mbFull;
+        double t = m_time + 0.02 * m_speed->currentData().toDouble();  // the recording's real rate × speed
+        if (t > full.endTime()) {
+            t = full.t0;
+        }
+        setTime(t);
+    });
     resize(1400, 900);
+    QSettings settings;
+    restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+    restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
 }
+
+MainWindow::~MainWindow() = default;
 
 QWidget* MainWindow::buildCentre() {
     auto* centre = new QWidget;
@@ -57,25 +102,36 @@ QWidget* MainWindow::buildCentre() {
     m_view->setContent(scene::SceneContent{});
     m_view->setMinimumSize(320, 240);
     layout->addWidget(m_view, 1);
-
-    // Timeline bar: play/pause, frame slider, time and % of movement.
     auto* bar = new QWidget;
     bar->setObjectName(QStringLiteral("timeline"));
     auto* row = new QHBoxLayout(bar);
     row->setContentsMargins(6, 4, 6, 4);
     m_play = new QToolButton;
     m_play->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
-    m_play->setToolTip(tr("Play / pause (Space)"));
+    m_play->setToolTip(tr("Play / pause (Space); step with the arrow keys"));
     m_play->setEnabled(false);
     m_slider = new QSlider(Qt::Horizontal);
     m_slider->setRange(0, 0);
     m_slider->setEnabled(false);
+    m_speed = new QComboBox;
+    for (double s : {0.25, 0.5, 1.0, 2.0}) {
+        m_speed->addItem(QStringLiteral("%1×").arg(s), s);
+    }
+    m_speed->setCurrentIndex(2);
     m_timeLabel = new QLabel(QStringLiteral("0.00 s · 0 %"));
-    m_timeLabel->setMinimumWidth(110);
+    m_timeLabel->setMinimumWidth(150);
     row->addWidget(m_play);
     row->addWidget(m_slider, 1);
+    row->addWidget(m_speed);
     row->addWidget(m_timeLabel);
     layout->addWidget(bar);
+    connect(m_play, &QToolButton::clicked, this, &MainWindow::togglePlay);
+    connect(m_slider, &QSlider::valueChanged, this, [this](int v) {
+        const auto* d = m_controller->getData();
+        if (d != nullptr && m_trial >= 0) {
+            setTime(d->trials[static_cast<size_t>(m_trial)].mbFull.timeAt(static_cast<size_t>(v)));
+        }
+    });
     return centre;
 }
 
@@ -83,53 +139,50 @@ void MainWindow::buildDocks() {
     setDockNestingEnabled(true);
     auto* treeDock = new QDockWidget(tr("Session"), this);
     treeDock->setObjectName(QStringLiteral("sessionDock"));
-    m_sessionTree = new QTreeWidget;
-    m_sessionTree->setHeaderLabels({tr("Subject / movement / trial"), tr("Events"), tr("Kinect")});
-    m_sessionTree->header()->setStretchLastSection(false);
-    m_sessionTree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
-    treeDock->setWidget(m_sessionTree);
+    m_tree = new QTreeWidget;
+    m_tree->setHeaderLabels({tr("Subject / movement / trial"), tr("Events"), tr("Kinect"), tr("Quality")});
+    m_tree->header()->setStretchLastSection(false);
+    m_tree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+    treeDock->setWidget(m_tree);
     addDockWidget(Qt::LeftDockWidgetArea, treeDock);
+    connect(m_tree, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
+        if (item != nullptr && item->data(0, Qt::UserRole).isValid()) {
+            selectTrial(item->data(0, Qt::UserRole).toInt());
+        }
+    });
 
     auto* methodsDock = new QDockWidget(tr("Methods"), this);
     methodsDock->setObjectName(QStringLiteral("methodsDock"));
-    m_methods = new QTableWidget(static_cast<int>(std::size(kSegments)), 3);
+    auto* methodsBox = new QWidget;
+    auto* mlayout = new QVBoxLayout(methodsBox);
+    m_methods = new QTableWidget(0, 3);
     m_methods->setHorizontalHeaderLabels({tr("Method"), tr("Align"), tr("Branch")});
     m_methods->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-    QStringList methods;
-    for (Method m : kAllMethods) {
-        methods << QString::fromLatin1(toString(m).data(), static_cast<int>(toString(m).size()));
-    }
-    for (int r = 0; r < m_methods->rowCount(); ++r) {
-        m_methods->setVerticalHeaderItem(r, new QTableWidgetItem(QString::fromLatin1(kSegments[r])));
-        auto* method = new QComboBox;
-        method->addItems(methods);
-        auto* align = new QComboBox;
-        align->addItems({QStringLiteral("off"), QStringLiteral("quadrant"), QStringLiteral("static")});
-        auto* branch = new QComboBox;
-        branch->addItems({QStringLiteral("exact"), QStringLiteral("thesis"), QStringLiteral("none")});
-        m_methods->setCellWidget(r, 0, method);
-        m_methods->setCellWidget(r, 1, align);
-        m_methods->setCellWidget(r, 2, branch);
-    }
     m_methods->setEnabled(false);
-    methodsDock->setWidget(m_methods);
+    auto* recommendButton = new QPushButton(tr("Recommend"));
+    recommendButton->setToolTip(tr("Give each segment the ranking's best method"));
+    mlayout->addWidget(m_methods, 1);
+    mlayout->addWidget(recommendButton);
+    methodsDock->setWidget(methodsBox);
     addDockWidget(Qt::RightDockWidgetArea, methodsDock);
+    connect(recommendButton, &QPushButton::clicked, this, &MainWindow::recommend);
 
     auto* tabsDock = new QDockWidget(tr("Analysis"), this);
     tabsDock->setObjectName(QStringLiteral("analysisDock"));
     m_tabs = new QTabWidget;
-    m_tabs->addTab(makePlaceholder(tr("Synchronisation: open a session and select a trial.")),
-                   tr("Sync"));
-    m_tabs->addTab(makePlaceholder(tr("Angles: mean ± SD curves appear here.")), tr("Angles"));
-    m_tabs->addTab(makePlaceholder(tr("Statistics: Pearson r and RMSE per method and axis.")),
-                   tr("Statistics"));
-    m_tabs->addTab(makePlaceholder(tr("Quality: gaps, untracked joints, ill-conditioned frames.")),
-                   tr("Quality"));
-    m_tabs->setMinimumHeight(180);
+    m_sync = new SyncTab(m_controller);
+    m_angles = new AnglesTab(m_controller);
+    m_stats = new StatsTab(m_controller);
+    m_quality = new QualityTab(m_controller);
+    m_tabs->addTab(m_sync, tr("Sync"));
+    m_tabs->addTab(m_angles, tr("Angles"));
+    m_tabs->addTab(m_stats, tr("Statistics"));
+    m_tabs->addTab(m_quality, tr("Quality"));
+    m_tabs->setMinimumHeight(200);
     tabsDock->setWidget(m_tabs);
     addDockWidget(Qt::BottomDockWidgetArea, tabsDock);
-    resizeDocks({treeDock, methodsDock}, {260, 320}, Qt::Horizontal);
-    resizeDocks({tabsDock}, {260}, Qt::Vertical);
+    resizeDocks({treeDock, methodsDock}, {280, 330}, Qt::Horizontal);
+    resizeDocks({tabsDock}, {300}, Qt::Vertical);
 }
 
 void MainWindow::buildMenus() {
@@ -142,27 +195,81 @@ void MainWindow::buildMenus() {
             openSession(dir);
         }
     });
+    m_recentMenu = file->addMenu(tr("Open &recent"));
+    auto fillRecent = [this] {
+        m_recentMenu->clear();
+        for (const QString& p : QSettings().value(QStringLiteral("recent")).toStringList()) {
+            connect(m_recentMenu->addAction(p), &QAction::triggered, this, [this, p] { openSession(p); });
+        }
+    };
+    connect(m_recentMenu, &QMenu::aboutToShow, this, fillRecent);
+    file->addSeparator();
+    connect(file->addAction(tr("Export statistics table (CSV)…")), &QAction::triggered, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export table"), QStringLiteral("stats.csv"), tr("CSV (*.csv)"));
+        QFile f(path);
+        if (!path.isEmpty() && f.open(QIODevice::WriteOnly)) {
+            f.write(m_stats->toCsv().toUtf8());
+        }
+    });
+    connect(file->addAction(tr("Export angle plots (PNG/SVG)…")), &QAction::triggered, this, &MainWindow::exportPlots);
+    connect(file->addAction(tr("Export 3D view (PNG)…")), &QAction::triggered, this, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export 3D view"), QStringLiteral("view.png"), tr("PNG (*.png)"));
+        if (!path.isEmpty()) {
+            m_view->grabFramebuffer().save(path);
+        }
+    });
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"));
     quit->setShortcut(QKeySequence::Quit);
     connect(quit, &QAction::triggered, this, &QWidget::close);
 
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = m_controller->getUndoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo = m_controller->getUndoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcut(QKeySequence::Redo);
+    edit->addAction(undo);
+    edit->addAction(redo);
+    connect(edit->addAction(tr("Exclude / include the subject of this trial")), &QAction::triggered, this, [this] {
+        const auto* d = m_controller->getData();
+        if (d == nullptr || m_trial < 0) {
+            return;
+        }
+        io::Edits e = m_controller->getEdits();
+        const std::string id = d->trials[static_cast<size_t>(m_trial)].subject;
+        auto& ex = e.excludedSubjects;
+        const auto it = std::find(ex.begin(), ex.end(), id);
+        it == ex.end() ? ex.push_back(id) : static_cast<void>(ex.erase(it));
+        m_controller->applyEdits(e, tr("Exclude/include %1").arg(qs(id)));
+    });
+
     QMenu* view = menuBar()->addMenu(tr("&View"));
-    const std::pair<QString, scene::CameraPreset> presets[] = {
-        {tr("Front (1)"), scene::CameraPreset::Front},
-        {tr("Side (2)"), scene::CameraPreset::Side},
-        {tr("Top (3)"), scene::CameraPreset::Top},
-        {tr("Oblique (0)"), scene::CameraPreset::Oblique}};
+    const std::pair<QString, scene::CameraPreset> presets[] = {{tr("Front (1)"), scene::CameraPreset::Front},
+                                                               {tr("Side (2)"), scene::CameraPreset::Side},
+                                                               {tr("Top (3)"), scene::CameraPreset::Top},
+                                                               {tr("Oblique (0)"), scene::CameraPreset::Oblique}};
     for (const auto& [name, preset] : presets) {
         const scene::CameraPreset p = preset;
-        connect(view->addAction(name), &QAction::triggered, this,
-                [this, p] { m_view->setCameraPreset(p); });
+        connect(view->addAction(name), &QAction::triggered, this, [this, p] { m_view->setCameraPreset(p); });
     }
+    view->addSeparator();
+    auto toggle = [this, view](const QString& name, bool& flag) {
+        QAction* a = view->addAction(name);
+        a->setCheckable(true);
+        a->setChecked(flag);
+        connect(a, &QAction::toggled, this, [this, &flag](bool on) {
+            flag = on;
+            updateScene();
+        });
+    };
+    toggle(tr("Frame triads"), m_sceneOptions.showTriads);
+    toggle(tr("Markers"), m_sceneOptions.showMarkers);
+    toggle(tr("Side by side"), m_sceneOptions.sideBySide);
+
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     connect(help->addAction(tr("&About KinFrame")), &QAction::triggered, this, [this] {
         QMessageBox::about(this, tr("About KinFrame"),
-                           tr("KinFrame %1\nKinect segment frames against a marker-based "
-                              "reference.")
+                           tr("KinFrame %1\nKinect segment frames against a marker-based reference.")
                                .arg(QString::fromLatin1(kVersion)));
     });
 }
@@ -173,9 +280,242 @@ void MainWindow::openSession(const QString& path) {
         statusBar()->showMessage(tr("Session not found: %1").arg(path));
         return;
     }
-    m_sessionPath = info.isDir() ? info.absoluteFilePath() : info.absolutePath();
-    setWindowTitle(tr("KinFrame — %1").arg(QFileInfo(m_sessionPath).fileName()));
-    statusBar()->showMessage(tr("Session folder: %1").arg(m_sessionPath));
+    const QString folder = info.isDir() ? info.absoluteFilePath() : info.absolutePath();
+    setWindowTitle(tr("KinFrame — %1").arg(QFileInfo(folder).fileName()));
+    statusBar()->showMessage(tr("Loading %1 …").arg(folder));
+    m_controller->open(folder);
+}
+
+void MainWindow::addRecent(const QString& path) {
+    QSettings s;
+    QStringList recent = s.value(QStringLiteral("recent")).toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    s.setValue(QStringLiteral("recent"), recent.mid(0, 8));
+}
+
+void MainWindow::onLoaded() {
+    const auto* d = m_controller->getData();
+    addRecent(m_controller->getFolder());
+    QString msg = tr("%1: %2 subjects, %3 trials").arg(qs(d->session.name)).arg(d->subjects.size()).arg(d->trials.size());
+    if (!d->failures.empty()) {
+        msg += tr(" — %1 trial(s) could not be processed, first: %2").arg(d->failures.size()).arg(qs(d->failures.front().error.str()));
+    }
+    statusBar()->showMessage(msg);
+    fillMethods();
+    m_trial = -1;
+    selectTrial(d->trials.empty() ? -1 : 0);
+}
+
+void MainWindow::onAnalysisUpdated() {
+    fillTree();
+    fillMethods();
+    if (m_trial >= 0) {
+        const int t = m_trial;
+        m_trial = -1;
+        selectTrial(t);
+    }
+    m_quality->refresh();
+}
+
+void MainWindow::fillTree() {
+    const auto* d = m_controller->getData();
+    const QSignalBlocker block(m_tree);
+    m_tree->clear();
+    if (d == nullptr) {
+        return;
+    }
+    std::map<std::string, QTreeWidgetItem*> subjects, movements;
+    for (size_t i = 0; i < d->trials.size(); ++i) {
+        const auto& t = d->trials[i];
+        QTreeWidgetItem*& s = subjects[t.subject];
+        if (s == nullptr) {
+            s = new QTreeWidgetItem(m_tree, {qs(t.subject)});
+            s->setExpanded(true);
+        }
+        QTreeWidgetItem*& m = movements[t.subject + "/" + t.movement];
+        if (m == nullptr) {
+            m = new QTreeWidgetItem(s, {qs(d->movements[static_cast<size_t>(t.movementIndex)].name)});
+        }
+        const bool warn = !t.quality.longGaps.empty() || !t.quality.warnings.empty();
+        auto* item = new QTreeWidgetItem(m, {tr("repetition %1").arg(t.repetition), t.eventsAuto ? tr("auto") : tr("marked"),
+                                             tr("K%1%2").arg(t.chosenKinect + 1).arg(t.choiceOverridden ? QStringLiteral("*") : QString()),
+                                             t.excluded ? tr("excluded") : (warn ? tr("⚠ check") : tr("ok"))});
+        item->setData(0, Qt::UserRole, static_cast<int>(i));
+        if (static_cast<int>(i) == m_trial) {
+            m_tree->setCurrentItem(item);
+        }
+    }
+    for (const auto& f : d->failures) {
+        auto* item = new QTreeWidgetItem(m_tree, {qs(f.key), tr("failed")});
+        item->setToolTip(0, qs(f.error.str()));
+    }
+}
+
+void MainWindow::fillMethods() {
+    const auto* d = m_controller->getData();
+    if (d == nullptr) {
+        return;
+    }
+    m_fillingMethods = true;
+    const auto& model = d->model;
+    m_methods->setRowCount(static_cast<int>(model.segments.size()));
+    for (size_t s = 0; s < model.segments.size(); ++s) {
+        const int r = static_cast<int>(s);
+        const SegmentSettings st = m_controller->getEdits().getSegmentSettings(model.segments[s].name);
+        m_methods->setVerticalHeaderItem(r, new QTableWidgetItem(qs(model.segments[s].name)));
+        auto* method = new QComboBox;
+        for (Method m : kAllMethods) {
+            method->addItem(QString::fromLatin1(toString(m).data(), static_cast<int>(toString(m).size())));
+        }
+        method->setCurrentIndex(static_cast<int>(st.method));
+        auto* align = new QComboBox;
+        align->addItems({QStringLiteral("off"), QStringLiteral("quadrant"), QStringLiteral("static")});
+        align->setCurrentIndex(static_cast<int>(st.align));
+        auto* branch = new QComboBox;
+        branch->addItems({QStringLiteral("none"), QStringLiteral("thesis"), QStringLiteral("exact")});
+        branch->setCurrentIndex(static_cast<int>(st.branch));
+        for (QComboBox* box : {method, align, branch}) {
+            connect(box, qOverload<int>(&QComboBox::activated), this, [this, r] { onMethodEdited(r); });
+        }
+        m_methods->setCellWidget(r, 0, method);
+        m_methods->setCellWidget(r, 1, align);
+        m_methods->setCellWidget(r, 2, branch);
+    }
+    m_methods->setEnabled(true);
+    m_fillingMethods = false;
+}
+
+void MainWindow::onMethodEdited(int row) {
+    if (m_fillingMethods) {
+        return;
+    }
+    const auto* d = m_controller->getData();
+    io::Edits e = m_controller->getEdits();
+    SegmentSettings st;
+    st.method = static_cast<Method>(qobject_cast<QComboBox*>(m_methods->cellWidget(row, 0))->currentIndex());
+    st.align = static_cast<AlignMode>(qobject_cast<QComboBox*>(m_methods->cellWidget(row, 1))->currentIndex());
+    st.branch = static_cast<BranchMode>(qobject_cast<QComboBox*>(m_methods->cellWidget(row, 2))->currentIndex());
+    const std::string seg = d->model.segments[static_cast<size_t>(row)].name;
+    e.methods[seg] = st;
+    m_controller->applyEdits(e, tr("%1: %2").arg(qs(seg)).arg(QString::fromLatin1(toString(st.method).data())));
+}
+
+void MainWindow::recommend() {
+    const auto* d = m_controller->getData();
+    if (d == nullptr) {
+        return;
+    }
+    io::Edits e = m_controller->getEdits();
+    for (const auto& [seg, method] : m_controller->getSnapshot().tables.recommendation) {
+        SegmentSettings st = e.getSegmentSettings(seg);
+        st.method = findMethod(method).value_or(st.method);
+        e.methods[seg] = st;
+    }
+    m_controller->applyEdits(e, tr("Recommend methods"));
+}
+
+void MainWindow::selectTrial(int index) {
+    const auto* d = m_controller->getData();
+    if (d == nullptr || index < 0 || index >= static_cast<int>(d->trials.size())) {
+        return;
+    }
+    const bool same = index == m_trial;
+    m_trial = index;
+    const auto& t = d->trials[static_cast<size_t>(index)];
+    m_view3d = scene::makeTrialView(*d, static_cast<size_t>(index), m_controller->getSnapshot().selected);
+    {
+        const QSignalBlocker block(m_slider);
+        m_slider->setRange(0, static_cast<int>(t.mbFull.samples) - 1);
+        m_slider->setEnabled(true);
+    }
+    m_play->setEnabled(true);
+    setTime(same ? m_time : t.mbEvents.startS);
+    m_sync->showTrial(index);
+    m_angles->showTrial(index);
+    m_stats->showTrial(index);
+}
+
+void MainWindow::showTab(const QString& title) {
+    for (int i = 0; i < m_tabs->count(); ++i) {
+        if (m_tabs->tabText(i) == title) {
+            m_tabs->setCurrentIndex(i);
+        }
+    }
+}
+
+void MainWindow::setTime(double t) {
+    const auto* d = m_controller->getData();
+    if (d == nullptr || m_trial < 0) {
+        return;
+    }
+    const auto& tr_ = d->trials[static_cast<size_t>(m_trial)];
+    m_time = t;
+    const int k = static_cast<int>(std::lround((t - tr_.mbFull.t0) * 100.0));
+    {
+        const QSignalBlocker block(m_slider);
+        m_slider->setValue(k);
+    }
+    const double pct = 100.0 * (t - tr_.mbEvents.startS) / (tr_.mbEvents.endS - tr_.mbEvents.startS);
+    m_timeLabel->setText(tr("%1 s · %2 %").arg(t, 0, 'f', 2).arg(pct, 0, 'f', 0));
+    updateScene();
+}
+
+void MainWindow::updateScene() {
+    if (m_view3d.data != nullptr) {
+        m_view->setContent(scene::makeTrialScene(m_view3d, m_time, m_sceneOptions));
+    }
+}
+
+void MainWindow::togglePlay() {
+    if (m_timer.isActive()) {
+        m_timer.stop();
+        m_play->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
+    } else {
+        m_timer.start();
+        m_play->setIcon(style()->standardIcon(QStyle::SP_MediaPause));
+    }
+}
+
+void MainWindow::exportPlots() {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export angle plots"), QStringLiteral("angles.png"),
+                                                      tr("PNG (*.png);;SVG (*.svg)"));
+    if (path.isEmpty()) {
+        return;
+    }
+    const auto plots = m_angles->getPlots();
+    int i = 0;
+    for (auto* p : plots) {
+        const QString name = QFileInfo(path).path() + QLatin1Char('/') + QFileInfo(path).completeBaseName() +
+                             QStringLiteral("_%1.").arg(kAxisNames[i++]) + QFileInfo(path).suffix();
+        if (name.endsWith(QStringLiteral(".svg"))) {
+            QSvgGenerator svg;
+            svg.setFileName(name);
+            svg.setSize(p->size());
+            svg.setViewBox(p->rect());
+            QPainter painter(&svg);
+            p->render(&painter);
+        } else {
+            p->grab().save(name);
+        }
+    }
+}
+
+void MainWindow::keyPressEvent(QKeyEvent* e) {
+    if (e->key() == Qt::Key_Space) {
+        togglePlay();
+    } else if (e->key() == Qt::Key_Right || e->key() == Qt::Key_Left) {
+        m_slider->setValue(m_slider->value() + (e->key() == Qt::Key_Right ? 1 : -1));
+    } else {
+        QMainWindow::keyPressEvent(e);
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    QSettings settings;
+    settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+    settings.setValue(QStringLiteral("window/state"), saveState());
+    QMainWindow::closeEvent(e);
 }
 
 }  // namespace kinframe::app

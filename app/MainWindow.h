@@ -1,15 +1,24 @@
 #pragma once
-// The KinFrame main window: wires the panels of DESIGN.md ("The GUI") together.
+// The KinFrame main window: wires the session controller, the 3D view, the timeline, the
+// methods panel and the tabs (DESIGN.md, "The GUI").
+
+#include "SessionController.h"
+#include "kinframe/scene/trial_scene.h"
 
 #include <QMainWindow>
 #include <QString>
+#include <QTimer>
 
-class QSlider;
+class QComboBox;
 class QLabel;
-class QTabWidget;
-class QTreeWidget;
+class QProgressBar;
+class QPushButton;
+class QSlider;
 class QTableWidget;
+class QTabWidget;
 class QToolButton;
+class QTreeWidget;
+class QMenu;
 
 namespace kinframe::widgets {
 class VtkView;
@@ -17,27 +26,69 @@ class VtkView;
 
 namespace kinframe::app {
 
+class SyncTab;
+class AnglesTab;
+class StatsTab;
+class QualityTab;
+
 class MainWindow : public QMainWindow {
     Q_OBJECT
   public:
     explicit MainWindow(QWidget* parent = nullptr);
+    ~MainWindow() override;
 
-    /// Opens the session folder (or its session.json); reports problems in the status bar.
+    /// Opens a session folder (loading runs in the background).
     void openSession(const QString& path);
+    [[nodiscard]] SessionController* getController() { return m_controller; }
+    /// Selects a trial by index (the tree follows).
+    void selectTrial(int index);
+    [[nodiscard]] int getSelectedTrial() const { return m_trial; }
+    /// Selects a bottom tab by title (Sync, Angles, Statistics, Quality).
+    void showTab(const QString& title);
+
+  protected:
+    void closeEvent(class QCloseEvent* e) override;
+    void keyPressEvent(class QKeyEvent* e) override;
 
   private:
     void buildMenus();
     QWidget* buildCentre();
     void buildDocks();
+    void onLoaded();
+    void onAnalysisUpdated();
+    void fillTree();
+    void fillMethods();
+    void onMethodEdited(int row);
+    void recommend();
+    void updateScene();
+    void setTime(double mbTimeS);
+    void togglePlay();
+    void addRecent(const QString& path);
+    void exportPlots();
 
+    SessionController* m_controller = nullptr;
     widgets::VtkView* m_view = nullptr;
-    QTreeWidget* m_sessionTree = nullptr;
+    QTreeWidget* m_tree = nullptr;
     QTableWidget* m_methods = nullptr;
     QTabWidget* m_tabs = nullptr;
+    SyncTab* m_sync = nullptr;
+    AnglesTab* m_angles = nullptr;
+    StatsTab* m_stats = nullptr;
+    QualityTab* m_quality = nullptr;
     QSlider* m_slider = nullptr;
     QLabel* m_timeLabel = nullptr;
     QToolButton* m_play = nullptr;
-    QString m_sessionPath;
+    QComboBox* m_speed = nullptr;
+    QProgressBar* m_progress = nullptr;
+    QPushButton* m_cancel = nullptr;
+    QMenu* m_recentMenu = nullptr;
+    QTimer m_timer;
+    double m_playClock = 0.0;
+    int m_trial = -1;
+    double m_time = 0.0;
+    scene::TrialView m_view3d;
+    scene::TrialSceneOptions m_sceneOptions;
+    bool m_fillingMethods = false;
 };
 
 }  // namespace kinframe::app

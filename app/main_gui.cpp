@@ -39,8 +39,13 @@ int main(int argc, char** argv) {
     QCommandLineOption size(QStringLiteral("size"),
                             QStringLiteral("Window size WxH (default 1400x900)."),
                             QStringLiteral("WxH"));
+    QCommandLineOption tab(QStringLiteral("tab"), QStringLiteral("Bottom tab to show: Sync, Angles, Statistics, Quality."),
+                           QStringLiteral("NAME"));
+    QCommandLineOption trial(QStringLiteral("trial"), QStringLiteral("Trial to select (0-based index)."), QStringLiteral("N"));
     parser.addOption(smoke);
     parser.addOption(size);
+    parser.addOption(tab);
+    parser.addOption(trial);
     parser.addPositionalArgument(QStringLiteral("SESSION"),
                                  QStringLiteral("Session folder to open."), QStringLiteral("[SESSION]"));
     parser.process(app);
@@ -65,16 +70,35 @@ int main(int argc, char** argv) {
     }
     window.show();
 
+    if (parser.isSet(tab)) {
+        window.showTab(parser.value(tab));
+    }
     if (parser.isSet(smoke)) {
         const QString out = parser.value(smoke);
-        QTimer::singleShot(700, &window, [&window, out] {
-            const QPixmap shot = window.grab();
-            const bool saved = shot.save(out, "PNG");
-            if (!saved) {
-                std::fprintf(stderr, "kinframe: could not write %s\n", qPrintable(out));
-            }
-            QApplication::exit(saved ? 0 : 1);
-        });
+        const int trialIndex = parser.value(trial).toInt();
+        auto shoot = [&window, out] {
+            QTimer::singleShot(700, &window, [&window, out] {
+                const QPixmap shot = window.grab();
+                const bool saved = shot.save(out, "PNG");
+                if (!saved) {
+                    std::fprintf(stderr, "kinframe: could not write %s\n", qPrintable(out));
+                }
+                QApplication::exit(saved ? 0 : 1);
+            });
+        };
+        if (args.isEmpty()) {
+            shoot();
+        } else {
+            auto* c = window.getController();
+            QObject::connect(c, &kinframe::app::SessionController::loaded, &window, [&window, trialIndex, shoot] {
+                window.selectTrial(trialIndex);
+                shoot();
+            });
+            QObject::connect(c, &kinframe::app::SessionController::failed, &window, [](const QString& msg) {
+                std::fprintf(stderr, "kinframe: %s\n", qPrintable(msg));
+                QApplication::exit(1);
+            });
+        }
     }
     return QApplication::exec();
 }

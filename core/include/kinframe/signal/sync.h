@@ -39,6 +39,7 @@ std::vector<double> calcDisplacementMagnitude(std::span<const Vec3> p);
 struct EventPair {
     double startS = 0.0;
     double endS = 0.0;
+    bool operator==(const EventPair&) const = default;
 };
 
 /// Proposes events on a representative point sampled at times: the displacement from the mean

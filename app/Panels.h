@@ -1,0 +1,84 @@
+#pragma once
+// The bottom tabs of the main window: Sync, Angles, Statistics, Quality. Each shows the
+// controller's snapshot for the selected trial and turns user actions into edits.
+
+#include "SessionController.h"
+#include "Views.h"
+
+#include <QWidget>
+
+class QComboBox;
+class QLabel;
+class QListWidget;
+class QTableWidget;
+
+namespace kinframe::widgets {
+class CurvePlot;
+}
+
+namespace kinframe::app {
+
+class SyncTab : public QWidget {
+    Q_OBJECT
+  public:
+    SyncTab(SessionController* c, QWidget* parent = nullptr);
+    void showTrial(int trial);
+
+  private:
+    void onEventMoved(int stream, int index, double x);
+    void autoDetect();
+    void overrideKinect(int index);
+    SessionController* m_c;
+    int m_trial = -1;
+    std::vector<widgets::CurvePlot*> m_plots;
+    QLabel* m_choice = nullptr;
+    QComboBox* m_override = nullptr;
+};
+
+class AnglesTab : public QWidget {
+    Q_OBJECT
+  public:
+    AnglesTab(SessionController* c, QWidget* parent = nullptr);
+    void showTrial(int trial);
+    [[nodiscard]] std::vector<widgets::CurvePlot*> getPlots() const { return m_plots; }
+
+  private:
+    void refresh();
+    SessionController* m_c;
+    int m_trial = -1;
+    QComboBox* m_scope = nullptr;
+    QComboBox* m_joint = nullptr;
+    QListWidget* m_overlay = nullptr;
+    std::vector<widgets::CurvePlot*> m_plots;
+};
+
+class StatsTab : public QWidget {
+    Q_OBJECT
+  public:
+    StatsTab(SessionController* c, QWidget* parent = nullptr);
+    void showTrial(int trial);
+    [[nodiscard]] QTableWidget* getTable() const { return m_table; }
+    /// The table as CSV text.
+    [[nodiscard]] QString toCsv() const;
+
+  private:
+    void refresh();
+    SessionController* m_c;
+    int m_trial = -1;
+    QComboBox* m_joint = nullptr;
+    QLabel* m_title = nullptr;
+    QTableWidget* m_table = nullptr;
+};
+
+class QualityTab : public QWidget {
+    Q_OBJECT
+  public:
+    QualityTab(SessionController* c, QWidget* parent = nullptr);
+    void refresh();
+
+  private:
+    SessionController* m_c;
+    QTableWidget* m_table = nullptr;
+};
+
+}  // namespace kinframe::app

@@ -1,0 +1,156 @@
+#include "kinframe/widgets/CurvePlot.h"
+
+#include <QAreaSeries>
+#include <QChart>
+#include <QLegend>
+#include <QLineSeries>
+#include <QMouseEvent>
+#include <QPen>
+#include <QValueAxis>
+
+#include <algorithm>
+#include <cmath>
+
+namespace kinframe::widgets {
+
+CurvePlot::CurvePlot(QWidget* parent) : QChartView(parent) {
+    m_chart = new QChart;
+    m_chart->legend()->setAlignment(Qt::AlignBottom);
+    m_chart->setMargins(QMargins(4, 4, 4, 4));
+    m_chart->setAnimationOptions(QChart::NoAnimation);
+    m_x = new QValueAxis;
+    m_y = new QValueAxis;
+    m_chart->addAxis(m_x, Qt::AlignBottom);
+    m_chart->addAxis(m_y, Qt::AlignLeft);
+    setChart(m_chart);
+    setRenderHint(QPainter::Antialiasing);
+    setMinimumSize(220, 160);
+}
+
+void CurvePlot::setTitle(const QString& title) { m_chart->setTitle(title); }
+
+void CurvePlot::setAxisTitles(const QString& x, const QString& y) {
+    m_x->setTitleText(x);
+    m_y->setTitleText(y);
+}
+
+void CurvePlot::setCurves(const std::vector<PlotCurve>& curves) {
+    m_chart->removeAllSeries();
+    m_eventSeries.clear();
+    double lo = 1e300, hi = -1e300, xlo = 1e300, xhi = -1e300;
+    for (const PlotCurve& c : curves) {
+        auto* line = new QLineSeries;
+        line->setName(c.name);
+        QPen pen(c.color, 2.0);
+        if (c.dashed) {
+            pen.setStyle(Qt::DashLine);
+        }
+        line->setPen(pen);
+        QLineSeries* upper = nullptr;
+        QLineSeries* lower = nullptr;
+        if (!c.sd.empty()) {
+            upper = new QLineSeries;
+            lower = new QLineSeries;
+        }
+        for (size_t i = 0; i < c.mean.size() && i < c.x.size(); ++i) {
+            if (!std::isfinite(c.mean[i])) {
+                continue;
+            }
+            line->append(c.x[i], c.mean[i]);
+            const double sd = (upper != nullptr && std::isfinite(c.sd[i])) ? c.sd[i] : 0.0;
+            if (upper != nullptr) {
+                upper->append(c.x[i], c.mean[i] + sd);
+                lower->append(c.x[i], c.mean[i] - sd);
+            }
+            lo = std::min(lo, c.mean[i] - sd);
+            hi = std::max(hi, c.mean[i] + sd);
+            xlo = std::min(xlo, c.x[i]);
+            xhi = std::max(xhi, c.x[i]);
+        }
+        if (upper != nullptr) {
+            auto* band = new QAreaSeries(upper, lower);
+            QColor fill = c.color;
+            fill.setAlpha(60);
+            band->setBrush(fill);
+            band->setPen(Qt::NoPen);
+            band->setName(c.name + QStringLiteral(" ± SD"));
+            m_chart->addSeries(band);
+            band->attachAxis(m_x);
+            band->attachAxis(m_y);
+        }
+        m_chart->addSeries(line);
+        line->attachAxis(m_x);
+        line->attachAxis(m_y);
+    }
+    if (lo > hi) {
+        lo = 0;
+        hi = 1;
+        xlo = 0;
+        xhi = 100;
+    }
+    const double pad = std::max(1e-6, 0.05 * (hi - lo));
+    m_y->setRange(lo - pad, hi + pad);
+    m_x->setRange(xlo, xhi > xlo ? xhi : xlo + 1);
+    redrawEvents();
+}
+
+void CurvePlot::setEventLines(const std::vector<double>& xs, bool editable) {
+    m_events = xs;
+    m_editable = editable;
+    redrawEvents();
+}
+
+void CurvePlot::redrawEvents() {
+    for (auto* s : m_eventSeries) {
+        m_chart->removeSeries(s);
+        delete s;
+    }
+    m_eventSeries.clear();
+    for (size_t i = 0; i < m_events.size(); ++i) {
+        auto* s = new QLineSeries;
+        s->append(m_events[i], m_y->min());
+        s->append(m_events[i], m_y->max());
+        s->setPen(QPen(i == 0 ? QColor(20, 140, 60) : QColor(190, 40, 40), 2.0, Qt::DashLine));
+        s->setName(i == 0 ? tr("start") : tr("end"));
+        m_chart->addSeries(s);
+        s->attachAxis(m_x);
+        s->attachAxis(m_y);
+        m_eventSeries.push_back(s);
+    }
+}
+
+void CurvePlot::mousePressEvent(QMouseEvent* e) {
+    if (m_editable && e->button() == Qt::LeftButton) {
+        const double x = m_chart->mapToValue(e->position()).x();
+        const double tol = (m_x->max() - m_x->min()) * 0.03;
+        for (size_t i = 0; i < m_events.size(); ++i) {
+            if (std::abs(m_events[i] - x) < tol) {
+                m_dragging = static_cast<int>(i);
+                return;
+            }
+        }
+    }
+    QChartView::mousePressEvent(e);
+}
+
+void CurvePlot::mouseMoveEvent(QMouseEvent* e) {
+    if (m_dragging >= 0) {
+        m_events[static_cast<size_t>(m_dragging)] =
+            std::clamp(m_chart->mapToValue(e->position()).x(), m_x->min(), m_x->max());
+        redrawEvents();
+        return;
+    }
+    QChartView::mouseMoveEvent(e);
+}
+
+void CurvePlot::mouseReleaseEvent(QMouseEvent* e) {
+    if (m_dragging >= 0) {
+        const int i = m_dragging;
+        m_dragging = -1;
+        emit eventMoved(i, m_events[static_cast<size_t>(i)]);
+        return;
+    }
+    QChartView::mouseReleaseEvent(e);
+}
+
+}  // namespace kinframe::widgets
