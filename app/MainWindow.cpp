@@ -30,6 +30,7 @@
 #include <QTableWidget>
 #include <QToolButton>
 #include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
 #include <QVBoxLayout>
 
 namespace kinframe::app {
@@ -143,6 +144,9 @@ void MainWindow::buildDocks() {
     m_tree->setHeaderLabels({tr("Subject / movement / trial"), tr("Events"), tr("Kinect"), tr("Quality")});
     m_tree->header()->setStretchLastSection(false);
     m_tree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+    for (int c = 1; c < 4; ++c) {
+        m_tree->header()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+    }
     treeDock->setWidget(m_tree);
     addDockWidget(Qt::LeftDockWidgetArea, treeDock);
     connect(m_tree, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
@@ -422,6 +426,14 @@ void MainWindow::selectTrial(int index) {
     }
     const bool same = index == m_trial;
     m_trial = index;
+    {
+        const QSignalBlocker block(m_tree);
+        for (QTreeWidgetItemIterator it(m_tree); *it != nullptr; ++it) {
+            if ((*it)->data(0, Qt::UserRole).isValid() && (*it)->data(0, Qt::UserRole).toInt() == index) {
+                m_tree->setCurrentItem(*it);
+            }
+        }
+    }
     const auto& t = d->trials[static_cast<size_t>(index)];
     m_view3d = scene::makeTrialView(*d, static_cast<size_t>(index), m_controller->getSnapshot().selected);
     {

@@ -4,8 +4,13 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$here/scripts/build.sh" release
-session="${1:-$here/sample_sessions/demo}"
 exe="$here/build/release/app/kinframe"
+cli="$here/build/release/app/kinframe-cli"
+if [ -z "${1:-}" ] && [ ! -f "$here/sample_sessions/demo/session.json" ]; then
+  echo "run.sh: simulating the demo session into sample_sessions/demo (once)…" >&2
+  "$cli" simulate --preset demo --out "$here/sample_sessions/demo" --quiet
+fi
+session="${1:-$here/sample_sessions/demo}"
 if [ -z "${DISPLAY:-}" ] && [ -z "${WAYLAND_DISPLAY:-}" ]; then
   echo "run.sh: no display (DISPLAY is not set); KinFrame needs a desktop session." >&2
   echo "        For a headless picture use: xvfb-run -a $exe --smoke-test out.png" >&2

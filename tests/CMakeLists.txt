@@ -53,6 +53,19 @@ if(KINFRAME_BUILD_GUI)
   add_dependencies(test_window kinframe)
   gtest_discover_tests(test_window PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60)
 
+  set(CMAKE_AUTOMOC ON)
+  find_package(Qt6 REQUIRED COMPONENTS Test)
+  add_executable(test_gui snapshot/test_gui.cpp)
+  target_link_libraries(test_gui PRIVATE kinframe_app kinframe_snapshot Qt6::Test GTest::gtest kinframe_warnings)
+  target_compile_definitions(test_gui PRIVATE ${KINFRAME_SNAPSHOT_DEFS}
+    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+  gtest_discover_tests(test_gui PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60 TIMEOUT 600)
+
+  add_executable(test_autosave_kill snapshot/test_autosave_kill.cpp)
+  target_link_libraries(test_autosave_kill PRIVATE kinframe_core GTest::gtest_main kinframe_warnings)
+  target_compile_definitions(test_autosave_kill PRIVATE KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}")
+  gtest_discover_tests(test_autosave_kill PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60)
+
   add_executable(test_cli cli/test_cli.cpp)
   target_link_libraries(test_cli PRIVATE kinframe_core kinframe_snapshot GTest::gtest_main kinframe_warnings)
   target_compile_definitions(test_cli PRIVATE ${KINFRAME_SNAPSHOT_DEFS})

@@ -3,6 +3,7 @@
 #include <QAreaSeries>
 #include <QChart>
 #include <QLegend>
+#include <QLegendMarker>
 #include <QLineSeries>
 #include <QMouseEvent>
 #include <QPen>
@@ -77,6 +78,9 @@ void CurvePlot::setCurves(const std::vector<PlotCurve>& curves) {
             m_chart->addSeries(band);
             band->attachAxis(m_x);
             band->attachAxis(m_y);
+            for (QLegendMarker* marker : m_chart->legend()->markers(band)) {
+                marker->setVisible(false);  // the line's entry names the curve
+            }
         }
         m_chart->addSeries(line);
         line->attachAxis(m_x);
@@ -115,6 +119,9 @@ void CurvePlot::redrawEvents() {
         m_chart->addSeries(s);
         s->attachAxis(m_x);
         s->attachAxis(m_y);
+        for (QLegendMarker* marker : m_chart->legend()->markers(s)) {
+            marker->setVisible(false);
+        }
         m_eventSeries.push_back(s);
     }
 }

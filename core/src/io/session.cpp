@@ -83,7 +83,8 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
                     return mb.error();
                 }
                 sub.staticMb = *mb;
-                for (const auto& k : st.value("kinect", json::array())) {
+                const json staticKinect = st.value("kinect", json::array());
+                for (const auto& k : staticKinect) {
                     auto kp = resolve(k.get<std::string>(), where + " static kinect");
                     if (!kp) {
                         return kp.error();
@@ -235,7 +236,11 @@ Result<Edits> loadEdits(const std::string& path) {
             }
         }
         e.preservedJson = preserved.dump();
-        for (const auto& [key, ev] : j.value("events", json::object()).items()) {
+        // Named copies: ranging over items() of a temporary would dangle.
+        const json events = j.value("events", json::object());
+        const json methods = j.value("methods", json::object());
+        const json choices = j.value("kinect_choice", json::object());
+        for (const auto& [key, ev] : events.items()) {
             TrialEvents te;
             te.source = ev.value("source", "manual");
             if (te.source != "manual" && te.source != "auto") {
@@ -252,7 +257,7 @@ Result<Edits> loadEdits(const std::string& path) {
             }
             e.events[key] = te;
         }
-        for (const auto& [seg, m] : j.value("methods", json::object()).items()) {
+        for (const auto& [seg, m] : methods.items()) {
             SegmentSettings st;
             const std::string where = "methods." + seg;
             const auto method = findMethod(m.value("method", "TP"));
@@ -272,7 +277,7 @@ Result<Edits> loadEdits(const std::string& path) {
             st.branch = *branch;
             e.methods[seg] = st;
         }
-        for (const auto& [key, v] : j.value("kinect_choice", json::object()).items()) {
+        for (const auto& [key, v] : choices.items()) {
             const std::string c = v.get<std::string>();
             if (c != "kinect1" && c != "kinect2") {
                 return manifestError(path, "kinect_choice." + key, "expected \"kinect1\" or \"kinect2\"");

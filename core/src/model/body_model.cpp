@@ -212,7 +212,8 @@ Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string&
                 }
                 seg.cluster = *c;
             }
-            for (const auto& l : s.value("landmarks", json::array())) {
+            const json landmarks = s.value("landmarks", json::array());
+            for (const auto& l : landmarks) {
                 seg.landmarks.push_back(mbResolve(l.get<std::string>()));
             }
             m.segments.push_back(seg);

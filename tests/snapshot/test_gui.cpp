@@ -1,0 +1,146 @@
+// The GUI on a session (label widgets): interaction through the window and its controller,
+// undo/redo, autosave and reopen; the main window on the mini session as a snapshot.
+
+#include "MainWindow.h"
+#include "Panels.h"
+#include "SessionController.h"
+#include "snapshot.h"
+
+#include <QApplication>
+#include <QSignalSpy>
+#include <QTest>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace kinframe;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTemp = KINFRAME_TEST_TEMP;
+
+std::string copyMini(const std::string& name) {
+    const std::string dir = kTemp + "/gui/" + name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::copy(std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini", dir, fs::copy_options::recursive);
+    fs::remove(dir + "/kinframe.json");
+    return dir;
+}
+
+bool waitFor(QObject* obj, const char* signal, int ms = 120000) {
+    QSignalSpy spy(obj, signal);
+    return spy.wait(ms);
+}
+
+double statOf(const app::SessionController& c, const std::string& movement, const std::string& joint,
+              const std::string& method, int axis) {
+    const auto* d = c.getData();
+    for (const auto& s : c.getSnapshot().tables.stats) {
+        if (d->movements[static_cast<size_t>(s.movement)].id == movement &&
+            d->model.joints[static_cast<size_t>(s.joint)].name == joint && s.method == method && s.axis == axis) {
+            return s.rmse.mean;
+        }
+    }
+    return NAN;
+}
+
+}  // namespace
+
+TEST(Gui, EditUndoRedoSaveReopen) {
+    const std::string dir = copyMini("interaction");
+    app::MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    auto* c = w.getController();
+    w.openSession(QString::fromStdString(dir));
+    ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
+    ASSERT_NE(c->getData(), nullptr);
+    ASSERT_EQ(c->getData()->trials.size(), 6u);
+
+    // Select the first elbow-flexion trial through the window.
+    int elbow = -1;
+    for (size_t i = 0; i < c->getData()->trials.size(); ++i) {
+        if (c->getData()->trials[i].key == "S01/elbow_flexion/1") {
+            elbow = static_cast<int>(i);
+        }
+    }
+    ASSERT_GE(elbow, 0);
+    w.selectTrial(elbow);
+    EXPECT_EQ(w.getSelectedTrial(), elbow);
+    const auto original = c->getData()->trials[static_cast<size_t>(elbow)].mbEvents;
+
+    // Drag the MB start event: the edit the Sync tab makes.
+    io::Edits moved = c->getEdits();
+    io::TrialEvents ev;
+    const auto& t = c->getData()->trials[static_cast<size_t>(elbow)];
+    ev.mb = EventPair{original.startS + 0.2, original.endS};
+    ev.kinect1 = t.kinectEvents[0];
+    ev.kinect2 = t.kinectEvents[1];
+    moved.events[t.key] = ev;
+    c->applyEdits(moved, QStringLiteral("move start"));
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS + 0.2, 1e-12);
+    EXPECT_FALSE(c->getData()->trials[static_cast<size_t>(elbow)].eventsAuto);
+
+    c->getUndoStack()->undo();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS, 1e-12);
+    c->getUndoStack()->redo();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS + 0.2, 1e-12);
+
+    // Change the right forearm's method: the "selected" statistics of the elbow change.
+    const double before = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
+    io::Edits m = c->getEdits();
+    m.methods["R_forearm"] = {Method::SF, AlignMode::Off, BranchMode::Exact};
+    c->applyEdits(m, QStringLiteral("forearm SF"));
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    const double after = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
+    EXPECT_NE(before, after);
+    EXPECT_EQ(before, statOf(*c, "elbow_flexion", "R_elbow", "TP", 0));  // selected was all TP
+
+    // Saved atomically at every edit; reopening finds the same state.
+    auto saved = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(saved.ok()) << saved.error().str();
+    EXPECT_EQ(*saved, c->getEdits());
+    app::SessionController reopened;
+    reopened.open(QString::fromStdString(dir));
+    ASSERT_TRUE(waitFor(&reopened, SIGNAL(loaded())));
+    EXPECT_EQ(reopened.getEdits(), c->getEdits());
+    EXPECT_NEAR(reopened.getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS + 0.2, 1e-12);
+    EXPECT_EQ(statOf(reopened, "elbow_flexion", "R_elbow", "selected", 0), after);
+}
+
+TEST(Gui, MainWindowOnTheMiniSessionMatchesBaseline) {
+    const std::string dir = copyMini("snapshot");
+    app::MainWindow w;
+    w.resize(1280, 800);
+    w.show();
+    w.openSession(QString::fromStdString(dir));
+    ASSERT_TRUE(waitFor(w.getController(), SIGNAL(loaded())));
+    w.selectTrial(2);
+    w.showTab(QStringLiteral("Angles"));
+    QTest::qWait(800);
+    const std::string out = kTemp + "/main_window_mini.png";
+    ASSERT_TRUE(w.grab().save(QString::fromStdString(out)));
+    const auto outcome = snapshot::checkSnapshot("main_window_mini", out, KINFRAME_BASELINES_DIR, kTemp);
+    std::cout << outcome.message << '\n';
+    EXPECT_TRUE(outcome.passed) << outcome.message;
+}
+
+int main(int argc, char** argv) {
+    // Listing the tests (ctest's discovery at build time) needs no display.
+    for (int i = 1; i < argc; ++i) {
+        if (std::string(argv[i]) == "--gtest_list_tests") {
+            testing::InitGoogleTest(&argc, argv);
+            return RUN_ALL_TESTS();
+        }
+    }
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("KinFrameTests"));
+    testing::InitGoogleTest(&argc, argv);
+    return RUN_ALL_TESTS();
+}

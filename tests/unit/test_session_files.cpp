@@ -1,0 +1,92 @@
+// session.json and kinframe.json: round trips, unknown keys kept, clear errors (FORMATS.md).
+
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/io/session.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace kinframe;
+
+namespace {
+std::string tempDir(const std::string& name) {
+    const std::string d = std::string(KINFRAME_TEST_TEMP) + "/session_files/" + name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+}
+}  // namespace
+
+TEST(Edits, RoundTripKeepsEverythingAndUnknownKeys) {
+    const std::string dir = tempDir("roundtrip");
+    const std::string path = dir + "/kinframe.json";
+    ASSERT_TRUE(io::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
+        "events": {"S01/knee_flexion/1": {"mb": [1.5, 4.25], "kinect1": [10.0, 12.5], "source": "auto"}},
+        "methods": {"thigh": {"method": "EB", "align": "static", "branch": "thesis"}},
+        "kinect_choice": {"S01/knee_flexion/1": "kinect2"},
+        "excluded": {"subjects": ["S07"], "trials": ["S01/knee_flexion/2"]},
+        "settings": {"filter": "butterworth", "band": "between", "euler": "XZY"},
+        "lab_notes": {"operator": "A. B.", "room": 3}})").ok());
+    auto e = io::loadEdits(path);
+    ASSERT_TRUE(e.ok()) << e.error().str();
+    EXPECT_EQ(e->events.at("S01/knee_flexion/1").mb->endS, 4.25);
+    EXPECT_FALSE(e->events.at("S01/knee_flexion/1").kinect2.has_value());
+    EXPECT_EQ(e->events.at("S01/knee_flexion/1").source, "auto");
+    EXPECT_EQ(e->getSegmentSettings("R_thigh").method, Method::EB);  // side-less name for both sides
+    EXPECT_EQ(e->getSegmentSettings("L_thigh").align, AlignMode::Static);
+    EXPECT_EQ(e->getSegmentSettings("R_leg").method, Method::TP);    // the default
+    EXPECT_EQ(e->kinectChoice.at("S01/knee_flexion/1"), "kinect2");
+    EXPECT_EQ(e->excludedSubjects, std::vector<std::string>{"S07"});
+    EXPECT_EQ(e->settings.band, BandMode::Between);
+    EXPECT_EQ(e->settings.euler, "XZY");
+    ASSERT_TRUE(io::saveEdits(*e, path).ok());
+    auto again = io::loadEdits(path);
+    ASSERT_TRUE(again.ok());
+    EXPECT_EQ(*again, *e);
+    EXPECT_NE(io::readWholeFile(path)->find("\"lab_notes\""), std::string::npos);
+    EXPECT_NE(io::readWholeFile(path)->find("A. B."), std::string::npos);
+}
+
+TEST(Edits, MissingFileIsTheDefaultsAndBadValuesAreNamed) {
+    const std::string dir = tempDir("bad");
+    auto none = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(none.ok());
+    EXPECT_TRUE(none->events.empty());
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/kinframe.json",
+                                        R"({"format": "kinframe-edits", "version": 1, "methods": {"R_arm": {"method": "XX"}}})")
+                    .ok());
+    auto bad = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().str().find("methods.R_arm.method"), std::string::npos) << bad.error().str();
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/kinframe.json",
+                                        R"({"format": "kinframe-edits", "version": 1, "events": {"k": {"mb": [3, 2]}}})")
+                    .ok());
+    auto reversed = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_FALSE(reversed.ok());
+    EXPECT_NE(reversed.error().str().find("after the start"), std::string::npos) << reversed.error().str();
+}
+
+TEST(Edits, ANewerVersionIsReadButNeverOverwritten) {
+    const std::string dir = tempDir("newer");
+    const std::string path = dir + "/kinframe.json";
+    const std::string text = R"({"format": "kinframe-edits", "version": 2, "future": true})";
+    ASSERT_TRUE(io::writeFileAtomically(path, text).ok());
+    auto e = io::loadEdits(path);
+    ASSERT_TRUE(e.ok());
+    EXPECT_FALSE(e->readOnlyReason.empty());
+    EXPECT_FALSE(io::saveEdits(*e, path).ok());
+    EXPECT_EQ(*io::readWholeFile(path), text);
+}
+
+TEST(Session, ManifestErrorsNameTheEntry) {
+    const std::string dir = tempDir("manifest");
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json", R"({"format": "kinframe-session", "version": 1,
+        "subjects": [{"id": "S01", "trials": [{"movement": "elbow_flexion", "repetition": 1,
+        "mb": "S01/e/1/mb.tsv", "kinect": ["S01/e/1/k.csv"]}]}]})").ok());
+    auto s = io::loadSession(dir);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().str().find("S01/elbow_flexion/1 mb"), std::string::npos) << s.error().str();
+    EXPECT_NE(s.error().str().find("S01/e/1/mb.tsv"), std::string::npos);
+    EXPECT_FALSE(io::loadSession(dir + "/nowhere").ok());
+}
