@@ -14,6 +14,8 @@ echo "== signal"; "$build/tests/bench/bench_signal" --benchmark_min_time=0.2
 echo "== readers"
 (cd "$build" && KINFRAME_REAL_SAMPLES_DIR="$here/../shared/real_samples" \
   "$build/tests/bench/bench_io" --benchmark_filter='Throughput')
+# Twice: the first run writes the 1 GB file (a separate process, so its memory does not count).
+(cd "$build" && "$build/tests/bench/bench_io" --benchmark_filter='LargeTsv' >/dev/null 2>&1 || true)
 (cd "$build" && "$build/tests/bench/bench_io" --benchmark_filter='LargeTsv')
 
 if [ ! -f "$cohort/session.json" ]; then

@@ -79,7 +79,13 @@ void BM_C3dThroughput(benchmark::State& state) {
 void BM_LargeTsvPeakMemory(benchmark::State& state) {
     const char* env = std::getenv("KINFRAME_BENCH_TSV_FRAMES");
     const size_t frames = env ? std::strtoul(env, nullptr, 10) : 600000;
-    const std::string path = makeTsv(frames, "bench_large_" + std::to_string(frames) + ".tsv");
+    const std::string path = "bench_large_" + std::to_string(frames) + ".tsv";
+    if (!std::filesystem::exists(path)) {
+        // Writing the file would count in the peak: write it, and measure on the next run.
+        makeTsv(frames, path);
+        state.SkipWithError("generated the TSV; run again to measure (scripts/bench.sh does)");
+        return;
+    }
     double decoded = 0;
     for (auto _ : state) {
         auto r = io::readQtmTsv(path);

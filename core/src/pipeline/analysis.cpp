@@ -176,9 +176,11 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             analysedJoints.insert(*j);
         }
     }
-    // Phase 1: fill the caches (per trial, in parallel; each trial owns its cache).
-    std::vector<std::vector<double>> rowAngles(T * kMethodRows.size());
-    std::vector<std::vector<std::vector<double>>> rankAngles(T);  // per trial: per method (analysed joint only)
+    // Phase 1: fill the caches (per trial, in parallel; each trial owns its cache). The angle
+    // series are then read through pointers into the caches (std::map nodes do not move).
+    const size_t R = kMethodRows.size();
+    std::vector<const std::vector<double>*> rowAngles(T * R * J, nullptr);
+    std::vector<std::vector<const std::vector<double>*>> rankAngles(T);  // per trial: per method
     tbb::parallel_for(size_t(0), T, [&](size_t ti) {
         if (cancelled()) {
             return;
@@ -195,25 +197,40 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                 std::copy(a.begin(), a.end(), c.mb.begin() + static_cast<long>(j * 3 * kP));
             }
         }
-        for (size_t r = 0; r < kMethodRows.size(); ++r) {
-            rowAngles[ti * kMethodRows.size() + r] = getKinectAngles(ti, kMethodRows[r]);
+        auto anglesOf = [&](size_t j, const SegmentSettings& ps, const SegmentSettings& cs) {
+            const JointDef& jd = model.joints[j];
+            auto& cache = c.angles[j];
+            const auto key = std::make_pair(makeKey(ps), makeKey(cs));
+            auto it = cache.find(key);
+            if (it == cache.end()) {
+                const auto Rp = getKinectFrames(ti, static_cast<size_t>(jd.parent), ps);
+                const auto Rc = getKinectFrames(ti, static_cast<size_t>(jd.child), cs);
+                it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, settings.euler, nullptr)).first;
+            }
+            return &it->second;
+        };
+        for (size_t r = 0; r < R; ++r) {
+            for (size_t j = 0; j < J; ++j) {
+                const JointDef& jd = model.joints[j];
+                rowAngles[(ti * R + r) * J + j] =
+                    anglesOf(j, rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r]),
+                             rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r]));
+            }
         }
         const auto joint = model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
         if (joint) {
             const JointDef& jd = model.joints[static_cast<size_t>(*joint)];
-            const SegmentSettings ps = settings.selected[static_cast<size_t>(jd.parent)];
-            const auto Rp = getKinectFrames(ti, static_cast<size_t>(jd.parent), ps);
             for (Method m : kAllMethods) {
                 SegmentSettings cs = settings.selected[static_cast<size_t>(jd.child)];
                 cs.method = m;
-                auto& cache = c.angles[static_cast<size_t>(*joint)];
-                const auto key = std::make_pair(makeKey(ps), makeKey(cs));
-                auto it = cache.find(key);
-                if (it == cache.end()) {
-                    const auto Rc = getKinectFrames(ti, static_cast<size_t>(jd.child), cs);
-                    it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, settings.euler, nullptr)).first;
-                }
-                rankAngles[ti].push_back(it->second);
+                rankAngles[ti].push_back(anglesOf(static_cast<size_t>(*joint), settings.selected[static_cast<size_t>(jd.parent)], cs));
+            }
+        }
+        // Frames are cheap to rebuild and large to keep: only the selected ones stay cached.
+        for (size_t s = 0; s < S; ++s) {
+            auto& frames = c.frames[s];
+            for (auto it = frames.begin(); it != frames.end();) {
+                it = it->first == makeKey(settings.selected[s]) ? std::next(it) : frames.erase(it);
             }
         }
     });
@@ -236,9 +253,8 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     std::mutex mutex;
     // One curve of a trial: kinect row r (or MB when r < 0), joint j, axis a.
     auto curveOf = [&](size_t ti, int r, size_t j, int a) {
-        const std::vector<double>& src = r < 0 ? m_cache->trials[ti].mb
-                                               : rowAngles[ti * kMethodRows.size() + static_cast<size_t>(r)];
-        const size_t off = (j * 3 + static_cast<size_t>(a)) * kP;
+        const std::vector<double>& src = r < 0 ? m_cache->trials[ti].mb : *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
+        const size_t off = (r < 0 ? j * 3 * kP : 0) + static_cast<size_t>(a) * kP;
         return std::vector<double>(src.begin() + static_cast<long>(off), src.begin() + static_cast<long>(off + kP));
     };
     struct SubjectCurves {
@@ -357,7 +373,7 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                 for (int a = 0; a < 3; ++a) {
                     const SubjectCurves mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, static_cast<size_t>(joint), a); });
                     const SubjectCurves k = subjectCurves(m, [&](size_t ti) {
-                        const auto& src = rankAngles[ti][mi];
+                        const auto& src = *rankAngles[ti][mi];
                         return std::vector<double>(src.begin() + a * static_cast<long>(kP), src.begin() + (a + 1) * static_cast<long>(kP));
                     });
                     std::vector<double> rs, es;

@@ -497,10 +497,11 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
     }
     const size_t L = model.mbLabels.size();
     const size_t M = static_cast<size_t>(model.measuredCount);
-    pt.mbNorm.assign(101 * L, Vec3::Constant(NAN));
+    // The normalised MB points are needed only to build the frames: not kept (memory).
+    std::vector<Vec3> mbNorm(101 * L, Vec3::Constant(NAN));
     for (size_t p = 0; p < 101; ++p) {
         std::copy(mbN->begin() + static_cast<long>(p * M), mbN->begin() + static_cast<long>((p + 1) * M),
-                  pt.mbNorm.begin() + static_cast<long>(p * L));
+                  mbNorm.begin() + static_cast<long>(p * L));
     }
     const size_t k = static_cast<size_t>(pt.chosenKinect);
     auto kN = normalise(streams->kinect[k], pt.kinectEvents[k], 0, 25, t.kinect[k]);
@@ -513,7 +514,7 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
     pt.mbFrames.assign(101 * S, makeNanMatrix());
     pt.mbFlags.assign(101 * S, 0u);
     for (size_t p = 0; p < 101; ++p) {
-        const std::span<Vec3> pts(pt.mbNorm.data() + p * L, L);
+        const std::span<Vec3> pts(mbNorm.data() + p * L, L);
         std::vector<ClusterPose> poses(S);
         for (size_t s = 0; s < S; ++s) {
             if (subject.calibrated[s]) {

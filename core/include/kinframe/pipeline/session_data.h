@@ -66,7 +66,6 @@ struct PreparedTrial {
     bool choiceOverridden = false;
     std::vector<double> kinectCorrelation;
 
-    std::vector<Vec3> mbNorm;      // 101 × mbLabels (derived points and rebuilt landmarks included)
     std::vector<Mat3> mbFrames;    // 101 × segments
     std::vector<unsigned> mbFlags; // 101 × segments
     std::vector<Vec3> kinectNorm;  // 101 × 25, the chosen sensor
