@@ -9,9 +9,12 @@ if(KINFRAME_BUILD_GUI)
   # The application's controllers and window, shared by the executable and the GUI tests.
   add_library(kinframe_app STATIC
     MainWindow.cpp MainWindow.h SessionController.cpp SessionController.h
-    Panels.cpp Panels.h Views.cpp Views.h)
+    Panels.cpp Panels.h Views.cpp Views.h Render.cpp Render.h)
   target_include_directories(kinframe_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(kinframe_app PUBLIC kinframe_widgets Qt6::Widgets Qt6::Charts Qt6::Svg PRIVATE kinframe_warnings)
   add_executable(kinframe main_gui.cpp)
   target_link_libraries(kinframe PRIVATE kinframe_app kinframe_warnings)
+  # `plot` draws the GUI's own panels offscreen (Qt's offscreen platform, no display needed).
+  target_link_libraries(kinframe-cli PRIVATE kinframe_app)
+  target_compile_definitions(kinframe-cli PRIVATE KINFRAME_WITH_PANELS)
 endif()

@@ -4,9 +4,11 @@
 #include "kinframe/geometry/methods.h"
 #include "kinframe/version.h"
 #include "kinframe/widgets/CurvePlot.h"
+#include "kinframe/widgets/Timeline.h"
 #include "kinframe/widgets/VtkView.h"
 
 #include <QAction>
+#include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDockWidget>
@@ -111,7 +113,7 @@ QWidget* MainWindow::buildCentre() {
     m_play->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
     m_play->setToolTip(tr("Play / pause (Space); step with the arrow keys"));
     m_play->setEnabled(false);
-    m_slider = new QSlider(Qt::Horizontal);
+    m_slider = new widgets::Timeline;
     m_slider->setRange(0, 0);
     m_slider->setEnabled(false);
     m_speed = new QComboBox;
@@ -221,6 +223,19 @@ void MainWindow::buildMenus() {
         if (!path.isEmpty()) {
             m_view->grabFramebuffer().save(path);
         }
+    });
+    connect(file->addAction(tr("Export playback (MP4)…")), &QAction::triggered, this, [this] {
+        if (m_view3d.data == nullptr) {
+            return;
+        }
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export playback"), QStringLiteral("trial.mp4"), tr("MP4 (*.mp4)"));
+        if (path.isEmpty()) {
+            return;
+        }
+        QApplication::setOverrideCursor(Qt::WaitCursor);
+        const auto st = scene::writeTrialVideo(m_view3d, 1280, 720, scene::CameraPreset::Oblique, m_sceneOptions, path.toStdString());
+        QApplication::restoreOverrideCursor();
+        statusBar()->showMessage(st ? tr("Wrote %1").arg(path) : tr("Video not written: %1").arg(qs(st.error().str())));
     });
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"));
@@ -440,6 +455,8 @@ void MainWindow::selectTrial(int index) {
         const QSignalBlocker block(m_slider);
         m_slider->setRange(0, static_cast<int>(t.mbFull.samples) - 1);
         m_slider->setEnabled(true);
+        m_slider->setMarkers(static_cast<int>(std::lround((t.mbEvents.startS - t.mbFull.t0) * 100.0)),
+                             static_cast<int>(std::lround((t.mbEvents.endS - t.mbFull.t0) * 100.0)));
     }
     m_play->setEnabled(true);
     setTime(same ? m_time : t.mbEvents.startS);
@@ -500,16 +517,7 @@ void MainWindow::exportPlots() {
     for (auto* p : plots) {
         const QString name = QFileInfo(path).path() + QLatin1Char('/') + QFileInfo(path).completeBaseName() +
                              QStringLiteral("_%1.").arg(kAxisNames[i++]) + QFileInfo(path).suffix();
-        if (name.endsWith(QStringLiteral(".svg"))) {
-            QSvgGenerator svg;
-            svg.setFileName(name);
-            svg.setSize(p->size());
-            svg.setViewBox(p->rect());
-            QPainter painter(&svg);
-            p->render(&painter);
-        } else {
-            p->grab().save(name);
-        }
+        saveWidgetPicture(p, name);
     }
 }
 

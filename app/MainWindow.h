@@ -22,6 +22,7 @@ class QMenu;
 
 namespace kinframe::widgets {
 class VtkView;
+class Timeline;
 }
 
 namespace kinframe::app {
@@ -75,7 +76,7 @@ class MainWindow : public QMainWindow {
     AnglesTab* m_angles = nullptr;
     StatsTab* m_stats = nullptr;
     QualityTab* m_quality = nullptr;
-    QSlider* m_slider = nullptr;
+    widgets::Timeline* m_slider = nullptr;
     QLabel* m_timeLabel = nullptr;
     QToolButton* m_play = nullptr;
     QComboBox* m_speed = nullptr;

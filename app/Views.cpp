@@ -3,9 +3,25 @@
 #include "kinframe/pipeline/statistics.h"
 #include "kinframe/scene/scene.h"
 
+#include <QPainter>
+#include <QSvgGenerator>
+
 #include <cmath>
 
 namespace kinframe::app {
+
+bool saveWidgetPicture(QWidget* widget, const QString& path) {
+    if (path.endsWith(QStringLiteral(".svg"))) {
+        QSvgGenerator svg;
+        svg.setFileName(path);
+        svg.setSize(widget->size());
+        svg.setViewBox(widget->rect());
+        QPainter painter(&svg);
+        widget->render(&painter);
+        return painter.end();
+    }
+    return widget->grab().save(path, "PNG");
+}
 
 QColor getAxisColor(int axis) {
     const scene::Color c = axis == 0 ? scene::kXiColor : axis == 1 ? scene::kZetaColor : scene::kEtaColor;

@@ -6,6 +6,7 @@
 #include "kinframe/widgets/CurvePlot.h"
 
 #include <QString>
+#include <QWidget>
 #include <vector>
 
 namespace kinframe::app {
@@ -26,6 +27,9 @@ struct SyncTrace {
     double endS = 0;
 };
 std::vector<SyncTrace> makeSyncTraces(const SessionController& c, size_t trial);
+
+/// Saves a widget as PNG, or as SVG when path ends in .svg; false on failure.
+bool saveWidgetPicture(QWidget* widget, const QString& path);
 
 /// Colour of an axis (ξ blue, ζ green, η red) and of the reference (grey).
 QColor getAxisColor(int axis);

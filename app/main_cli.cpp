@@ -9,6 +9,11 @@
 
 #include <nlohmann/json.hpp>
 
+#ifdef KINFRAME_WITH_PANELS
+#include "Render.h"
+
+#include <QApplication>
+#endif
 #ifdef KINFRAME_WITH_SCENE
 #include "kinframe/scene/scene.h"
 #include "kinframe/scene/trial_scene.h"
@@ -21,6 +26,8 @@
 #include <fstream>
 #include <unistd.h>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace {
@@ -273,6 +280,73 @@ int runInfo(const std::string& file, bool asJson) {
     return 0;
 }
 
+#ifdef KINFRAME_WITH_SCENE
+// --camera front|side|top|oblique (already checked by CLI11).
+kinframe::scene::CameraPreset parseCamera(const std::string& name) {
+    using kinframe::scene::CameraPreset;
+    return name == "front" ? CameraPreset::Front
+           : name == "side" ? CameraPreset::Side
+           : name == "top"  ? CameraPreset::Top
+                            : CameraPreset::Oblique;
+}
+
+// One trial of a session (with its subject's static trial), prepared for display.
+struct OneTrial {
+    std::shared_ptr<kinframe::pipeline::SessionData> data;
+    kinframe::scene::TrialView view;
+};
+
+std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::string& subject, const std::string& movement,
+                                        int repetition, const char* command) {
+    using namespace kinframe;
+    auto session = io::loadSession(folder);
+    if (!session) {
+        std::cerr << "kinframe-cli " << command << ": " << session.error().str() << '\n';
+        return std::nullopt;
+    }
+    auto edits = io::loadEdits(session->getEditsPath());
+    if (!edits) {
+        std::cerr << "kinframe-cli " << command << ": " << edits.error().str() << '\n';
+        return std::nullopt;
+    }
+    io::Session one = *session;
+    one.subjects.clear();
+    for (const auto& sub : session->subjects) {
+        if (sub.id != subject) {
+            continue;
+        }
+        io::SubjectRef r = sub;
+        r.trials.clear();
+        for (const auto& t : sub.trials) {
+            if (t.movement == movement && t.repetition == repetition) {
+                r.trials.push_back(t);
+            }
+        }
+        if (!r.trials.empty()) {
+            one.subjects.push_back(r);
+        }
+    }
+    if (one.subjects.empty()) {
+        std::cerr << "kinframe-cli " << command << ": no trial " << subject << "/" << movement << "/" << repetition
+                  << " in " << folder << '\n';
+        return std::nullopt;
+    }
+    pipeline::ProcessingOptions po;
+    po.keepFullRate = true;
+    po.filter = edits->settings.filter;
+    auto data = pipeline::prepareSession(one, *edits, po);
+    if (!data) {
+        std::cerr << "kinframe-cli " << command << ": " << data.error().str() << '\n';
+        return std::nullopt;
+    }
+    OneTrial out;
+    out.data = std::make_shared<pipeline::SessionData>(std::move(*data));
+    const auto settings = pipeline::makeAnalysisSettings(out.data->model, *edits);
+    out.view = scene::makeTrialView(*out.data, 0, settings.selected);
+    return out;
+}
+#endif
+
 int main(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
@@ -324,6 +398,35 @@ int main(int argc, char** argv) {
     bool simQuiet = false;
     sim->add_flag("--quiet", simQuiet, "Print nothing but errors");
 
+#ifdef KINFRAME_WITH_PANELS
+    auto* plot = app.add_subcommand("plot", "Draw a GUI panel of one trial offscreen (PNG or SVG)");
+    kinframe::app::PanelRequest pr;
+    std::string plotSize = "1200x400";
+    plot->add_option("SESSION", pr.session, "Session folder")->required();
+    plot->add_option("--subject", pr.subject, "Subject id, e.g. S01")->required();
+    plot->add_option("--movement", pr.movement, "Movement id")->required();
+    plot->add_option("--trial", pr.repetition, "Repetition number")->check(CLI::PositiveNumber);
+    plot->add_option("--panel", pr.panel, "angles, sync or statistics")
+        ->check(CLI::IsMember({"angles", "sync", "statistics"}))
+        ->capture_default_str();
+    plot->add_option("--size", plotSize, "Picture size WxH")->capture_default_str();
+    plot->add_option("--out", pr.out, "Output .png or .svg")->required();
+#endif
+#ifdef KINFRAME_WITH_SCENE
+    auto* video = app.add_subcommand("video", "Render a trial's playback offscreen into an MP4");
+    std::string vidSession, vidSubject, vidMovement, vidOut, vidSize = "1280x720", vidCamera = "oblique";
+    int vidTrial = 1;
+    bool vidTiming = false;
+    video->add_option("SESSION", vidSession, "Session folder")->required();
+    video->add_option("--subject", vidSubject, "Subject id")->required();
+    video->add_option("--movement", vidMovement, "Movement id")->required();
+    video->add_option("--trial", vidTrial, "Repetition number")->check(CLI::PositiveNumber);
+    video->add_option("--out", vidOut, "Output .mp4")->required();
+    video->add_option("--size", vidSize, "Frame size WxH")->capture_default_str();
+    video->add_option("--camera", vidCamera, "front, side, top, oblique")
+        ->check(CLI::IsMember({"front", "side", "top", "oblique"}));
+    video->add_flag("--timing", vidTiming, "Print the rendering rate");
+#endif
 #ifdef KINFRAME_WITH_SCENE
     auto* snap = app.add_subcommand("snapshot", "Render a picture of the 3D view offscreen (PNG)");
     bool demoScene = false;
@@ -399,7 +502,47 @@ int main(int argc, char** argv) {
         }
         return 0;
     }
+#ifdef KINFRAME_WITH_PANELS
+    if (plot->parsed()) {
+        int pw = 0;
+        int ph = 0;
+        if (!parseSize(plotSize, pw, ph) || pw < 100 || ph < 100) {
+            std::cerr << "kinframe-cli plot: --size expects WxH of at least 100x100, found " << plotSize << '\n';
+            return 2;
+        }
+        pr.width = pw;
+        pr.height = ph;
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+        int qargc = 1;
+        QApplication qapp(qargc, argv);
+        return kinframe::app::renderPanel(pr);
+    }
+#endif
 #ifdef KINFRAME_WITH_SCENE
+    if (video->parsed()) {
+        int vw = 0;
+        int vh = 0;
+        if (!parseSize(vidSize, vw, vh)) {
+            std::cerr << "kinframe-cli video: --size expects WxH, found " << vidSize << '\n';
+            return 2;
+        }
+        auto one = prepareOneTrial(vidSession, vidSubject, vidMovement, vidTrial, "video");
+        if (!one) {
+            return 1;
+        }
+        const auto preset = parseCamera(vidCamera);
+        double fps = 0;
+        const auto st = kinframe::scene::writeTrialVideo(one->view, vw, vh, preset, {}, vidOut, &fps);
+        if (!st) {
+            std::cerr << "kinframe-cli video: " << st.error().str() << '\n';
+            return 1;
+        }
+        if (vidTiming) {
+            std::printf("rendered and encoded %zu frames at %dx%d: %.1f frames/s\n",
+                        one->data->trials.front().mbFull.samples, vw, vh, fps);
+        }
+        return 0;
+    }
     if (snap->parsed()) {
         int w = 0;
         int h = 0;
@@ -412,66 +555,22 @@ int main(int argc, char** argv) {
                          "--trial and --frame\n";
             return 2;
         }
-        using kinframe::scene::CameraPreset;
-        const CameraPreset preset = camera == "front" ? CameraPreset::Front
-                                    : camera == "side" ? CameraPreset::Side
-                                    : camera == "top"  ? CameraPreset::Top
-                                                       : CameraPreset::Oblique;
+        const auto preset = parseCamera(camera);
         kinframe::scene::SceneContent content = kinframe::scene::makeDemoScene();
         if (!demoScene) {
-            using namespace kinframe;
-            auto session = io::loadSession(snapSession);
-            if (!session) {
-                std::cerr << "kinframe-cli snapshot: " << session.error().str() << '\n';
+            auto one = prepareOneTrial(snapSession, snapSubject, snapMovement, snapTrial, "snapshot");
+            if (!one) {
                 return 1;
             }
-            auto edits = io::loadEdits(session->getEditsPath());
-            if (!edits) {
-                std::cerr << "kinframe-cli snapshot: " << edits.error().str() << '\n';
-                return 1;
-            }
-            // Only the subject's static trial and the one trial asked for.
-            io::Session one = *session;
-            one.subjects.clear();
-            for (const auto& sub : session->subjects) {
-                if (sub.id != snapSubject) {
-                    continue;
-                }
-                io::SubjectRef r = sub;
-                r.trials.clear();
-                for (const auto& t : sub.trials) {
-                    if (t.movement == snapMovement && t.repetition == snapTrial) {
-                        r.trials.push_back(t);
-                    }
-                }
-                if (!r.trials.empty()) {
-                    one.subjects.push_back(r);
-                }
-            }
-            if (one.subjects.empty()) {
-                std::cerr << "kinframe-cli snapshot: no trial " << snapSubject << "/" << snapMovement << "/" << snapTrial
-                          << " in " << snapSession << '\n';
-                return 1;
-            }
-            pipeline::ProcessingOptions po;
-            po.keepFullRate = true;
-            po.filter = edits->settings.filter;
-            auto data = pipeline::prepareSession(one, *edits, po);
-            if (!data) {
-                std::cerr << "kinframe-cli snapshot: " << data.error().str() << '\n';
-                return 1;
-            }
-            const auto settings = pipeline::makeAnalysisSettings(data->model, *edits);
-            const auto view = scene::makeTrialView(*data, 0, settings.selected);
-            const auto& t = data->trials.front();
+            const auto& t = one->data->trials.front();
             if (static_cast<size_t>(snapFrame) >= t.mbFull.samples) {
                 std::cerr << "kinframe-cli snapshot: --frame " << snapFrame << " is past the trial's " << t.mbFull.samples
                           << " frames\n";
                 return 1;
             }
-            scene::TrialSceneOptions so;
+            kinframe::scene::TrialSceneOptions so;
             so.sideBySide = snapSideBySide;
-            content = scene::makeTrialScene(view, t.mbFull.timeAt(static_cast<size_t>(snapFrame)), so);
+            content = kinframe::scene::makeTrialScene(one->view, t.mbFull.timeAt(static_cast<size_t>(snapFrame)), so);
         }
         const auto status = kinframe::scene::renderToPng(content, preset, w, h, out);
         if (!status) {

@@ -1,6 +1,7 @@
 // kinframe: the desktop program.
 
 #include "MainWindow.h"
+#include "Render.h"
 #include "kinframe/version.h"
 
 #include <QApplication>
@@ -42,6 +43,9 @@ int main(int argc, char** argv) {
     QCommandLineOption tab(QStringLiteral("tab"), QStringLiteral("Bottom tab to show: Sync, Angles, Statistics, Quality."),
                            QStringLiteral("NAME"));
     QCommandLineOption trial(QStringLiteral("trial"), QStringLiteral("Trial to select (0-based index)."), QStringLiteral("N"));
+    QCommandLineOption bench(QStringLiteral("benchmark"),
+                             QStringLiteral("Print the GUI's timings on SESSION (open, method change, playback) and exit."));
+    parser.addOption(bench);
     parser.addOption(smoke);
     parser.addOption(size);
     parser.addOption(tab);
@@ -50,6 +54,13 @@ int main(int argc, char** argv) {
                                  QStringLiteral("Session folder to open."), QStringLiteral("[SESSION]"));
     parser.process(app);
 
+    if (parser.isSet(bench)) {
+        if (parser.positionalArguments().isEmpty()) {
+            std::fprintf(stderr, "kinframe: --benchmark needs a SESSION\n");
+            return 2;
+        }
+        return kinframe::app::runGuiBenchmark(parser.positionalArguments().front());
+    }
     kinframe::app::MainWindow window;
     if (parser.isSet(size)) {
         const QStringList wh = parser.value(size).split(QLatin1Char('x'));

@@ -4,7 +4,8 @@ add_subdirectory(scene)
 set(CMAKE_AUTOMOC ON)
 add_library(kinframe_widgets STATIC
   include/kinframe/widgets/VtkView.h src/VtkView.cpp
-  include/kinframe/widgets/CurvePlot.h src/CurvePlot.cpp)
+  include/kinframe/widgets/CurvePlot.h src/CurvePlot.cpp
+  include/kinframe/widgets/Timeline.h src/Timeline.cpp)
 target_include_directories(kinframe_widgets PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(kinframe_widgets
   PUBLIC kinframe_scene Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts

@@ -70,3 +70,50 @@ TEST(Cli, SnapshotDemoSceneMatchesTheRenderBaseline) {
     const auto outcome = kinframe::snapshot::checkSnapshot("demo_scene", out, kBaselines, kTemp);
     EXPECT_TRUE(outcome.passed) << outcome.message;
 }
+
+namespace {
+const std::string kMini = std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini";
+
+void expectPictureMatches(const std::string& name, const std::string& args) {
+    std::filesystem::create_directories(kTemp);
+    const std::string out = kTemp + "/" + name + ".png";
+    std::filesystem::remove(out);
+    const CliRun r = runCli(args + " --out " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto outcome = kinframe::snapshot::checkSnapshot(name, out, kBaselines, kTemp);
+    std::cout << outcome.message << '\n';
+    EXPECT_TRUE(outcome.passed) << outcome.message;
+}
+}  // namespace
+
+TEST(CliPictures, TrialFrameWithBothSkeletonsAndTriads) {
+    expectPictureMatches("trial_knee_side",
+                         "snapshot " + kMini + " --subject S01 --movement knee_flexion --trial 1 --frame 330 --size 640x480 --camera side");
+}
+
+TEST(CliPictures, AnglesPanels) {
+    expectPictureMatches("panel_angles", "plot " + kMini + " --subject S01 --movement elbow_flexion --trial 1 --panel angles --size 1200x400");
+}
+
+TEST(CliPictures, SyncPlotWithEvents) {
+    expectPictureMatches("panel_sync", "plot " + kMini + " --subject S01 --movement elbow_flexion --trial 1 --panel sync --size 1200x400");
+}
+
+TEST(CliPictures, StatisticsTable) {
+    expectPictureMatches("panel_statistics",
+                         "plot " + kMini + " --subject S01 --movement elbow_flexion --trial 1 --panel statistics --size 900x380");
+}
+
+TEST(CliPictures, VideoOfThePlayback) {
+    const std::string out = kTemp + "/knee.mp4";
+    std::filesystem::remove(out);
+    const CliRun r = runCli("video " + kMini + " --subject S01 --movement knee_flexion --trial 1 --size 320x240 --out " + out);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_GT(std::filesystem::file_size(out), 10000u);
+}
+
+TEST(CliPictures, UnknownTrialIsAClearError) {
+    const CliRun r = runCli("plot " + kMini + " --subject S09 --movement elbow_flexion --trial 1 --out " + kTemp + "/x.png");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.output.find("no trial S09/elbow_flexion/1"), std::string::npos) << r.output;
+}

@@ -94,14 +94,23 @@ Summary summarise(std::span<const double> values) {
     return s;
 }
 
-double calcPercentile(std::vector<double> v, double q) {
-    std::sort(v.begin(), v.end());
+namespace {
+// numpy's linear-interpolation percentile of v, reordering v (two selections, no full sort).
+double percentileInPlace(std::span<double> v, double q) {
     const double pos = (q / 100.0) * static_cast<double>(v.size() - 1);
     const size_t lo = static_cast<size_t>(std::floor(pos));
-    const size_t hi = std::min(lo + 1, v.size() - 1);
     const double frac = pos - static_cast<double>(lo);
-    return v[lo] + (v[hi] - v[lo]) * frac;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(lo), v.end());
+    const double a = v[lo];
+    if (frac == 0.0 || lo + 1 >= v.size()) {
+        return a;
+    }
+    const double b = *std::min_element(v.begin() + static_cast<long>(lo) + 1, v.end());
+    return a + (b - a) * frac;
 }
+}  // namespace
+
+double calcPercentile(std::vector<double> v, double q) { return percentileInPlace(v, q); }
 
 std::vector<bool> findOutlierCurves(std::span<const std::vector<double>> curves) {
     std::vector<bool> out(curves.size(), false);
@@ -115,7 +124,7 @@ std::vector<bool> findOutlierCurves(std::span<const std::vector<double>> curves)
         for (size_t s = 0; s < curves.size(); ++s) {
             column[s] = curves[s][i];
         }
-        median[i] = calcPercentile(column, 50.0);
+        median[i] = percentileInPlace(column, 50.0);
     }
     std::vector<double> dist(curves.size());
     for (size_t s = 0; s < curves.size(); ++s) {

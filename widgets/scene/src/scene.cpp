@@ -251,7 +251,7 @@ void Scene::setCamera(CameraPreset preset) {
     auto* r = m_impl->renderer.Get();
     vtkCamera* cam = r->GetActiveCamera();
     // Lab frame: Z up; the subject faces +X, so its right is −Y.
-    Vec3 dir;
+    Vec3 dir = Vec3::UnitX();
     Vec3 up = Vec3::UnitZ();
     switch (preset) {
     case CameraPreset::Front: dir = Vec3(1, 0, 0); break;
@@ -314,8 +314,8 @@ SceneContent makeDemoScene() {
     return c;
 }
 
-Status renderToPng(const SceneContent& content, CameraPreset preset, int width, int height,
-                   const std::string& pngPath) {
+namespace {
+Status checkDisplayAndSize(int width, int height) {
     const char* display = std::getenv("DISPLAY");
     if (display == nullptr || *display == '\0') {
         return makeError("offscreen rendering needs an X display (DISPLAY is not set); "
@@ -324,6 +324,53 @@ Status renderToPng(const SceneContent& content, CameraPreset preset, int width, 
     if (width < 16 || height < 16 || width > 8192 || height > 8192) {
         return makeError("image size must be between 16 and 8192 pixels, found " +
                          std::to_string(width) + "x" + std::to_string(height));
+    }
+    return Ok{};
+}
+}  // namespace
+
+struct OffscreenRenderer::Impl {
+    Scene scene;
+    vtkNew<vtkRenderWindow> window;
+    bool ready = false;
+};
+
+OffscreenRenderer::OffscreenRenderer(int width, int height)
+    : m_impl(std::make_unique<Impl>()), m_width(width), m_height(height) {
+    if (checkDisplayAndSize(width, height).ok()) {
+        m_impl->window->SetOffScreenRendering(1);
+        m_impl->window->SetMultiSamples(0);
+        m_impl->window->SetSize(width, height);
+        m_impl->window->AddRenderer(m_impl->scene.getRenderer());
+        m_impl->ready = true;
+    }
+}
+
+OffscreenRenderer::~OffscreenRenderer() = default;
+
+Result<std::vector<unsigned char>> OffscreenRenderer::render(const SceneContent& content, CameraPreset preset) {
+    if (!m_impl->ready) {
+        return checkDisplayAndSize(m_width, m_height).error();
+    }
+    m_impl->scene.setContent(content);
+    m_impl->scene.setCamera(preset);
+    m_impl->window->Render();
+    std::vector<unsigned char> rgb(static_cast<size_t>(m_width) * static_cast<size_t>(m_height) * 3);
+    unsigned char* px = m_impl->window->GetPixelData(0, 0, m_width - 1, m_height - 1, 0, 0);
+    // VTK's rows start at the bottom.
+    for (int y = 0; y < m_height; ++y) {
+        std::copy(px + static_cast<size_t>(m_height - 1 - y) * static_cast<size_t>(m_width) * 3,
+                  px + static_cast<size_t>(m_height - y) * static_cast<size_t>(m_width) * 3,
+                  rgb.begin() + static_cast<long>(static_cast<size_t>(y) * static_cast<size_t>(m_width) * 3));
+    }
+    delete[] px;
+    return rgb;
+}
+
+Status renderToPng(const SceneContent& content, CameraPreset preset, int width, int height,
+                   const std::string& pngPath) {
+    if (auto st = checkDisplayAndSize(width, height); !st) {
+        return st;
     }
     Scene scene;
     scene.setContent(content);

@@ -1,6 +1,11 @@
 #include "kinframe/scene/trial_scene.h"
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace kinframe::scene {
@@ -174,6 +179,36 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
         }
     }
     return c;
+}
+
+Status writeTrialVideo(const TrialView& view, int width, int height, CameraPreset preset,
+                       const TrialSceneOptions& options, const std::string& path, double* framesPerSecond) {
+    if (view.data == nullptr) {
+        return makeError("no trial to render");
+    }
+    const pipeline::PreparedTrial& t = view.data->trials[view.trial];
+    OffscreenRenderer renderer(width, height);
+    cv::VideoWriter writer(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 100.0, cv::Size(width, height));
+    if (!writer.isOpened()) {
+        return makeError("cannot open an MP4 writer (OpenCV videoio, mp4v)", path);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    cv::Mat bgr(height, width, CV_8UC3);
+    for (size_t k = 0; k < t.mbFull.samples; ++k) {
+        auto rgb = renderer.render(makeTrialScene(view, t.mbFull.timeAt(k), options), preset);
+        if (!rgb) {
+            return rgb.error();
+        }
+        const cv::Mat frame(height, width, CV_8UC3, rgb->data());
+        cv::cvtColor(frame, bgr, cv::COLOR_RGB2BGR);
+        writer.write(bgr);
+    }
+    writer.release();
+    if (framesPerSecond != nullptr) {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        *framesPerSecond = static_cast<double>(t.mbFull.samples) / s;
+    }
+    return Ok{};
 }
 
 }  // namespace kinframe::scene

@@ -78,6 +78,27 @@ class Scene {
     std::unique_ptr<Impl> m_impl;
 };
 
+/// A reusable offscreen render window (multisampling off), for many frames of one size.
+class OffscreenRenderer {
+  public:
+    /// Errors (no X display, absurd size) are reported by render().
+    OffscreenRenderer(int width, int height);
+    ~OffscreenRenderer();
+    OffscreenRenderer(const OffscreenRenderer&) = delete;
+    OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
+
+    /// Renders content and returns the picture as RGB rows, top row first (width·height·3 bytes).
+    Result<std::vector<unsigned char>> render(const SceneContent& content, CameraPreset preset);
+    [[nodiscard]] int getWidth() const { return m_width; }
+    [[nodiscard]] int getHeight() const { return m_height; }
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+    int m_width;
+    int m_height;
+};
+
 /// Renders content offscreen at width × height (multisampling off) and writes a PNG.
 /// Needs an X display (Debian's VTK renders through GLX); fails with a message otherwise.
 Status renderToPng(const SceneContent& content, CameraPreset preset, int width, int height,

@@ -34,6 +34,11 @@ struct TrialSceneOptions {
 /// The scene at a time of the MB clock; the Kinect sample is found through the events.
 SceneContent makeTrialScene(const TrialView& view, double mbTimeS, const TrialSceneOptions& options = {});
 
+/// Renders the trial's playback (every MB frame, at its 100 Hz) offscreen into an MP4 (OpenCV
+/// VideoWriter, mp4v). framesPerSecond (optional) receives the rendering rate achieved.
+Status writeTrialVideo(const TrialView& view, int width, int height, CameraPreset preset,
+                       const TrialSceneOptions& options, const std::string& path, double* framesPerSecond = nullptr);
+
 /// The Kinect-clock time that corresponds to an MB-clock time (linear through the events).
 double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS);
 
