@@ -328,7 +328,7 @@ void MainWindow::onLoaded() {
 
 void MainWindow::onAnalysisUpdated() {
     fillTree();
-    fillMethods();
+    syncMethods();
     if (m_trial >= 0) {
         const int t = m_trial;
         m_trial = -1;
@@ -403,6 +403,24 @@ void MainWindow::fillMethods() {
     }
     m_methods->setEnabled(true);
     m_fillingMethods = false;
+}
+
+void MainWindow::syncMethods() {
+    // The combos follow the edits (after undo/redo) without being rebuilt.
+    const auto* d = m_controller->getData();
+    if (d == nullptr || m_methods->rowCount() != static_cast<int>(d->model.segments.size())) {
+        fillMethods();
+        return;
+    }
+    for (size_t s = 0; s < d->model.segments.size(); ++s) {
+        const SegmentSettings st = m_controller->getEdits().getSegmentSettings(d->model.segments[s].name);
+        const int values[3] = {static_cast<int>(st.method), static_cast<int>(st.align), static_cast<int>(st.branch)};
+        for (int c = 0; c < 3; ++c) {
+            auto* box = qobject_cast<QComboBox*>(m_methods->cellWidget(static_cast<int>(s), c));
+            const QSignalBlocker block(box);
+            box->setCurrentIndex(values[c]);
+        }
+    }
 }
 
 void MainWindow::onMethodEdited(int row) {

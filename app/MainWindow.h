@@ -59,6 +59,7 @@ class MainWindow : public QMainWindow {
     void onAnalysisUpdated();
     void fillTree();
     void fillMethods();
+    void syncMethods();
     void onMethodEdited(int row);
     void recommend();
     void updateScene();

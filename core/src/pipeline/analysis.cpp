@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -47,6 +48,16 @@ struct Analysis::Cache {
     };
     std::vector<Trial> trials;
     std::string euler;
+    // Statistics per (movement, joint): a row depends only on the settings of the joint's
+    // parent and child segments (plus Euler sequence and band, which clear the cache).
+    struct StatEntry {
+        StatRow row;
+        std::optional<CohortCurveRow> curve;
+    };
+    std::vector<std::map<std::tuple<int, Key, Key>, StatEntry>> stats;  // M × J, key (axis, parent, child)
+    std::vector<std::map<int, std::pair<std::vector<bool>, std::optional<CohortCurveRow>>>> mbStats;  // per axis
+    int band = -1;
+    bool excludeOutliers = true;
 };
 
 Analysis::Analysis(std::shared_ptr<const SessionData> data) : m_data(std::move(data)), m_cache(std::make_unique<Cache>()) {
@@ -158,6 +169,13 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     }
     const AnalysisSettings previous = m_settings;
     m_settings = settings;
+    if (m_cache->band != static_cast<int>(settings.band) || m_cache->excludeOutliers != settings.excludeOutliers ||
+        m_cache->euler != settings.euler.name()) {
+        m_cache->stats.assign(d.movements.size() * J, {});
+        m_cache->mbStats.assign(d.movements.size() * J, {});
+        m_cache->band = static_cast<int>(settings.band);
+        m_cache->excludeOutliers = settings.excludeOutliers;
+    }
     if (m_cache->euler != settings.euler.name()) {
         for (auto& t : m_cache->trials) {
             for (auto& a : t.angles) {
@@ -249,6 +267,13 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             bySubject[static_cast<size_t>(t.movementIndex)][static_cast<size_t>(t.subjectIndex)].push_back(ti);
         }
     }
+    auto bySubjectCount = [&](size_t m) {
+        size_t n = 0;
+        for (const auto& trials : bySubject[m]) {
+            n += trials.empty() ? 0 : 1;
+        }
+        return n;
+    };
     CohortTables tables;
     std::mutex mutex;
     // One curve of a trial: kinect row r (or MB when r < 0), joint j, axis a.
@@ -282,45 +307,77 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     tbb::parallel_for(size_t(0), M * J, [&](size_t mj) {
         const size_t m = mj / J;
         const size_t j = mj % J;
-        const bool analysed = model.joints[j].name == d.movements[m].joint;
+        const JointDef& jd = model.joints[j];
+        const bool analysed = jd.name == d.movements[m].joint;
+        auto& cache = m_cache->stats[mj];
+        auto& mbCache = m_cache->mbStats[mj];
         std::vector<CohortCurveRow> curves;
         std::vector<StatRow> stats;
         for (int a = 0; a < 3; ++a) {
-            const SubjectCurves mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, j, a); });
-            if (mb.ids.empty()) {
+            std::optional<SubjectCurves> mb;  // built only when a row is not cached
+            auto mbCurves = [&]() -> const SubjectCurves& {
+                if (!mb) {
+                    mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, j, a); });
+                }
+                return *mb;
+            };
+            auto mbIt = mbCache.find(a);
+            if (mbIt == mbCache.end()) {
+                const SubjectCurves& c = mbCurves();
+                std::optional<CohortCurveRow> curve;
+                if (!c.ids.empty() && analysed) {
+                    curve = CohortCurveRow{static_cast<int>(m), static_cast<int>(j), "mb", "", a,
+                                           calcCohortCurve(c.mean, c.sd, settings.band)};
+                }
+                mbIt = mbCache.emplace(a, std::make_pair(c.ids.empty() ? std::vector<bool>{} : findOutlierCurves(c.mean), curve)).first;
+            }
+            if (mbIt->second.second) {
+                curves.push_back(*mbIt->second.second);
+            }
+            const std::vector<bool>& mbOut = mbIt->second.first;
+            if (bySubjectCount(m) == 0) {
                 continue;
             }
-            const std::vector<bool> mbOut = findOutlierCurves(mb.mean);
-            if (analysed) {
-                curves.push_back({static_cast<int>(m), static_cast<int>(j), "mb", "", a,
-                                  calcCohortCurve(mb.mean, mb.sd, settings.band)});
-            }
             for (size_t r = 0; r < kMethodRows.size(); ++r) {
-                const SubjectCurves k = subjectCurves(m, [&](size_t ti) { return curveOf(ti, static_cast<int>(r), j, a); });
-                const std::vector<bool> kOut = findOutlierCurves(k.mean);
-                StatRow row;
-                row.movement = static_cast<int>(m);
-                row.joint = static_cast<int>(j);
-                row.method = kMethodRows[r];
-                row.axis = a;
-                std::vector<double> rs, rmses;
-                std::vector<std::vector<double>> keptMb, keptMbSd, keptK, keptKSd;
-                for (size_t s = 0; s < k.ids.size(); ++s) {
-                    if (settings.excludeOutliers && (mbOut[s] || kOut[s])) {
-                        row.outliers.push_back(k.ids[s]);
-                        continue;
+                const auto key = std::make_tuple(a, makeKey(rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r])),
+                                                 makeKey(rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r])));
+                auto it = cache.find(key);
+                if (it == cache.end()) {
+                    const SubjectCurves& mbc = mbCurves();
+                    const SubjectCurves k = subjectCurves(m, [&](size_t ti) { return curveOf(ti, static_cast<int>(r), j, a); });
+                    const std::vector<bool> kOut = findOutlierCurves(k.mean);
+                    Cache::StatEntry entry;
+                    StatRow& row = entry.row;
+                    row.movement = static_cast<int>(m);
+                    row.joint = static_cast<int>(j);
+                    row.axis = a;
+                    std::vector<double> rs, rmses;
+                    std::vector<std::vector<double>> keptK, keptKSd;
+                    for (size_t s = 0; s < k.ids.size(); ++s) {
+                        if (settings.excludeOutliers && (mbOut[s] || kOut[s])) {
+                            row.outliers.push_back(k.ids[s]);
+                            continue;
+                        }
+                        rs.push_back(calcPearson(k.mean[s], mbc.mean[s]));
+                        rmses.push_back(calcRmse(k.mean[s], mbc.mean[s]));
+                        keptK.push_back(k.mean[s]);
+                        keptKSd.push_back(k.sd[s]);
                     }
-                    rs.push_back(calcPearson(k.mean[s], mb.mean[s]));
-                    rmses.push_back(calcRmse(k.mean[s], mb.mean[s]));
-                    keptK.push_back(k.mean[s]);
-                    keptKSd.push_back(k.sd[s]);
+                    row.r = summarise(rs);
+                    row.rmse = summarise(rmses);
+                    if (analysed && !keptK.empty()) {
+                        entry.curve = CohortCurveRow{static_cast<int>(m), static_cast<int>(j), "kinect", "", a,
+                                                     calcCohortCurve(keptK, keptKSd, settings.band)};
+                    }
+                    it = cache.emplace(key, std::move(entry)).first;
                 }
-                row.r = summarise(rs);
-                row.rmse = summarise(rmses);
-                stats.push_back(row);
-                if (analysed && !keptK.empty()) {
-                    curves.push_back({static_cast<int>(m), static_cast<int>(j), "kinect", kMethodRows[r], a,
-                                      calcCohortCurve(keptK, keptKSd, settings.band)});
+                StatRow row = it->second.row;
+                row.method = kMethodRows[r];
+                stats.push_back(std::move(row));
+                if (it->second.curve) {
+                    CohortCurveRow c = *it->second.curve;
+                    c.method = kMethodRows[r];
+                    curves.push_back(std::move(c));
                 }
             }
         }
