@@ -12,6 +12,7 @@
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -57,16 +58,30 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_controller(new 
     statusBar()->showMessage(tr("No session open. File ▸ Open session… to start."));
     connect(m_cancel, &QPushButton::clicked, m_controller, &SessionController::cancel);
     connect(m_controller, &SessionController::progress, this, [this](int done, int total, const QString& what) {
+        // At most a few updates a second: each one repaints the window (software GL under Xvfb).
+        static QElapsedTimer lastUpdate;
+        if (lastUpdate.isValid() && lastUpdate.elapsed() < 200 && done < total) {
+            return;
+        }
+        lastUpdate.start();
         m_progress->setRange(0, total);
         m_progress->setValue(done);
         statusBar()->showMessage(tr("Loading %1").arg(what));
     });
     connect(m_controller, &SessionController::busyChanged, this, [this](bool busy) {
-        m_progress->setVisible(busy);
-        m_cancel->setVisible(busy);
-        if (busy) {
-            m_progress->setRange(0, 0);
+        if (!busy) {
+            m_progress->setVisible(false);
+            m_cancel->setVisible(false);
+            return;
         }
+        // Short recomputations finish before the bar would appear (no flicker, no re-layout).
+        QTimer::singleShot(300, this, [this] {
+            if (m_controller->isBusy()) {
+                m_progress->setRange(0, 0);
+                m_progress->setVisible(true);
+                m_cancel->setVisible(true);
+            }
+        });
     });
     connect(m_controller, &SessionController::failed, this, [this](const QString& msg) {
         statusBar()->showMessage(tr("Could not open the session: %1").arg(msg));
@@ -322,8 +337,8 @@ void MainWindow::onLoaded() {
     }
     statusBar()->showMessage(msg);
     fillMethods();
-    m_trial = -1;
-    selectTrial(d->trials.empty() ? -1 : 0);
+    // analysisUpdated() follows at once and draws the first trial.
+    m_trial = d->trials.empty() ? -1 : 0;
 }
 
 void MainWindow::onAnalysisUpdated() {

@@ -91,10 +91,12 @@ int runGuiBenchmark(const QString& session) {
     if (!waitLoaded(*w.getController())) {
         return 1;
     }
-    QApplication::processEvents();  // the window's own loaded() handler draws the first trial
+    const double loadedS = clock.elapsed() / 1000.0;
+    QApplication::processEvents();  // the window's own handlers draw the first trial
     w.repaint();
     const double openS = clock.elapsed() / 1000.0;
-    std::printf("open to first rendered frame: %.2f s (aim < 2 s)\n", openS);
+    std::printf("open to first rendered frame: %.2f s (aim < 2 s; loading and analysis %.2f s, drawing %.2f s)\n",
+                openS, loadedS, openS - loadedS);
 
     // Method change to updated plots: analysisUpdated() runs the window's refresh first.
     auto* c = w.getController();

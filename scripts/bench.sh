@@ -27,3 +27,10 @@ cat "$cohort"/*/*/*/* "$cohort"/*/static/* > /dev/null
 "$build/app/kinframe-cli" process "$cohort" --out "$build/bench/cohort_out" --quiet --timing
 echo "== recompute after one method change"
 KINFRAME_BENCH_SESSION="$cohort" "$build/tests/bench/bench_pipeline"
+echo "== GUI on the demo session (open, method change, offscreen playback)"
+demo="$build/bench/demo"
+if [ ! -f "$demo/session.json" ]; then
+  "$build/app/kinframe-cli" simulate --preset demo --out "$demo" --quiet
+fi
+rm -f "$demo/kinframe.json"
+xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --benchmark "$demo"

@@ -4,6 +4,7 @@
 #include "MainWindow.h"
 #include "Panels.h"
 #include "SessionController.h"
+#include "kinframe/sim/simulator.h"
 #include "snapshot.h"
 
 #include <QApplication>
@@ -30,6 +31,20 @@ std::string copyMini(const std::string& name) {
     return dir;
 }
 
+// The demo session (2 subjects × 10 movements × 5), simulated once into the build folder.
+std::string makeDemo() {
+    const std::string dir = kTemp + "/gui/demo";
+    if (!fs::exists(dir + "/session.json")) {
+        auto o = sim::makePreset("demo");
+        o->outDir = dir;
+        if (!sim::simulateSession(*o).ok()) {
+            return "";
+        }
+    }
+    fs::remove(dir + "/kinframe.json");
+    return dir;
+}
+
 bool waitFor(QObject* obj, const char* signal, int ms = 120000) {
     QSignalSpy spy(obj, signal);
     return spy.wait(ms);
@@ -49,8 +64,9 @@ double statOf(const app::SessionController& c, const std::string& movement, cons
 
 }  // namespace
 
-TEST(Gui, EditUndoRedoSaveReopen) {
-    const std::string dir = copyMini("interaction");
+TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
+    const std::string dir = makeDemo();
+    ASSERT_FALSE(dir.empty());
     app::MainWindow w;
     w.resize(1280, 800);
     w.show();
@@ -58,7 +74,7 @@ TEST(Gui, EditUndoRedoSaveReopen) {
     w.openSession(QString::fromStdString(dir));
     ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
     ASSERT_NE(c->getData(), nullptr);
-    ASSERT_EQ(c->getData()->trials.size(), 6u);
+    ASSERT_EQ(c->getData()->trials.size(), 100u);
 
     // Select the first elbow-flexion trial through the window.
     int elbow = -1;
