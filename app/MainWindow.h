@@ -46,6 +46,9 @@ class MainWindow : public QMainWindow {
     [[nodiscard]] int getSelectedTrial() const { return m_trial; }
     /// Selects a bottom tab by title (Sync, Angles, Statistics, Quality).
     void showTab(const QString& title);
+    /// Panels, for tests that drive the window as a user does.
+    [[nodiscard]] SyncTab* getSyncTab() const { return m_sync; }
+    [[nodiscard]] QTableWidget* getMethodsTable() const { return m_methods; }
 
   protected:
     void closeEvent(class QCloseEvent* e) override;

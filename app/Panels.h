@@ -23,6 +23,8 @@ class SyncTab : public QWidget {
   public:
     SyncTab(SessionController* c, QWidget* parent = nullptr);
     void showTrial(int trial);
+    /// The MB, Kinect 1 and Kinect 2 plots (for tests).
+    [[nodiscard]] const std::vector<widgets::CurvePlot*>& getPlots() const { return m_plots; }
 
   private:
     void onEventMoved(int stream, int index, double x);

@@ -8,6 +8,10 @@
 #include "snapshot.h"
 
 #include <QApplication>
+#include <QComboBox>
+#include <QMouseEvent>
+#include <QTableWidget>
+#include "kinframe/widgets/CurvePlot.h"
 #include <QSignalSpy>
 #include <QTest>
 
@@ -88,31 +92,53 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     EXPECT_EQ(w.getSelectedTrial(), elbow);
     const auto original = c->getData()->trials[static_cast<size_t>(elbow)].mbEvents;
 
-    // Drag the MB start event: the edit the Sync tab makes.
-    io::Edits moved = c->getEdits();
-    io::TrialEvents ev;
-    const auto& t = c->getData()->trials[static_cast<size_t>(elbow)];
-    ev.mb = EventPair{original.startS + 0.2, original.endS};
-    ev.kinect1 = t.kinectEvents[0];
-    ev.kinect2 = t.kinectEvents[1];
-    moved.events[t.key] = ev;
-    c->applyEdits(moved, QStringLiteral("move start"));
+    // Drag the MB start event 0.2 s to the right in the Sync tab, as a user does.
+    w.showTab(QStringLiteral("Sync"));
+    QTest::qWait(200);
+    widgets::CurvePlot* plot = w.getSyncTab()->getPlots().front();
+    const auto [ylo, yhi] = plot->getYRange();
+    const double ymid = 0.5 * (ylo + yhi);
+    const QPoint from = plot->mapToWidget(original.startS, ymid);
+    const QPoint to = plot->mapToWidget(original.startS + 0.2, ymid);
+    QTest::mousePress(plot->viewport(), Qt::LeftButton, Qt::NoModifier, from);
+    QMouseEvent move(QEvent::MouseMove, QPointF(to), plot->viewport()->mapToGlobal(QPointF(to)), Qt::NoButton,
+                     Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(plot->viewport(), &move);
+    QTest::mouseRelease(plot->viewport(), Qt::LeftButton, Qt::NoModifier, to);
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
-    EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS + 0.2, 1e-12);
+    const double dragged = c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS;
+    EXPECT_NEAR(dragged, original.startS + 0.2, 0.02);  // within the pixel resolution of the plot
     EXPECT_FALSE(c->getData()->trials[static_cast<size_t>(elbow)].eventsAuto);
+    EXPECT_EQ(c->getUndoStack()->count(), 1);
 
     c->getUndoStack()->undo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS, 1e-12);
     c->getUndoStack()->redo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
-    EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS + 0.2, 1e-12);
+    EXPECT_EQ(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, dragged);
 
     // Change the right forearm's method: the "selected" statistics of the elbow change.
     const double before = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
-    io::Edits m = c->getEdits();
-    m.methods["R_forearm"] = {Method::SF, AlignMode::Off, BranchMode::Exact};
-    c->applyEdits(m, QStringLiteral("forearm SF"));
+    // Pick SF for R_forearm in the methods panel with the keyboard (TP → HH → EB → SP → SF).
+    QTableWidget* methods = w.getMethodsTable();
+    int forearmRow = -1;
+    for (int r = 0; r < methods->rowCount(); ++r) {
+        if (methods->verticalHeaderItem(r)->text() == QStringLiteral("R_forearm")) {
+            forearmRow = r;
+        }
+    }
+    ASSERT_GE(forearmRow, 0);
+    auto* combo = qobject_cast<QComboBox*>(methods->cellWidget(forearmRow, 0));
+    ASSERT_NE(combo, nullptr);
+    combo->setFocus();
+    for (int k = 0; k < 4; ++k) {
+        QTest::keyClick(combo, Qt::Key_Down);
+        if (k < 3) {
+            ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+        }
+    }
+    EXPECT_EQ(c->getEdits().getSegmentSettings("R_forearm").method, Method::SF);
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     const double after = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
     EXPECT_NE(before, after);
@@ -126,7 +152,7 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     reopened.open(QString::fromStdString(dir));
     ASSERT_TRUE(waitFor(&reopened, SIGNAL(loaded())));
     EXPECT_EQ(reopened.getEdits(), c->getEdits());
-    EXPECT_NEAR(reopened.getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS + 0.2, 1e-12);
+    EXPECT_EQ(reopened.getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, dragged);
     EXPECT_EQ(statOf(reopened, "elbow_flexion", "R_elbow", "selected", 0), after);
 }
 

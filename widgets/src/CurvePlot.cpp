@@ -98,6 +98,12 @@ void CurvePlot::setCurves(const std::vector<PlotCurve>& curves) {
     redrawEvents();
 }
 
+QPoint CurvePlot::mapToWidget(double x, double y) const {
+    return mapFromScene(m_chart->mapToPosition(QPointF(x, y)));
+}
+
+std::pair<double, double> CurvePlot::getYRange() const { return {m_y->min(), m_y->max()}; }
+
 void CurvePlot::setEventLines(const std::vector<double>& xs, bool editable) {
     m_events = xs;
     m_editable = editable;

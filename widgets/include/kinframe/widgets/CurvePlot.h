@@ -35,6 +35,10 @@ class CurvePlot : public QChartView {
     /// Vertical event lines at x positions (draggable when editable).
     void setEventLines(const std::vector<double>& xs, bool editable);
     [[nodiscard]] std::vector<double> getEventLines() const { return m_events; }
+    /// Widget position of a data point (for tests that drag the lines).
+    [[nodiscard]] QPoint mapToWidget(double x, double y) const;
+    /// The y range shown.
+    [[nodiscard]] std::pair<double, double> getYRange() const;
 
   signals:
     /// An event line was dragged to a new x and released.
