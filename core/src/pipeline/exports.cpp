@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -65,8 +66,10 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     const BodyModel& model = d.model;
     const auto& tables = a.getTables();
 
-    // curves.csv: every trial's analysed joint, MB and every method row.
+    // curves.csv: every trial's analysed joint, MB and every method row. Millions of rows: the
+    // prefix is built once per curve and the numbers are written with to_chars.
     std::string curves = "subject,movement,repetition,joint,system,method,axis,percent,angle_deg\n";
+    curves.reserve(d.trials.size() * 9 * 3 * 101 * 64);
     char buf[256];
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
@@ -77,11 +80,18 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
         const std::string& jn = model.joints[static_cast<size_t>(*joint)].name;
         auto emit = [&](const std::vector<double>& ang, const char* system, const std::string& method) {
             for (int ax = 0; ax < 3; ++ax) {
+                const std::string prefix = t.subject + "," + t.movement + "," + std::to_string(t.repetition) + "," + jn + "," +
+                                           system + "," + method + "," + axisName(ax) + ",";
                 for (size_t p = 0; p < 101; ++p) {
                     const double v = ang[(static_cast<size_t>(*joint) * 3 + static_cast<size_t>(ax)) * 101 + p];
-                    std::snprintf(buf, sizeof buf, "%s,%s,%d,%s,%s,%s,%s,%zu,%s\n", t.subject.c_str(), t.movement.c_str(),
-                                  t.repetition, jn.c_str(), system, method.c_str(), axisName(ax), p, num(v, 4).c_str());
-                    curves += buf;
+                    curves += prefix;
+                    char* end = std::to_chars(buf, buf + 16, p).ptr;
+                    *end++ = ',';
+                    if (std::isfinite(v)) {
+                        end = std::to_chars(end, buf + sizeof buf, v, std::chars_format::fixed, 4).ptr;
+                    }
+                    *end++ = '\n';
+                    curves.append(buf, static_cast<size_t>(end - buf));
                 }
             }
         };
