@@ -13,7 +13,7 @@ echo "== geometry"; "$build/tests/bench/bench_geometry" --benchmark_min_time=0.2
 echo "== signal"; "$build/tests/bench/bench_signal" --benchmark_min_time=0.2
 echo "== readers"
 (cd "$build" && KINFRAME_REAL_SAMPLES_DIR="$here/../shared/real_samples" \
-  "$build/tests/bench/bench_io" --benchmark_filter='Throughput')
+  "$build/tests/bench/bench_io" --benchmark_filter='Throughput' --benchmark_repetitions=3 --benchmark_report_aggregates_only=true)
 # Twice: the first run writes the 1 GB file (a separate process, so its memory does not count).
 (cd "$build" && "$build/tests/bench/bench_io" --benchmark_filter='LargeTsv' >/dev/null 2>&1 || true)
 (cd "$build" && "$build/tests/bench/bench_io" --benchmark_filter='LargeTsv')

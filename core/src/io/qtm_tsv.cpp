@@ -3,7 +3,9 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace kinframe::io {
@@ -15,6 +17,37 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 bool looksNumeric(std::string_view s) {
     s = trim(s);
     return !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-' || s[0] == '+' || s[0] == '.');
+}
+
+// The common row, parsed without splitting: exactly `count` plain tab-separated numbers or
+// empty fields (an optional trailing tab). Anything else returns false and the careful path
+// below parses the row again and reports what is wrong.
+bool parseRowFast(std::string_view line, size_t count, double* values, unsigned char* empty) {
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    for (size_t i = 0; i < count; ++i) {
+        const char* tab = static_cast<const char*>(std::memchr(p, '\t', static_cast<size_t>(end - p)));
+        const char* fieldEnd = tab != nullptr ? tab : end;
+        if (fieldEnd == p) {
+            empty[i] = 1;
+            values[i] = kNaN;
+        } else {
+            empty[i] = 0;
+            const auto [q, ec] = std::from_chars(p, fieldEnd, values[i]);
+            if (ec != std::errc() || q != fieldEnd) {
+                return false;
+            }
+        }
+        if (i + 1 < count) {
+            if (tab == nullptr) {
+                return false;
+            }
+            p = tab + 1;
+        } else if (tab != nullptr && tab + 1 != end) {
+            return false;  // more fields than expected
+        }
+    }
+    return true;
 }
 
 Result<Recording> parseQtm(LineReader& in) {
@@ -111,6 +144,8 @@ Result<Recording> parseQtm(LineReader& in) {
     }
     int withFrameTime = haveFrameTimeHeader ? 1 : -1;  // −1: decided by the first data row
     bool first = true;
+    std::vector<double> fastValues;
+    std::vector<unsigned char> fastEmpty;
     while (pendingData || in.next(line)) {
         pendingData = false;
         if (trim(line).empty()) {
@@ -118,6 +153,39 @@ Result<Recording> parseQtm(LineReader& in) {
         }
         if (first && r.firstDataLine == 0) {
             r.firstDataLine = in.lineNumber();
+        }
+        if (withFrameTime >= 0) {
+            const size_t cols = coords + (withFrameTime ? 2 : 0);
+            fastValues.resize(cols);
+            fastEmpty.resize(cols);
+            const size_t frameIndex = r.times.size();
+            const bool withinCount = claimedFrames < 0 || static_cast<long long>(frameIndex) < claimedFrames;
+            if (withinCount && parseRowFast(line, cols, fastValues.data(), fastEmpty.data())) {
+                const size_t c0 = withFrameTime ? 2 : 0;
+                const double t = withFrameTime ? fastValues[1] : static_cast<double>(frameIndex) / r.rateHz;
+                const bool timeOk = !withFrameTime || (!fastEmpty[0] && !fastEmpty[1] && std::isfinite(t) &&
+                                                       fastValues[0] == std::floor(fastValues[0]));
+                bool valuesOk = timeOk && (r.times.empty() || t > r.times.back());
+                for (size_t c = c0; c < cols && valuesOk; ++c) {
+                    valuesOk = fastEmpty[c] || !std::isinf(fastValues[c]);
+                }
+                if (valuesOk) {
+                    if (first && withFrameTime) {
+                        r.firstFrame = static_cast<int>(std::clamp(fastValues[0], -1073741824.0, 1073741824.0));
+                    }
+                    r.times.push_back(t);
+                    for (size_t j = 0; j < m; ++j) {
+                        const double* v = &fastValues[c0 + 3 * j];
+                        const unsigned char* e = &fastEmpty[c0 + 3 * j];
+                        const bool miss = e[0] || e[1] || e[2] || std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]) ||
+                                          (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
+                        r.missing.push_back(miss ? 1 : 0);
+                        r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
+                    }
+                    first = false;
+                    continue;
+                }
+            }
         }
         splitFields(line, '\t', f);
         size_t n = f.size();
