@@ -1,6 +1,7 @@
 #include "MainWindow.h"
 
 #include "Panels.h"
+#include "kinframe/geometry/euler.h"
 #include "kinframe/geometry/methods.h"
 #include "kinframe/version.h"
 #include "kinframe/widgets/CurvePlot.h"
@@ -8,6 +9,7 @@
 #include "kinframe/widgets/VtkView.h"
 
 #include <QAction>
+#include <functional>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -277,6 +279,39 @@ void MainWindow::buildMenus() {
         m_controller->applyEdits(e, tr("Exclude/include %1").arg(qs(id)));
     });
 
+    // Session settings (kinframe.json "settings"), undoable like every edit.
+    QMenu* settingsMenu = menuBar()->addMenu(tr("&Settings"));
+    QMenu* band = settingsMenu->addMenu(tr("SD band"));
+    QMenu* euler = settingsMenu->addMenu(tr("Euler/Cardan sequence"));
+    QMenu* filter = settingsMenu->addMenu(tr("Low-pass filter"));
+    auto editSettings = [this](const std::function<void(io::Settings&)>& change, const QString& text) {
+        if (m_controller->getData() == nullptr) {
+            return;
+        }
+        io::Edits e = m_controller->getEdits();
+        change(e.settings);
+        m_controller->applyEdits(e, text);
+    };
+    const std::pair<QString, BandMode> bands[] = {{tr("Mean of the subjects' SD curves (thesis)"), BandMode::Thesis},
+                                                  {tr("SD of the subject means (between)"), BandMode::Between}};
+    for (const auto& [name, mode] : bands) {
+        const BandMode m = mode;
+        connect(band->addAction(name), &QAction::triggered, this,
+                [editSettings, m] { editSettings([m](io::Settings& s) { s.band = m; }, QObject::tr("SD band")); });
+    }
+    for (const auto& seq : makeAllEulerSequences()) {
+        const std::string name = seq.name();
+        connect(euler->addAction(qs(name)), &QAction::triggered, this, [editSettings, name] {
+            editSettings([name](io::Settings& s) { s.euler = name; }, QObject::tr("Euler sequence %1").arg(qs(name)));
+        });
+    }
+    for (const char* f : {"wavelet", "butterworth"}) {
+        const std::string name = f;
+        connect(filter->addAction(qs(name)), &QAction::triggered, this, [editSettings, name] {
+            editSettings([name](io::Settings& s) { s.filter = name; }, QObject::tr("Filter %1").arg(qs(name)));
+        });
+    }
+
     QMenu* view = menuBar()->addMenu(tr("&View"));
     const std::pair<QString, scene::CameraPreset> presets[] = {{tr("Front (1)"), scene::CameraPreset::Front},
                                                                {tr("Side (2)"), scene::CameraPreset::Side},
@@ -287,18 +322,20 @@ void MainWindow::buildMenus() {
         connect(view->addAction(name), &QAction::triggered, this, [this, p] { m_view->setCameraPreset(p); });
     }
     view->addSeparator();
-    auto toggle = [this, view](const QString& name, bool& flag) {
+    auto toggle = [this, view](const QString& name, const QString& key, bool& flag) {
+        flag = QSettings().value(QStringLiteral("view/") + key, flag).toBool();
         QAction* a = view->addAction(name);
         a->setCheckable(true);
         a->setChecked(flag);
-        connect(a, &QAction::toggled, this, [this, &flag](bool on) {
+        connect(a, &QAction::toggled, this, [this, key, &flag](bool on) {
             flag = on;
+            QSettings().setValue(QStringLiteral("view/") + key, on);
             updateScene();
         });
     };
-    toggle(tr("Frame triads"), m_sceneOptions.showTriads);
-    toggle(tr("Markers"), m_sceneOptions.showMarkers);
-    toggle(tr("Side by side"), m_sceneOptions.sideBySide);
+    toggle(tr("Frame triads"), QStringLiteral("triads"), m_sceneOptions.showTriads);
+    toggle(tr("Markers"), QStringLiteral("markers"), m_sceneOptions.showMarkers);
+    toggle(tr("Side by side"), QStringLiteral("sideBySide"), m_sceneOptions.sideBySide);
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     connect(help->addAction(tr("&About KinFrame")), &QAction::triggered, this, [this] {

@@ -112,7 +112,10 @@ void SessionController::open(const QString& folder) {
                 m_analysis = analysis;
                 m_edits = e;
                 m_snapshot = *snap;
-                m_undo.clear();
+                if (!m_keepUndo) {
+                    m_undo.clear();
+                }
+                m_keepUndo = false;
                 setBusy(false);
                 emit loaded();
                 emit analysisUpdated();
@@ -153,8 +156,16 @@ void SessionController::setEditsNow(const io::Edits& edits) {
             reprepare.push_back(t.key);  // exclusion flags live in the prepared trials
         }
     }
+    const bool filterChanged = m_edits.settings.filter != edits.settings.filter;
     m_edits = edits;
     save();
+    if (filterChanged) {
+        // Every stream, static trials included, is filtered again: reload the session, keeping
+        // the undo history (undoing the change reloads again).
+        m_keepUndo = true;
+        open(m_folder);
+        return;
+    }
     startRecompute(std::move(reprepare));
 }
 

@@ -76,6 +76,7 @@ class SessionController : public QObject {
     std::atomic<bool> m_cancel{false};
     bool m_busy = false;
     bool m_pending = false;
+    bool m_keepUndo = false;
     std::vector<std::string> m_pendingReprepare;
 };
 
