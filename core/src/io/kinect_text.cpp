@@ -145,13 +145,8 @@ Result<Recording> parseNtu(LineReader& in, int body) {
     std::string_view line;
     std::vector<std::string_view> f;
     auto nextInt = [&](const char* what, long long& v) -> Status {
-        if (!in.next(line)) {
-            Error e;
-            e.file = in.name();
-            e.line = in.lineNumber() + 1;
-            e.expected = what;
-            e.found = "the end of the file";
-            return e;
+        if (auto st = in.expectNext(line, what); !st) {
+            return st;
         }
         splitWhitespace(line, f);
         if (f.empty() || !parseInt(f[0], v) || v < 0) {

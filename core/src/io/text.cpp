@@ -79,6 +79,18 @@ bool LineReader::next(std::string_view& line) {
     return true;
 }
 
+Status LineReader::expectNext(std::string_view& line, const std::string& what) {
+    if (next(line)) {
+        return Ok{};
+    }
+    Error e;
+    e.file = m_name;
+    e.line = m_line + 1;
+    e.expected = what;
+    e.found = "the end of the file";
+    return e;
+}
+
 Error LineReader::makeErrorAt(int column, std::string expected, std::string found) const {
     Error e;
     e.file = m_name;

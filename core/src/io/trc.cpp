@@ -20,17 +20,7 @@ Result<Recording> parse(LineReader& in) {
     r.file = in.name();
     std::string_view line;
     std::vector<std::string_view> f;
-    auto expectLine = [&](const char* what) -> Status {
-        if (!in.next(line)) {
-            Error e;
-            e.file = in.name();
-            e.line = in.lineNumber() + 1;
-            e.expected = what;
-            e.found = "the end of the file";
-            return e;
-        }
-        return Ok{};
-    };
+    auto expectLine = [&](const char* what) { return in.expectNext(line, what); };
     if (auto s = expectLine("the PathFileType line"); !s) {
         return s.error();
     }

@@ -145,17 +145,24 @@ std::vector<double> Analysis::getKinectAngles(size_t trial, const std::string& r
         const JointDef& jd = model.joints[j];
         const SegmentSettings ps = rowSettings(m_settings, static_cast<size_t>(jd.parent), row);
         const SegmentSettings cs = rowSettings(m_settings, static_cast<size_t>(jd.child), row);
-        auto& cache = m_cache->trials[trial].angles[j];
-        const auto key = std::make_pair(makeKey(ps), makeKey(cs));
-        auto it = cache.find(key);
-        if (it == cache.end()) {
-            const auto Rp = getKinectFrames(trial, static_cast<size_t>(jd.parent), ps);
-            const auto Rc = getKinectFrames(trial, static_cast<size_t>(jd.child), cs);
-            it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr)).first;
-        }
-        std::copy(it->second.begin(), it->second.end(), out.begin() + static_cast<long>(j * 3 * kP));
+        const std::vector<double>& a = findOrCalcAngles(trial, j, ps, cs);
+        std::copy(a.begin(), a.end(), out.begin() + static_cast<long>(j * 3 * kP));
     }
     return out;
+}
+
+const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint, const SegmentSettings& ps,
+                                                      const SegmentSettings& cs) const {
+    const JointDef& jd = m_data->model.joints[joint];
+    auto& cache = m_cache->trials[trial].angles[joint];
+    const auto key = std::make_pair(makeKey(ps), makeKey(cs));
+    auto it = cache.find(key);
+    if (it == cache.end()) {
+        const auto Rp = getKinectFrames(trial, static_cast<size_t>(jd.parent), ps);
+        const auto Rc = getKinectFrames(trial, static_cast<size_t>(jd.child), cs);
+        it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr)).first;
+    }
+    return it->second;
 }
 
 bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel) {
@@ -216,16 +223,7 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             }
         }
         auto anglesOf = [&](size_t j, const SegmentSettings& ps, const SegmentSettings& cs) {
-            const JointDef& jd = model.joints[j];
-            auto& cache = c.angles[j];
-            const auto key = std::make_pair(makeKey(ps), makeKey(cs));
-            auto it = cache.find(key);
-            if (it == cache.end()) {
-                const auto Rp = getKinectFrames(ti, static_cast<size_t>(jd.parent), ps);
-                const auto Rc = getKinectFrames(ti, static_cast<size_t>(jd.child), cs);
-                it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, settings.euler, nullptr)).first;
-            }
-            return &it->second;
+            return &findOrCalcAngles(ti, j, ps, cs);
         };
         for (size_t r = 0; r < R; ++r) {
             for (size_t j = 0; j < J; ++j) {

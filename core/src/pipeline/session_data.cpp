@@ -208,6 +208,16 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
     return out;
 }
 
+// Reads and prepares one Kinect recording; bytes counts the input read.
+Result<UniformStream> loadKinect(const std::string& path, const ProcessingOptions& o, TrialQuality& q, double& bytes) {
+    auto rec = io::readRecording(path);
+    if (!rec) {
+        return rec.error();
+    }
+    bytes += static_cast<double>(std::filesystem::file_size(path));
+    return prepareKinect(*rec, o, q);
+}
+
 std::vector<Vec3> trajectory(const UniformStream& s, size_t point) {
     std::vector<Vec3> t(s.samples);
     for (size_t k = 0; k < s.samples; ++k) {
@@ -327,12 +337,7 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
         ps.calibrated[s] = true;
     }
     for (const auto& kpath : ref.staticKinect) {
-        auto krec = io::readRecording(kpath);
-        if (!krec) {
-            return krec.error();
-        }
-        bytes += static_cast<double>(std::filesystem::file_size(kpath));
-        auto ks = prepareKinect(*krec, o, q);
+        auto ks = loadKinect(kpath, o, q, bytes);
         if (!ks) {
             return withContext(ks.error(), kpath, "static trial of " + ref.id);
         }
@@ -369,12 +374,7 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
     }
     out.mb = std::move(*mb);
     for (const auto& kpath : t.kinect) {
-        auto krec = io::readRecording(kpath);
-        if (!krec) {
-            return krec.error();
-        }
-        bytes += static_cast<double>(std::filesystem::file_size(kpath));
-        auto ks = prepareKinect(*krec, o, q);
+        auto ks = loadKinect(kpath, o, q, bytes);
         if (!ks) {
             return ks.error();
         }

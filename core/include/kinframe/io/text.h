@@ -22,6 +22,8 @@ class LineReader {
 
     /// The next line without its CR/LF (a BOM stripped from the first); false at the end.
     bool next(std::string_view& line);
+    /// The next line, or an error "expected <what>, found the end of the file".
+    Status expectNext(std::string_view& line, const std::string& what);
     /// 1-based number of the line last returned.
     [[nodiscard]] int lineNumber() const { return m_line; }
     [[nodiscard]] const std::string& name() const { return m_name; }

@@ -94,6 +94,9 @@ class Analysis {
     [[nodiscard]] int getMbGimbalCount(size_t trial) const;
 
   private:
+    /// Cached angles (3 × 101, degrees) of joint with the given parent and child settings.
+    const std::vector<double>& findOrCalcAngles(size_t trial, size_t joint, const SegmentSettings& ps,
+                                                const SegmentSettings& cs) const;
     struct Cache;
     std::shared_ptr<const SessionData> m_data;
     std::unique_ptr<Cache> m_cache;
