@@ -55,6 +55,17 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial, const s
     const pipeline::PreparedSubject& subj = data.subjects[static_cast<size_t>(t.subjectIndex)];
     const BodyModel& model = data.model;
     const size_t k = static_cast<size_t>(t.chosenKinect);
+    // Label lookups once per trial, not per drawn frame.
+    for (const auto& [a, b] : kMbSticks) {
+        const auto ia = model.findMbIndex(a);
+        const auto ib = model.findMbIndex(b);
+        if (ia && ib) {
+            v.mbSticks.push_back({*ia, *ib});
+        }
+    }
+    for (const auto& [a, b] : kKinectBones) {
+        v.kinectBones.push_back({*model.findKinectIndex(a), *model.findKinectIndex(b)});
+    }
     // Registration: least-squares rigid fit of the Kinect joints to the MB joint centres over
     // the first static sample.
     if (k < subj.staticKinectFirst.size() && !subj.staticMbFirst.empty()) {
@@ -129,14 +140,9 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
         joints.color = kReferenceGrey;
         joints.pointRadius = 0.014;
         joints.stickRadius = 0.007;
-        for (const auto& [a, b] : kMbSticks) {
-            const auto ia = model.findMbIndex(a);
-            const auto ib = model.findMbIndex(b);
-            if (!ia || !ib) {
-                continue;
-            }
-            joints.points.push_back(pts[static_cast<size_t>(*ia)]);
-            joints.points.push_back(pts[static_cast<size_t>(*ib)]);
+        for (const auto& [ia, ib] : v.mbSticks) {
+            joints.points.push_back(pts[static_cast<size_t>(ia)]);
+            joints.points.push_back(pts[static_cast<size_t>(ib)]);
             const int n = static_cast<int>(joints.points.size());
             joints.sticks.push_back({n - 2, n - 1});
         }
@@ -164,9 +170,7 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
         for (size_t j = 0; j < 25; ++j) {
             sk.points.push_back(v.kinectLab[k * 25 + j] + shift);
         }
-        for (const auto& [a, b] : kKinectBones) {
-            sk.sticks.push_back({*model.findKinectIndex(a), *model.findKinectIndex(b)});
-        }
+        sk.sticks = v.kinectBones;
         c.skeletons.push_back(sk);
         for (size_t s = 0; s < S; ++s) {
             const SegmentDef& seg = model.segments[s];

@@ -19,6 +19,8 @@ struct TrialView {
     std::vector<Mat3> kinectFrames;      // kinect samples × segments, selected settings
     std::vector<Vec3> kinectLab;         // kinect samples × 25 joints in the lab frame
     size_t kinectSamples = 0;
+    std::vector<std::pair<int, int>> mbSticks;      // MB label indices joined by sticks
+    std::vector<std::pair<int, int>> kinectBones;   // Kinect joint indices joined by bones
 };
 
 /// Precomputes a trial's display data; requires SessionData prepared with keepFullRate.
