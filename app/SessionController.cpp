@@ -69,16 +69,18 @@ void SessionController::open(const QString& folder) {
     m_folder = folder;
     setBusy(true);
     m_worker = std::thread([this, path = folder.toStdString()] {
+        // Failures are reported on the GUI thread.
+        auto fail = [this](const QString& msg) {
+            QMetaObject::invokeMethod(this, [this, msg] { setBusy(false); emit failed(msg); }, Qt::QueuedConnection);
+        };
         auto session = io::loadSession(path);
         if (!session) {
-            const QString msg = QString::fromStdString(session.error().str());
-            QMetaObject::invokeMethod(this, [this, msg] { setBusy(false); emit failed(msg); }, Qt::QueuedConnection);
+            fail(QString::fromStdString(session.error().str()));
             return;
         }
         auto edits = io::loadEdits(session->getEditsPath());
         if (!edits) {
-            const QString msg = QString::fromStdString(edits.error().str());
-            QMetaObject::invokeMethod(this, [this, msg] { setBusy(false); emit failed(msg); }, Qt::QueuedConnection);
+            fail(QString::fromStdString(edits.error().str()));
             return;
         }
         pipeline::ProcessingOptions o;
@@ -93,14 +95,13 @@ void SessionController::open(const QString& folder) {
             },
             &m_cancel);
         if (!data) {
-            const QString msg = QString::fromStdString(data.error().str());
-            QMetaObject::invokeMethod(this, [this, msg] { setBusy(false); emit failed(msg); }, Qt::QueuedConnection);
+            fail(QString::fromStdString(data.error().str()));
             return;
         }
         auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
         auto analysis = std::make_shared<pipeline::Analysis>(shared);
         if (!analysis->recompute(pipeline::makeAnalysisSettings(shared->model, *edits), &m_cancel)) {
-            QMetaObject::invokeMethod(this, [this] { setBusy(false); emit failed(tr("cancelled")); }, Qt::QueuedConnection);
+            fail(tr("cancelled"));
             return;
         }
         auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis));
@@ -204,21 +205,9 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
         bool ok = true;
         if (!reprepare.empty()) {
             // Re-prepare the changed trials (with their subject's static trial) and swap them in.
-            io::Session part = data->session;
-            part.subjects.clear();
-            for (const auto& s : data->session.subjects) {
-                io::SubjectRef r = s;
-                r.trials.clear();
-                for (const auto& t : s.trials) {
-                    const std::string key = io::Session::makeTrialKey(s.id, t);
-                    if (std::find(reprepare.begin(), reprepare.end(), key) != reprepare.end()) {
-                        r.trials.push_back(t);
-                    }
-                }
-                if (!r.trials.empty()) {
-                    part.subjects.push_back(r);
-                }
-            }
+            const io::Session part = data->session.selectTrials([&reprepare](const std::string& key) {
+                return std::find(reprepare.begin(), reprepare.end(), key) != reprepare.end();
+            });
             auto prepared = pipeline::prepareSession(part, edits, data->options, true, {}, &m_cancel);
             if (!prepared) {
                 ok = false;

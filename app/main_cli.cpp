@@ -54,6 +54,22 @@ bool parseSize(const std::string& s, int& w, int& h) {
 
 }  // namespace
 
+// A session and its edits, or nullopt after printing what is wrong ("kinframe-cli COMMAND: …").
+std::optional<std::pair<kinframe::io::Session, kinframe::io::Edits>> loadSessionAndEdits(const std::string& folder,
+                                                                                         const std::string& command) {
+    auto session = kinframe::io::loadSession(folder);
+    if (!session) {
+        std::cerr << "kinframe-cli " << command << ": " << session.error().str() << '\n';
+        return std::nullopt;
+    }
+    auto edits = kinframe::io::loadEdits(session->getEditsPath());
+    if (!edits) {
+        std::cerr << "kinframe-cli " << command << ": " << edits.error().str() << '\n';
+        return std::nullopt;
+    }
+    return std::make_pair(std::move(*session), std::move(*edits));
+}
+
 // Progress on a terminal as a bar, otherwise as plain lines.
 kinframe::pipeline::ProgressFn makeProgress(bool quiet) {
     if (quiet) {
@@ -107,16 +123,12 @@ struct ProcessArgs {
 int runProcess(const ProcessArgs& a) {
     using namespace kinframe;
     const auto t0 = std::chrono::steady_clock::now();
-    auto session = io::loadSession(a.session);
-    if (!session) {
-        std::cerr << "kinframe-cli process: " << session.error().str() << '\n';
+    auto loaded = loadSessionAndEdits(a.session, "process");
+    if (!loaded) {
         return 1;
     }
-    auto edits = io::loadEdits(session->getEditsPath());
-    if (!edits) {
-        std::cerr << "kinframe-cli process: " << edits.error().str() << '\n';
-        return 1;
-    }
+    const io::Session* session = &loaded->first;
+    io::Edits* edits = &loaded->second;
     for (const auto& m : a.methods) {
         const auto eq = m.find('=');
         const auto method = eq == std::string::npos ? std::nullopt : findMethod(m.substr(eq + 1));
@@ -181,16 +193,12 @@ int runProcess(const ProcessArgs& a) {
 // `events auto SESSION`: propose events for every trial that has none.
 int runEventsAuto(const std::string& folder) {
     using namespace kinframe;
-    auto session = io::loadSession(folder);
-    if (!session) {
-        std::cerr << "kinframe-cli events auto: " << session.error().str() << '\n';
+    auto loaded = loadSessionAndEdits(folder, "events auto");
+    if (!loaded) {
         return 1;
     }
-    auto edits = io::loadEdits(session->getEditsPath());
-    if (!edits) {
-        std::cerr << "kinframe-cli events auto: " << edits.error().str() << '\n';
-        return 1;
-    }
+    const io::Session* session = &loaded->first;
+    io::Edits* edits = &loaded->second;
     auto model = loadBodyModel(getDefaultModelsDir(), session->model);
     auto movements = loadMovements(getDefaultMovementsPath());
     if (!model || !movements) {
@@ -299,36 +307,15 @@ struct OneTrial {
 std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::string& subject, const std::string& movement,
                                         int repetition, const char* command) {
     using namespace kinframe;
-    auto session = io::loadSession(folder);
+    auto session = loadSessionAndEdits(folder, command);
     if (!session) {
-        std::cerr << "kinframe-cli " << command << ": " << session.error().str() << '\n';
         return std::nullopt;
     }
-    auto edits = io::loadEdits(session->getEditsPath());
-    if (!edits) {
-        std::cerr << "kinframe-cli " << command << ": " << edits.error().str() << '\n';
-        return std::nullopt;
-    }
-    io::Session one = *session;
-    one.subjects.clear();
-    for (const auto& sub : session->subjects) {
-        if (sub.id != subject) {
-            continue;
-        }
-        io::SubjectRef r = sub;
-        r.trials.clear();
-        for (const auto& t : sub.trials) {
-            if (t.movement == movement && t.repetition == repetition) {
-                r.trials.push_back(t);
-            }
-        }
-        if (!r.trials.empty()) {
-            one.subjects.push_back(r);
-        }
-    }
+    const io::Edits* edits = &session->second;
+    const std::string key = subject + "/" + movement + "/" + std::to_string(repetition);
+    const io::Session one = session->first.selectTrials([&key](const std::string& k) { return k == key; });
     if (one.subjects.empty()) {
-        std::cerr << "kinframe-cli " << command << ": no trial " << subject << "/" << movement << "/" << repetition
-                  << " in " << folder << '\n';
+        std::cerr << "kinframe-cli " << command << ": no trial " << key << " in " << folder << '\n';
         return std::nullopt;
     }
     pipeline::ProcessingOptions po;

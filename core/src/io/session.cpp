@@ -16,6 +16,24 @@ std::string Session::makeTrialKey(const std::string& subject, const TrialRef& t)
     return subject + "/" + t.movement + "/" + std::to_string(t.repetition);
 }
 
+Session Session::selectTrials(const std::function<bool(const std::string& key)>& keep) const {
+    Session out = *this;
+    out.subjects.clear();
+    for (const auto& s : subjects) {
+        SubjectRef r = s;
+        r.trials.clear();
+        for (const auto& t : s.trials) {
+            if (keep(makeTrialKey(s.id, t))) {
+                r.trials.push_back(t);
+            }
+        }
+        if (!r.trials.empty()) {
+            out.subjects.push_back(std::move(r));
+        }
+    }
+    return out;
+}
+
 namespace {
 
 Error manifestError(const std::string& file, const std::string& where, const std::string& what) {

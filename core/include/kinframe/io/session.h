@@ -6,6 +6,7 @@
 #include "kinframe/signal/sync.h"
 #include "kinframe/util/result.h"
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -37,6 +38,9 @@ struct Session {
 
     /// "S01/shoulder_flexion/1"
     static std::string makeTrialKey(const std::string& subject, const TrialRef& t);
+    /// The session restricted to the trials whose key keep() accepts; subjects left without a
+    /// trial are dropped, the others keep their static trial.
+    [[nodiscard]] Session selectTrials(const std::function<bool(const std::string& key)>& keep) const;
     /// Path of the edits file beside the manifest.
     [[nodiscard]] std::string getEditsPath() const { return folder + "/kinframe.json"; }
 };
