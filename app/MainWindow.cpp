@@ -9,7 +9,6 @@
 #include "kinframe/widgets/VtkView.h"
 
 #include <QAction>
-#include <functional>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -37,14 +36,18 @@
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
 #include <QVBoxLayout>
+#include <functional>
 
 namespace kinframe::app {
 
 namespace {
-QString qs(const std::string& s) { return QString::fromStdString(s); }
-}  // namespace
+QString qs(const std::string& s) {
+    return QString::fromStdString(s);
+}
+} // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_controller(new SessionController(this)) {
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), m_controller(new SessionController(this)) {
     setWindowTitle(QStringLiteral("KinFrame"));
     setObjectName(QStringLiteral("KinFrameMainWindow"));
     setCentralWidget(buildCentre());
@@ -59,17 +62,19 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_controller(new 
     statusBar()->addPermanentWidget(m_cancel);
     statusBar()->showMessage(tr("No session open. File ▸ Open session… to start."));
     connect(m_cancel, &QPushButton::clicked, m_controller, &SessionController::cancel);
-    connect(m_controller, &SessionController::progress, this, [this](int done, int total, const QString& what) {
-        // At most a few updates a second: each one repaints the window (software GL under Xvfb).
-        static QElapsedTimer lastUpdate;
-        if (lastUpdate.isValid() && lastUpdate.elapsed() < 200 && done < total) {
-            return;
-        }
-        lastUpdate.start();
-        m_progress->setRange(0, total);
-        m_progress->setValue(done);
-        statusBar()->showMessage(tr("Loading %1").arg(what));
-    });
+    connect(m_controller, &SessionController::progress, this,
+            [this](int done, int total, const QString& what) {
+                // At most a few updates a second: each one repaints the window (software GL under
+                // Xvfb).
+                static QElapsedTimer lastUpdate;
+                if (lastUpdate.isValid() && lastUpdate.elapsed() < 200 && done < total) {
+                    return;
+                }
+                lastUpdate.start();
+                m_progress->setRange(0, total);
+                m_progress->setValue(done);
+                statusBar()->showMessage(tr("Loading %1").arg(what));
+            });
     connect(m_controller, &SessionController::busyChanged, this, [this](bool busy) {
         if (!busy) {
             m_progress->setVisible(false);
@@ -91,7 +96,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_controller(new 
     connect(m_controller, &SessionController::saveFailed, this,
             [this](const QString& msg) { statusBar()->showMessage(tr("Not saved: %1").arg(msg)); });
     connect(m_controller, &SessionController::loaded, this, &MainWindow::onLoaded);
-    connect(m_controller, &SessionController::analysisUpdated, this, &MainWindow::onAnalysisUpdated);
+    connect(m_controller, &SessionController::analysisUpdated, this,
+            &MainWindow::onAnalysisUpdated);
     m_timer.setInterval(20);
     connect(&m_timer, &QTimer::timeout, this, [this] {
         const auto* d = m_controller->getData();
@@ -99,7 +105,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), m_controller(new 
             return;
         }
         const auto& full = d->trials[static_cast<size_t>(m_trial)].mbFull;
-        double t = m_time + 0.02 * m_speed->currentData().toDouble();  // the recording's real rate × speed
+        double t =
+            m_time + 0.02 * m_speed->currentData().toDouble(); // the recording's real rate × speed
         if (t > full.endTime()) {
             t = full.t0;
         }
@@ -160,7 +167,8 @@ void MainWindow::buildDocks() {
     auto* treeDock = new QDockWidget(tr("Session"), this);
     treeDock->setObjectName(QStringLiteral("sessionDock"));
     m_tree = new QTreeWidget;
-    m_tree->setHeaderLabels({tr("Subject / movement / trial"), tr("Events"), tr("Kinect"), tr("Quality")});
+    m_tree->setHeaderLabels(
+        {tr("Subject / movement / trial"), tr("Events"), tr("Kinect"), tr("Quality")});
     m_tree->header()->setStretchLastSection(false);
     m_tree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
     for (int c = 1; c < 4; ++c) {
@@ -222,21 +230,26 @@ void MainWindow::buildMenus() {
     auto fillRecent = [this] {
         m_recentMenu->clear();
         for (const QString& p : QSettings().value(QStringLiteral("recent")).toStringList()) {
-            connect(m_recentMenu->addAction(p), &QAction::triggered, this, [this, p] { openSession(p); });
+            connect(m_recentMenu->addAction(p), &QAction::triggered, this,
+                    [this, p] { openSession(p); });
         }
     };
     connect(m_recentMenu, &QMenu::aboutToShow, this, fillRecent);
     file->addSeparator();
-    connect(file->addAction(tr("Export statistics table (CSV)…")), &QAction::triggered, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export table"), QStringLiteral("stats.csv"), tr("CSV (*.csv)"));
-        QFile f(path);
-        if (!path.isEmpty() && f.open(QIODevice::WriteOnly)) {
-            f.write(m_stats->toCsv().toUtf8());
-        }
-    });
-    connect(file->addAction(tr("Export angle plots (PNG/SVG)…")), &QAction::triggered, this, &MainWindow::exportPlots);
+    connect(file->addAction(tr("Export statistics table (CSV)…")), &QAction::triggered, this,
+            [this] {
+                const QString path = QFileDialog::getSaveFileName(
+                    this, tr("Export table"), QStringLiteral("stats.csv"), tr("CSV (*.csv)"));
+                QFile f(path);
+                if (!path.isEmpty() && f.open(QIODevice::WriteOnly)) {
+                    f.write(m_stats->toCsv().toUtf8());
+                }
+            });
+    connect(file->addAction(tr("Export angle plots (PNG/SVG)…")), &QAction::triggered, this,
+            &MainWindow::exportPlots);
     connect(file->addAction(tr("Export 3D view (PNG)…")), &QAction::triggered, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export 3D view"), QStringLiteral("view.png"), tr("PNG (*.png)"));
+        const QString path = QFileDialog::getSaveFileName(
+            this, tr("Export 3D view"), QStringLiteral("view.png"), tr("PNG (*.png)"));
         if (!path.isEmpty()) {
             m_view->grabFramebuffer().save(path);
         }
@@ -245,14 +258,17 @@ void MainWindow::buildMenus() {
         if (m_view3d.data == nullptr) {
             return;
         }
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export playback"), QStringLiteral("trial.mp4"), tr("MP4 (*.mp4)"));
+        const QString path = QFileDialog::getSaveFileName(
+            this, tr("Export playback"), QStringLiteral("trial.mp4"), tr("MP4 (*.mp4)"));
         if (path.isEmpty()) {
             return;
         }
         QApplication::setOverrideCursor(Qt::WaitCursor);
-        const auto st = scene::writeTrialVideo(m_view3d, 1280, 720, scene::CameraPreset::Oblique, m_sceneOptions, path.toStdString());
+        const auto st = scene::writeTrialVideo(m_view3d, 1280, 720, scene::CameraPreset::Oblique,
+                                               m_sceneOptions, path.toStdString());
         QApplication::restoreOverrideCursor();
-        statusBar()->showMessage(st ? tr("Wrote %1").arg(path) : tr("Video not written: %1").arg(qs(st.error().str())));
+        statusBar()->showMessage(st ? tr("Wrote %1").arg(path)
+                                    : tr("Video not written: %1").arg(qs(st.error().str())));
     });
     file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"));
@@ -266,25 +282,27 @@ void MainWindow::buildMenus() {
     redo->setShortcut(QKeySequence::Redo);
     edit->addAction(undo);
     edit->addAction(redo);
-    connect(edit->addAction(tr("Exclude / include the subject of this trial")), &QAction::triggered, this, [this] {
-        const auto* d = m_controller->getData();
-        if (d == nullptr || m_trial < 0) {
-            return;
-        }
-        io::Edits e = m_controller->getEdits();
-        const std::string id = d->trials[static_cast<size_t>(m_trial)].subject;
-        auto& ex = e.excludedSubjects;
-        const auto it = std::find(ex.begin(), ex.end(), id);
-        it == ex.end() ? ex.push_back(id) : static_cast<void>(ex.erase(it));
-        m_controller->applyEdits(e, tr("Exclude/include %1").arg(qs(id)));
-    });
+    connect(edit->addAction(tr("Exclude / include the subject of this trial")), &QAction::triggered,
+            this, [this] {
+                const auto* d = m_controller->getData();
+                if (d == nullptr || m_trial < 0) {
+                    return;
+                }
+                io::Edits e = m_controller->getEdits();
+                const std::string id = d->trials[static_cast<size_t>(m_trial)].subject;
+                auto& ex = e.excludedSubjects;
+                const auto it = std::find(ex.begin(), ex.end(), id);
+                it == ex.end() ? ex.push_back(id) : static_cast<void>(ex.erase(it));
+                m_controller->applyEdits(e, tr("Exclude/include %1").arg(qs(id)));
+            });
 
     // Session settings (kinframe.json "settings"), undoable like every edit.
     QMenu* settingsMenu = menuBar()->addMenu(tr("&Settings"));
     QMenu* band = settingsMenu->addMenu(tr("SD band"));
     QMenu* euler = settingsMenu->addMenu(tr("Euler/Cardan sequence"));
     QMenu* filter = settingsMenu->addMenu(tr("Low-pass filter"));
-    auto editSettings = [this](const std::function<void(io::Settings&)>& change, const QString& text) {
+    auto editSettings = [this](const std::function<void(io::Settings&)>& change,
+                               const QString& text) {
         if (m_controller->getData() == nullptr) {
             return;
         }
@@ -292,34 +310,40 @@ void MainWindow::buildMenus() {
         change(e.settings);
         m_controller->applyEdits(e, text);
     };
-    const std::pair<QString, BandMode> bands[] = {{tr("Mean of the subjects' SD curves (thesis)"), BandMode::Thesis},
-                                                  {tr("SD of the subject means (between)"), BandMode::Between}};
+    const std::pair<QString, BandMode> bands[] = {
+        {tr("Mean of the subjects' SD curves (thesis)"), BandMode::Thesis},
+        {tr("SD of the subject means (between)"), BandMode::Between}};
     for (const auto& [name, mode] : bands) {
         const BandMode m = mode;
-        connect(band->addAction(name), &QAction::triggered, this,
-                [editSettings, m] { editSettings([m](io::Settings& s) { s.band = m; }, QObject::tr("SD band")); });
+        connect(band->addAction(name), &QAction::triggered, this, [editSettings, m] {
+            editSettings([m](io::Settings& s) { s.band = m; }, QObject::tr("SD band"));
+        });
     }
     for (const auto& seq : makeAllEulerSequences()) {
         const std::string name = seq.name();
         connect(euler->addAction(qs(name)), &QAction::triggered, this, [editSettings, name] {
-            editSettings([name](io::Settings& s) { s.euler = name; }, QObject::tr("Euler sequence %1").arg(qs(name)));
+            editSettings([name](io::Settings& s) { s.euler = name; },
+                         QObject::tr("Euler sequence %1").arg(qs(name)));
         });
     }
     for (const char* f : {"wavelet", "butterworth"}) {
         const std::string name = f;
         connect(filter->addAction(qs(name)), &QAction::triggered, this, [editSettings, name] {
-            editSettings([name](io::Settings& s) { s.filter = name; }, QObject::tr("Filter %1").arg(qs(name)));
+            editSettings([name](io::Settings& s) { s.filter = name; },
+                         QObject::tr("Filter %1").arg(qs(name)));
         });
     }
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
-    const std::pair<QString, scene::CameraPreset> presets[] = {{tr("Front (1)"), scene::CameraPreset::Front},
-                                                               {tr("Side (2)"), scene::CameraPreset::Side},
-                                                               {tr("Top (3)"), scene::CameraPreset::Top},
-                                                               {tr("Oblique (0)"), scene::CameraPreset::Oblique}};
+    const std::pair<QString, scene::CameraPreset> presets[] = {
+        {tr("Front (1)"), scene::CameraPreset::Front},
+        {tr("Side (2)"), scene::CameraPreset::Side},
+        {tr("Top (3)"), scene::CameraPreset::Top},
+        {tr("Oblique (0)"), scene::CameraPreset::Oblique}};
     for (const auto& [name, preset] : presets) {
         const scene::CameraPreset p = preset;
-        connect(view->addAction(name), &QAction::triggered, this, [this, p] { m_view->setCameraPreset(p); });
+        connect(view->addAction(name), &QAction::triggered, this,
+                [this, p] { m_view->setCameraPreset(p); });
     }
     view->addSeparator();
     auto toggle = [this, view](const QString& name, const QString& key, bool& flag) {
@@ -339,9 +363,10 @@ void MainWindow::buildMenus() {
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     connect(help->addAction(tr("&About KinFrame")), &QAction::triggered, this, [this] {
-        QMessageBox::about(this, tr("About KinFrame"),
-                           tr("KinFrame %1\nKinect segment frames against a marker-based reference.")
-                               .arg(QString::fromLatin1(kVersion)));
+        QMessageBox::about(
+            this, tr("About KinFrame"),
+            tr("KinFrame %1\nKinect segment frames against a marker-based reference.")
+                .arg(QString::fromLatin1(kVersion)));
     });
 }
 
@@ -368,9 +393,14 @@ void MainWindow::addRecent(const QString& path) {
 void MainWindow::onLoaded() {
     const auto* d = m_controller->getData();
     addRecent(m_controller->getFolder());
-    QString msg = tr("%1: %2 subjects, %3 trials").arg(qs(d->session.name)).arg(d->subjects.size()).arg(d->trials.size());
+    QString msg = tr("%1: %2 subjects, %3 trials")
+                      .arg(qs(d->session.name))
+                      .arg(d->subjects.size())
+                      .arg(d->trials.size());
     if (!d->failures.empty()) {
-        msg += tr(" — %1 trial(s) could not be processed, first: %2").arg(d->failures.size()).arg(qs(d->failures.front().error.str()));
+        msg += tr(" — %1 trial(s) could not be processed, first: %2")
+                   .arg(d->failures.size())
+                   .arg(qs(d->failures.front().error.str()));
     }
     statusBar()->showMessage(msg);
     fillMethods();
@@ -406,12 +436,16 @@ void MainWindow::fillTree() {
         }
         QTreeWidgetItem*& m = movements[t.subject + "/" + t.movement];
         if (m == nullptr) {
-            m = new QTreeWidgetItem(s, {qs(d->movements[static_cast<size_t>(t.movementIndex)].name)});
+            m = new QTreeWidgetItem(s,
+                                    {qs(d->movements[static_cast<size_t>(t.movementIndex)].name)});
         }
         const bool warn = !t.quality.longGaps.empty() || !t.quality.warnings.empty();
-        auto* item = new QTreeWidgetItem(m, {tr("repetition %1").arg(t.repetition), t.eventsAuto ? tr("auto") : tr("marked"),
-                                             tr("K%1%2").arg(t.chosenKinect + 1).arg(t.choiceOverridden ? QStringLiteral("*") : QString()),
-                                             t.excluded ? tr("excluded") : (warn ? tr("⚠ check") : tr("ok"))});
+        auto* item = new QTreeWidgetItem(
+            m, {tr("repetition %1").arg(t.repetition), t.eventsAuto ? tr("auto") : tr("marked"),
+                tr("K%1%2")
+                    .arg(t.chosenKinect + 1)
+                    .arg(t.choiceOverridden ? QStringLiteral("*") : QString()),
+                t.excluded ? tr("excluded") : (warn ? tr("⚠ check") : tr("ok"))});
         item->setData(0, Qt::UserRole, static_cast<int>(i));
         if (static_cast<int>(i) == m_trial) {
             m_tree->setCurrentItem(item);
@@ -433,21 +467,26 @@ void MainWindow::fillMethods() {
     m_methods->setRowCount(static_cast<int>(model.segments.size()));
     for (size_t s = 0; s < model.segments.size(); ++s) {
         const int r = static_cast<int>(s);
-        const SegmentSettings st = m_controller->getEdits().getSegmentSettings(model.segments[s].name);
+        const SegmentSettings st =
+            m_controller->getEdits().getSegmentSettings(model.segments[s].name);
         m_methods->setVerticalHeaderItem(r, new QTableWidgetItem(qs(model.segments[s].name)));
         auto* method = new QComboBox;
         for (Method m : kAllMethods) {
-            method->addItem(QString::fromLatin1(toString(m).data(), static_cast<int>(toString(m).size())));
+            method->addItem(
+                QString::fromLatin1(toString(m).data(), static_cast<int>(toString(m).size())));
         }
         method->setCurrentIndex(static_cast<int>(st.method));
         auto* align = new QComboBox;
-        align->addItems({QStringLiteral("off"), QStringLiteral("quadrant"), QStringLiteral("static")});
+        align->addItems(
+            {QStringLiteral("off"), QStringLiteral("quadrant"), QStringLiteral("static")});
         align->setCurrentIndex(static_cast<int>(st.align));
         auto* branch = new QComboBox;
-        branch->addItems({QStringLiteral("none"), QStringLiteral("thesis"), QStringLiteral("exact")});
+        branch->addItems(
+            {QStringLiteral("none"), QStringLiteral("thesis"), QStringLiteral("exact")});
         branch->setCurrentIndex(static_cast<int>(st.branch));
         for (QComboBox* box : {method, align, branch}) {
-            connect(box, qOverload<int>(&QComboBox::activated), this, [this, r] { onMethodEdited(r); });
+            connect(box, qOverload<int>(&QComboBox::activated), this,
+                    [this, r] { onMethodEdited(r); });
         }
         m_methods->setCellWidget(r, 0, method);
         m_methods->setCellWidget(r, 1, align);
@@ -465,8 +504,10 @@ void MainWindow::syncMethods() {
         return;
     }
     for (size_t s = 0; s < d->model.segments.size(); ++s) {
-        const SegmentSettings st = m_controller->getEdits().getSegmentSettings(d->model.segments[s].name);
-        const int values[3] = {static_cast<int>(st.method), static_cast<int>(st.align), static_cast<int>(st.branch)};
+        const SegmentSettings st =
+            m_controller->getEdits().getSegmentSettings(d->model.segments[s].name);
+        const int values[3] = {static_cast<int>(st.method), static_cast<int>(st.align),
+                               static_cast<int>(st.branch)};
         for (int c = 0; c < 3; ++c) {
             auto* box = qobject_cast<QComboBox*>(m_methods->cellWidget(static_cast<int>(s), c));
             const QSignalBlocker block(box);
@@ -482,12 +523,16 @@ void MainWindow::onMethodEdited(int row) {
     const auto* d = m_controller->getData();
     io::Edits e = m_controller->getEdits();
     SegmentSettings st;
-    st.method = static_cast<Method>(qobject_cast<QComboBox*>(m_methods->cellWidget(row, 0))->currentIndex());
-    st.align = static_cast<AlignMode>(qobject_cast<QComboBox*>(m_methods->cellWidget(row, 1))->currentIndex());
-    st.branch = static_cast<BranchMode>(qobject_cast<QComboBox*>(m_methods->cellWidget(row, 2))->currentIndex());
+    st.method = static_cast<Method>(
+        qobject_cast<QComboBox*>(m_methods->cellWidget(row, 0))->currentIndex());
+    st.align = static_cast<AlignMode>(
+        qobject_cast<QComboBox*>(m_methods->cellWidget(row, 1))->currentIndex());
+    st.branch = static_cast<BranchMode>(
+        qobject_cast<QComboBox*>(m_methods->cellWidget(row, 2))->currentIndex());
     const std::string seg = d->model.segments[static_cast<size_t>(row)].name;
     e.methods[seg] = st;
-    m_controller->applyEdits(e, tr("%1: %2").arg(qs(seg)).arg(QString::fromLatin1(toString(st.method).data())));
+    m_controller->applyEdits(
+        e, tr("%1: %2").arg(qs(seg)).arg(QString::fromLatin1(toString(st.method).data())));
 }
 
 void MainWindow::recommend() {
@@ -514,19 +559,22 @@ void MainWindow::selectTrial(int index) {
     {
         const QSignalBlocker block(m_tree);
         for (QTreeWidgetItemIterator it(m_tree); *it != nullptr; ++it) {
-            if ((*it)->data(0, Qt::UserRole).isValid() && (*it)->data(0, Qt::UserRole).toInt() == index) {
+            if ((*it)->data(0, Qt::UserRole).isValid() &&
+                (*it)->data(0, Qt::UserRole).toInt() == index) {
                 m_tree->setCurrentItem(*it);
             }
         }
     }
     const auto& t = d->trials[static_cast<size_t>(index)];
-    m_view3d = scene::makeTrialView(*d, static_cast<size_t>(index), m_controller->getSnapshot().selected);
+    m_view3d =
+        scene::makeTrialView(*d, static_cast<size_t>(index), m_controller->getSnapshot().selected);
     {
         const QSignalBlocker block(m_slider);
         m_slider->setRange(0, static_cast<int>(t.mbFull.samples) - 1);
         m_slider->setEnabled(true);
-        m_slider->setMarkers(static_cast<int>(std::lround((t.mbEvents.startS - t.mbFull.t0) * 100.0)),
-                             static_cast<int>(std::lround((t.mbEvents.endS - t.mbFull.t0) * 100.0)));
+        m_slider->setMarkers(
+            static_cast<int>(std::lround((t.mbEvents.startS - t.mbFull.t0) * 100.0)),
+            static_cast<int>(std::lround((t.mbEvents.endS - t.mbFull.t0) * 100.0)));
     }
     m_play->setEnabled(true);
     setTime(same ? m_time : t.mbEvents.startS);
@@ -555,7 +603,8 @@ void MainWindow::setTime(double t) {
         const QSignalBlocker block(m_slider);
         m_slider->setValue(k);
     }
-    const double pct = 100.0 * (t - tr_.mbEvents.startS) / (tr_.mbEvents.endS - tr_.mbEvents.startS);
+    const double pct =
+        100.0 * (t - tr_.mbEvents.startS) / (tr_.mbEvents.endS - tr_.mbEvents.startS);
     m_timeLabel->setText(tr("%1 s · %2 %").arg(t, 0, 'f', 2).arg(pct, 0, 'f', 0));
     updateScene();
 }
@@ -577,15 +626,17 @@ void MainWindow::togglePlay() {
 }
 
 void MainWindow::exportPlots() {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export angle plots"), QStringLiteral("angles.png"),
-                                                      tr("PNG (*.png);;SVG (*.svg)"));
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Export angle plots"), QStringLiteral("angles.png"),
+                                     tr("PNG (*.png);;SVG (*.svg)"));
     if (path.isEmpty()) {
         return;
     }
     const auto plots = m_angles->getPlots();
     int i = 0;
     for (auto* p : plots) {
-        const QString name = QFileInfo(path).path() + QLatin1Char('/') + QFileInfo(path).completeBaseName() +
+        const QString name = QFileInfo(path).path() + QLatin1Char('/') +
+                             QFileInfo(path).completeBaseName() +
                              QStringLiteral("_%1.").arg(kAxisNames[i++]) + QFileInfo(path).suffix();
         saveWidgetPicture(p, name);
     }
@@ -608,4 +659,4 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     QMainWindow::closeEvent(e);
 }
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -23,7 +23,7 @@ class QMenu;
 namespace kinframe::widgets {
 class VtkView;
 class Timeline;
-}
+} // namespace kinframe::widgets
 
 namespace kinframe::app {
 
@@ -96,4 +96,4 @@ class MainWindow : public QMainWindow {
     bool m_fillingMethods = false;
 };
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -23,7 +23,8 @@ const char* const kAxisLabels[3] = {"about ξ (flexion/extension)", "about ζ (i
 
 int analysedJoint(const SessionController& c, int trial) {
     const auto* d = c.getData();
-    const auto& mv = d->movements[static_cast<size_t>(d->trials[static_cast<size_t>(trial)].movementIndex)];
+    const auto& mv =
+        d->movements[static_cast<size_t>(d->trials[static_cast<size_t>(trial)].movementIndex)];
     return d->model.findJoint(mv.joint).value_or(0);
 }
 
@@ -31,10 +32,11 @@ void fillJoints(QComboBox* box, const SessionController& c) {
     box->clear();
     box->addItem(QObject::tr("analysed joint"), -1);
     for (size_t j = 0; j < c.getData()->model.joints.size(); ++j) {
-        box->addItem(QString::fromStdString(c.getData()->model.joints[j].name), static_cast<int>(j));
+        box->addItem(QString::fromStdString(c.getData()->model.joints[j].name),
+                     static_cast<int>(j));
     }
 }
-}  // namespace
+} // namespace
 
 // --- Sync --------------------------------------------------------------------------------------
 
@@ -53,7 +55,8 @@ SyncTab::SyncTab(SessionController* c, QWidget* parent) : QWidget(parent), m_c(c
     for (int s = 0; s < 3; ++s) {
         auto* p = new widgets::CurvePlot;
         p->setAxisTitles(tr("time (s, own clock)"), tr("position (m)"));
-        connect(p, &widgets::CurvePlot::eventMoved, this, [this, s](int i, double x) { onEventMoved(s, i, x); });
+        connect(p, &widgets::CurvePlot::eventMoved, this,
+                [this, s](int i, double x) { onEventMoved(s, i, x); });
         plots->addWidget(p);
         m_plots.push_back(p);
     }
@@ -76,7 +79,12 @@ void SyncTab::showTrial(int trial) {
         }
         const auto& tr = traces[i];
         m_plots[i]->setTitle(tr.name);
-        m_plots[i]->setCurves({{tr.name, i == 0 ? QColor(110, 110, 115) : QColor(230, 130, 30), tr.t, tr.v, {}, false}});
+        m_plots[i]->setCurves({{tr.name,
+                                i == 0 ? QColor(110, 110, 115) : QColor(230, 130, 30),
+                                tr.t,
+                                tr.v,
+                                {},
+                                false}});
         m_plots[i]->setEventLines({tr.startS, tr.endS}, true);
     }
     const auto& t = d->trials[static_cast<size_t>(trial)];
@@ -90,7 +98,8 @@ void SyncTab::showTrial(int trial) {
                           .arg(t.eventsAuto ? tr("proposed automatically") : tr("marked"))
                           .arg(corr));
     const auto it = m_c->getEdits().kinectChoice.find(t.key);
-    m_override->setCurrentIndex(it == m_c->getEdits().kinectChoice.end() ? 0 : (it->second == "kinect1" ? 1 : 2));
+    m_override->setCurrentIndex(
+        it == m_c->getEdits().kinectChoice.end() ? 0 : (it->second == "kinect1" ? 1 : 2));
 }
 
 void SyncTab::onEventMoved(int stream, int index, double x) {
@@ -102,8 +111,10 @@ void SyncTab::onEventMoved(int stream, int index, double x) {
     io::Edits e = m_c->getEdits();
     io::TrialEvents ev;
     ev.mb = t.mbEvents;
-    ev.kinect1 = t.kinectEvents.size() > 0 ? std::optional<EventPair>(t.kinectEvents[0]) : std::nullopt;
-    ev.kinect2 = t.kinectEvents.size() > 1 ? std::optional<EventPair>(t.kinectEvents[1]) : std::nullopt;
+    ev.kinect1 =
+        t.kinectEvents.size() > 0 ? std::optional<EventPair>(t.kinectEvents[0]) : std::nullopt;
+    ev.kinect2 =
+        t.kinectEvents.size() > 1 ? std::optional<EventPair>(t.kinectEvents[1]) : std::nullopt;
     ev.source = "manual";
     std::optional<EventPair>& target = stream == 0 ? ev.mb : stream == 1 ? ev.kinect1 : ev.kinect2;
     if (!target) {
@@ -111,11 +122,13 @@ void SyncTab::onEventMoved(int stream, int index, double x) {
     }
     (index == 0 ? target->startS : target->endS) = x;
     if (!(target->endS > target->startS + 0.05)) {
-        showTrial(m_trial);  // refuse an end before the start: redraw the old lines
+        showTrial(m_trial); // refuse an end before the start: redraw the old lines
         return;
     }
     e.events[t.key] = ev;
-    m_c->applyEdits(e, tr("Move %1 event of %2").arg(index == 0 ? tr("start") : tr("end")).arg(QString::fromStdString(t.key)));
+    m_c->applyEdits(e, tr("Move %1 event of %2")
+                           .arg(index == 0 ? tr("start") : tr("end"))
+                           .arg(QString::fromStdString(t.key)));
 }
 
 void SyncTab::autoDetect() {
@@ -124,7 +137,7 @@ void SyncTab::autoDetect() {
         return;
     }
     io::Edits e = m_c->getEdits();
-    e.events.erase(d->trials[static_cast<size_t>(m_trial)].key);  // absent events are proposed
+    e.events.erase(d->trials[static_cast<size_t>(m_trial)].key); // absent events are proposed
     m_c->applyEdits(e, tr("Auto-detect events"));
 }
 
@@ -152,7 +165,8 @@ AnglesTab::AnglesTab(SessionController* c, QWidget* parent) : QWidget(parent), m
     m_scope->addItems({tr("Cohort"), tr("Subject"), tr("Trial")});
     m_joint = new QComboBox;
     m_overlay = new QListWidget;
-    m_overlay->setToolTip(tr("The first checked method is drawn with its band; others are overlaid"));
+    m_overlay->setToolTip(
+        tr("The first checked method is drawn with its band; others are overlaid"));
     for (const auto& r : pipeline::kMethodRows) {
         auto* item = new QListWidgetItem(QString::fromStdString(r), m_overlay);
         item->setCheckState(r == "selected" ? Qt::Checked : Qt::Unchecked);
@@ -195,10 +209,12 @@ void AnglesTab::refresh() {
             rows.push_back(m_overlay->item(i)->text().toStdString());
         }
     }
-    const int joint = m_joint->currentData().toInt() < 0 ? analysedJoint(*m_c, m_trial) : m_joint->currentData().toInt();
+    const int joint = m_joint->currentData().toInt() < 0 ? analysedJoint(*m_c, m_trial)
+                                                         : m_joint->currentData().toInt();
     for (int a = 0; a < 3; ++a) {
-        m_plots[static_cast<size_t>(a)]->setCurves(makeAngleCurves(*m_c, static_cast<size_t>(m_trial),
-                                                                   static_cast<Scope>(m_scope->currentIndex()), joint, a, rows));
+        m_plots[static_cast<size_t>(a)]->setCurves(
+            makeAngleCurves(*m_c, static_cast<size_t>(m_trial),
+                            static_cast<Scope>(m_scope->currentIndex()), joint, a, rows));
     }
 }
 
@@ -234,36 +250,47 @@ void StatsTab::refresh() {
         return;
     }
     const auto& t = d->trials[static_cast<size_t>(m_trial)];
-    const int joint = m_joint->currentData().toInt() < 0 ? analysedJoint(*m_c, m_trial) : m_joint->currentData().toInt();
-    m_title->setText(tr("%1 — %2: Pearson r and RMSE (°), mean ± SD over subjects")
-                         .arg(QString::fromStdString(d->movements[static_cast<size_t>(t.movementIndex)].name))
-                         .arg(QString::fromStdString(d->model.joints[static_cast<size_t>(joint)].name)));
+    const int joint = m_joint->currentData().toInt() < 0 ? analysedJoint(*m_c, m_trial)
+                                                         : m_joint->currentData().toInt();
+    m_title->setText(
+        tr("%1 — %2: Pearson r and RMSE (°), mean ± SD over subjects")
+            .arg(QString::fromStdString(d->movements[static_cast<size_t>(t.movementIndex)].name))
+            .arg(QString::fromStdString(d->model.joints[static_cast<size_t>(joint)].name)));
     const auto& rows = pipeline::kMethodRows;
     m_table->clear();
     m_table->setRowCount(static_cast<int>(rows.size()));
     m_table->setColumnCount(7);
-    m_table->setHorizontalHeaderLabels({tr("r ξ"), tr("r ζ"), tr("r η"), tr("RMSE ξ"), tr("RMSE ζ"), tr("RMSE η"), tr("n")});
+    m_table->setHorizontalHeaderLabels(
+        {tr("r ξ"), tr("r ζ"), tr("r η"), tr("RMSE ξ"), tr("RMSE ζ"), tr("RMSE η"), tr("n")});
     std::array<double, 3> bestR{-2, -2, -2};
     std::array<int, 3> bestRow{-1, -1, -1};
     for (const auto& s : m_c->getSnapshot().tables.stats) {
         if (s.movement != t.movementIndex || s.joint != joint) {
             continue;
         }
-        const int r = static_cast<int>(std::find(rows.begin(), rows.end(), s.method) - rows.begin());
+        const int r =
+            static_cast<int>(std::find(rows.begin(), rows.end(), s.method) - rows.begin());
         m_table->setVerticalHeaderItem(r, new QTableWidgetItem(QString::fromStdString(s.method)));
         auto* ri = new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.r, 2)));
         ri->setToolTip(QString::fromStdString(labelCorrelation(s.r.mean)) +
-                       (s.r.excluded > 0 ? tr("; %1 subject(s) with r n/a left out").arg(s.r.excluded) : QString()));
+                       (s.r.excluded > 0
+                            ? tr("; %1 subject(s) with r n/a left out").arg(s.r.excluded)
+                            : QString()));
         m_table->setItem(r, s.axis, ri);
-        m_table->setItem(r, 3 + s.axis, new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.rmse, 1))));
+        m_table->setItem(
+            r, 3 + s.axis,
+            new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.rmse, 1))));
         m_table->setItem(r, 6, new QTableWidgetItem(QString::number(s.r.n)));
-        if (s.method != "selected" && std::isfinite(s.r.mean) && s.r.mean > bestR[static_cast<size_t>(s.axis)]) {
+        if (s.method != "selected" && std::isfinite(s.r.mean) &&
+            s.r.mean > bestR[static_cast<size_t>(s.axis)]) {
             bestR[static_cast<size_t>(s.axis)] = s.r.mean;
             bestRow[static_cast<size_t>(s.axis)] = r;
         }
     }
     for (int a = 0; a < 3; ++a) {
-        if (auto* item = bestRow[static_cast<size_t>(a)] >= 0 ? m_table->item(bestRow[static_cast<size_t>(a)], a) : nullptr) {
+        if (auto* item = bestRow[static_cast<size_t>(a)] >= 0
+                             ? m_table->item(bestRow[static_cast<size_t>(a)], a)
+                             : nullptr) {
             item->setBackground(getAxisColor(a).lighter(170));
             QFont f = item->font();
             f.setBold(true);
@@ -282,7 +309,9 @@ QString StatsTab::toCsv() const {
     for (int r = 0; r < m_table->rowCount(); ++r) {
         out += m_table->verticalHeaderItem(r) ? m_table->verticalHeaderItem(r)->text() : QString();
         for (int c = 0; c < m_table->columnCount(); ++c) {
-            out += QStringLiteral(",\"") + (m_table->item(r, c) ? m_table->item(r, c)->text() : QString()) + QLatin1Char('"');
+            out += QStringLiteral(",\"") +
+                   (m_table->item(r, c) ? m_table->item(r, c)->text() : QString()) +
+                   QLatin1Char('"');
         }
         out += QLatin1Char('\n');
     }
@@ -307,9 +336,9 @@ void QualityTab::refresh() {
     m_table->clear();
     m_table->setRowCount(static_cast<int>(d->trials.size()));
     m_table->setColumnCount(9);
-    m_table->setHorizontalHeaderLabels({tr("trial"), tr("MB filled"), tr("Kinect filled"), tr("inferred"),
-                                        tr("long gaps"), tr("ill-conditioned"), tr("branch switches"), tr("gimbal"),
-                                        tr("warnings")});
+    m_table->setHorizontalHeaderLabels({tr("trial"), tr("MB filled"), tr("Kinect filled"),
+                                        tr("inferred"), tr("long gaps"), tr("ill-conditioned"),
+                                        tr("branch switches"), tr("gimbal"), tr("warnings")});
     for (size_t i = 0; i < d->trials.size(); ++i) {
         const auto& t = d->trials[i];
         const int r = static_cast<int>(i);
@@ -321,10 +350,14 @@ void QualityTab::refresh() {
         for (const auto& g : t.quality.longGaps) {
             warnings += QString::fromStdString(g) + QStringLiteral("; ");
         }
-        const QString cells[] = {QString::fromStdString(t.key), QString::number(t.quality.mbSamplesFilled),
-                                 QString::number(t.quality.kinectSamplesFilled), QString::number(t.quality.kinectInferred),
-                                 QString::number(t.quality.longGaps.size()), QString::number(q.illConditioned),
-                                 QString::number(q.branchSwitches), QString::number(i < snap.mbGimbal.size() ? snap.mbGimbal[i] : 0),
+        const QString cells[] = {QString::fromStdString(t.key),
+                                 QString::number(t.quality.mbSamplesFilled),
+                                 QString::number(t.quality.kinectSamplesFilled),
+                                 QString::number(t.quality.kinectInferred),
+                                 QString::number(t.quality.longGaps.size()),
+                                 QString::number(q.illConditioned),
+                                 QString::number(q.branchSwitches),
+                                 QString::number(i < snap.mbGimbal.size() ? snap.mbGimbal[i] : 0),
                                  warnings};
         for (int c = 0; c < 9; ++c) {
             m_table->setItem(r, c, new QTableWidgetItem(cells[c]));
@@ -333,4 +366,4 @@ void QualityTab::refresh() {
     m_table->resizeColumnsToContents();
 }
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

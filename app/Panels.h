@@ -83,4 +83,4 @@ class QualityTab : public QWidget {
     QTableWidget* m_table = nullptr;
 };
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

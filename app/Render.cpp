@@ -35,7 +35,7 @@ bool waitLoaded(SessionController& c, int timeoutMs = 600000) {
     return ok;
 }
 
-}  // namespace
+} // namespace
 
 int renderPanel(const PanelRequest& r) {
     SessionController c;
@@ -52,7 +52,8 @@ int renderPanel(const PanelRequest& r) {
         }
     }
     if (trial < 0) {
-        std::fprintf(stderr, "kinframe-cli plot: no trial %s in %s\n", key.c_str(), r.session.c_str());
+        std::fprintf(stderr, "kinframe-cli plot: no trial %s in %s\n", key.c_str(),
+                     r.session.c_str());
         return 1;
     }
     QWidget* panel = nullptr;
@@ -92,10 +93,11 @@ int runGuiBenchmark(const QString& session) {
         return 1;
     }
     const double loadedS = clock.elapsed() / 1000.0;
-    QApplication::processEvents();  // the window's own handlers draw the first trial
+    QApplication::processEvents(); // the window's own handlers draw the first trial
     w.repaint();
     const double openS = clock.elapsed() / 1000.0;
-    std::printf("open to first rendered frame: %.2f s (aim < 2 s; loading and analysis %.2f s, drawing %.2f s)\n",
+    std::printf("open to first rendered frame: %.2f s (aim < 2 s; loading and analysis %.2f s, "
+                "drawing %.2f s)\n",
                 openS, loadedS, openS - loadedS);
 
     // Method change to updated plots: analysisUpdated() runs the window's refresh first.
@@ -103,7 +105,8 @@ int runGuiBenchmark(const QString& session) {
     double best = 1e9;
     for (int i = 0; i < 4; ++i) {
         io::Edits e = c->getEdits();
-        e.methods["R_forearm"] = {i % 2 == 0 ? Method::EB : Method::TP, AlignMode::Off, BranchMode::Exact};
+        e.methods["R_forearm"] = {i % 2 == 0 ? Method::EB : Method::TP, AlignMode::Off,
+                                  BranchMode::Exact};
         QEventLoop loop;
         QObject::connect(c, &SessionController::analysisUpdated, &loop, &QEventLoop::quit);
         clock.restart();
@@ -112,7 +115,8 @@ int runGuiBenchmark(const QString& session) {
         QApplication::processEvents();
         best = std::min(best, clock.elapsed() / 1000.0);
     }
-    std::printf("method change to updated plots: %.0f ms (best of 4; aim < 200 ms)\n", best * 1000.0);
+    std::printf("method change to updated plots: %.0f ms (best of 4; aim < 200 ms)\n",
+                best * 1000.0);
 
     // Offscreen playback at 1280×720.
     const auto* d = c->getData();
@@ -122,7 +126,8 @@ int runGuiBenchmark(const QString& session) {
     const size_t frames = std::min<size_t>(t.mbFull.samples, 300);
     clock.restart();
     for (size_t k = 0; k < frames; ++k) {
-        auto rgb = renderer.render(scene::makeTrialScene(view, t.mbFull.timeAt(k)), scene::CameraPreset::Oblique);
+        auto rgb = renderer.render(scene::makeTrialScene(view, t.mbFull.timeAt(k)),
+                                   scene::CameraPreset::Oblique);
         if (!rgb) {
             std::fprintf(stderr, "%s\n", rgb.error().str().c_str());
             return 1;
@@ -136,4 +141,4 @@ int runGuiBenchmark(const QString& session) {
     return 0;
 }
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -12,10 +12,10 @@ struct PanelRequest {
     std::string subject;
     std::string movement;
     int repetition = 1;
-    std::string panel = "angles";  // angles, sync, statistics
+    std::string panel = "angles"; // angles, sync, statistics
     int width = 1200;
     int height = 400;
-    std::string out;               // .png or .svg
+    std::string out; // .png or .svg
 };
 
 /// Loads the session, draws one panel for the trial and writes the picture. Needs a
@@ -26,4 +26,4 @@ int renderPanel(const PanelRequest& r);
 /// updated plots, and offscreen playback frames per second at 1280×720. Needs a QApplication.
 int runGuiBenchmark(const QString& session);
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -40,7 +40,7 @@ AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a) {
     return s;
 }
 
-}  // namespace
+} // namespace
 
 SessionController::SessionController(QObject* parent) : QObject(parent) {}
 
@@ -58,7 +58,9 @@ void SessionController::setBusy(bool b) {
     }
 }
 
-void SessionController::cancel() { m_cancel = true; }
+void SessionController::cancel() {
+    m_cancel = true;
+}
 
 void SessionController::open(const QString& folder) {
     m_cancel = true;
@@ -71,7 +73,13 @@ void SessionController::open(const QString& folder) {
     m_worker = std::thread([this, path = folder.toStdString()] {
         // Failures are reported on the GUI thread.
         auto fail = [this](const QString& msg) {
-            QMetaObject::invokeMethod(this, [this, msg] { setBusy(false); emit failed(msg); }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this,
+                [this, msg] {
+                    setBusy(false);
+                    emit failed(msg);
+                },
+                Qt::QueuedConnection);
         };
         auto session = io::loadSession(path);
         if (!session) {
@@ -90,8 +98,9 @@ void SessionController::open(const QString& folder) {
             *session, *edits, o, true,
             [this](size_t done, size_t total, const std::string& what) {
                 const QString w = QString::fromStdString(what);
-                QMetaObject::invokeMethod(this, [this, done, total, w] { emit progress(int(done), int(total), w); },
-                                          Qt::QueuedConnection);
+                QMetaObject::invokeMethod(
+                    this, [this, done, total, w] { emit progress(int(done), int(total), w); },
+                    Qt::QueuedConnection);
             },
             &m_cancel);
         if (!data) {
@@ -100,7 +109,8 @@ void SessionController::open(const QString& folder) {
         }
         auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
         auto analysis = std::make_shared<pipeline::Analysis>(shared);
-        if (!analysis->recompute(pipeline::makeAnalysisSettings(shared->model, *edits), &m_cancel)) {
+        if (!analysis->recompute(pipeline::makeAnalysisSettings(shared->model, *edits),
+                                 &m_cancel)) {
             fail(tr("cancelled"));
             return;
         }
@@ -143,18 +153,19 @@ void SessionController::setEditsNow(const io::Edits& edits) {
                                    (a != m_edits.events.end() && !(a->second == b->second));
             const auto ca = m_edits.kinectChoice.find(t.key);
             const auto cb = edits.kinectChoice.find(t.key);
-            const bool choiceChanged = (ca == m_edits.kinectChoice.end()) != (cb == edits.kinectChoice.end()) ||
-                                       (ca != m_edits.kinectChoice.end() && ca->second != cb->second);
+            const bool choiceChanged =
+                (ca == m_edits.kinectChoice.end()) != (cb == edits.kinectChoice.end()) ||
+                (ca != m_edits.kinectChoice.end() && ca->second != cb->second);
             if (evChanged || choiceChanged) {
                 reprepare.push_back(t.key);
             }
         }
     }
-    const bool excludedChanged =
-        m_edits.excludedSubjects != edits.excludedSubjects || m_edits.excludedTrials != edits.excludedTrials;
+    const bool excludedChanged = m_edits.excludedSubjects != edits.excludedSubjects ||
+                                 m_edits.excludedTrials != edits.excludedTrials;
     if (excludedChanged && m_data) {
         for (const auto& t : m_data->trials) {
-            reprepare.push_back(t.key);  // exclusion flags live in the prepared trials
+            reprepare.push_back(t.key); // exclusion flags live in the prepared trials
         }
     }
     const bool filterChanged = m_edits.settings.filter != edits.settings.filter;
@@ -205,10 +216,12 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
         bool ok = true;
         if (!reprepare.empty()) {
             // Re-prepare the changed trials (with their subject's static trial) and swap them in.
-            const io::Session part = data->session.selectTrials([&reprepare](const std::string& key) {
-                return std::find(reprepare.begin(), reprepare.end(), key) != reprepare.end();
-            });
-            auto prepared = pipeline::prepareSession(part, edits, data->options, true, {}, &m_cancel);
+            const io::Session part =
+                data->session.selectTrials([&reprepare](const std::string& key) {
+                    return std::find(reprepare.begin(), reprepare.end(), key) != reprepare.end();
+                });
+            auto prepared =
+                pipeline::prepareSession(part, edits, data->options, true, {}, &m_cancel);
             if (!prepared) {
                 ok = false;
             } else {
@@ -227,18 +240,21 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
                 useAnalysis = std::make_shared<pipeline::Analysis>(useData);
             }
         }
-        ok = ok && useAnalysis->recompute(pipeline::makeAnalysisSettings(useData->model, edits), &m_cancel);
+        ok = ok && useAnalysis->recompute(pipeline::makeAnalysisSettings(useData->model, edits),
+                                          &m_cancel);
         std::shared_ptr<AnalysisSnapshot> snap;
         if (ok) {
             snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*useAnalysis));
-            snap->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            snap->seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         QMetaObject::invokeMethod(
             this,
             [this, ok, snap, useData, useAnalysis, reprepare] {
                 if (!ok) {
                     // A cancelled run hands its re-preparation on to the next one.
-                    m_pendingReprepare.insert(m_pendingReprepare.end(), reprepare.begin(), reprepare.end());
+                    m_pendingReprepare.insert(m_pendingReprepare.end(), reprepare.begin(),
+                                              reprepare.end());
                 }
                 if (ok) {
                     m_data = useData;
@@ -260,4 +276,4 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
     });
 }
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -20,8 +20,8 @@ namespace kinframe::app {
 struct AnalysisSnapshot {
     pipeline::CohortTables tables;
     std::vector<std::vector<double>> mbAngles;                      // per trial
-    std::vector<std::map<std::string, std::vector<double>>> kinect;  // per trial, per method row
-    std::vector<FrameQuality> kinectQuality;              // per trial
+    std::vector<std::map<std::string, std::vector<double>>> kinect; // per trial, per method row
+    std::vector<FrameQuality> kinectQuality;                        // per trial
     std::vector<int> mbGimbal;
     std::vector<SegmentSettings> selected;
     double seconds = 0.0;
@@ -80,4 +80,4 @@ class SessionController : public QObject {
     std::vector<std::string> m_pendingReprepare;
 };
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -24,21 +24,27 @@ bool saveWidgetPicture(QWidget* widget, const QString& path) {
 }
 
 QColor getAxisColor(int axis) {
-    const scene::Color c = axis == 0 ? scene::kXiColor : axis == 1 ? scene::kZetaColor : scene::kEtaColor;
-    return QColor::fromRgbF(static_cast<float>(c.r), static_cast<float>(c.g), static_cast<float>(c.b));
+    const scene::Color c = axis == 0   ? scene::kXiColor
+                           : axis == 1 ? scene::kZetaColor
+                                       : scene::kEtaColor;
+    return QColor::fromRgbF(static_cast<float>(c.r), static_cast<float>(c.g),
+                            static_cast<float>(c.b));
 }
 
 namespace {
 std::vector<double> sliceCurve(const std::vector<double>& a, int joint, int axis) {
     const size_t off = (static_cast<size_t>(joint) * 3 + static_cast<size_t>(axis)) * 101;
-    return std::vector<double>(a.begin() + static_cast<long>(off), a.begin() + static_cast<long>(off + 101));
+    return std::vector<double>(a.begin() + static_cast<long>(off),
+                               a.begin() + static_cast<long>(off + 101));
 }
-const QColor kOverlay[] = {QColor(140, 60, 160), QColor(200, 120, 20), QColor(20, 150, 150), QColor(120, 120, 20),
-                           QColor(200, 60, 120), QColor(60, 90, 200), QColor(90, 160, 60), QColor(120, 80, 40)};
-}  // namespace
+const QColor kOverlay[] = {QColor(140, 60, 160), QColor(200, 120, 20), QColor(20, 150, 150),
+                           QColor(120, 120, 20), QColor(200, 60, 120), QColor(60, 90, 200),
+                           QColor(90, 160, 60),  QColor(120, 80, 40)};
+} // namespace
 
-std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size_t trial, Scope scope, int joint,
-                                                int axis, const std::vector<std::string>& rows) {
+std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size_t trial,
+                                                Scope scope, int joint, int axis,
+                                                const std::vector<std::string>& rows) {
     std::vector<widgets::PlotCurve> out;
     const auto* d = c.getData();
     if (d == nullptr || trial >= d->trials.size()) {
@@ -50,8 +56,9 @@ std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size
     for (int p = 0; p <= 100; ++p) {
         x[static_cast<size_t>(p)] = p;
     }
-    const QString band = c.getEdits().settings.band == BandMode::Thesis ? QStringLiteral("band: mean of subject SDs")
-                                                                        : QStringLiteral("band: SD of subject means");
+    const QString band = c.getEdits().settings.band == BandMode::Thesis
+                             ? QStringLiteral("band: mean of subject SDs")
+                             : QStringLiteral("band: SD of subject means");
     auto add = [&](const QString& name, const QColor& color, const MeanSdCurve& m, bool dashed) {
         out.push_back({name, color, x, m.mean, m.sd, dashed});
     };
@@ -61,14 +68,16 @@ std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size
                 continue;
             }
             if (row.system == "mb") {
-                add(QObject::tr("MB (n = %1, %2)").arg(row.curve.n).arg(band), QColor(110, 110, 115), row.curve, false);
+                add(QObject::tr("MB (n = %1, %2)").arg(row.curve.n).arg(band),
+                    QColor(110, 110, 115), row.curve, false);
             }
         }
         for (size_t r = 0; r < rows.size(); ++r) {
             for (const auto& row : snap.tables.curves) {
-                if (row.movement == t.movementIndex && row.joint == joint && row.axis == axis && row.system == "kinect" &&
-                    row.method == rows[r]) {
-                    add(QString::fromStdString(rows[r]), r == 0 ? getAxisColor(axis) : kOverlay[r % 8], row.curve, r > 0);
+                if (row.movement == t.movementIndex && row.joint == joint && row.axis == axis &&
+                    row.system == "kinect" && row.method == rows[r]) {
+                    add(QString::fromStdString(rows[r]),
+                        r == 0 ? getAxisColor(axis) : kOverlay[r % 8], row.curve, r > 0);
                 }
             }
         }
@@ -78,7 +87,9 @@ std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size
     std::vector<size_t> trials;
     for (size_t i = 0; i < d->trials.size(); ++i) {
         const auto& o = d->trials[i];
-        const bool same = scope == Scope::Trial ? i == trial : (o.subject == t.subject && o.movement == t.movement);
+        const bool same = scope == Scope::Trial
+                              ? i == trial
+                              : (o.subject == t.subject && o.movement == t.movement);
         if (same && (!o.excluded || scope == Scope::Trial)) {
             trials.push_back(i);
         }
@@ -93,7 +104,8 @@ std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size
         for (size_t i : trials) {
             k.push_back(sliceCurve(snap.kinect[i].at(rows[r]), joint, axis));
         }
-        add(QString::fromStdString(rows[r]), r == 0 ? getAxisColor(axis) : kOverlay[r % 8], calcMeanSd(k), r > 0);
+        add(QString::fromStdString(rows[r]), r == 0 ? getAxisColor(axis) : kOverlay[r % 8],
+            calcMeanSd(k), r > 0);
     }
     if (scope == Scope::Trial) {
         for (auto& curve : out) {
@@ -155,4 +167,4 @@ std::vector<SyncTrace> makeSyncTraces(const SessionController& c, size_t trial) 
     return out;
 }
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -14,8 +14,9 @@ namespace kinframe::app {
 enum class Scope { Cohort, Subject, Trial };
 
 /// MB and Kinect mean ± SD curves of one joint and axis for the scope around trial.
-std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size_t trial, Scope scope, int joint,
-                                                int axis, const std::vector<std::string>& methodRows);
+std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size_t trial,
+                                                Scope scope, int joint, int axis,
+                                                const std::vector<std::string>& methodRows);
 
 /// The representative trajectory (component of largest range) of each stream of a trial,
 /// in its own clock: MB cluster centroid, Kinect 1 and Kinect 2 joint.
@@ -34,4 +35,4 @@ bool saveWidgetPicture(QWidget* widget, const QString& path);
 /// Colour of an axis (ξ blue, ζ green, η red) and of the reference (grey).
 QColor getAxisColor(int axis);
 
-}  // namespace kinframe::app
+} // namespace kinframe::app

@@ -24,11 +24,11 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <unistd.h>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <unistd.h>
 
 namespace {
 
@@ -52,11 +52,11 @@ bool parseSize(const std::string& s, int& w, int& h) {
     }
 }
 
-}  // namespace
+} // namespace
 
 // A session and its edits, or nullopt after printing what is wrong ("kinframe-cli COMMAND: …").
-std::optional<std::pair<kinframe::io::Session, kinframe::io::Edits>> loadSessionAndEdits(const std::string& folder,
-                                                                                         const std::string& command) {
+std::optional<std::pair<kinframe::io::Session, kinframe::io::Edits>>
+loadSessionAndEdits(const std::string& folder, const std::string& command) {
     auto session = kinframe::io::loadSession(folder);
     if (!session) {
         std::cerr << "kinframe-cli " << command << ": " << session.error().str() << '\n';
@@ -80,8 +80,10 @@ kinframe::pipeline::ProgressFn makeProgress(bool quiet) {
         if (tty) {
             const int width = 40;
             const int filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
-            std::fprintf(stderr, "\r[%s%s] %zu/%zu %-40.40s", std::string(static_cast<size_t>(filled), '#').c_str(),
-                         std::string(static_cast<size_t>(width - filled), '.').c_str(), done, total, what.c_str());
+            std::fprintf(stderr, "\r[%s%s] %zu/%zu %-40.40s",
+                         std::string(static_cast<size_t>(filled), '#').c_str(),
+                         std::string(static_cast<size_t>(width - filled), '.').c_str(), done, total,
+                         what.c_str());
             if (done == total) {
                 std::fprintf(stderr, "\n");
             }
@@ -133,7 +135,9 @@ int runProcess(const ProcessArgs& a) {
         const auto eq = m.find('=');
         const auto method = eq == std::string::npos ? std::nullopt : findMethod(m.substr(eq + 1));
         if (!method) {
-            std::cerr << "kinframe-cli process: --method expects SEGMENT=METHOD (TP HH EB SP SF PM PT), found " << m << '\n';
+            std::cerr << "kinframe-cli process: --method expects SEGMENT=METHOD (TP HH EB SP SF PM "
+                         "PT), found "
+                      << m << '\n';
             return 2;
         }
         SegmentSettings st = edits->getSegmentSettings(m.substr(0, eq));
@@ -145,7 +149,9 @@ int runProcess(const ProcessArgs& a) {
     }
     if (!a.euler.empty()) {
         if (!findEulerSequence(a.euler)) {
-            std::cerr << "kinframe-cli process: --euler expects one of the 12 sequences (e.g. ZYX), found " << a.euler << '\n';
+            std::cerr << "kinframe-cli process: --euler expects one of the 12 sequences (e.g. "
+                         "ZYX), found "
+                      << a.euler << '\n';
             return 2;
         }
         edits->settings.euler = a.euler;
@@ -156,7 +162,8 @@ int runProcess(const ProcessArgs& a) {
     options.mbWavelet = {a.wavelet, a.mbLevel};
     options.kinectWavelet = {a.wavelet, a.kinectLevel};
     options.clusterFit = a.clusterFit == "svd" ? ClusterFit::Svd : ClusterFit::Basis3;
-    auto data = pipeline::prepareSession(*session, *edits, options, a.keepGoing, makeProgress(a.quiet));
+    auto data =
+        pipeline::prepareSession(*session, *edits, options, a.keepGoing, makeProgress(a.quiet));
     if (!data) {
         std::cerr << "kinframe-cli process: " << data.error().str() << '\n';
         return 1;
@@ -177,15 +184,17 @@ int runProcess(const ProcessArgs& a) {
     const auto t3 = std::chrono::steady_clock::now();
     auto secs = [](auto d) { return std::chrono::duration<double>(d).count(); };
     if (!a.quiet) {
-        std::cout << "processed " << shared->trials.size() << " trials of " << shared->subjects.size() << " subjects into "
-                  << a.out << '\n';
+        std::cout << "processed " << shared->trials.size() << " trials of "
+                  << shared->subjects.size() << " subjects into " << a.out << '\n';
     }
     if (a.timing) {
         const double total = secs(t3 - t0);
-        std::printf("wall %.2f s (load+prepare %.2f, analysis %.2f, exports %.2f); input %.1f MB, %.1f MB/s; "
+        std::printf("wall %.2f s (load+prepare %.2f, analysis %.2f, exports %.2f); input %.1f MB, "
+                    "%.1f MB/s; "
                     "%.1f trials/s; peak RSS %.0f MB\n",
                     total, secs(t1 - t0), secs(t2 - t1), secs(t3 - t2), shared->inputBytes / 1e6,
-                    shared->inputBytes / 1e6 / secs(t1 - t0), static_cast<double>(shared->trials.size()) / total, peakRssMb());
+                    shared->inputBytes / 1e6 / secs(t1 - t0),
+                    static_cast<double>(shared->trials.size()) / total, peakRssMb());
     }
     return shared->failures.empty() ? 0 : 1;
 }
@@ -202,7 +211,8 @@ int runEventsAuto(const std::string& folder) {
     auto model = loadBodyModel(getDefaultModelsDir(), session->model);
     auto movements = loadMovements(getDefaultMovementsPath());
     if (!model || !movements) {
-        std::cerr << "kinframe-cli events auto: " << (!model ? model.error().str() : movements.error().str()) << '\n';
+        std::cerr << "kinframe-cli events auto: "
+                  << (!model ? model.error().str() : movements.error().str()) << '\n';
         return 1;
     }
     int proposed = 0;
@@ -215,7 +225,8 @@ int runEventsAuto(const std::string& folder) {
             }
             auto ev = pipeline::proposeTrialEvents(*session, *model, *movements, s.id, t, {});
             if (!ev) {
-                std::cerr << "kinframe-cli events auto: " << key << ": " << ev.error().str() << '\n';
+                std::cerr << "kinframe-cli events auto: " << key << ": " << ev.error().str()
+                          << '\n';
                 ++failed;
                 continue;
             }
@@ -227,7 +238,8 @@ int runEventsAuto(const std::string& folder) {
         std::cerr << "kinframe-cli events auto: " << st.error().str() << '\n';
         return 1;
     }
-    std::cout << "proposed events for " << proposed << " trials in " << session->getEditsPath() << '\n';
+    std::cout << "proposed events for " << proposed << " trials in " << session->getEditsPath()
+              << '\n';
     return failed == 0 ? 0 : 1;
 }
 
@@ -269,7 +281,8 @@ int runInfo(const std::string& file, bool asJson) {
     std::cout << file << '\n'
               << "  format    " << r.format << '\n'
               << "  rate      " << r.rateHz << " Hz\n"
-              << "  frames    " << r.frameCount() << " (first " << r.firstFrame << ", " << duration << " s)\n"
+              << "  frames    " << r.frameCount() << " (first " << r.firstFrame << ", " << duration
+              << " s)\n"
               << "  labels    " << r.labelCount() << '\n';
     for (size_t i = 0; i < r.labelCount(); ++i) {
         const size_t miss = r.countMissing(i);
@@ -292,7 +305,7 @@ int runInfo(const std::string& file, bool asJson) {
 // --camera front|side|top|oblique (already checked by CLI11).
 kinframe::scene::CameraPreset parseCamera(const std::string& name) {
     using kinframe::scene::CameraPreset;
-    return name == "front" ? CameraPreset::Front
+    return name == "front"  ? CameraPreset::Front
            : name == "side" ? CameraPreset::Side
            : name == "top"  ? CameraPreset::Top
                             : CameraPreset::Oblique;
@@ -304,8 +317,9 @@ struct OneTrial {
     kinframe::scene::TrialView view;
 };
 
-std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::string& subject, const std::string& movement,
-                                        int repetition, const char* command) {
+std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::string& subject,
+                                        const std::string& movement, int repetition,
+                                        const char* command) {
     using namespace kinframe;
     auto session = loadSessionAndEdits(folder, command);
     if (!session) {
@@ -313,7 +327,8 @@ std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::st
     }
     const io::Edits* edits = &session->second;
     const std::string key = subject + "/" + movement + "/" + std::to_string(repetition);
-    const io::Session one = session->first.selectTrials([&key](const std::string& k) { return k == key; });
+    const io::Session one =
+        session->first.selectTrials([&key](const std::string& k) { return k == key; });
     if (one.subjects.empty()) {
         std::cerr << "kinframe-cli " << command << ": no trial " << key << " in " << folder << '\n';
         return std::nullopt;
@@ -340,34 +355,48 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("kinframe-cli ") + kinframe::kVersion);
     app.require_subcommand(1);
 
-    auto* info = app.add_subcommand("info", "Print what a recording holds: format, rate, frames, labels, "
-                                            "missing samples, events, warnings");
+    auto* info =
+        app.add_subcommand("info", "Print what a recording holds: format, rate, frames, labels, "
+                                   "missing samples, events, warnings");
     std::string infoFile;
     bool infoJson = false;
     info->add_option("FILE", infoFile, "A QTM TSV, C3D, TRC or Kinect recording")->required();
     info->add_flag("--json", infoJson, "Print JSON");
 
-    auto* proc = app.add_subcommand("process", "Run the whole pipeline on a session and write the exports");
+    auto* proc =
+        app.add_subcommand("process", "Run the whole pipeline on a session and write the exports");
     ProcessArgs pa;
     proc->add_option("SESSION", pa.session, "Session folder (or its session.json)")->required();
-    proc->add_option("--out", pa.out, "Output folder for curves, cohort, stats, ranking, quality, summary")->required();
-    proc->add_option("--method", pa.methods, "SEGMENT=METHOD, e.g. R_thigh=EB or thigh=EB (repeatable)");
-    proc->add_option("--filter", pa.filter, "wavelet (default) or butterworth")->check(CLI::IsMember({"wavelet", "butterworth"}));
-    proc->add_option("--band", pa.band, "thesis (mean of subject SDs) or between (SD of subject means)")
+    proc->add_option("--out", pa.out,
+                     "Output folder for curves, cohort, stats, ranking, quality, summary")
+        ->required();
+    proc->add_option("--method", pa.methods,
+                     "SEGMENT=METHOD, e.g. R_thigh=EB or thigh=EB (repeatable)");
+    proc->add_option("--filter", pa.filter, "wavelet (default) or butterworth")
+        ->check(CLI::IsMember({"wavelet", "butterworth"}));
+    proc->add_option("--band", pa.band,
+                     "thesis (mean of subject SDs) or between (SD of subject means)")
         ->check(CLI::IsMember({"thesis", "between"}));
     proc->add_option("--euler", pa.euler, "Euler/Cardan sequence, default ZYX");
     proc->add_option("--wavelet", pa.wavelet, "Daubechies wavelet db1 … db10 (default db4)");
-    proc->add_option("--mb-level", pa.mbLevel, "Wavelet level for the marker data (default 3)")->check(CLI::Range(1, 12));
-    proc->add_option("--kinect-level", pa.kinectLevel, "Wavelet level for the Kinect data (default 5)")->check(CLI::Range(1, 12));
-    proc->add_option("--cluster-fit", pa.clusterFit, "basis3 (the seed's 3-marker basis) or svd (all visible markers)")
+    proc->add_option("--mb-level", pa.mbLevel, "Wavelet level for the marker data (default 3)")
+        ->check(CLI::Range(1, 12));
+    proc->add_option("--kinect-level", pa.kinectLevel,
+                     "Wavelet level for the Kinect data (default 5)")
+        ->check(CLI::Range(1, 12));
+    proc->add_option("--cluster-fit", pa.clusterFit,
+                     "basis3 (the seed's 3-marker basis) or svd (all visible markers)")
         ->check(CLI::IsMember({"basis3", "svd"}));
-    proc->add_option("--jobs", pa.jobs, "Worker threads (default: all cores)")->check(CLI::Range(1, 256));
-    proc->add_flag("--keep-going", pa.keepGoing, "Process the other trials when one fails (exit 1 still)");
+    proc->add_option("--jobs", pa.jobs, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 256));
+    proc->add_flag("--keep-going", pa.keepGoing,
+                   "Process the other trials when one fails (exit 1 still)");
     proc->add_flag("--quiet", pa.quiet, "No progress output");
     proc->add_flag("--timing", pa.timing, "Print wall time, throughput and peak memory");
 
     auto* events = app.add_subcommand("events", "Synchronisation events");
-    auto* eventsAuto = events->add_subcommand("auto", "Propose events for every trial that has none (kinframe.json)");
+    auto* eventsAuto = events->add_subcommand(
+        "auto", "Propose events for every trial that has none (kinframe.json)");
     std::string eventsSession;
     eventsAuto->add_option("SESSION", eventsSession, "Session folder")->required();
     events->require_subcommand(1);
@@ -377,11 +406,14 @@ int main(int argc, char** argv) {
     std::string simPreset;
     sim->add_option("--out", simOptions.outDir, "Output session folder")->required();
     sim->add_option("--preset", simPreset, "demo (2 subjects x 10 movements x 5) or mini");
-    sim->add_option("--subjects", simOptions.subjects, "Number of subjects")->check(CLI::Range(1, 200));
+    sim->add_option("--subjects", simOptions.subjects, "Number of subjects")
+        ->check(CLI::Range(1, 200));
     sim->add_option("--seed", simOptions.seed, "Random seed (same seed, same bytes)");
-    sim->add_option("--repetitions", simOptions.repetitions, "Repetitions per movement")->check(CLI::Range(1, 20));
+    sim->add_option("--repetitions", simOptions.repetitions, "Repetitions per movement")
+        ->check(CLI::Range(1, 20));
     sim->add_option("--movements", simOptions.movements, "Movement ids (default: all ten)");
-    sim->add_flag("--ideal", simOptions.ideal, "No noise, artefacts, misplacement, gaps or Kinect errors");
+    sim->add_flag("--ideal", simOptions.ideal,
+                  "No noise, artefacts, misplacement, gaps or Kinect errors");
     bool simQuiet = false;
     sim->add_flag("--quiet", simQuiet, "Print nothing but errors");
 
@@ -401,7 +433,8 @@ int main(int argc, char** argv) {
 #endif
 #ifdef KINFRAME_WITH_SCENE
     auto* video = app.add_subcommand("video", "Render a trial's playback offscreen into an MP4");
-    std::string vidSession, vidSubject, vidMovement, vidOut, vidSize = "1280x720", vidCamera = "oblique";
+    std::string vidSession, vidSubject, vidMovement, vidOut, vidSize = "1280x720",
+                                                             vidCamera = "oblique";
     int vidTrial = 1;
     bool vidTiming = false;
     video->add_option("SESSION", vidSession, "Session folder")->required();
@@ -425,12 +458,15 @@ int main(int argc, char** argv) {
     int snapTrial = 1;
     int snapFrame = 0;
     bool snapSideBySide = false;
-    snap->add_option("SESSION", snapSession, "Session folder (the 3D view of one trial at one frame)");
+    snap->add_option("SESSION", snapSession,
+                     "Session folder (the 3D view of one trial at one frame)");
     snap->add_option("--subject", snapSubject, "Subject id, e.g. S01");
     snap->add_option("--movement", snapMovement, "Movement id, e.g. elbow_flexion");
     snap->add_option("--trial", snapTrial, "Repetition number")->check(CLI::PositiveNumber);
-    snap->add_option("--frame", snapFrame, "Marker-based frame (0-based, 100 Hz)")->check(CLI::NonNegativeNumber);
-    snap->add_flag("--side-by-side", snapSideBySide, "Draw the Kinect skeleton beside the marker-based one");
+    snap->add_option("--frame", snapFrame, "Marker-based frame (0-based, 100 Hz)")
+        ->check(CLI::NonNegativeNumber);
+    snap->add_flag("--side-by-side", snapSideBySide,
+                   "Draw the Kinect skeleton beside the marker-based one");
     snap->add_option("--out", out, "Output PNG file")->required();
     snap->add_option("--size", size, "Image size WxH")->capture_default_str();
     snap->add_option("--camera", camera, "Camera preset: front, side, top, oblique")
@@ -480,7 +516,9 @@ int main(int argc, char** argv) {
             simOptions = o;
         }
         if (!simQuiet) {
-            simOptions.progress = [](const std::string& dir) { std::cout << "wrote " << dir << '\n'; };
+            simOptions.progress = [](const std::string& dir) {
+                std::cout << "wrote " << dir << '\n';
+            };
         }
         const auto st = kinframe::sim::simulateSession(simOptions);
         if (!st) {
@@ -494,7 +532,8 @@ int main(int argc, char** argv) {
         int pw = 0;
         int ph = 0;
         if (!parseSize(plotSize, pw, ph) || pw < 100 || ph < 100) {
-            std::cerr << "kinframe-cli plot: --size expects WxH of at least 100x100, found " << plotSize << '\n';
+            std::cerr << "kinframe-cli plot: --size expects WxH of at least 100x100, found "
+                      << plotSize << '\n';
             return 2;
         }
         pr.width = pw;
@@ -519,7 +558,8 @@ int main(int argc, char** argv) {
         }
         const auto preset = parseCamera(vidCamera);
         double fps = 0;
-        const auto st = kinframe::scene::writeTrialVideo(one->view, vw, vh, preset, {}, vidOut, &fps);
+        const auto st =
+            kinframe::scene::writeTrialVideo(one->view, vw, vh, preset, {}, vidOut, &fps);
         if (!st) {
             std::cerr << "kinframe-cli video: " << st.error().str() << '\n';
             return 1;
@@ -538,26 +578,29 @@ int main(int argc, char** argv) {
             return 2;
         }
         if (!demoScene && (snapSession.empty() || snapSubject.empty() || snapMovement.empty())) {
-            std::cerr << "kinframe-cli snapshot: give --demo-scene, or SESSION with --subject, --movement, "
+            std::cerr << "kinframe-cli snapshot: give --demo-scene, or SESSION with --subject, "
+                         "--movement, "
                          "--trial and --frame\n";
             return 2;
         }
         const auto preset = parseCamera(camera);
         kinframe::scene::SceneContent content = kinframe::scene::makeDemoScene();
         if (!demoScene) {
-            auto one = prepareOneTrial(snapSession, snapSubject, snapMovement, snapTrial, "snapshot");
+            auto one =
+                prepareOneTrial(snapSession, snapSubject, snapMovement, snapTrial, "snapshot");
             if (!one) {
                 return 1;
             }
             const auto& t = one->data->trials.front();
             if (static_cast<size_t>(snapFrame) >= t.mbFull.samples) {
-                std::cerr << "kinframe-cli snapshot: --frame " << snapFrame << " is past the trial's " << t.mbFull.samples
-                          << " frames\n";
+                std::cerr << "kinframe-cli snapshot: --frame " << snapFrame
+                          << " is past the trial's " << t.mbFull.samples << " frames\n";
                 return 1;
             }
             kinframe::scene::TrialSceneOptions so;
             so.sideBySide = snapSideBySide;
-            content = kinframe::scene::makeTrialScene(one->view, t.mbFull.timeAt(static_cast<size_t>(snapFrame)), so);
+            content = kinframe::scene::makeTrialScene(
+                one->view, t.mbFull.timeAt(static_cast<size_t>(snapFrame)), so);
         }
         const auto status = kinframe::scene::renderToPng(content, preset, w, h, out);
         if (!status) {

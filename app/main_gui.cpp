@@ -40,18 +40,24 @@ int main(int argc, char** argv) {
     QCommandLineOption size(QStringLiteral("size"),
                             QStringLiteral("Window size WxH (default 1400x900)."),
                             QStringLiteral("WxH"));
-    QCommandLineOption tab(QStringLiteral("tab"), QStringLiteral("Bottom tab to show: Sync, Angles, Statistics, Quality."),
+    QCommandLineOption tab(QStringLiteral("tab"),
+                           QStringLiteral("Bottom tab to show: Sync, Angles, Statistics, Quality."),
                            QStringLiteral("NAME"));
-    QCommandLineOption trial(QStringLiteral("trial"), QStringLiteral("Trial to select (0-based index)."), QStringLiteral("N"));
-    QCommandLineOption bench(QStringLiteral("benchmark"),
-                             QStringLiteral("Print the GUI's timings on SESSION (open, method change, playback) and exit."));
+    QCommandLineOption trial(QStringLiteral("trial"),
+                             QStringLiteral("Trial to select (0-based index)."),
+                             QStringLiteral("N"));
+    QCommandLineOption bench(
+        QStringLiteral("benchmark"),
+        QStringLiteral(
+            "Print the GUI's timings on SESSION (open, method change, playback) and exit."));
     parser.addOption(bench);
     parser.addOption(smoke);
     parser.addOption(size);
     parser.addOption(tab);
     parser.addOption(trial);
     parser.addPositionalArgument(QStringLiteral("SESSION"),
-                                 QStringLiteral("Session folder to open."), QStringLiteral("[SESSION]"));
+                                 QStringLiteral("Session folder to open."),
+                                 QStringLiteral("[SESSION]"));
     parser.process(app);
 
     if (parser.isSet(bench)) {
@@ -101,14 +107,16 @@ int main(int argc, char** argv) {
             shoot();
         } else {
             auto* c = window.getController();
-            QObject::connect(c, &kinframe::app::SessionController::loaded, &window, [&window, trialIndex, shoot] {
-                window.selectTrial(trialIndex);
-                shoot();
-            });
-            QObject::connect(c, &kinframe::app::SessionController::failed, &window, [](const QString& msg) {
-                std::fprintf(stderr, "kinframe: %s\n", qPrintable(msg));
-                QApplication::exit(1);
-            });
+            QObject::connect(c, &kinframe::app::SessionController::loaded, &window,
+                             [&window, trialIndex, shoot] {
+                                 window.selectTrial(trialIndex);
+                                 shoot();
+                             });
+            QObject::connect(c, &kinframe::app::SessionController::failed, &window,
+                             [](const QString& msg) {
+                                 std::fprintf(stderr, "kinframe: %s\n", qPrintable(msg));
+                                 QApplication::exit(1);
+                             });
         }
     }
     return QApplication::exec();

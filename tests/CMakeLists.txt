@@ -10,6 +10,16 @@ add_test(NAME core_includes_no_qt_or_vtk
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_includes.cmake)
 set_tests_properties(core_includes_no_qt_or_vtk PROPERTIES LABELS core)
 
+# Every C++ file stays formatted by the committed .clang-format (STYLE.md).
+find_program(KINFRAME_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(KINFRAME_CLANG_FORMAT)
+  add_test(NAME source_formatted
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -DCLANG_FORMAT=${KINFRAME_CLANG_FORMAT}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
+  set_tests_properties(source_formatted PROPERTIES LABELS core)
+endif()
+
 # Unit tests of core.
 file(GLOB KINFRAME_UNIT_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
 add_executable(test_core ${KINFRAME_UNIT_SOURCES})

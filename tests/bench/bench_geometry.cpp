@@ -69,7 +69,8 @@ void BM_FullFrameSetPerSample(benchmark::State& state) {
     for (size_t k = 0; k < joints.size(); ++k) {
         const double t = 0.01 * static_cast<double>(k / 25);
         const double j = static_cast<double>(k % 25);
-        joints[k] = Vec3(0.1 * std::sin(j + t), 0.07 * j + 0.02 * std::cos(t), 2.0 + 0.05 * std::sin(3 * j));
+        joints[k] = Vec3(0.1 * std::sin(j + t), 0.07 * j + 0.02 * std::cos(t),
+                         2.0 + 0.05 * std::sin(3 * j));
     }
     const SegmentSettings settings{m, AlignMode::Off, BranchMode::Exact};
     for (auto _ : state) {
@@ -81,7 +82,7 @@ void BM_FullFrameSetPerSample(benchmark::State& state) {
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * samples));
     state.SetLabel(std::string(toString(m)) + " 11-segment frame sets/s = items_per_second");
 }
-}  // namespace
+} // namespace
 
 BENCHMARK(BM_TwoPointFrame)->DenseRange(1, 5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThreePointFrame)->Unit(benchmark::kMillisecond);

@@ -25,7 +25,8 @@ std::string makeTsv(size_t frames, const std::string& path) {
     for (size_t k = 0; k < frames; ++k) {
         r.times.push_back(static_cast<double>(k) / 100.0);
         for (int j = 0; j < 62; ++j) {
-            r.samples.push_back(Vec3(0.5 + 0.001 * j + 1e-5 * static_cast<double>(k), -0.25 + 0.002 * j, 1.2));
+            r.samples.push_back(
+                Vec3(0.5 + 0.001 * j + 1e-5 * static_cast<double>(k), -0.25 + 0.002 * j, 1.2));
             r.missing.push_back(0);
         }
     }
@@ -47,7 +48,7 @@ double peakRssBytes() {
 }
 
 void BM_QtmTsvThroughput(benchmark::State& state) {
-    const std::string path = makeTsv(60000, "bench_60k.tsv");  // about 100 MB
+    const std::string path = makeTsv(60000, "bench_60k.tsv"); // about 100 MB
     const auto bytes = static_cast<int64_t>(std::filesystem::file_size(path));
     for (auto _ : state) {
         auto r = io::readQtmTsv(path);
@@ -62,7 +63,8 @@ void BM_QtmTsvThroughput(benchmark::State& state) {
 
 void BM_C3dThroughput(benchmark::State& state) {
     const char* dir = std::getenv("KINFRAME_REAL_SAMPLES_DIR");
-    const std::string path = std::string(dir ? dir : "../shared/real_samples") + "/c3d/ezc3d_Qualisys.c3d";
+    const std::string path =
+        std::string(dir ? dir : "../shared/real_samples") + "/c3d/ezc3d_Qualisys.c3d";
     if (!std::filesystem::exists(path)) {
         state.SkipWithError(("no C3D sample at " + path).c_str());
         return;
@@ -75,7 +77,8 @@ void BM_C3dThroughput(benchmark::State& state) {
     state.SetBytesProcessed(state.iterations() * bytes);
 }
 
-// Peak memory over decoded size for one large read (KINFRAME_BENCH_TSV_FRAMES, default 600k ≈ 1 GB).
+// Peak memory over decoded size for one large read (KINFRAME_BENCH_TSV_FRAMES, default 600k ≈ 1
+// GB).
 void BM_LargeTsvPeakMemory(benchmark::State& state) {
     const char* env = std::getenv("KINFRAME_BENCH_TSV_FRAMES");
     const size_t frames = env ? std::strtoul(env, nullptr, 10) : 600000;
@@ -89,7 +92,8 @@ void BM_LargeTsvPeakMemory(benchmark::State& state) {
     double decoded = 0;
     for (auto _ : state) {
         auto r = io::readQtmTsv(path);
-        decoded = static_cast<double>(r->samples.size() * sizeof(Vec3) + r->missing.size() + r->times.size() * 8);
+        decoded = static_cast<double>(r->samples.size() * sizeof(Vec3) + r->missing.size() +
+                                      r->times.size() * 8);
         benchmark::DoNotOptimize(r);
     }
     state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
@@ -100,7 +104,7 @@ void BM_LargeTsvPeakMemory(benchmark::State& state) {
     state.SetLabel("aim peak_over_decoded <= 1.5 (run alone)");
 }
 
-}  // namespace
+} // namespace
 
 BENCHMARK(BM_QtmTsvThroughput)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_C3dThroughput)->Unit(benchmark::kMicrosecond);

@@ -45,7 +45,8 @@ Fixture* getFixture() {
 void BM_RecomputeAfterOneMethodChange(benchmark::State& state) {
     Fixture* f = getFixture();
     if (f == nullptr) {
-        state.SkipWithError("set KINFRAME_BENCH_SESSION to a session folder (scripts/bench.sh does)");
+        state.SkipWithError(
+            "set KINFRAME_BENCH_SESSION to a session folder (scripts/bench.sh does)");
         return;
     }
     const size_t thigh = static_cast<size_t>(*f->data->model.findSegment("R_thigh"));
@@ -79,7 +80,7 @@ void BM_RecomputeAfterANewMethod(benchmark::State& state) {
     }
 }
 
-}  // namespace
+} // namespace
 
 BENCHMARK(BM_RecomputeAfterOneMethodChange)->Unit(benchmark::kMillisecond)->Iterations(10);
 BENCHMARK(BM_RecomputeAfterANewMethod)->Unit(benchmark::kMillisecond)->Iterations(8);

@@ -27,7 +27,8 @@ PointData makePoint(size_t n, double rateHz, int seed) {
     for (size_t k = 0; k < n; ++k) {
         p.t[k] = static_cast<double>(k) / rateHz;
         for (size_t c = 0; c < 3; ++c) {
-            p.xyz[3 * k + c] = std::sin(0.9 * p.t[k] + seed + static_cast<double>(c)) + 0.001 * std::sin(37.0 * k);
+            p.xyz[3 * k + c] =
+                std::sin(0.9 * p.t[k] + seed + static_cast<double>(c)) + 0.001 * std::sin(37.0 * k);
         }
     }
     // Two gaps of 20 samples.
@@ -91,7 +92,7 @@ void BM_SignalStepOfOneTrial(benchmark::State& state) {
     state.SetLabel("one trial (aim < 5 ms)");
 }
 
-}  // namespace
+} // namespace
 
 BENCHMARK(BM_GapFillAndWaveletOneCoordinate)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SignalStepOfOneTrial)->Unit(benchmark::kMillisecond);
@@ -116,6 +117,6 @@ void BM_GapFillOnly(benchmark::State& state) {
         benchmark::DoNotOptimize(report);
     }
 }
-}  // namespace
+} // namespace
 BENCHMARK(BM_WaveletOnly)->Args({1000, 3})->Args({300, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GapFillOnly)->Arg(1000)->Arg(300)->Unit(benchmark::kMicrosecond);

@@ -36,7 +36,7 @@ CliRun runCli(const std::string& args) {
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
 }
-}  // namespace
+} // namespace
 
 TEST(Cli, VersionPrintsTheVersion) {
     const CliRun r = runCli("--version");
@@ -84,36 +84,49 @@ void expectPictureMatches(const std::string& name, const std::string& args) {
     std::cout << outcome.message << '\n';
     EXPECT_TRUE(outcome.passed) << outcome.message;
 }
-}  // namespace
+} // namespace
 
 TEST(CliPictures, TrialFrameWithBothSkeletonsAndTriads) {
-    expectPictureMatches("trial_knee_side",
-                         "snapshot " + kMini + " --subject S01 --movement knee_flexion --trial 1 --frame 330 --size 640x480 --camera side");
+    expectPictureMatches("trial_knee_side", "snapshot " + kMini +
+                                                " --subject S01 --movement knee_flexion --trial 1 "
+                                                "--frame 330 --size 640x480 --camera side");
 }
 
 TEST(CliPictures, AnglesPanels) {
-    expectPictureMatches("panel_angles", "plot " + kMini + " --subject S01 --movement elbow_flexion --trial 1 --panel angles --size 1200x400");
+    expectPictureMatches(
+        "panel_angles",
+        "plot " + kMini +
+            " --subject S01 --movement elbow_flexion --trial 1 --panel angles --size 1200x400");
 }
 
 TEST(CliPictures, SyncPlotWithEvents) {
-    expectPictureMatches("panel_sync", "plot " + kMini + " --subject S01 --movement elbow_flexion --trial 1 --panel sync --size 1200x400");
+    expectPictureMatches(
+        "panel_sync",
+        "plot " + kMini +
+            " --subject S01 --movement elbow_flexion --trial 1 --panel sync --size 1200x400");
 }
 
 TEST(CliPictures, StatisticsTable) {
-    expectPictureMatches("panel_statistics",
-                         "plot " + kMini + " --subject S01 --movement elbow_flexion --trial 1 --panel statistics --size 900x380");
+    expectPictureMatches(
+        "panel_statistics",
+        "plot " + kMini +
+            " --subject S01 --movement elbow_flexion --trial 1 --panel statistics --size 900x380");
 }
 
 TEST(CliPictures, VideoOfThePlayback) {
     const std::string out = kTemp + "/knee.mp4";
     std::filesystem::remove(out);
-    const CliRun r = runCli("video " + kMini + " --subject S01 --movement knee_flexion --trial 1 --size 320x240 --out " + out);
+    const CliRun r =
+        runCli("video " + kMini +
+               " --subject S01 --movement knee_flexion --trial 1 --size 320x240 --out " + out);
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_GT(std::filesystem::file_size(out), 10000u);
 }
 
 TEST(CliPictures, UnknownTrialIsAClearError) {
-    const CliRun r = runCli("plot " + kMini + " --subject S09 --movement elbow_flexion --trial 1 --out " + kTemp + "/x.png");
+    const CliRun r =
+        runCli("plot " + kMini + " --subject S09 --movement elbow_flexion --trial 1 --out " +
+               kTemp + "/x.png");
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.output.find("no trial S09/elbow_flexion/1"), std::string::npos) << r.output;
 }

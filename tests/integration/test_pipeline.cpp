@@ -20,7 +20,8 @@ namespace {
 const std::string kTemp = std::string(KINFRAME_TEST_TEMP) + "/pipeline";
 
 // Generates a session once per test run.
-std::string makeSession(const std::string& name, const std::string& preset, bool ideal, int subjects = 0) {
+std::string makeSession(const std::string& name, const std::string& preset, bool ideal,
+                        int subjects = 0) {
     const std::string dir = kTemp + "/" + name;
     if (fs::exists(dir + "/session.json")) {
         return dir;
@@ -56,7 +57,8 @@ Processed process(const std::string& dir, io::Edits edits = {}) {
 
 std::vector<double> slice(const std::vector<double>& angles, size_t joint, int axis) {
     const size_t off = (joint * 3 + static_cast<size_t>(axis)) * 101;
-    return std::vector<double>(angles.begin() + static_cast<long>(off), angles.begin() + static_cast<long>(off + 101));
+    return std::vector<double>(angles.begin() + static_cast<long>(off),
+                               angles.begin() + static_cast<long>(off + 101));
 }
 
 double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
@@ -79,7 +81,7 @@ double rmseWithoutOffset(const std::vector<double>& a, const std::vector<double>
     return std::sqrt(ss / static_cast<double>(a.size()));
 }
 
-}  // namespace
+} // namespace
 
 TEST(PipelineIdeal, MarkerBasedAnglesEqualTheTruthAndKinectTpCorrelates) {
     const std::string dir = makeSession("ideal", "mini", true);
@@ -94,10 +96,13 @@ TEST(PipelineIdeal, MarkerBasedAnglesEqualTheTruthAndKinectTpCorrelates) {
         const auto mb = p.analysis->getMbAngles(ti);
         const auto tp = p.analysis->getKinectAngles(ti, "TP");
         for (int axis = 0; axis < 3; ++axis) {
-            const auto want = truth.normalised(mv.joint + "." + kAxisNames[axis], t.mbEvents.startS, t.mbEvents.endS);
-            EXPECT_LT(maxAbsDiff(slice(mb, joint, axis), want), 0.5) << t.key << " " << kAxisNames[axis];
+            const auto want = truth.normalised(mv.joint + "." + kAxisNames[axis], t.mbEvents.startS,
+                                               t.mbEvents.endS);
+            EXPECT_LT(maxAbsDiff(slice(mb, joint, axis), want), 0.5)
+                << t.key << " " << kAxisNames[axis];
         }
-        const auto want = truth.normalised(mv.joint + "." + kAxisNames[mv.primaryAxis], t.mbEvents.startS, t.mbEvents.endS);
+        const auto want = truth.normalised(mv.joint + "." + kAxisNames[mv.primaryAxis],
+                                           t.mbEvents.startS, t.mbEvents.endS);
         EXPECT_GT(calcPearson(slice(tp, joint, mv.primaryAxis), want), 0.99) << t.key;
         // The proposed events of the ideal streams are the true ones.
         EXPECT_NEAR(t.mbEvents.startS, truth.events.at("mb").first, 0.011) << t.key;
@@ -111,8 +116,11 @@ TEST(PipelineIdeal, ProcessingTwiceGivesIdenticalExports) {
     const Processed b = process(dir);
     ASSERT_TRUE(pipeline::writeExports(*a.analysis, kTemp + "/twice_a").ok());
     ASSERT_TRUE(pipeline::writeExports(*b.analysis, kTemp + "/twice_b").ok());
-    for (const char* f : {"curves.csv", "cohort.csv", "stats.csv", "ranking.csv", "quality.csv", "summary.json"}) {
-        EXPECT_EQ(*io::readWholeFile(kTemp + "/twice_a/" + f), *io::readWholeFile(kTemp + "/twice_b/" + f)) << f;
+    for (const char* f :
+         {"curves.csv", "cohort.csv", "stats.csv", "ranking.csv", "quality.csv", "summary.json"}) {
+        EXPECT_EQ(*io::readWholeFile(kTemp + "/twice_a/" + f),
+                  *io::readWholeFile(kTemp + "/twice_b/" + f))
+            << f;
     }
 }
 
@@ -127,21 +135,27 @@ TEST(PipelineNoisy, AnglesEventsAndKinectChoiceAgainstTheTruth) {
         const test::Truth truth = test::readTruth(t.truthPath);
         const auto& mv = d.movements[static_cast<size_t>(t.movementIndex)];
         const size_t joint = static_cast<size_t>(*d.model.findJoint(mv.joint));
-        const auto want = truth.normalised(mv.joint + "." + kAxisNames[mv.primaryAxis], t.mbEvents.startS, t.mbEvents.endS);
-        EXPECT_LT(rmseWithoutOffset(slice(p.analysis->getMbAngles(ti), joint, mv.primaryAxis), want), 3.0) << t.key;
+        const auto want = truth.normalised(mv.joint + "." + kAxisNames[mv.primaryAxis],
+                                           t.mbEvents.startS, t.mbEvents.endS);
+        EXPECT_LT(
+            rmseWithoutOffset(slice(p.analysis->getMbAngles(ti), joint, mv.primaryAxis), want), 3.0)
+            << t.key;
         EXPECT_NEAR(t.mbEvents.startS, truth.events.at("mb").first, 0.05) << t.key;
         EXPECT_NEAR(t.mbEvents.endS, truth.events.at("mb").second, 0.05) << t.key;
-        const int better = truth.kinectError.at("kinect1") <= truth.kinectError.at("kinect2") ? 0 : 1;
+        const int better =
+            truth.kinectError.at("kinect1") <= truth.kinectError.at("kinect2") ? 0 : 1;
         chosenRight += t.chosenKinect == better ? 1 : 0;
     }
-    EXPECT_GE(chosenRight, 45) << "the Kinect with the smaller error must be chosen in 90 % of trials";
+    EXPECT_GE(chosenRight, 45)
+        << "the Kinect with the smaller error must be chosen in 90 % of trials";
 }
 
 TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShould) {
     const std::string dir = makeSession("demo", "demo", false);
     const Processed base = process(dir);
     ASSERT_TRUE(pipeline::writeExports(*base.analysis, kTemp + "/demo_out").ok());
-    for (const char* f : {"curves.csv", "cohort.csv", "stats.csv", "ranking.csv", "quality.csv", "summary.json"}) {
+    for (const char* f :
+         {"curves.csv", "cohort.csv", "stats.csv", "ranking.csv", "quality.csv", "summary.json"}) {
         EXPECT_TRUE(fs::exists(kTemp + "/demo_out/" + std::string(f))) << f;
     }
     const auto& tables = base.analysis->getTables();
@@ -160,8 +174,9 @@ TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShou
         const auto& b = after[i];
         const std::string joint = base.data->model.joints[static_cast<size_t>(a.joint)].name;
         const bool mayChange = a.method == "selected" && (joint == "R_hip" || joint == "R_knee");
-        const bool same = (a.r.mean == b.r.mean || (std::isnan(a.r.mean) && std::isnan(b.r.mean))) &&
-                          (a.rmse.mean == b.rmse.mean || (std::isnan(a.rmse.mean) && std::isnan(b.rmse.mean)));
+        const bool same =
+            (a.r.mean == b.r.mean || (std::isnan(a.r.mean) && std::isnan(b.r.mean))) &&
+            (a.rmse.mean == b.rmse.mean || (std::isnan(a.rmse.mean) && std::isnan(b.rmse.mean)));
         if (!mayChange) {
             EXPECT_TRUE(same) << a.method << " " << joint;
         }
@@ -176,13 +191,16 @@ TEST(PipelineErrors, EventOutsideTheRecordingNamesTheFile) {
     fs::remove_all(dir);
     fs::copy(src, dir, fs::copy_options::recursive);
     io::Edits edits;
-    edits.events["S01/elbow_flexion/1"] = {EventPair{1.0, 99.0}, EventPair{1.0, 2.0}, EventPair{1.0, 2.0}, "manual"};
+    edits.events["S01/elbow_flexion/1"] = {EventPair{1.0, 99.0}, EventPair{1.0, 2.0},
+                                           EventPair{1.0, 2.0}, "manual"};
     auto session = io::loadSession(dir);
     ASSERT_TRUE(session.ok());
     auto data = pipeline::prepareSession(*session, edits, {});
     ASSERT_FALSE(data.ok());
-    EXPECT_NE(data.error().str().find("elbow_flexion/1/mb.tsv"), std::string::npos) << data.error().str();
-    EXPECT_NE(data.error().str().find("within the recording"), std::string::npos) << data.error().str();
+    EXPECT_NE(data.error().str().find("elbow_flexion/1/mb.tsv"), std::string::npos)
+        << data.error().str();
+    EXPECT_NE(data.error().str().find("within the recording"), std::string::npos)
+        << data.error().str();
     // --keep-going: the other trials are still processed.
     auto kept = pipeline::prepareSession(*session, edits, {}, true);
     ASSERT_TRUE(kept.ok());
@@ -199,7 +217,8 @@ TEST(PipelineErrors, MissingFileAndMissingClusterMarker) {
     fs::remove(dir + "/S01/knee_flexion/2/kinect2.csv");
     auto missing = io::loadSession(dir);
     ASSERT_FALSE(missing.ok());
-    EXPECT_NE(missing.error().str().find("knee_flexion/2/kinect2.csv"), std::string::npos) << missing.error().str();
+    EXPECT_NE(missing.error().str().find("knee_flexion/2/kinect2.csv"), std::string::npos)
+        << missing.error().str();
     EXPECT_NE(missing.error().str().find("session.json"), std::string::npos);
     fs::copy(src + "/S01/knee_flexion/2/kinect2.csv", dir + "/S01/knee_flexion/2/kinect2.csv");
     // Rename a cluster marker in the static trial.
@@ -227,9 +246,12 @@ TEST(Simulator, SameSeedSameBytes) {
     o->outDir = kTemp + "/det_b";
     fs::remove_all(o->outDir);
     ASSERT_TRUE(sim::simulateSession(*o).ok());
-    for (const char* f : {"S01/static/mb.tsv", "S01/elbow_flexion/1/mb.tsv", "S01/elbow_flexion/1/kinect1.csv",
-                          "S01/elbow_flexion/1/truth.csv", "S01/subject.json"}) {
-        EXPECT_EQ(*io::readWholeFile(kTemp + "/det_a/" + f), *io::readWholeFile(kTemp + "/det_b/" + f)) << f;
+    for (const char* f :
+         {"S01/static/mb.tsv", "S01/elbow_flexion/1/mb.tsv", "S01/elbow_flexion/1/kinect1.csv",
+          "S01/elbow_flexion/1/truth.csv", "S01/subject.json"}) {
+        EXPECT_EQ(*io::readWholeFile(kTemp + "/det_a/" + f),
+                  *io::readWholeFile(kTemp + "/det_b/" + f))
+            << f;
     }
 }
 
@@ -247,9 +269,10 @@ TEST(Simulator, CommittedMiniSessionMatchesTheSimulator) {
         }
         const std::string rel = fs::relative(e.path(), committed).string();
         if (rel == "session.json") {
-            continue;  // absolute folder differs; its content is checked by loading it
+            continue; // absolute folder differs; its content is checked by loading it
         }
-        EXPECT_EQ(*io::readWholeFile(e.path().string()), *io::readWholeFile(o->outDir + "/" + rel)) << rel;
+        EXPECT_EQ(*io::readWholeFile(e.path().string()), *io::readWholeFile(o->outDir + "/" + rel))
+            << rel;
         ++compared;
     }
     EXPECT_GT(compared, 20u);

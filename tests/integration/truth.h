@@ -12,14 +12,15 @@
 namespace kinframe::test {
 
 struct Truth {
-    std::map<std::string, std::pair<double, double>> events;  // stream → start, end
-    std::map<std::string, double> kinectError;                 // kinect1/kinect2 → metres
+    std::map<std::string, std::pair<double, double>> events; // stream → start, end
+    std::map<std::string, double> kinectError;               // kinect1/kinect2 → metres
     std::vector<std::string> columns;
     std::vector<double> time;
     std::map<std::string, std::vector<double>> values;
 
     /// Column values at the 101 normalised times of (start, end).
-    [[nodiscard]] std::vector<double> normalised(const std::string& column, double start, double end) const {
+    [[nodiscard]] std::vector<double> normalised(const std::string& column, double start,
+                                                 double end) const {
         auto s = CubicSpline::make(time, values.at(column));
         std::vector<double> out;
         for (int p = 0; p <= 100; ++p) {
@@ -73,4 +74,4 @@ inline Truth readTruth(const std::string& path) {
     return t;
 }
 
-}  // namespace kinframe::test
+} // namespace kinframe::test

@@ -68,7 +68,7 @@ Comparison compareMats(const cv::Mat& a, const cv::Mat& b) {
     return c;
 }
 
-}  // namespace
+} // namespace
 
 Comparison compareFiles(const std::string& a, const std::string& b) {
     return compareMats(readImage(a), readImage(b));
@@ -118,4 +118,4 @@ Outcome checkSnapshot(const std::string& name, const std::string& actualPng,
     return out;
 }
 
-}  // namespace kinframe::snapshot
+} // namespace kinframe::snapshot

@@ -14,8 +14,8 @@ inline constexpr double kSsimThreshold = 0.97;
 
 struct Comparison {
     bool sameSize = false;
-    double ssim = 0.0;  // 1 = identical
-    double psnr = 0.0;  // dB; +inf when identical
+    double ssim = 0.0; // 1 = identical
+    double psnr = 0.0; // dB; +inf when identical
 };
 
 /// Compares two PNG files; throws std::runtime_error when either cannot be read.
@@ -23,7 +23,7 @@ Comparison compareFiles(const std::string& a, const std::string& b);
 
 struct Outcome {
     bool passed = false;
-    std::string message;  // what happened, with the paths of candidate, actual and diff images
+    std::string message; // what happened, with the paths of candidate, actual and diff images
 };
 
 /// Checks actualPng against <baselineDir>/<name>.png. A missing baseline writes
@@ -32,4 +32,4 @@ struct Outcome {
 Outcome checkSnapshot(const std::string& name, const std::string& actualPng,
                       const std::string& baselineDir, const std::string& tempDir);
 
-}  // namespace kinframe::snapshot
+} // namespace kinframe::snapshot

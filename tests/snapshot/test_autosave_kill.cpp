@@ -27,8 +27,8 @@ TEST(Autosave, AKilledWriterLeavesACompleteFile) {
             // The child rewrites the file as fast as it can, each version a bit larger.
             io::Edits e = first;
             for (int i = 0;; ++i) {
-                e.events["S01/m/" + std::to_string(i % 500 + 2)] = {EventPair{0.1 * i, 0.1 * i + 1.0}, std::nullopt,
-                                                                    std::nullopt, "auto"};
+                e.events["S01/m/" + std::to_string(i % 500 + 2)] = {
+                    EventPair{0.1 * i, 0.1 * i + 1.0}, std::nullopt, std::nullopt, "auto"};
                 (void)io::saveEdits(e, path);
             }
         }

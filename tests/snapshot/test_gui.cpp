@@ -7,12 +7,12 @@
 #include "kinframe/sim/simulator.h"
 #include "snapshot.h"
 
+#include "kinframe/widgets/CurvePlot.h"
 #include <QApplication>
 #include <QComboBox>
 #include <QMouseEvent>
-#include <QTableWidget>
-#include "kinframe/widgets/CurvePlot.h"
 #include <QSignalSpy>
+#include <QTableWidget>
 #include <QTest>
 
 #include <gtest/gtest.h>
@@ -54,19 +54,20 @@ bool waitFor(QObject* obj, const char* signal, int ms = 120000) {
     return spy.wait(ms);
 }
 
-double statOf(const app::SessionController& c, const std::string& movement, const std::string& joint,
-              const std::string& method, int axis) {
+double statOf(const app::SessionController& c, const std::string& movement,
+              const std::string& joint, const std::string& method, int axis) {
     const auto* d = c.getData();
     for (const auto& s : c.getSnapshot().tables.stats) {
         if (d->movements[static_cast<size_t>(s.movement)].id == movement &&
-            d->model.joints[static_cast<size_t>(s.joint)].name == joint && s.method == method && s.axis == axis) {
+            d->model.joints[static_cast<size_t>(s.joint)].name == joint && s.method == method &&
+            s.axis == axis) {
             return s.rmse.mean;
         }
     }
     return NAN;
 }
 
-}  // namespace
+} // namespace
 
 TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     const std::string dir = makeDemo();
@@ -101,19 +102,20 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     const QPoint from = plot->mapToWidget(original.startS, ymid);
     const QPoint to = plot->mapToWidget(original.startS + 0.2, ymid);
     QTest::mousePress(plot->viewport(), Qt::LeftButton, Qt::NoModifier, from);
-    QMouseEvent move(QEvent::MouseMove, QPointF(to), plot->viewport()->mapToGlobal(QPointF(to)), Qt::NoButton,
-                     Qt::LeftButton, Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, QPointF(to), plot->viewport()->mapToGlobal(QPointF(to)),
+                     Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(plot->viewport(), &move);
     QTest::mouseRelease(plot->viewport(), Qt::LeftButton, Qt::NoModifier, to);
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     const double dragged = c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS;
-    EXPECT_NEAR(dragged, original.startS + 0.2, 0.02);  // within the pixel resolution of the plot
+    EXPECT_NEAR(dragged, original.startS + 0.2, 0.02); // within the pixel resolution of the plot
     EXPECT_FALSE(c->getData()->trials[static_cast<size_t>(elbow)].eventsAuto);
     EXPECT_EQ(c->getUndoStack()->count(), 1);
 
     c->getUndoStack()->undo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
-    EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS, 1e-12);
+    EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS,
+                1e-12);
     c->getUndoStack()->redo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_EQ(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, dragged);
@@ -142,7 +144,7 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     const double after = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
     EXPECT_NE(before, after);
-    EXPECT_EQ(before, statOf(*c, "elbow_flexion", "R_elbow", "TP", 0));  // selected was all TP
+    EXPECT_EQ(before, statOf(*c, "elbow_flexion", "R_elbow", "TP", 0)); // selected was all TP
 
     // Saved atomically at every edit; reopening finds the same state.
     auto saved = io::loadEdits(dir + "/kinframe.json");
@@ -168,7 +170,8 @@ TEST(Gui, MainWindowOnTheMiniSessionMatchesBaseline) {
     QTest::qWait(800);
     const std::string out = kTemp + "/main_window_mini.png";
     ASSERT_TRUE(w.grab().save(QString::fromStdString(out)));
-    const auto outcome = snapshot::checkSnapshot("main_window_mini", out, KINFRAME_BASELINES_DIR, kTemp);
+    const auto outcome =
+        snapshot::checkSnapshot("main_window_mini", out, KINFRAME_BASELINES_DIR, kTemp);
     std::cout << outcome.message << '\n';
     EXPECT_TRUE(outcome.passed) << outcome.message;
 }

@@ -35,7 +35,11 @@ inline Mat3 toMat3(const nlohmann::json& j) {
     return m;
 }
 
-inline double maxAbsDiff(const Mat3& a, const Mat3& b) { return (a - b).cwiseAbs().maxCoeff(); }
-inline double maxAbsDiff(const Vec3& a, const Vec3& b) { return (a - b).cwiseAbs().maxCoeff(); }
+inline double maxAbsDiff(const Mat3& a, const Mat3& b) {
+    return (a - b).cwiseAbs().maxCoeff();
+}
+inline double maxAbsDiff(const Vec3& a, const Vec3& b) {
+    return (a - b).cwiseAbs().maxCoeff();
+}
 
-}  // namespace kinframe::test
+} // namespace kinframe::test

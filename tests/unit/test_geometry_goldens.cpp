@@ -20,7 +20,7 @@ const nlohmann::json& goldens() {
     return j;
 }
 constexpr double kTol = 1e-12;
-}  // namespace
+} // namespace
 
 TEST(GeometryGoldens, TwoPointMethodsMatchNumpy) {
     for (const auto& [name, rows] : goldens().at("two_point").items()) {
@@ -31,8 +31,10 @@ TEST(GeometryGoldens, TwoPointMethodsMatchNumpy) {
             const TwoPoint tp = calcTwoPoint(m, n);
             ASSERT_TRUE(tp.valid) << name;
             EXPECT_EQ(tp.branch, row.at("branch").get<int>()) << name << " n=" << n.transpose();
-            EXPECT_LT(maxAbsDiff(tp.t, toVec3(row.at("t"))), kTol) << name << " n=" << n.transpose();
-            EXPECT_LT(maxAbsDiff(tp.b, toVec3(row.at("b"))), kTol) << name << " n=" << n.transpose();
+            EXPECT_LT(maxAbsDiff(tp.t, toVec3(row.at("t"))), kTol)
+                << name << " n=" << n.transpose();
+            EXPECT_LT(maxAbsDiff(tp.b, toVec3(row.at("b"))), kTol)
+                << name << " n=" << n.transpose();
             EXPECT_LT(maxAbsDiff(makeTwoPointFrame(n, tp.t), toMat3(row.at("R"))), kTol) << name;
         }
     }
@@ -97,8 +99,11 @@ TEST(GeometryGoldens, StaticAndQuadrantAlignmentMatchNumpy) {
     for (const auto& row : goldens().at("alignment")) {
         const Mat3 R = toMat3(row.at("R"));
         const Mat3 Rtp = toMat3(row.at("R_tp"));
-        EXPECT_LT(maxAbsDiff(calcAlignment(AlignMode::Static, R, Rtp), toMat3(row.at("static"))), kTol);
-        EXPECT_LT(maxAbsDiff(calcAlignment(AlignMode::Quadrant, R, Rtp), toMat3(row.at("quadrant"))), kTol);
+        EXPECT_LT(maxAbsDiff(calcAlignment(AlignMode::Static, R, Rtp), toMat3(row.at("static"))),
+                  kTol);
+        EXPECT_LT(
+            maxAbsDiff(calcAlignment(AlignMode::Quadrant, R, Rtp), toMat3(row.at("quadrant"))),
+            kTol);
         // Static alignment recovers the TP frame exactly when both share ζ.
         EXPECT_LT(maxAbsDiff(R * calcAlignment(AlignMode::Static, R, Rtp), Rtp), 1e-12);
     }

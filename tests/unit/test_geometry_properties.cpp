@@ -46,11 +46,12 @@ std::vector<Vec3> boundaryVectors() {
     const double s2 = 1 / std::sqrt(2.0);
     const double s3 = 1 / std::sqrt(3.0);
     std::vector<Vec3> v = {
-        {0, 1, 0},  {0, -1, 0}, {0, 0, 1},   {0, 0, -1},  {1, 0, 0},   {-1, 0, 0},
-        {0, s2, s2}, {0, -s2, -s2}, {s2, s2, 0}, {-s2, s2, 0}, {s2, -s2, 0}, {-s2, -s2, 0},
-        {s3, s3, s3}, {-s3, s3, s3}, {s3, -s3, -s3}, {0.6, 0.0, 0.8}, {0.0, 0.6, 0.8},
-        {0.48, 0.6, 0.64}, {0.6, 0.48, 0.64}, {0.6, 0.6, std::sqrt(0.28)},
-        {1e-300, 1, 0}, {-1e-300, 1, 0}, {0, 1, 1e-300}, {1e-7, 1e-7, 1}};
+        {0, 1, 0},       {0, -1, 0},        {0, 0, 1},         {0, 0, -1},
+        {1, 0, 0},       {-1, 0, 0},        {0, s2, s2},       {0, -s2, -s2},
+        {s2, s2, 0},     {-s2, s2, 0},      {s2, -s2, 0},      {-s2, -s2, 0},
+        {s3, s3, s3},    {-s3, s3, s3},     {s3, -s3, -s3},    {0.6, 0.0, 0.8},
+        {0.0, 0.6, 0.8}, {0.48, 0.6, 0.64}, {0.6, 0.48, 0.64}, {0.6, 0.6, std::sqrt(0.28)},
+        {1e-300, 1, 0},  {-1e-300, 1, 0},   {0, 1, 1e-300},    {1e-7, 1e-7, 1}};
     for (auto& x : v) {
         x.normalize();
     }
@@ -58,9 +59,11 @@ std::vector<Vec3> boundaryVectors() {
 }
 
 const Method kFormulaMethods[] = {Method::HH, Method::EB, Method::SP, Method::SF, Method::PM};
-int branchCount(Method m) { return m == Method::PM ? 6 : (m == Method::SF ? 1 : 2); }
+int branchCount(Method m) {
+    return m == Method::PM ? 6 : (m == Method::SF ? 1 : 2);
+}
 
-}  // namespace
+} // namespace
 
 TEST(MethodProperties, OrthonormalRightHandedFor100kRandomVectors) {
     SplitMix rng{42};
@@ -103,7 +106,7 @@ TEST(MethodProperties, EveryBranchFormulaIsValidAtItsBoundaries) {
             for (int b = 0; b < branchCount(m); ++b) {
                 const TwoPoint tp = calcTwoPointInBranch(m, n, b);
                 if (!tp.valid) {
-                    continue;  // a formula's own singularity lies inside the other branch
+                    continue; // a formula's own singularity lies inside the other branch
                 }
                 const Mat3 R = makeTwoPointFrame(n, tp.t);
                 if (!R.allFinite()) {
@@ -117,11 +120,11 @@ TEST(MethodProperties, EveryBranchFormulaIsValidAtItsBoundaries) {
 }
 
 TEST(MethodProperties, BranchesAreTheDocumentedCases) {
-    EXPECT_EQ(calcBranch(Method::HH, Vec3(0, 1, 0)), 0);                      // nx = 0 → branch 0
+    EXPECT_EQ(calcBranch(Method::HH, Vec3(0, 1, 0)), 0); // nx = 0 → branch 0
     EXPECT_EQ(calcBranch(Method::HH, Vec3(-1e-9, 1, 0).normalized()), 1);
-    EXPECT_EQ(calcBranch(Method::EB, Vec3(0.6, 0.6, std::sqrt(0.28))), 0);   // |nx| = |ny|
+    EXPECT_EQ(calcBranch(Method::EB, Vec3(0.6, 0.6, std::sqrt(0.28))), 0); // |nx| = |ny|
     EXPECT_EQ(calcBranch(Method::EB, Vec3(0.5, 0.6, std::sqrt(0.39))), 1);
-    EXPECT_EQ(calcBranch(Method::SP, Vec3(0, -1, 0)), 0);                     // nx·ny = 0
+    EXPECT_EQ(calcBranch(Method::SP, Vec3(0, -1, 0)), 0); // nx·ny = 0
     EXPECT_EQ(calcBranch(Method::SP, Vec3(0.6, -0.8, 0)), 1);
     // PM: median component, ties to the lowest index; branch 2k + (n_k < 0).
     EXPECT_EQ(calcBranch(Method::PM, Vec3(0.48, 0.6, 0.64)), 2);
@@ -168,7 +171,7 @@ double largestStep(const FrameSeries& s) {
     }
     return worst;
 }
-}  // namespace
+} // namespace
 
 TEST(BranchCorrection, ExactRemovesEveryJumpAndNoneShowsThem) {
     double step = 0.0;
@@ -197,13 +200,14 @@ TEST(BranchCorrection, ThesisModeHoldsTheFrameAtTheSwitch) {
     const FrameSeries thesis = calcTwoPointSeries(Method::HH, n, BranchMode::Thesis);
     for (size_t k = 1; k < n.size(); ++k) {
         if (thesis.flags[k] & kFlagBranchSwitch) {
-            EXPECT_LT(calcRotationAngle(thesis.R[k - 1], thesis.R[k]), 1e-12);  // C(k) = C(k−1)
+            EXPECT_LT(calcRotationAngle(thesis.R[k - 1], thesis.R[k]), 1e-12); // C(k) = C(k−1)
         }
     }
 }
 
 TEST(BranchCorrection, InvalidSamplesAndSphericalPoles) {
-    std::vector<Vec3> n = {Vec3(0, 1, 0), Vec3(NAN, 0, 0), Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.9).normalized(),
+    std::vector<Vec3> n = {Vec3(0, 1, 0), Vec3(NAN, 0, 0),
+                           Vec3(0, 0, 0), Vec3(0.1, 0.2, 0.9).normalized(),
                            Vec3(0, 0, 1), Vec3(0, 1, 0)};
     const FrameSeries hh = calcTwoPointSeries(Method::HH, n, BranchMode::Exact);
     EXPECT_TRUE(hh.flags[1] & kFlagInvalid);
@@ -212,7 +216,7 @@ TEST(BranchCorrection, InvalidSamplesAndSphericalPoles) {
     EXPECT_TRUE(hh.R[0].allFinite());
     const FrameSeries sf = calcTwoPointSeries(Method::SF, n, BranchMode::Exact);
     EXPECT_TRUE(sf.flags[4] & kFlagHeld);
-    EXPECT_LT((sf.R[4] - sf.R[3]).norm(), 1e-15);  // the previous sample's frame
+    EXPECT_LT((sf.R[4] - sf.R[3]).norm(), 1e-15); // the previous sample's frame
     const std::vector<Vec3> pole = {Vec3(0, 0, 1)};
     EXPECT_TRUE(calcTwoPointSeries(Method::SF, pole, BranchMode::Exact).flags[0] & kFlagInvalid);
 }
@@ -260,7 +264,8 @@ TEST(Euler, GimbalLockIsFlaggedAndStillRecomposes) {
     for (const auto& seq : makeAllEulerSequences()) {
         const double lock = seq.isProperEuler() ? 0.0 : M_PI / 2;
         for (double sign : {1.0, -1.0}) {
-            const std::array<double, 3> a{0.4, seq.isProperEuler() ? (sign > 0 ? 0.0 : M_PI) : sign * lock, 0.3};
+            const std::array<double, 3> a{
+                0.4, seq.isProperEuler() ? (sign > 0 ? 0.0 : M_PI) : sign * lock, 0.3};
             const Mat3 R = composeEuler(a, seq);
             const EulerAngles e = decomposeEuler(R, seq);
             EXPECT_TRUE(e.gimbal) << seq.name();
@@ -277,9 +282,9 @@ TEST(Euler, ZyxIsTheSeedsEquation18AndReportsPerAxis) {
     EXPECT_NEAR(std::atan2(R(2, 1), R(2, 2)), 0.1, 1e-15);
     EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), 0.3, 1e-15);
     const auto perAxis = reportPerAxis(decomposeEuler(R, seq), seq);
-    EXPECT_NEAR(perAxis[0], 0.3, 1e-15);   // about ξ (z): flexion/extension
-    EXPECT_NEAR(perAxis[1], -0.2, 1e-15);  // about ζ (y)
-    EXPECT_NEAR(perAxis[2], 0.1, 1e-15);   // about η (x)
+    EXPECT_NEAR(perAxis[0], 0.3, 1e-15);  // about ξ (z): flexion/extension
+    EXPECT_NEAR(perAxis[1], -0.2, 1e-15); // about ζ (y)
+    EXPECT_NEAR(perAxis[2], 0.1, 1e-15);  // about η (x)
     EXPECT_FALSE(findEulerSequence("XXY").has_value());
     EXPECT_FALSE(findEulerSequence("ABC").has_value());
     EXPECT_TRUE(findEulerSequence("zxz").has_value());
@@ -292,7 +297,7 @@ TEST(Euler, UnwrapMatchesNumpyOnHandComputedCases) {
     EXPECT_NEAR(p[2], -3.0 + 2 * M_PI, 1e-15);
     EXPECT_NEAR(p[3], -0.1 + 2 * M_PI, 1e-15);
     EXPECT_NEAR(p[4], 3.1, 1e-15);
-    std::vector<double> q = {0.0, 7.0};  // jump of more than 2π
+    std::vector<double> q = {0.0, 7.0}; // jump of more than 2π
     unwrapInPlace(q);
     EXPECT_NEAR(q[1], 7.0 - 2 * M_PI, 1e-15);
 }

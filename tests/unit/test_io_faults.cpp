@@ -27,7 +27,8 @@ Recording makeMarkers(size_t frames, size_t markers) {
         r.times.push_back(static_cast<double>(k) / 100.0);
         for (size_t j = 0; j < markers; ++j) {
             const bool gap = (k == 3 && j == 1);
-            r.samples.push_back(gap ? Vec3(NAN, NAN, NAN) : Vec3(0.1 * j + 0.001 * k, 0.5, 1.0 + 0.01 * j));
+            r.samples.push_back(gap ? Vec3(NAN, NAN, NAN)
+                                    : Vec3(0.1 * j + 0.001 * k, 0.5, 1.0 + 0.01 * j));
             r.missing.push_back(gap ? 1 : 0);
         }
     }
@@ -49,7 +50,8 @@ Recording makeKinect(size_t frames) {
     return r;
 }
 
-std::string writeAndRead(const std::function<Status(const std::string&)>& writer, const std::string& name) {
+std::string writeAndRead(const std::function<Status(const std::string&)>& writer,
+                         const std::string& name) {
     const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/faults";
     std::filesystem::create_directories(dir);
     const std::string path = dir + "/" + name;
@@ -62,7 +64,8 @@ std::string ntuText() {
     for (int f = 0; f < 2; ++f) {
         s += "1\r\n72057594037931648 0 1 1 1 1 0 -0.11 0.14 2\r\n25\r\n";
         for (int j = 0; j < 25; ++j) {
-            s += "0.2 " + std::to_string(0.05 * j) + " 3.8 276 190 1032 514 -0.17 0.04 0.97 -0.15 2\r\n";
+            s += "0.2 " + std::to_string(0.05 * j) +
+                 " 3.8 276 190 1032 514 -0.17 0.04 0.97 -0.15 2\r\n";
         }
     }
     return s;
@@ -88,9 +91,11 @@ void checkMutations(const std::string& valid, const Parser& parse, const std::st
     auto expectSane = [&](const std::string& text, const std::string& what) {
         auto r = parse(text, name);
         if (!r.ok()) {
-            EXPECT_NE(r.error().str().find(name), std::string::npos) << format << " " << what << ": " << r.error().str();
+            EXPECT_NE(r.error().str().find(name), std::string::npos)
+                << format << " " << what << ": " << r.error().str();
         } else {
-            EXPECT_EQ(r->samples.size(), r->frameCount() * r->labelCount()) << format << " " << what;
+            EXPECT_EQ(r->samples.size(), r->frameCount() * r->labelCount())
+                << format << " " << what;
             EXPECT_EQ(r->missing.size(), r->samples.size());
         }
     };
@@ -131,10 +136,11 @@ void checkMutations(const std::string& valid, const Parser& parse, const std::st
     }
 }
 
-}  // namespace
+} // namespace
 
 TEST(ReaderFaults, QtmTsv) {
-    const std::string valid = writeAndRead([](const std::string& p) { return writeQtmTsv(makeMarkers(6, 3), p); }, "a.tsv");
+    const std::string valid = writeAndRead(
+        [](const std::string& p) { return writeQtmTsv(makeMarkers(6, 3), p); }, "a.tsv");
     checkMutations(valid, parseQtmTsv, "tsv");
     // The writer's gap (0.000 triple) reads back as missing.
     auto r = parseQtmTsv(valid, "a.tsv");
@@ -142,7 +148,8 @@ TEST(ReaderFaults, QtmTsv) {
     EXPECT_TRUE(r->isMissing(3, 1));
     EXPECT_EQ(r->labels[1], "M 1");
     EXPECT_NEAR(r->at(2, 2).x(), 0.202, 1e-12);
-    // Header claiming more frames: a warning. More data than claimed, or a wrong marker count: errors.
+    // Header claiming more frames: a warning. More data than claimed, or a wrong marker count:
+    // errors.
     std::string more = valid;
     more.replace(more.find("NO_OF_FRAMES\t6"), 14, "NO_OF_FRAMES\t9");
     auto w = parseQtmTsv(more, "a.tsv");
@@ -165,7 +172,8 @@ TEST(ReaderFaults, QtmTsv) {
     ASSERT_FALSE(be.ok());
     EXPECT_GT(be.error().line, 10);
     EXPECT_GT(be.error().column, 1);
-    EXPECT_NE(be.error().str().find("expected a coordinate in mm for M 2, found \"20x.000\""), std::string::npos)
+    EXPECT_NE(be.error().str().find("expected a coordinate in mm for M 2, found \"20x.000\""),
+              std::string::npos)
         << be.error().str();
 }
 
@@ -186,7 +194,8 @@ TEST(ReaderFaults, QtmTsvVariants) {
 }
 
 TEST(ReaderFaults, Trc) {
-    const std::string valid = writeAndRead([](const std::string& p) { return writeTrc(makeMarkers(5, 3), p); }, "a.trc");
+    const std::string valid =
+        writeAndRead([](const std::string& p) { return writeTrc(makeMarkers(5, 3), p); }, "a.trc");
     checkMutations(valid, parseTrc, "trc");
     auto r = parseTrc(valid, "a.trc");
     ASSERT_TRUE(r.ok());
@@ -205,7 +214,8 @@ TEST(ReaderFaults, Trc) {
 }
 
 TEST(ReaderFaults, KinframeKinectCsv) {
-    const std::string valid = writeAndRead([](const std::string& p) { return writeKinectCsv(makeKinect(4), p); }, "k.csv");
+    const std::string valid = writeAndRead(
+        [](const std::string& p) { return writeKinectCsv(makeKinect(4), p); }, "k.csv");
     checkMutations(valid, parseKinectCsv, "csv");
     auto r = parseKinectCsv(valid, "k.csv");
     ASSERT_TRUE(r.ok());
@@ -220,7 +230,9 @@ TEST(ReaderFaults, KinframeKinectCsv) {
 }
 
 TEST(ReaderFaults, NtuSkeleton) {
-    checkMutations(ntuText(), [](std::string_view t, const std::string& n) { return parseNtuSkeleton(t, n); }, "skeleton");
+    checkMutations(
+        ntuText(), [](std::string_view t, const std::string& n) { return parseNtuSkeleton(t, n); },
+        "skeleton");
     std::string lying = ntuText();
     lying.replace(0, 1, "5");
     auto r = parseNtuSkeleton(lying, "a.skeleton");

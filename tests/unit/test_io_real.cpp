@@ -10,13 +10,15 @@ using namespace kinframe;
 using namespace kinframe::io;
 
 namespace {
-std::string sample(const std::string& rel) { return std::string(KINFRAME_REAL_SAMPLES_DIR) + "/" + rel; }
+std::string sample(const std::string& rel) {
+    return std::string(KINFRAME_REAL_SAMPLES_DIR) + "/" + rel;
+}
 
-#define REQUIRE_SAMPLE(path)                                                                    \
-    if (!std::filesystem::exists(path)) {                                                       \
+#define REQUIRE_SAMPLE(path)                                                                       \
+    if (!std::filesystem::exists(path)) {                                                          \
         GTEST_SKIP() << "real sample not found: " << (path) << " (set KINFRAME_REAL_SAMPLES_DIR)"; \
     }
-}  // namespace
+} // namespace
 
 TEST(RealSamples, QualisysTsv) {
     const auto path = sample("qtm_tsv/reiv27_Measurement1.tsv");
@@ -27,8 +29,8 @@ TEST(RealSamples, QualisysTsv) {
     EXPECT_EQ(r->frameCount(), 2000u);
     EXPECT_EQ(r->labelCount(), 15u);
     EXPECT_EQ(r->rateHz, 100.0);
-    EXPECT_EQ(r->labels[0], "New 0000");  // names with spaces
-    EXPECT_NEAR(r->at(0, 0).x(), 0.819834, 1e-12);  // mm → m
+    EXPECT_EQ(r->labels[0], "New 0000");           // names with spaces
+    EXPECT_NEAR(r->at(0, 0).x(), 0.819834, 1e-12); // mm → m
     EXPECT_NEAR(r->times[1], 0.01, 1e-12);
 }
 
@@ -58,7 +60,8 @@ TEST(RealSamples, TheThreeEb015EncodingsAgree) {
             }
             EXPECT_EQ(intel->at(k, j), mips->at(k, j));
             if (!dec->isMissing(k, j)) {
-                EXPECT_LT((intel->at(k, j) - dec->at(k, j)).cwiseAbs().maxCoeff(), 1e-3) << k << " " << j;
+                EXPECT_LT((intel->at(k, j) - dec->at(k, j)).cwiseAbs().maxCoeff(), 1e-3)
+                    << k << " " << j;
                 ++compared;
             }
         }
@@ -94,7 +97,7 @@ TEST(RealSamples, TrcFiles) {
     EXPECT_EQ(g->frameCount(), 487u);
     EXPECT_EQ(g->rateHz, 100.0);
     for (size_t j = 0; j < g->labelCount(); ++j) {
-        EXPECT_TRUE(g->isMissing(0, j));  // the first frame is all empty
+        EXPECT_TRUE(g->isMissing(0, j)); // the first frame is all empty
     }
     size_t present = 0;
     for (size_t k = 0; k < g->frameCount(); ++k) {
@@ -102,7 +105,7 @@ TEST(RealSamples, TrcFiles) {
             present += g->isMissing(k, j) ? 0 : 1;
         }
     }
-    EXPECT_GT(present, 5000u);  // gaps are empty fields, the rest are samples
+    EXPECT_GT(present, 5000u); // gaps are empty fields, the rest are samples
     auto o = readRecording(sample("trc/opensim_Gait2354_subject01_walk1.trc"));
     ASSERT_TRUE(o.ok()) << o.error().str();
     EXPECT_EQ(o->labelCount(), 41u);
@@ -124,7 +127,7 @@ TEST(RealSamples, KinectFiles) {
             for (size_t j = 0; j < 25; ++j) {
                 if (!r->isMissing(k, j)) {
                     const Vec3& p = r->at(k, j);
-                    EXPECT_GT(p.z(), 0.5) << path;  // in front of the sensor, metres
+                    EXPECT_GT(p.z(), 0.5) << path; // in front of the sensor, metres
                     EXPECT_LT(p.z(), 6.0) << path;
                     EXPECT_LT(std::abs(p.x()), 2.5);
                     EXPECT_LT(std::abs(p.y()), 2.5);

@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <set>
 #include <fstream>
+#include <set>
 
 using namespace kinframe;
 
@@ -23,7 +23,7 @@ BodyModel load(const std::string& preset) {
     }
     return std::move(m).value();
 }
-}  // namespace
+} // namespace
 
 TEST(BodyModel, PresetsHoldTheSeedsLabelsSegmentsAndJoints) {
     for (const char* preset : {"thesis", "isb"}) {
@@ -47,16 +47,19 @@ TEST(BodyModel, PresetsHoldTheSeedsLabelsSegmentsAndJoints) {
 
 TEST(BodyModel, BellHipJointCentresMatchNumpy) {
     for (const auto& row : test::loadFixture("geometry_goldens.json").at("bell")) {
-        const auto hjc = calcBellHipJointCentres(test::toVec3(row.at("RASI")), test::toVec3(row.at("LASI")),
-                                                 test::toVec3(row.at("RPSI")), test::toVec3(row.at("LPSI")));
+        const auto hjc =
+            calcBellHipJointCentres(test::toVec3(row.at("RASI")), test::toVec3(row.at("LASI")),
+                                    test::toVec3(row.at("RPSI")), test::toVec3(row.at("LPSI")));
         EXPECT_LT(test::maxAbsDiff(hjc[0], test::toVec3(row.at("RHJC"))), 1e-12);
         EXPECT_LT(test::maxAbsDiff(hjc[1], test::toVec3(row.at("LHJC"))), 1e-12);
     }
 }
 
 TEST(BodyModel, BellOnAKnownPelvisGivesTheKnownCentres) {
-    // Pelvis axes aligned with the lab's ISB axes, width 0.24 m: RHJC = O + (−0.19, −0.30, 0.36)·PW.
-    const auto hjc = calcBellHipJointCentres({0, 1, 0.12}, {0, 1, -0.12}, {-0.15, 1, 0.04}, {-0.15, 1, -0.04});
+    // Pelvis axes aligned with the lab's ISB axes, width 0.24 m: RHJC = O + (−0.19, −0.30,
+    // 0.36)·PW.
+    const auto hjc =
+        calcBellHipJointCentres({0, 1, 0.12}, {0, 1, -0.12}, {-0.15, 1, 0.04}, {-0.15, 1, -0.04});
     EXPECT_LT((hjc[0] - Vec3(-0.0456, 1 - 0.072, 0.0864)).norm(), 1e-9);
     EXPECT_LT((hjc[1] - Vec3(-0.0456, 1 - 0.072, -0.0864)).norm(), 1e-9);
 }
@@ -90,7 +93,8 @@ TEST(SegmentSigns, AnatomicalPoseGivesAnteriorEtaAndRightXiInBothPresets) {
             const Frame k = calcThreePointFrame(s.kinect, kin, kflags);
             ASSERT_TRUE(k.isValid()) << preset << " " << s.name;
             EXPECT_EQ(kflags, 0u) << preset << " Kinect " << s.name;
-            EXPECT_GT(k.R.col(0).dot(test::kAnterior), 0.9) << preset << " Kinect " << s.name << " η";
+            EXPECT_GT(k.R.col(0).dot(test::kAnterior), 0.9)
+                << preset << " Kinect " << s.name << " η";
             EXPECT_GT(k.R.col(2).dot(test::kRight), 0.9) << preset << " Kinect " << s.name << " ξ";
             // The two-point n is the Kinect ζ direction.
             EXPECT_GT(calcTwoPointDirection(s, kin).dot(k.R.col(1)), 0.999);
@@ -147,13 +151,15 @@ TEST(ClusterCalibration, RebuildsAKnownMovedPoseExactly) {
             std::vector<Vec3> rebuilt(moved.size(), Vec3::Constant(NAN));
             rebuildLandmarks(*cal, cp, rebuilt);
             for (int l : s.landmarks) {
-                EXPECT_LT((rebuilt[static_cast<size_t>(l)] - moved[static_cast<size_t>(l)]).norm(), 1e-9)
+                EXPECT_LT((rebuilt[static_cast<size_t>(l)] - moved[static_cast<size_t>(l)]).norm(),
+                          1e-9)
                     << name << " " << m.mbLabels[static_cast<size_t>(l)];
             }
         }
         // The SVD fit survives one missing cluster marker; the 3-marker basis does not.
         std::vector<Vec3> missing = moved;
-        missing[static_cast<size_t>(m.clusters[static_cast<size_t>(s.cluster)].markers[0])] = Vec3::Constant(NAN);
+        missing[static_cast<size_t>(m.clusters[static_cast<size_t>(s.cluster)].markers[0])] =
+            Vec3::Constant(NAN);
         EXPECT_TRUE(calcClusterPose(m, s, *cal, missing, ClusterFit::Svd).valid);
         EXPECT_FALSE(calcClusterPose(m, s, *cal, missing, ClusterFit::Basis3).valid);
     }

@@ -16,7 +16,7 @@ std::string tempDir(const std::string& name) {
     std::filesystem::create_directories(d);
     return d;
 }
-}  // namespace
+} // namespace
 
 TEST(Edits, RoundTripKeepsEverythingAndUnknownKeys) {
     const std::string dir = tempDir("roundtrip");
@@ -27,15 +27,16 @@ TEST(Edits, RoundTripKeepsEverythingAndUnknownKeys) {
         "kinect_choice": {"S01/knee_flexion/1": "kinect2"},
         "excluded": {"subjects": ["S07"], "trials": ["S01/knee_flexion/2"]},
         "settings": {"filter": "butterworth", "band": "between", "euler": "XZY"},
-        "lab_notes": {"operator": "A. B.", "room": 3}})").ok());
+        "lab_notes": {"operator": "A. B.", "room": 3}})")
+                    .ok());
     auto e = io::loadEdits(path);
     ASSERT_TRUE(e.ok()) << e.error().str();
     EXPECT_EQ(e->events.at("S01/knee_flexion/1").mb->endS, 4.25);
     EXPECT_FALSE(e->events.at("S01/knee_flexion/1").kinect2.has_value());
     EXPECT_EQ(e->events.at("S01/knee_flexion/1").source, "auto");
-    EXPECT_EQ(e->getSegmentSettings("R_thigh").method, Method::EB);  // side-less name for both sides
+    EXPECT_EQ(e->getSegmentSettings("R_thigh").method, Method::EB); // side-less name for both sides
     EXPECT_EQ(e->getSegmentSettings("L_thigh").align, AlignMode::Static);
-    EXPECT_EQ(e->getSegmentSettings("R_leg").method, Method::TP);    // the default
+    EXPECT_EQ(e->getSegmentSettings("R_leg").method, Method::TP); // the default
     EXPECT_EQ(e->kinectChoice.at("S01/knee_flexion/1"), "kinect2");
     EXPECT_EQ(e->excludedSubjects, std::vector<std::string>{"S07"});
     EXPECT_EQ(e->settings.band, BandMode::Between);
@@ -53,18 +54,24 @@ TEST(Edits, MissingFileIsTheDefaultsAndBadValuesAreNamed) {
     auto none = io::loadEdits(dir + "/kinframe.json");
     ASSERT_TRUE(none.ok());
     EXPECT_TRUE(none->events.empty());
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/kinframe.json",
-                                        R"({"format": "kinframe-edits", "version": 1, "methods": {"R_arm": {"method": "XX"}}})")
-                    .ok());
+    ASSERT_TRUE(
+        io::writeFileAtomically(
+            dir + "/kinframe.json",
+            R"({"format": "kinframe-edits", "version": 1, "methods": {"R_arm": {"method": "XX"}}})")
+            .ok());
     auto bad = io::loadEdits(dir + "/kinframe.json");
     ASSERT_FALSE(bad.ok());
-    EXPECT_NE(bad.error().str().find("methods.R_arm.method"), std::string::npos) << bad.error().str();
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/kinframe.json",
-                                        R"({"format": "kinframe-edits", "version": 1, "events": {"k": {"mb": [3, 2]}}})")
-                    .ok());
+    EXPECT_NE(bad.error().str().find("methods.R_arm.method"), std::string::npos)
+        << bad.error().str();
+    ASSERT_TRUE(
+        io::writeFileAtomically(
+            dir + "/kinframe.json",
+            R"({"format": "kinframe-edits", "version": 1, "events": {"k": {"mb": [3, 2]}}})")
+            .ok());
     auto reversed = io::loadEdits(dir + "/kinframe.json");
     ASSERT_FALSE(reversed.ok());
-    EXPECT_NE(reversed.error().str().find("after the start"), std::string::npos) << reversed.error().str();
+    EXPECT_NE(reversed.error().str().find("after the start"), std::string::npos)
+        << reversed.error().str();
 }
 
 TEST(Edits, ANewerVersionIsReadButNeverOverwritten) {
@@ -81,9 +88,11 @@ TEST(Edits, ANewerVersionIsReadButNeverOverwritten) {
 
 TEST(Session, ManifestErrorsNameTheEntry) {
     const std::string dir = tempDir("manifest");
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json", R"({"format": "kinframe-session", "version": 1,
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json",
+                                        R"({"format": "kinframe-session", "version": 1,
         "subjects": [{"id": "S01", "trials": [{"movement": "elbow_flexion", "repetition": 1,
-        "mb": "S01/e/1/mb.tsv", "kinect": ["S01/e/1/k.csv"]}]}]})").ok());
+        "mb": "S01/e/1/mb.tsv", "kinect": ["S01/e/1/k.csv"]}]}]})")
+                    .ok());
     auto s = io::loadSession(dir);
     ASSERT_FALSE(s.ok());
     EXPECT_NE(s.error().str().find("S01/elbow_flexion/1 mb"), std::string::npos) << s.error().str();

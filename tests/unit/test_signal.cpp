@@ -19,7 +19,9 @@ const nlohmann::json& goldens() {
     static const nlohmann::json j = test::loadFixture("signal_goldens.json");
     return j;
 }
-std::vector<double> vec(const nlohmann::json& j) { return j.get<std::vector<double>>(); }
+std::vector<double> vec(const nlohmann::json& j) {
+    return j.get<std::vector<double>>();
+}
 double maxDiff(const std::vector<double>& a, const std::vector<double>& b) {
     EXPECT_EQ(a.size(), b.size());
     double m = 0.0;
@@ -28,7 +30,7 @@ double maxDiff(const std::vector<double>& a, const std::vector<double>& b) {
     }
     return m;
 }
-}  // namespace
+} // namespace
 
 TEST(SplineGoldens, MatchesScipyCubicSpline) {
     for (const auto& row : goldens().at("spline")) {
@@ -59,7 +61,7 @@ TEST(SplineTheory, PassesThroughKnotsAndReproducesCubics) {
         auto s = CubicSpline::make(x, y, end);
         ASSERT_TRUE(s.ok());
         for (size_t i = 0; i < x.size(); ++i) {
-            EXPECT_EQ(s->eval(x[i]), y[i]);  // exactly at the knots
+            EXPECT_EQ(s->eval(x[i]), y[i]); // exactly at the knots
         }
     }
     auto nak = CubicSpline::make(x, y, SplineEnd::NotAKnot);
@@ -69,7 +71,7 @@ TEST(SplineTheory, PassesThroughKnotsAndReproducesCubics) {
     // Two knots: a line; three: the parabola.
     std::vector<double> x2 = {1.0, 3.0}, y2 = {2.0, 6.0};
     EXPECT_NEAR(CubicSpline::make(x2, y2)->eval(2.5), 5.0, 1e-15);
-    std::vector<double> x3 = {0.0, 1.0, 3.0}, y3 = {1.0, 2.0, 10.0};  // y = 1 + x²
+    std::vector<double> x3 = {0.0, 1.0, 3.0}, y3 = {1.0, 2.0, 10.0}; // y = 1 + x²
     EXPECT_NEAR(CubicSpline::make(x3, y3)->eval(2.0), 5.0, 1e-14);
 }
 
@@ -102,7 +104,8 @@ TEST(WaveletGoldens, WavedecWaverecAndLowPassMatchPywt) {
         const int order = *parseWaveletName(name);
         const auto x = vec(row.at("x"));
         const int level = row.at("level");
-        EXPECT_EQ(calcMaxLevel(x.size(), order), row.at("max_level").get<int>()) << name << " " << x.size();
+        EXPECT_EQ(calcMaxLevel(x.size(), order), row.at("max_level").get<int>())
+            << name << " " << x.size();
         const auto coeffs = wavedec(x, getDaubechies(order), level);
         const auto& want = row.at("coeffs");
         ASSERT_EQ(coeffs.size(), want.size());
@@ -112,7 +115,8 @@ TEST(WaveletGoldens, WavedecWaverecAndLowPassMatchPywt) {
         EXPECT_LT(maxDiff(waverec(coeffs, getDaubechies(order)), vec(row.at("rec"))), 1e-9);
         auto low = applyWaveletFilter(x, {name, level});
         ASSERT_TRUE(low.ok());
-        EXPECT_LT(maxDiff(*low, vec(row.at("lowpass"))), 1e-9) << name << " n=" << x.size() << " L=" << level;
+        EXPECT_LT(maxDiff(*low, vec(row.at("lowpass"))), 1e-9)
+            << name << " n=" << x.size() << " L=" << level;
         ++cases;
     }
     EXPECT_GT(cases, 50);
@@ -126,7 +130,7 @@ TEST(WaveletFilter, ClampsTheLevelAndRejectsBadNames) {
     EXPECT_EQ(clamped, calcMaxLevel(40, 4));
     EXPECT_EQ(y->size(), 40u);
     for (double v : *y) {
-        EXPECT_NEAR(v, 1.0, 1e-12);  // a constant passes the low-pass unchanged
+        EXPECT_NEAR(v, 1.0, 1e-12); // a constant passes the low-pass unchanged
     }
     EXPECT_FALSE(applyWaveletFilter(x, {"db11", 2}).ok());
     EXPECT_FALSE(applyWaveletFilter(x, {"sym4", 2}).ok());
@@ -172,7 +176,7 @@ TEST(ResidualAnalysis, MatchesTheScipyComputedAnswer) {
     EXPECT_LT(maxDiff(r->cutoffsHz, vec(g.at("cutoffs"))), 1e-12);
     EXPECT_LT(maxDiff(r->residuals, vec(g.at("residuals"))), 1e-9);
     EXPECT_NEAR(r->noiseLevel, g.at("noise").get<double>(), 1e-9);
-    EXPECT_LE(std::abs(r->chosenHz - g.at("chosen").get<double>()), 0.5);  // within one step
+    EXPECT_LE(std::abs(r->chosenHz - g.at("chosen").get<double>()), 0.5); // within one step
 }
 
 TEST(GapFill, SmoothSignalIsRecoveredAndEndsAreHeld) {
@@ -182,7 +186,8 @@ TEST(GapFill, SmoothSignalIsRecoveredAndEndsAreHeld) {
     for (size_t k = 0; k < n; ++k) {
         t[k] = static_cast<double>(k) / 100.0;
         for (size_t c = 0; c < 3; ++c) {
-            truth[3 * k + c] = 0.3 * std::sin(1.3 * t[k] + static_cast<double>(c)) + 0.1 * static_cast<double>(c);
+            truth[3 * k + c] =
+                0.3 * std::sin(1.3 * t[k] + static_cast<double>(c)) + 0.1 * static_cast<double>(c);
         }
     }
     xyz = truth;
@@ -200,14 +205,14 @@ TEST(GapFill, SmoothSignalIsRecoveredAndEndsAreHeld) {
     ASSERT_TRUE(r.ok()) << r.error().str();
     EXPECT_EQ(r->missing, 5u + 31u + 61u + 5u);
     ASSERT_EQ(r->gaps.size(), 4u);
-    EXPECT_EQ(r->longerThan(0.5).size(), 1u);  // 300..360 spans 0.62 s
+    EXPECT_EQ(r->longerThan(0.5).size(), 1u); // 300..360 spans 0.62 s
     for (size_t k = 5; k < 495; ++k) {
         for (size_t c = 0; c < 3; ++c) {
             EXPECT_NEAR(xyz[3 * k + c], truth[3 * k + c], 1e-3) << k;
         }
     }
-    EXPECT_EQ(xyz[0], truth[3 * 5]);                  // leading gap holds the first valid sample
-    EXPECT_EQ(xyz[3 * 499 + 2], truth[3 * 494 + 2]);  // trailing gap holds the last valid one
+    EXPECT_EQ(xyz[0], truth[3 * 5]);                 // leading gap holds the first valid sample
+    EXPECT_EQ(xyz[3 * 499 + 2], truth[3 * 494 + 2]); // trailing gap holds the last valid one
 }
 
 TEST(GapFill, TooFewValidSamplesNamesThePoint) {
@@ -229,13 +234,14 @@ TEST(Resample, IrregularTimestampsOntoA100HzGrid) {
         v.push_back(std::sin(tk));
         v.push_back(std::cos(tk));
     }
-    t.insert(t.begin() + 50, t[49]);  // a duplicate
+    t.insert(t.begin() + 50, t[49]); // a duplicate
     v.insert(v.begin() + 100, {v[98], v[99]});
     auto r = resampleUniform(t, v, 2, 100.0);
     ASSERT_TRUE(r.ok()) << r.error().str();
     EXPECT_EQ(r->duplicatesDropped, 1u);
     EXPECT_EQ(r->t0, t.front());
-    EXPECT_EQ(r->samples, static_cast<size_t>(std::floor((t.back() - t.front()) * 100.0 + 1e-9)) + 1);
+    EXPECT_EQ(r->samples,
+              static_cast<size_t>(std::floor((t.back() - t.front()) * 100.0 + 1e-9)) + 1);
     for (size_t k = 0; k < r->samples; ++k) {
         const double tk = r->t0 + static_cast<double>(k) / 100.0;
         EXPECT_NEAR(r->values[2 * k], std::sin(tk), 1e-5);
@@ -294,7 +300,7 @@ TEST(Sync, TimeNormalisationGives101SamplesBetweenTheEvents) {
     std::vector<double> t, v;
     for (int k = 0; k < 400; ++k) {
         t.push_back(k / 100.0);
-        v.push_back(std::pow(k / 100.0, 3) - 2 * (k / 100.0));  // a cubic: reproduced exactly
+        v.push_back(std::pow(k / 100.0, 3) - 2 * (k / 100.0)); // a cubic: reproduced exactly
     }
     auto y = normaliseTime(t, v, {0.555, 3.123});
     ASSERT_TRUE(y.ok());

@@ -40,7 +40,7 @@ TEST(Statistics, FlatCurveHasNoCorrelation) {
     EXPECT_EQ(s.n, 2);
     EXPECT_EQ(s.excluded, 1);
     EXPECT_NEAR(s.mean, 0.8, 1e-15);
-    EXPECT_NEAR(s.sd, std::sqrt(0.02), 1e-15);  // sample SD of {0.9, 0.7}
+    EXPECT_NEAR(s.sd, std::sqrt(0.02), 1e-15); // sample SD of {0.9, 0.7}
 }
 
 TEST(Statistics, MeanSdAndCohortBandsByHand) {
@@ -59,7 +59,7 @@ TEST(Statistics, MeanSdAndCohortBandsByHand) {
     const MeanSdCurve between = calcCohortCurve(means, sds, BandMode::Between);
     EXPECT_EQ(thesis.mean, (std::vector<double>{4.5, 4.5}));
     EXPECT_NEAR(thesis.sd[0], (std::sqrt(2.0) + std::sqrt(8.0)) / 2, 1e-15);
-    EXPECT_NEAR(between.sd[0], std::sqrt(2 * 2.5 * 2.5), 1e-15);  // SD of {2, 7}
+    EXPECT_NEAR(between.sd[0], std::sqrt(2 * 2.5 * 2.5), 1e-15); // SD of {2, 7}
     EXPECT_TRUE(std::isnan(calcMeanSd(std::vector<std::vector<double>>{{1.0}}).sd[0]));
 }
 
@@ -68,7 +68,7 @@ TEST(Statistics, OutliersAboveQ3PlusThreeIqr) {
     for (int s = 0; s < 8; ++s) {
         curves.push_back(std::vector<double>(101, 10.0 + 0.1 * s));
     }
-    curves.push_back(std::vector<double>(101, 40.0));  // far away
+    curves.push_back(std::vector<double>(101, 40.0)); // far away
     const auto flags = findOutlierCurves(curves);
     for (int s = 0; s < 8; ++s) {
         EXPECT_FALSE(flags[static_cast<size_t>(s)]);
@@ -77,9 +77,10 @@ TEST(Statistics, OutliersAboveQ3PlusThreeIqr) {
 }
 
 TEST(Statistics, RankingAndLabels) {
-    const auto ranked = rankMethods({{"HH", 0.8, 5}, {"TP", 0.9, 7}, {"SF", NAN, 1}, {"EB", 0.9, 6}});
+    const auto ranked =
+        rankMethods({{"HH", 0.8, 5}, {"TP", 0.9, 7}, {"SF", NAN, 1}, {"EB", 0.9, 6}});
     ASSERT_EQ(ranked.size(), 4u);
-    EXPECT_EQ(ranked[0].method, "EB");  // tie on r broken by the smaller RMSE
+    EXPECT_EQ(ranked[0].method, "EB"); // tie on r broken by the smaller RMSE
     EXPECT_EQ(ranked[1].method, "TP");
     EXPECT_EQ(ranked[2].method, "HH");
     EXPECT_EQ(ranked[3].method, "SF");

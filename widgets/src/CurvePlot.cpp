@@ -28,7 +28,9 @@ CurvePlot::CurvePlot(QWidget* parent) : QChartView(parent) {
     setMinimumSize(220, 160);
 }
 
-void CurvePlot::setTitle(const QString& title) { m_chart->setTitle(title); }
+void CurvePlot::setTitle(const QString& title) {
+    m_chart->setTitle(title);
+}
 
 void CurvePlot::setAxisTitles(const QString& x, const QString& y) {
     m_x->setTitleText(x);
@@ -79,7 +81,7 @@ void CurvePlot::setCurves(const std::vector<PlotCurve>& curves) {
             band->attachAxis(m_x);
             band->attachAxis(m_y);
             for (QLegendMarker* marker : m_chart->legend()->markers(band)) {
-                marker->setVisible(false);  // the line's entry names the curve
+                marker->setVisible(false); // the line's entry names the curve
             }
         }
         m_chart->addSeries(line);
@@ -102,7 +104,9 @@ QPoint CurvePlot::mapToWidget(double x, double y) const {
     return mapFromScene(m_chart->mapToPosition(QPointF(x, y)));
 }
 
-std::pair<double, double> CurvePlot::getYRange() const { return {m_y->min(), m_y->max()}; }
+std::pair<double, double> CurvePlot::getYRange() const {
+    return {m_y->min(), m_y->max()};
+}
 
 void CurvePlot::setEventLines(const std::vector<double>& xs, bool editable) {
     m_events = xs;
@@ -166,4 +170,4 @@ void CurvePlot::mouseReleaseEvent(QMouseEvent* e) {
     QChartView::mouseReleaseEvent(e);
 }
 
-}  // namespace kinframe::widgets
+} // namespace kinframe::widgets

@@ -6,7 +6,9 @@
 
 namespace kinframe::widgets {
 
-Timeline::Timeline(QWidget* parent) : QSlider(Qt::Horizontal, parent) { setMinimumHeight(22); }
+Timeline::Timeline(QWidget* parent) : QSlider(Qt::Horizontal, parent) {
+    setMinimumHeight(22);
+}
 
 void Timeline::setMarkers(int startFrame, int endFrame) {
     m_start = startFrame;
@@ -21,8 +23,10 @@ void Timeline::paintEvent(QPaintEvent* e) {
     }
     QStyleOptionSlider opt;
     initStyleOption(&opt);
-    const QRect groove = style()->subControlRect(QStyle::CC_Slider, &opt, QStyle::SC_SliderGroove, this);
-    const QRect handle = style()->subControlRect(QStyle::CC_Slider, &opt, QStyle::SC_SliderHandle, this);
+    const QRect groove =
+        style()->subControlRect(QStyle::CC_Slider, &opt, QStyle::SC_SliderGroove, this);
+    const QRect handle =
+        style()->subControlRect(QStyle::CC_Slider, &opt, QStyle::SC_SliderHandle, this);
     const int span = groove.width() - handle.width();
     QPainter p(this);
     auto mark = [&](int frame, const QColor& color) {
@@ -38,4 +42,4 @@ void Timeline::paintEvent(QPaintEvent* e) {
     mark(m_end, QColor(190, 40, 40));
 }
 
-}  // namespace kinframe::widgets
+} // namespace kinframe::widgets

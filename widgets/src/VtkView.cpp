@@ -29,7 +29,7 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent), m_impl(std::make_uniq
     w->AddRenderer(m_impl->scene.getRenderer());
     m_impl->interactor->SetRenderWindow(w);
     m_impl->interactor->SetInteractorStyle(m_impl->style);
-    m_impl->interactor->EnableRenderOff();  // Qt decides when to paint
+    m_impl->interactor->EnableRenderOff(); // Qt decides when to paint
     // The interactor asks for a render after camera moves: turn that into a Qt repaint.
     m_impl->interactor->AddObserver(vtkCommand::RenderEvent, this, &VtkView::requestRepaint);
     setFocusPolicy(Qt::StrongFocus);
@@ -43,7 +43,9 @@ VtkView::~VtkView() {
     doneCurrent();
 }
 
-scene::Scene& VtkView::getScene() { return m_impl->scene; }
+scene::Scene& VtkView::getScene() {
+    return m_impl->scene;
+}
 
 void VtkView::setContent(const scene::SceneContent& content) {
     m_impl->scene.setContent(content);
@@ -90,16 +92,23 @@ void setEventPosition(vtkGenericRenderWindowInteractor* it, QWidget* w, const QP
     it->SetEventInformation(x, y, (mods & Qt::ControlModifier) ? 1 : 0,
                             (mods & Qt::ShiftModifier) ? 1 : 0);
 }
-}  // namespace
+} // namespace
 
 void VtkView::mousePressEvent(QMouseEvent* e) {
     auto* it = m_impl->interactor.Get();
     setEventPosition(it, this, e->position(), e->modifiers());
     switch (e->button()) {
-    case Qt::LeftButton: it->InvokeEvent(vtkCommand::LeftButtonPressEvent); break;
-    case Qt::MiddleButton: it->InvokeEvent(vtkCommand::MiddleButtonPressEvent); break;
-    case Qt::RightButton: it->InvokeEvent(vtkCommand::RightButtonPressEvent); break;
-    default: break;
+    case Qt::LeftButton:
+        it->InvokeEvent(vtkCommand::LeftButtonPressEvent);
+        break;
+    case Qt::MiddleButton:
+        it->InvokeEvent(vtkCommand::MiddleButtonPressEvent);
+        break;
+    case Qt::RightButton:
+        it->InvokeEvent(vtkCommand::RightButtonPressEvent);
+        break;
+    default:
+        break;
     }
     e->accept();
 }
@@ -108,10 +117,17 @@ void VtkView::mouseReleaseEvent(QMouseEvent* e) {
     auto* it = m_impl->interactor.Get();
     setEventPosition(it, this, e->position(), e->modifiers());
     switch (e->button()) {
-    case Qt::LeftButton: it->InvokeEvent(vtkCommand::LeftButtonReleaseEvent); break;
-    case Qt::MiddleButton: it->InvokeEvent(vtkCommand::MiddleButtonReleaseEvent); break;
-    case Qt::RightButton: it->InvokeEvent(vtkCommand::RightButtonReleaseEvent); break;
-    default: break;
+    case Qt::LeftButton:
+        it->InvokeEvent(vtkCommand::LeftButtonReleaseEvent);
+        break;
+    case Qt::MiddleButton:
+        it->InvokeEvent(vtkCommand::MiddleButtonReleaseEvent);
+        break;
+    case Qt::RightButton:
+        it->InvokeEvent(vtkCommand::RightButtonReleaseEvent);
+        break;
+    default:
+        break;
     }
     e->accept();
 }
@@ -137,13 +153,23 @@ void VtkView::wheelEvent(QWheelEvent* e) {
 void VtkView::keyPressEvent(QKeyEvent* e) {
     // Camera presets; other keys go to the parent (play/pause, stepping).
     switch (e->key()) {
-    case Qt::Key_1: setCameraPreset(scene::CameraPreset::Front); break;
-    case Qt::Key_2: setCameraPreset(scene::CameraPreset::Side); break;
-    case Qt::Key_3: setCameraPreset(scene::CameraPreset::Top); break;
-    case Qt::Key_0: setCameraPreset(scene::CameraPreset::Oblique); break;
-    default: QOpenGLWidget::keyPressEvent(e); return;
+    case Qt::Key_1:
+        setCameraPreset(scene::CameraPreset::Front);
+        break;
+    case Qt::Key_2:
+        setCameraPreset(scene::CameraPreset::Side);
+        break;
+    case Qt::Key_3:
+        setCameraPreset(scene::CameraPreset::Top);
+        break;
+    case Qt::Key_0:
+        setCameraPreset(scene::CameraPreset::Oblique);
+        break;
+    default:
+        QOpenGLWidget::keyPressEvent(e);
+        return;
     }
     e->accept();
 }
 
-}  // namespace kinframe::widgets
+} // namespace kinframe::widgets

@@ -7,18 +7,24 @@ namespace kinframe {
 
 std::string_view toString(BranchMode m) {
     switch (m) {
-    case BranchMode::None: return "none";
-    case BranchMode::Thesis: return "thesis";
-    case BranchMode::Exact: return "exact";
+    case BranchMode::None:
+        return "none";
+    case BranchMode::Thesis:
+        return "thesis";
+    case BranchMode::Exact:
+        return "exact";
     }
     return "?";
 }
 
 std::string_view toString(AlignMode m) {
     switch (m) {
-    case AlignMode::Off: return "off";
-    case AlignMode::Quadrant: return "quadrant";
-    case AlignMode::Static: return "static";
+    case AlignMode::Off:
+        return "off";
+    case AlignMode::Quadrant:
+        return "quadrant";
+    case AlignMode::Static:
+        return "static";
     }
     return "?";
 }
@@ -45,7 +51,7 @@ namespace {
 bool isUnitVector(const Vec3& n) {
     return n.allFinite() && std::abs(n.squaredNorm() - 1.0) < 1e-6;
 }
-}  // namespace
+} // namespace
 
 FrameSeries calcTwoPointSeries(Method m, std::span<const Vec3> n, BranchMode mode,
                                const SeriesStart& start) {
@@ -56,9 +62,9 @@ FrameSeries calcTwoPointSeries(Method m, std::span<const Vec3> n, BranchMode mod
     out.R.resize(n.size());
     out.flags.assign(n.size(), 0u);
 
-    Mat3 A = start.A;            // C(l) = R(l) Aᵀ, METHODS.md §4.3
+    Mat3 A = start.A; // C(l) = R(l) Aᵀ, METHODS.md §4.3
     int prevBranch = start.branch;
-    bool havePrev = false;       // a previous valid corrected frame exists
+    bool havePrev = false; // a previous valid corrected frame exists
     Mat3 prevC = Mat3::Identity();
 
     for (size_t k = 0; k < n.size(); ++k) {
@@ -80,7 +86,7 @@ FrameSeries calcTwoPointSeries(Method m, std::span<const Vec3> n, BranchMode mod
             // Against an inherited start branch (§4.4) the exact correction applies whatever
             // the mode, so the series shares the static sample's branch convention.
             if (mode == BranchMode::Thesis && havePrev) {
-                A = prevC.transpose() * R;  // seed eqs 52-53: C(k) = C(k−1)
+                A = prevC.transpose() * R; // seed eqs 52-53: C(k) = C(k−1)
             } else if (mode == BranchMode::Exact || !havePrev) {
                 // Both branches are bases for the same n: J is a pure rotation about ζ.
                 const TwoPoint old = calcTwoPointInBranch(m, n[k], prevBranch);
@@ -134,7 +140,7 @@ Mat3 calcAlignment(AlignMode mode, const Mat3& R, const Mat3& R_tp) {
     }
     if (mode == AlignMode::Static) {
         const Vec3 c = R.transpose() * R_tp.col(0);
-        return makeRotationY(std::atan2(-c.z(), c.x()));  // METHODS.md §4.4
+        return makeRotationY(std::atan2(-c.z(), c.x())); // METHODS.md §4.4
     }
     // Quadrant: the multiple of 90° closest in Frobenius norm, i.e. max trace(R_tpᵀ R R_y).
     Mat3 best = Mat3::Identity();
@@ -150,4 +156,4 @@ Mat3 calcAlignment(AlignMode mode, const Mat3& R, const Mat3& R_tp) {
     return best;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

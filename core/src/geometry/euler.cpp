@@ -7,8 +7,10 @@ namespace kinframe {
 
 namespace {
 // Parity of the distinct axes (i, j, k): +1 for a cyclic order of (x, y, z), −1 otherwise.
-double parity(int i, int j) { return ((j - i + 3) % 3) == 1 ? 1.0 : -1.0; }
-}  // namespace
+double parity(int i, int j) {
+    return ((j - i + 3) % 3) == 1 ? 1.0 : -1.0;
+}
+} // namespace
 
 std::string EulerSequence::name() const {
     std::string s;
@@ -99,7 +101,7 @@ std::array<double, 3> reportPerAxis(const EulerAngles& e, const EulerSequence& s
     if (seq.isProperEuler()) {
         return e.angles;
     }
-    std::array<double, 3> perAxis{};  // about ξ (z), ζ (y), η (x)
+    std::array<double, 3> perAxis{}; // about ξ (z), ζ (y), η (x)
     for (size_t n = 0; n < 3; ++n) {
         const int axis = seq.axes[n];
         perAxis[static_cast<size_t>(2 - axis)] = e.angles[n];
@@ -127,4 +129,4 @@ void unwrapInPlace(std::span<double> p) {
     }
 }
 
-}  // namespace kinframe
+} // namespace kinframe

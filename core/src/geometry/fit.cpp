@@ -79,4 +79,4 @@ RigidFit calcRigidFit(std::span<const Vec3> source, std::span<const Vec3> target
     return fit;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -6,7 +6,9 @@
 
 namespace kinframe {
 
-Mat3 makeNanMatrix() { return Mat3::Constant(std::numeric_limits<double>::quiet_NaN()); }
+Mat3 makeNanMatrix() {
+    return Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
+}
 
 Frame makeInvalidFrame() {
     Frame f;
@@ -36,7 +38,9 @@ Mat3 makeAxisRotation(int axis, double angleRad) {
     return R;
 }
 
-Mat3 makeRotationY(double angleRad) { return makeAxisRotation(1, angleRad); }
+Mat3 makeRotationY(double angleRad) {
+    return makeAxisRotation(1, angleRad);
+}
 
 double calcRotationAngle(const Mat3& R_a, const Mat3& R_b) {
     if (!R_a.allFinite() || !R_b.allFinite()) {
@@ -48,4 +52,4 @@ double calcRotationAngle(const Mat3& R_a, const Mat3& R_b) {
     return std::atan2(0.5 * w.norm(), 0.5 * (D.trace() - 1.0));
 }
 
-}  // namespace kinframe
+} // namespace kinframe

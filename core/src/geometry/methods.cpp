@@ -10,13 +10,20 @@ namespace kinframe {
 
 std::string_view toString(Method m) {
     switch (m) {
-    case Method::TP: return "TP";
-    case Method::HH: return "HH";
-    case Method::EB: return "EB";
-    case Method::SP: return "SP";
-    case Method::SF: return "SF";
-    case Method::PM: return "PM";
-    case Method::PT: return "PT";
+    case Method::TP:
+        return "TP";
+    case Method::HH:
+        return "HH";
+    case Method::EB:
+        return "EB";
+    case Method::SP:
+        return "SP";
+    case Method::SF:
+        return "SF";
+    case Method::PM:
+        return "PM";
+    case Method::PT:
+        return "PT";
     }
     return "?";
 }
@@ -48,7 +55,7 @@ int pmAxis(const Vec3& n) {
             return k;
         }
     }
-    return 1;  // unreachable for finite n
+    return 1; // unreachable for finite n
 }
 
 TwoPoint householder(const Vec3& n, int branch) {
@@ -84,8 +91,8 @@ TwoPoint eberly(const Vec3& n, int branch) {
 TwoPoint squarePlate(const Vec3& n, int branch) {
     TwoPoint r;
     r.branch = branch;
-    const Vec3 v = branch == 0 ? Vec3(n.x() + 1.0, n.y() - 1.0, n.z())
-                               : Vec3(n.x() - 1.0, n.y() - 1.0, n.z());
+    const Vec3 v =
+        branch == 0 ? Vec3(n.x() + 1.0, n.y() - 1.0, n.z()) : Vec3(n.x() - 1.0, n.y() - 1.0, n.z());
     r.t = n.cross(v).normalized();
     r.b = n.cross(r.t).normalized();
     r.valid = r.t.allFinite() && r.b.allFinite() && n.cross(v).norm() > 0.0;
@@ -128,29 +135,39 @@ TwoPoint projectionMatrix(const Vec3& n, int branch) {
     return r;
 }
 
-}  // namespace
+} // namespace
 
 int calcBranch(Method m, const Vec3& n) {
     switch (m) {
-    case Method::HH: return n.x() >= 0.0 ? 0 : 1;
-    case Method::EB: return std::abs(n.x()) >= std::abs(n.y()) ? 0 : 1;
-    case Method::SP: return n.x() * n.y() >= 0.0 ? 0 : 1;
+    case Method::HH:
+        return n.x() >= 0.0 ? 0 : 1;
+    case Method::EB:
+        return std::abs(n.x()) >= std::abs(n.y()) ? 0 : 1;
+    case Method::SP:
+        return n.x() * n.y() >= 0.0 ? 0 : 1;
     case Method::PM: {
         const int k = pmAxis(n);
         return 2 * k + (n[k] < 0.0 ? 1 : 0);
     }
-    default: return 0;
+    default:
+        return 0;
     }
 }
 
 TwoPoint calcTwoPointInBranch(Method m, const Vec3& n, int branch) {
     switch (m) {
-    case Method::HH: return householder(n, branch);
-    case Method::EB: return eberly(n, branch);
-    case Method::SP: return squarePlate(n, branch);
-    case Method::SF: return spherical(n);
-    case Method::PM: return projectionMatrix(n, branch);
-    default: throw std::logic_error("calcTwoPointInBranch: not a two-point formula method");
+    case Method::HH:
+        return householder(n, branch);
+    case Method::EB:
+        return eberly(n, branch);
+    case Method::SP:
+        return squarePlate(n, branch);
+    case Method::SF:
+        return spherical(n);
+    case Method::PM:
+        return projectionMatrix(n, branch);
+    default:
+        throw std::logic_error("calcTwoPointInBranch: not a two-point formula method");
     }
 }
 
@@ -192,4 +209,4 @@ ThreePointFrame calcThreePoint(const Vec3& zeta, const Vec3& a, ThreePointKind k
     return out;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

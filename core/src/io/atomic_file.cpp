@@ -24,7 +24,8 @@ Status writeFileAtomically(const std::string& path, std::string_view content) {
     name.push_back('\0');
     const int fd = ::mkstemp(name.data());
     if (fd < 0) {
-        return makeError(std::string("cannot create a temporary file: ") + std::strerror(errno), path);
+        return makeError(std::string("cannot create a temporary file: ") + std::strerror(errno),
+                         path);
     }
     const std::string tmp(name.data());
     size_t done = 0;
@@ -71,4 +72,4 @@ Result<std::string> readWholeFile(const std::string& path) {
     return ss.str();
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

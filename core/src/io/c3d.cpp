@@ -36,12 +36,14 @@ struct Bytes {
             bits = (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | p[3];
         } else if (proc == Proc::Dec) {
             // VAX F-float: the 16-bit halves swapped, then IEEE with the exponent off by 2.
-            bits = (uint32_t(p[2]) << 0) | (uint32_t(p[3]) << 8) | (uint32_t(p[0]) << 16) | (uint32_t(p[1]) << 24);
+            bits = (uint32_t(p[2]) << 0) | (uint32_t(p[3]) << 8) | (uint32_t(p[0]) << 16) |
+                   (uint32_t(p[1]) << 24);
             float f = 0;
             std::memcpy(&f, &bits, 4);
             return f / 4.0f;
         } else {
-            bits = uint32_t(p[0]) | (uint32_t(p[1]) << 8) | (uint32_t(p[2]) << 16) | (uint32_t(p[3]) << 24);
+            bits = uint32_t(p[0]) | (uint32_t(p[1]) << 8) | (uint32_t(p[2]) << 16) |
+                   (uint32_t(p[3]) << 24);
         }
         float f = 0;
         std::memcpy(&f, &bits, 4);
@@ -50,7 +52,7 @@ struct Bytes {
 };
 
 struct Param {
-    int type = 0;                 // −1 char, 1 byte, 2 int16, 4 float
+    int type = 0; // −1 char, 1 byte, 2 int16, 4 float
     std::vector<int> dims;
     size_t dataAt = 0;
     size_t dataLen = 0;
@@ -83,7 +85,7 @@ std::string trimRight(std::string s) {
     return s.substr(i);
 }
 
-}  // namespace
+} // namespace
 
 Result<Recording> parseC3d(std::string_view data, const std::string& name) {
     Bytes b{data, Proc::Intel, name};
@@ -96,7 +98,8 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
                         std::to_string(static_cast<unsigned char>(data[1])));
     }
     if (paramBlock < 2) {
-        return c3dError(name, 0, "a parameter block number of at least 2", std::to_string(paramBlock));
+        return c3dError(name, 0, "a parameter block number of at least 2",
+                        std::to_string(paramBlock));
     }
     const size_t pStart = (static_cast<size_t>(paramBlock) - 1) * 512;
     if (!b.has(pStart, 4)) {
@@ -122,7 +125,9 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
     std::map<std::string, Param> params;
     std::vector<std::pair<int, std::pair<std::string, Param>>> pending;
     size_t at = pStart + 4;
-    const size_t pEnd = std::min(data.size(), pStart + 512 * std::max<size_t>(1, static_cast<unsigned char>(data[pStart + 2])));
+    const size_t pEnd =
+        std::min(data.size(),
+                 pStart + 512 * std::max<size_t>(1, static_cast<unsigned char>(data[pStart + 2])));
     for (int guard = 0; guard < 100000; ++guard) {
         if (!b.has(at, 2)) {
             break;
@@ -135,7 +140,8 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
         if (!b.has(at + 2, static_cast<size_t>(nameLen) + 2)) {
             return c3dError(name, at, "a parameter name and offset", "the end of the file");
         }
-        const std::string pname = upper(std::string(data.substr(at + 2, static_cast<size_t>(nameLen))));
+        const std::string pname =
+            upper(std::string(data.substr(at + 2, static_cast<size_t>(nameLen))));
         const size_t offsetAt = at + 2 + static_cast<size_t>(nameLen);
         const int next = b.i16(offsetAt);
         if (id < 0) {
@@ -143,14 +149,16 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
         } else {
             size_t q = offsetAt + 2;
             if (!b.has(q, 2)) {
-                return c3dError(name, q, "a parameter type and dimension count", "the end of the file");
+                return c3dError(name, q, "a parameter type and dimension count",
+                                "the end of the file");
             }
             Param p;
             p.type = static_cast<signed char>(data[q]);
             const int nd = static_cast<unsigned char>(data[q + 1]);
             q += 2;
             if (p.type != -1 && p.type != 1 && p.type != 2 && p.type != 4) {
-                return c3dError(name, q - 2, "a parameter type of -1, 1, 2 or 4", std::to_string(p.type));
+                return c3dError(name, q - 2, "a parameter type of -1, 1, 2 or 4",
+                                std::to_string(p.type));
             }
             if (!b.has(q, static_cast<size_t>(nd))) {
                 return c3dError(name, q, "parameter dimensions", "the end of the file");
@@ -172,7 +180,8 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
             break;
         }
         if (next < 0) {
-            return c3dError(name, offsetAt, "a positive offset to the next parameter", std::to_string(next));
+            return c3dError(name, offsetAt, "a positive offset to the next parameter",
+                            std::to_string(next));
         }
         at = offsetAt + static_cast<size_t>(next);
         if (at >= pEnd + 512 * 64) {
@@ -199,10 +208,14 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
         }
         const size_t off = p->dataAt + w * static_cast<size_t>(index);
         switch (p->type) {
-        case 1: return static_cast<double>(static_cast<signed char>(data[off]));
-        case 2: return static_cast<double>(b.i16(off));
-        case 4: return static_cast<double>(b.f32(off));
-        default: return std::nullopt;
+        case 1:
+            return static_cast<double>(static_cast<signed char>(data[off]));
+        case 2:
+            return static_cast<double>(b.i16(off));
+        case 4:
+            return static_cast<double>(b.f32(off));
+        default:
+            return std::nullopt;
         }
     };
     auto strings = [&](const std::string& key) {
@@ -225,7 +238,8 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
     const int points = intValue("POINT:USED") ? static_cast<int>(*intValue("POINT:USED")) : hPoints;
     const double scale = intValue("POINT:SCALE").value_or(hScale);
     const double rate = intValue("POINT:RATE").value_or(hRate);
-    const int dataStart = intValue("POINT:DATA_START") ? static_cast<int>(*intValue("POINT:DATA_START")) : hDataStart;
+    const int dataStart =
+        intValue("POINT:DATA_START") ? static_cast<int>(*intValue("POINT:DATA_START")) : hDataStart;
     if (!(rate > 0) || !std::isfinite(rate)) {
         return c3dError(name, 20, "a positive frame rate", std::to_string(rate));
     }
@@ -236,12 +250,14 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
     r.firstFrame = hFirst;
     long long frames = static_cast<long long>(hLast) - hFirst + 1;
     // Frame counts past 65535: TRIAL:ACTUAL_END_FIELD (two words) or POINT:FRAMES.
-    if (const Param* endField = findParam("TRIAL:ACTUAL_END_FIELD"); endField != nullptr && endField->dataLen >= 4) {
+    if (const Param* endField = findParam("TRIAL:ACTUAL_END_FIELD");
+        endField != nullptr && endField->dataLen >= 4) {
         const long long lo = b.u16(endField->dataAt);
         const long long hi = b.u16(endField->dataAt + 2);
         const long long last = lo + (hi << 16);
         long long start = hFirst;
-        if (const Param* sf = findParam("TRIAL:ACTUAL_START_FIELD"); sf != nullptr && sf->dataLen >= 4) {
+        if (const Param* sf = findParam("TRIAL:ACTUAL_START_FIELD");
+            sf != nullptr && sf->dataLen >= 4) {
             start = b.u16(sf->dataAt) + (static_cast<long long>(b.u16(sf->dataAt + 2)) << 16);
         }
         if (last - start + 1 > frames) {
@@ -251,7 +267,8 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
         frames = static_cast<long long>(*pf < 0 ? *pf + 65536 : *pf);
     }
     if (frames < 0) {
-        return c3dError(name, 6, "a last frame after the first", std::to_string(hFirst) + " … " + std::to_string(hLast));
+        return c3dError(name, 6, "a last frame after the first",
+                        std::to_string(hFirst) + " … " + std::to_string(hLast));
     }
     std::vector<std::string> labels = strings("POINT:LABELS");
     for (int k = 2; static_cast<int>(labels.size()) < points && k < 100; ++k) {
@@ -292,8 +309,8 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
     }
     size_t n = static_cast<size_t>(frames);
     if (available < n) {
-        r.warnings.push_back("the header claims " + std::to_string(frames) + " frames, the file holds " +
-                             std::to_string(available));
+        r.warnings.push_back("the header claims " + std::to_string(frames) +
+                             " frames, the file holds " + std::to_string(available));
         n = available;
     }
     const double pointScale = std::abs(scale);
@@ -318,14 +335,16 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
                 }
                 residual = b.i16(at4 + 6);
             }
-            const bool miss = residual < 0 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]) ||
-                              (v[0] == 0 && v[1] == 0 && v[2] == 0);
+            const bool miss = residual < 0 || !std::isfinite(v[0]) || !std::isfinite(v[1]) ||
+                              !std::isfinite(v[2]) || (v[0] == 0 && v[1] == 0 && v[2] == 0);
             r.missing.push_back(miss ? 1 : 0);
-            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * toMetres));
+            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN))
+                                     : Vec3(Vec3(v[0], v[1], v[2]) * toMetres));
         }
     }
     if (r.times.empty() && frames > 0) {
-        return c3dError(name, dStart, "point data at block " + std::to_string(dataStart), "the end of the file");
+        return c3dError(name, dStart, "point data at block " + std::to_string(dataStart),
+                        "the end of the file");
     }
     return r;
 }
@@ -338,4 +357,4 @@ Result<Recording> readC3d(const std::string& path) {
     return parseC3d(*bytes, path);
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

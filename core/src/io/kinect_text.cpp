@@ -16,7 +16,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr size_t kJoints = 25;
 
 void pushJoint(Recording& r, double x, double y, double z, int state) {
-    const bool miss = state == 0 || std::isnan(x) || std::isnan(y) || std::isnan(z) || (x == 0 && y == 0 && z == 0);
+    const bool miss = state == 0 || std::isnan(x) || std::isnan(y) || std::isnan(z) ||
+                      (x == 0 && y == 0 && z == 0);
     r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(x, y, z));
     r.missing.push_back(miss ? 1 : 0);
     r.states.push_back(state);
@@ -67,7 +68,8 @@ Result<Recording> parseKinframe(LineReader& in) {
             }
             const auto dot = name.rfind('.');
             if (dot == std::string_view::npos) {
-                return in.makeErrorAt(columnOf(line, f, i), "a column Joint.x/.y/.z/.state", quote(name));
+                return in.makeErrorAt(columnOf(line, f, i), "a column Joint.x/.y/.z/.state",
+                                      quote(name));
             }
             const std::string joint(name.substr(0, dot));
             const std::string_view comp = name.substr(dot + 1);
@@ -84,14 +86,17 @@ Result<Recording> parseKinframe(LineReader& in) {
         break;
     }
     if (!sawMagic && colTime < 0) {
-        return makeError("not a KinFrame Kinect CSV (no \"# kinframe-kinect\" line or time_s column)", in.name());
+        return makeError(
+            "not a KinFrame Kinect CSV (no \"# kinframe-kinect\" line or time_s column)",
+            in.name());
     }
     if (colTime < 0) {
         return in.makeErrorAt(1, "a time_s column", quote(line));
     }
     for (size_t j = 0; j < kJoints; ++j) {
         if (colX[j] < 0 || colState[j] < 0) {
-            return in.makeErrorAt(1, "columns " + r.labels[j] + ".x … " + r.labels[j] + ".state", "none");
+            return in.makeErrorAt(1, "columns " + r.labels[j] + ".x … " + r.labels[j] + ".state",
+                                  "none");
         }
     }
     bool first = true;
@@ -109,13 +114,13 @@ Result<Recording> parseKinframe(LineReader& in) {
             --n;
         }
         if (n != columns) {
-            return in.makeErrorAt(columnOf(line, f, std::min(n, columns)), std::to_string(columns) + " fields",
-                                  std::to_string(n));
+            return in.makeErrorAt(columnOf(line, f, std::min(n, columns)),
+                                  std::to_string(columns) + " fields", std::to_string(n));
         }
         double t = 0;
         if (!parseDouble(f[static_cast<size_t>(colTime)], t) || !std::isfinite(t)) {
-            return in.makeErrorAt(columnOf(line, f, static_cast<size_t>(colTime)), "a time in seconds",
-                                  quote(f[static_cast<size_t>(colTime)]));
+            return in.makeErrorAt(columnOf(line, f, static_cast<size_t>(colTime)),
+                                  "a time in seconds", quote(f[static_cast<size_t>(colTime)]));
         }
         r.times.push_back(t);
         for (size_t j = 0; j < kJoints; ++j) {
@@ -123,13 +128,15 @@ Result<Recording> parseKinframe(LineReader& in) {
             const size_t c0 = static_cast<size_t>(colX[j]);
             for (size_t c = 0; c < 3; ++c) {
                 if (!parseDouble(f[c0 + c], v[c]) || std::isinf(v[c])) {
-                    return in.makeErrorAt(columnOf(line, f, c0 + c), "a coordinate in metres", quote(f[c0 + c]));
+                    return in.makeErrorAt(columnOf(line, f, c0 + c), "a coordinate in metres",
+                                          quote(f[c0 + c]));
                 }
             }
             long long st = 0;
             const size_t cs = static_cast<size_t>(colState[j]);
             if (!parseInt(f[cs], st) || st < 0 || st > 2) {
-                return in.makeErrorAt(columnOf(line, f, cs), "a tracking state 0, 1 or 2", quote(f[cs]));
+                return in.makeErrorAt(columnOf(line, f, cs), "a tracking state 0, 1 or 2",
+                                      quote(f[cs]));
             }
             pushJoint(r, v[0], v[1], v[2], static_cast<int>(st));
         }
@@ -170,8 +177,8 @@ Result<Recording> parseNtu(LineReader& in, int body) {
         long long count = 0;
         if (auto s = nextInt("a body count", count); !s) {
             if (k > 0 && s.error().found == "the end of the file") {
-                r.warnings.push_back("the header says " + std::to_string(frames) + " frames, the file has " +
-                                     std::to_string(k));
+                r.warnings.push_back("the header says " + std::to_string(frames) +
+                                     " frames, the file has " + std::to_string(k));
                 frames = k;
                 break;
             }
@@ -218,12 +225,14 @@ Result<Recording> parseNtu(LineReader& in, int body) {
                 double v[3];
                 for (size_t c = 0; c < 3; ++c) {
                     if (!parseDouble(f[c], v[c]) || std::isinf(v[c])) {
-                        return in.makeErrorAt(columnOf(line, f, c), "a coordinate in metres", quote(f[c]));
+                        return in.makeErrorAt(columnOf(line, f, c), "a coordinate in metres",
+                                              quote(f[c]));
                     }
                 }
                 long long st = 0;
                 if (!parseInt(f[11], st) || st < 0 || st > 2) {
-                    return in.makeErrorAt(columnOf(line, f, 11), "a tracking state 0, 1 or 2", quote(f[11]));
+                    return in.makeErrorAt(columnOf(line, f, 11), "a tracking state 0, 1 or 2",
+                                          quote(f[11]));
                 }
                 track->joints.push_back(Vec3(v[0], v[1], v[2]));
                 track->states.push_back(static_cast<int>(st));
@@ -237,7 +246,8 @@ Result<Recording> parseNtu(LineReader& in, int body) {
     if (body >= 0) {
         if (static_cast<size_t>(body) >= bodies.size()) {
             return makeError("body " + std::to_string(body) + " asked for, the file has " +
-                                 std::to_string(bodies.size()), in.name());
+                                 std::to_string(bodies.size()),
+                             in.name());
         }
         pick = static_cast<size_t>(body);
     } else {
@@ -247,8 +257,8 @@ Result<Recording> parseNtu(LineReader& in, int body) {
             }
         }
         if (bodies.size() > 1) {
-            r.warnings.push_back(std::to_string(bodies.size()) + " bodies; kept the one tracked longest (" +
-                                 bodies[pick].id + ")");
+            r.warnings.push_back(std::to_string(bodies.size()) +
+                                 " bodies; kept the one tracked longest (" + bodies[pick].id + ")");
         }
     }
     const BodyTrack& t = bodies[pick];
@@ -285,8 +295,8 @@ Result<Recording> parseKinectReader(LineReader& in) {
             --n;
         }
         if (n != 1 + 4 * kJoints) {
-            return in.makeErrorAt(columnOf(line, f, std::min(n, 1 + 4 * kJoints)), "101 fields (ticks, 25 × x y z state)",
-                                  std::to_string(n));
+            return in.makeErrorAt(columnOf(line, f, std::min(n, 1 + 4 * kJoints)),
+                                  "101 fields (ticks, 25 × x y z state)", std::to_string(n));
         }
         long long ticks = 0;
         if (!parseInt(f[0], ticks)) {
@@ -307,13 +317,15 @@ Result<Recording> parseKinectReader(LineReader& in) {
             for (size_t c = 0; c < 3; ++c) {
                 const size_t idx = 1 + 4 * j + c;
                 if (!parseDouble(f[idx], v[c]) || std::isinf(v[c])) {
-                    return in.makeErrorAt(columnOf(line, f, idx), "a coordinate in metres", quote(f[idx]));
+                    return in.makeErrorAt(columnOf(line, f, idx), "a coordinate in metres",
+                                          quote(f[idx]));
                 }
             }
             long long st = 0;
             const size_t idx = 1 + 4 * j + 3;
             if (!parseInt(f[idx], st) || st < 0 || st > 2) {
-                return in.makeErrorAt(columnOf(line, f, idx), "a tracking state 0, 1 or 2", quote(f[idx]));
+                return in.makeErrorAt(columnOf(line, f, idx), "a tracking state 0, 1 or 2",
+                                      quote(f[idx]));
             }
             pushJoint(r, v[0], v[1], v[2], static_cast<int>(st));
         }
@@ -322,7 +334,8 @@ Result<Recording> parseKinectReader(LineReader& in) {
         return makeError("no data rows", in.name());
     }
     if (r.times.size() > 1) {
-        r.rateHz = std::round(static_cast<double>(r.times.size() - 1) / (r.times.back() - r.times.front()));
+        r.rateHz = std::round(static_cast<double>(r.times.size() - 1) /
+                              (r.times.back() - r.times.front()));
     }
     return r;
 }
@@ -335,14 +348,15 @@ template <class F> Result<Recording> fromPath(const std::string& path, F&& parse
     return parse(*in);
 }
 
-}  // namespace
+} // namespace
 
 const std::vector<std::string>& getKinectJointNames() {
     static const std::vector<std::string> names = {
-        "SpineBase",     "SpineMid",   "Neck",      "Head",      "ShoulderLeft", "ElbowLeft",   "WristLeft",
-        "HandLeft",      "ShoulderRight", "ElbowRight", "WristRight", "HandRight", "HipLeft",   "KneeLeft",
-        "AnkleLeft",     "FootLeft",   "HipRight",  "KneeRight", "AnkleRight",   "FootRight",   "SpineShoulder",
-        "HandTipLeft",   "ThumbLeft",  "HandTipRight", "ThumbRight"};
+        "SpineBase",     "SpineMid",    "Neck",      "Head",          "ShoulderLeft",
+        "ElbowLeft",     "WristLeft",   "HandLeft",  "ShoulderRight", "ElbowRight",
+        "WristRight",    "HandRight",   "HipLeft",   "KneeLeft",      "AnkleLeft",
+        "FootLeft",      "HipRight",    "KneeRight", "AnkleRight",    "FootRight",
+        "SpineShoulder", "HandTipLeft", "ThumbLeft", "HandTipRight",  "ThumbRight"};
     return names;
 }
 
@@ -387,7 +401,8 @@ Status writeKinectCsv(const Recording& r, const std::string& path) {
         out += buf;
         for (size_t j = 0; j < kJoints; ++j) {
             const Vec3& p = r.at(k, j);
-            const int state = r.states.empty() ? (r.isMissing(k, j) ? 0 : 2) : r.states[k * kJoints + j];
+            const int state =
+                r.states.empty() ? (r.isMissing(k, j) ? 0 : 2) : r.states[k * kJoints + j];
             if (r.isMissing(k, j) || !p.allFinite()) {
                 std::snprintf(buf, sizeof buf, ",0.0000,0.0000,0.0000,%d", state);
             } else {
@@ -400,4 +415,4 @@ Status writeKinectCsv(const Recording& r, const std::string& path) {
     return writeFileAtomically(path, out);
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

@@ -16,7 +16,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool looksNumeric(std::string_view s) {
     s = trim(s);
-    return !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-' || s[0] == '+' || s[0] == '.');
+    return !s.empty() && (std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-' ||
+                          s[0] == '+' || s[0] == '.');
 }
 
 // The common row, parsed without splitting: exactly `count` plain tab-separated numbers or
@@ -26,7 +27,8 @@ bool parseRowFast(std::string_view line, size_t count, double* values, unsigned 
     const char* p = line.data();
     const char* end = line.data() + line.size();
     for (size_t i = 0; i < count; ++i) {
-        const char* tab = static_cast<const char*>(std::memchr(p, '\t', static_cast<size_t>(end - p)));
+        const char* tab =
+            static_cast<const char*>(std::memchr(p, '\t', static_cast<size_t>(end - p)));
         const char* fieldEnd = tab != nullptr ? tab : end;
         if (fieldEnd == p) {
             empty[i] = 1;
@@ -44,7 +46,7 @@ bool parseRowFast(std::string_view line, size_t count, double* values, unsigned 
             }
             p = tab + 1;
         } else if (tab != nullptr && tab + 1 != end) {
-            return false;  // more fields than expected
+            return false; // more fields than expected
         }
     }
     return true;
@@ -74,7 +76,8 @@ Result<Recording> parseQtm(LineReader& in) {
         }
         auto intValue = [&](long long& out) -> Status {
             if (f.size() < 2 || !parseInt(f[1], out) || out < 0) {
-                return in.makeErrorAt(columnOf(line, f, 1), "a non-negative integer after " + std::string(key),
+                return in.makeErrorAt(columnOf(line, f, 1),
+                                      "a non-negative integer after " + std::string(key),
                                       f.size() < 2 ? "nothing" : quote(f[1]));
             }
             return Ok{};
@@ -88,7 +91,8 @@ Result<Recording> parseQtm(LineReader& in) {
                 return s.error();
             }
         } else if (key == "FREQUENCY") {
-            if (f.size() < 2 || !parseDouble(f[1], r.rateHz) || !(r.rateHz > 0) || !std::isfinite(r.rateHz)) {
+            if (f.size() < 2 || !parseDouble(f[1], r.rateHz) || !(r.rateHz > 0) ||
+                !std::isfinite(r.rateHz)) {
                 return in.makeErrorAt(columnOf(line, f, 1), "a positive FREQUENCY",
                                       f.size() < 2 ? "nothing" : quote(f[1]));
             }
@@ -96,7 +100,7 @@ Result<Recording> parseQtm(LineReader& in) {
             r.labels.clear();
             for (size_t i = 1; i < f.size(); ++i) {
                 if (i + 1 == f.size() && trim(f[i]).empty()) {
-                    break;  // trailing separator
+                    break; // trailing separator
                 }
                 r.labels.emplace_back(trim(f[i]));
             }
@@ -105,7 +109,8 @@ Result<Recording> parseQtm(LineReader& in) {
             long long frame = 0;
             double t = 0;
             if (f.size() < 4 || !parseInt(f[2], frame) || !parseDouble(f[3], t)) {
-                return in.makeErrorAt(columnOf(line, f, 1), "EVENT name, frame and time", quote(line));
+                return in.makeErrorAt(columnOf(line, f, 1), "EVENT name, frame and time",
+                                      quote(line));
             }
             r.events.push_back({std::string(trim(f[1])), t});
         } else if (key == "Frame") {
@@ -142,7 +147,7 @@ Result<Recording> parseQtm(LineReader& in) {
         r.samples.reserve(cap * m);
         r.missing.reserve(cap * m);
     }
-    int withFrameTime = haveFrameTimeHeader ? 1 : -1;  // −1: decided by the first data row
+    int withFrameTime = haveFrameTimeHeader ? 1 : -1; // −1: decided by the first data row
     bool first = true;
     std::vector<double> fastValues;
     std::vector<unsigned char> fastEmpty;
@@ -159,28 +164,34 @@ Result<Recording> parseQtm(LineReader& in) {
             fastValues.resize(cols);
             fastEmpty.resize(cols);
             const size_t frameIndex = r.times.size();
-            const bool withinCount = claimedFrames < 0 || static_cast<long long>(frameIndex) < claimedFrames;
+            const bool withinCount =
+                claimedFrames < 0 || static_cast<long long>(frameIndex) < claimedFrames;
             if (withinCount && parseRowFast(line, cols, fastValues.data(), fastEmpty.data())) {
                 const size_t c0 = withFrameTime ? 2 : 0;
-                const double t = withFrameTime ? fastValues[1] : static_cast<double>(frameIndex) / r.rateHz;
-                const bool timeOk = !withFrameTime || (!fastEmpty[0] && !fastEmpty[1] && std::isfinite(t) &&
-                                                       fastValues[0] == std::floor(fastValues[0]));
+                const double t =
+                    withFrameTime ? fastValues[1] : static_cast<double>(frameIndex) / r.rateHz;
+                const bool timeOk =
+                    !withFrameTime || (!fastEmpty[0] && !fastEmpty[1] && std::isfinite(t) &&
+                                       fastValues[0] == std::floor(fastValues[0]));
                 bool valuesOk = timeOk && (r.times.empty() || t > r.times.back());
                 for (size_t c = c0; c < cols && valuesOk; ++c) {
                     valuesOk = fastEmpty[c] || !std::isinf(fastValues[c]);
                 }
                 if (valuesOk) {
                     if (first && withFrameTime) {
-                        r.firstFrame = static_cast<int>(std::clamp(fastValues[0], -1073741824.0, 1073741824.0));
+                        r.firstFrame = static_cast<int>(
+                            std::clamp(fastValues[0], -1073741824.0, 1073741824.0));
                     }
                     r.times.push_back(t);
                     for (size_t j = 0; j < m; ++j) {
                         const double* v = &fastValues[c0 + 3 * j];
                         const unsigned char* e = &fastEmpty[c0 + 3 * j];
-                        const bool miss = e[0] || e[1] || e[2] || std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]) ||
+                        const bool miss = e[0] || e[1] || e[2] || std::isnan(v[0]) ||
+                                          std::isnan(v[1]) || std::isnan(v[2]) ||
                                           (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
                         r.missing.push_back(miss ? 1 : 0);
-                        r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
+                        r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN))
+                                                 : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
                     }
                     first = false;
                     continue;
@@ -190,7 +201,7 @@ Result<Recording> parseQtm(LineReader& in) {
         splitFields(line, '\t', f);
         size_t n = f.size();
         if (n > 0 && trim(f[n - 1]).empty() && (n == coords + 1 || n == coords + 3)) {
-            --n;  // trailing separator
+            --n; // trailing separator
         }
         if (withFrameTime < 0) {
             withFrameTime = n == coords + 2 ? 1 : 0;
@@ -203,8 +214,9 @@ Result<Recording> parseQtm(LineReader& in) {
         }
         const size_t frameIndex = r.times.size();
         if (claimedFrames >= 0 && static_cast<long long>(frameIndex) >= claimedFrames) {
-            return in.makeErrorAt(1, "no more than NO_OF_FRAMES (" + std::to_string(claimedFrames) + ") data rows",
-                                  "another row");
+            return in.makeErrorAt(
+                1, "no more than NO_OF_FRAMES (" + std::to_string(claimedFrames) + ") data rows",
+                "another row");
         }
         double t = static_cast<double>(frameIndex) / r.rateHz;
         size_t c0 = 0;
@@ -214,7 +226,8 @@ Result<Recording> parseQtm(LineReader& in) {
                 return in.makeErrorAt(columnOf(line, f, 0), "a frame number", quote(f[0]));
             }
             if (first) {
-                r.firstFrame = static_cast<int>(std::clamp<long long>(frameNo, -(1LL << 30), 1LL << 30));
+                r.firstFrame =
+                    static_cast<int>(std::clamp<long long>(frameNo, -(1LL << 30), 1LL << 30));
             }
             if (!parseDouble(f[1], t) || !std::isfinite(t)) {
                 return in.makeErrorAt(columnOf(line, f, 1), "a time in seconds", quote(f[1]));
@@ -222,7 +235,8 @@ Result<Recording> parseQtm(LineReader& in) {
             c0 = 2;
         }
         if (!r.times.empty() && !(t > r.times.back())) {
-            return in.makeErrorAt(columnOf(line, f, c0 == 2 ? 1 : 0), "a time after " + std::to_string(r.times.back()),
+            return in.makeErrorAt(columnOf(line, f, c0 == 2 ? 1 : 0),
+                                  "a time after " + std::to_string(r.times.back()),
                                   std::to_string(t));
         }
         r.times.push_back(t);
@@ -242,10 +256,12 @@ Result<Recording> parseQtm(LineReader& in) {
             const bool miss = empty || std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]) ||
                               (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
             if (!miss && (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))) {
-                return in.makeErrorAt(columnOf(line, f, c0 + 3 * j), "a finite coordinate", "infinity");
+                return in.makeErrorAt(columnOf(line, f, c0 + 3 * j), "a finite coordinate",
+                                      "infinity");
             }
             r.missing.push_back(miss ? 1 : 0);
-            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
+            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN))
+                                     : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
         }
         first = false;
     }
@@ -253,13 +269,13 @@ Result<Recording> parseQtm(LineReader& in) {
         return makeError("no data rows", in.name());
     }
     if (claimedFrames >= 0 && static_cast<long long>(r.times.size()) < claimedFrames) {
-        r.warnings.push_back("NO_OF_FRAMES says " + std::to_string(claimedFrames) + " but the file has " +
-                             std::to_string(r.times.size()) + " data rows");
+        r.warnings.push_back("NO_OF_FRAMES says " + std::to_string(claimedFrames) +
+                             " but the file has " + std::to_string(r.times.size()) + " data rows");
     }
     return r;
 }
 
-}  // namespace
+} // namespace
 
 Result<Recording> readQtmTsv(const std::string& path) {
     auto in = LineReader::open(path);
@@ -282,4 +298,4 @@ size_t Recording::countMissing(size_t label) const {
     return n;
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

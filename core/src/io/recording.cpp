@@ -1,7 +1,7 @@
 // Choosing the reader by content, and the QTM TSV writer (the simulator's MB output).
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
+#include "kinframe/io/atomic_file.h"
 
 #include <cstdio>
 #include <fstream>
@@ -29,7 +29,8 @@ std::string sniffFormat(const std::string& path) {
     if (h.find("# kinframe-kinect") != std::string_view::npos || h.substr(0, 7) == "time_s,") {
         return "kinframe-kinect";
     }
-    const std::string_view keys[] = {"NO_OF_FRAMES", "NO_OF_MARKERS", "FILE_VERSION", "NO_OF_CAMERAS"};
+    const std::string_view keys[] = {"NO_OF_FRAMES", "NO_OF_MARKERS", "FILE_VERSION",
+                                     "NO_OF_CAMERAS"};
     for (auto k : keys) {
         if (h.substr(0, k.size()) == k) {
             return "qtm-tsv";
@@ -102,10 +103,13 @@ Status writeQtmTsv(const Recording& r, const std::string& path) {
     std::string out;
     out.reserve(r.frameCount() * (m * 27 + 20) + 1024);
     char buf[160];
-    std::snprintf(buf, sizeof buf, "NO_OF_FRAMES\t%zu\r\nNO_OF_CAMERAS\t10\r\nNO_OF_MARKERS\t%zu\r\nFREQUENCY\t%g\r\n",
-                  r.frameCount(), m, r.rateHz);
+    std::snprintf(
+        buf, sizeof buf,
+        "NO_OF_FRAMES\t%zu\r\nNO_OF_CAMERAS\t10\r\nNO_OF_MARKERS\t%zu\r\nFREQUENCY\t%g\r\n",
+        r.frameCount(), m, r.rateHz);
     out += buf;
-    out += "NO_OF_ANALOG\t0\r\nANALOG_FREQUENCY\t0\r\nDESCRIPTION\t--\r\nTIME_STAMP\t2026-01-01, 00:00:00.000\t0.0\r\n";
+    out += "NO_OF_ANALOG\t0\r\nANALOG_FREQUENCY\t0\r\nDESCRIPTION\t--\r\nTIME_STAMP\t2026-01-01, "
+           "00:00:00.000\t0.0\r\n";
     out += "DATA_INCLUDED\t3D\r\nMARKER_NAMES";
     for (const auto& l : r.labels) {
         out += "\t" + l;
@@ -125,9 +129,10 @@ Status writeQtmTsv(const Recording& r, const std::string& path) {
         for (size_t j = 0; j < m; ++j) {
             const Vec3& p = r.at(k, j);
             if (r.isMissing(k, j) || !p.allFinite()) {
-                out += "\t0.000\t0.000\t0.000";  // QTM maps gaps to zero
+                out += "\t0.000\t0.000\t0.000"; // QTM maps gaps to zero
             } else {
-                std::snprintf(buf, sizeof buf, "\t%.3f\t%.3f\t%.3f", p.x() * 1e3, p.y() * 1e3, p.z() * 1e3);
+                std::snprintf(buf, sizeof buf, "\t%.3f\t%.3f\t%.3f", p.x() * 1e3, p.y() * 1e3,
+                              p.z() * 1e3);
                 out += buf;
             }
         }
@@ -136,4 +141,4 @@ Status writeQtmTsv(const Recording& r, const std::string& path) {
     return writeFileAtomically(path, out);
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

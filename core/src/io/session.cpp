@@ -43,7 +43,7 @@ Error manifestError(const std::string& file, const std::string& where, const std
     return e;
 }
 
-}  // namespace
+} // namespace
 
 Result<Session> loadSession(const std::string& folderOrManifest) {
     fs::path manifest(folderOrManifest);
@@ -81,7 +81,8 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
             return manifestError(file, "format", "expected \"kinframe-session\"");
         }
         if (j.value("version", 0) != 1) {
-            return manifestError(file, "version", "expected 1, found " + j.value("version", json(nullptr)).dump());
+            return manifestError(file, "version",
+                                 "expected 1, found " + j.value("version", json(nullptr)).dump());
         }
         s.name = j.value("name", fs::path(s.folder).filename().string());
         s.model = j.value("model", "thesis");
@@ -205,7 +206,8 @@ SegmentSettings Edits::getSegmentSettings(const std::string& segment) const {
 }
 
 namespace {
-const char* const kKnownKeys[] = {"format", "version", "events", "methods", "kinect_choice", "excluded", "settings"};
+const char* const kKnownKeys[] = {"format",        "version",  "events",  "methods",
+                                  "kinect_choice", "excluded", "settings"};
 
 Result<EventPair> readPair(const json& j, const std::string& file, const std::string& where) {
     if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
@@ -217,7 +219,7 @@ Result<EventPair> readPair(const json& j, const std::string& file, const std::st
     }
     return p;
 }
-}  // namespace
+} // namespace
 
 Result<Edits> loadEdits(const std::string& path) {
     Edits e;
@@ -240,8 +242,8 @@ Result<Edits> loadEdits(const std::string& path) {
         }
         const int version = j.value("version", 1);
         if (version > 1) {
-            e.readOnlyReason = path + " was written by a newer KinFrame (version " + std::to_string(version) +
-                               "); it is read but never overwritten";
+            e.readOnlyReason = path + " was written by a newer KinFrame (version " +
+                               std::to_string(version) + "); it is read but never overwritten";
         }
         json preserved = json::object();
         for (const auto& [k, v] : j.items()) {
@@ -262,7 +264,8 @@ Result<Edits> loadEdits(const std::string& path) {
             TrialEvents te;
             te.source = ev.value("source", "manual");
             if (te.source != "manual" && te.source != "auto") {
-                return manifestError(path, "events." + key + ".source", "expected \"manual\" or \"auto\"");
+                return manifestError(path, "events." + key + ".source",
+                                     "expected \"manual\" or \"auto\"");
             }
             for (const char* stream : {"mb", "kinect1", "kinect2"}) {
                 if (ev.contains(stream)) {
@@ -270,7 +273,9 @@ Result<Edits> loadEdits(const std::string& path) {
                     if (!p) {
                         return p.error();
                     }
-                    (std::string(stream) == "mb" ? te.mb : std::string(stream) == "kinect1" ? te.kinect1 : te.kinect2) = *p;
+                    (std::string(stream) == "mb"        ? te.mb
+                     : std::string(stream) == "kinect1" ? te.kinect1
+                                                        : te.kinect2) = *p;
                 }
             }
             e.events[key] = te;
@@ -282,7 +287,8 @@ Result<Edits> loadEdits(const std::string& path) {
             const auto align = findAlignMode(m.value("align", "off"));
             const auto branch = findBranchMode(m.value("branch", "exact"));
             if (!method) {
-                return manifestError(path, where + ".method", "expected one of TP HH EB SP SF PM PT");
+                return manifestError(path, where + ".method",
+                                     "expected one of TP HH EB SP SF PM PT");
             }
             if (!align) {
                 return manifestError(path, where + ".align", "expected off, quadrant or static");
@@ -298,7 +304,8 @@ Result<Edits> loadEdits(const std::string& path) {
         for (const auto& [key, v] : choices.items()) {
             const std::string c = v.get<std::string>();
             if (c != "kinect1" && c != "kinect2") {
-                return manifestError(path, "kinect_choice." + key, "expected \"kinect1\" or \"kinect2\"");
+                return manifestError(path, "kinect_choice." + key,
+                                     "expected \"kinect1\" or \"kinect2\"");
             }
             e.kinectChoice[key] = c;
         }
@@ -310,7 +317,8 @@ Result<Edits> loadEdits(const std::string& path) {
             const auto& s = j.at("settings");
             e.settings.filter = s.value("filter", "wavelet");
             if (e.settings.filter != "wavelet" && e.settings.filter != "butterworth") {
-                return manifestError(path, "settings.filter", "expected \"wavelet\" or \"butterworth\"");
+                return manifestError(path, "settings.filter",
+                                     "expected \"wavelet\" or \"butterworth\"");
             }
             const std::string band = s.value("band", "thesis");
             if (band != "thesis" && band != "between") {
@@ -319,7 +327,8 @@ Result<Edits> loadEdits(const std::string& path) {
             e.settings.band = band == "thesis" ? BandMode::Thesis : BandMode::Between;
             e.settings.euler = s.value("euler", "ZYX");
             if (!findEulerSequence(e.settings.euler)) {
-                return manifestError(path, "settings.euler", "expected one of the 12 Euler sequences, e.g. ZYX");
+                return manifestError(path, "settings.euler",
+                                     "expected one of the 12 Euler sequences, e.g. ZYX");
             }
         }
     } catch (const json::exception& err) {
@@ -366,4 +375,4 @@ Status saveEdits(const Edits& e, const std::string& path) {
     return writeFileAtomically(path, j.dump(2) + "\n");
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

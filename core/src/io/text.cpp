@@ -71,7 +71,8 @@ bool LineReader::next(std::string_view& line) {
     if (m_first) {
         m_first = false;
         if (line.size() >= 3 && static_cast<unsigned char>(line[0]) == 0xEF &&
-            static_cast<unsigned char>(line[1]) == 0xBB && static_cast<unsigned char>(line[2]) == 0xBF) {
+            static_cast<unsigned char>(line[1]) == 0xBB &&
+            static_cast<unsigned char>(line[2]) == 0xBF) {
             line.remove_prefix(3);
         }
     }
@@ -189,4 +190,4 @@ std::string quote(std::string_view s) {
     return out + "\"";
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

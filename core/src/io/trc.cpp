@@ -82,13 +82,15 @@ Result<Recording> parse(LineReader& in) {
         }
     }
     if (static_cast<long long>(r.labels.size()) > markers) {
-        return in.makeErrorAt(1, "at most NumMarkers (" + std::to_string(markers) + ") marker names",
+        return in.makeErrorAt(1,
+                              "at most NumMarkers (" + std::to_string(markers) + ") marker names",
                               std::to_string(r.labels.size()));
     }
     if (static_cast<long long>(r.labels.size()) < markers) {
         // Some exporters name only part of the markers: keep NumMarkers, name the rest.
-        r.warnings.push_back("the marker-name line names " + std::to_string(r.labels.size()) + " of " +
-                             std::to_string(markers) + " markers; the others are called M<n>");
+        r.warnings.push_back("the marker-name line names " + std::to_string(r.labels.size()) +
+                             " of " + std::to_string(markers) +
+                             " markers; the others are called M<n>");
         for (long long i = static_cast<long long>(r.labels.size()); i < markers; ++i) {
             r.labels.push_back("M" + std::to_string(i + 1));
         }
@@ -109,11 +111,12 @@ Result<Recording> parse(LineReader& in) {
         splitFields(line, sep, f);
         size_t n = f.size();
         while (n > 2 + 3 * m && trim(f[n - 1]).empty()) {
-            --n;  // trailing separators
+            --n; // trailing separators
         }
         // Rows may stop early when the last markers are all gaps: pad with empty fields.
         if (n < 2) {
-            return in.makeErrorAt(columnOf(line, f, n), "a frame number and a time", std::to_string(n) + " fields");
+            return in.makeErrorAt(columnOf(line, f, n), "a frame number and a time",
+                                  std::to_string(n) + " fields");
         }
         if (n > 2 + 3 * m) {
             ++rowsTooLong;
@@ -128,10 +131,12 @@ Result<Recording> parse(LineReader& in) {
             return in.makeErrorAt(columnOf(line, f, 1), "a time in seconds", quote(f[1]));
         }
         if (first) {
-            r.firstFrame = static_cast<int>(std::clamp<long long>(frameNo, -(1LL << 30), 1LL << 30));
+            r.firstFrame =
+                static_cast<int>(std::clamp<long long>(frameNo, -(1LL << 30), 1LL << 30));
         }
         if (!r.times.empty() && !(t > r.times.back())) {
-            return in.makeErrorAt(columnOf(line, f, 1), "a time after " + std::to_string(r.times.back()),
+            return in.makeErrorAt(columnOf(line, f, 1),
+                                  "a time after " + std::to_string(r.times.back()),
                                   std::to_string(t));
         }
         r.times.push_back(t);
@@ -143,12 +148,14 @@ Result<Recording> parse(LineReader& in) {
                 if (idx >= n || trim(f[idx]).empty()) {
                     empty = true;
                 } else if (!parseDouble(f[idx], v[c]) || std::isinf(v[c])) {
-                    return in.makeErrorAt(columnOf(line, f, idx), "a coordinate for " + r.labels[j], quote(f[idx]));
+                    return in.makeErrorAt(columnOf(line, f, idx), "a coordinate for " + r.labels[j],
+                                          quote(f[idx]));
                 }
             }
             const bool miss = empty || std::isnan(v[0]) || std::isnan(v[1]) || std::isnan(v[2]);
             r.missing.push_back(miss ? 1 : 0);
-            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * scale));
+            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN))
+                                     : Vec3(Vec3(v[0], v[1], v[2]) * scale));
         }
         first = false;
     }
@@ -156,8 +163,9 @@ Result<Recording> parse(LineReader& in) {
         return makeError("no data rows", in.name());
     }
     if (rowsTooLong > 0) {
-        r.warnings.push_back(std::to_string(rowsTooLong) + " data rows have values past NumMarkers (" +
-                             std::to_string(m) + "); they were ignored");
+        r.warnings.push_back(std::to_string(rowsTooLong) +
+                             " data rows have values past NumMarkers (" + std::to_string(m) +
+                             "); they were ignored");
     }
     if (frames >= 0 && static_cast<long long>(r.times.size()) != frames) {
         if (static_cast<long long>(r.times.size()) > frames) {
@@ -173,7 +181,7 @@ Result<Recording> parse(LineReader& in) {
     return r;
 }
 
-}  // namespace
+} // namespace
 
 Result<Recording> readTrc(const std::string& path) {
     auto in = LineReader::open(path);
@@ -194,7 +202,8 @@ Status writeTrc(const Recording& r, const std::string& path) {
     char buf[160];
     const std::string fname = path.substr(path.find_last_of('/') + 1);
     out += "PathFileType\t4\t(X/Y/Z)\t" + fname + "\n";
-    out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
+    out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tO"
+           "rigNumFrames\n";
     std::snprintf(buf, sizeof buf, "%.2f\t%.2f\t%zu\t%zu\tmm\t%.2f\t%d\t%zu\n", r.rateHz, r.rateHz,
                   r.frameCount(), m, r.rateHz, r.firstFrame, r.frameCount());
     out += buf;
@@ -209,14 +218,16 @@ Status writeTrc(const Recording& r, const std::string& path) {
     }
     out += "\n\n";
     for (size_t k = 0; k < r.frameCount(); ++k) {
-        std::snprintf(buf, sizeof buf, "%zu\t%.5f", k + static_cast<size_t>(std::max(r.firstFrame, 0)), r.times[k]);
+        std::snprintf(buf, sizeof buf, "%zu\t%.5f",
+                      k + static_cast<size_t>(std::max(r.firstFrame, 0)), r.times[k]);
         out += buf;
         for (size_t j = 0; j < m; ++j) {
             const Vec3& p = r.at(k, j);
             if (r.isMissing(k, j) || !p.allFinite()) {
                 out += "\t\t\t";
             } else {
-                std::snprintf(buf, sizeof buf, "\t%.3f\t%.3f\t%.3f", p.x() * 1e3, p.y() * 1e3, p.z() * 1e3);
+                std::snprintf(buf, sizeof buf, "\t%.3f\t%.3f\t%.3f", p.x() * 1e3, p.y() * 1e3,
+                              p.z() * 1e3);
                 out += buf;
             }
         }
@@ -225,4 +236,4 @@ Status writeTrc(const Recording& r, const std::string& path) {
     return writeFileAtomically(path, out);
 }
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

@@ -77,7 +77,7 @@ template <class F> ThreePointDef readThreePoint(const json& j, F&& resolve) {
     return d;
 }
 
-}  // namespace
+} // namespace
 
 std::optional<int> BodyModel::findMbIndex(const std::string& label) const {
     for (size_t i = 0; i < mbLabels.size(); ++i) {
@@ -98,7 +98,8 @@ std::optional<int> BodyModel::findKinectIndex(const std::string& label) const {
 }
 
 namespace {
-template <class T> std::optional<int> findByName(const std::vector<T>& items, const std::string& n) {
+template <class T>
+std::optional<int> findByName(const std::vector<T>& items, const std::string& n) {
     for (size_t i = 0; i < items.size(); ++i) {
         if (items[i].name == n) {
             return static_cast<int>(i);
@@ -106,13 +107,21 @@ template <class T> std::optional<int> findByName(const std::vector<T>& items, co
     }
     return std::nullopt;
 }
-}  // namespace
+} // namespace
 
-std::optional<int> BodyModel::findSegment(const std::string& n) const { return findByName(segments, n); }
-std::optional<int> BodyModel::findJoint(const std::string& n) const { return findByName(joints, n); }
-std::optional<int> BodyModel::findCluster(const std::string& n) const { return findByName(clusters, n); }
+std::optional<int> BodyModel::findSegment(const std::string& n) const {
+    return findByName(segments, n);
+}
+std::optional<int> BodyModel::findJoint(const std::string& n) const {
+    return findByName(joints, n);
+}
+std::optional<int> BodyModel::findCluster(const std::string& n) const {
+    return findByName(clusters, n);
+}
 
-std::string getDefaultModelsDir() { return std::string(KINFRAME_RESOURCES_DIR) + "/models"; }
+std::string getDefaultModelsDir() {
+    return std::string(KINFRAME_RESOURCES_DIR) + "/models";
+}
 
 Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string& preset) {
     const std::string bodyPath = modelsDir + "/body.json";
@@ -171,16 +180,19 @@ Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string&
                 for (const auto& in : d.at("mean")) {
                     const int idx = res.mb(in.get<std::string>(), "derived " + name);
                     if (idx >= dp.index) {
-                        return makeError("derived " + name + " uses a point defined after it", bodyPath);
+                        return makeError("derived " + name + " uses a point defined after it",
+                                         bodyPath);
                     }
                     dp.inputs.push_back(idx);
                 }
             } else if (d.contains("bell")) {
                 const std::string side = d.at("bell").get<std::string>();
                 if (side != "right" && side != "left") {
-                    return makeError("derived " + name + ": bell must be \"right\" or \"left\"", bodyPath);
+                    return makeError("derived " + name + ": bell must be \"right\" or \"left\"",
+                                     bodyPath);
                 }
-                dp.kind = side == "right" ? DerivedPoint::Kind::BellRight : DerivedPoint::Kind::BellLeft;
+                dp.kind =
+                    side == "right" ? DerivedPoint::Kind::BellRight : DerivedPoint::Kind::BellLeft;
             } else {
                 return makeError("derived " + name + ": expected \"mean\" or \"bell\"", bodyPath);
             }
@@ -228,8 +240,9 @@ Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string&
             const auto parent = m.findSegment(j.at("parent").get<std::string>());
             const auto child = m.findSegment(j.at("child").get<std::string>());
             if (!parent || !child) {
-                return makeError("joint " + jd.name + ": parent or child is not a segment of preset " +
-                                     m.name, bodyPath);
+                return makeError("joint " + jd.name +
+                                     ": parent or child is not a segment of preset " + m.name,
+                                 bodyPath);
             }
             jd.parent = *parent;
             jd.child = *child;
@@ -280,8 +293,9 @@ void calcDerivedPoints(const BodyModel& model, std::span<Vec3> p) {
         } else {
             if (!bellDone) {
                 const auto& pv = model.pelvis;
-                hjc = calcBellHipJointCentres(p[static_cast<size_t>(pv[0])], p[static_cast<size_t>(pv[1])],
-                                              p[static_cast<size_t>(pv[2])], p[static_cast<size_t>(pv[3])]);
+                hjc = calcBellHipJointCentres(
+                    p[static_cast<size_t>(pv[0])], p[static_cast<size_t>(pv[1])],
+                    p[static_cast<size_t>(pv[2])], p[static_cast<size_t>(pv[3])]);
                 bellDone = true;
             }
             out = d.kind == DerivedPoint::Kind::BellRight ? hjc[0] : hjc[1];
@@ -290,7 +304,8 @@ void calcDerivedPoints(const BodyModel& model, std::span<Vec3> p) {
 }
 
 Frame calcThreePointFrame(const ThreePointDef& def, std::span<const Vec3> points, unsigned& flags) {
-    const ThreePointFrame tp = calcThreePoint(def.zeta.calc(points), def.a.calc(points), def.kind, def.s);
+    const ThreePointFrame tp =
+        calcThreePoint(def.zeta.calc(points), def.a.calc(points), def.kind, def.s);
     Frame f;
     if (!tp.valid) {
         flags |= kFlagInvalid;
@@ -300,7 +315,8 @@ Frame calcThreePointFrame(const ThreePointDef& def, std::span<const Vec3> points
         flags |= kFlagIllConditioned;
     }
     f.R = tp.R;
-    f.origin = 0.5 * (points[static_cast<size_t>(def.ends[0])] + points[static_cast<size_t>(def.ends[1])]);
+    f.origin =
+        0.5 * (points[static_cast<size_t>(def.ends[0])] + points[static_cast<size_t>(def.ends[1])]);
     return f;
 }
 
@@ -309,4 +325,4 @@ Vec3 calcTwoPointDirection(const SegmentDef& seg, std::span<const Vec3> kinectPo
     return n ? *n : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -23,8 +23,10 @@ Mat3 calcClusterBasis(const Vec3& r1, const Vec3& r2, const Vec3& r3) {
 }
 
 namespace {
-const Vec3& at(std::span<const Vec3> p, int i) { return p[static_cast<size_t>(i)]; }
-}  // namespace
+const Vec3& at(std::span<const Vec3> p, int i) {
+    return p[static_cast<size_t>(i)];
+}
+} // namespace
 
 Result<ClusterCalibration> calibrateCluster(const BodyModel& model, const SegmentDef& segment,
                                             std::span<const std::vector<Vec3>> staticPoints,
@@ -36,7 +38,7 @@ Result<ClusterCalibration> calibrateCluster(const BodyModel& model, const Segmen
     ClusterCalibration cal;
     cal.landmarkIndices = segment.landmarks;
     cal.landmarksLocal.assign(segment.landmarks.size(), Vec3::Zero());
-    cal.markersLocal.fill(Vec3::Zero());  // Eigen does not zero-initialise
+    cal.markersLocal.fill(Vec3::Zero()); // Eigen does not zero-initialise
     std::vector<Mat3> Ui;
     for (size_t k = 0; k < staticPoints.size() && k < R_segment.size(); ++k) {
         const std::span<const Vec3> p(staticPoints[k]);
@@ -107,18 +109,20 @@ ClusterPose calcClusterPose(const BodyModel& model, const SegmentDef& segment,
         pose.U = f.R;
         pose.r1 = f.t;
     }
-    pose.R = pose.U * cal.U_i.transpose();  // R_i = U U_iᵀ
+    pose.R = pose.U * cal.U_i.transpose(); // R_i = U U_iᵀ
     pose.valid = true;
     return pose;
 }
 
-void rebuildLandmarks(const ClusterCalibration& cal, const ClusterPose& pose, std::span<Vec3> points) {
+void rebuildLandmarks(const ClusterCalibration& cal, const ClusterPose& pose,
+                      std::span<Vec3> points) {
     if (!pose.valid) {
         return;
     }
     for (size_t j = 0; j < cal.landmarkIndices.size(); ++j) {
-        points[static_cast<size_t>(cal.landmarkIndices[j])] = pose.r1 + pose.U * cal.landmarksLocal[j];
+        points[static_cast<size_t>(cal.landmarkIndices[j])] =
+            pose.r1 + pose.U * cal.landmarksLocal[j];
     }
 }
 
-}  // namespace kinframe
+} // namespace kinframe

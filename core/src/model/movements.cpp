@@ -6,7 +6,9 @@
 
 namespace kinframe {
 
-std::string getDefaultMovementsPath() { return std::string(KINFRAME_RESOURCES_DIR) + "/movements.json"; }
+std::string getDefaultMovementsPath() {
+    return std::string(KINFRAME_RESOURCES_DIR) + "/movements.json";
+}
 
 Result<std::vector<MovementDef>> loadMovements(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
@@ -29,7 +31,8 @@ Result<std::vector<MovementDef>> loadMovements(const std::string& path) {
                 }
             }
             if (d.primaryAxis < 0) {
-                return makeError("movement " + d.id + ": primary_axis must be xi, zeta or eta", path);
+                return makeError("movement " + d.id + ": primary_axis must be xi, zeta or eta",
+                                 path);
             }
             d.kinectJoint = m.at("kinect_joint").get<std::string>();
             d.mbCluster = m.at("mb_cluster").get<std::string>();
@@ -41,7 +44,8 @@ Result<std::vector<MovementDef>> loadMovements(const std::string& path) {
     return out;
 }
 
-std::optional<MovementDef> findMovement(const std::vector<MovementDef>& all, const std::string& id) {
+std::optional<MovementDef> findMovement(const std::vector<MovementDef>& all,
+                                        const std::string& id) {
     for (const auto& m : all) {
         if (m.id == id) {
             return m;
@@ -50,4 +54,4 @@ std::optional<MovementDef> findMovement(const std::vector<MovementDef>& all, con
     return std::nullopt;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -21,7 +21,7 @@ std::span<const Vec3> sampleAt(std::span<const Vec3> joints, size_t k, size_t pe
     return joints.subspan(k * perSample, perSample);
 }
 
-}  // namespace
+} // namespace
 
 FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3> joints,
                                     size_t samples, const SegmentSettings& settings,
@@ -32,7 +32,8 @@ FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3>
         out.R.resize(samples);
         out.flags.assign(samples, 0u);
         for (size_t k = 0; k < samples; ++k) {
-            out.R[k] = calcThreePointFrame(seg.kinect, sampleAt(joints, k, perSample), out.flags[k]).R;
+            out.R[k] =
+                calcThreePointFrame(seg.kinect, sampleAt(joints, k, perSample), out.flags[k]).R;
         }
         return out;
     }
@@ -56,10 +57,11 @@ FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3>
         const TwoPoint atRef = calcTwoPoint(base, ref.n);
         if (atRef.valid) {
             start.branch = atRef.branch;
-            alignment = calcAlignment(settings.method == Method::PT && settings.align == AlignMode::Off
-                                          ? AlignMode::Static
-                                          : settings.align,
-                                      makeTwoPointFrame(ref.n, atRef.t), ref.R_tp);
+            alignment =
+                calcAlignment(settings.method == Method::PT && settings.align == AlignMode::Off
+                                  ? AlignMode::Static
+                                  : settings.align,
+                              makeTwoPointFrame(ref.n, atRef.t), ref.R_tp);
         }
     }
     if (settings.method == Method::PT) {
@@ -103,4 +105,4 @@ FrameQuality summariseFlags(std::span<const unsigned> flags) {
     return q;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -27,7 +27,7 @@ SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, const std
     return s;
 }
 
-}  // namespace
+} // namespace
 
 AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& edits) {
     AnalysisSettings a;
@@ -41,8 +41,8 @@ AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& e
 
 struct Analysis::Cache {
     struct Trial {
-        std::vector<std::map<Key, FrameSeries>> frames;                       // per segment
-        std::vector<std::map<std::pair<Key, Key>, std::vector<double>>> angles;  // per joint
+        std::vector<std::map<Key, FrameSeries>> frames;                         // per segment
+        std::vector<std::map<std::pair<Key, Key>, std::vector<double>>> angles; // per joint
         std::vector<double> mb;
         int mbGimbal = 0;
     };
@@ -54,13 +54,16 @@ struct Analysis::Cache {
         StatRow row;
         std::optional<CohortCurveRow> curve;
     };
-    std::vector<std::map<std::tuple<int, Key, Key>, StatEntry>> stats;  // M × J, key (axis, parent, child)
-    std::vector<std::map<int, std::pair<std::vector<bool>, std::optional<CohortCurveRow>>>> mbStats;  // per axis
+    std::vector<std::map<std::tuple<int, Key, Key>, StatEntry>>
+        stats; // M × J, key (axis, parent, child)
+    std::vector<std::map<int, std::pair<std::vector<bool>, std::optional<CohortCurveRow>>>>
+        mbStats; // per axis
     int band = -1;
     bool excludeOutliers = true;
 };
 
-Analysis::Analysis(std::shared_ptr<const SessionData> data) : m_data(std::move(data)), m_cache(std::make_unique<Cache>()) {
+Analysis::Analysis(std::shared_ptr<const SessionData> data)
+    : m_data(std::move(data)), m_cache(std::make_unique<Cache>()) {
     m_cache->trials.resize(m_data->trials.size());
     for (auto& t : m_cache->trials) {
         t.frames.resize(m_data->model.segments.size());
@@ -73,9 +76,9 @@ Analysis::~Analysis() = default;
 namespace {
 
 // Angles (degrees, unwrapped) of R_parentᵀ R_child per axis: 3 × 101.
-std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride, size_t parentOffset,
-                               std::span<const Mat3> child, size_t childStride, size_t childOffset,
-                               const EulerSequence& seq, int* gimbal) {
+std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride,
+                               size_t parentOffset, std::span<const Mat3> child, size_t childStride,
+                               size_t childOffset, const EulerSequence& seq, int* gimbal) {
     std::vector<double> out(3 * kP, NAN);
     for (size_t p = 0; p < kP; ++p) {
         const Mat3& Rp = parent[p * parentStride + parentOffset];
@@ -101,13 +104,18 @@ std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride
     return out;
 }
 
-}  // namespace
+} // namespace
 
-const std::vector<double>& Analysis::getMbAngles(size_t trial) const { return m_cache->trials[trial].mb; }
+const std::vector<double>& Analysis::getMbAngles(size_t trial) const {
+    return m_cache->trials[trial].mb;
+}
 
-int Analysis::getMbGimbalCount(size_t trial) const { return m_cache->trials[trial].mbGimbal; }
+int Analysis::getMbGimbalCount(size_t trial) const {
+    return m_cache->trials[trial].mbGimbal;
+}
 
-std::vector<Mat3> Analysis::getKinectFrames(size_t trial, size_t segment, const SegmentSettings& s) const {
+std::vector<Mat3> Analysis::getKinectFrames(size_t trial, size_t segment,
+                                            const SegmentSettings& s) const {
     auto& cache = m_cache->trials[trial].frames[segment];
     auto it = cache.find(makeKey(s));
     if (it != cache.end()) {
@@ -119,7 +127,8 @@ std::vector<Mat3> Analysis::getKinectFrames(size_t trial, size_t segment, const 
     if (static_cast<size_t>(t.chosenKinect) < subj.staticRef.size()) {
         ref = subj.staticRef[static_cast<size_t>(t.chosenKinect)][segment];
     }
-    FrameSeries fs = calcKinectSegmentSeries(m_data->model.segments[segment], t.kinectNorm, kP, s, ref);
+    FrameSeries fs =
+        calcKinectSegmentSeries(m_data->model.segments[segment], t.kinectNorm, kP, s, ref);
     return cache.emplace(makeKey(s), std::move(fs)).first->second.R;
 }
 
@@ -151,7 +160,8 @@ std::vector<double> Analysis::getKinectAngles(size_t trial, const std::string& r
     return out;
 }
 
-const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint, const SegmentSettings& ps,
+const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint,
+                                                      const SegmentSettings& ps,
                                                       const SegmentSettings& cs) const {
     const JointDef& jd = m_data->model.joints[joint];
     auto& cache = m_cache->trials[trial].angles[joint];
@@ -176,7 +186,8 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     }
     const AnalysisSettings previous = m_settings;
     m_settings = settings;
-    if (m_cache->band != static_cast<int>(settings.band) || m_cache->excludeOutliers != settings.excludeOutliers ||
+    if (m_cache->band != static_cast<int>(settings.band) ||
+        m_cache->excludeOutliers != settings.excludeOutliers ||
         m_cache->euler != settings.euler.name()) {
         m_cache->stats.assign(d.movements.size() * J, {});
         m_cache->mbStats.assign(d.movements.size() * J, {});
@@ -205,7 +216,7 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     // series are then read through pointers into the caches (std::map nodes do not move).
     const size_t R = kMethodRows.size();
     std::vector<const std::vector<double>*> rowAngles(T * R * J, nullptr);
-    std::vector<std::vector<const std::vector<double>*>> rankAngles(T);  // per trial: per method
+    std::vector<std::vector<const std::vector<double>*>> rankAngles(T); // per trial: per method
     tbb::parallel_for(size_t(0), T, [&](size_t ti) {
         if (cancelled()) {
             return;
@@ -217,8 +228,9 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             c.mbGimbal = 0;
             for (size_t j = 0; j < J; ++j) {
                 const JointDef& jd = model.joints[j];
-                const auto a = calcAngles(t.mbFrames, S, static_cast<size_t>(jd.parent), t.mbFrames, S,
-                                          static_cast<size_t>(jd.child), settings.euler, &c.mbGimbal);
+                const auto a =
+                    calcAngles(t.mbFrames, S, static_cast<size_t>(jd.parent), t.mbFrames, S,
+                               static_cast<size_t>(jd.child), settings.euler, &c.mbGimbal);
                 std::copy(a.begin(), a.end(), c.mb.begin() + static_cast<long>(j * 3 * kP));
             }
         }
@@ -228,9 +240,9 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
         for (size_t r = 0; r < R; ++r) {
             for (size_t j = 0; j < J; ++j) {
                 const JointDef& jd = model.joints[j];
-                rowAngles[(ti * R + r) * J + j] =
-                    anglesOf(j, rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r]),
-                             rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r]));
+                rowAngles[(ti * R + r) * J + j] = anglesOf(
+                    j, rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r]),
+                    rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r]));
             }
         }
         const auto joint = model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
@@ -239,7 +251,9 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             for (Method m : kAllMethods) {
                 SegmentSettings cs = settings.selected[static_cast<size_t>(jd.child)];
                 cs.method = m;
-                rankAngles[ti].push_back(anglesOf(static_cast<size_t>(*joint), settings.selected[static_cast<size_t>(jd.parent)], cs));
+                rankAngles[ti].push_back(anglesOf(static_cast<size_t>(*joint),
+                                                  settings.selected[static_cast<size_t>(jd.parent)],
+                                                  cs));
             }
         }
         // Frames are cheap to rebuild and large to keep: only the selected ones stay cached.
@@ -258,11 +272,13 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     // Trials by movement and subject (excluded ones left out).
     const size_t M = d.movements.size();
     const size_t NS = d.subjects.size();
-    std::vector<std::vector<std::vector<size_t>>> bySubject(M, std::vector<std::vector<size_t>>(NS));
+    std::vector<std::vector<std::vector<size_t>>> bySubject(M,
+                                                            std::vector<std::vector<size_t>>(NS));
     for (size_t ti = 0; ti < T; ++ti) {
         const PreparedTrial& t = d.trials[ti];
         if (!t.excluded) {
-            bySubject[static_cast<size_t>(t.movementIndex)][static_cast<size_t>(t.subjectIndex)].push_back(ti);
+            bySubject[static_cast<size_t>(t.movementIndex)][static_cast<size_t>(t.subjectIndex)]
+                .push_back(ti);
         }
     }
     auto bySubjectCount = [&](size_t m) {
@@ -276,9 +292,11 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     std::mutex mutex;
     // One curve of a trial: kinect row r (or MB when r < 0), joint j, axis a.
     auto curveOf = [&](size_t ti, int r, size_t j, int a) {
-        const std::vector<double>& src = r < 0 ? m_cache->trials[ti].mb : *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
+        const std::vector<double>& src =
+            r < 0 ? m_cache->trials[ti].mb : *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
         const size_t off = (r < 0 ? j * 3 * kP : 0) + static_cast<size_t>(a) * kP;
-        return std::vector<double>(src.begin() + static_cast<long>(off), src.begin() + static_cast<long>(off + kP));
+        return std::vector<double>(src.begin() + static_cast<long>(off),
+                                   src.begin() + static_cast<long>(off + kP));
     };
     struct SubjectCurves {
         std::vector<std::string> ids;
@@ -312,7 +330,7 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
         std::vector<CohortCurveRow> curves;
         std::vector<StatRow> stats;
         for (int a = 0; a < 3; ++a) {
-            std::optional<SubjectCurves> mb;  // built only when a row is not cached
+            std::optional<SubjectCurves> mb; // built only when a row is not cached
             auto mbCurves = [&]() -> const SubjectCurves& {
                 if (!mb) {
                     mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, j, a); });
@@ -324,10 +342,18 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                 const SubjectCurves& c = mbCurves();
                 std::optional<CohortCurveRow> curve;
                 if (!c.ids.empty() && analysed) {
-                    curve = CohortCurveRow{static_cast<int>(m), static_cast<int>(j), "mb", "", a,
+                    curve = CohortCurveRow{static_cast<int>(m),
+                                           static_cast<int>(j),
+                                           "mb",
+                                           "",
+                                           a,
                                            calcCohortCurve(c.mean, c.sd, settings.band)};
                 }
-                mbIt = mbCache.emplace(a, std::make_pair(c.ids.empty() ? std::vector<bool>{} : findOutlierCurves(c.mean), curve)).first;
+                mbIt = mbCache
+                           .emplace(a, std::make_pair(c.ids.empty() ? std::vector<bool>{}
+                                                                    : findOutlierCurves(c.mean),
+                                                      curve))
+                           .first;
             }
             if (mbIt->second.second) {
                 curves.push_back(*mbIt->second.second);
@@ -337,12 +363,15 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                 continue;
             }
             for (size_t r = 0; r < kMethodRows.size(); ++r) {
-                const auto key = std::make_tuple(a, makeKey(rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r])),
-                                                 makeKey(rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r])));
+                const auto key = std::make_tuple(
+                    a,
+                    makeKey(rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r])),
+                    makeKey(rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r])));
                 auto it = cache.find(key);
                 if (it == cache.end()) {
                     const SubjectCurves& mbc = mbCurves();
-                    const SubjectCurves k = subjectCurves(m, [&](size_t ti) { return curveOf(ti, static_cast<int>(r), j, a); });
+                    const SubjectCurves k = subjectCurves(
+                        m, [&](size_t ti) { return curveOf(ti, static_cast<int>(r), j, a); });
                     const std::vector<bool> kOut = findOutlierCurves(k.mean);
                     Cache::StatEntry entry;
                     StatRow& row = entry.row;
@@ -364,8 +393,13 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                     row.r = summarise(rs);
                     row.rmse = summarise(rmses);
                     if (analysed && !keptK.empty()) {
-                        entry.curve = CohortCurveRow{static_cast<int>(m), static_cast<int>(j), "kinect", "", a,
-                                                     calcCohortCurve(keptK, keptKSd, settings.band)};
+                        entry.curve =
+                            CohortCurveRow{static_cast<int>(m),
+                                           static_cast<int>(j),
+                                           "kinect",
+                                           "",
+                                           a,
+                                           calcCohortCurve(keptK, keptKSd, settings.band)};
                     }
                     it = cache.emplace(key, std::move(entry)).first;
                 }
@@ -386,13 +420,14 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     auto order = [](const auto& a, const auto& b) {
         return std::tie(a.movement, a.joint, a.axis) < std::tie(b.movement, b.joint, b.axis);
     };
-    std::stable_sort(tables.stats.begin(), tables.stats.end(), [&](const StatRow& a, const StatRow& b) {
-        if (order(a, b) != order(b, a)) {
-            return order(a, b);
-        }
-        return std::find(kMethodRows.begin(), kMethodRows.end(), a.method) <
-               std::find(kMethodRows.begin(), kMethodRows.end(), b.method);
-    });
+    std::stable_sort(tables.stats.begin(), tables.stats.end(),
+                     [&](const StatRow& a, const StatRow& b) {
+                         if (order(a, b) != order(b, a)) {
+                             return order(a, b);
+                         }
+                         return std::find(kMethodRows.begin(), kMethodRows.end(), a.method) <
+                                std::find(kMethodRows.begin(), kMethodRows.end(), b.method);
+                     });
     std::stable_sort(tables.curves.begin(), tables.curves.end(), order);
 
     // Ranking and recommendation (METHODS.md §8).
@@ -409,13 +444,15 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             row.segment = seg;
             row.method = std::string(toString(settings.selected[s].method));
             row.recommended = true;
-            row.note = "no movement analyses a joint with this segment as child; the selected method is kept";
+            row.note = "no movement analyses a joint with this segment as child; the selected "
+                       "method is kept";
             tables.ranking.push_back(row);
             tables.recommendation[seg] = row.method;
             continue;
         }
         const std::string& jname = model.joints[static_cast<size_t>(joint)].name;
-        std::vector<double> overallR(std::size(kAllMethods), 0.0), overallRmse(std::size(kAllMethods), 0.0);
+        std::vector<double> overallR(std::size(kAllMethods), 0.0),
+            overallRmse(std::size(kAllMethods), 0.0);
         std::vector<int> overallN(std::size(kAllMethods), 0);
         for (size_t m = 0; m < M; ++m) {
             if (d.movements[m].joint != jname) {
@@ -426,10 +463,13 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                 double rSum = 0, eSum = 0;
                 int n = 0;
                 for (int a = 0; a < 3; ++a) {
-                    const SubjectCurves mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, static_cast<size_t>(joint), a); });
+                    const SubjectCurves mb = subjectCurves(m, [&](size_t ti) {
+                        return curveOf(ti, -1, static_cast<size_t>(joint), a);
+                    });
                     const SubjectCurves k = subjectCurves(m, [&](size_t ti) {
                         const auto& src = *rankAngles[ti][mi];
-                        return std::vector<double>(src.begin() + a * static_cast<long>(kP), src.begin() + (a + 1) * static_cast<long>(kP));
+                        return std::vector<double>(src.begin() + a * static_cast<long>(kP),
+                                                   src.begin() + (a + 1) * static_cast<long>(kP));
                     });
                     std::vector<double> rs, es;
                     for (size_t si = 0; si < k.ids.size(); ++si) {
@@ -467,7 +507,8 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
         }
         std::vector<MethodScore> overall;
         for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
-            overall.push_back({std::string(toString(kAllMethods[mi])), overallN[mi] ? overallR[mi] / overallN[mi] : NAN,
+            overall.push_back({std::string(toString(kAllMethods[mi])),
+                               overallN[mi] ? overallR[mi] / overallN[mi] : NAN,
                                overallN[mi] ? overallRmse[mi] / overallN[mi] : NAN});
         }
         const auto ranked = rankMethods(overall);
@@ -489,4 +530,4 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     return true;
 }
 
-}  // namespace kinframe::pipeline
+} // namespace kinframe::pipeline

@@ -23,9 +23,11 @@ std::string num(double v, int decimals = 6) {
     return buf;
 }
 
-const char* axisName(int a) { return kAxisNames[a]; }
+const char* axisName(int a) {
+    return kAxisNames[a];
+}
 
-}  // namespace
+} // namespace
 
 std::string formatMeanSd(const Summary& s, int decimals) {
     if (s.n == 0 || !std::isfinite(s.mean)) {
@@ -48,9 +50,11 @@ std::string formatStatsCsv(const Analysis& a) {
         for (const auto& o : s.outliers) {
             outl += (outl.empty() ? "" : " ") + o;
         }
-        out += d.movements[static_cast<size_t>(s.movement)].id + "," + d.model.joints[static_cast<size_t>(s.joint)].name + "," +
-               s.method + "," + axisName(s.axis) + "," + num(s.r.mean) + "," + num(s.r.sd) + "," + num(s.rmse.mean) + "," +
-               num(s.rmse.sd) + "," + std::to_string(s.r.n) + "," + std::to_string(s.r.excluded) + "," + outl + "\n";
+        out += d.movements[static_cast<size_t>(s.movement)].id + "," +
+               d.model.joints[static_cast<size_t>(s.joint)].name + "," + s.method + "," +
+               axisName(s.axis) + "," + num(s.r.mean) + "," + num(s.r.sd) + "," + num(s.rmse.mean) +
+               "," + num(s.rmse.sd) + "," + std::to_string(s.r.n) + "," +
+               std::to_string(s.r.excluded) + "," + outl + "\n";
     }
     return out;
 }
@@ -78,17 +82,21 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
             continue;
         }
         const std::string& jn = model.joints[static_cast<size_t>(*joint)].name;
-        auto emit = [&](const std::vector<double>& ang, const char* system, const std::string& method) {
+        auto emit = [&](const std::vector<double>& ang, const char* system,
+                        const std::string& method) {
             for (int ax = 0; ax < 3; ++ax) {
-                const std::string prefix = t.subject + "," + t.movement + "," + std::to_string(t.repetition) + "," + jn + "," +
-                                           system + "," + method + "," + axisName(ax) + ",";
+                const std::string prefix = t.subject + "," + t.movement + "," +
+                                           std::to_string(t.repetition) + "," + jn + "," + system +
+                                           "," + method + "," + axisName(ax) + ",";
                 for (size_t p = 0; p < 101; ++p) {
-                    const double v = ang[(static_cast<size_t>(*joint) * 3 + static_cast<size_t>(ax)) * 101 + p];
+                    const double v =
+                        ang[(static_cast<size_t>(*joint) * 3 + static_cast<size_t>(ax)) * 101 + p];
                     curves += prefix;
                     char* end = std::to_chars(buf, buf + 16, p).ptr;
                     *end++ = ',';
                     if (std::isfinite(v)) {
-                        end = std::to_chars(end, buf + sizeof buf, v, std::chars_format::fixed, 4).ptr;
+                        end = std::to_chars(end, buf + sizeof buf, v, std::chars_format::fixed, 4)
+                                  .ptr;
                     }
                     *end++ = '\n';
                     curves.append(buf, static_cast<size_t>(end - buf));
@@ -104,22 +112,27 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     std::string cohort = "movement,joint,system,method,axis,percent,mean_deg,sd_deg,n\n";
     for (const CohortCurveRow& c : tables.curves) {
         for (size_t p = 0; p < c.curve.mean.size(); ++p) {
-            std::snprintf(buf, sizeof buf, "%s,%s,%s,%s,%s,%zu,%s,%s,%d\n", d.movements[static_cast<size_t>(c.movement)].id.c_str(),
-                          model.joints[static_cast<size_t>(c.joint)].name.c_str(), c.system.c_str(), c.method.c_str(),
-                          axisName(c.axis), p, num(c.curve.mean[p], 4).c_str(), num(c.curve.sd[p], 4).c_str(), c.curve.n);
+            std::snprintf(buf, sizeof buf, "%s,%s,%s,%s,%s,%zu,%s,%s,%d\n",
+                          d.movements[static_cast<size_t>(c.movement)].id.c_str(),
+                          model.joints[static_cast<size_t>(c.joint)].name.c_str(), c.system.c_str(),
+                          c.method.c_str(), axisName(c.axis), p, num(c.curve.mean[p], 4).c_str(),
+                          num(c.curve.sd[p], 4).c_str(), c.curve.n);
             cohort += buf;
         }
     }
     // ranking.csv
     std::string ranking = "segment,joint,movement,method,rank,r_mean,rmse_mean,recommended,note\n";
     for (const RankingRow& r : tables.ranking) {
-        ranking += r.segment + "," + r.joint + "," + r.movement + "," + r.method + "," + std::to_string(r.rank) + "," +
-                   num(r.meanR) + "," + num(r.meanRmse) + "," + (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
+        ranking += r.segment + "," + r.joint + "," + r.movement + "," + r.method + "," +
+                   std::to_string(r.rank) + "," + num(r.meanR) + "," + num(r.meanRmse) + "," +
+                   (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
     }
     // quality.csv
-    std::string quality = "subject,movement,repetition,mb_samples_filled,kinect_samples_filled,kinect_inferred,"
-                          "long_gaps,ill_conditioned_frames,invalid_frames,branch_switches,gimbal_samples,kinect_chosen,"
-                          "kinect_correlation,choice_overridden,events,excluded,warnings\n";
+    std::string quality =
+        "subject,movement,repetition,mb_samples_filled,kinect_samples_filled,kinect_inferred,"
+        "long_gaps,ill_conditioned_frames,invalid_frames,branch_switches,gimbal_samples,kinect_"
+        "chosen,"
+        "kinect_correlation,choice_overridden,events,excluded,warnings\n";
     nlohmann::json trialsJson = nlohmann::json::array();
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
@@ -128,22 +141,28 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
         for (unsigned f : t.mbFlags) {
             mbIll += (f & kFlagIllConditioned) ? 1 : 0;
         }
-        const double corr = t.kinectCorrelation.empty() ? NAN : t.kinectCorrelation[static_cast<size_t>(t.chosenKinect)];
+        const double corr = t.kinectCorrelation.empty()
+                                ? NAN
+                                : t.kinectCorrelation[static_cast<size_t>(t.chosenKinect)];
         std::string warnings;
         for (const auto& w : t.quality.warnings) {
             warnings += (warnings.empty() ? "" : "; ") + w;
         }
-        std::snprintf(buf, sizeof buf, "%s,%s,%d,%zu,%zu,%zu,%zu,%d,%d,%d,%d,kinect%d,%s,%s,%s,%s,\"", t.subject.c_str(),
-                      t.movement.c_str(), t.repetition, t.quality.mbSamplesFilled, t.quality.kinectSamplesFilled,
-                      t.quality.kinectInferred, t.quality.longGaps.size(), fq.illConditioned + mbIll, fq.invalid,
-                      fq.branchSwitches, a.getMbGimbalCount(ti), t.chosenKinect + 1, num(corr, 4).c_str(),
-                      t.choiceOverridden ? "yes" : "no", t.eventsAuto ? "auto" : "manual", t.excluded ? "yes" : "no");
+        std::snprintf(
+            buf, sizeof buf, "%s,%s,%d,%zu,%zu,%zu,%zu,%d,%d,%d,%d,kinect%d,%s,%s,%s,%s,\"",
+            t.subject.c_str(), t.movement.c_str(), t.repetition, t.quality.mbSamplesFilled,
+            t.quality.kinectSamplesFilled, t.quality.kinectInferred, t.quality.longGaps.size(),
+            fq.illConditioned + mbIll, fq.invalid, fq.branchSwitches, a.getMbGimbalCount(ti),
+            t.chosenKinect + 1, num(corr, 4).c_str(), t.choiceOverridden ? "yes" : "no",
+            t.eventsAuto ? "auto" : "manual", t.excluded ? "yes" : "no");
         quality += buf + warnings + "\"\n";
         nlohmann::json tj;
         tj["key"] = t.key;
-        tj["events"] = {{"mb", {t.mbEvents.startS, t.mbEvents.endS}}, {"source", t.eventsAuto ? "auto" : "manual"}};
+        tj["events"] = {{"mb", {t.mbEvents.startS, t.mbEvents.endS}},
+                        {"source", t.eventsAuto ? "auto" : "manual"}};
         for (size_t k = 0; k < t.kinectEvents.size(); ++k) {
-            tj["events"]["kinect" + std::to_string(k + 1)] = {t.kinectEvents[k].startS, t.kinectEvents[k].endS};
+            tj["events"]["kinect" + std::to_string(k + 1)] = {t.kinectEvents[k].startS,
+                                                              t.kinectEvents[k].endS};
         }
         tj["kinect_chosen"] = "kinect" + std::to_string(t.chosenKinect + 1);
         tj["kinect_correlation"] = t.kinectCorrelation;
@@ -159,23 +178,27 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     const AnalysisSettings& st = a.getSettings();
     nlohmann::json methods = nlohmann::json::object();
     for (size_t i = 0; i < model.segments.size(); ++i) {
-        methods[model.segments[i].name] = {{"method", std::string(toString(st.selected[i].method))},
-                                           {"align", std::string(toString(st.selected[i].align))},
-                                           {"branch", std::string(toString(st.selected[i].branch))}};
+        methods[model.segments[i].name] = {
+            {"method", std::string(toString(st.selected[i].method))},
+            {"align", std::string(toString(st.selected[i].align))},
+            {"branch", std::string(toString(st.selected[i].branch))}};
     }
-    s["settings"] = {{"filter", d.options.filter},
-                     {"mb_wavelet", {d.options.mbWavelet.wavelet, d.options.mbWavelet.level}},
-                     {"kinect_wavelet", {d.options.kinectWavelet.wavelet, d.options.kinectWavelet.level}},
-                     {"cluster_fit", d.options.clusterFit == ClusterFit::Svd ? "svd" : "basis3"},
-                     {"euler", st.euler.name()},
-                     {"band", st.band == BandMode::Thesis ? "thesis" : "between"},
-                     {"exclude_outliers", st.excludeOutliers},
-                     {"methods", methods}};
+    s["settings"] = {
+        {"filter", d.options.filter},
+        {"mb_wavelet", {d.options.mbWavelet.wavelet, d.options.mbWavelet.level}},
+        {"kinect_wavelet", {d.options.kinectWavelet.wavelet, d.options.kinectWavelet.level}},
+        {"cluster_fit", d.options.clusterFit == ClusterFit::Svd ? "svd" : "basis3"},
+        {"euler", st.euler.name()},
+        {"band", st.band == BandMode::Thesis ? "thesis" : "between"},
+        {"exclude_outliers", st.excludeOutliers},
+        {"methods", methods}};
     s["recommendation"] = tables.recommendation;
     s["trials"] = trialsJson;
     nlohmann::json statsJson = nlohmann::json::array();
     for (const StatRow& r : tables.stats) {
-        auto val = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+        auto val = [](double v) {
+            return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+        };
         statsJson.push_back({{"movement", d.movements[static_cast<size_t>(r.movement)].id},
                              {"joint", model.joints[static_cast<size_t>(r.joint)].name},
                              {"method", r.method},
@@ -195,17 +218,21 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     }
     s["failures"] = failures;
 
-    const std::pair<const char*, const std::string*> files[] = {
-        {"curves.csv", &curves}, {"cohort.csv", &cohort}, {"ranking.csv", &ranking}, {"quality.csv", &quality}};
+    const std::pair<const char*, const std::string*> files[] = {{"curves.csv", &curves},
+                                                                {"cohort.csv", &cohort},
+                                                                {"ranking.csv", &ranking},
+                                                                {"quality.csv", &quality}};
     for (const auto& [name, text] : files) {
         if (auto r = io::writeFileAtomically((fs::path(outDir) / name).string(), *text); !r) {
             return r;
         }
     }
-    if (auto r = io::writeFileAtomically((fs::path(outDir) / "stats.csv").string(), formatStatsCsv(a)); !r) {
+    if (auto r =
+            io::writeFileAtomically((fs::path(outDir) / "stats.csv").string(), formatStatsCsv(a));
+        !r) {
         return r;
     }
     return io::writeFileAtomically((fs::path(outDir) / "summary.json").string(), s.dump(1) + "\n");
 }
 
-}  // namespace kinframe::pipeline
+} // namespace kinframe::pipeline

@@ -28,7 +28,8 @@ Error withContext(Error e, const std::string& file, const std::string& context) 
 
 // Low-pass of one coordinate series per the options (METHODS.md §7).
 Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilter& wavelet,
-                                    const ProcessingOptions& o, TrialQuality& q, const std::string& what) {
+                                    const ProcessingOptions& o, TrialQuality& q,
+                                    const std::string& what) {
     if (o.filter == "butterworth") {
         auto ra = calcResidualAnalysis(x, kRate);
         if (!ra) {
@@ -39,7 +40,8 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
     int clamped = 0;
     auto y = applyWaveletFilter(x, wavelet, &clamped);
     if (y && clamped > 0) {
-        const std::string w = "wavelet level lowered to " + std::to_string(clamped) + " (" + what + " is short)";
+        const std::string w =
+            "wavelet level lowered to " + std::to_string(clamped) + " (" + what + " is short)";
         if (q.warnings.empty() || q.warnings.back() != w) {
             q.warnings.push_back(w);
         }
@@ -49,8 +51,8 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
 
 // A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
 Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
-                                const std::map<std::string, std::string>& markerMap, bool requireAll,
-                                const ProcessingOptions& o, TrialQuality& q) {
+                                const std::map<std::string, std::string>& markerMap,
+                                bool requireAll, const ProcessingOptions& o, TrialQuality& q) {
     const size_t n = rec.frameCount();
     const size_t labels = model.mbLabels.size();
     // Uniform 100 Hz is what QTM writes; other rates are resampled by the spline below.
@@ -75,7 +77,8 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
         if (column[static_cast<size_t>(i)] < 0 && !optional[static_cast<size_t>(i)]) {
             Error e;
             e.file = rec.file;
-            e.expected = "marker " + want + (mapped == markerMap.end() ? "" : " (mapped from " + label + ")");
+            e.expected = "marker " + want +
+                         (mapped == markerMap.end() ? "" : " (mapped from " + label + ")");
             e.found = "no such label among " + std::to_string(rec.labelCount());
             return e;
         }
@@ -117,7 +120,8 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
         q.mbSamplesFilled += rep->missing;
         for (const Gap& g : rep->longerThan(0.5)) {
             char buf[128];
-            std::snprintf(buf, sizeof buf, "%s: %.2f s gap at %.2f s", name.c_str(), g.durationS, rec.times[g.first]);
+            std::snprintf(buf, sizeof buf, "%s: %.2f s gap at %.2f s", name.c_str(), g.durationS,
+                          rec.times[g.first]);
             q.longGaps.emplace_back(buf);
         }
         for (size_t d = 0; d < 3; ++d) {
@@ -149,7 +153,8 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
 }
 
 // A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
-Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o, TrialQuality& q) {
+Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
+                                    TrialQuality& q) {
     const size_t n = rec.frameCount();
     if (rec.labelCount() != 25) {
         return makeError("expected the 25 Kinect joints", rec.file);
@@ -209,7 +214,8 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
 }
 
 // Reads and prepares one Kinect recording; bytes counts the input read.
-Result<UniformStream> loadKinect(const std::string& path, const ProcessingOptions& o, TrialQuality& q, double& bytes) {
+Result<UniformStream> loadKinect(const std::string& path, const ProcessingOptions& o,
+                                 TrialQuality& q, double& bytes) {
     auto rec = io::readRecording(path);
     if (!rec) {
         return rec.error();
@@ -246,14 +252,15 @@ std::vector<double> times(const UniformStream& s) {
 }
 
 // Points of a stream at the 101 normalised times of the events.
-Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev, size_t firstPoint, size_t count,
-                                    const std::string& file) {
+Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev, size_t firstPoint,
+                                    size_t count, const std::string& file) {
     const double tol = 1e-9;
     if (!(ev.endS > ev.startS) || ev.startS < s.t0 - tol || ev.endS > s.endTime() + tol) {
         Error e;
         e.file = file;
         char buf[160];
-        std::snprintf(buf, sizeof buf, "events within the recording (%.3f … %.3f s)", s.t0, s.endTime());
+        std::snprintf(buf, sizeof buf, "events within the recording (%.3f … %.3f s)", s.t0,
+                      s.endTime());
         e.expected = buf;
         std::snprintf(buf, sizeof buf, "%.3f … %.3f s", ev.startS, ev.endS);
         e.found = buf;
@@ -282,25 +289,28 @@ Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev,
                 finite = finite && std::isfinite(y[k]);
             }
             if (!finite) {
-                continue;  // an absent optional marker stays NaN
+                continue; // an absent optional marker stays NaN
             }
             factor->solveSlopes(y, slopes);
             for (size_t p = 0; p < 101; ++p) {
-                out[p * count + j][static_cast<long>(d)] = factor->evalPiece(piece[p], tn[p], y, slopes);
+                out[p * count + j][static_cast<long>(d)] =
+                    factor->evalPiece(piece[p], tn[p], y, slopes);
             }
         }
     }
     return out;
 }
 
-Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Session& session, const BodyModel& model,
-                                       const ProcessingOptions& o, double& bytes) {
+Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Session& session,
+                                       const BodyModel& model, const ProcessingOptions& o,
+                                       double& bytes) {
     PreparedSubject ps;
     ps.id = ref.id;
     ps.calibration.resize(model.segments.size());
     ps.calibrated.assign(model.segments.size(), false);
     if (ref.staticMb.empty()) {
-        return makeError("subject " + ref.id + " has no static trial; cluster calibration needs one",
+        return makeError("subject " + ref.id +
+                             " has no static trial; cluster calibration needs one",
                          session.folder + "/session.json");
     }
     auto rec = io::readRecording(ref.staticMb);
@@ -316,7 +326,8 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     const size_t L = model.mbLabels.size();
     std::vector<std::vector<Vec3>> samples(mb->samples);
     for (size_t k = 0; k < mb->samples; ++k) {
-        samples[k].assign(mb->data.begin() + static_cast<long>(k * L), mb->data.begin() + static_cast<long>((k + 1) * L));
+        samples[k].assign(mb->data.begin() + static_cast<long>(k * L),
+                          mb->data.begin() + static_cast<long>((k + 1) * L));
     }
     ps.staticMbFirst = samples.front();
     for (size_t s = 0; s < model.segments.size(); ++s) {
@@ -357,8 +368,9 @@ struct LoadedStreams {
     std::vector<UniformStream> kinect;
 };
 
-Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyModel& model, const io::TrialRef& t,
-                                       const ProcessingOptions& o, TrialQuality& q, double& bytes) {
+Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyModel& model,
+                                       const io::TrialRef& t, const ProcessingOptions& o,
+                                       TrialQuality& q, double& bytes) {
     LoadedStreams out;
     auto rec = io::readRecording(t.mb);
     if (!rec) {
@@ -383,8 +395,8 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
     return out;
 }
 
-Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& model, const MovementDef& m,
-                                   const io::TrialRef& t) {
+Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& model,
+                                   const MovementDef& m, const io::TrialRef& t) {
     io::TrialEvents ev;
     ev.source = "auto";
     const auto cluster = model.findCluster(m.mbCluster);
@@ -392,13 +404,15 @@ Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& mode
     if (!cluster || !joint) {
         return makeError("movement " + m.id + ": unknown representative cluster or joint");
     }
-    auto mbEv = proposeEvents(times(s.mb), centroidTrajectory(s.mb, model.clusters[static_cast<size_t>(*cluster)]));
+    auto mbEv = proposeEvents(
+        times(s.mb), centroidTrajectory(s.mb, model.clusters[static_cast<size_t>(*cluster)]));
     if (!mbEv) {
         return withContext(mbEv.error(), t.mb, "event proposal");
     }
     ev.mb = *mbEv;
     for (size_t k = 0; k < s.kinect.size(); ++k) {
-        auto kEv = proposeEvents(times(s.kinect[k]), trajectory(s.kinect[k], static_cast<size_t>(*joint)));
+        auto kEv =
+            proposeEvents(times(s.kinect[k]), trajectory(s.kinect[k], static_cast<size_t>(*joint)));
         if (!kEv) {
             return withContext(kEv.error(), t.kinect[k], "event proposal");
         }
@@ -419,9 +433,10 @@ std::vector<Vec3> crop(const std::vector<Vec3>& traj, const UniformStream& s, co
     return out;
 }
 
-Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel& model,
-                                   const std::vector<MovementDef>& movements, const PreparedSubject& subject,
-                                   int subjectIndex, const io::TrialRef& t, const ProcessingOptions& o, double& bytes) {
+Result<PreparedTrial>
+prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel& model,
+             const std::vector<MovementDef>& movements, const PreparedSubject& subject,
+             int subjectIndex, const io::TrialRef& t, const ProcessingOptions& o, double& bytes) {
     PreparedTrial pt;
     pt.subject = subject.id;
     pt.subjectIndex = subjectIndex;
@@ -435,7 +450,8 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
         }
     }
     if (pt.movementIndex < 0) {
-        return makeError(pt.key + ": unknown movement \"" + t.movement + "\"", session.folder + "/session.json");
+        return makeError(pt.key + ": unknown movement \"" + t.movement + "\"",
+                         session.folder + "/session.json");
     }
     const MovementDef& mv = movements[static_cast<size_t>(pt.movementIndex)];
     for (const auto& ex : edits.excludedSubjects) {
@@ -452,7 +468,8 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
     io::TrialEvents ev;
     const auto found = edits.events.find(pt.key);
     const bool complete = found != edits.events.end() && found->second.mb &&
-                          (t.kinect.size() < 1 || found->second.kinect1) && (t.kinect.size() < 2 || found->second.kinect2);
+                          (t.kinect.size() < 1 || found->second.kinect1) &&
+                          (t.kinect.size() < 2 || found->second.kinect2);
     if (complete) {
         ev = found->second;
     } else {
@@ -473,12 +490,13 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
     const auto joint = model.findKinectIndex(mv.kinectJoint);
     std::vector<std::vector<Vec3>> clusterMarkers;
     for (int m : model.clusters[static_cast<size_t>(*cluster)].markers) {
-        clusterMarkers.push_back(crop(trajectory(streams->mb, static_cast<size_t>(m)), streams->mb, pt.mbEvents));
+        clusterMarkers.push_back(
+            crop(trajectory(streams->mb, static_cast<size_t>(m)), streams->mb, pt.mbEvents));
     }
     std::vector<std::vector<Vec3>> kinectJoints;
     for (size_t k = 0; k < streams->kinect.size(); ++k) {
-        kinectJoints.push_back(crop(trajectory(streams->kinect[k], static_cast<size_t>(*joint)), streams->kinect[k],
-                                    pt.kinectEvents[k]));
+        kinectJoints.push_back(crop(trajectory(streams->kinect[k], static_cast<size_t>(*joint)),
+                                    streams->kinect[k], pt.kinectEvents[k]));
     }
     const KinectChoice choice = chooseKinect(clusterMarkers, kinectJoints);
     pt.kinectCorrelation = choice.correlations;
@@ -491,7 +509,8 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
         }
     }
     // Time normalisation of the metric positions.
-    auto mbN = normalise(streams->mb, pt.mbEvents, 0, static_cast<size_t>(model.measuredCount), t.mb);
+    auto mbN =
+        normalise(streams->mb, pt.mbEvents, 0, static_cast<size_t>(model.measuredCount), t.mb);
     if (!mbN) {
         return withContext(mbN.error(), t.mb, pt.key + " (marker-based events)");
     }
@@ -500,7 +519,8 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
     // The normalised MB points are needed only to build the frames: not kept (memory).
     std::vector<Vec3> mbNorm(101 * L, Vec3::Constant(NAN));
     for (size_t p = 0; p < 101; ++p) {
-        std::copy(mbN->begin() + static_cast<long>(p * M), mbN->begin() + static_cast<long>((p + 1) * M),
+        std::copy(mbN->begin() + static_cast<long>(p * M),
+                  mbN->begin() + static_cast<long>((p + 1) * M),
                   mbNorm.begin() + static_cast<long>(p * L));
     }
     const size_t k = static_cast<size_t>(pt.chosenKinect);
@@ -518,7 +538,8 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
         std::vector<ClusterPose> poses(S);
         for (size_t s = 0; s < S; ++s) {
             if (subject.calibrated[s]) {
-                poses[s] = calcClusterPose(model, model.segments[s], subject.calibration[s], pts, o.clusterFit);
+                poses[s] = calcClusterPose(model, model.segments[s], subject.calibration[s], pts,
+                                           o.clusterFit);
                 rebuildLandmarks(subject.calibration[s], poses[s], pts);
             }
         }
@@ -540,10 +561,11 @@ Result<PreparedTrial> prepareTrial(const io::Session& session, const io::Edits& 
     return pt;
 }
 
-}  // namespace
+} // namespace
 
-Result<SessionData> prepareSession(const io::Session& session, const io::Edits& edits, const ProcessingOptions& options,
-                                   bool keepGoing, const ProgressFn& progress, const std::atomic<bool>* cancel) {
+Result<SessionData> prepareSession(const io::Session& session, const io::Edits& edits,
+                                   const ProcessingOptions& options, bool keepGoing,
+                                   const ProgressFn& progress, const std::atomic<bool>* cancel) {
     SessionData d;
     d.session = session;
     d.options = options;
@@ -560,7 +582,7 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
 
     struct Job {
         int subject;
-        const io::TrialRef* trial;  // null: the subject's static trial
+        const io::TrialRef* trial; // null: the subject's static trial
     };
     std::vector<Job> staticJobs, trialJobs;
     for (size_t s = 0; s < session.subjects.size(); ++s) {
@@ -618,11 +640,13 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
             const std::string key = io::Session::makeTrialKey(sref.id, *job.trial);
             if (!subjectOk[static_cast<size_t>(job.subject)]) {
                 std::lock_guard lock(mutex);
-                d.failures.push_back({key, makeError("skipped: the subject's static trial failed")});
+                d.failures.push_back(
+                    {key, makeError("skipped: the subject's static trial failed")});
                 return;
             }
-            auto pt = prepareTrial(session, edits, d.model, d.movements, d.subjects[static_cast<size_t>(job.subject)],
-                                   job.subject, *job.trial, options, bytes[staticJobs.size() + i]);
+            auto pt = prepareTrial(session, edits, d.model, d.movements,
+                                   d.subjects[static_cast<size_t>(job.subject)], job.subject,
+                                   *job.trial, options, bytes[staticJobs.size() + i]);
             std::lock_guard lock(mutex);
             if (pt) {
                 prepared[i] = std::move(*pt);
@@ -651,13 +675,15 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
     for (double b : bytes) {
         d.inputBytes += b;
     }
-    std::sort(d.failures.begin(), d.failures.end(), [](const TrialFailure& a, const TrialFailure& b) { return a.key < b.key; });
+    std::sort(d.failures.begin(), d.failures.end(),
+              [](const TrialFailure& a, const TrialFailure& b) { return a.key < b.key; });
     return d;
 }
 
 Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const BodyModel& model,
-                                           const std::vector<MovementDef>& movements, const std::string& subject,
-                                           const io::TrialRef& trial, const ProcessingOptions& options) {
+                                           const std::vector<MovementDef>& movements,
+                                           const std::string& subject, const io::TrialRef& trial,
+                                           const ProcessingOptions& options) {
     const auto mv = findMovement(movements, trial.movement);
     if (!mv) {
         return makeError(subject + ": unknown movement \"" + trial.movement + "\"");
@@ -671,4 +697,4 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
     return autoEvents(*streams, model, *mv, trial);
 }
 
-}  // namespace kinframe::pipeline
+} // namespace kinframe::pipeline

@@ -108,14 +108,16 @@ double percentileInPlace(std::span<double> v, double q) {
     const double b = *std::min_element(v.begin() + static_cast<long>(lo) + 1, v.end());
     return a + (b - a) * frac;
 }
-}  // namespace
+} // namespace
 
-double calcPercentile(std::vector<double> v, double q) { return percentileInPlace(v, q); }
+double calcPercentile(std::vector<double> v, double q) {
+    return percentileInPlace(v, q);
+}
 
 std::vector<bool> findOutlierCurves(std::span<const std::vector<double>> curves) {
     std::vector<bool> out(curves.size(), false);
     if (curves.size() < 4) {
-        return out;  // quartiles of fewer than four distances say nothing
+        return out; // quartiles of fewer than four distances say nothing
     }
     const size_t len = curves.front().size();
     std::vector<double> median(len);
@@ -171,4 +173,4 @@ std::string labelCorrelation(double r) {
     return "very good to excellent";
 }
 
-}  // namespace kinframe
+} // namespace kinframe

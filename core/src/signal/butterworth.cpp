@@ -42,10 +42,10 @@ std::array<double, 2> lfilterZi(const Biquad& f) {
     return {(r0 * m11 - m01 * r1) / det, (m00 * r1 - m10 * r0) / det};
 }
 
-}  // namespace
+} // namespace
 
 Result<std::vector<double>> filtfilt(const Biquad& f, std::span<const double> x) {
-    constexpr size_t kPad = 9;  // 3 · max(len(a), len(b))
+    constexpr size_t kPad = 9; // 3 · max(len(a), len(b))
     const size_t n = x.size();
     if (n <= kPad) {
         Error e;
@@ -91,7 +91,8 @@ Result<ResidualAnalysis> calcResidualAnalysis(std::span<const double> x, double 
         r.residuals.push_back(std::sqrt(ss / static_cast<double>(x.size())));
     }
     const size_t m = r.cutoffsHz.size();
-    const size_t tail = std::max<size_t>(2, static_cast<size_t>(std::ceil(0.4 * static_cast<double>(m))));
+    const size_t tail =
+        std::max<size_t>(2, static_cast<size_t>(std::ceil(0.4 * static_cast<double>(m))));
     // Least-squares line through the last `tail` points; its intercept is the noise level.
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (size_t i = m - tail; i < m; ++i) {
@@ -113,4 +114,4 @@ Result<ResidualAnalysis> calcResidualAnalysis(std::span<const double> x, double 
     return r;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -36,4 +36,4 @@ double calcPearson(std::span<const double> a, std::span<const double> b) {
     return sab / std::sqrt(saa * sbb);
 }
 
-}  // namespace kinframe
+} // namespace kinframe

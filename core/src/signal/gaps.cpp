@@ -13,12 +13,13 @@ bool isMissingSample(double x, double y, double z) {
     return x == 0.0 && y == 0.0 && z == 0.0;
 }
 
-std::vector<unsigned char> makeKinectMissingMask(std::span<const double> xyz, std::span<const int> states,
-                                                 size_t* inferred) {
+std::vector<unsigned char> makeKinectMissingMask(std::span<const double> xyz,
+                                                 std::span<const int> states, size_t* inferred) {
     std::vector<unsigned char> mask(states.size(), 0);
     size_t count = 0;
     for (size_t k = 0; k < states.size(); ++k) {
-        mask[k] = states[k] == kNotTracked || isMissingSample(xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]);
+        mask[k] =
+            states[k] == kNotTracked || isMissingSample(xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]);
         count += (!mask[k] && states[k] == kInferred) ? 1 : 0;
     }
     if (inferred != nullptr) {
@@ -38,7 +39,8 @@ std::vector<Gap> GapReport::longerThan(double seconds) const {
 }
 
 Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double> xyz,
-                                std::span<const unsigned char> missing, const std::string& pointName) {
+                                std::span<const unsigned char> missing,
+                                const std::string& pointName) {
     const size_t n = times.size();
     GapReport report;
     std::vector<double> tv;
@@ -102,9 +104,9 @@ Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double>
             for (size_t k = g.first; k <= g.last; ++k) {
                 double v = 0.0;
                 if (k < valid.front()) {
-                    v = yv.front();  // leading gap: hold
+                    v = yv.front(); // leading gap: hold
                 } else if (k > valid.back()) {
-                    v = yv.back();   // trailing gap: hold
+                    v = yv.back(); // trailing gap: hold
                 } else {
                     v = factor->evalPiece(piece, times[k], yv, slopes);
                 }
@@ -186,7 +188,8 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
             yk[i] = values[keep[i] * channels + c];
             if (!std::isfinite(yk[i])) {
                 return makeError("resample: channel " + std::to_string(c) + " sample " +
-                                 std::to_string(keep[i]) + " is not finite", file);
+                                     std::to_string(keep[i]) + " is not finite",
+                                 file);
             }
         }
         factor->solveSlopes(yk, slopes);
@@ -197,4 +200,4 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
     return out;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -13,7 +13,7 @@ double hermite(double x0, double h, double y0, double y1, double s0, double s1, 
     return (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * h * s0 + (-2 * u3 + 3 * u2) * y1 +
            (u3 - u2) * h * s1;
 }
-}  // namespace
+} // namespace
 
 Result<SplineFactor> SplineFactor::make(std::span<const double> x, SplineEnd end) {
     const size_t n = x.size();
@@ -38,7 +38,7 @@ Result<SplineFactor> SplineFactor::make(std::span<const double> x, SplineEnd end
         f.m_invDx[i] = 1.0 / f.m_dx[i];
     }
     if (n == 2 || (n == 3 && end == SplineEnd::NotAKnot)) {
-        return f;  // closed forms in solveSlopes
+        return f; // closed forms in solveSlopes
     }
     // Tridiagonal system for the slopes: sub[i] s[i-1] + diag[i] s[i] + sup[i] s[i+1] = rhs[i].
     const auto& dx = f.m_dx;
@@ -109,7 +109,9 @@ void SplineFactor::solveSlopes(std::span<const double> y, std::span<double> s) c
     double last = 0.0;
     if (m_end == SplineEnd::NotAKnot) {
         const double d1 = m_x[n - 1] - m_x[n - 3];
-        last = (dx[n - 2] * dx[n - 2] * slope(n - 3) + (2.0 * d1 + dx[n - 2]) * dx[n - 3] * slope(n - 2)) / d1;
+        last = (dx[n - 2] * dx[n - 2] * slope(n - 3) +
+                (2.0 * d1 + dx[n - 2]) * dx[n - 3] * slope(n - 2)) /
+               d1;
     } else {
         last = 3.0 * slope(n - 2);
     }
@@ -185,4 +187,4 @@ double CubicSpline::derivative(double t) const {
     return d00 * m_y[i] + d10 * m_s[i] + d01 * m_y[i + 1] + d11 * m_s[i + 1];
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -9,8 +9,8 @@
 
 namespace kinframe {
 
-
-CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y, int maxLag) {
+CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y,
+                                         int maxLag) {
     CrossCorrelation best;
     best.correlation = std::numeric_limits<double>::quiet_NaN();
     const long nx = static_cast<long>(x.size());
@@ -22,8 +22,9 @@ CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<co
         if (i1 - i0 < 3) {
             continue;
         }
-        const double r = calcPearson(x.subspan(static_cast<size_t>(i0), static_cast<size_t>(i1 - i0)),
-                                 y.subspan(static_cast<size_t>(i0 + lag), static_cast<size_t>(i1 - i0)));
+        const double r =
+            calcPearson(x.subspan(static_cast<size_t>(i0), static_cast<size_t>(i1 - i0)),
+                        y.subspan(static_cast<size_t>(i0 + lag), static_cast<size_t>(i1 - i0)));
         if (std::isfinite(r) && (!std::isfinite(best.correlation) || r > best.correlation)) {
             best.correlation = r;
             best.lag = static_cast<int>(lag);
@@ -137,12 +138,13 @@ std::vector<double> makeNormalisedTimes(const EventPair& e) {
     return t;
 }
 
-Result<std::vector<double>> normaliseTime(std::span<const double> times, std::span<const double> values,
-                                          const EventPair& events) {
+Result<std::vector<double>> normaliseTime(std::span<const double> times,
+                                          std::span<const double> values, const EventPair& events) {
     if (times.empty() || !(events.endS > events.startS)) {
         Error e;
         e.expected = "an end event after the start event";
-        e.found = "start " + std::to_string(events.startS) + " s, end " + std::to_string(events.endS) + " s";
+        e.found = "start " + std::to_string(events.startS) + " s, end " +
+                  std::to_string(events.endS) + " s";
         return e;
     }
     const double tol = 1e-9;
@@ -163,4 +165,4 @@ Result<std::vector<double>> normaliseTime(std::span<const double> times, std::sp
     return out;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -110,7 +110,7 @@ size_t reflect(long k, long n) {
     return static_cast<size_t>(m < n ? m : period - 1 - m);
 }
 
-}  // namespace
+} // namespace
 
 const WaveletFilters& getDaubechies(int order) {
     if (order < 1 || order > 10) {
@@ -180,7 +180,8 @@ void dwt(std::span<const double> x, const WaveletFilters& w, std::vector<double>
     }
 }
 
-std::vector<double> idwt(std::span<const double> cA, std::span<const double> cD, const WaveletFilters& w) {
+std::vector<double> idwt(std::span<const double> cA, std::span<const double> cD,
+                         const WaveletFilters& w) {
     const size_t L = cA.size();
     const size_t F = w.recLo.size();
     // Full upsampled convolution, then the valid part [F−2, F−2 + 2L − F + 2).
@@ -197,7 +198,8 @@ std::vector<double> idwt(std::span<const double> cA, std::span<const double> cD,
                                full.begin() + static_cast<long>(F - 2 + outLen));
 }
 
-std::vector<std::vector<double>> wavedec(std::span<const double> x, const WaveletFilters& w, int level) {
+std::vector<std::vector<double>> wavedec(std::span<const double> x, const WaveletFilters& w,
+                                         int level) {
     std::vector<std::vector<double>> details;
     std::vector<double> a(x.begin(), x.end());
     for (int l = 0; l < level; ++l) {
@@ -214,7 +216,8 @@ std::vector<std::vector<double>> wavedec(std::span<const double> x, const Wavele
     return out;
 }
 
-std::vector<double> waverec(const std::vector<std::vector<double>>& coeffs, const WaveletFilters& w) {
+std::vector<double> waverec(const std::vector<std::vector<double>>& coeffs,
+                            const WaveletFilters& w) {
     std::vector<double> a = coeffs.front();
     for (size_t i = 1; i < coeffs.size(); ++i) {
         const auto& d = coeffs[i];
@@ -257,4 +260,4 @@ Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const 
     return y;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -34,17 +34,25 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kMbRate = 100.0;
 constexpr double kKinectRate = 30.0;
 
-Vec3 bodyToLab(const Vec3& b) { return Vec3(b.x(), -b.z(), b.y()); }
+Vec3 bodyToLab(const Vec3& b) {
+    return Vec3(b.x(), -b.z(), b.y());
+}
 Mat3 rotZYX(double f, double r, double a) {
     return makeAxisRotation(2, f) * makeAxisRotation(1, r) * makeAxisRotation(0, a);
 }
 const Mat3 kMirror = Vec3(1, 1, -1).asDiagonal();
-Vec3 mirror(const Vec3& v) { return Vec3(v.x(), v.y(), -v.z()); }
+Vec3 mirror(const Vec3& v) {
+    return Vec3(v.x(), v.y(), -v.z());
+}
 
 // Raised-cosine lobe on [0, 1]: 0 → 1 → 0 with zero velocity at both ends.
-double lobe(double u) { return (u <= 0.0 || u >= 1.0) ? 0.0 : 0.5 * (1.0 - std::cos(2.0 * M_PI * u)); }
+double lobe(double u) {
+    return (u <= 0.0 || u >= 1.0) ? 0.0 : 0.5 * (1.0 - std::cos(2.0 * M_PI * u));
+}
 // A lobe on [a, b] of u.
-double lobeIn(double u, double a, double b) { return lobe((u - a) / (b - a)); }
+double lobeIn(double u, double a, double b) {
+    return lobe((u - a) / (b - a));
+}
 // Ramp 0 → 1 on [a, b] (half raised cosine), held at 1 after b.
 double rampIn(double u, double a, double b) {
     if (u <= a) {
@@ -63,11 +71,11 @@ struct Anthropometry {
 
 // Joint rotations of one instant (radians), right and left.
 struct Pose {
-    Vec3 pelvisPos = Vec3::Zero();  // body coordinates of the pelvis origin (mid-ASIS)
+    Vec3 pelvisPos = Vec3::Zero(); // body coordinates of the pelvis origin (mid-ASIS)
     Mat3 pelvis = Mat3::Identity();
     Mat3 trunk = Mat3::Identity();
     Mat3 head = Mat3::Identity();
-    std::array<Mat3, 2> shoulder{Mat3::Identity(), Mat3::Identity()};  // 0 right, 1 left
+    std::array<Mat3, 2> shoulder{Mat3::Identity(), Mat3::Identity()}; // 0 right, 1 left
     std::array<Mat3, 2> elbow{Mat3::Identity(), Mat3::Identity()};
     std::array<Mat3, 2> hip{Mat3::Identity(), Mat3::Identity()};
     std::array<Mat3, 2> knee{Mat3::Identity(), Mat3::Identity()};
@@ -75,7 +83,7 @@ struct Pose {
 
 struct SensorPose {
     Vec3 positionLab;
-    Mat3 R_lab_camera;  // columns: camera X, Y, Z in lab coordinates
+    Mat3 R_lab_camera; // columns: camera X, Y, Z in lab coordinates
     double yawDeg = 0;
     double noiseScale = 1.0;
 };
@@ -84,17 +92,17 @@ struct Subject {
     std::string id;
     Anthropometry a;
     double kneeRestDeg = 6, elbowRestDeg = 15;
-    std::map<std::string, Vec3> misplacement;             // anatomical marker → offset (segment frame)
-    std::map<std::string, std::array<Vec3, 4>> clusters;  // cluster → markers in the segment frame
-    std::map<std::string, Vec3> clusterArtefactDir;       // unit direction of soft-tissue motion
+    std::map<std::string, Vec3> misplacement; // anatomical marker → offset (segment frame)
+    std::map<std::string, std::array<Vec3, 4>> clusters; // cluster → markers in the segment frame
+    std::map<std::string, Vec3> clusterArtefactDir;      // unit direction of soft-tissue motion
     std::array<SensorPose, 2> sensors;
-    std::array<std::array<Vec3, 25>, 2> kinectOffset{};   // per sensor, per joint (body frame)
+    std::array<std::array<Vec3, 25>, 2> kinectOffset{}; // per sensor, per joint (body frame)
 };
 
 // Positions of one instant: measured MB labels (body.json order) and the 25 Kinect joint centres.
 struct Positions {
-    std::vector<Vec3> mb;        // noisy-geometry landmarks (misplaced), clusters with artefact
-    std::vector<Vec3> mbTrue;    // noise-free landmarks, rigid clusters
+    std::vector<Vec3> mb;     // noisy-geometry landmarks (misplaced), clusters with artefact
+    std::vector<Vec3> mbTrue; // noise-free landmarks, rigid clusters
     std::array<Vec3, 25> kinect{};
 };
 
@@ -119,7 +127,9 @@ Segments placeSegments(const Subject& s, const Pose& p) {
     g.headO = g.trunkO + g.trunk * Vec3(-0.02, 0.29 * H, 0.0);
     for (int side = 0; side < 2; ++side) {
         const auto M = [side](const Vec3& v) { return side == 0 ? v : mirror(v); };
-        const auto MR = [side](const Mat3& R) { return side == 0 ? R : Mat3(kMirror * R * kMirror); };
+        const auto MR = [side](const Mat3& R) {
+            return side == 0 ? R : Mat3(kMirror * R * kMirror);
+        };
         g.hjc[side] = g.pelvisO + g.pelvis * M(Vec3(-0.19 * pw, -0.30 * pw, 0.36 * pw));
         g.thigh[side] = g.pelvis * MR(p.hip[side]);
         g.kneeC[side] = g.hjc[side] + g.thigh[side] * Vec3(0, -a.thigh, 0);
@@ -137,7 +147,7 @@ Segments placeSegments(const Subject& s, const Pose& p) {
 // Anatomical landmarks: (segment, local position) of each label, right side; "L…" mirrors "R…".
 struct Landmark {
     enum Seg { Pelvis, Trunk, Head, Thigh, Leg, Arm, Forearm } seg;
-    Vec3 local;  // relative to the segment origin (joint centre), right side
+    Vec3 local; // relative to the segment origin (joint centre), right side
 };
 
 std::map<std::string, Landmark> makeLandmarks(const Anthropometry& a) {
@@ -146,7 +156,8 @@ std::map<std::string, Landmark> makeLandmarks(const Anthropometry& a) {
     const double depth = 0.09 * H;
     std::map<std::string, Landmark> m;
     m["RASI"] = {Landmark::Pelvis, {0, 0, pw / 2}};
-    m["RPSI"] = {Landmark::Pelvis, {-depth, 0, 0.045}};  // level with the ASIS: Bell's frame is the pelvis frame
+    m["RPSI"] = {Landmark::Pelvis,
+                 {-depth, 0, 0.045}}; // level with the ASIS: Bell's frame is the pelvis frame
     m["CLAV"] = {Landmark::Trunk, {0.07, 0.26 * H, 0}};
     m["C7"] = {Landmark::Trunk, {-0.07, 0.285 * H, 0}};
     m["STRN"] = {Landmark::Trunk, {0.095, 0.16 * H, 0}};
@@ -154,11 +165,11 @@ std::map<std::string, Landmark> makeLandmarks(const Anthropometry& a) {
     m["RSHO"] = {Landmark::Trunk, {-0.005, 0.265 * H, 0.12 * H}};
     m["RFHD"] = {Landmark::Head, {0.095, 0.075 * H, 0.055}};
     m["RBHD"] = {Landmark::Head, {-0.075, 0.085 * H, 0.055}};
-    m["RKNEL"] = {Landmark::Thigh, {0, -a.thigh, 0.05}};  // femoral epicondyles, on the flexion axis
+    m["RKNEL"] = {Landmark::Thigh, {0, -a.thigh, 0.05}}; // femoral epicondyles, on the flexion axis
     m["RKNEM"] = {Landmark::Thigh, {0, -a.thigh, -0.05}};
     m["RANKL"] = {Landmark::Leg, {0, -a.leg, 0.036}};
     m["RANKM"] = {Landmark::Leg, {0, -a.leg, -0.036}};
-    m["RELBL"] = {Landmark::Arm, {0, -a.arm, 0.035}};  // humeral epicondyles
+    m["RELBL"] = {Landmark::Arm, {0, -a.arm, 0.035}}; // humeral epicondyles
     m["RELBM"] = {Landmark::Arm, {0, -a.arm, -0.035}};
     m["RWRR"] = {Landmark::Forearm, {0.025, -a.forearm, 0.0}};
     m["RWRU"] = {Landmark::Forearm, {-0.025, -a.forearm, 0.0}};
@@ -168,13 +179,20 @@ std::map<std::string, Landmark> makeLandmarks(const Anthropometry& a) {
 Vec3 placeLandmark(const Segments& g, const Landmark& l, int side) {
     const Vec3 v = side == 0 ? l.local : mirror(l.local);
     switch (l.seg) {
-    case Landmark::Pelvis: return g.pelvisO + g.pelvis * v;
-    case Landmark::Trunk: return g.trunkO + g.trunk * v;
-    case Landmark::Head: return g.headO + g.head * v;
-    case Landmark::Thigh: return g.hjc[side] + g.thigh[side] * v;
-    case Landmark::Leg: return g.kneeC[side] + g.leg[side] * v;
-    case Landmark::Arm: return g.gh[side] + g.arm[side] * v;
-    case Landmark::Forearm: return g.elbowC[side] + g.forearm[side] * v;
+    case Landmark::Pelvis:
+        return g.pelvisO + g.pelvis * v;
+    case Landmark::Trunk:
+        return g.trunkO + g.trunk * v;
+    case Landmark::Head:
+        return g.headO + g.head * v;
+    case Landmark::Thigh:
+        return g.hjc[side] + g.thigh[side] * v;
+    case Landmark::Leg:
+        return g.kneeC[side] + g.leg[side] * v;
+    case Landmark::Arm:
+        return g.gh[side] + g.arm[side] * v;
+    case Landmark::Forearm:
+        return g.elbowC[side] + g.forearm[side] * v;
     }
     return Vec3::Zero();
 }
@@ -199,11 +217,11 @@ std::array<Vec3, 25> placeKinectJoints(const Subject& s, const Segments& g) {
     const double H = s.a.height;
     const double pw = s.a.pelvisWidth;
     std::array<Vec3, 25> k{};
-    k[0] = g.pelvisO + g.pelvis * Vec3(-0.19 * pw, -0.30 * pw + 0.04, 0);  // SpineBase
-    k[1] = g.trunkO + g.trunk * Vec3(-0.06, 0.12 * H, 0);                  // SpineMid
-    k[2] = g.headO + g.head * Vec3(0.025, 0.012 * H, 0);                   // Neck
-    k[3] = g.headO + g.head * Vec3(0.02, 0.07 * H, 0);                     // Head
-    k[20] = g.trunkO + g.trunk * Vec3(-0.03, 0.255 * H, 0);                // SpineShoulder
+    k[0] = g.pelvisO + g.pelvis * Vec3(-0.19 * pw, -0.30 * pw + 0.04, 0); // SpineBase
+    k[1] = g.trunkO + g.trunk * Vec3(-0.06, 0.12 * H, 0);                 // SpineMid
+    k[2] = g.headO + g.head * Vec3(0.025, 0.012 * H, 0);                  // Neck
+    k[3] = g.headO + g.head * Vec3(0.02, 0.07 * H, 0);                    // Head
+    k[20] = g.trunkO + g.trunk * Vec3(-0.03, 0.255 * H, 0);               // SpineShoulder
     // Left arm 4..7, right arm 8..11, left leg 12..15, right leg 16..19, tips 21..24.
     for (int side = 0; side < 2; ++side) {
         const int arm = side == 0 ? 8 : 4;
@@ -213,9 +231,12 @@ std::array<Vec3, 25> placeKinectJoints(const Subject& s, const Segments& g) {
         k[static_cast<size_t>(arm)] = g.gh[side];
         k[static_cast<size_t>(arm + 1)] = g.elbowC[side];
         k[static_cast<size_t>(arm + 2)] = g.wristC[side];
-        k[static_cast<size_t>(arm + 3)] = g.wristC[side] + g.forearm[side] * Vec3(0, -0.35 * s.a.hand, 0);
-        k[static_cast<size_t>(tip)] = g.wristC[side] + g.forearm[side] * Vec3(0, -0.9 * s.a.hand, 0);
-        k[static_cast<size_t>(tip + 1)] = g.wristC[side] + g.forearm[side] * M(Vec3(0.035, -0.35 * s.a.hand, 0.005));
+        k[static_cast<size_t>(arm + 3)] =
+            g.wristC[side] + g.forearm[side] * Vec3(0, -0.35 * s.a.hand, 0);
+        k[static_cast<size_t>(tip)] =
+            g.wristC[side] + g.forearm[side] * Vec3(0, -0.9 * s.a.hand, 0);
+        k[static_cast<size_t>(tip + 1)] =
+            g.wristC[side] + g.forearm[side] * M(Vec3(0.035, -0.35 * s.a.hand, 0.005));
         k[static_cast<size_t>(leg)] = g.hjc[side];
         k[static_cast<size_t>(leg + 1)] = g.kneeC[side];
         k[static_cast<size_t>(leg + 2)] = g.ankleC[side];
@@ -227,10 +248,10 @@ std::array<Vec3, 25> placeKinectJoints(const Subject& s, const Segments& g) {
 // --- movements ----------------------------------------------------------------------------------
 
 struct TrialPlan {
-    std::string movement;  // "" for the static trial
+    std::string movement; // "" for the static trial
     double quiet1 = 1.5, duration = 4.0, quiet2 = 1.5;
-    double amplitude = 1.0;  // the ±15 % factor
-    std::array<double, 3> crossTalk{};  // secondary-axis factors
+    double amplitude = 1.0;            // the ±15 % factor
+    std::array<double, 3> crossTalk{}; // secondary-axis factors
     double swayPhase1 = 0, swayPhase2 = 0;
     [[nodiscard]] double total() const { return quiet1 + duration + quiet2; }
 };
@@ -282,7 +303,7 @@ Pose makePose(const Subject& s, const TrialPlan& plan, double t) {
     } else if (m == "hip_abduction") {
         const double a = -A * 35 * lobeIn(u, 0, 1) * kDeg;
         p.hip[0] = rotZYX(ct[0] * std::abs(a), ct[1] * a, a);
-        trunkLean += 0.15 * a;  // the trunk leans to the other side
+        trunkLean += 0.15 * a; // the trunk leans to the other side
     } else if (m == "knee_flexion") {
         const double f = -A * 90 * lobeIn(u, 0, 1) * kDeg;
         p.knee[0] = rotZYX(kneeRest + f, ct[0] * f, ct[1] * f);
@@ -324,8 +345,14 @@ Subject makeSubject(int index, Rng& rng, bool ideal, const BodyModel& model) {
     for (const ClusterDef& c : model.clusters) {
         // Four markers 6-9 cm apart on the lateral side of the segment, not coplanar.
         const std::string seg = c.name.substr(1);
-        const double len = seg == "TH" ? a.thigh : seg == "SK" ? a.leg : seg == "UA" ? a.arm : a.forearm;
-        const double radius = seg == "TH" ? 0.085 : seg == "SK" ? 0.06 : seg == "UA" ? 0.055 : 0.045;
+        const double len = seg == "TH"   ? a.thigh
+                           : seg == "SK" ? a.leg
+                           : seg == "UA" ? a.arm
+                                         : a.forearm;
+        const double radius = seg == "TH"   ? 0.085
+                              : seg == "SK" ? 0.06
+                              : seg == "UA" ? 0.055
+                                            : 0.045;
         const Vec3 base(0.01, -0.45 * len, radius);
         std::array<Vec3, 4> m{};
         const double d = rng.uniform(0.06, 0.09);
@@ -351,11 +378,11 @@ Subject makeSubject(int index, Rng& rng, bool ideal, const BodyModel& model) {
         SensorPose& sp = s.sensors[static_cast<size_t>(k)];
         sp.yawDeg = yaws[k];
         const double y = yaws[k] * kDeg;
-        const Vec3 toSensor(std::cos(y), std::sin(y), 0.0);  // lab, from the subject
+        const Vec3 toSensor(std::cos(y), std::sin(y), 0.0); // lab, from the subject
         sp.positionLab = 2.5 * toSensor + Vec3(0, 0, 0.7);
-        const Vec3 zc = -toSensor;                // camera Z: away from the sensor, toward the subject
-        const Vec3 yc(0, 0, 1);                   // camera Y: up
-        const Vec3 xc = yc.cross(zc);             // camera X: the sensor's left
+        const Vec3 zc = -toSensor;    // camera Z: away from the sensor, toward the subject
+        const Vec3 yc(0, 0, 1);       // camera Y: up
+        const Vec3 xc = yc.cross(zc); // camera X: the sensor's left
         sp.R_lab_camera.col(0) = xc;
         sp.R_lab_camera.col(1) = yc;
         sp.R_lab_camera.col(2) = zc;
@@ -363,8 +390,9 @@ Subject makeSubject(int index, Rng& rng, bool ideal, const BodyModel& model) {
         for (size_t j = 0; j < 25; ++j) {
             Vec3 dir(rng.normal(), rng.normal(), rng.normal());
             Vec3 off = dir.normalized() * rng.uniform(0.01, 0.04);
-            if (j == 12 || j == 16) {  // hips: wider and higher
-                off = Vec3(0.0, rng.uniform(0.02, 0.04), (j == 16 ? 1.0 : -1.0) * rng.uniform(0.02, 0.04));
+            if (j == 12 || j == 16) { // hips: wider and higher
+                off = Vec3(0.0, rng.uniform(0.02, 0.04),
+                           (j == 16 ? 1.0 : -1.0) * rng.uniform(0.02, 0.04));
             }
             s.kinectOffset[static_cast<size_t>(k)][j] = ideal ? Vec3::Zero() : off;
         }
@@ -398,9 +426,11 @@ Positions placeAll(const Subject& s, const BodyModel& model, const Pose& pose,
     for (const ClusterDef& c : model.clusters) {
         const auto [R, o] = clusterSegment(g, c.name);
         const int side = c.name[0] == 'R' ? 0 : 1;
-        const Vec3 artefact = ideal ? Vec3::Zero() : Vec3(s.clusterArtefactDir.at(c.name) * 0.004 * artefactAngle);
+        const Vec3 artefact =
+            ideal ? Vec3::Zero() : Vec3(s.clusterArtefactDir.at(c.name) * 0.004 * artefactAngle);
         for (size_t j = 0; j < 4; ++j) {
-            const Vec3 local = side == 0 ? s.clusters.at(c.name)[j] : mirror(s.clusters.at(c.name)[j]);
+            const Vec3 local =
+                side == 0 ? s.clusters.at(c.name)[j] : mirror(s.clusters.at(c.name)[j]);
             out.mbTrue[static_cast<size_t>(c.markers[j])] = o + R * local;
             out.mb[static_cast<size_t>(c.markers[j])] = o + R * (local + artefact);
         }
@@ -426,12 +456,19 @@ struct TrialOutput {
     std::string truthCsv;
 };
 
-bool isLowerBody(size_t joint) { return (joint >= 12 && joint <= 19) || joint == 0; }
-bool isDistalArm(size_t j) { return j == 6 || j == 7 || j == 10 || j == 11 || (j >= 21 && j <= 24); }
-bool isDistalLeg(size_t j) { return j == 14 || j == 15 || j == 18 || j == 19; }
+bool isLowerBody(size_t joint) {
+    return (joint >= 12 && joint <= 19) || joint == 0;
+}
+bool isDistalArm(size_t j) {
+    return j == 6 || j == 7 || j == 10 || j == 11 || (j >= 21 && j <= 24);
+}
+bool isDistalLeg(size_t j) {
+    return j == 14 || j == 15 || j == 18 || j == 19;
+}
 
-TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::vector<MovementDef>& movements,
-                          const TrialPlan& plan, Rng rng, bool ideal) {
+TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
+                          const std::vector<MovementDef>& movements, const TrialPlan& plan, Rng rng,
+                          bool ideal) {
     TrialOutput out;
     const auto lm = makeLandmarks(s.a);
     const double T = plan.total();
@@ -441,7 +478,7 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
     mb.rateHz = kMbRate;
     mb.labels.assign(model.mbLabels.begin(), model.mbLabels.begin() + model.measuredCount);
     const size_t nm = mb.labels.size();
-    std::vector<std::vector<Vec3>> truePoints;  // noise-free landmarks (+ derived) per MB sample
+    std::vector<std::vector<Vec3>> truePoints; // noise-free landmarks (+ derived) per MB sample
     truePoints.reserve(nMb);
     const auto movement = findMovement(movements, plan.movement);
     const int clusterIndex = movement ? model.findCluster(movement->mbCluster).value_or(-1) : -1;
@@ -481,7 +518,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
             if (rng.uniform() < 0.6) {
                 const char* arm[] = {"RUA", "RFA", "LUA", "LFA"};
                 const auto c = model.findCluster(arm[static_cast<size_t>(rng.uniform(0, 4))]);
-                label = static_cast<size_t>(model.clusters[static_cast<size_t>(*c)].markers[static_cast<size_t>(rng.uniform(0, 4))]);
+                label = static_cast<size_t>(model.clusters[static_cast<size_t>(*c)]
+                                                .markers[static_cast<size_t>(rng.uniform(0, 4))]);
             } else {
                 label = static_cast<size_t>(rng.uniform(0, static_cast<double>(nm)));
             }
@@ -489,7 +527,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
             if (nMb < len + 60) {
                 continue;
             }
-            const size_t start = 30 + static_cast<size_t>(rng.uniform(0, static_cast<double>(nMb - len - 60)));
+            const size_t start =
+                30 + static_cast<size_t>(rng.uniform(0, static_cast<double>(nMb - len - 60)));
             for (size_t k = start; k < start + len; ++k) {
                 mb.missing[k * nm + label] = 1;
                 mb.samples[k * nm + label] = Vec3::Constant(NAN);
@@ -529,16 +568,19 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
         for (auto& joint : wobble) {
             for (auto& w : joint) {
                 w.freqHz = rng.uniform(0.3, 1.2);
-                w.amplitude = Vec3(rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0)) * 0.004 * sp.noiseScale;
-                w.phase = Vec3(rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI));
+                w.amplitude =
+                    Vec3(rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0)) *
+                    0.004 * sp.noiseScale;
+                w.phase = Vec3(rng.uniform(0, 2 * M_PI), rng.uniform(0, 2 * M_PI),
+                               rng.uniform(0, 2 * M_PI));
             }
         }
         for (double tm = -lead[k]; tm <= T + trail[k]; tm += 1.0 / kKinectRate) {
-            double tau = tm;  // body time (MB clock)
+            double tau = tm; // body time (MB clock)
             if (!ideal) {
                 tau += rng.uniform(-0.002, 0.002);
                 if (rng.uniform() < 0.01) {
-                    continue;  // dropped frame
+                    continue; // dropped frame
                 }
             }
             const Pose pose = makePose(s, plan, tau);
@@ -555,7 +597,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
                     p += Vec3(rng.normal(), rng.normal(), rng.normal()) * sd;
                     for (const Wobble& w : wobble[j]) {
                         for (int c = 0; c < 3; ++c) {
-                            p[c] += w.amplitude[c] * std::sin(2 * M_PI * w.freqHz * tau + w.phase[c]);
+                            p[c] +=
+                                w.amplitude[c] * std::sin(2 * M_PI * w.freqHz * tau + w.phase[c]);
                         }
                     }
                     if (spikeLeft[j] == 0 && rng.uniform() < 0.01 / 2.0) {
@@ -570,7 +613,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
                     // Self-occlusion: a distal joint behind the body's frontal plane is inferred
                     // and drifts toward the body.
                     if ((isDistalArm(j) || isDistalLeg(j))) {
-                        const double behind = -(g.pelvis.transpose() * (joints[j] - g.pelvisO)).x() - 0.10;
+                        const double behind =
+                            -(g.pelvis.transpose() * (joints[j] - g.pelvisO)).x() - 0.10;
                         if (behind > 0) {
                             state = 1;
                             const double w = std::min(1.0, behind / 0.15);
@@ -585,7 +629,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
                 kr.states.push_back(state);
                 if (static_cast<int>(j) == repJoint && tau >= 0 && tau <= T) {
                     // The error a displacement-based choice can see: all but the constant offset.
-                    errSq[k] += (p - joints[j] - (ideal ? Vec3::Zero() : s.kinectOffset[k][j])).squaredNorm();
+                    errSq[k] += (p - joints[j] - (ideal ? Vec3::Zero() : s.kinectOffset[k][j]))
+                                    .squaredNorm();
                     ++errN[k];
                 }
                 if (static_cast<int>(j) == repJoint) {
@@ -613,15 +658,17 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
             }
             // The same instants in the sensor's clock (the body moves with the MB clock).
             if (mbEv) {
-                std::snprintf(buf, sizeof buf, "# events kinect%zu %.6f %.6f\n", k + 1, mbEv->startS + clockOffset[k],
-                              mbEv->endS + clockOffset[k]);
+                std::snprintf(buf, sizeof buf, "# events kinect%zu %.6f %.6f\n", k + 1,
+                              mbEv->startS + clockOffset[k], mbEv->endS + clockOffset[k]);
                 csv += buf;
             }
         }
-        std::snprintf(buf, sizeof buf, "# repetition mb %.6f %.6f\n", plan.quiet1, plan.quiet1 + plan.duration);
+        std::snprintf(buf, sizeof buf, "# repetition mb %.6f %.6f\n", plan.quiet1,
+                      plan.quiet1 + plan.duration);
         csv += buf;
         std::snprintf(buf, sizeof buf, "# kinect_error_m kinect1 %.6f kinect2 %.6f\n",
-                      errN[0] ? std::sqrt(errSq[0] / errN[0]) : 0.0, errN[1] ? std::sqrt(errSq[1] / errN[1]) : 0.0);
+                      errN[0] ? std::sqrt(errSq[0] / errN[0]) : 0.0,
+                      errN[1] ? std::sqrt(errSq[1] / errN[1]) : 0.0);
         csv += buf;
         csv += "time_s";
         for (const JointDef& j : model.joints) {
@@ -647,7 +694,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
             if (seg.cluster < 0) {
                 return std::nullopt;
             }
-            const auto [R, o] = clusterSegment(g, model.clusters[static_cast<size_t>(seg.cluster)].name);
+            const auto [R, o] =
+                clusterSegment(g, model.clusters[static_cast<size_t>(seg.cluster)].name);
             (void)o;
             return Mat3(B2L * R);
         };
@@ -655,7 +703,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
         for (size_t sIdx = 0; sIdx < model.segments.size(); ++sIdx) {
             if (const auto bone = boneOf(restSeg, model.segments[sIdx])) {
                 unsigned flags = 0;
-                offset[sIdx] = bone->transpose() * calcThreePointFrame(model.segments[sIdx].mb, restPts, flags).R;
+                offset[sIdx] = bone->transpose() *
+                               calcThreePointFrame(model.segments[sIdx].mb, restPts, flags).R;
             }
         }
         std::vector<Mat3> R(model.segments.size());
@@ -672,9 +721,11 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model, const std::v
             std::snprintf(buf, sizeof buf, "%.5f", mb.times[k]);
             csv += buf;
             for (const JointDef& j : model.joints) {
-                const Mat3 rel = R[static_cast<size_t>(j.parent)].transpose() * R[static_cast<size_t>(j.child)];
+                const Mat3 rel =
+                    R[static_cast<size_t>(j.parent)].transpose() * R[static_cast<size_t>(j.child)];
                 const auto ang = reportPerAxis(decomposeEuler(rel, zyx), zyx);
-                std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f", ang[0] / kDeg, ang[1] / kDeg, ang[2] / kDeg);
+                std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f", ang[0] / kDeg, ang[1] / kDeg,
+                              ang[2] / kDeg);
                 csv += buf;
             }
             csv += "\n";
@@ -688,8 +739,9 @@ nlohmann::json describeSubject(const Subject& s) {
     nlohmann::json j;
     j["id"] = s.id;
     j["height_m"] = s.a.height;
-    j["segment_lengths_m"] = {{"thigh", s.a.thigh}, {"leg", s.a.leg}, {"arm", s.a.arm},
-                              {"forearm", s.a.forearm}, {"hand", s.a.hand}, {"pelvis_width", s.a.pelvisWidth}};
+    j["segment_lengths_m"] = {{"thigh", s.a.thigh}, {"leg", s.a.leg},
+                              {"arm", s.a.arm},     {"forearm", s.a.forearm},
+                              {"hand", s.a.hand},   {"pelvis_width", s.a.pelvisWidth}};
     j["rest_pose_deg"] = {{"knee_flexion", s.kneeRestDeg}, {"elbow_flexion", s.elbowRestDeg}};
     nlohmann::json mis = nlohmann::json::object();
     for (const auto& [k, v] : s.misplacement) {
@@ -699,15 +751,16 @@ nlohmann::json describeSubject(const Subject& s) {
     j["sensors"] = nlohmann::json::array();
     for (size_t k = 0; k < 2; ++k) {
         const auto& sp = s.sensors[k];
-        j["sensors"].push_back({{"name", k == 0 ? "kinect1" : "kinect2"},
-                                {"position_lab_m", {sp.positionLab.x(), sp.positionLab.y(), sp.positionLab.z()}},
-                                {"yaw_deg", sp.yawDeg},
-                                {"noise_scale", sp.noiseScale}});
+        j["sensors"].push_back(
+            {{"name", k == 0 ? "kinect1" : "kinect2"},
+             {"position_lab_m", {sp.positionLab.x(), sp.positionLab.y(), sp.positionLab.z()}},
+             {"yaw_deg", sp.yawDeg},
+             {"noise_scale", sp.noiseScale}});
     }
     return j;
 }
 
-}  // namespace
+} // namespace
 
 Result<SimulationOptions> makePreset(const std::string& preset) {
     SimulationOptions o;
@@ -781,22 +834,28 @@ Status simulateSession(const SimulationOptions& o) {
         ref.id = subject.id;
         const fs::path sdir = fs::path(session.folder) / subject.id;
         fs::create_directories(sdir / "static");
-        if (auto st = io::writeFileAtomically((sdir / "subject.json").string(), describeSubject(subject).dump(2) + "\n"); !st) {
+        if (auto st = io::writeFileAtomically((sdir / "subject.json").string(),
+                                              describeSubject(subject).dump(2) + "\n");
+            !st) {
             return st;
         }
-        auto writeTrial = [&](const TrialPlan& plan, const fs::path& dir, Rng trng) -> Result<TrialOutput> {
+        auto writeTrial = [&](const TrialPlan& plan, const fs::path& dir,
+                              Rng trng) -> Result<TrialOutput> {
             fs::create_directories(dir);
             TrialOutput t = simulateTrial(subject, *model, *movements, plan, trng, o.ideal);
             if (auto st = io::writeQtmTsv(t.mb, (dir / "mb.tsv").string()); !st) {
                 return st.error();
             }
             for (size_t k = 0; k < 2; ++k) {
-                if (auto st = io::writeKinectCsv(t.kinect[k], (dir / ("kinect" + std::to_string(k + 1) + ".csv")).string()); !st) {
+                if (auto st = io::writeKinectCsv(
+                        t.kinect[k], (dir / ("kinect" + std::to_string(k + 1) + ".csv")).string());
+                    !st) {
                     return st.error();
                 }
             }
             if (!t.truthCsv.empty()) {
-                if (auto st = io::writeFileAtomically((dir / "truth.csv").string(), t.truthCsv); !st) {
+                if (auto st = io::writeFileAtomically((dir / "truth.csv").string(), t.truthCsv);
+                    !st) {
                     return st.error();
                 }
             }
@@ -815,7 +874,8 @@ Status simulateSession(const SimulationOptions& o) {
             return r.error();
         }
         ref.staticMb = (sdir / "static" / "mb.tsv").string();
-        ref.staticKinect = {(sdir / "static" / "kinect1.csv").string(), (sdir / "static" / "kinect2.csv").string()};
+        ref.staticKinect = {(sdir / "static" / "kinect1.csv").string(),
+                            (sdir / "static" / "kinect2.csv").string()};
         for (const auto& id : ids) {
             for (int rep = 1; rep <= o.repetitions; ++rep) {
                 TrialPlan plan;
@@ -830,7 +890,8 @@ Status simulateSession(const SimulationOptions& o) {
                 plan.swayPhase1 = srng.uniform(0, 2 * M_PI);
                 plan.swayPhase2 = srng.uniform(0, 2 * M_PI);
                 const fs::path dir = sdir / id / std::to_string(rep);
-                if (auto r = writeTrial(plan, dir, srng.fork(static_cast<uint64_t>(rep * 7919))); !r) {
+                if (auto r = writeTrial(plan, dir, srng.fork(static_cast<uint64_t>(rep * 7919)));
+                    !r) {
                     return r.error();
                 }
                 io::TrialRef t;
@@ -847,4 +908,4 @@ Status simulateSession(const SimulationOptions& o) {
     return io::saveSession(session);
 }
 
-}  // namespace kinframe::sim
+} // namespace kinframe::sim

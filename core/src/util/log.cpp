@@ -13,7 +13,7 @@ Sink& currentSink() {
     static Sink s;
     return s;
 }
-}  // namespace
+} // namespace
 
 void setSink(Sink sink) {
     std::lock_guard lock(sinkMutex());
@@ -31,4 +31,4 @@ void write(Level level, const std::string& message) {
     }
 }
 
-}  // namespace kinframe::log
+} // namespace kinframe::log

@@ -32,4 +32,4 @@ Error makeError(std::string message, std::string file) {
     return e;
 }
 
-}  // namespace kinframe
+} // namespace kinframe

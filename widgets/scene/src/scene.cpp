@@ -82,8 +82,7 @@ vtkSmartPointer<vtkActor> makeArrow(const Vec3& origin, const Vec3& direction, d
     tf->Scale(length, length, length);
     const Vec3 x = Vec3::UnitX();
     const Vec3 axis = x.cross(direction);
-    const double angleDeg =
-        std::atan2(axis.norm(), x.dot(direction)) * 180.0 / M_PI;
+    const double angleDeg = std::atan2(axis.norm(), x.dot(direction)) * 180.0 / M_PI;
     if (axis.norm() > 1e-12) {
         tf->RotateWXYZ(angleDeg, axis.x(), axis.y(), axis.z());
     } else if (x.dot(direction) < 0.0) {
@@ -177,7 +176,8 @@ vtkSmartPointer<vtkActor> makeTriads(const std::vector<Triad>& triads) {
         for (int c = 0; c < 3; ++c) {
             const Vec3 a = t.frame.origin;
             const Vec3 b = a + t.length * t.frame.R.col(c);
-            const vtkIdType ids[2] = {pts->InsertNextPoint(a.data()), pts->InsertNextPoint(b.data())};
+            const vtkIdType ids[2] = {pts->InsertNextPoint(a.data()),
+                                      pts->InsertNextPoint(b.data())};
             lines->InsertNextCell(2, ids);
             colors->InsertNextTuple3(toByte(axisColor[c].r), toByte(axisColor[c].g),
                                      toByte(axisColor[c].b));
@@ -200,7 +200,7 @@ vtkSmartPointer<vtkActor> makeTriads(const std::vector<Triad>& triads) {
     return actor;
 }
 
-}  // namespace
+} // namespace
 
 struct Scene::Impl {
     vtkNew<vtkRenderer> renderer;
@@ -217,7 +217,9 @@ Scene::Scene() : m_impl(std::make_unique<Impl>()) {
 
 Scene::~Scene() = default;
 
-vtkRenderer* Scene::getRenderer() const { return m_impl->renderer.Get(); }
+vtkRenderer* Scene::getRenderer() const {
+    return m_impl->renderer.Get();
+}
 
 void Scene::setContent(const SceneContent& content) {
     auto* r = m_impl->renderer.Get();
@@ -254,13 +256,19 @@ void Scene::setCamera(CameraPreset preset) {
     Vec3 dir = Vec3::UnitX();
     Vec3 up = Vec3::UnitZ();
     switch (preset) {
-    case CameraPreset::Front: dir = Vec3(1, 0, 0); break;
-    case CameraPreset::Side: dir = Vec3(0, -1, 0); break;
+    case CameraPreset::Front:
+        dir = Vec3(1, 0, 0);
+        break;
+    case CameraPreset::Side:
+        dir = Vec3(0, -1, 0);
+        break;
     case CameraPreset::Top:
         dir = Vec3(0, 0, 1);
         up = Vec3::UnitX();
         break;
-    case CameraPreset::Oblique: dir = Vec3(1.0, -0.8, 0.45).normalized(); break;
+    case CameraPreset::Oblique:
+        dir = Vec3(1.0, -0.8, 0.45).normalized();
+        break;
     }
     // A fixed distance frames a standing adult (about 2.3 m of height in view at 30°).
     constexpr double kDistance = 4.3;
@@ -294,8 +302,8 @@ SceneContent makeDemoScene() {
         {0.04, 0.10, 0.52},  // 14 left knee
         {0.0, 0.10, 0.08},   // 15 left ankle
     };
-    body.sticks = {{0, 1},  {1, 2},  {2, 3},   {2, 4},   {4, 5},   {5, 6},   {2, 7},  {7, 8},
-                   {8, 9},  {0, 10}, {10, 11}, {11, 12}, {0, 13},  {13, 14}, {14, 15}};
+    body.sticks = {{0, 1}, {1, 2},  {2, 3},   {2, 4},   {4, 5},  {5, 6},   {2, 7},  {7, 8},
+                   {8, 9}, {0, 10}, {10, 11}, {11, 12}, {0, 13}, {13, 14}, {14, 15}};
     c.skeletons.push_back(body);
     // Triads: the pelvis in the ISB orientation (η = +X anterior, ζ = +Z up, ξ = −Y right),
     // and the right thigh, pitched by the flexed knee.
@@ -327,7 +335,7 @@ Status checkDisplayAndSize(int width, int height) {
     }
     return Ok{};
 }
-}  // namespace
+} // namespace
 
 struct OffscreenRenderer::Impl {
     Scene scene;
@@ -348,20 +356,23 @@ OffscreenRenderer::OffscreenRenderer(int width, int height)
 
 OffscreenRenderer::~OffscreenRenderer() = default;
 
-Result<std::vector<unsigned char>> OffscreenRenderer::render(const SceneContent& content, CameraPreset preset) {
+Result<std::vector<unsigned char>> OffscreenRenderer::render(const SceneContent& content,
+                                                             CameraPreset preset) {
     if (!m_impl->ready) {
         return checkDisplayAndSize(m_width, m_height).error();
     }
     m_impl->scene.setContent(content);
     m_impl->scene.setCamera(preset);
     m_impl->window->Render();
-    std::vector<unsigned char> rgb(static_cast<size_t>(m_width) * static_cast<size_t>(m_height) * 3);
+    std::vector<unsigned char> rgb(static_cast<size_t>(m_width) * static_cast<size_t>(m_height) *
+                                   3);
     unsigned char* px = m_impl->window->GetPixelData(0, 0, m_width - 1, m_height - 1, 0, 0);
     // VTK's rows start at the bottom.
     for (int y = 0; y < m_height; ++y) {
         std::copy(px + static_cast<size_t>(m_height - 1 - y) * static_cast<size_t>(m_width) * 3,
                   px + static_cast<size_t>(m_height - y) * static_cast<size_t>(m_width) * 3,
-                  rgb.begin() + static_cast<long>(static_cast<size_t>(y) * static_cast<size_t>(m_width) * 3));
+                  rgb.begin() +
+                      static_cast<long>(static_cast<size_t>(y) * static_cast<size_t>(m_width) * 3));
     }
     delete[] px;
     return rgb;
@@ -396,4 +407,4 @@ Status renderToPng(const SceneContent& content, CameraPreset preset, int width, 
     return Ok{};
 }
 
-}  // namespace kinframe::scene
+} // namespace kinframe::scene

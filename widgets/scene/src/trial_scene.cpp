@@ -28,17 +28,18 @@ const std::pair<const char*, const char*> kMbSticks[] = {
 
 // The Kinect SDK's bones (thesis labels).
 const std::pair<const char*, const char*> kKinectBones[] = {
-    {"H", "N"},   {"N", "SS"},   {"SS", "SM"},  {"SM", "SB"},   {"SS", "RS"},  {"RS", "RE"},  {"RE", "RW"},
-    {"RW", "RHN"}, {"RHN", "RHT"}, {"RW", "RT"}, {"SS", "LS"},  {"LS", "LE"},  {"LE", "LW"},  {"LW", "LHN"},
-    {"LHN", "LHT"}, {"LW", "LT"}, {"SB", "RH"}, {"RH", "RK"},  {"RK", "RA"},  {"RA", "RF"},  {"SB", "LH"},
-    {"LH", "LK"}, {"LK", "LA"},  {"LA", "LF"}};
+    {"H", "N"},   {"N", "SS"},   {"SS", "SM"},   {"SM", "SB"}, {"SS", "RS"}, {"RS", "RE"},
+    {"RE", "RW"}, {"RW", "RHN"}, {"RHN", "RHT"}, {"RW", "RT"}, {"SS", "LS"}, {"LS", "LE"},
+    {"LE", "LW"}, {"LW", "LHN"}, {"LHN", "LHT"}, {"LW", "LT"}, {"SB", "RH"}, {"RH", "RK"},
+    {"RK", "RA"}, {"RA", "RF"},  {"SB", "LH"},   {"LH", "LK"}, {"LK", "LA"}, {"LA", "LF"}};
 
 size_t sampleAt(double t0, size_t samples, double t) {
     const double k = std::round((t - t0) * 100.0);
-    return static_cast<size_t>(std::clamp(k, 0.0, static_cast<double>(samples == 0 ? 0 : samples - 1)));
+    return static_cast<size_t>(
+        std::clamp(k, 0.0, static_cast<double>(samples == 0 ? 0 : samples - 1)));
 }
 
-}  // namespace
+} // namespace
 
 double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS) {
     const EventPair& m = t.mbEvents;
@@ -47,7 +48,8 @@ double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS) {
     return k.startS + (mbTimeS - m.startS) * scale;
 }
 
-TrialView makeTrialView(const pipeline::SessionData& data, size_t trial, const std::vector<SegmentSettings>& selected) {
+TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
+                        const std::vector<SegmentSettings>& selected) {
     TrialView v;
     v.data = &data;
     v.trial = trial;
@@ -87,7 +89,9 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial, const s
     v.kinectSamples = ks.samples;
     v.kinectLab.resize(ks.data.size());
     for (size_t i = 0; i < ks.data.size(); ++i) {
-        v.kinectLab[i] = v.registration.valid ? Vec3(v.registration.R * ks.data[i] + v.registration.t) : ks.data[i];
+        v.kinectLab[i] = v.registration.valid
+                             ? Vec3(v.registration.R * ks.data[i] + v.registration.t)
+                             : ks.data[i];
     }
     const size_t S = model.segments.size();
     v.kinectFrames.assign(ks.samples * S, makeNanMatrix());
@@ -96,9 +100,11 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial, const s
         if (k < subj.staticRef.size()) {
             ref = subj.staticRef[k][s];
         }
-        const FrameSeries fs = calcKinectSegmentSeries(model.segments[s], ks.data, ks.samples, selected[s], ref);
+        const FrameSeries fs =
+            calcKinectSegmentSeries(model.segments[s], ks.data, ks.samples, selected[s], ref);
         for (size_t i = 0; i < ks.samples; ++i) {
-            v.kinectFrames[i * S + s] = v.registration.valid ? Mat3(v.registration.R * fs.R[i]) : fs.R[i];
+            v.kinectFrames[i * S + s] =
+                v.registration.valid ? Mat3(v.registration.R * fs.R[i]) : fs.R[i];
         }
     }
     return v;
@@ -126,7 +132,8 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
         std::vector<ClusterPose> poses(S);
         for (size_t s = 0; s < S; ++s) {
             if (subj.calibrated[s]) {
-                poses[s] = calcClusterPose(model, model.segments[s], subj.calibration[s], pts, d.options.clusterFit);
+                poses[s] = calcClusterPose(model, model.segments[s], subj.calibration[s], pts,
+                                           d.options.clusterFit);
             }
         }
         Skeleton markers;
@@ -186,13 +193,15 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
 }
 
 Status writeTrialVideo(const TrialView& view, int width, int height, CameraPreset preset,
-                       const TrialSceneOptions& options, const std::string& path, double* framesPerSecond) {
+                       const TrialSceneOptions& options, const std::string& path,
+                       double* framesPerSecond) {
     if (view.data == nullptr) {
         return makeError("no trial to render");
     }
     const pipeline::PreparedTrial& t = view.data->trials[view.trial];
     OffscreenRenderer renderer(width, height);
-    cv::VideoWriter writer(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 100.0, cv::Size(width, height));
+    cv::VideoWriter writer(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 100.0,
+                           cv::Size(width, height));
     if (!writer.isOpened()) {
         return makeError("cannot open an MP4 writer (OpenCV videoio, mp4v)", path);
     }
@@ -209,10 +218,11 @@ Status writeTrialVideo(const TrialView& view, int width, int height, CameraPrese
     }
     writer.release();
     if (framesPerSecond != nullptr) {
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         *framesPerSecond = static_cast<double>(t.mbFull.samples) / s;
     }
     return Ok{};
 }
 
-}  // namespace kinframe::scene
+} // namespace kinframe::scene

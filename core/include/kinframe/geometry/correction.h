@@ -21,11 +21,11 @@ std::optional<AlignMode> findAlignMode(std::string_view s);
 
 /// Per-sample flags of a frame series (bit set).
 enum FrameFlag : unsigned {
-    kFlagInvalid = 1u << 0,         // a vector shorter than kMinNorm or not finite
-    kFlagIllConditioned = 1u << 1,  // three-point |ζ̂ × u(a)| < kIllConditioned
-    kFlagBranchSwitch = 1u << 2,    // the method changed branch at this sample
-    kFlagHeld = 1u << 3,            // singular (SF pole): previous frame held
-    kFlagGimbal = 1u << 4,          // Euler decomposition near gimbal lock
+    kFlagInvalid = 1u << 0,        // a vector shorter than kMinNorm or not finite
+    kFlagIllConditioned = 1u << 1, // three-point |ζ̂ × u(a)| < kIllConditioned
+    kFlagBranchSwitch = 1u << 2,   // the method changed branch at this sample
+    kFlagHeld = 1u << 3,           // singular (SF pole): previous frame held
+    kFlagGimbal = 1u << 4,         // Euler decomposition near gimbal lock
 };
 
 /// Rotations of a series with a flag per sample.
@@ -37,8 +37,8 @@ struct FrameSeries {
 /// Where a series starts: the branch and correction it inherits (e.g. from the static sample),
 /// so that an aligned trial shares one branch convention with its static sample (§4.4).
 struct SeriesStart {
-    int branch = -1;               // -1: none, start in the sample's own branch
-    Mat3 A = Mat3::Identity();     // the correction in force at that branch
+    int branch = -1;           // -1: none, start in the sample's own branch
+    Mat3 A = Mat3::Identity(); // the correction in force at that branch
 };
 
 /// Frames of a per-sample two-point method (HH EB SP SF PM) over unit vectors n (non-unit or
@@ -53,4 +53,4 @@ FrameSeries calcParallelTransport(std::span<const Vec3> n, const Mat3& R0);
 /// R and the TP frame R_tp at the reference sample.
 Mat3 calcAlignment(AlignMode mode, const Mat3& R, const Mat3& R_tp);
 
-}  // namespace kinframe
+} // namespace kinframe

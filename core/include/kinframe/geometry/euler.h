@@ -15,7 +15,7 @@ namespace kinframe {
 /// A rotation sequence "ABC" over the frame axes x = η, y = ζ, z = ξ (rotating axes):
 /// R = R_A(α) R_B(β) R_C(γ).
 struct EulerSequence {
-    std::array<int, 3> axes{2, 1, 0};  // ZYX
+    std::array<int, 3> axes{2, 1, 0}; // ZYX
 
     /// True for the six sequences that turn twice about one axis (ZXZ, …).
     [[nodiscard]] bool isProperEuler() const { return axes[0] == axes[2]; }
@@ -35,7 +35,8 @@ struct EulerAngles {
     bool gimbal = false;
 };
 
-/// Threshold on |cos β| (Cardan) or |sin β| (proper Euler) below which the sample is in gimbal lock.
+/// Threshold on |cos β| (Cardan) or |sin β| (proper Euler) below which the sample is in gimbal
+/// lock.
 inline constexpr double kGimbalThreshold = 1e-6;
 
 /// Decomposes R into seq. Near gimbal lock the third angle is 0 and the flag is set.
@@ -51,4 +52,4 @@ std::array<double, 3> reportPerAxis(const EulerAngles& e, const EulerSequence& s
 /// numpy.unwrap with period 2π, in place.
 void unwrapInPlace(std::span<double> radians);
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -19,7 +19,7 @@ struct RigidFit {
     Mat3 R = Mat3::Identity();
     Vec3 t = Vec3::Zero();
     double scale = 1.0;
-    double rms = 0.0;  // residual RMS (metres)
+    double rms = 0.0; // residual RMS (metres)
     bool valid = false;
 };
 
@@ -28,4 +28,4 @@ struct RigidFit {
 RigidFit calcRigidFit(std::span<const Vec3> source, std::span<const Vec3> target,
                       bool withScale = false);
 
-}  // namespace kinframe
+} // namespace kinframe

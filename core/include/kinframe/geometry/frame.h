@@ -40,4 +40,4 @@ Mat3 makeAxisRotation(int axis, double angleRad);
 /// Angle of the rotation R_aᵀ R_b in radians (0 … π); NaN if either is invalid.
 double calcRotationAngle(const Mat3& R_a, const Mat3& R_b);
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -63,4 +63,4 @@ inline constexpr double kIllConditioned = 0.05;
 /// Three-point construction of §4.1 from longitudinal ζ, auxiliary a, kind and sign s = ±1.
 ThreePointFrame calcThreePoint(const Vec3& zeta, const Vec3& a, ThreePointKind kind, double s);
 
-}  // namespace kinframe
+} // namespace kinframe

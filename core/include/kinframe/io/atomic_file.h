@@ -15,4 +15,4 @@ Status writeFileAtomically(const std::string& path, std::string_view content);
 /// Reads a whole file (for small files: manifests, edits, binary C3D).
 Result<std::string> readWholeFile(const std::string& path);
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

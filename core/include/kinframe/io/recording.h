@@ -16,7 +16,8 @@ struct RecordingEvent {
 };
 
 struct Recording {
-    std::string format;                 // "qtm-tsv", "c3d", "trc", "kinframe-kinect", "ntu-skeleton", "kinectreader-csv"
+    std::string
+        format; // "qtm-tsv", "c3d", "trc", "kinframe-kinect", "ntu-skeleton", "kinectreader-csv"
     std::string file;
     std::vector<std::string> labels;
     double rateHz = 0.0;                // nominal rate (Kinect streams are irregular: see times)
@@ -27,13 +28,17 @@ struct Recording {
     std::vector<int> states;            // Kinect tracking states (frames × labels), else empty
     std::vector<RecordingEvent> events;
     std::vector<std::string> warnings;
-    std::string sensor;                 // Kinect sensor name where the file says it
-    int firstDataLine = 0;              // text formats: line of the first data row
+    std::string sensor;    // Kinect sensor name where the file says it
+    int firstDataLine = 0; // text formats: line of the first data row
 
     [[nodiscard]] size_t frameCount() const { return times.size(); }
     [[nodiscard]] size_t labelCount() const { return labels.size(); }
-    [[nodiscard]] const Vec3& at(size_t frame, size_t label) const { return samples[frame * labels.size() + label]; }
-    [[nodiscard]] bool isMissing(size_t frame, size_t label) const { return missing[frame * labels.size() + label] != 0; }
+    [[nodiscard]] const Vec3& at(size_t frame, size_t label) const {
+        return samples[frame * labels.size() + label];
+    }
+    [[nodiscard]] bool isMissing(size_t frame, size_t label) const {
+        return missing[frame * labels.size() + label] != 0;
+    }
     /// Number of missing samples of one label.
     [[nodiscard]] size_t countMissing(size_t label) const;
 };
@@ -66,4 +71,4 @@ Status writeQtmTsv(const Recording& r, const std::string& path);
 /// The 25 Kinect SDK joint names in JointType order.
 const std::vector<std::string>& getKinectJointNames();
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

@@ -17,9 +17,9 @@ namespace kinframe::io {
 struct TrialRef {
     std::string movement;
     int repetition = 1;
-    std::string mb;                   // absolute paths once loaded
-    std::vector<std::string> kinect;  // one or two streams
-    std::string truth;                // optional
+    std::string mb;                  // absolute paths once loaded
+    std::vector<std::string> kinect; // one or two streams
+    std::string truth;               // optional
 };
 
 struct SubjectRef {
@@ -30,17 +30,18 @@ struct SubjectRef {
 };
 
 struct Session {
-    std::string folder;  // absolute
+    std::string folder; // absolute
     std::string name;
     std::string model = "thesis";
     std::vector<SubjectRef> subjects;
-    std::map<std::string, std::string> markerMap;  // KinFrame label → the lab's label
+    std::map<std::string, std::string> markerMap; // KinFrame label → the lab's label
 
     /// "S01/shoulder_flexion/1"
     static std::string makeTrialKey(const std::string& subject, const TrialRef& t);
     /// The session restricted to the trials whose key keep() accepts; subjects left without a
     /// trial are dropped, the others keep their static trial.
-    [[nodiscard]] Session selectTrials(const std::function<bool(const std::string& key)>& keep) const;
+    [[nodiscard]] Session
+    selectTrials(const std::function<bool(const std::string& key)>& keep) const;
     /// Path of the edits file beside the manifest.
     [[nodiscard]] std::string getEditsPath() const { return folder + "/kinframe.json"; }
 };
@@ -57,13 +58,13 @@ struct TrialEvents {
     std::optional<EventPair> mb;
     std::optional<EventPair> kinect1;
     std::optional<EventPair> kinect2;
-    std::string source = "manual";  // or "auto"
+    std::string source = "manual"; // or "auto"
     bool operator==(const TrialEvents&) const = default;
 };
 
 /// Session-wide processing settings.
 struct Settings {
-    std::string filter = "wavelet";  // or "butterworth"
+    std::string filter = "wavelet"; // or "butterworth"
     BandMode band = BandMode::Thesis;
     std::string euler = "ZYX";
     bool operator==(const Settings&) const = default;
@@ -72,13 +73,13 @@ struct Settings {
 /// Everything the user edits (kinframe.json). Unknown keys are kept verbatim and written back.
 struct Edits {
     std::map<std::string, TrialEvents> events;
-    std::map<std::string, SegmentSettings> methods;     // segment name or side-less ("thigh")
-    std::map<std::string, std::string> kinectChoice;    // trial key → "kinect1" / "kinect2"
+    std::map<std::string, SegmentSettings> methods;  // segment name or side-less ("thigh")
+    std::map<std::string, std::string> kinectChoice; // trial key → "kinect1" / "kinect2"
     std::vector<std::string> excludedSubjects;
     std::vector<std::string> excludedTrials;
     Settings settings;
-    std::string preservedJson = "{}";  // unknown top-level keys, as JSON text
-    std::string readOnlyReason;        // set for a file of a newer version: never overwritten
+    std::string preservedJson = "{}"; // unknown top-level keys, as JSON text
+    std::string readOnlyReason;       // set for a file of a newer version: never overwritten
 
     /// The settings for a segment: its own entry, else the side-less one, else the default.
     [[nodiscard]] SegmentSettings getSegmentSettings(const std::string& segment) const;
@@ -91,4 +92,4 @@ Result<Edits> loadEdits(const std::string& path);
 /// Saves atomically (temporary file, fsync, rename), with the unknown keys preserved.
 Status saveEdits(const Edits& edits, const std::string& path);
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

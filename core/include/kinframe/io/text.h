@@ -34,8 +34,8 @@ class LineReader {
     bool fill();
     std::shared_ptr<std::FILE> m_file;
     std::string m_name;
-    std::string m_buffer;       // file mode: the current block plus a carried partial line
-    std::string_view m_memory;  // memory mode
+    std::string m_buffer;      // file mode: the current block plus a carried partial line
+    std::string_view m_memory; // memory mode
     size_t m_pos = 0;
     bool m_eof = false;
     bool m_first = true;
@@ -63,4 +63,4 @@ std::string quote(std::string_view s);
 /// Trims spaces and tabs.
 std::string_view trim(std::string_view s);
 
-}  // namespace kinframe::io
+} // namespace kinframe::io

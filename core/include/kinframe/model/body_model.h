@@ -25,7 +25,7 @@ struct PointDiff {
 
 /// A three-point definition (§4.1) over one skeleton's points.
 struct ThreePointDef {
-    std::array<int, 2> ends{-1, -1};  // the origin is their centroid
+    std::array<int, 2> ends{-1, -1}; // the origin is their centroid
     PointDiff zeta;
     PointDiff a;
     ThreePointKind kind = ThreePointKind::Eta;
@@ -34,22 +34,22 @@ struct ThreePointDef {
 
 struct SegmentDef {
     std::string name;
-    ThreePointDef mb;       // indices into BodyModel::mbLabels
-    ThreePointDef kinect;   // indices into BodyModel::kinectLabels
-    PointDiff kinectN;      // the two-point n (proximal-pointing)
-    int cluster = -1;       // index into BodyModel::clusters, or −1 (trunk, head)
-    std::vector<int> landmarks;  // anatomical markers rebuilt from the cluster (§5)
+    ThreePointDef mb;           // indices into BodyModel::mbLabels
+    ThreePointDef kinect;       // indices into BodyModel::kinectLabels
+    PointDiff kinectN;          // the two-point n (proximal-pointing)
+    int cluster = -1;           // index into BodyModel::clusters, or −1 (trunk, head)
+    std::vector<int> landmarks; // anatomical markers rebuilt from the cluster (§5)
 };
 
 struct JointDef {
     std::string name;
-    int parent = -1;  // segment indices
+    int parent = -1; // segment indices
     int child = -1;
 };
 
 struct ClusterDef {
     std::string name;
-    std::array<int, 4> markers{};  // indices into mbLabels
+    std::array<int, 4> markers{}; // indices into mbLabels
 };
 
 /// How a derived MB point is computed from others (§3).
@@ -57,21 +57,21 @@ struct DerivedPoint {
     enum class Kind { Mean, BellRight, BellLeft };
     int index = -1;
     Kind kind = Kind::Mean;
-    std::vector<int> inputs;  // for Mean
+    std::vector<int> inputs; // for Mean
 };
 
 struct BodyModel {
-    std::string name;                        // the preset's name, e.g. "thesis"
-    std::vector<std::string> mbLabels;       // anatomical, then cluster, then derived points
-    int anatomicalCount = 0;                 // the first labels are the anatomical markers
-    int measuredCount = 0;                   // anatomical + cluster markers (read from files)
-    std::vector<DerivedPoint> derived;       // in evaluation order
+    std::string name;                  // the preset's name, e.g. "thesis"
+    std::vector<std::string> mbLabels; // anatomical, then cluster, then derived points
+    int anatomicalCount = 0;           // the first labels are the anatomical markers
+    int measuredCount = 0;             // anatomical + cluster markers (read from files)
+    std::vector<DerivedPoint> derived; // in evaluation order
     std::vector<ClusterDef> clusters;
     std::vector<std::string> kinectLabels;   // thesis labels in SDK JointType order
     std::vector<std::string> kinectSdkNames; // SDK names, same order
     std::vector<SegmentDef> segments;
     std::vector<JointDef> joints;
-    std::array<int, 4> pelvis{};             // RASI, LASI, RPSI, LPSI for Bell's HJC
+    std::array<int, 4> pelvis{}; // RASI, LASI, RPSI, LPSI for Bell's HJC
 
     /// Index of an MB label, or nullopt.
     [[nodiscard]] std::optional<int> findMbIndex(const std::string& label) const;
@@ -105,4 +105,4 @@ Frame calcThreePointFrame(const ThreePointDef& def, std::span<const Vec3> points
 /// u(n) of a segment's two-point vector over Kinect joints; NaN when shorter than kMinNorm.
 Vec3 calcTwoPointDirection(const SegmentDef& seg, std::span<const Vec3> kinectPoints);
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -18,10 +18,10 @@ Mat3 calcClusterBasis(const Vec3& r1, const Vec3& r2, const Vec3& r3);
 
 /// What a static trial teaches about one limb segment's cluster.
 struct ClusterCalibration {
-    Mat3 U_i = Mat3::Identity();            // R_iᵀ U averaged over the static samples, on SO(3)
-    std::array<Vec3, 4> markersLocal{};     // Uᵀ (r_j − r1), averaged
-    std::vector<int> landmarkIndices;       // MB indices of the rebuilt points
-    std::vector<Vec3> landmarksLocal;       // Uᵀ (p − r1), averaged
+    Mat3 U_i = Mat3::Identity();        // R_iᵀ U averaged over the static samples, on SO(3)
+    std::array<Vec3, 4> markersLocal{}; // Uᵀ (r_j − r1), averaged
+    std::vector<int> landmarkIndices;   // MB indices of the rebuilt points
+    std::vector<Vec3> landmarksLocal;   // Uᵀ (p − r1), averaged
     int samplesUsed = 0;
 };
 
@@ -34,8 +34,8 @@ Result<ClusterCalibration> calibrateCluster(const BodyModel& model, const Segmen
 
 /// Segment rotation and rebuilt landmarks at one movement sample.
 struct ClusterPose {
-    Mat3 R = Mat3::Identity();   // R_i = U U_iᵀ
-    Vec3 r1 = Vec3::Zero();      // origin of the cluster basis
+    Mat3 R = Mat3::Identity(); // R_i = U U_iᵀ
+    Vec3 r1 = Vec3::Zero();    // origin of the cluster basis
     Mat3 U = Mat3::Identity();
     bool valid = false;
 };
@@ -46,6 +46,7 @@ ClusterPose calcClusterPose(const BodyModel& model, const SegmentDef& segment,
                             ClusterFit fit);
 
 /// Writes the rebuilt landmarks p = r1 + U p_c of a valid pose into points.
-void rebuildLandmarks(const ClusterCalibration& cal, const ClusterPose& pose, std::span<Vec3> points);
+void rebuildLandmarks(const ClusterCalibration& cal, const ClusterPose& pose,
+                      std::span<Vec3> points);
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -12,10 +12,10 @@ namespace kinframe {
 struct MovementDef {
     std::string id;
     std::string name;
-    std::string joint;         // analysed joint, e.g. "R_shoulder"
-    int primaryAxis = 0;       // 0 ξ, 1 ζ, 2 η (the order angles are reported in)
-    std::string kinectJoint;   // representative Kinect joint (thesis label)
-    std::string mbCluster;     // representative MB cluster ("RFA", "RSK")
+    std::string joint;       // analysed joint, e.g. "R_shoulder"
+    int primaryAxis = 0;     // 0 ξ, 1 ζ, 2 η (the order angles are reported in)
+    std::string kinectJoint; // representative Kinect joint (thesis label)
+    std::string mbCluster;   // representative MB cluster ("RFA", "RSK")
 };
 
 /// Axis names of exports: "xi", "zeta", "eta".
@@ -30,4 +30,4 @@ std::string getDefaultMovementsPath();
 /// The movement with this id, or nullopt.
 std::optional<MovementDef> findMovement(const std::vector<MovementDef>& all, const std::string& id);
 
-}  // namespace kinframe
+} // namespace kinframe

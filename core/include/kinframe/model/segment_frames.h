@@ -49,4 +49,4 @@ struct FrameQuality {
 /// Counts the flags of a series.
 FrameQuality summariseFlags(std::span<const unsigned> flags);
 
-}  // namespace kinframe
+} // namespace kinframe

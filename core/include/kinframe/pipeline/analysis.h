@@ -18,12 +18,13 @@
 namespace kinframe::pipeline {
 
 /// The statistics rows: every Kinect segment with one method, and "selected".
-inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP", "SF", "PM", "PT", "selected"};
+inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP",
+                                                     "SF", "PM", "PT", "selected"};
 
 /// What the analysis depends on besides the prepared data.
 struct AnalysisSettings {
-    std::vector<SegmentSettings> selected;  // per segment of the model
-    EulerSequence euler;                    // default ZYX
+    std::vector<SegmentSettings> selected; // per segment of the model
+    EulerSequence euler;                   // default ZYX
     BandMode band = BandMode::Thesis;
     bool excludeOutliers = true;
 };
@@ -34,9 +35,9 @@ AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& e
 struct CohortCurveRow {
     int movement = 0;
     int joint = 0;
-    std::string system;  // "mb" or "kinect"
-    std::string method;  // "" for mb
-    int axis = 0;        // 0 ξ, 1 ζ, 2 η
+    std::string system; // "mb" or "kinect"
+    std::string method; // "" for mb
+    int axis = 0;       // 0 ξ, 1 ζ, 2 η
     MeanSdCurve curve;
 };
 
@@ -47,13 +48,13 @@ struct StatRow {
     int axis = 0;
     Summary r;
     Summary rmse;
-    std::vector<std::string> outliers;  // subjects left out
+    std::vector<std::string> outliers; // subjects left out
 };
 
 struct RankingRow {
     std::string segment;
     std::string joint;
-    std::string movement;  // "" for the recommendation over all the joint's movements
+    std::string movement; // "" for the recommendation over all the joint's movements
     std::string method;
     int rank = 0;
     double meanR = 0.0;
@@ -63,10 +64,10 @@ struct RankingRow {
 };
 
 struct CohortTables {
-    std::vector<CohortCurveRow> curves;  // analysed joint of each movement
-    std::vector<StatRow> stats;          // every movement × joint × method × axis
+    std::vector<CohortCurveRow> curves; // analysed joint of each movement
+    std::vector<StatRow> stats;         // every movement × joint × method × axis
     std::vector<RankingRow> ranking;
-    std::map<std::string, std::string> recommendation;  // segment → method
+    std::map<std::string, std::string> recommendation; // segment → method
 };
 
 class Analysis {
@@ -85,9 +86,11 @@ class Analysis {
     /// MB angles of a trial in degrees: joints × 3 axes × 101 (index (j·3 + axis)·101 + p).
     [[nodiscard]] const std::vector<double>& getMbAngles(size_t trial) const;
     /// Kinect angles of a trial for a method row ("TP" … "selected"), same layout.
-    [[nodiscard]] std::vector<double> getKinectAngles(size_t trial, const std::string& methodRow) const;
+    [[nodiscard]] std::vector<double> getKinectAngles(size_t trial,
+                                                      const std::string& methodRow) const;
     /// Kinect frames of a trial, one segment, its selected settings (101 rotations).
-    [[nodiscard]] std::vector<Mat3> getKinectFrames(size_t trial, size_t segment, const SegmentSettings& s) const;
+    [[nodiscard]] std::vector<Mat3> getKinectFrames(size_t trial, size_t segment,
+                                                    const SegmentSettings& s) const;
     /// Per-trial flag counts of the Kinect frames of the selected settings (quality report).
     [[nodiscard]] FrameQuality getKinectQuality(size_t trial) const;
     /// Gimbal-locked samples of the MB angles of a trial.
@@ -95,7 +98,8 @@ class Analysis {
 
   private:
     /// Cached angles (3 × 101, degrees) of joint with the given parent and child settings.
-    const std::vector<double>& findOrCalcAngles(size_t trial, size_t joint, const SegmentSettings& ps,
+    const std::vector<double>& findOrCalcAngles(size_t trial, size_t joint,
+                                                const SegmentSettings& ps,
                                                 const SegmentSettings& cs) const;
     struct Cache;
     std::shared_ptr<const SessionData> m_data;
@@ -104,4 +108,4 @@ class Analysis {
     CohortTables m_tables;
 };
 
-}  // namespace kinframe::pipeline
+} // namespace kinframe::pipeline

@@ -17,4 +17,4 @@ std::string formatStatsCsv(const Analysis& analysis);
 /// "mean ± sd" with the given decimals, or "n/a".
 std::string formatMeanSd(const Summary& s, int decimals);
 
-}  // namespace kinframe::pipeline
+} // namespace kinframe::pipeline

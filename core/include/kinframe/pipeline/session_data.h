@@ -20,14 +20,14 @@ namespace kinframe::pipeline {
 
 /// Processing parameters (saved with the results).
 struct ProcessingOptions {
-    std::string filter = "wavelet";  // or "butterworth" (cut-off by residual analysis)
+    std::string filter = "wavelet"; // or "butterworth" (cut-off by residual analysis)
     WaveletFilter mbWavelet{"db4", 3};
     // (deviation) level 5, not the seed's 6: at the 100 Hz the Kinect is resampled to, level 6
     // keeps only 0-0.78 Hz and visibly lags a 3-5 s movement.
     WaveletFilter kinectWavelet{"db4", 5};
     ClusterFit clusterFit = ClusterFit::Basis3;
-    bool keepFullRate = false;  // keep the 100 Hz streams (the GUI's playback)
-    int jobs = 0;               // 0: all cores
+    bool keepFullRate = false; // keep the 100 Hz streams (the GUI's playback)
+    int jobs = 0;              // 0: all cores
 };
 
 /// What processing did to a trial (the quality report).
@@ -36,7 +36,7 @@ struct TrialQuality {
     size_t kinectSamplesFilled = 0;
     size_t kinectInferred = 0;
     size_t kinectDuplicates = 0;
-    std::vector<std::string> longGaps;  // "RTH2: 0.62 s at 3.10 s"
+    std::vector<std::string> longGaps; // "RTH2: 0.62 s at 3.10 s"
     std::vector<std::string> warnings;
 };
 
@@ -45,7 +45,7 @@ struct UniformStream {
     double t0 = 0.0;
     size_t samples = 0;
     size_t points = 0;
-    std::vector<Vec3> data;  // samples × points
+    std::vector<Vec3> data; // samples × points
     [[nodiscard]] double timeAt(size_t k) const { return t0 + static_cast<double>(k) / 100.0; }
     [[nodiscard]] double endTime() const { return samples == 0 ? t0 : timeAt(samples - 1); }
 };
@@ -60,7 +60,7 @@ struct PreparedTrial {
     bool excluded = false;
 
     EventPair mbEvents;
-    std::vector<EventPair> kinectEvents;  // per stream, own clock
+    std::vector<EventPair> kinectEvents; // per stream, own clock
     bool eventsAuto = false;
     int chosenKinect = 0;
     bool choiceOverridden = false;
@@ -74,17 +74,17 @@ struct PreparedTrial {
     std::string truthPath;
 
     // Full-rate streams for display (ProcessingOptions::keepFullRate).
-    UniformStream mbFull;                 // all MB labels incl. derived
+    UniformStream mbFull; // all MB labels incl. derived
     std::vector<UniformStream> kinectFull;
 };
 
 struct PreparedSubject {
     std::string id;
-    std::vector<ClusterCalibration> calibration;            // per segment (empty for trunk, head)
-    std::vector<bool> calibrated;                            // per segment
-    std::vector<std::vector<StaticReference>> staticRef;     // per sensor, per segment
-    std::vector<Vec3> staticMbFirst;                         // first static MB sample (all labels)
-    std::vector<std::vector<Vec3>> staticKinectFirst;        // per sensor, 25 joints
+    std::vector<ClusterCalibration> calibration;         // per segment (empty for trunk, head)
+    std::vector<bool> calibrated;                        // per segment
+    std::vector<std::vector<StaticReference>> staticRef; // per sensor, per segment
+    std::vector<Vec3> staticMbFirst;                     // first static MB sample (all labels)
+    std::vector<std::vector<Vec3>> staticKinectFirst;    // per sensor, 25 joints
 };
 
 /// Progress: done of total, and what was just finished.
@@ -113,7 +113,8 @@ struct SessionData {
 /// null; when it becomes true the load stops with an error "cancelled".
 Result<SessionData> prepareSession(const io::Session& session, const io::Edits& edits,
                                    const ProcessingOptions& options, bool keepGoing = false,
-                                   const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
+                                   const ProgressFn& progress = {},
+                                   const std::atomic<bool>* cancel = nullptr);
 
 /// Proposes events for one trial's streams (MB and each Kinect) without a cache: used by
 /// `events auto`. Returns the pair per stream in each stream's clock.
@@ -122,4 +123,4 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
                                            const std::string& subject, const io::TrialRef& trial,
                                            const ProcessingOptions& options);
 
-}  // namespace kinframe::pipeline
+} // namespace kinframe::pipeline

@@ -34,7 +34,7 @@ struct Summary {
     double mean = 0.0;
     double sd = 0.0;
     int n = 0;
-    int excluded = 0;  // non-finite values left out
+    int excluded = 0; // non-finite values left out
 };
 Summary summarise(std::span<const double> values);
 
@@ -55,7 +55,8 @@ struct MethodScore {
 /// Sorted by mean r (descending), ties by mean RMSE (ascending); undefined r last.
 std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores);
 
-/// Dawson & Trapp label of |r|: none, poor, moderate to good, very good to excellent; "n/a" for NaN.
+/// Dawson & Trapp label of |r|: none, poor, moderate to good, very good to excellent; "n/a" for
+/// NaN.
 std::string labelCorrelation(double r);
 
-}  // namespace kinframe
+} // namespace kinframe

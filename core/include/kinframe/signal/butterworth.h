@@ -35,4 +35,4 @@ struct ResidualAnalysis {
 
 Result<ResidualAnalysis> calcResidualAnalysis(std::span<const double> x, double rateHz);
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -8,4 +8,4 @@ namespace kinframe {
 /// Pearson r of the first min(|a|, |b|) samples; NaN when either is flat (shown as "n/a").
 double calcPearson(std::span<const double> a, std::span<const double> b);
 
-}  // namespace kinframe
+} // namespace kinframe

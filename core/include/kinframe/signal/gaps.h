@@ -13,13 +13,13 @@ namespace kinframe {
 struct Gap {
     size_t first = 0;
     size_t last = 0;
-    double durationS = 0.0;  // from the last valid sample before to the first valid after
+    double durationS = 0.0; // from the last valid sample before to the first valid after
 };
 
 /// What gap filling did to one point.
 struct GapReport {
-    size_t missing = 0;         // samples filled
-    std::vector<Gap> gaps;      // every run of missing samples
+    size_t missing = 0;    // samples filled
+    std::vector<Gap> gaps; // every run of missing samples
     [[nodiscard]] std::vector<Gap> longerThan(double seconds) const;
 };
 
@@ -32,22 +32,23 @@ inline constexpr int kInferred = 1;
 
 /// Missing mask of one Kinect joint: untracked (state 0) or all-zero/NaN samples are gaps;
 /// inferred samples are kept and counted in *inferred.
-std::vector<unsigned char> makeKinectMissingMask(std::span<const double> xyz, std::span<const int> states,
-                                                 size_t* inferred);
+std::vector<unsigned char> makeKinectMissingMask(std::span<const double> xyz,
+                                                 std::span<const int> states, size_t* inferred);
 
 /// Fills the missing samples of one point (3 coordinates, interleaved xyz per sample) in place:
 /// interior gaps by the not-a-knot spline through all valid samples, leading and trailing gaps
 /// by holding the nearest valid value. missing (size = samples) marks the gaps. An error names
 /// the point when fewer than 2 samples are valid.
 Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double> xyz,
-                                std::span<const unsigned char> missing, const std::string& pointName);
+                                std::span<const unsigned char> missing,
+                                const std::string& pointName);
 
 /// A stream resampled onto a uniform grid.
 struct Resampled {
     double t0 = 0.0;
     double rateHz = 100.0;
     size_t samples = 0;
-    std::vector<double> values;  // samples × channels, sample-major
+    std::vector<double> values; // samples × channels, sample-major
     size_t duplicatesDropped = 0;
 };
 
@@ -59,4 +60,4 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
                                   size_t channels, double rateHz, int firstLine = 0,
                                   const std::string& file = {});
 
-}  // namespace kinframe
+} // namespace kinframe

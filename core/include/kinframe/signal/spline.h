@@ -16,7 +16,8 @@ enum class SplineEnd { NotAKnot, Natural };
 class SplineFactor {
   public:
     /// x strictly increasing, at least 2 knots, all finite. Errors say which.
-    static Result<SplineFactor> make(std::span<const double> x, SplineEnd end = SplineEnd::NotAKnot);
+    static Result<SplineFactor> make(std::span<const double> x,
+                                     SplineEnd end = SplineEnd::NotAKnot);
     /// Knot slopes of the spline through y (y.size() == knot count; finite).
     void solveSlopes(std::span<const double> y, std::span<double> slopes) const;
     /// Value at t in piece i (x[i] ≤ t ≤ x[i+1]; outside, the piece is extended).
@@ -26,7 +27,7 @@ class SplineFactor {
 
   private:
     std::vector<double> m_x, m_dx, m_invDx;
-    std::vector<double> m_w, m_invDiag, m_sup;  // forward-eliminated tridiagonal system
+    std::vector<double> m_w, m_invDiag, m_sup; // forward-eliminated tridiagonal system
     SplineEnd m_end = SplineEnd::NotAKnot;
 };
 
@@ -50,7 +51,7 @@ class CubicSpline {
 
   private:
     [[nodiscard]] double evalIn(size_t i, double t) const;
-    std::vector<double> m_x, m_y, m_s;  // knots, values, slopes
+    std::vector<double> m_x, m_y, m_s; // knots, values, slopes
 };
 
-}  // namespace kinframe
+} // namespace kinframe

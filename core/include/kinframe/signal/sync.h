@@ -17,12 +17,13 @@ struct CrossCorrelation {
     double correlation = 0.0;
     int lag = 0;
 };
-CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y, int maxLag);
+CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y,
+                                         int maxLag);
 
 /// Which Kinect follows the reference best (METHODS.md §7, Kinect choice).
 struct KinectChoice {
-    int chosen = -1;                     // index into the Kinect streams, −1 when none correlates
-    std::vector<double> correlations;    // per Kinect: best over the cluster's markers and lags
+    int chosen = -1;                  // index into the Kinect streams, −1 when none correlates
+    std::vector<double> correlations; // per Kinect: best over the cluster's markers and lags
 };
 
 /// On cropped 100 Hz streams: for each Kinect, the normalised cross-correlation between the
@@ -55,10 +56,10 @@ std::vector<double> scaleMinMax(std::span<const double> x);
 
 /// Not-a-knot spline through (times, values) evaluated at start + (p/100)(end − start),
 /// p = 0 … 100 (101 samples). Errors when the events lie outside the samples.
-Result<std::vector<double>> normaliseTime(std::span<const double> times, std::span<const double> values,
-                                          const EventPair& events);
+Result<std::vector<double>> normaliseTime(std::span<const double> times,
+                                          std::span<const double> values, const EventPair& events);
 
 /// The 101 times of time normalisation for an event pair.
 std::vector<double> makeNormalisedTimes(const EventPair& events);
 
-}  // namespace kinframe
+} // namespace kinframe

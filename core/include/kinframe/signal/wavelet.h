@@ -30,13 +30,16 @@ void dwt(std::span<const double> x, const WaveletFilters& w, std::vector<double>
          std::vector<double>& cD);
 
 /// One level of the inverse (pywt.idwt, mode symmetric).
-std::vector<double> idwt(std::span<const double> cA, std::span<const double> cD, const WaveletFilters& w);
+std::vector<double> idwt(std::span<const double> cA, std::span<const double> cD,
+                         const WaveletFilters& w);
 
 /// pywt.wavedec: {cA_L, cD_L, …, cD_1}; precondition 1 ≤ level ≤ calcMaxLevel.
-std::vector<std::vector<double>> wavedec(std::span<const double> x, const WaveletFilters& w, int level);
+std::vector<std::vector<double>> wavedec(std::span<const double> x, const WaveletFilters& w,
+                                         int level);
 
 /// pywt.waverec (a trailing sample trimmed where a level is one longer than the next detail).
-std::vector<double> waverec(const std::vector<std::vector<double>>& coeffs, const WaveletFilters& w);
+std::vector<double> waverec(const std::vector<std::vector<double>>& coeffs,
+                            const WaveletFilters& w);
 
 /// Parameters of the wavelet low-pass (saved with the session).
 struct WaveletFilter {
@@ -49,4 +52,4 @@ struct WaveletFilter {
 Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const WaveletFilter& f,
                                                int* clampedTo = nullptr);
 
-}  // namespace kinframe
+} // namespace kinframe

@@ -37,4 +37,4 @@ class Rng {
     uint64_t m_state;
 };
 
-}  // namespace kinframe::sim
+} // namespace kinframe::sim

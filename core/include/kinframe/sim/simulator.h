@@ -16,11 +16,11 @@ struct SimulationOptions {
     int subjects = 1;
     uint64_t seed = 1;
     int repetitions = 5;
-    std::vector<std::string> movements;  // empty: all ten of METHODS.md §9
-    bool ideal = false;                  // no noise, artefacts, misplacement, gaps or Kinect errors
+    std::vector<std::string> movements; // empty: all ten of METHODS.md §9
+    bool ideal = false;                 // no noise, artefacts, misplacement, gaps or Kinect errors
     std::string name = "simulated";
     std::string model = "thesis";
-    std::function<void(const std::string&)> progress;  // one line per trial written
+    std::function<void(const std::string&)> progress; // one line per trial written
 };
 
 /// The options of a named preset: "demo" (2 subjects × 10 movements × 5 + static) or "mini"
@@ -30,4 +30,4 @@ Result<SimulationOptions> makePreset(const std::string& preset);
 /// Writes a session into options.outDir (created if needed). Deterministic for a seed.
 Status simulateSession(const SimulationOptions& options);
 
-}  // namespace kinframe::sim
+} // namespace kinframe::sim

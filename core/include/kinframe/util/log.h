@@ -16,8 +16,14 @@ void setSink(Sink sink);
 /// Sends one message to the current sink.
 void write(Level level, const std::string& message);
 
-inline void info(const std::string& m) { write(Level::Info, m); }
-inline void warning(const std::string& m) { write(Level::Warning, m); }
-inline void error(const std::string& m) { write(Level::Error, m); }
+inline void info(const std::string& m) {
+    write(Level::Info, m);
+}
+inline void warning(const std::string& m) {
+    write(Level::Warning, m);
+}
+inline void error(const std::string& m) {
+    write(Level::Error, m);
+}
 
-}  // namespace kinframe::log
+} // namespace kinframe::log

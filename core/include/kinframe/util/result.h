@@ -28,8 +28,8 @@ Error makeError(std::string message, std::string file = {});
 
 template <class T> class [[nodiscard]] Result {
   public:
-    Result(T value) : m_v(std::move(value)) {}  // NOLINT(google-explicit-constructor)
-    Result(Error error) : m_v(std::move(error)) {}  // NOLINT(google-explicit-constructor)
+    Result(T value) : m_v(std::move(value)) {}     // NOLINT(google-explicit-constructor)
+    Result(Error error) : m_v(std::move(error)) {} // NOLINT(google-explicit-constructor)
 
     [[nodiscard]] bool ok() const { return m_v.index() == 0; }
     explicit operator bool() const { return ok(); }
@@ -73,4 +73,4 @@ template <class T> class [[nodiscard]] Result {
 struct Ok {};
 using Status = Result<Ok>;
 
-}  // namespace kinframe
+} // namespace kinframe

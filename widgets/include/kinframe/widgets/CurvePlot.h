@@ -19,7 +19,7 @@ struct PlotCurve {
     QColor color;
     std::vector<double> x;
     std::vector<double> mean;
-    std::vector<double> sd;  // empty: no band
+    std::vector<double> sd; // empty: no band
     bool dashed = false;
 };
 
@@ -60,4 +60,4 @@ class CurvePlot : public QChartView {
     int m_dragging = -1;
 };
 
-}  // namespace kinframe::widgets
+} // namespace kinframe::widgets

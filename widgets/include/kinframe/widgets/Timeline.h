@@ -21,4 +21,4 @@ class Timeline : public QSlider {
     int m_end = -1;
 };
 
-}  // namespace kinframe::widgets
+} // namespace kinframe::widgets

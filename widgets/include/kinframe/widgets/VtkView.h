@@ -39,4 +39,4 @@ class VtkView : public QOpenGLWidget {
     std::unique_ptr<Impl> m_impl;
 };
 
-}  // namespace kinframe::widgets
+} // namespace kinframe::widgets

@@ -47,8 +47,8 @@ struct SceneContent {
     bool showFloor = true;
     bool showGlobalAxes = true;
     bool showTriads = true;
-    double floorHalfSize = 2.0;  // metres
-    double floorStep = 0.25;     // metres
+    double floorHalfSize = 2.0; // metres
+    double floorStep = 0.25;    // metres
     std::vector<Skeleton> skeletons;
     std::vector<Triad> triads;
 };
@@ -104,4 +104,4 @@ class OffscreenRenderer {
 Status renderToPng(const SceneContent& content, CameraPreset preset, int width, int height,
                    const std::string& pngPath);
 
-}  // namespace kinframe::scene
+} // namespace kinframe::scene

@@ -15,12 +15,12 @@ namespace kinframe::scene {
 struct TrialView {
     const pipeline::SessionData* data = nullptr;
     size_t trial = 0;
-    RigidFit registration;               // Kinect camera space → lab (static trial fit)
-    std::vector<Mat3> kinectFrames;      // kinect samples × segments, selected settings
-    std::vector<Vec3> kinectLab;         // kinect samples × 25 joints in the lab frame
+    RigidFit registration;          // Kinect camera space → lab (static trial fit)
+    std::vector<Mat3> kinectFrames; // kinect samples × segments, selected settings
+    std::vector<Vec3> kinectLab;    // kinect samples × 25 joints in the lab frame
     size_t kinectSamples = 0;
-    std::vector<std::pair<int, int>> mbSticks;      // MB label indices joined by sticks
-    std::vector<std::pair<int, int>> kinectBones;   // Kinect joint indices joined by bones
+    std::vector<std::pair<int, int>> mbSticks;    // MB label indices joined by sticks
+    std::vector<std::pair<int, int>> kinectBones; // Kinect joint indices joined by bones
 };
 
 /// Precomputes a trial's display data; requires SessionData prepared with keepFullRate.
@@ -30,18 +30,20 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
 struct TrialSceneOptions {
     bool showTriads = true;
     bool showMarkers = true;
-    bool sideBySide = false;  // Kinect skeleton shifted 1 m to the subject's left
+    bool sideBySide = false; // Kinect skeleton shifted 1 m to the subject's left
 };
 
 /// The scene at a time of the MB clock; the Kinect sample is found through the events.
-SceneContent makeTrialScene(const TrialView& view, double mbTimeS, const TrialSceneOptions& options = {});
+SceneContent makeTrialScene(const TrialView& view, double mbTimeS,
+                            const TrialSceneOptions& options = {});
 
 /// Renders the trial's playback (every MB frame, at its 100 Hz) offscreen into an MP4 (OpenCV
 /// VideoWriter, mp4v). framesPerSecond (optional) receives the rendering rate achieved.
 Status writeTrialVideo(const TrialView& view, int width, int height, CameraPreset preset,
-                       const TrialSceneOptions& options, const std::string& path, double* framesPerSecond = nullptr);
+                       const TrialSceneOptions& options, const std::string& path,
+                       double* framesPerSecond = nullptr);
 
 /// The Kinect-clock time that corresponds to an MB-clock time (linear through the events).
 double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS);
 
-}  // namespace kinframe::scene
+} // namespace kinframe::scene
