@@ -2,6 +2,7 @@
 
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
+#include "kinframe/io/text.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/sim/simulator.h"
@@ -254,7 +255,7 @@ int runInfo(const std::string& file, bool asJson) {
     const double duration = r.times.empty() ? 0.0 : r.times.back() - r.times.front();
     if (asJson) {
         nlohmann::json j;
-        j["file"] = file;
+        j["file"] = kinframe::io::toUtf8(file);
         j["format"] = r.format;
         j["rate_hz"] = r.rateHz;
         j["frames"] = r.frameCount();
@@ -275,7 +276,9 @@ int runInfo(const std::string& file, bool asJson) {
         if (!r.sensor.empty()) {
             j["sensor"] = r.sensor;
         }
-        std::cout << j.dump(2) << '\n';
+        // Every text is UTF-8 by now (the readers decode); replace keeps a stray byte from ever
+        // throwing.
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
         return 0;
     }
     std::cout << file << '\n'
@@ -349,7 +352,7 @@ std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::st
 }
 #endif
 
-int main(int argc, char** argv) {
+int runCli(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
     app.set_version_flag("--version", std::string("kinframe-cli ") + kinframe::kVersion);
@@ -611,4 +614,18 @@ int main(int argc, char** argv) {
     }
 #endif
     return 0;
+}
+
+// No exception ever escapes: an unexpected one ends with a message and exit 1, never a signal.
+int main(int argc, char** argv) {
+    try {
+        return runCli(argc, argv);
+    } catch (const std::bad_alloc&) {
+        std::cerr << "kinframe-cli: out of memory\n";
+    } catch (const std::exception& e) {
+        std::cerr << "kinframe-cli: unexpected error: " << e.what() << '\n';
+    } catch (...) {
+        std::cerr << "kinframe-cli: unexpected error\n";
+    }
+    return 1;
 }

@@ -11,8 +11,28 @@
 #include <QTimer>
 
 #include <cstdio>
+#include <exception>
 
-int main(int argc, char** argv) {
+namespace {
+
+// An exception thrown by an event handler ends up here, not in std::terminate: the user sees
+// what went wrong and the program carries on (their edits are already saved).
+class GuardedApplication : public QApplication {
+  public:
+    using QApplication::QApplication;
+    bool notify(QObject* receiver, QEvent* event) override {
+        try {
+            return QApplication::notify(receiver, event);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "kinframe: unexpected error: %s\n", e.what());
+        } catch (...) {
+            std::fprintf(stderr, "kinframe: unexpected error\n");
+        }
+        return false;
+    }
+};
+
+int runGui(int argc, char** argv) {
     // VTK needs a core-profile 3.2 context with depth and stencil buffers.
     QSurfaceFormat fmt = QSurfaceFormat::defaultFormat();
     fmt.setRenderableType(QSurfaceFormat::OpenGL);
@@ -23,7 +43,7 @@ int main(int argc, char** argv) {
     fmt.setSamples(0);
     QSurfaceFormat::setDefaultFormat(fmt);
 
-    QApplication app(argc, argv);
+    GuardedApplication app(argc, argv);
     QApplication::setApplicationName(QStringLiteral("KinFrame"));
     QApplication::setOrganizationName(QStringLiteral("KinFrame"));
     QApplication::setApplicationVersion(QString::fromLatin1(kinframe::kVersion));
@@ -120,4 +140,18 @@ int main(int argc, char** argv) {
         }
     }
     return QApplication::exec();
+}
+
+} // namespace
+
+// No exception ever escapes: an unexpected one ends with a message and exit 1, never a signal.
+int main(int argc, char** argv) {
+    try {
+        return runGui(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "kinframe: unexpected error: %s\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "kinframe: unexpected error\n");
+    }
+    return 1;
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 
@@ -83,8 +84,65 @@ std::string kinectReaderText() {
     return s;
 }
 
+// Where a numeric field of a reader's text is: its line, its field (split on sep, or on white
+// space when sep is 0), and the frame and label whose value it is.
+struct Spot {
+    int line = 0;
+    size_t field = 0;
+    char sep = '\t';
+    size_t frame = 0;
+    size_t label = 0;
+    bool emptyIsMissing = true;     // formats where an empty field is a gap (TRC, QTM TSV)
+    bool emptyShiftsFields = false; // white-space formats: an empty field is no field at all
+};
+
+// valid with the field at spot replaced by value; column (1-based) of that field.
+std::string replaceField(const std::string& valid, const Spot& spot, const std::string& value,
+                         int& column) {
+    size_t start = 0;
+    for (int l = 1; l < spot.line; ++l) {
+        start = valid.find('\n', start);
+        if (start == std::string::npos) {
+            ADD_FAILURE() << "the text has no line " << spot.line;
+            return valid;
+        }
+        ++start;
+    }
+    size_t end = valid.find('\n', start);
+    end = end == std::string::npos ? valid.size() : end;
+    if (end > start && valid[end - 1] == '\r') {
+        --end;
+    }
+    size_t p = start;
+    for (size_t i = 0; i <= spot.field; ++i) {
+        if (spot.sep == 0) {
+            while (p < end && valid[p] == ' ') {
+                ++p;
+            }
+        }
+        const size_t q = spot.sep == 0 ? std::min(valid.find(' ', p), end)
+                                       : std::min(valid.find(spot.sep, p), end);
+        if (i == spot.field) {
+            const std::string old = valid.substr(p, q - p);
+            char* stop = nullptr;
+            std::strtod(old.c_str(), &stop);
+            EXPECT_TRUE(!old.empty() && *stop == '\0')
+                << "line " << spot.line << " field " << spot.field << " is not a number: \"" << old
+                << "\"";
+            column = static_cast<int>(p - start) + 1;
+            std::string t = valid;
+            t.replace(p, q - p, value);
+            EXPECT_NE(t, valid) << "the mutation to \"" << value << "\" changed nothing";
+            return t;
+        }
+        p = q + 1;
+    }
+    return valid;
+}
+
 // Every mutation of a valid text must give a recording or an error naming the file.
-void checkMutations(const std::string& valid, const Parser& parse, const std::string& format) {
+void checkMutations(const std::string& valid, const Parser& parse, const std::string& format,
+                    const Spot& spot) {
     const std::string name = "input." + format;
     auto ok = parse(valid, name);
     ASSERT_TRUE(ok.ok()) << format << ": " << ok.error().str();
@@ -125,14 +183,31 @@ void checkMutations(const std::string& valid, const Parser& parse, const std::st
         crlf += c;
     }
     expectSane(crlf, "CRLF");
-    // A number replaced by NaN, a huge number, text.
+    // A real numeric field replaced by NaN (a value documented as missing), by numbers out of
+    // range or text (an error at that line and column), or emptied (a gap where the format
+    // has empty fields for gaps, else an error at that line).
+    ASSERT_FALSE(ok->isMissing(spot.frame, spot.label)) << format << ": the spot is a gap";
     for (const char* bad : {"nan", "1e999", "-1e400", "abc", "", "0x1p3"}) {
-        std::string t = valid;
-        const auto p = t.rfind("0.5");
-        if (p != std::string::npos) {
-            t.replace(p, 3, bad);
+        const std::string what = std::string(format) + " value \"" + bad + "\"";
+        int column = 0;
+        const std::string t = replaceField(valid, spot, bad, column);
+        auto r = parse(t, name);
+        const bool missing =
+            std::string(bad) == "nan" || (std::string(bad).empty() && spot.emptyIsMissing);
+        if (missing) {
+            ASSERT_TRUE(r.ok()) << what << ": " << r.error().str();
+            EXPECT_TRUE(r->isMissing(spot.frame, spot.label)) << what;
+            EXPECT_EQ(r->frameCount(), ok->frameCount()) << what;
+            continue;
         }
-        expectSane(t, std::string("value ") + bad);
+        ASSERT_FALSE(r.ok()) << what << " was accepted";
+        EXPECT_EQ(r.error().file, name) << what;
+        EXPECT_EQ(r.error().line, spot.line) << what << ": " << r.error().str();
+        if (!(std::string(bad).empty() && spot.emptyShiftsFields)) {
+            EXPECT_EQ(r.error().column, column) << what << ": " << r.error().str();
+            EXPECT_NE(r.error().expected.find("coordinate"), std::string::npos)
+                << what << ": " << r.error().str();
+        }
     }
 }
 
@@ -141,10 +216,11 @@ void checkMutations(const std::string& valid, const Parser& parse, const std::st
 TEST(ReaderFaults, QtmTsv) {
     const std::string valid = writeAndRead(
         [](const std::string& p) { return writeQtmTsv(makeMarkers(6, 3), p); }, "a.tsv");
-    checkMutations(valid, parseQtmTsv, "tsv");
-    // The writer's gap (0.000 triple) reads back as missing.
     auto r = parseQtmTsv(valid, "a.tsv");
     ASSERT_TRUE(r.ok());
+    // Frame 2, marker 2, z: field 2 + 3·2 + 2 of the third data row.
+    checkMutations(valid, parseQtmTsv, "tsv", {r->firstDataLine + 2, 10, '\t', 2, 2});
+    // The writer's gap (0.000 triple) reads back as missing.
     EXPECT_TRUE(r->isMissing(3, 1));
     EXPECT_EQ(r->labels[1], "M 1");
     EXPECT_NEAR(r->at(2, 2).x(), 0.202, 1e-12);
@@ -196,9 +272,9 @@ TEST(ReaderFaults, QtmTsvVariants) {
 TEST(ReaderFaults, Trc) {
     const std::string valid =
         writeAndRead([](const std::string& p) { return writeTrc(makeMarkers(5, 3), p); }, "a.trc");
-    checkMutations(valid, parseTrc, "trc");
     auto r = parseTrc(valid, "a.trc");
     ASSERT_TRUE(r.ok());
+    checkMutations(valid, parseTrc, "trc", {r->firstDataLine + 1, 2 + 3 * 2 + 1, '\t', 1, 2});
     EXPECT_TRUE(r->isMissing(3, 1));
     EXPECT_NEAR(r->at(1, 2).z(), 1.02, 1e-12);
     // Comma-separated after a spreadsheet round trip.
@@ -216,9 +292,11 @@ TEST(ReaderFaults, Trc) {
 TEST(ReaderFaults, KinframeKinectCsv) {
     const std::string valid = writeAndRead(
         [](const std::string& p) { return writeKinectCsv(makeKinect(4), p); }, "k.csv");
-    checkMutations(valid, parseKinectCsv, "csv");
     auto r = parseKinectCsv(valid, "k.csv");
     ASSERT_TRUE(r.ok());
+    // Frame 3, joint 7 (HandLeft), y.
+    checkMutations(valid, parseKinectCsv, "csv",
+                   {r->firstDataLine + 3, 1 + 4 * 7 + 1, ',', 3, 7, false});
     EXPECT_EQ(r->sensor, "kinect1");
     EXPECT_EQ(r->labelCount(), 25u);
     EXPECT_NEAR(r->times[1], 0.5 + 1.0 / 30.0, 1e-6);
@@ -230,9 +308,11 @@ TEST(ReaderFaults, KinframeKinectCsv) {
 }
 
 TEST(ReaderFaults, NtuSkeleton) {
-    checkMutations(
-        ntuText(), [](std::string_view t, const std::string& n) { return parseNtuSkeleton(t, n); },
-        "skeleton");
+    // Frame 0, joint 4: the 5th joint line after the frame count, body count, body line and
+    // joint count; field 1 (y).
+    checkMutations(ntuText(),
+                   [](std::string_view t, const std::string& n) { return parseNtuSkeleton(t, n); },
+                   "skeleton", {4 + 5, 1, 0, 0, 4, false, true});
     std::string lying = ntuText();
     lying.replace(0, 1, "5");
     auto r = parseNtuSkeleton(lying, "a.skeleton");
@@ -242,7 +322,9 @@ TEST(ReaderFaults, NtuSkeleton) {
 }
 
 TEST(ReaderFaults, KinectReaderCsv) {
-    checkMutations(kinectReaderText(), parseKinectReaderCsv, "csv");
+    // Frame 2, joint 24, x.
+    checkMutations(kinectReaderText(), parseKinectReaderCsv, "csv",
+                   {3, 1 + 4 * 24, ',', 2, 24, false});
     auto r = parseKinectReaderCsv(kinectReaderText(), "l.csv");
     ASSERT_TRUE(r.ok());
     EXPECT_NEAR(r->times[1], 0.0333333, 1e-9);

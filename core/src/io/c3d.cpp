@@ -235,16 +235,42 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
     Recording r;
     r.format = "c3d";
     r.file = name;
-    const int points = intValue("POINT:USED") ? static_cast<int>(*intValue("POINT:USED")) : hPoints;
+    // Counts stored as int16 or float parameters: a float is converted only when it is a whole
+    // number within range (casting 1e30 or NaN to int is undefined behaviour).
+    auto wholeValue = [&](const std::string& key, long long fallback, long long lo,
+                          long long hi) -> Result<long long> {
+        const auto v = intValue(key);
+        if (!v) {
+            return fallback;
+        }
+        if (!std::isfinite(*v) || *v != std::floor(*v) || *v < static_cast<double>(lo) ||
+            *v > static_cast<double>(hi)) {
+            const Param* p = findParam(key);
+            return c3dError(name, p->dataAt,
+                            key + " as a whole number from " + std::to_string(lo) + " to " +
+                                std::to_string(hi),
+                            std::to_string(*v));
+        }
+        return static_cast<long long>(*v);
+    };
+    auto usedValue = wholeValue("POINT:USED", hPoints, 0, 65535);
+    if (!usedValue) {
+        return usedValue.error();
+    }
+    long long pointsClaimed = *usedValue;
+    if (pointsClaimed < 0) {
+        pointsClaimed += 65536; // an int16 past 32767
+    }
+    const int points = static_cast<int>(pointsClaimed);
     const double scale = intValue("POINT:SCALE").value_or(hScale);
     const double rate = intValue("POINT:RATE").value_or(hRate);
-    const int dataStart =
-        intValue("POINT:DATA_START") ? static_cast<int>(*intValue("POINT:DATA_START")) : hDataStart;
+    auto startValue = wholeValue("POINT:DATA_START", hDataStart, -32768, 65535);
+    if (!startValue) {
+        return startValue.error();
+    }
+    const long long dataStart = *startValue < 0 ? *startValue + 65536 : *startValue;
     if (!(rate > 0) || !std::isfinite(rate)) {
         return c3dError(name, 20, "a positive frame rate", std::to_string(rate));
-    }
-    if (points < 0) {
-        return c3dError(name, 2, "a point count", std::to_string(points));
     }
     r.rateHz = rate;
     r.firstFrame = hFirst;
@@ -263,8 +289,13 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
         if (last - start + 1 > frames) {
             frames = last - start + 1;
         }
-    } else if (auto pf = intValue("POINT:FRAMES"); pf && *pf > frames) {
-        frames = static_cast<long long>(*pf < 0 ? *pf + 65536 : *pf);
+    } else if (findParam("POINT:FRAMES") != nullptr) {
+        auto pf = wholeValue("POINT:FRAMES", frames, -32768, 1LL << 32);
+        if (!pf) {
+            return pf.error();
+        }
+        const long long claimed = *pf < 0 ? *pf + 65536 : *pf;
+        frames = std::max(frames, claimed);
     }
     if (frames < 0) {
         return c3dError(name, 6, "a last frame after the first",
@@ -277,6 +308,15 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
             break;
         }
         labels.insert(labels.end(), more.begin(), more.end());
+    }
+    // Every point needs 8 bytes (4 int16 words) of a frame: more than the file could hold for
+    // even one frame is a lie, refused before anything is sized by it.
+    if (static_cast<size_t>(points) * 8 > data.size()) {
+        const Param* p = findParam("POINT:USED");
+        return c3dError(name, p != nullptr ? p->dataAt : 2,
+                        "a point count the file can hold (at most " +
+                            std::to_string(data.size() / 8) + ")",
+                        std::to_string(points));
     }
     labels.resize(static_cast<size_t>(points));
     for (int i = 0; i < points; ++i) {
@@ -304,9 +344,7 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
     if (frameBytes > 0 && dStart < data.size()) {
         available = (data.size() - dStart) / frameBytes;
     }
-    if (frameBytes == 0) {
-        available = static_cast<size_t>(frames);
-    }
+    // No point and no analog word: a frame holds nothing, and there is nothing to read.
     size_t n = static_cast<size_t>(frames);
     if (available < n) {
         r.warnings.push_back("the header claims " + std::to_string(frames) +
@@ -343,9 +381,13 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
         }
     }
     if (r.times.empty() && frames > 0) {
+        if (frameBytes == 0) {
+            return c3dError(name, 2, "at least one 3D point", "none");
+        }
         return c3dError(name, dStart, "point data at block " + std::to_string(dataStart),
                         "the end of the file");
     }
+    decodeText(r);
     return r;
 }
 

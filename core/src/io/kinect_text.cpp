@@ -5,6 +5,7 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -37,7 +38,7 @@ Result<Recording> parseKinframe(LineReader& in) {
     std::string_view line;
     std::vector<std::string_view> f;
     // Header comments, then the column line.
-    std::vector<int> colX(kJoints, -1), colState(kJoints, -1);
+    std::vector<int> colX(kJoints, -1), colY(kJoints, -1), colZ(kJoints, -1), colState(kJoints, -1);
     int colTime = -1;
     size_t columns = 0;
     bool sawMagic = false;
@@ -75,10 +76,18 @@ Result<Recording> parseKinframe(LineReader& in) {
             const std::string_view comp = name.substr(dot + 1);
             for (size_t j = 0; j < kJoints; ++j) {
                 if (r.labels[j] == joint) {
-                    if (comp == "x") {
-                        colX[j] = static_cast<int>(i);
-                    } else if (comp == "state") {
-                        colState[j] = static_cast<int>(i);
+                    int* slot = comp == "x"       ? &colX[j]
+                                : comp == "y"     ? &colY[j]
+                                : comp == "z"     ? &colZ[j]
+                                : comp == "state" ? &colState[j]
+                                                  : nullptr;
+                    if (slot != nullptr) {
+                        if (*slot >= 0) {
+                            return in.makeErrorAt(columnOf(line, f, i),
+                                                  "one column " + std::string(name),
+                                                  "a second one");
+                        }
+                        *slot = static_cast<int>(i);
                     }
                 }
             }
@@ -94,11 +103,16 @@ Result<Recording> parseKinframe(LineReader& in) {
         return in.makeErrorAt(1, "a time_s column", quote(line));
     }
     for (size_t j = 0; j < kJoints; ++j) {
-        if (colX[j] < 0 || colState[j] < 0) {
-            return in.makeErrorAt(1, "columns " + r.labels[j] + ".x … " + r.labels[j] + ".state",
-                                  "none");
+        const int* cols[4] = {&colX[j], &colY[j], &colZ[j], &colState[j]};
+        const char* comps[4] = {".x", ".y", ".z", ".state"};
+        for (size_t c = 0; c < 4; ++c) {
+            if (*cols[c] < 0) {
+                return in.makeErrorAt(static_cast<int>(line.size()) + 1,
+                                      "a column " + r.labels[j] + comps[c], "none");
+            }
         }
     }
+    std::vector<int> lines;
     bool first = true;
     while (in.next(line)) {
         if (trim(line).empty()) {
@@ -123,13 +137,15 @@ Result<Recording> parseKinframe(LineReader& in) {
                                   "a time in seconds", quote(f[static_cast<size_t>(colTime)]));
         }
         r.times.push_back(t);
+        lines.push_back(in.lineNumber());
         for (size_t j = 0; j < kJoints; ++j) {
             double v[3];
-            const size_t c0 = static_cast<size_t>(colX[j]);
+            const size_t cc[3] = {static_cast<size_t>(colX[j]), static_cast<size_t>(colY[j]),
+                                  static_cast<size_t>(colZ[j])};
             for (size_t c = 0; c < 3; ++c) {
-                if (!parseDouble(f[c0 + c], v[c]) || std::isinf(v[c])) {
-                    return in.makeErrorAt(columnOf(line, f, c0 + c), "a coordinate in metres",
-                                          quote(f[c0 + c]));
+                if (!parseDouble(f[cc[c]], v[c]) || std::isinf(v[c])) {
+                    return in.makeErrorAt(columnOf(line, f, cc[c]), "a coordinate in metres",
+                                          quote(f[cc[c]]));
                 }
             }
             long long st = 0;
@@ -144,6 +160,10 @@ Result<Recording> parseKinframe(LineReader& in) {
     if (r.times.empty()) {
         return makeError("no data rows", in.name());
     }
+    if (auto st = dropWildTimestamps(r, lines); !st) {
+        return st.error();
+    }
+    decodeText(r);
     return r;
 }
 
@@ -276,6 +296,7 @@ Result<Recording> parseNtu(LineReader& in, int body) {
         }
         next += present ? 1 : 0;
     }
+    decodeText(r);
     return r;
 }
 
@@ -285,6 +306,7 @@ Result<Recording> parseKinectReader(LineReader& in) {
     std::vector<std::string_view> f;
     long long t0 = 0;
     bool first = true;
+    std::vector<int> lines;
     while (in.next(line)) {
         if (trim(line).empty()) {
             continue;
@@ -307,11 +329,14 @@ Result<Recording> parseKinectReader(LineReader& in) {
             r.firstDataLine = in.lineNumber();
             first = false;
         }
-        const double t = static_cast<double>(ticks - t0) * 1e-7;
-        if (!r.times.empty() && !(t > r.times.back())) {
-            return in.makeErrorAt(1, "a timestamp after the previous row's", quote(f[0]));
-        }
+        // Exact when the difference fits 64 bits; two tick counts farther apart than that
+        // (a crafted file) are subtracted as doubles rather than overflowing.
+        long long dTicks = 0;
+        const double t = __builtin_sub_overflow(ticks, t0, &dTicks)
+                             ? (static_cast<double>(ticks) - static_cast<double>(t0)) * 1e-7
+                             : static_cast<double>(dTicks) * 1e-7;
         r.times.push_back(t);
+        lines.push_back(in.lineNumber());
         for (size_t j = 0; j < kJoints; ++j) {
             double v[3];
             for (size_t c = 0; c < 3; ++c) {
@@ -333,9 +358,20 @@ Result<Recording> parseKinectReader(LineReader& in) {
     if (r.times.empty()) {
         return makeError("no data rows", in.name());
     }
-    if (r.times.size() > 1) {
-        r.rateHz = std::round(static_cast<double>(r.times.size() - 1) /
-                              (r.times.back() - r.times.front()));
+    if (auto st = dropWildTimestamps(r, lines); !st) {
+        return st.error();
+    }
+    decodeText(r);
+    if (r.times.size() > 1 && r.times.back() > r.times.front()) {
+        // The nominal rate from the median frame interval (a dropped sample or a pause of the
+        // sensor leaves it alone).
+        std::vector<double> steps(r.times.size() - 1);
+        for (size_t k = 1; k < r.times.size(); ++k) {
+            steps[k - 1] = r.times[k] - r.times[k - 1];
+        }
+        std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
+                         steps.end());
+        r.rateHz = std::round(1.0 / steps[steps.size() / 2]);
     }
     return r;
 }

@@ -142,7 +142,9 @@ Result<Recording> parseQtm(LineReader& in) {
     const size_t m = r.labels.size();
     const size_t coords = 3 * m;
     if (claimedFrames > 0) {
-        const size_t cap = static_cast<size_t>(std::min<long long>(claimedFrames, 1 << 22));
+        // A row holds at least one byte per coordinate (its separator): the file's size bounds
+        // the frames, whatever NO_OF_FRAMES claims.
+        const size_t cap = clampCount(claimedFrames, in.totalBytes(), std::max<size_t>(1, coords));
         r.times.reserve(cap);
         r.samples.reserve(cap * m);
         r.missing.reserve(cap * m);
@@ -272,6 +274,7 @@ Result<Recording> parseQtm(LineReader& in) {
         r.warnings.push_back("NO_OF_FRAMES says " + std::to_string(claimedFrames) +
                              " but the file has " + std::to_string(r.times.size()) + " data rows");
     }
+    decodeText(r);
     return r;
 }
 

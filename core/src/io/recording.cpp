@@ -3,10 +3,131 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/atomic_file.h"
 
+#include "kinframe/io/text.h"
+
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
 namespace kinframe::io {
+
+void decodeText(Recording& r) {
+    for (auto& l : r.labels) {
+        l = toUtf8(l);
+    }
+    for (auto& e : r.events) {
+        e.name = toUtf8(e.name);
+    }
+    for (auto& w : r.warnings) {
+        w = toUtf8(w);
+    }
+    r.sensor = toUtf8(r.sensor);
+    r.file = toUtf8(r.file);
+}
+
+Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
+    const size_t n = r.times.size();
+    if (n < 3) {
+        return Ok{};
+    }
+    const size_t m = r.labels.size();
+    std::vector<double> steps;
+    steps.reserve(n - 1);
+    for (size_t k = 1; k < n; ++k) {
+        const double d = r.times[k] - r.times[k - 1];
+        if (d > 0) {
+            steps.push_back(d);
+        }
+    }
+    if (steps.empty()) {
+        return Ok{};
+    }
+    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
+                     steps.end());
+    const double typical = steps[steps.size() / 2];
+    // A jump this large is no pause of the sensor when the next sample is back on course.
+    const double wild = std::max(1.0, 100.0 * typical);
+    std::vector<unsigned char> drop(n, 0);
+    auto near = [&](double a, double b) { return b > a && b - a <= wild; };
+    // The first sample: wild when it is far from the second while the second and third agree.
+    if (!near(r.times[0], r.times[1]) && near(r.times[1], r.times[2])) {
+        drop[0] = 1;
+    }
+    size_t last = drop[0] ? 1 : 0;
+    for (size_t k = last + 1; k < n; ++k) {
+        const double prev = r.times[last];
+        const double t = r.times[k];
+        const bool after = t > prev;
+        const bool nextOk = k + 1 < n && near(prev, r.times[k + 1]);
+        if (!after || (t - prev > wild && nextOk)) {
+            drop[k] = 1;
+            continue;
+        }
+        last = k;
+    }
+    size_t dropped = 0;
+    std::vector<std::string> named;
+    for (size_t k = 0; k < n; ++k) {
+        if (drop[k]) {
+            if (dropped == 0 && std::count(drop.begin(), drop.end(), 1) >
+                                    std::max<long>(5, static_cast<long>(n / 100))) {
+                // Not a few wild stamps but a clock that runs backwards or restarts.
+                Error e;
+                e.file = r.file;
+                e.line = k < lines.size() ? lines[k] : 0;
+                e.expected = "timestamps that increase";
+                char buf[64];
+                std::snprintf(buf, sizeof buf, "%.6g s after %.6g s", r.times[k],
+                              r.times[k > 0 ? k - 1 : 0]);
+                e.found = buf;
+                return e;
+            }
+            ++dropped;
+            if (named.size() < 10) {
+                char buf[96];
+                std::snprintf(buf, sizeof buf, "line %d (%.6g s)", k < lines.size() ? lines[k] : 0,
+                              r.times[k]);
+                named.emplace_back(buf);
+            }
+        }
+    }
+    if (dropped == 0) {
+        return Ok{};
+    }
+    std::string w =
+        "dropped " + std::to_string(dropped) +
+        (dropped == 1 ? " sample whose timestamp is" : " samples whose timestamps are") +
+        " out of order or far from both neighbours: ";
+    for (size_t i = 0; i < named.size(); ++i) {
+        w += (i ? ", " : "") + named[i];
+    }
+    if (dropped > named.size()) {
+        w += ", …";
+    }
+    r.warnings.push_back(w);
+    size_t out = 0;
+    for (size_t k = 0; k < n; ++k) {
+        if (drop[k]) {
+            continue;
+        }
+        r.times[out] = r.times[k];
+        for (size_t j = 0; j < m; ++j) {
+            r.samples[out * m + j] = r.samples[k * m + j];
+            r.missing[out * m + j] = r.missing[k * m + j];
+            if (!r.states.empty()) {
+                r.states[out * m + j] = r.states[k * m + j];
+            }
+        }
+        ++out;
+    }
+    r.times.resize(out);
+    r.samples.resize(out * m);
+    r.missing.resize(out * m);
+    if (!r.states.empty()) {
+        r.states.resize(out * m);
+    }
+    return Ok{};
+}
 
 std::string sniffFormat(const std::string& path) {
     std::ifstream f(path, std::ios::binary);

@@ -1,7 +1,9 @@
 #include "kinframe/io/text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 
 namespace kinframe::io {
 
@@ -17,6 +19,11 @@ Result<LineReader> LineReader::open(const std::string& path) {
     LineReader r;
     r.m_file = std::shared_ptr<std::FILE>(f, [](std::FILE* p) { std::fclose(p); });
     r.m_name = path;
+    if (std::fseek(f, 0, SEEK_END) == 0) {
+        const long size = std::ftell(f);
+        r.m_total = size > 0 ? static_cast<size_t>(size) : 0;
+        std::fseek(f, 0, SEEK_SET);
+    }
     return r;
 }
 
@@ -25,6 +32,7 @@ LineReader LineReader::fromMemory(std::string_view text, std::string name) {
     r.m_memory = text;
     r.m_name = std::move(name);
     r.m_eof = true;
+    r.m_total = text.size();
     return r;
 }
 
@@ -174,17 +182,121 @@ int columnOf(std::string_view line, const std::vector<std::string_view>& fields,
     return static_cast<int>(fields[i].data() - line.data()) + 1;
 }
 
-std::string quote(std::string_view s) {
+bool isValidUtf8(std::string_view s) {
+    size_t i = 0;
+    const size_t n = s.size();
+    while (i < n) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        if (c < 0x80) {
+            ++i;
+            continue;
+        }
+        size_t len = 0;
+        uint32_t cp = 0;
+        if (c >= 0xC2 && c <= 0xDF) {
+            len = 2;
+            cp = c & 0x1Fu;
+        } else if (c >= 0xE0 && c <= 0xEF) {
+            len = 3;
+            cp = c & 0x0Fu;
+        } else if (c >= 0xF0 && c <= 0xF4) {
+            len = 4;
+            cp = c & 0x07u;
+        } else {
+            return false;
+        }
+        if (i + len > n) {
+            return false;
+        }
+        for (size_t k = 1; k < len; ++k) {
+            const auto cc = static_cast<unsigned char>(s[i + k]);
+            if ((cc & 0xC0u) != 0x80u) {
+                return false;
+            }
+            cp = (cp << 6) | (cc & 0x3Fu);
+        }
+        if ((len == 3 && cp < 0x800) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+            (cp >= 0xD800 && cp <= 0xDFFF)) {
+            return false;
+        }
+        i += len;
+    }
+    return true;
+}
+
+namespace {
+void appendUtf8(std::string& out, uint32_t cp) {
+    if (cp < 0x80) {
+        out += static_cast<char>(cp);
+    } else if (cp < 0x800) {
+        out += static_cast<char>(0xC0 | (cp >> 6));
+        out += static_cast<char>(0x80 | (cp & 0x3F));
+    } else {
+        out += static_cast<char>(0xE0 | (cp >> 12));
+        out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+        out += static_cast<char>(0x80 | (cp & 0x3F));
+    }
+}
+
+// Windows-1252's 0x80-0x9F (0 where the code page leaves the byte undefined).
+constexpr uint16_t kCp1252High[32] = {
+    0x20AC, 0,      0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021, 0x02C6, 0x2030, 0x0160,
+    0x2039, 0x0152, 0,      0x017D, 0,      0,      0x2018, 0x2019, 0x201C, 0x201D, 0x2022,
+    0x2013, 0x2014, 0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0,      0x017E, 0x0178};
+} // namespace
+
+std::string toUtf8(std::string_view s) {
+    if (isValidUtf8(s)) {
+        return std::string(s);
+    }
+    std::string out;
+    out.reserve(s.size() * 2);
+    for (char ch : s) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c < 0x80) {
+            out += ch;
+        } else if (c < 0xA0) {
+            const uint16_t cp = kCp1252High[c - 0x80];
+            appendUtf8(out, cp != 0 ? cp : 0xFFFD);
+        } else {
+            appendUtf8(out, c); // Latin-1 range: the code point is the byte
+        }
+    }
+    return out;
+}
+
+size_t clampCount(long long claimed, size_t available, size_t bytesPerItem) {
+    if (claimed <= 0) {
+        return 0;
+    }
+    const size_t cap = available / std::max<size_t>(1, bytesPerItem) + 1;
+    return std::min(static_cast<size_t>(claimed), cap);
+}
+
+std::string quote(std::string_view raw) {
+    size_t cut = std::min<size_t>(raw.size(), 200);
+    while (cut > 0 && cut < raw.size() && (static_cast<unsigned char>(raw[cut]) & 0xC0u) == 0x80u) {
+        --cut; // never cut a UTF-8 sequence in two
+    }
+    const std::string decoded = toUtf8(raw.substr(0, cut));
     std::string out = "\"";
-    for (char c : s.substr(0, 40)) {
-        const auto u = static_cast<unsigned char>(c);
+    size_t codePoints = 0;
+    size_t i = 0;
+    for (; i < decoded.size() && codePoints < 40; ++i) {
+        const auto u = static_cast<unsigned char>(decoded[i]);
+        if ((u & 0xC0u) != 0x80u) {
+            ++codePoints; // a lead byte or ASCII starts a code point
+        }
         if (u < 0x20 || u == 0x7f) {
             out += '?';
         } else {
-            out += c;
+            out += decoded[i];
         }
     }
-    if (s.size() > 40) {
+    while (i < decoded.size() && (static_cast<unsigned char>(decoded[i]) & 0xC0u) == 0x80u) {
+        out += decoded[i++]; // finish the last code point
+    }
+    if (i < decoded.size() || cut < raw.size()) {
         out += "…";
     }
     return out + "\"";

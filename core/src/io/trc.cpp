@@ -4,6 +4,7 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -31,20 +32,51 @@ Result<Recording> parse(LineReader& in) {
         return s.error();
     }
     const char sep = line.find('\t') != std::string_view::npos ? '\t' : ',';
-    std::vector<std::string> keys;
+    std::vector<std::string> keyFields; // copied: the next line may move the reader's buffer
     splitFields(line, sep, f);
     for (auto k : f) {
-        keys.emplace_back(trim(k));
+        keyFields.emplace_back(trim(k));
     }
-    if (auto s = expectLine("the header value line"); !s) {
-        return s.error();
+    if (auto st = expectLine("the header value line"); !st) {
+        return st.error();
     }
     splitFields(line, sep, f);
+    // Keys and values pair by column; where the counts differ (values padded with doubled
+    // separators, as some exporters write them), the non-empty keys pair with the non-empty
+    // values in order.
+    std::vector<std::string> keys;
+    std::vector<std::string_view> values;
+    auto countNonEmpty = [](const auto& v) {
+        size_t n = 0;
+        for (const auto& x : v) {
+            n += trim(x).empty() ? 0 : 1;
+        }
+        return n;
+    };
+    if (keyFields.size() == f.size() || countNonEmpty(keyFields) != countNonEmpty(f)) {
+        for (size_t i = 0; i < keyFields.size() && i < f.size(); ++i) {
+            keys.push_back(keyFields[i]);
+            values.push_back(f[i]);
+        }
+    } else {
+        size_t v = 0;
+        for (const auto& k : keyFields) {
+            if (k.empty()) {
+                continue;
+            }
+            while (v < f.size() && trim(f[v]).empty()) {
+                ++v;
+            }
+            keys.push_back(k);
+            values.push_back(f[v++]);
+        }
+    }
+    f = values;
     double rate = 0;
     long long frames = -1;
     long long markers = -1;
     std::string units = "mm";
-    for (size_t i = 0; i < keys.size() && i < f.size(); ++i) {
+    for (size_t i = 0; i < keys.size(); ++i) {
         if (keys[i] == "DataRate") {
             if (!parseDouble(f[i], rate) || !(rate > 0) || !std::isfinite(rate)) {
                 return in.makeErrorAt(columnOf(line, f, i), "a positive DataRate", quote(f[i]));
@@ -86,41 +118,70 @@ Result<Recording> parse(LineReader& in) {
                               "at most NumMarkers (" + std::to_string(markers) + ") marker names",
                               std::to_string(r.labels.size()));
     }
-    if (static_cast<long long>(r.labels.size()) < markers) {
-        // Some exporters name only part of the markers: keep NumMarkers, name the rest.
-        r.warnings.push_back("the marker-name line names " + std::to_string(r.labels.size()) +
-                             " of " + std::to_string(markers) +
-                             " markers; the others are called M<n>");
-        for (long long i = static_cast<long long>(r.labels.size()); i < markers; ++i) {
+    if (auto st = expectLine("the X1 Y1 Z1 line"); !st) {
+        return st.error();
+    }
+    // Some exporters name only part of the markers (NumMarkers says more): the unnamed ones are
+    // called M<n> and take the columns the coordinate line and the data rows actually have, up
+    // to NumMarkers. NumMarkers alone never sizes anything.
+    const size_t named = r.labels.size();
+    const auto claimed = static_cast<size_t>(markers);
+    splitFields(line, sep, f);
+    size_t m = std::min(claimed, std::max(named, countNonEmpty(f) / 3));
+    auto nameUpTo = [&](size_t count) {
+        for (size_t i = r.labels.size(); i < count; ++i) {
             r.labels.push_back("M" + std::to_string(i + 1));
         }
-    }
-    if (auto s = expectLine("the X1 Y1 Z1 line"); !s) {
-        return s.error();
-    }
-    const size_t m = r.labels.size();
+    };
+    nameUpTo(m);
+    // Samples (frames × markers) beyond what the file's bytes could carry: short rows padded
+    // past any sense (a few bytes of rows against a header of millions of markers).
+    const size_t sampleBudget = in.totalBytes() / 2 + 1000000;
     bool first = true;
     size_t rowsTooLong = 0;
     while (in.next(line)) {
-        if (trim(line).empty()) {
-            continue;
+        if (line.find_first_not_of(" \t,") == std::string_view::npos) {
+            continue; // blank, or only separators (a spreadsheet's empty row)
         }
         if (first) {
             r.firstDataLine = in.lineNumber();
         }
         splitFields(line, sep, f);
         size_t n = f.size();
-        while (n > 2 + 3 * m && trim(f[n - 1]).empty()) {
-            --n; // trailing separators
+        while (n > 2 && trim(f[n - 1]).empty()) {
+            --n; // trailing separators, and trailing gaps
         }
         // Rows may stop early when the last markers are all gaps: pad with empty fields.
         if (n < 2) {
             return in.makeErrorAt(columnOf(line, f, n), "a frame number and a time",
                                   std::to_string(n) + " fields");
         }
+        const size_t rowMarkers = (n - 2 + 2) / 3;
+        if (rowMarkers > m && m < claimed) {
+            // A wider row: widen every frame read so far (unnamed markers, rare).
+            const size_t wider = std::min(rowMarkers, claimed);
+            const size_t frames = r.times.size();
+            std::vector<Vec3> samples(frames * wider, Vec3::Constant(kNaN));
+            std::vector<unsigned char> missing(frames * wider, 1);
+            for (size_t k = 0; k < frames; ++k) {
+                std::copy_n(r.samples.begin() + static_cast<long>(k * m), m,
+                            samples.begin() + static_cast<long>(k * wider));
+                std::copy_n(r.missing.begin() + static_cast<long>(k * m), m,
+                            missing.begin() + static_cast<long>(k * wider));
+            }
+            r.samples = std::move(samples);
+            r.missing = std::move(missing);
+            m = wider;
+            nameUpTo(m);
+        }
         if (n > 2 + 3 * m) {
             ++rowsTooLong;
             n = 2 + 3 * m;
+        }
+        if ((r.times.size() + 1) * m > sampleBudget) {
+            return in.makeErrorAt(
+                1, "data rows the file's " + std::to_string(in.totalBytes()) + " bytes can hold",
+                std::to_string(r.times.size() + 1) + " rows of " + std::to_string(m) + " markers");
         }
         long long frameNo = 0;
         double t = 0;
@@ -161,6 +222,14 @@ Result<Recording> parse(LineReader& in) {
     }
     if (r.times.empty()) {
         return makeError("no data rows", in.name());
+    }
+    decodeText(r);
+    if (named < claimed) {
+        r.warnings.push_back(
+            "the marker-name line names " + std::to_string(named) + " of " +
+            std::to_string(claimed) + " markers" +
+            (m > named ? "; the others are called M<n>" : "") +
+            (m < claimed ? "; the rows have columns for " + std::to_string(m) : ""));
     }
     if (rowsTooLong > 0) {
         r.warnings.push_back(std::to_string(rowsTooLong) +

@@ -159,7 +159,19 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
     }
     out.t0 = times[keep.front()];
     const double span = times[keep.back()] - out.t0;
-    out.samples = static_cast<size_t>(std::floor(span * rateHz + 1e-9)) + 1;
+    // A span that the samples cannot cover (one wild timestamp among a few thousand) is refused
+    // rather than resampled into billions of values.
+    const double gridSamples = std::floor(span * rateHz + 1e-9) + 1;
+    const double limit = 50.0 * static_cast<double>(keep.size()) + 10000.0;
+    if (!(gridSamples <= limit)) {
+        Error e;
+        e.file = file;
+        e.expected = "timestamps that " + std::to_string(keep.size()) + " samples can cover at " +
+                     std::to_string(rateHz) + " Hz";
+        e.found = "a span of " + std::to_string(span) + " s";
+        return e;
+    }
+    out.samples = static_cast<size_t>(gridSamples);
     std::vector<double> grid(out.samples);
     for (size_t k = 0; k < out.samples; ++k) {
         grid[k] = out.t0 + static_cast<double>(k) / rateHz;

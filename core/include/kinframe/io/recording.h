@@ -43,6 +43,17 @@ struct Recording {
     [[nodiscard]] size_t countMissing(size_t label) const;
 };
 
+/// Makes every text of r valid UTF-8 (labels, event names, sensor, warnings): what is not is
+/// decoded as Windows-1252. Every reader calls it before returning.
+void decodeText(Recording& r);
+
+/// Drops Kinect samples whose timestamp is wild — out of order, or a lone jump far from both
+/// neighbours — with a warning naming each one's line (lines[k] is the line of sample k), so
+/// that no later step resamples a span the recording does not have.
+/// An error (at the first such line) when more than a few samples would go: a clock that runs
+/// backwards is refused, not repaired.
+Status dropWildTimestamps(Recording& r, const std::vector<int>& lines);
+
 /// Reads any supported recording, choosing the reader by content (then extension).
 Result<Recording> readRecording(const std::string& path);
 

@@ -27,6 +27,8 @@ class LineReader {
     /// 1-based number of the line last returned.
     [[nodiscard]] int lineNumber() const { return m_line; }
     [[nodiscard]] const std::string& name() const { return m_name; }
+    /// Size in bytes of the whole text (file or memory): the bound for any count a header claims.
+    [[nodiscard]] size_t totalBytes() const { return m_total; }
     /// An error at column (1-based) of the current line.
     [[nodiscard]] Error makeErrorAt(int column, std::string expected, std::string found) const;
 
@@ -40,6 +42,7 @@ class LineReader {
     bool m_eof = false;
     bool m_first = true;
     int m_line = 0;
+    size_t m_total = 0;
 };
 
 /// Splits line on sep into fields (views into line); an empty line gives one empty field.
@@ -59,6 +62,17 @@ int columnOf(std::string_view line, const std::vector<std::string_view>& fields,
 
 /// Quoted excerpt of a field for error messages (at most 40 characters).
 std::string quote(std::string_view s);
+
+/// True when s is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF).
+bool isValidUtf8(std::string_view s);
+
+/// s as UTF-8: unchanged when it already is; otherwise decoded as Windows-1252 (the usual
+/// encoding of labels written on Windows), bytes that code page leaves undefined as U+FFFD.
+std::string toUtf8(std::string_view s);
+
+/// A count claimed by a header, clamped to what `available` bytes can hold at `bytesPerItem`
+/// each (at least 1 byte per item): no allocation is ever sized by a header field alone.
+size_t clampCount(long long claimed, size_t available, size_t bytesPerItem);
 
 /// Trims spaces and tabs.
 std::string_view trim(std::string_view s);
