@@ -1,34 +1,79 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (preset "fuzz") and runs each for SECONDS (default 60), with the
-# real samples and small generated files as seeds. Crashes are left in build/fuzz/crashes/.
+# Builds the libFuzzer targets (preset "fuzz": clang, address + undefined sanitizers, no
+# recovery) and runs each one for SECONDS (default 60) or RUNS executions (default unlimited),
+# whichever comes first. Seeds: the real recordings in ../shared/real_samples, the simulator's
+# files (sample_sessions/mini and files written by kinframe's writers) and the committed
+# regressions (tests/fuzz/regressions/<reader>/). A crash is left in build/fuzz/crashes/ and
+# makes the script exit 1; the figures of each target go to build/fuzz/report.txt.
+#
+#   scripts/fuzz.sh [SECONDS] [RUNS] [JOBS]    JOBS targets at a time (default 1)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
+runs="${2:--1}"
+jobs="${3:-1}"
 bash "$here/scripts/install-deps.sh"
-if ! command -v clang++ >/dev/null; then
-  echo "fuzz.sh: clang++ is needed (apt-get install clang)" >&2
-  exit 1
-fi
 cd "$here"
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
 out="$here/build/fuzz"
 samples="$here/../shared/real_samples"
-mkdir -p "$out/crashes"
+mini="$here/sample_sessions/mini/S01/static"
+regressions="$here/tests/fuzz/regressions"
+mkdir -p "$out/crashes" "$out/logs"
 declare -A seeds=(
-  [fuzz_qtm_tsv]="$samples/qtm_tsv $here/sample_sessions/mini/S01/static"
-  [fuzz_trc]="$samples/trc"
-  [fuzz_kinect_csv]="$here/sample_sessions/mini/S01/static"
-  [fuzz_kinectreader_csv]="$samples/kinect"
-  [fuzz_ntu_skeleton]="$samples/kinect"
-  [fuzz_c3d]="$samples/c3d"
+  [qtm_tsv]="$samples/qtm_tsv $mini"
+  [trc]="$samples/trc"
+  [kinect_csv]="$mini"
+  [kinectreader_csv]="$samples/kinect"
+  [ntu_skeleton]="$samples/kinect"
+  [c3d]="$samples/c3d"
 )
-for target in "${!seeds[@]}"; do
-  corpus="$out/corpus/$target"
+run_one() {
+  local reader="$1"
+  local target="fuzz_$reader"
+  local corpus="$out/corpus/$reader"
   mkdir -p "$corpus"
-  for d in ${seeds[$target]}; do
-    [ -d "$d" ] && find "$d" -maxdepth 1 -type f -size -2M -exec cp {} "$corpus/" \; || true
+  for d in ${seeds[$reader]} "$regressions/$reader"; do
+    if [ -d "$d" ]; then
+      # Large seeds are cut to their first 256 kB (libFuzzer's -max_len).
+      find "$d" -maxdepth 1 -type f | while read -r f; do
+        head -c 262144 "$f" > "$corpus/seed_$(basename "$f")"
+      done
+    fi
   done
-  echo "== $target for $seconds s"
-  "$out/tests/fuzz/$target" -max_total_time="$seconds" -max_len=262144 -artifact_prefix="$out/crashes/$target-" "$corpus"
+  local log="$out/logs/$reader.log"
+  local rc=0
+  "$out/tests/fuzz/$target" -max_total_time="$seconds" -runs="$runs" -max_len=262144 \
+    -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 \
+    -artifact_prefix="$out/crashes/$reader-" "$corpus" > "$log" 2>&1 || rc=$?
+  local execs features cov
+  execs="$(grep -oE 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || echo 0)"
+  features="$(grep -oE 'ft: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+' || echo 0)"
+  cov="$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+' || echo 0)"
+  local crashes
+  crashes="$(find "$out/crashes" -name "$reader-*" -type f | wc -l)"
+  printf '%-18s executions %10s  coverage %6s  features %7s  crashes %s  (exit %s)\n' \
+    "$target" "$execs" "$cov" "$features" "$crashes" "$rc" | tee -a "$out/report.txt"
+  return "$rc"
+}
+: > "$out/report.txt"
+echo "fuzz: each target for ${seconds} s or ${runs} runs (-1: no run limit), ${jobs} at a time" \
+  | tee -a "$out/report.txt"
+status=0
+pids=()
+for reader in qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d; do
+  run_one "$reader" &
+  pids+=($!)
+  if [ "${#pids[@]}" -ge "$jobs" ]; then
+    wait "${pids[0]}" || status=1
+    pids=("${pids[@]:1}")
+  fi
 done
+for p in "${pids[@]}"; do
+  wait "$p" || status=1
+done
+if [ "$status" -ne 0 ]; then
+  echo "fuzz: a target crashed or failed; inputs in $out/crashes/, logs in $out/logs/" >&2
+fi
+exit "$status"

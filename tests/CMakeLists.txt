@@ -28,7 +28,9 @@ target_link_libraries(test_core PRIVATE kinframe_core GTest::gtest_main kinframe
 target_compile_definitions(test_core PRIVATE
   KINFRAME_FIXTURES_DIR="${KINFRAME_FIXTURES}"
   KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}"
-  KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}")
+  KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}"
+  KINFRAME_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
+target_include_directories(test_core PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 gtest_discover_tests(test_core PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 # End-to-end pipeline tests against the simulator's ground truth.

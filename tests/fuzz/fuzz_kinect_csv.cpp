@@ -1,5 +1,6 @@
 // libFuzzer target: the kinect_csv reader must return a recording or an error for any bytes.
 
+#include "fuzz_check.h"
 #include "kinframe/io/recording.h"
 
 #include <cstddef>
@@ -9,8 +10,6 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);
     auto r = kinframe::io::parseKinectCsv(bytes, "fuzz");
-    if (r.ok() && r->samples.size() != r->frameCount() * r->labelCount()) {
-        __builtin_trap();
-    }
+    kinframe::fuzz::check(r);
     return 0;
 }

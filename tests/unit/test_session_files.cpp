@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 
 using namespace kinframe;
@@ -98,4 +100,69 @@ TEST(Session, ManifestErrorsNameTheEntry) {
     EXPECT_NE(s.error().str().find("S01/elbow_flexion/1 mb"), std::string::npos) << s.error().str();
     EXPECT_NE(s.error().str().find("S01/e/1/mb.tsv"), std::string::npos);
     EXPECT_FALSE(io::loadSession(dir + "/nowhere").ok());
+}
+
+TEST(Edits, UnknownKeysSurviveAtEveryDepth) {
+    // What a newer KinFrame might add inside known entries: an event's note, a method's
+    // parameter, a settings field, an exclusion reason.
+    const std::string dir = tempDir("deep");
+    const std::string path = dir + "/kinframe.json";
+    ASSERT_TRUE(io::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
+        "events": {"S01/knee_flexion/1": {"mb": [1.5, 4.25], "source": "manual",
+                                          "note": {"by": "A. B.", "confidence": 0.9}},
+                   "S01/knee_flexion/2": {"mb": [1.0, 2.0], "note": "drop me with my event"}},
+        "methods": {"thigh": {"method": "EB", "align": "static", "branch": "thesis",
+                              "window_ms": 40}},
+        "excluded": {"subjects": [], "trials": [], "reasons": {"S07": "fell"}},
+        "settings": {"filter": "wavelet", "band": "thesis", "euler": "ZYX", "future": [1, 2]}})")
+                    .ok());
+    auto e = io::loadEdits(path);
+    ASSERT_TRUE(e.ok()) << e.error().str();
+    // Edit each known entry that carries unknown keys, and remove one event.
+    e->events.at("S01/knee_flexion/1").mb = EventPair{2.0, 5.0};
+    e->events.erase("S01/knee_flexion/2");
+    e->methods.at("thigh").method = Method::SP;
+    e->excludedSubjects = {"S07"};
+    e->settings.euler = "XZY";
+    ASSERT_TRUE(io::saveEdits(*e, path).ok());
+    const auto j = nlohmann::json::parse(*io::readWholeFile(path));
+    EXPECT_EQ(j["events"]["S01/knee_flexion/1"]["note"]["by"], "A. B.");
+    EXPECT_EQ(j["events"]["S01/knee_flexion/1"]["mb"][0], 2.0);
+    EXPECT_FALSE(j["events"].contains("S01/knee_flexion/2"));
+    EXPECT_EQ(j["methods"]["thigh"]["window_ms"], 40);
+    EXPECT_EQ(j["methods"]["thigh"]["method"], "SP");
+    EXPECT_EQ(j["excluded"]["reasons"]["S07"], "fell");
+    EXPECT_EQ(j["excluded"]["subjects"][0], "S07");
+    EXPECT_EQ(j["settings"]["future"][1], 2);
+    EXPECT_EQ(j["settings"]["euler"], "XZY");
+}
+
+TEST(Session, UnknownKeysSurviveAtEveryDepthOfTheManifest) {
+    const std::string dir = tempDir("deep_session");
+    for (const char* f : {"mb.tsv", "k1.csv", "smb.tsv", "sk1.csv"}) {
+        ASSERT_TRUE(io::writeFileAtomically(dir + "/" + f, "x").ok());
+    }
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json", R"({
+        "format": "kinframe-session", "version": 1, "name": "deep", "model": "thesis",
+        "lab": {"site": "Lyon"},
+        "subjects": [{"id": "S01", "height_m": 1.72,
+                      "static": {"mb": "smb.tsv", "kinect": ["sk1.csv"], "pose": "T"},
+                      "trials": [{"movement": "knee_flexion", "repetition": 1, "mb": "mb.tsv",
+                                  "kinect": ["k1.csv"], "operator": "A. B."}]}]})")
+                    .ok());
+    auto s = io::loadSession(dir);
+    ASSERT_TRUE(s.ok()) << s.error().str();
+    s->name = "renamed";
+    ASSERT_TRUE(io::saveSession(*s).ok());
+    const auto j = nlohmann::json::parse(*io::readWholeFile(dir + "/session.json"));
+    EXPECT_EQ(j["name"], "renamed");
+    EXPECT_EQ(j["lab"]["site"], "Lyon");
+    EXPECT_EQ(j["subjects"][0]["height_m"], 1.72);
+    EXPECT_EQ(j["subjects"][0]["static"]["pose"], "T");
+    EXPECT_EQ(j["subjects"][0]["static"]["mb"], "smb.tsv");
+    EXPECT_EQ(j["subjects"][0]["trials"][0]["operator"], "A. B.");
+    EXPECT_EQ(j["subjects"][0]["trials"][0]["kinect"][0], "k1.csv");
+    auto again = io::loadSession(dir);
+    ASSERT_TRUE(again.ok()) << again.error().str();
+    EXPECT_EQ(again->subjects[0].trials[0].mb, s->subjects[0].trials[0].mb);
 }

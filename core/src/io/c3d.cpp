@@ -87,7 +87,8 @@ std::string trimRight(std::string s) {
 
 } // namespace
 
-Result<Recording> parseC3d(std::string_view data, const std::string& name) {
+namespace {
+Result<Recording> parseC3dBytes(std::string_view data, const std::string& name) {
     Bytes b{data, Proc::Intel, name};
     if (!b.has(0, 512)) {
         return c3dError(name, 0, "a 512-byte C3D header", std::to_string(data.size()) + " bytes");
@@ -387,8 +388,13 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
         return c3dError(name, dStart, "point data at block " + std::to_string(dataStart),
                         "the end of the file");
     }
-    decodeText(r);
     return r;
+}
+
+} // namespace
+
+Result<Recording> parseC3d(std::string_view data, const std::string& name) {
+    return finishRead(parseC3dBytes(data, name));
 }
 
 Result<Recording> readC3d(const std::string& path) {
@@ -396,7 +402,7 @@ Result<Recording> readC3d(const std::string& path) {
     if (!bytes) {
         return bytes.error();
     }
-    return parseC3d(*bytes, path);
+    return parseC3d(*bytes, path); // parseC3d finishes
 }
 
 } // namespace kinframe::io

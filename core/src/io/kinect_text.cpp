@@ -163,7 +163,6 @@ Result<Recording> parseKinframe(LineReader& in) {
     if (auto st = dropWildTimestamps(r, lines); !st) {
         return st.error();
     }
-    decodeText(r);
     return r;
 }
 
@@ -296,7 +295,6 @@ Result<Recording> parseNtu(LineReader& in, int body) {
         }
         next += present ? 1 : 0;
     }
-    decodeText(r);
     return r;
 }
 
@@ -361,7 +359,6 @@ Result<Recording> parseKinectReader(LineReader& in) {
     if (auto st = dropWildTimestamps(r, lines); !st) {
         return st.error();
     }
-    decodeText(r);
     if (r.times.size() > 1 && r.times.back() > r.times.front()) {
         // The nominal rate from the median frame interval (a dropped sample or a pause of the
         // sensor leaves it alone).
@@ -381,7 +378,7 @@ template <class F> Result<Recording> fromPath(const std::string& path, F&& parse
     if (!in) {
         return in.error();
     }
-    return parse(*in);
+    return finishRead(parse(*in));
 }
 
 } // namespace
@@ -401,21 +398,21 @@ Result<Recording> readKinectCsv(const std::string& path) {
 }
 Result<Recording> parseKinectCsv(std::string_view text, const std::string& name) {
     LineReader in = LineReader::fromMemory(text, name);
-    return parseKinframe(in);
+    return finishRead(parseKinframe(in));
 }
 Result<Recording> readNtuSkeleton(const std::string& path, int body) {
     return fromPath(path, [body](LineReader& in) { return parseNtu(in, body); });
 }
 Result<Recording> parseNtuSkeleton(std::string_view text, const std::string& name, int body) {
     LineReader in = LineReader::fromMemory(text, name);
-    return parseNtu(in, body);
+    return finishRead(parseNtu(in, body));
 }
 Result<Recording> readKinectReaderCsv(const std::string& path) {
     return fromPath(path, [](LineReader& in) { return parseKinectReader(in); });
 }
 Result<Recording> parseKinectReaderCsv(std::string_view text, const std::string& name) {
     LineReader in = LineReader::fromMemory(text, name);
-    return parseKinectReader(in);
+    return finishRead(parseKinectReader(in));
 }
 
 Status writeKinectCsv(const Recording& r, const std::string& path) {

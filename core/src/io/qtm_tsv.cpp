@@ -274,7 +274,6 @@ Result<Recording> parseQtm(LineReader& in) {
         r.warnings.push_back("NO_OF_FRAMES says " + std::to_string(claimedFrames) +
                              " but the file has " + std::to_string(r.times.size()) + " data rows");
     }
-    decodeText(r);
     return r;
 }
 
@@ -285,12 +284,12 @@ Result<Recording> readQtmTsv(const std::string& path) {
     if (!in) {
         return in.error();
     }
-    return parseQtm(*in);
+    return finishRead(parseQtm(*in));
 }
 
 Result<Recording> parseQtmTsv(std::string_view text, const std::string& name) {
     LineReader in = LineReader::fromMemory(text, name);
-    return parseQtm(in);
+    return finishRead(parseQtm(in));
 }
 
 size_t Recording::countMissing(size_t label) const {

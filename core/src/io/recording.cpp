@@ -25,9 +25,22 @@ void decodeText(Recording& r) {
     r.file = toUtf8(r.file);
 }
 
+Result<Recording> finishRead(Result<Recording> r) {
+    if (r.ok()) {
+        decodeText(*r);
+        return r;
+    }
+    Error e = r.error();
+    e.file = toUtf8(e.file);
+    e.expected = toUtf8(e.expected);
+    e.found = toUtf8(e.found);
+    e.message = toUtf8(e.message);
+    return e;
+}
+
 Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
     const size_t n = r.times.size();
-    if (n < 3) {
+    if (n < 2) {
         return Ok{};
     }
     const size_t m = r.labels.size();
@@ -39,18 +52,18 @@ Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
             steps.push_back(d);
         }
     }
-    if (steps.empty()) {
-        return Ok{};
+    double typical = r.rateHz > 0 ? 1.0 / r.rateHz : 1.0 / 30.0;
+    if (!steps.empty()) {
+        std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
+                         steps.end());
+        typical = steps[steps.size() / 2];
     }
-    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
-                     steps.end());
-    const double typical = steps[steps.size() / 2];
     // A jump this large is no pause of the sensor when the next sample is back on course.
     const double wild = std::max(1.0, 100.0 * typical);
     std::vector<unsigned char> drop(n, 0);
     auto near = [&](double a, double b) { return b > a && b - a <= wild; };
     // The first sample: wild when it is far from the second while the second and third agree.
-    if (!near(r.times[0], r.times[1]) && near(r.times[1], r.times[2])) {
+    if (n >= 3 && !near(r.times[0], r.times[1]) && near(r.times[1], r.times[2])) {
         drop[0] = 1;
     }
     size_t last = drop[0] ? 1 : 0;

@@ -36,6 +36,18 @@ Session Session::selectTrials(const std::function<bool(const std::string& key)>&
 
 namespace {
 
+// The object at j[key] as read, or an empty object: the base a known entry is written over,
+// so that the keys a newer KinFrame added inside it survive.
+json baseOf(const json& j, const std::string& key) {
+    if (j.is_object()) {
+        const auto it = j.find(key);
+        if (it != j.end() && it->is_object()) {
+            return *it;
+        }
+    }
+    return json::object();
+}
+
 Error manifestError(const std::string& file, const std::string& where, const std::string& what) {
     Error e;
     e.file = file;
@@ -65,6 +77,7 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
         return err;
     }
     Session s;
+    s.sourceJson = j.dump();
     s.folder = fs::absolute(manifest.parent_path()).lexically_normal().string();
     if (!s.folder.empty() && s.folder.back() == '/') {
         s.folder.pop_back();
@@ -153,25 +166,53 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
 
 Status saveSession(const Session& s) {
     auto rel = [&](const std::string& p) { return fs::relative(p, s.folder).generic_string(); };
-    json j;
+    json j = s.sourceJson.empty() ? json::object() : json::parse(s.sourceJson, nullptr, false);
+    if (!j.is_object()) {
+        j = json::object();
+    }
+    // Subjects as read, by id, and their trials by movement and repetition: the base each one is
+    // written over, so that keys KinFrame does not know survive at every depth.
+    const json oldSubjects = j.value("subjects", json::array());
+    auto findSubject = [&](const std::string& id) {
+        for (const auto& sj : oldSubjects) {
+            if (sj.is_object() && sj.value("id", json()).is_string() && sj.value("id", "") == id) {
+                return sj;
+            }
+        }
+        return json(json::object());
+    };
     j["format"] = "kinframe-session";
     j["version"] = 1;
     j["name"] = s.name;
     j["model"] = s.model;
-    j["subjects"] = json::array();
+    json subjects = json::array();
     for (const auto& sub : s.subjects) {
-        json sj;
+        json sj = findSubject(sub.id);
+        const json oldTrials = sj.value("trials", json::array());
         sj["id"] = sub.id;
         if (!sub.staticMb.empty()) {
             json kin = json::array();
             for (const auto& k : sub.staticKinect) {
                 kin.push_back(rel(k));
             }
-            sj["static"] = {{"mb", rel(sub.staticMb)}, {"kinect", kin}};
+            json st = baseOf(sj, "static");
+            st["mb"] = rel(sub.staticMb);
+            st["kinect"] = kin;
+            sj["static"] = st;
+        } else {
+            sj.erase("static");
         }
-        sj["trials"] = json::array();
+        json trials = json::array();
         for (const auto& t : sub.trials) {
-            json tj;
+            json tj = json::object();
+            for (const auto& o : oldTrials) {
+                if (o.is_object() && o.value("movement", json()).is_string() &&
+                    o.value("movement", "") == t.movement &&
+                    o.value("repetition", json()).is_number_integer() &&
+                    o.value("repetition", 0) == t.repetition) {
+                    tj = o;
+                }
+            }
             tj["movement"] = t.movement;
             tj["repetition"] = t.repetition;
             tj["mb"] = rel(t.mb);
@@ -181,13 +222,19 @@ Status saveSession(const Session& s) {
             }
             if (!t.truth.empty()) {
                 tj["truth"] = rel(t.truth);
+            } else {
+                tj.erase("truth");
             }
-            sj["trials"].push_back(tj);
+            trials.push_back(tj);
         }
-        j["subjects"].push_back(sj);
+        sj["trials"] = trials;
+        subjects.push_back(sj);
     }
+    j["subjects"] = subjects;
     if (!s.markerMap.empty()) {
         j["marker_map"] = s.markerMap;
+    } else {
+        j.erase("marker_map");
     }
     return writeFileAtomically(s.folder + "/session.json", j.dump(2) + "\n");
 }
@@ -206,9 +253,6 @@ SegmentSettings Edits::getSegmentSettings(const std::string& segment) const {
 }
 
 namespace {
-const char* const kKnownKeys[] = {"format",        "version",  "events",  "methods",
-                                  "kinect_choice", "excluded", "settings"};
-
 Result<EventPair> readPair(const json& j, const std::string& file, const std::string& where) {
     if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {
         return manifestError(file, where, "expected [start, end] in seconds");
@@ -245,17 +289,7 @@ Result<Edits> loadEdits(const std::string& path) {
             e.readOnlyReason = path + " was written by a newer KinFrame (version " +
                                std::to_string(version) + "); it is read but never overwritten";
         }
-        json preserved = json::object();
-        for (const auto& [k, v] : j.items()) {
-            bool known = false;
-            for (const char* kk : kKnownKeys) {
-                known = known || k == kk;
-            }
-            if (!known) {
-                preserved[k] = v;
-            }
-        }
-        e.preservedJson = preserved.dump();
+        e.preservedJson = j.dump();
         // Named copies: ranging over items() of a temporary would dangle.
         const json events = j.value("events", json::object());
         const json methods = j.value("methods", json::object());
@@ -341,12 +375,19 @@ Status saveEdits(const Edits& e, const std::string& path) {
     if (!e.readOnlyReason.empty()) {
         return makeError(e.readOnlyReason, path);
     }
-    json j = json::parse(e.preservedJson.empty() ? "{}" : e.preservedJson);
+    json j = json::parse(e.preservedJson.empty() ? "{}" : e.preservedJson, nullptr, false);
+    if (!j.is_object()) {
+        j = json::object();
+    }
     j["format"] = "kinframe-edits";
     j["version"] = 1;
+    const json oldEvents = baseOf(j, "events");
     json events = json::object();
     for (const auto& [key, te] : e.events) {
-        json ev;
+        json ev = baseOf(oldEvents, key);
+        for (const char* stream : {"mb", "kinect1", "kinect2"}) {
+            ev.erase(stream);
+        }
         if (te.mb) {
             ev["mb"] = {te.mb->startS, te.mb->endS};
         }
@@ -360,18 +401,26 @@ Status saveEdits(const Edits& e, const std::string& path) {
         events[key] = ev;
     }
     j["events"] = events;
+    const json oldMethods = baseOf(j, "methods");
     json methods = json::object();
     for (const auto& [seg, st] : e.methods) {
-        methods[seg] = {{"method", std::string(toString(st.method))},
-                        {"align", std::string(toString(st.align))},
-                        {"branch", std::string(toString(st.branch))}};
+        json m = baseOf(oldMethods, seg);
+        m["method"] = std::string(toString(st.method));
+        m["align"] = std::string(toString(st.align));
+        m["branch"] = std::string(toString(st.branch));
+        methods[seg] = m;
     }
     j["methods"] = methods;
     j["kinect_choice"] = e.kinectChoice;
-    j["excluded"] = {{"subjects", e.excludedSubjects}, {"trials", e.excludedTrials}};
-    j["settings"] = {{"filter", e.settings.filter},
-                     {"band", e.settings.band == BandMode::Thesis ? "thesis" : "between"},
-                     {"euler", e.settings.euler}};
+    json excluded = baseOf(j, "excluded");
+    excluded["subjects"] = e.excludedSubjects;
+    excluded["trials"] = e.excludedTrials;
+    j["excluded"] = excluded;
+    json settings = baseOf(j, "settings");
+    settings["filter"] = e.settings.filter;
+    settings["band"] = e.settings.band == BandMode::Thesis ? "thesis" : "between";
+    settings["euler"] = e.settings.euler;
+    j["settings"] = settings;
     return writeFileAtomically(path, j.dump(2) + "\n");
 }
 

@@ -223,7 +223,6 @@ Result<Recording> parse(LineReader& in) {
     if (r.times.empty()) {
         return makeError("no data rows", in.name());
     }
-    decodeText(r);
     if (named < claimed) {
         r.warnings.push_back(
             "the marker-name line names " + std::to_string(named) + " of " +
@@ -257,12 +256,12 @@ Result<Recording> readTrc(const std::string& path) {
     if (!in) {
         return in.error();
     }
-    return parse(*in);
+    return finishRead(parse(*in));
 }
 
 Result<Recording> parseTrc(std::string_view text, const std::string& name) {
     LineReader in = LineReader::fromMemory(text, name);
-    return parse(in);
+    return finishRead(parse(in));
 }
 
 Status writeTrc(const Recording& r, const std::string& path) {

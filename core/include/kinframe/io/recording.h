@@ -47,6 +47,10 @@ struct Recording {
 /// decoded as Windows-1252. Every reader calls it before returning.
 void decodeText(Recording& r);
 
+/// A reader's result with every text UTF-8 (decodeText, and the same for an error's fields):
+/// what every public reader returns.
+Result<Recording> finishRead(Result<Recording> r);
+
 /// Drops Kinect samples whose timestamp is wild — out of order, or a lone jump far from both
 /// neighbours — with a warning naming each one's line (lines[k] is the line of sample k), so
 /// that no later step resamples a span the recording does not have.

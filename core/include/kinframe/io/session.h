@@ -35,6 +35,9 @@ struct Session {
     std::string model = "thesis";
     std::vector<SubjectRef> subjects;
     std::map<std::string, std::string> markerMap; // KinFrame label → the lab's label
+    /// The manifest as read (JSON text): saveSession keeps every key KinFrame does not know,
+    /// at every depth (subjects by id, trials by movement and repetition).
+    std::string sourceJson;
 
     /// "S01/shoulder_flexion/1"
     static std::string makeTrialKey(const std::string& subject, const TrialRef& t);
@@ -78,8 +81,10 @@ struct Edits {
     std::vector<std::string> excludedSubjects;
     std::vector<std::string> excludedTrials;
     Settings settings;
-    std::string preservedJson = "{}"; // unknown top-level keys, as JSON text
-    std::string readOnlyReason;       // set for a file of a newer version: never overwritten
+    /// The document as read (JSON text): saveEdits keeps every key KinFrame does not know, at
+    /// every depth (an event's, a method's, the settings' own unknown keys included).
+    std::string preservedJson = "{}";
+    std::string readOnlyReason; // set for a file of a newer version: never overwritten
 
     /// The settings for a segment: its own entry, else the side-less one, else the default.
     [[nodiscard]] SegmentSettings getSegmentSettings(const std::string& segment) const;

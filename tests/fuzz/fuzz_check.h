@@ -1,0 +1,56 @@
+#pragma once
+// What every reader's result must satisfy, for any bytes: an error naming the input, or a
+// recording whose arrays agree in size, whose times are finite and increase and whose texts
+// are UTF-8. Used by the libFuzzer targets (a violation traps) and by the ctest replay of
+// tests/fuzz/regressions/.
+
+#include "kinframe/io/recording.h"
+#include "kinframe/io/text.h"
+
+#include <cmath>
+#include <string>
+
+namespace kinframe::fuzz {
+
+/// "" when r is acceptable for an input called name, else what is wrong.
+inline std::string problem(const Result<io::Recording>& r, const std::string& name) {
+    if (!r.ok()) {
+        if (r.error().file != name) {
+            return "an error that does not name the input: " + r.error().str();
+        }
+        if (!io::isValidUtf8(r.error().str())) {
+            return "an error message that is not UTF-8";
+        }
+        return "";
+    }
+    const io::Recording& rec = *r;
+    const size_t cells = rec.frameCount() * rec.labelCount();
+    if (rec.samples.size() != cells || rec.missing.size() != cells ||
+        (!rec.states.empty() && rec.states.size() != cells)) {
+        return "arrays that do not match frames × labels";
+    }
+    for (size_t k = 0; k < rec.times.size(); ++k) {
+        if (!std::isfinite(rec.times[k]) || (k > 0 && !(rec.times[k] > rec.times[k - 1]))) {
+            return "times that are not finite and increasing at frame " + std::to_string(k);
+        }
+    }
+    for (const auto& l : rec.labels) {
+        if (!io::isValidUtf8(l)) {
+            return "a label that is not UTF-8";
+        }
+    }
+    for (const auto& w : rec.warnings) {
+        if (!io::isValidUtf8(w)) {
+            return "a warning that is not UTF-8";
+        }
+    }
+    return "";
+}
+
+inline void check(const Result<io::Recording>& r) {
+    if (!problem(r, "fuzz").empty()) {
+        __builtin_trap();
+    }
+}
+
+} // namespace kinframe::fuzz
