@@ -90,8 +90,10 @@ MainWindow::MainWindow(QWidget* parent)
             }
         });
     });
-    connect(m_controller, &SessionController::failed, this, [this](const QString& msg) {
-        statusBar()->showMessage(tr("Could not open the session: %1").arg(msg));
+    connect(m_controller, &SessionController::failed, this,
+            [this](const QString& msg) { statusBar()->showMessage(msg); });
+    connect(m_controller, &SessionController::preparationFailed, this, [this](const QString& msg) {
+        statusBar()->showMessage(tr("Trial(s) left out, marked failed in the tree: %1").arg(msg));
     });
     connect(m_controller, &SessionController::saveFailed, this,
             [this](const QString& msg) { statusBar()->showMessage(tr("Not saved: %1").arg(msg)); });
@@ -404,14 +406,24 @@ void MainWindow::onLoaded() {
     }
     statusBar()->showMessage(msg);
     fillMethods();
-    // analysisUpdated() follows at once and draws the first trial.
+    // analysisUpdated() follows at once and draws the first trial. A view of the previous
+    // session's trial is dropped (it keeps that session's data alive until then).
     m_trial = d->trials.empty() ? -1 : 0;
+    if (m_trial < 0) {
+        clearTrialView();
+    }
 }
 
 void MainWindow::onAnalysisUpdated() {
     fillTree();
     syncMethods();
-    if (m_trial >= 0) {
+    const auto* d = m_controller->getData();
+    if (d != nullptr && m_trial >= static_cast<int>(d->trials.size())) {
+        m_trial = d->trials.empty() ? -1 : 0; // a trial left out after a failed re-preparation
+    }
+    if (m_trial < 0) {
+        clearTrialView();
+    } else {
         const int t = m_trial;
         m_trial = -1;
         selectTrial(t);
@@ -566,6 +578,7 @@ void MainWindow::selectTrial(int index) {
         }
     }
     const auto& t = d->trials[static_cast<size_t>(index)];
+    m_viewData = m_controller->getSharedData(); // what m_view3d points into stays alive
     m_view3d =
         scene::makeTrialView(*d, static_cast<size_t>(index), m_controller->getSnapshot().selected);
     {
@@ -581,6 +594,15 @@ void MainWindow::selectTrial(int index) {
     m_sync->showTrial(index);
     m_angles->showTrial(index);
     m_stats->showTrial(index);
+}
+
+void MainWindow::clearTrialView() {
+    m_timer.stop();
+    m_view3d = scene::TrialView{};
+    m_viewData.reset();
+    m_view->setContent(scene::SceneContent{});
+    m_slider->setEnabled(false);
+    m_play->setEnabled(false);
 }
 
 void MainWindow::showTab(const QString& title) {

@@ -44,6 +44,8 @@ class MainWindow : public QMainWindow {
     /// Selects a trial by index (the tree follows).
     void selectTrial(int index);
     [[nodiscard]] int getSelectedTrial() const { return m_trial; }
+    /// The 3D view's trial data (data is null when no trial is shown).
+    [[nodiscard]] const scene::TrialView& getTrialView() const { return m_view3d; }
     /// Selects a bottom tab by title (Sync, Angles, Statistics, Quality).
     void showTab(const QString& title);
     /// Panels, for tests that drive the window as a user does.
@@ -68,6 +70,7 @@ class MainWindow : public QMainWindow {
     void updateScene();
     void setTime(double mbTimeS);
     void togglePlay();
+    void clearTrialView();
     void addRecent(const QString& path);
     void exportPlots();
 
@@ -92,6 +95,7 @@ class MainWindow : public QMainWindow {
     int m_trial = -1;
     double m_time = 0.0;
     scene::TrialView m_view3d;
+    std::shared_ptr<const pipeline::SessionData> m_viewData; // what m_view3d points into
     scene::TrialSceneOptions m_sceneOptions;
     bool m_fillingMethods = false;
 };

@@ -3,6 +3,7 @@
 #include <QMetaObject>
 #include <QUndoCommand>
 
+#include <algorithm>
 #include <chrono>
 
 namespace kinframe::app {
@@ -12,12 +13,14 @@ namespace {
 class EditsCommand : public QUndoCommand {
   public:
     EditsCommand(SessionController* c, io::Edits before, io::Edits after, const QString& text)
-        : QUndoCommand(text), m_c(c), m_before(std::move(before)), m_after(std::move(after)) {}
-    void undo() override { m_c->setEditsNow(m_before); }
-    void redo() override { m_c->setEditsNow(m_after); }
+        : QUndoCommand(text), m_c(c), m_serial(c->getSessionSerial()), m_before(std::move(before)),
+          m_after(std::move(after)) {}
+    void undo() override { m_c->setEditsNow(m_before, m_serial); }
+    void redo() override { m_c->setEditsNow(m_after, m_serial); }
 
   private:
     SessionController* m_c;
+    uint64_t m_serial; // the session these edits belong to
     io::Edits m_before;
     io::Edits m_after;
 };
@@ -40,15 +43,40 @@ AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a) {
     return s;
 }
 
+// The trials whose prepared data depend on what changed from `from` to `to`: events and the
+// Kinect choice per trial; every trial when the exclusions change (their flags live there).
+std::vector<std::string> trialsToReprepare(const pipeline::SessionData& data, const io::Edits& from,
+                                           const io::Edits& to) {
+    std::vector<std::string> keys;
+    const bool excludedChanged =
+        from.excludedSubjects != to.excludedSubjects || from.excludedTrials != to.excludedTrials;
+    auto changed = [](const auto& a, const auto& b, const std::string& key) {
+        const auto ia = a.find(key);
+        const auto ib = b.find(key);
+        return (ia == a.end()) != (ib == b.end()) || (ia != a.end() && !(ia->second == ib->second));
+    };
+    std::vector<std::string> all;
+    for (const auto& t : data.trials) {
+        all.push_back(t.key);
+    }
+    for (const auto& f : data.failures) {
+        all.push_back(f.key); // a failed trial is tried again when its edits change
+    }
+    for (const auto& key : all) {
+        if (excludedChanged || changed(from.events, to.events, key) ||
+            changed(from.kinectChoice, to.kinectChoice, key)) {
+            keys.push_back(key);
+        }
+    }
+    return keys;
+}
+
 } // namespace
 
 SessionController::SessionController(QObject* parent) : QObject(parent) {}
 
 SessionController::~SessionController() {
-    m_cancel = true;
-    if (m_worker.joinable()) {
-        m_worker.join();
-    }
+    stopJob();
 }
 
 void SessionController::setBusy(bool b) {
@@ -59,79 +87,125 @@ void SessionController::setBusy(bool b) {
 }
 
 void SessionController::cancel() {
-    m_cancel = true;
+    // The user's Cancel: the edits stay saved, and nothing starts again until the next edit.
+    m_hold = true;
+    if (m_cancel) {
+        *m_cancel = true;
+    }
 }
 
-void SessionController::open(const QString& folder) {
-    m_cancel = true;
+void SessionController::stopJob() {
+    if (m_cancel) {
+        *m_cancel = true;
+    }
     if (m_worker.joinable()) {
         m_worker.join();
     }
-    m_cancel = false;
-    m_folder = folder;
+    m_jobRunning = false;
+}
+
+void SessionController::open(const QString& folder) {
+    startLoad(folder, false);
+}
+
+void SessionController::startLoad(const QString& folder, bool reload) {
+    stopJob();
+    const uint64_t gen = ++m_generation;
+    auto cancelFlag = std::make_shared<std::atomic<bool>>(false);
+    m_cancel = cancelFlag;
+    m_jobRunning = true;
+    m_loading = true;
+    if (!reload) {
+        m_hold = false;
+    }
     setBusy(true);
-    m_worker = std::thread([this, path = folder.toStdString()] {
-        // Failures are reported on the GUI thread.
-        auto fail = [this](const QString& msg) {
-            QMetaObject::invokeMethod(
-                this,
-                [this, msg] {
-                    setBusy(false);
-                    emit failed(msg);
-                },
-                Qt::QueuedConnection);
+    // A reload (the filter changed) prepares the shown session with the edits of now; an open
+    // reads them from the session's kinframe.json.
+    std::optional<io::Edits> given;
+    if (reload) {
+        given = m_edits;
+    }
+    m_worker = std::thread([this, gen, cancelFlag, folder, reload, given] {
+        auto post = [this](auto fn) { QMetaObject::invokeMethod(this, fn, Qt::QueuedConnection); };
+        auto fail = [this, gen, post, reload](const QString& msg) {
+            post([this, gen, msg, reload] {
+                if (gen != m_generation) {
+                    return; // superseded
+                }
+                m_jobRunning = false;
+                setBusy(false);
+                emit failed(reload ? tr("Reloading the session failed: %1").arg(msg)
+                                   : tr("Could not open the session: %1").arg(msg));
+                reconcile(); // edits made meanwhile, for the session still shown
+            });
         };
-        auto session = io::loadSession(path);
-        if (!session) {
-            fail(QString::fromStdString(session.error().str()));
-            return;
-        }
-        auto edits = io::loadEdits(session->getEditsPath());
-        if (!edits) {
-            fail(QString::fromStdString(edits.error().str()));
-            return;
-        }
-        pipeline::ProcessingOptions o;
-        o.keepFullRate = true;
-        o.filter = edits->settings.filter;
-        auto data = pipeline::prepareSession(
-            *session, *edits, o, true,
-            [this](size_t done, size_t total, const std::string& what) {
-                const QString w = QString::fromStdString(what);
-                QMetaObject::invokeMethod(
-                    this, [this, done, total, w] { emit progress(int(done), int(total), w); },
-                    Qt::QueuedConnection);
-            },
-            &m_cancel);
-        if (!data) {
-            fail(QString::fromStdString(data.error().str()));
-            return;
-        }
-        auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
-        auto analysis = std::make_shared<pipeline::Analysis>(shared);
-        if (!analysis->recompute(pipeline::makeAnalysisSettings(shared->model, *edits),
-                                 &m_cancel)) {
-            fail(tr("cancelled"));
-            return;
-        }
-        auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis));
-        io::Edits e = *edits;
-        QMetaObject::invokeMethod(
-            this,
-            [this, shared, analysis, snap, e] {
+        try {
+            auto session = io::loadSession(folder.toStdString());
+            if (!session) {
+                fail(QString::fromStdString(session.error().str()));
+                return;
+            }
+            io::Edits edits;
+            if (given) {
+                edits = *given;
+            } else {
+                auto fromFile = io::loadEdits(session->getEditsPath());
+                if (!fromFile) {
+                    fail(QString::fromStdString(fromFile.error().str()));
+                    return;
+                }
+                edits = *fromFile;
+            }
+            pipeline::ProcessingOptions o;
+            o.keepFullRate = true;
+            o.filter = edits.settings.filter;
+            auto data = pipeline::prepareSession(
+                *session, edits, o, true,
+                [this, gen, post](size_t done, size_t total, const std::string& what) {
+                    const QString w = QString::fromStdString(what);
+                    post([this, gen, done, total, w] {
+                        if (gen == m_generation) {
+                            emit progress(int(done), int(total), w);
+                        }
+                    });
+                },
+                cancelFlag.get());
+            if (!data) {
+                fail(QString::fromStdString(data.error().str()));
+                return;
+            }
+            auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
+            auto analysis = std::make_shared<pipeline::Analysis>(shared);
+            if (!analysis->recompute(pipeline::makeAnalysisSettings(shared->model, edits),
+                                     cancelFlag.get())) {
+                fail(tr("cancelled"));
+                return;
+            }
+            auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis));
+            post([this, gen, shared, analysis, snap, edits, folder, reload] {
+                if (gen != m_generation) {
+                    return; // a later open or reload superseded this one
+                }
+                m_jobRunning = false;
                 m_data = shared;
                 m_analysis = analysis;
-                m_edits = e;
                 m_snapshot = *snap;
-                if (!m_keepUndo) {
+                m_computedEdits = edits;
+                if (!reload) {
+                    // Another session (or the same one afresh): its own edits and history.
+                    m_edits = edits;
+                    m_folder = folder;
+                    ++m_sessionSerial;
                     m_undo.clear();
                 }
-                m_keepUndo = false;
                 setBusy(false);
                 emit loaded();
                 emit analysisUpdated();
-            },
-            Qt::QueuedConnection);
+                reconcile(); // edits made while it reloaded
+            });
+        } catch (const std::exception& e) {
+            fail(tr("unexpected error: %1").arg(QString::fromUtf8(e.what())));
+        }
     });
 }
 
@@ -142,43 +216,29 @@ void SessionController::applyEdits(const io::Edits& edits, const QString& text) 
     m_undo.push(new EditsCommand(this, m_edits, edits, text));
 }
 
-void SessionController::setEditsNow(const io::Edits& edits) {
-    // Trials whose events or Kinect choice changed need their normalised positions again.
-    std::vector<std::string> reprepare;
-    if (m_data) {
-        for (const auto& t : m_data->trials) {
-            const auto a = m_edits.events.find(t.key);
-            const auto b = edits.events.find(t.key);
-            const bool evChanged = (a == m_edits.events.end()) != (b == edits.events.end()) ||
-                                   (a != m_edits.events.end() && !(a->second == b->second));
-            const auto ca = m_edits.kinectChoice.find(t.key);
-            const auto cb = edits.kinectChoice.find(t.key);
-            const bool choiceChanged =
-                (ca == m_edits.kinectChoice.end()) != (cb == edits.kinectChoice.end()) ||
-                (ca != m_edits.kinectChoice.end() && ca->second != cb->second);
-            if (evChanged || choiceChanged) {
-                reprepare.push_back(t.key);
-            }
-        }
+void SessionController::setEditsNow(const io::Edits& edits, uint64_t serial) {
+    if (!m_data || serial != m_sessionSerial) {
+        return; // edits of a session no longer shown
     }
-    const bool excludedChanged = m_edits.excludedSubjects != edits.excludedSubjects ||
-                                 m_edits.excludedTrials != edits.excludedTrials;
-    if (excludedChanged && m_data) {
-        for (const auto& t : m_data->trials) {
-            reprepare.push_back(t.key); // exclusion flags live in the prepared trials
-        }
-    }
-    const bool filterChanged = m_edits.settings.filter != edits.settings.filter;
     m_edits = edits;
+    m_hold = false;
     save();
-    if (filterChanged) {
-        // Every stream, static trials included, is filtered again: reload the session, keeping
-        // the undo history (undoing the change reloads again).
-        m_keepUndo = true;
-        open(m_folder);
+    if (m_jobRunning && !m_loading && m_cancel) {
+        *m_cancel = true; // a recomputation with older edits: stop it, reconcile follows
+    }
+    reconcile();
+}
+
+void SessionController::reconcile() {
+    if (m_jobRunning || m_hold || !m_data || m_edits == m_computedEdits) {
         return;
     }
-    startRecompute(std::move(reprepare));
+    if (m_edits.settings.filter != m_computedEdits.settings.filter) {
+        // Every stream, static trials included, is filtered again.
+        startLoad(m_folder, true);
+        return;
+    }
+    startRecompute(trialsToReprepare(*m_data, m_computedEdits, m_edits));
 }
 
 void SessionController::save() {
@@ -194,54 +254,88 @@ void SessionController::save() {
 }
 
 void SessionController::startRecompute(std::vector<std::string> reprepare) {
-    if (m_busy) {
-        // Coalesce: run once more with the latest edits when the current run ends.
-        m_pending = true;
-        m_pendingReprepare.insert(m_pendingReprepare.end(), reprepare.begin(), reprepare.end());
-        m_cancel = true;
-        return;
-    }
-    if (m_worker.joinable()) {
-        m_worker.join();
-    }
-    m_cancel = false;
+    stopJob();
+    const uint64_t gen = ++m_generation;
+    auto cancelFlag = std::make_shared<std::atomic<bool>>(false);
+    m_cancel = cancelFlag;
+    m_jobRunning = true;
+    m_loading = false;
     setBusy(true);
     auto data = m_data;
     auto analysis = m_analysis;
     const io::Edits edits = m_edits;
-    m_worker = std::thread([this, data, analysis, edits, reprepare] {
+    m_worker = std::thread([this, gen, cancelFlag, data, analysis, edits, reprepare] {
         const auto t0 = std::chrono::steady_clock::now();
         auto useData = data;
         auto useAnalysis = analysis;
+        QString failures;
         bool ok = true;
-        if (!reprepare.empty()) {
-            // Re-prepare the changed trials (with their subject's static trial) and swap them in.
-            const io::Session part =
-                data->session.selectTrials([&reprepare](const std::string& key) {
+        try {
+            if (!reprepare.empty()) {
+                // Re-prepare the changed trials (with their subject's static trial) and swap
+                // them in; a trial that fails is taken out and listed, never kept stale.
+                auto inPart = [&reprepare](const std::string& key) {
                     return std::find(reprepare.begin(), reprepare.end(), key) != reprepare.end();
-                });
-            auto prepared =
-                pipeline::prepareSession(part, edits, data->options, true, {}, &m_cancel);
-            if (!prepared) {
-                ok = false;
-            } else {
-                auto copy = std::make_shared<pipeline::SessionData>(*data);
-                for (auto& pt : prepared->trials) {
-                    for (auto& old : copy->trials) {
-                        if (old.key == pt.key) {
-                            const int subjectIndex = old.subjectIndex;
-                            old = std::move(pt);
-                            old.subjectIndex = subjectIndex;
-                            break;
+                };
+                const io::Session part = data->session.selectTrials(inPart);
+                auto prepared = pipeline::prepareSession(part, edits, data->options, true, {},
+                                                         cancelFlag.get());
+                if (!prepared && *cancelFlag) {
+                    ok = false;
+                } else {
+                    auto copy = std::make_shared<pipeline::SessionData>(*data);
+                    std::vector<pipeline::TrialFailure> failed;
+                    if (prepared) {
+                        failed = prepared->failures;
+                    } else {
+                        for (const auto& key : reprepare) {
+                            failed.push_back({key, prepared.error()});
                         }
                     }
+                    std::erase_if(copy->failures,
+                                  [&](const pipeline::TrialFailure& f) { return inPart(f.key); });
+                    for (const auto& f : failed) {
+                        std::erase_if(copy->trials, [&](const pipeline::PreparedTrial& t) {
+                            return t.key == f.key;
+                        });
+                        copy->failures.push_back(f);
+                        failures += QString::fromStdString(f.error.str()) + QLatin1Char('\n');
+                    }
+                    if (prepared) {
+                        for (auto& pt : prepared->trials) {
+                            bool replaced = false;
+                            for (auto& old : copy->trials) {
+                                if (old.key == pt.key) {
+                                    const int subjectIndex = old.subjectIndex;
+                                    old = std::move(pt);
+                                    old.subjectIndex = subjectIndex;
+                                    replaced = true;
+                                    break;
+                                }
+                            }
+                            if (!replaced) {
+                                // A trial that had failed before and now prepares: find its
+                                // subject in the session data.
+                                for (size_t s = 0; s < copy->subjects.size(); ++s) {
+                                    if (copy->subjects[s].id == pt.subject) {
+                                        pt.subjectIndex = static_cast<int>(s);
+                                        copy->trials.push_back(std::move(pt));
+                                        break;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    useData = copy;
+                    useAnalysis = std::make_shared<pipeline::Analysis>(useData);
                 }
-                useData = copy;
-                useAnalysis = std::make_shared<pipeline::Analysis>(useData);
             }
+            ok = ok && useAnalysis->recompute(pipeline::makeAnalysisSettings(useData->model, edits),
+                                              cancelFlag.get());
+        } catch (const std::exception& e) {
+            ok = false;
+            failures = tr("unexpected error: %1").arg(QString::fromUtf8(e.what()));
         }
-        ok = ok && useAnalysis->recompute(pipeline::makeAnalysisSettings(useData->model, edits),
-                                          &m_cancel);
         std::shared_ptr<AnalysisSnapshot> snap;
         if (ok) {
             snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*useAnalysis));
@@ -250,27 +344,30 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
         }
         QMetaObject::invokeMethod(
             this,
-            [this, ok, snap, useData, useAnalysis, reprepare] {
-                if (!ok) {
-                    // A cancelled run hands its re-preparation on to the next one.
-                    m_pendingReprepare.insert(m_pendingReprepare.end(), reprepare.begin(),
-                                              reprepare.end());
+            [this, gen, ok, snap, useData, useAnalysis, edits, failures, cancelFlag] {
+                if (gen != m_generation) {
+                    return; // superseded by a later job
+                }
+                m_jobRunning = false;
+                if (!ok && !*cancelFlag) {
+                    m_computedEdits = edits; // failed, not cancelled: said, not retried
                 }
                 if (ok) {
                     m_data = useData;
                     m_analysis = useAnalysis;
                     m_snapshot = *snap;
+                    m_computedEdits = edits;
                 }
                 setBusy(false);
+                if (!ok && !*cancelFlag) {
+                    emit failed(failures);
+                } else if (!failures.isEmpty()) {
+                    emit preparationFailed(failures.trimmed());
+                }
                 if (ok) {
                     emit analysisUpdated();
                 }
-                if (m_pending) {
-                    m_pending = false;
-                    auto again = std::move(m_pendingReprepare);
-                    m_pendingReprepare.clear();
-                    startRecompute(std::move(again));
-                }
+                reconcile(); // edits made while it ran (a cancelled run is started again)
             },
             Qt::QueuedConnection);
     });

@@ -2,6 +2,12 @@
 // The session controller: loads a session off the GUI thread, owns the edits (with undo/redo
 // and atomic autosave of kinframe.json) and runs the cohort recomputation in the background.
 // The GUI reads only the snapshot it publishes.
+//
+// One background job at a time (a load or a recomputation), each with its own cancel flag and
+// a generation number: a callback from a job that was superseded is ignored. Edits always go
+// to the session shown, are saved at once, and are computed when the job in progress ends:
+// the controller keeps the edits the shown analysis reflects and reconciles them with the
+// user's after every job.
 
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
@@ -11,6 +17,7 @@
 #include <QUndoStack>
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <thread>
 
@@ -33,24 +40,33 @@ class SessionController : public QObject {
     explicit SessionController(QObject* parent = nullptr);
     ~SessionController() override;
 
-    /// Starts loading a session folder in the background (loaded() or failed() follow).
+    /// Starts loading a session folder in the background (loaded() or failed() follow). The
+    /// session shown so far stays shown, with its undo history, until the new one has loaded.
     void open(const QString& folder);
     /// Stops a load or a recomputation in progress.
     void cancel();
     [[nodiscard]] bool isBusy() const { return m_busy; }
 
     [[nodiscard]] const pipeline::SessionData* getData() const { return m_data.get(); }
+    /// The shown session's data, shared: views that point into it keep it alive.
+    [[nodiscard]] std::shared_ptr<const pipeline::SessionData> getSharedData() const {
+        return m_data;
+    }
     [[nodiscard]] const io::Edits& getEdits() const { return m_edits; }
     [[nodiscard]] const AnalysisSnapshot& getSnapshot() const { return m_snapshot; }
     [[nodiscard]] QUndoStack* getUndoStack() { return &m_undo; }
+    /// The folder of the session shown (empty before the first load).
     [[nodiscard]] QString getFolder() const { return m_folder; }
+    /// Changes each time another session (or the same one opened again) is shown.
+    [[nodiscard]] uint64_t getSessionSerial() const { return m_sessionSerial; }
 
     /// Replaces the edits through the undo stack (text names the edit in Edit ▸ Undo).
     /// Events of changed trials are re-prepared; everything else recomputes from the cache.
     void applyEdits(const io::Edits& edits, const QString& text);
 
-    /// Applied by the undo commands (not for direct use).
-    void setEditsNow(const io::Edits& edits);
+    /// Applied by the undo commands (not for direct use): the edits of session `serial`,
+    /// ignored when another session is shown.
+    void setEditsNow(const io::Edits& edits, uint64_t serial);
 
   signals:
     void progress(int done, int total, const QString& what);
@@ -60,24 +76,33 @@ class SessionController : public QObject {
     void busyChanged(bool busy);
     void saved(const QString& path);
     void saveFailed(const QString& message);
+    /// Trials whose re-preparation failed (they are left out, listed in getData()->failures).
+    void preparationFailed(const QString& message);
 
   private:
+    void startLoad(const QString& folder, bool reload);
     void startRecompute(std::vector<std::string> reprepare);
+    /// Starts what makes the shown analysis reflect m_edits, when no job runs.
+    void reconcile();
+    void stopJob();
     void save();
     void setBusy(bool b);
 
-    QString m_folder;
+    QString m_folder; // of the session shown
+    uint64_t m_sessionSerial = 0;
     std::shared_ptr<const pipeline::SessionData> m_data;
     std::shared_ptr<pipeline::Analysis> m_analysis;
-    io::Edits m_edits;
+    io::Edits m_edits;         // the user's, saved
+    io::Edits m_computedEdits; // what m_data and m_snapshot reflect
     AnalysisSnapshot m_snapshot;
     QUndoStack m_undo;
     std::thread m_worker;
-    std::atomic<bool> m_cancel{false};
+    std::shared_ptr<std::atomic<bool>> m_cancel;
+    uint64_t m_generation = 0;
+    bool m_jobRunning = false;
+    bool m_loading = false; // the job running is a load
+    bool m_hold = false;    // the user cancelled: reconcile waits for the next edit
     bool m_busy = false;
-    bool m_pending = false;
-    bool m_keepUndo = false;
-    std::vector<std::string> m_pendingReprepare;
 };
 
 } // namespace kinframe::app

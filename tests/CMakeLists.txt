@@ -73,6 +73,12 @@ if(KINFRAME_BUILD_GUI)
     KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
   gtest_discover_tests(test_gui PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60 TIMEOUT 600)
 
+  add_executable(test_controller snapshot/test_controller.cpp)
+  target_link_libraries(test_controller PRIVATE kinframe_app Qt6::Test GTest::gtest kinframe_warnings)
+  target_compile_definitions(test_controller PRIVATE ${KINFRAME_SNAPSHOT_DEFS}
+    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+  gtest_discover_tests(test_controller PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60 TIMEOUT 600)
+
   add_executable(test_autosave_kill snapshot/test_autosave_kill.cpp)
   target_link_libraries(test_autosave_kill PRIVATE kinframe_core GTest::gtest_main kinframe_warnings)
   target_compile_definitions(test_autosave_kill PRIVATE KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}")

@@ -4,6 +4,7 @@
 #include "MainWindow.h"
 #include "Panels.h"
 #include "SessionController.h"
+#include "gui_test_support.h"
 #include "kinframe/sim/simulator.h"
 #include "snapshot.h"
 
@@ -27,12 +28,7 @@ namespace {
 const std::string kTemp = KINFRAME_TEST_TEMP;
 
 std::string copyMini(const std::string& name) {
-    const std::string dir = kTemp + "/gui/" + name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    fs::copy(std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini", dir, fs::copy_options::recursive);
-    fs::remove(dir + "/kinframe.json");
-    return dir;
+    return test::copyMiniSession("gui", name);
 }
 
 // The demo session (2 subjects × 10 movements × 5), simulated once into the build folder.
@@ -177,15 +173,5 @@ TEST(Gui, MainWindowOnTheMiniSessionMatchesBaseline) {
 }
 
 int main(int argc, char** argv) {
-    // Listing the tests (ctest's discovery at build time) needs no display.
-    for (int i = 1; i < argc; ++i) {
-        if (std::string(argv[i]) == "--gtest_list_tests") {
-            testing::InitGoogleTest(&argc, argv);
-            return RUN_ALL_TESTS();
-        }
-    }
-    QApplication app(argc, argv);
-    QApplication::setOrganizationName(QStringLiteral("KinFrameTests"));
-    testing::InitGoogleTest(&argc, argv);
-    return RUN_ALL_TESTS();
+    return kinframe::test::runGuiTests(argc, argv);
 }

@@ -88,7 +88,12 @@ struct Edits {
 
     /// The settings for a segment: its own entry, else the side-less one, else the default.
     [[nodiscard]] SegmentSettings getSegmentSettings(const std::string& segment) const;
-    bool operator==(const Edits&) const = default;
+    /// The same edits (what the file preserves and why it is read-only are not edits).
+    bool operator==(const Edits& o) const {
+        return events == o.events && methods == o.methods && kinectChoice == o.kinectChoice &&
+               excludedSubjects == o.excludedSubjects && excludedTrials == o.excludedTrials &&
+               settings == o.settings;
+    }
 };
 
 /// Loads kinframe.json; a missing file gives the defaults. Errors name the file and key.

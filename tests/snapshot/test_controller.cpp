@@ -1,0 +1,230 @@
+// The session controller under the orders of events a user produces: edits while the session
+// reloads, cancelled reloads followed by another session, failed re-preparation, late
+// callbacks of a superseded load, a session with no trial. An edit is never lost and never
+// lands in another session's kinframe.json.
+
+#include "MainWindow.h"
+#include "SessionController.h"
+#include "gui_test_support.h"
+
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/io/session.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QMenuBar>
+#include <QSignalSpy>
+#include <QTest>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+using namespace kinframe;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTemp = KINFRAME_TEST_TEMP;
+
+std::string copyMini(const std::string& name) {
+    return test::copyMiniSession("controller", name);
+}
+
+// Waits until the controller has been idle for 400 ms (a finished job may start the next).
+bool waitIdle(app::SessionController& c, int ms = 180000) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    int idleFor = 0;
+    while (std::chrono::steady_clock::now() < end) {
+        QTest::qWait(50);
+        idleFor = c.isBusy() ? 0 : idleFor + 50;
+        if (idleFor >= 400) {
+            return true;
+        }
+    }
+    return false;
+}
+
+bool openAndWait(app::SessionController& c, const std::string& dir) {
+    QSignalSpy spy(&c, SIGNAL(loaded()));
+    c.open(QString::fromStdString(dir));
+    return spy.wait(120000) && waitIdle(c);
+}
+
+int segmentIndex(const app::SessionController& c, const std::string& name) {
+    const auto& segs = c.getData()->model.segments;
+    for (size_t i = 0; i < segs.size(); ++i) {
+        if (segs[i].name == name) {
+            return static_cast<int>(i);
+        }
+    }
+    return -1;
+}
+
+io::Edits withMethod(io::Edits e, const std::string& segment, Method m) {
+    SegmentSettings st = e.getSegmentSettings(segment);
+    st.method = m;
+    e.methods[segment] = st;
+    return e;
+}
+
+} // namespace
+
+TEST(Controller, AnEditWhileTheSessionReloadsIsSavedAndComputed) {
+    const std::string dir = copyMini("reload_edit");
+    app::SessionController c;
+    ASSERT_TRUE(openAndWait(c, dir));
+    io::Edits filter = c.getEdits();
+    filter.settings.filter = "butterworth";
+    c.applyEdits(filter, QStringLiteral("filter"));
+    ASSERT_TRUE(c.isBusy()); // the reload runs
+    c.applyEdits(withMethod(c.getEdits(), "R_arm", Method::EB), QStringLiteral("method"));
+    ASSERT_TRUE(waitIdle(c));
+    // Both edits are in the file and in the analysis shown.
+    auto saved = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(saved.ok()) << saved.error().str();
+    EXPECT_EQ(saved->settings.filter, "butterworth");
+    EXPECT_EQ(saved->getSegmentSettings("R_arm").method, Method::EB);
+    EXPECT_EQ(c.getData()->options.filter, "butterworth");
+    const int arm = segmentIndex(c, "R_arm");
+    ASSERT_GE(arm, 0);
+    EXPECT_EQ(c.getSnapshot().selected[static_cast<size_t>(arm)].method, Method::EB);
+}
+
+TEST(Controller, UndoNeverWritesOneSessionsEditsIntoAnother) {
+    const std::string a = copyMini("undo_a");
+    const std::string b = copyMini("undo_b");
+    app::SessionController c;
+    ASSERT_TRUE(openAndWait(c, a));
+    c.applyEdits(withMethod(c.getEdits(), "R_arm", Method::SP), QStringLiteral("method"));
+    ASSERT_TRUE(waitIdle(c));
+    const uint64_t serialA = c.getSessionSerial();
+    // A reload (filter change) cancelled at once, then another session opened.
+    io::Edits filter = c.getEdits();
+    filter.settings.filter = "butterworth";
+    c.applyEdits(filter, QStringLiteral("filter"));
+    c.cancel();
+    ASSERT_TRUE(waitIdle(c));
+    ASSERT_TRUE(openAndWait(c, b));
+    EXPECT_NE(c.getSessionSerial(), serialA);
+    EXPECT_FALSE(c.getUndoStack()->canUndo());
+    c.getUndoStack()->undo();
+    c.getUndoStack()->undo();
+    // Edits of A's serial arriving late are ignored too.
+    c.setEditsNow(withMethod(io::Edits{}, "R_arm", Method::PM), serialA);
+    ASSERT_TRUE(waitIdle(c));
+    EXPECT_FALSE(fs::exists(b + "/kinframe.json"));
+    EXPECT_EQ(c.getEdits().getSegmentSettings("R_arm").method, Method::TP);
+    // A's file has A's edits.
+    auto savedA = io::loadEdits(a + "/kinframe.json");
+    ASSERT_TRUE(savedA.ok());
+    EXPECT_EQ(savedA->getSegmentSettings("R_arm").method, Method::SP);
+}
+
+TEST(Controller, AFailedRepreparationIsShownNotKeptStale) {
+    const std::string dir = copyMini("reprepare_fail");
+    app::SessionController c;
+    ASSERT_TRUE(openAndWait(c, dir));
+    const auto& t = c.getData()->trials.front();
+    const std::string key = t.key;
+    std::string mbPath;
+    for (const auto& s : c.getData()->session.subjects) {
+        for (const auto& tr : s.trials) {
+            if (io::Session::makeTrialKey(s.id, tr) == key) {
+                mbPath = tr.mb;
+            }
+        }
+    }
+    ASSERT_FALSE(mbPath.empty());
+    const size_t before = c.getData()->trials.size();
+    // The recording is damaged on disk after the load; then the user moves its start event.
+    ASSERT_TRUE(io::writeFileAtomically(mbPath, "NO_OF_FRAMES\t2\nnot a QTM file\n").ok());
+    io::Edits e = c.getEdits();
+    io::TrialEvents ev;
+    ev.mb = EventPair{t.mbEvents.startS + 0.05, t.mbEvents.endS};
+    ev.kinect1 = t.kinectEvents.at(0);
+    if (t.kinectEvents.size() > 1) {
+        ev.kinect2 = t.kinectEvents.at(1);
+    }
+    e.events[key] = ev;
+    QSignalSpy failedSpy(&c, SIGNAL(preparationFailed(QString)));
+    c.applyEdits(e, QStringLiteral("events"));
+    ASSERT_TRUE(waitIdle(c));
+    ASSERT_EQ(failedSpy.count(), 1);
+    EXPECT_NE(failedSpy.at(0).at(0).toString().toStdString().find(mbPath), std::string::npos)
+        << failedSpy.at(0).at(0).toString().toStdString();
+    const auto* d = c.getData();
+    EXPECT_EQ(d->trials.size(), before - 1);
+    for (const auto& tr : d->trials) {
+        EXPECT_NE(tr.key, key) << "the trial is kept with stale data";
+    }
+    ASSERT_EQ(d->failures.size(), 1u);
+    EXPECT_EQ(d->failures[0].key, key);
+    EXPECT_NE(d->failures[0].error.str().find(mbPath), std::string::npos);
+}
+
+TEST(Controller, ALateCallbackOfASupersededLoadIsIgnored) {
+    const std::string a = copyMini("late_a");
+    const std::string b = copyMini("late_b");
+    app::SessionController c;
+    std::vector<std::string> shownAtLoaded;
+    QObject::connect(&c, &app::SessionController::loaded,
+                     [&] { shownAtLoaded.push_back(c.getData()->session.folder); });
+    c.open(QString::fromStdString(a));
+    // Let A's load finish and queue its result without the event loop running...
+    std::this_thread::sleep_for(std::chrono::seconds(6));
+    // ...then open B: A's queued result must not be shown.
+    c.open(QString::fromStdString(b));
+    ASSERT_TRUE(waitIdle(c));
+    QTest::qWait(300);
+    ASSERT_EQ(shownAtLoaded.size(), 1u);
+    EXPECT_EQ(fs::path(shownAtLoaded[0]).filename(), "late_b");
+    EXPECT_EQ(fs::path(c.getFolder().toStdString()).filename(), "late_b");
+}
+
+TEST(Controller, ASessionWithNoTrialLeavesNoDanglingView) {
+    const std::string mini = copyMini("no_trial_first");
+    const std::string empty = kTemp + "/controller/no_trial";
+    fs::remove_all(empty);
+    fs::create_directories(empty + "/S01/static");
+    fs::copy(mini + "/S01/static", empty + "/S01/static", fs::copy_options::recursive);
+    ASSERT_TRUE(
+        io::writeFileAtomically(empty + "/session.json",
+                                R"({"format": "kinframe-session", "version": 1, "name": "empty",
+            "subjects": [{"id": "S01", "static": {"mb": "S01/static/mb.tsv",
+                          "kinect": ["S01/static/kinect1.csv"]}, "trials": []}]})")
+            .ok());
+    app::MainWindow w;
+    w.resize(1000, 700);
+    w.show();
+    auto* c = w.getController();
+    w.openSession(QString::fromStdString(mini));
+    ASSERT_TRUE(waitIdle(*c));
+    ASSERT_NE(w.getTrialView().data, nullptr);
+    w.openSession(QString::fromStdString(empty));
+    ASSERT_TRUE(waitIdle(*c));
+    ASSERT_EQ(c->getData()->trials.size(), 0u);
+    EXPECT_EQ(w.getTrialView().data, nullptr) << "the 3D view still points at the last session";
+    // Toggling every view option redraws nothing that is gone.
+    for (QAction* menu : w.menuBar()->actions()) {
+        if (menu->menu() == nullptr) {
+            continue;
+        }
+        for (QAction* a : menu->menu()->actions()) {
+            if (a->isCheckable() && (a->text().contains(QStringLiteral("triads")) ||
+                                     a->text().contains(QStringLiteral("Markers")) ||
+                                     a->text().contains(QStringLiteral("Side by side")))) {
+                a->toggle();
+                a->toggle();
+            }
+        }
+    }
+    QTest::qWait(100);
+    EXPECT_EQ(w.getTrialView().data, nullptr);
+}
+
+int main(int argc, char** argv) {
+    return kinframe::test::runGuiTests(argc, argv);
+}
