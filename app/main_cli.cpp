@@ -3,6 +3,7 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/io/text.h"
+#include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/sim/simulator.h"
@@ -132,6 +133,11 @@ int runProcess(const ProcessArgs& a) {
     }
     const io::Session* session = &loaded->first;
     io::Edits* edits = &loaded->second;
+    auto model = loadBodyModel(getDefaultModelsDir(), session->model);
+    if (!model) {
+        std::cerr << "kinframe-cli process: " << model.error().str() << '\n';
+        return 1;
+    }
     for (const auto& m : a.methods) {
         const auto eq = m.find('=');
         const auto method = eq == std::string::npos ? std::nullopt : findMethod(m.substr(eq + 1));
@@ -139,6 +145,21 @@ int runProcess(const ProcessArgs& a) {
             std::cerr << "kinframe-cli process: --method expects SEGMENT=METHOD (TP HH EB SP SF PM "
                          "PT), found "
                       << m << '\n';
+            return 2;
+        }
+        // A segment of the session's model, or a side-less name (thigh) of one.
+        const std::string segment = m.substr(0, eq);
+        bool known = false;
+        std::string names;
+        for (const auto& sd : model->segments) {
+            const auto us = sd.name.find('_');
+            known = known || sd.name == segment ||
+                    (us != std::string::npos && sd.name.substr(us + 1) == segment);
+            names += " " + sd.name;
+        }
+        if (!known) {
+            std::cerr << "kinframe-cli process: --method names an unknown segment \"" << segment
+                      << "\" (the " << session->model << " model has" << names << ")\n";
             return 2;
         }
         SegmentSettings st = edits->getSegmentSettings(m.substr(0, eq));

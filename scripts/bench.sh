@@ -9,6 +9,8 @@ build="$here/build/release"
 subjects="${KINFRAME_BENCH_SUBJECTS:-28}"
 cohort="$build/bench/cohort_${subjects}"
 
+echo "== kill -9 during autosave"
+"$build/tests/bench/autosave_kill" "$build/bench/autosave_kill" "${KINFRAME_AUTOSAVE_ROUNDS:-1000}"
 echo "== geometry"; "$build/tests/bench/bench_geometry" --benchmark_min_time=0.2
 echo "== signal"; "$build/tests/bench/bench_signal" --benchmark_min_time=0.2
 echo "== readers"

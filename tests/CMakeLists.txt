@@ -41,6 +41,19 @@ target_compile_definitions(test_pipeline PRIVATE
   KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
 gtest_discover_tests(test_pipeline PROPERTIES LABELS "core;integration" DISCOVERY_TIMEOUT 60 TIMEOUT 900)
 
+# kinframe-cli's commands without a display (also built by the asan preset, without the GUI).
+add_executable(test_cli_commands cli/test_cli_commands.cpp)
+target_link_libraries(test_cli_commands PRIVATE kinframe_core GTest::gtest_main kinframe_warnings
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_commands PRIVATE
+  KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}"
+  KINFRAME_CLI_EXE="$<TARGET_FILE:kinframe-cli>"
+  KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}"
+  KINFRAME_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions"
+  KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+add_dependencies(test_cli_commands kinframe-cli)
+gtest_discover_tests(test_cli_commands PROPERTIES LABELS cli DISCOVERY_TIMEOUT 60 TIMEOUT 900)
+
 if(KINFRAME_BUILD_GUI)
   add_library(kinframe_snapshot STATIC snapshot/snapshot.cpp)
   target_include_directories(kinframe_snapshot PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/snapshot")

@@ -1,7 +1,11 @@
 find_package(benchmark REQUIRED)
-file(GLOB KINFRAME_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+file(GLOB KINFRAME_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 foreach(src IN LISTS KINFRAME_BENCH_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
   target_link_libraries(${name} PRIVATE kinframe_core benchmark::benchmark)
 endforeach()
+
+# kill -9 during autosave (a program that prints a count, run by scripts/bench.sh).
+add_executable(autosave_kill autosave_kill.cpp)
+target_link_libraries(autosave_kill PRIVATE kinframe_core)

@@ -1,0 +1,243 @@
+// kinframe-cli's commands as a user types them, without a display (label cli; also run under
+// the address and undefined-behaviour sanitizers in CI).
+
+#include "cli_run.h"
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/version.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+using kinframe::test::CliRun;
+using kinframe::test::runCli;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kTemp = KINFRAME_TEST_TEMP;
+
+std::string tempDir(const std::string& name) {
+    const std::string d = kTemp + "/cli_commands/" + name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+} // namespace
+
+TEST(Cli, VersionPrintsTheVersion) {
+    const CliRun r = runCli("--version");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.output.find(kinframe::kVersion), std::string::npos) << r.output;
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+    const CliRun r = runCli("--help");
+    EXPECT_EQ(r.code, 0);
+    for (const char* sub : {"info", "process", "simulate", "events"}) {
+        EXPECT_NE(r.output.find(sub), std::string::npos) << sub << "\n" << r.output;
+    }
+}
+
+TEST(Cli, UnknownSubcommandIsAUsageError) {
+    const CliRun r = runCli("frobnicate");
+    EXPECT_EQ(r.code, 2) << r.output;
+}
+
+TEST(CliInfo, JsonKeepsALabelWrittenInWindows1252) {
+    const std::string dir = tempDir("latin1");
+    const std::string path = dir + "/latin1.tsv";
+    ASSERT_TRUE(kinframe::io::writeFileAtomically(
+                    path, "NO_OF_FRAMES\t2\nNO_OF_MARKERS\t1\nFREQUENCY\t100\n"
+                          "MARKER_NAMES\t\xC9paule\nFrame\tTime\tX\tY\tZ\n"
+                          "1\t0.00\t1\t2\t3\n2\t0.01\t1\t2\t3\n")
+                    .ok());
+    const CliRun r = runCli("info --json \"" + path + "\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j["labels"][0]["name"], "\u00C9paule");
+    EXPECT_EQ(j["frames"], 2);
+}
+
+TEST(CliInfo, EveryCraftedFileEndsWithExitOneAndItsNameNeverASignal) {
+    // The kept hostile inputs of every reader, and truncated copies of the real recordings.
+    std::vector<fs::path> files;
+    for (const auto& d : fs::directory_iterator(KINFRAME_FUZZ_REGRESSIONS_DIR)) {
+        for (const auto& f : fs::directory_iterator(d.path())) {
+            files.push_back(f.path());
+        }
+    }
+    const fs::path real = KINFRAME_REAL_SAMPLES_DIR;
+    if (fs::exists(real)) {
+        const std::string dir = tempDir("truncated");
+        for (const auto& f : fs::recursive_directory_iterator(real)) {
+            if (!f.is_regular_file() || f.path().extension() == ".md") {
+                continue;
+            }
+            const auto bytes = kinframe::io::readWholeFile(f.path().string());
+            ASSERT_TRUE(bytes.ok());
+            for (size_t cut : {size_t{100}, size_t{700}, bytes->size() / 2}) {
+                const fs::path out =
+                    fs::path(dir) / (std::to_string(cut) + "_" + f.path().filename().string());
+                ASSERT_TRUE(
+                    kinframe::io::writeFileAtomically(out.string(), bytes->substr(0, cut)).ok());
+                files.push_back(out);
+            }
+        }
+    }
+    ASSERT_GE(files.size(), 6u);
+    for (const auto& f : files) {
+        const CliRun r = runCli("info --json \"" + f.string() + "\"");
+        ASSERT_EQ(r.signal, 0) << f << " ended by signal " << r.signal << "\n" << r.output;
+        ASSERT_TRUE(r.code == 0 || r.code == 1) << f << ": exit " << r.code << "\n" << r.output;
+        if (r.code == 1) {
+            EXPECT_NE(r.output.find(f.filename().string()), std::string::npos)
+                << f << ": the message does not name the file\n"
+                << r.output;
+        } else {
+            EXPECT_NO_THROW((void)nlohmann::json::parse(r.output)) << f << "\n" << r.output;
+        }
+    }
+}
+
+namespace {
+
+std::string firstLine(const std::string& path) {
+    const auto text = kinframe::io::readWholeFile(path);
+    if (!text) {
+        return "";
+    }
+    return text->substr(0, text->find('\n'));
+}
+
+// Rows of stats.csv as "movement,joint,method,axis" → the rest of the row.
+std::map<std::string, std::string> statsRows(const std::string& path) {
+    std::map<std::string, std::string> rows;
+    const auto text = kinframe::io::readWholeFile(path);
+    size_t start = text->find('\n') + 1;
+    while (start < text->size()) {
+        const size_t end = text->find('\n', start);
+        const std::string line = text->substr(start, end - start);
+        size_t p = 0;
+        for (int c = 0; c < 4; ++c) {
+            p = line.find(',', p) + 1;
+        }
+        rows[line.substr(0, p - 1)] = line.substr(p);
+        start = end + 1;
+    }
+    return rows;
+}
+
+const std::string kMini = std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini";
+
+} // namespace
+
+TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
+    const std::string out = tempDir("process_mini");
+    const CliRun r = runCli("process \"" + kMini + "\" --out \"" + out + "\" --quiet");
+    ASSERT_EQ(r.code, 0) << r.output;
+    // FORMATS.md's columns, in order (stats.csv has n_na and outliers after them).
+    EXPECT_EQ(firstLine(out + "/curves.csv"),
+              "subject,movement,repetition,joint,system,method,axis,percent,angle_deg");
+    EXPECT_EQ(firstLine(out + "/cohort.csv"),
+              "movement,joint,system,method,axis,percent,mean_deg,sd_deg,n");
+    EXPECT_EQ(firstLine(out + "/stats.csv")
+                  .rfind("movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n", 0),
+              0u)
+        << firstLine(out + "/stats.csv");
+    EXPECT_EQ(firstLine(out + "/ranking.csv").rfind("segment,joint,movement,method,rank", 0), 0u);
+    EXPECT_EQ(firstLine(out + "/quality.csv").rfind("subject,movement,repetition", 0), 0u);
+    const auto summary = kinframe::io::readWholeFile(out + "/summary.json");
+    ASSERT_TRUE(summary.ok());
+    const auto j = nlohmann::json::parse(*summary);
+    EXPECT_TRUE(j.contains("kinframe_version"));
+    EXPECT_TRUE(j.contains("settings"));
+    // 6 trials of the mini session: 6 quality rows.
+    const auto quality = kinframe::io::readWholeFile(out + "/quality.csv");
+    EXPECT_EQ(std::count(quality->begin(), quality->end(), '\n'), 7);
+}
+
+TEST(CliProcess, MethodSetsTheSelectedRowsAndBadNamesAreUsageErrors) {
+    const std::string out = tempDir("process_method");
+    const CliRun r = runCli("process \"" + kMini + "\" --out \"" + out +
+                            "\" --quiet --method R_forearm=EB --method R_arm=EB");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto rows = statsRows(out + "/stats.csv");
+    size_t compared = 0;
+    for (const char* axis : {"xi", "zeta", "eta"}) {
+        const std::string m = std::string("elbow_flexion,R_elbow,");
+        ASSERT_TRUE(rows.count(m + "selected," + axis)) << m;
+        EXPECT_EQ(rows.at(m + "selected," + axis), rows.at(m + "EB," + axis)) << axis;
+        EXPECT_NE(rows.at(m + "selected," + axis), rows.at(m + "TP," + axis)) << axis;
+        // The shoulder joins the chest (TP) and the arm (EB): neither row, but no longer TP's.
+        const std::string s = std::string("shoulder_flexion,R_shoulder,");
+        EXPECT_NE(rows.at(s + "selected," + axis), rows.at(s + "TP," + axis)) << axis;
+        compared += 2;
+    }
+    EXPECT_EQ(compared, 6u);
+    for (const char* bad :
+         {"--method elbow=EB", "--method R_forearm=XX", "--method R_forearm", "--euler QQQ"}) {
+        const CliRun b = runCli("process \"" + kMini + "\" --out \"" + out + "\" --quiet " + bad);
+        EXPECT_EQ(b.code, 2) << bad << "\n" << b.output;
+    }
+    const CliRun missing =
+        runCli("process \"" + kTemp + "/no_such_session\" --out \"" + out + "\" --quiet");
+    EXPECT_EQ(missing.code, 1) << missing.output;
+    EXPECT_NE(missing.output.find("no_such_session"), std::string::npos) << missing.output;
+}
+
+TEST(CliEvents, AutoProposesEventsForEveryTrialIntoKinframeJson) {
+    const std::string dir = tempDir("events_auto");
+    fs::copy(kMini, dir, fs::copy_options::recursive);
+    fs::remove(dir + "/kinframe.json");
+    const CliRun r = runCli("events auto \"" + dir + "\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto text = kinframe::io::readWholeFile(dir + "/kinframe.json");
+    ASSERT_TRUE(text.ok()) << r.output;
+    const auto j = nlohmann::json::parse(*text);
+    ASSERT_EQ(j["events"].size(), 6u) << *text;
+    for (const auto& [key, ev] : j["events"].items()) {
+        EXPECT_EQ(ev["source"], "auto") << key;
+        ASSERT_TRUE(ev.contains("mb")) << key;
+        EXPECT_LT(ev["mb"][0].get<double>(), ev["mb"][1].get<double>()) << key;
+        EXPECT_TRUE(ev.contains("kinect1")) << key;
+    }
+}
+
+TEST(CliSimulate, WritesTheMiniPresetAsCommitted) {
+    const std::string dir = tempDir("simulate_mini");
+    const CliRun r = runCli("simulate --preset mini --out \"" + dir + "\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(*kinframe::io::readWholeFile(dir + "/session.json"),
+              *kinframe::io::readWholeFile(kMini + "/session.json"));
+    EXPECT_EQ(*kinframe::io::readWholeFile(dir + "/S01/knee_flexion/2/mb.tsv"),
+              *kinframe::io::readWholeFile(kMini + "/S01/knee_flexion/2/mb.tsv"));
+    const CliRun bad = runCli("simulate --preset nonsense --out \"" + dir + "\"");
+    EXPECT_EQ(bad.code, 2) << bad.output;
+}
+
+TEST(CliInfo, JsonOnEveryFormat) {
+    const fs::path real = KINFRAME_REAL_SAMPLES_DIR;
+    if (!fs::exists(real)) {
+        GTEST_SKIP() << "real samples not found: " << real;
+    }
+    const std::map<std::string, std::string> expected = {
+        {"qtm_tsv/reiv27_Measurement1.tsv", "qtm-tsv"},
+        {"c3d/btk_Eb015pi.c3d", "c3d"},
+        {"trc/btk_Gait.trc", "trc"},
+        {"kinect/labanotation_Ges01_wavehand.csv", "kinectreader-csv"},
+        {"kinect/S001C001P001R001A011.skeleton", "ntu-skeleton"},
+    };
+    for (const auto& [file, format] : expected) {
+        const CliRun r = runCli("info --json \"" + (real / file).string() + "\"");
+        ASSERT_EQ(r.code, 0) << file << "\n" << r.output;
+        const auto j = nlohmann::json::parse(r.output);
+        EXPECT_EQ(j["format"], format) << file;
+        EXPECT_GT(j["frames"].get<int>(), 0) << file;
+    }
+    const CliRun k = runCli("info --json \"" + kMini + "/S01/static/kinect1.csv\"");
+    ASSERT_EQ(k.code, 0) << k.output;
+    EXPECT_EQ(nlohmann::json::parse(k.output)["format"], "kinframe-kinect");
+}
