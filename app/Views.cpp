@@ -67,7 +67,8 @@ std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size
             if (row.movement != t.movementIndex || row.joint != joint || row.axis != axis) {
                 continue;
             }
-            if (row.system == "mb") {
+            // The MB band over the subjects of the method shown first (its cell's subjects).
+            if (row.system == "mb" && !rows.empty() && row.method == rows[0]) {
                 add(QObject::tr("MB (n = %1, %2)").arg(row.curve.n).arg(band),
                     QColor(110, 110, 115), row.curve, false);
             }

@@ -1,9 +1,11 @@
 // End-to-end tests against the simulator's ground truth (sessions generated in the build folder).
 
 #include "kinframe/io/atomic_file.h"
+#include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/exports.h"
+#include "kinframe/pipeline/statistics.h"
 #include "kinframe/sim/simulator.h"
 #include "truth.h"
 
@@ -277,4 +279,86 @@ TEST(Simulator, CommittedMiniSessionMatchesTheSimulator) {
     }
     EXPECT_GT(compared, 20u);
     EXPECT_TRUE(io::loadSession(committed).ok());
+}
+
+// One subject's Kinect made an outlier (its right elbow and wrist joints swapped in every
+// elbow-flexion recording): the table, both bands and the ranking leave out the same subject.
+TEST(PipelineOutliers, OneSetOfSubjectsForTheTableTheBandsAndTheRanking) {
+    const std::string dir = kTemp + "/outlier";
+    if (!fs::exists(dir + "/session.json")) {
+        auto o = sim::makePreset("demo");
+        ASSERT_TRUE(o.ok());
+        o->outDir = dir;
+        o->subjects = 6;
+        o->repetitions = 2;
+        o->movements = {"elbow_flexion"};
+        ASSERT_TRUE(sim::simulateSession(*o).ok());
+        auto session = io::loadSession(dir);
+        ASSERT_TRUE(session.ok());
+        const auto& names = io::getKinectJointNames();
+        const size_t elbow = static_cast<size_t>(
+            std::find(names.begin(), names.end(), "ElbowRight") - names.begin());
+        const size_t wrist = static_cast<size_t>(
+            std::find(names.begin(), names.end(), "WristRight") - names.begin());
+        for (const auto& t : session->subjects.back().trials) {
+            for (const auto& k : t.kinect) {
+                auto rec = io::readKinectCsv(k);
+                ASSERT_TRUE(rec.ok());
+                for (size_t f = 0; f < rec->frameCount(); ++f) {
+                    std::swap(rec->samples[f * 25 + elbow], rec->samples[f * 25 + wrist]);
+                }
+                ASSERT_TRUE(io::writeKinectCsv(*rec, k).ok());
+            }
+        }
+    }
+    const auto p = process(dir);
+    const auto& tables = p.analysis->getTables();
+    const std::string outlier = p.data->subjects.back().id;
+    int movement = -1;
+    for (size_t m = 0; m < p.data->movements.size(); ++m) {
+        if (p.data->movements[m].id == "elbow_flexion") {
+            movement = static_cast<int>(m);
+        }
+    }
+    const auto joint = p.data->model.findJoint("R_elbow");
+    ASSERT_GE(movement, 0);
+    ASSERT_TRUE(joint);
+    double tpR = 0;
+    int tpAxes = 0;
+    for (const auto& row : tables.stats) {
+        if (row.movement != movement || row.joint != *joint || row.method != "TP") {
+            continue;
+        }
+        // The table: the outlier is named and left out.
+        ASSERT_EQ(row.outliers, std::vector<std::string>{outlier}) << "axis " << row.axis;
+        EXPECT_EQ(row.r.n, 5);
+        // Both bands of the cell: over the same five subjects.
+        int bands = 0;
+        for (const auto& c : tables.curves) {
+            if (c.movement == movement && c.joint == *joint && c.axis == row.axis &&
+                c.method == "TP") {
+                EXPECT_EQ(c.curve.n, 5) << c.system << " band, axis " << row.axis;
+                ++bands;
+            }
+        }
+        EXPECT_EQ(bands, 2) << "an MB and a Kinect band for the TP cell";
+        if (row.r.n > 0) {
+            tpR += row.r.mean;
+            ++tpAxes;
+        }
+    }
+    ASSERT_EQ(tpAxes, 3);
+    // The ranking: with every segment at TP, the forearm's TP score for elbow flexion is the
+    // table's TP cells' mean r, over the same subjects.
+    bool ranked = false;
+    for (const auto& r : tables.ranking) {
+        if (r.segment == "R_forearm" && r.movement == "elbow_flexion" && r.method == "TP") {
+            EXPECT_NEAR(r.meanR, tpR / 3.0, 1e-12);
+            ranked = true;
+        }
+    }
+    EXPECT_TRUE(ranked);
+    // NaN-safe percentiles (numpy.nanpercentile's values).
+    EXPECT_DOUBLE_EQ(calcPercentile({1.0, NAN, 3.0, 2.0}, 50.0), 2.0);
+    EXPECT_TRUE(std::isnan(calcPercentile({NAN, NAN}, 50.0)));
 }

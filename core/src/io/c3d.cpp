@@ -4,6 +4,7 @@
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -167,7 +168,9 @@ Result<Recording> parseC3dBytes(std::string_view data, const std::string& name) 
             size_t count = 1;
             for (int i = 0; i < nd; ++i) {
                 p.dims.push_back(static_cast<unsigned char>(data[q + static_cast<size_t>(i)]));
-                count *= static_cast<size_t>(p.dims.back());
+                // Saturated: 255 dimensions of 255 would overflow, and the product must never
+                // wrap round to something the file seems to hold.
+                count = std::min(count * static_cast<size_t>(p.dims.back()), data.size() + 1);
             }
             q += static_cast<size_t>(nd);
             p.dataAt = q;
@@ -226,7 +229,8 @@ Result<Recording> parseC3dBytes(std::string_view data, const std::string& name) 
             return out;
         }
         const size_t len = static_cast<size_t>(p->dims[0]);
-        const size_t n = p->dims.size() > 1 ? static_cast<size_t>(p->dims[1]) : 1;
+        size_t n = p->dims.size() > 1 ? static_cast<size_t>(p->dims[1]) : 1;
+        n = len == 0 ? 0 : std::min(n, p->dataLen / len); // never past the parameter's data
         for (size_t i = 0; i < n; ++i) {
             out.push_back(trimRight(std::string(data.substr(p->dataAt + i * len, len))));
         }

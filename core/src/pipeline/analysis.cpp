@@ -52,7 +52,8 @@ struct Analysis::Cache {
     // parent and child segments (plus Euler sequence and band, which clear the cache).
     struct StatEntry {
         StatRow row;
-        std::optional<CohortCurveRow> curve;
+        std::optional<CohortCurveRow> curve;   // the Kinect band of the cell
+        std::optional<CohortCurveRow> mbCurve; // the MB band over the same subjects
     };
     std::vector<std::map<std::tuple<int, Key, Key>, StatEntry>>
         stats; // M × J, key (axis, parent, child)
@@ -340,20 +341,27 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             auto mbIt = mbCache.find(a);
             if (mbIt == mbCache.end()) {
                 const SubjectCurves& c = mbCurves();
+                const std::vector<bool> out =
+                    c.ids.empty() ? std::vector<bool>{} : findOutlierCurves(c.mean);
+                // The MB band on its own (method empty) leaves out the MB outliers; each method's
+                // cell has its own MB band below, over that cell's subjects.
                 std::optional<CohortCurveRow> curve;
                 if (!c.ids.empty() && analysed) {
+                    std::vector<std::vector<double>> keptMean, keptSd;
+                    for (size_t s = 0; s < c.ids.size(); ++s) {
+                        if (!(settings.excludeOutliers && out[s])) {
+                            keptMean.push_back(c.mean[s]);
+                            keptSd.push_back(c.sd[s]);
+                        }
+                    }
                     curve = CohortCurveRow{static_cast<int>(m),
                                            static_cast<int>(j),
                                            "mb",
                                            "",
                                            a,
-                                           calcCohortCurve(c.mean, c.sd, settings.band)};
+                                           calcCohortCurve(keptMean, keptSd, settings.band)};
                 }
-                mbIt = mbCache
-                           .emplace(a, std::make_pair(c.ids.empty() ? std::vector<bool>{}
-                                                                    : findOutlierCurves(c.mean),
-                                                      curve))
-                           .first;
+                mbIt = mbCache.emplace(a, std::make_pair(out, curve)).first;
             }
             if (mbIt->second.second) {
                 curves.push_back(*mbIt->second.second);
@@ -378,8 +386,10 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                     row.movement = static_cast<int>(m);
                     row.joint = static_cast<int>(j);
                     row.axis = a;
+                    // One set of subjects for every statistic of the cell: the table, both
+                    // bands and (below) the ranking leave out the MB and the Kinect outliers.
                     std::vector<double> rs, rmses;
-                    std::vector<std::vector<double>> keptK, keptKSd;
+                    std::vector<std::vector<double>> keptK, keptKSd, keptMb, keptMbSd;
                     for (size_t s = 0; s < k.ids.size(); ++s) {
                         if (settings.excludeOutliers && (mbOut[s] || kOut[s])) {
                             row.outliers.push_back(k.ids[s]);
@@ -389,6 +399,8 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                         rmses.push_back(calcRmse(k.mean[s], mbc.mean[s]));
                         keptK.push_back(k.mean[s]);
                         keptKSd.push_back(k.sd[s]);
+                        keptMb.push_back(mbc.mean[s]);
+                        keptMbSd.push_back(mbc.sd[s]);
                     }
                     row.r = summarise(rs);
                     row.rmse = summarise(rmses);
@@ -400,16 +412,25 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                                            "",
                                            a,
                                            calcCohortCurve(keptK, keptKSd, settings.band)};
+                        entry.mbCurve =
+                            CohortCurveRow{static_cast<int>(m),
+                                           static_cast<int>(j),
+                                           "mb",
+                                           "",
+                                           a,
+                                           calcCohortCurve(keptMb, keptMbSd, settings.band)};
                     }
                     it = cache.emplace(key, std::move(entry)).first;
                 }
                 StatRow row = it->second.row;
                 row.method = kMethodRows[r];
                 stats.push_back(std::move(row));
-                if (it->second.curve) {
-                    CohortCurveRow c = *it->second.curve;
-                    c.method = kMethodRows[r];
-                    curves.push_back(std::move(c));
+                for (const auto* band : {&it->second.mbCurve, &it->second.curve}) {
+                    if (*band) {
+                        CohortCurveRow c = **band;
+                        c.method = kMethodRows[r];
+                        curves.push_back(std::move(c));
+                    }
                 }
             }
         }
@@ -471,8 +492,17 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                         return std::vector<double>(src.begin() + a * static_cast<long>(kP),
                                                    src.begin() + (a + 1) * static_cast<long>(kP));
                     });
+                    // The same rule as the table's: MB and Kinect outliers left out.
+                    std::vector<bool> mbOut, kOut;
+                    if (settings.excludeOutliers && !k.ids.empty()) {
+                        mbOut = findOutlierCurves(mb.mean);
+                        kOut = findOutlierCurves(k.mean);
+                    }
                     std::vector<double> rs, es;
                     for (size_t si = 0; si < k.ids.size(); ++si) {
+                        if (!mbOut.empty() && (mbOut[si] || kOut[si])) {
+                            continue;
+                        }
                         rs.push_back(calcPearson(k.mean[si], mb.mean[si]));
                         es.push_back(calcRmse(k.mean[si], mb.mean[si]));
                     }

@@ -96,7 +96,14 @@ Summary summarise(std::span<const double> values) {
 
 namespace {
 // numpy's linear-interpolation percentile of v, reordering v (two selections, no full sort).
+// NaN values are left out (numpy.nanpercentile); none finite gives NaN.
 double percentileInPlace(std::span<double> v, double q) {
+    const auto finiteEnd =
+        std::partition(v.begin(), v.end(), [](double x) { return !std::isnan(x); });
+    v = v.first(static_cast<size_t>(finiteEnd - v.begin()));
+    if (v.empty()) {
+        return std::numeric_limits<double>::quiet_NaN();
+    }
     const double pos = (q / 100.0) * static_cast<double>(v.size() - 1);
     const size_t lo = static_cast<size_t>(std::floor(pos));
     const double frac = pos - static_cast<double>(lo);
@@ -129,14 +136,19 @@ std::vector<bool> findOutlierCurves(std::span<const std::vector<double>> curves)
         median[i] = percentileInPlace(column, 50.0);
     }
     std::vector<double> dist(curves.size());
+    size_t judged = 0;
     for (size_t s = 0; s < curves.size(); ++s) {
-        dist[s] = calcRmse(curves[s], median);
+        dist[s] = calcRmse(curves[s], median); // NaN when a sample is missing: not judged
+        judged += std::isnan(dist[s]) ? 0 : 1;
+    }
+    if (judged < 4) {
+        return out;
     }
     const double q1 = calcPercentile(dist, 25.0);
     const double q3 = calcPercentile(dist, 75.0);
     const double limit = q3 + 3.0 * (q3 - q1);
     for (size_t s = 0; s < curves.size(); ++s) {
-        out[s] = dist[s] > limit;
+        out[s] = dist[s] > limit; // false for NaN
     }
     return out;
 }

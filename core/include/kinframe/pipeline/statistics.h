@@ -38,7 +38,8 @@ struct Summary {
 };
 Summary summarise(std::span<const double> values);
 
-/// numpy.percentile(values, q) with linear interpolation; precondition: values not empty.
+/// numpy.nanpercentile(values, q) with linear interpolation: NaN values are left out; NaN when
+/// none is left.
 double calcPercentile(std::vector<double> values, double q);
 
 /// Subjects whose curve has an RMS distance to the per-sample median curve above
