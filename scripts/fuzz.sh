@@ -7,6 +7,7 @@
 # makes the script exit 1; the figures of each target go to build/fuzz/report.txt.
 #
 #   scripts/fuzz.sh [SECONDS] [RUNS] [JOBS]    JOBS targets at a time (default 1)
+#   FUZZ_TARGETS="c3d trc" scripts/fuzz.sh …     only these readers
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
@@ -57,12 +58,13 @@ run_one() {
     "$target" "$execs" "$cov" "$features" "$crashes" "$rc" | tee -a "$out/report.txt"
   return "$rc"
 }
-: > "$out/report.txt"
+report="$out/report.txt"
+: > "$report"
 echo "fuzz: each target for ${seconds} s or ${runs} runs (-1: no run limit), ${jobs} at a time" \
   | tee -a "$out/report.txt"
 status=0
 pids=()
-for reader in qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d; do
+for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d}; do
   run_one "$reader" &
   pids+=($!)
   if [ "${#pids[@]}" -ge "$jobs" ]; then

@@ -72,6 +72,12 @@ if(KINFRAME_BUILD_GUI)
   target_compile_definitions(test_render PRIVATE ${KINFRAME_SNAPSHOT_DEFS})
   gtest_discover_tests(test_render PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
+  add_executable(test_snapshot_selfcheck snapshot/test_snapshot_selfcheck.cpp)
+  target_link_libraries(test_snapshot_selfcheck PRIVATE kinframe_snapshot GTest::gtest_main
+                        kinframe_warnings)
+  target_compile_definitions(test_snapshot_selfcheck PRIVATE ${KINFRAME_SNAPSHOT_DEFS})
+  gtest_discover_tests(test_snapshot_selfcheck PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
   add_executable(test_window snapshot/test_window.cpp)
   target_link_libraries(test_window PRIVATE kinframe_snapshot GTest::gtest_main kinframe_warnings)
   target_compile_definitions(test_window PRIVATE ${KINFRAME_SNAPSHOT_DEFS})

@@ -21,7 +21,8 @@ cv::Mat readImage(const std::string& path) {
     return m;
 }
 
-double ssimChannel(const cv::Mat& a8, const cv::Mat& b8) {
+// The SSIM map of one channel (per pixel).
+cv::Mat ssimMap(const cv::Mat& a8, const cv::Mat& b8) {
     const double c1 = (0.01 * 255) * (0.01 * 255);
     const double c2 = (0.03 * 255) * (0.03 * 255);
     cv::Mat a, b;
@@ -44,7 +45,7 @@ double ssimChannel(const cv::Mat& a8, const cv::Mat& b8) {
     cv::Mat den = (muA2 + muB2 + c1).mul(sA + sB + c2);
     cv::Mat map;
     cv::divide(num, den, map);
-    return cv::mean(map)[0];
+    return map;
 }
 
 Comparison compareMats(const cv::Mat& a, const cv::Mat& b) {
@@ -56,11 +57,26 @@ Comparison compareMats(const cv::Mat& a, const cv::Mat& b) {
     std::vector<cv::Mat> ca, cb;
     cv::split(a, ca);
     cv::split(b, cb);
-    double sum = 0.0;
+    cv::Mat mean = cv::Mat::zeros(a.size(), CV_64F);
     for (size_t i = 0; i < ca.size(); ++i) {
-        sum += ssimChannel(ca[i], cb[i]);
+        mean += ssimMap(ca[i], cb[i]) / static_cast<double>(ca.size());
     }
-    c.ssim = sum / static_cast<double>(ca.size());
+    c.ssim = cv::mean(mean)[0];
+    // The worst tile: a missing curve, band or table column is a small part of the picture
+    // but most of the tiles it crosses.
+    c.minTileSsim = 1.0;
+    for (int y = 0; y < a.rows; y += kTileSize) {
+        for (int x = 0; x < a.cols; x += kTileSize) {
+            const cv::Rect tile(x, y, std::min(kTileSize, a.cols - x),
+                                std::min(kTileSize, a.rows - y));
+            const double t = cv::mean(mean(tile))[0];
+            if (t < c.minTileSsim) {
+                c.minTileSsim = t;
+                c.worstTileX = x;
+                c.worstTileY = y;
+            }
+        }
+    }
     const double norm = cv::norm(a, b, cv::NORM_L2SQR);
     const double mse = norm / static_cast<double>(a.total() * a.channels());
     c.psnr = mse == 0.0 ? std::numeric_limits<double>::infinity()
@@ -69,6 +85,10 @@ Comparison compareMats(const cv::Mat& a, const cv::Mat& b) {
 }
 
 } // namespace
+
+bool passes(const Comparison& c) {
+    return c.sameSize && c.ssim >= kSsimThreshold && c.minTileSsim >= kTileSsimThreshold;
+}
 
 Comparison compareFiles(const std::string& a, const std::string& b) {
     return compareMats(readImage(a), readImage(b));
@@ -95,10 +115,12 @@ Outcome checkSnapshot(const std::string& name, const std::string& actualPng,
         msg << name << ": size " << actual.cols << "x" << actual.rows << " differs from baseline "
             << expected.cols << "x" << expected.rows;
     } else {
-        msg << name << ": SSIM " << c.ssim << " (threshold " << kSsimThreshold << "), PSNR "
-            << c.psnr << " dB";
+        msg << name << ": SSIM " << c.ssim << " (threshold " << kSsimThreshold << "), worst "
+            << kTileSize << "-pixel tile " << c.minTileSsim << " at (" << c.worstTileX << ", "
+            << c.worstTileY << ") (threshold " << kTileSsimThreshold << "), PSNR " << c.psnr
+            << " dB";
     }
-    out.passed = c.sameSize && c.ssim >= kSsimThreshold;
+    out.passed = passes(c);
     if (!out.passed) {
         const fs::path actualOut = fs::path(tempDir) / (name + ".actual.png");
         const fs::path diffOut = fs::path(tempDir) / (name + ".diff.png");
