@@ -46,7 +46,9 @@ TEST(BodyModel, PresetsHoldTheSeedsLabelsSegmentsAndJoints) {
 }
 
 TEST(BodyModel, BellHipJointCentresMatchNumpy) {
-    for (const auto& row : test::loadFixture("geometry_goldens.json").at("bell")) {
+    // Named: ranging over a member of a temporary would dangle (AddressSanitizer saw it).
+    const auto fixture = test::loadFixture("geometry_goldens.json");
+    for (const auto& row : fixture.at("bell")) {
         const auto hjc =
             calcBellHipJointCentres(test::toVec3(row.at("RASI")), test::toVec3(row.at("LASI")),
                                     test::toVec3(row.at("RPSI")), test::toVec3(row.at("LPSI")));

@@ -10,7 +10,9 @@
 using namespace kinframe;
 
 TEST(Statistics, PearsonAndRmseMatchNumpy) {
-    for (const auto& row : test::loadFixture("signal_goldens.json").at("correlation")) {
+    // Named: ranging over a member of a temporary would dangle (AddressSanitizer saw it).
+    const auto fixture = test::loadFixture("signal_goldens.json");
+    for (const auto& row : fixture.at("correlation")) {
         const auto a = row.at("a").get<std::vector<double>>();
         const auto b = row.at("b").get<std::vector<double>>();
         EXPECT_NEAR(calcPearson(a, b), row.at("r").get<double>(), 1e-12);
