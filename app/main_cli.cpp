@@ -35,7 +35,7 @@
 namespace {
 
 // "1280x720" → width, height; false when malformed.
-bool parseSize(const std::string& s, int& w, int& h) {
+[[maybe_unused]] bool parseSize(const std::string& s, int& w, int& h) {
     const auto x = s.find('x');
     if (x == std::string::npos) {
         return false;

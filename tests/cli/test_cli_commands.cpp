@@ -97,7 +97,7 @@ TEST(CliInfo, EveryCraftedFileEndsWithExitOneAndItsNameNeverASignal) {
                 << f << ": the message does not name the file\n"
                 << r.output;
         } else {
-            EXPECT_NO_THROW((void)nlohmann::json::parse(r.output)) << f << "\n" << r.output;
+            EXPECT_TRUE(nlohmann::json::accept(r.output)) << f << "\n" << r.output;
         }
     }
 }

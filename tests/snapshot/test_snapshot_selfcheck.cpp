@@ -25,7 +25,9 @@ template <class Edit> snapshot::Comparison compareEdited(const std::string& name
     EXPECT_FALSE(img.empty()) << baseline;
     const size_t changed = edit(img);
     EXPECT_GT(changed, 100u) << "the edit changed (almost) nothing";
-    const std::string out = kTemp + "/" + name + ".edited.png";
+    // One file per test: ctest runs the tests of this file at once.
+    const std::string test = testing::UnitTest::GetInstance()->current_test_info()->name();
+    const std::string out = kTemp + "/" + name + "." + test + ".png";
     cv::imwrite(out, img);
     const auto c = snapshot::compareFiles(out, baseline);
     std::cout << name << " edited (" << changed << " pixels): SSIM " << c.ssim << ", worst tile "

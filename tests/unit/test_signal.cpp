@@ -313,8 +313,18 @@ TEST(Sync, TimeNormalisationGives101SamplesBetweenTheEvents) {
     ASSERT_FALSE(outside.ok());
     EXPECT_NE(outside.error().str().find("within the recording"), std::string::npos);
     EXPECT_FALSE(normaliseTime(t, v, {2.0, 1.0}).ok());
-    const auto scaled = scaleMinMax(std::vector<double>{2.0, 4.0, 3.0});
-    EXPECT_EQ(scaled, (std::vector<double>{0.0, 1.0, 0.5}));
+    // Many channels over one factorisation (what the pipeline calls) give each channel's own.
+    auto plan = TimeNormalisation::make(t, {0.555, 3.123});
+    ASSERT_TRUE(plan.ok());
+    std::vector<double> w(t.size()), out(101);
+    for (size_t k = 0; k < t.size(); ++k) {
+        w[k] = std::sin(t[k]);
+    }
+    plan->evaluate(v, out);
+    EXPECT_EQ(out, *y);
+    plan->evaluate(w, out);
+    EXPECT_EQ(out, *normaliseTime(t, w, {0.555, 3.123}));
+    EXPECT_NEAR(out[50], std::sin(0.555 + 0.5 * (3.123 - 0.555)), 1e-8);
 }
 
 TEST(Sync, TheKinectThatFollowsTheClusterIsChosen) {

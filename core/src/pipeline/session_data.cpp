@@ -254,33 +254,14 @@ std::vector<double> times(const UniformStream& s) {
 // Points of a stream at the 101 normalised times of the events.
 Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev, size_t firstPoint,
                                     size_t count, const std::string& file) {
-    const double tol = 1e-9;
-    if (!(ev.endS > ev.startS) || ev.startS < s.t0 - tol || ev.endS > s.endTime() + tol) {
-        Error e;
+    auto plan = TimeNormalisation::make(times(s), ev);
+    if (!plan) {
+        Error e = plan.error();
         e.file = file;
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "events within the recording (%.3f … %.3f s)", s.t0,
-                      s.endTime());
-        e.expected = buf;
-        std::snprintf(buf, sizeof buf, "%.3f … %.3f s", ev.startS, ev.endS);
-        e.found = buf;
         return e;
     }
-    const auto t = times(s);
-    auto factor = SplineFactor::make(t);
-    if (!factor) {
-        return factor.error();
-    }
-    const auto tn = makeNormalisedTimes(ev);
-    std::vector<size_t> piece(101);
-    for (size_t p = 0, i = 0; p < 101; ++p) {
-        while (i + 2 < t.size() && tn[p] >= t[i + 1]) {
-            ++i;
-        }
-        piece[p] = i;
-    }
     std::vector<Vec3> out(101 * count, Vec3::Constant(NAN));
-    std::vector<double> y(s.samples), slopes(s.samples);
+    std::vector<double> y(s.samples), normalised(101);
     for (size_t j = 0; j < count; ++j) {
         for (size_t d = 0; d < 3; ++d) {
             bool finite = true;
@@ -291,10 +272,9 @@ Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev,
             if (!finite) {
                 continue; // an absent optional marker stays NaN
             }
-            factor->solveSlopes(y, slopes);
+            plan->evaluate(y, normalised);
             for (size_t p = 0; p < 101; ++p) {
-                out[p * count + j][static_cast<long>(d)] =
-                    factor->evalPiece(piece[p], tn[p], y, slopes);
+                out[p * count + j][static_cast<long>(d)] = normalised[p];
             }
         }
     }

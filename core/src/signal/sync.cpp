@@ -1,5 +1,7 @@
 #include "kinframe/signal/sync.h"
 
+#include <cstdio>
+
 #include "kinframe/signal/correlation.h"
 #include "kinframe/signal/spline.h"
 
@@ -115,21 +117,6 @@ int findLargestRangeAxis(std::span<const Vec3> p) {
     return axis;
 }
 
-std::vector<double> scaleMinMax(std::span<const double> x) {
-    std::vector<double> out(x.size(), 0.0);
-    if (x.empty()) {
-        return out;
-    }
-    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-    const double range = *hi - *lo;
-    if (range > 0.0) {
-        for (size_t i = 0; i < x.size(); ++i) {
-            out[i] = (x[i] - *lo) / range;
-        }
-    }
-    return out;
-}
-
 std::vector<double> makeNormalisedTimes(const EventPair& e) {
     std::vector<double> t(101);
     for (int p = 0; p <= 100; ++p) {
@@ -138,30 +125,57 @@ std::vector<double> makeNormalisedTimes(const EventPair& e) {
     return t;
 }
 
+Result<TimeNormalisation> TimeNormalisation::make(std::span<const double> times,
+                                                  const EventPair& events) {
+    const double tol = 1e-9;
+    if (times.empty() || !(events.endS > events.startS) || events.startS < times.front() - tol ||
+        events.endS > times.back() + tol) {
+        Error e;
+        char buf[160];
+        if (times.empty()) {
+            e.expected = "samples to normalise";
+            e.found = "none";
+            return e;
+        }
+        std::snprintf(buf, sizeof buf, "events within the recording (%.3f … %.3f s)", times.front(),
+                      times.back());
+        e.expected = events.endS > events.startS ? buf : "an end event after the start event";
+        std::snprintf(buf, sizeof buf, "%.3f … %.3f s", events.startS, events.endS);
+        e.found = buf;
+        return e;
+    }
+    auto factor = SplineFactor::make(times, SplineEnd::NotAKnot);
+    if (!factor) {
+        return factor.error();
+    }
+    TimeNormalisation n(std::move(*factor));
+    n.m_times = makeNormalisedTimes(events);
+    n.m_piece.resize(n.m_times.size());
+    for (size_t p = 0, i = 0; p < n.m_times.size(); ++p) {
+        while (i + 2 < times.size() && n.m_times[p] >= times[i + 1]) {
+            ++i;
+        }
+        n.m_piece[p] = i;
+    }
+    return n;
+}
+
+void TimeNormalisation::evaluate(std::span<const double> values, std::span<double> out101) const {
+    m_slopes.resize(values.size());
+    m_factor.solveSlopes(values, m_slopes);
+    for (size_t p = 0; p < m_times.size(); ++p) {
+        out101[p] = m_factor.evalPiece(m_piece[p], m_times[p], values, m_slopes);
+    }
+}
+
 Result<std::vector<double>> normaliseTime(std::span<const double> times,
                                           std::span<const double> values, const EventPair& events) {
-    if (times.empty() || !(events.endS > events.startS)) {
-        Error e;
-        e.expected = "an end event after the start event";
-        e.found = "start " + std::to_string(events.startS) + " s, end " +
-                  std::to_string(events.endS) + " s";
-        return e;
+    auto n = TimeNormalisation::make(times, events);
+    if (!n) {
+        return n.error();
     }
-    const double tol = 1e-9;
-    if (events.startS < times.front() - tol || events.endS > times.back() + tol) {
-        Error e;
-        e.expected = "events within the recording (" + std::to_string(times.front()) + " … " +
-                     std::to_string(times.back()) + " s)";
-        e.found = std::to_string(events.startS) + " … " + std::to_string(events.endS) + " s";
-        return e;
-    }
-    auto s = CubicSpline::make(times, values, SplineEnd::NotAKnot);
-    if (!s) {
-        return s.error();
-    }
-    const auto t = makeNormalisedTimes(events);
-    std::vector<double> out(t.size());
-    s->evalSorted(t, out);
+    std::vector<double> out(101);
+    n->evaluate(values, out);
     return out;
 }
 

@@ -3,6 +3,7 @@
 // displacement magnitudes, automatic start/end events, feature scaling, time normalisation.
 
 #include "kinframe/geometry/frame.h"
+#include "kinframe/signal/spline.h"
 #include "kinframe/util/result.h"
 
 #include <span>
@@ -51,8 +52,24 @@ Result<EventPair> proposeEvents(std::span<const double> times, std::span<const V
 /// trajectory of seed 4.1.
 int findLargestRangeAxis(std::span<const Vec3> p);
 
-/// Per-coordinate min-max scaling to [0, 1] (display only; a flat coordinate becomes 0).
-std::vector<double> scaleMinMax(std::span<const double> x);
+/// Time normalisation (METHODS §7) of any number of channels sampled at the same times: the
+/// not-a-knot spline through (times, values) evaluated at start + (p/100)(end − start),
+/// p = 0 … 100. The spline system is factorised once for all channels. The pipeline normalises
+/// every stream with it; normaliseTime() is the one-channel call.
+class TimeNormalisation {
+  public:
+    /// Errors when the end event is not after the start or the events lie outside the samples.
+    static Result<TimeNormalisation> make(std::span<const double> times, const EventPair& events);
+    /// The 101 normalised values of one channel (values at the times given to make()).
+    void evaluate(std::span<const double> values, std::span<double> out101) const;
+
+  private:
+    TimeNormalisation(SplineFactor f) : m_factor(std::move(f)) {}
+    SplineFactor m_factor;
+    std::vector<double> m_times; // the 101 normalised times
+    std::vector<size_t> m_piece; // the spline piece of each
+    mutable std::vector<double> m_slopes;
+};
 
 /// Not-a-knot spline through (times, values) evaluated at start + (p/100)(end − start),
 /// p = 0 … 100 (101 samples). Errors when the events lie outside the samples.
