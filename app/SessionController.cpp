@@ -108,17 +108,21 @@ void SessionController::open(const QString& folder) {
     startLoad(folder, false);
 }
 
-void SessionController::startLoad(const QString& folder, bool reload) {
+std::pair<uint64_t, std::shared_ptr<std::atomic<bool>>> SessionController::beginJob(bool loading) {
     stopJob();
-    const uint64_t gen = ++m_generation;
     auto cancelFlag = std::make_shared<std::atomic<bool>>(false);
     m_cancel = cancelFlag;
     m_jobRunning = true;
-    m_loading = true;
+    m_loading = loading;
+    setBusy(true);
+    return {++m_generation, cancelFlag};
+}
+
+void SessionController::startLoad(const QString& folder, bool reload) {
     if (!reload) {
         m_hold = false;
     }
-    setBusy(true);
+    const auto [gen, cancelFlag] = beginJob(true);
     // A reload (the filter changed) prepares the shown session with the edits of now; an open
     // reads them from the session's kinframe.json.
     std::optional<io::Edits> given;
@@ -254,13 +258,7 @@ void SessionController::save() {
 }
 
 void SessionController::startRecompute(std::vector<std::string> reprepare) {
-    stopJob();
-    const uint64_t gen = ++m_generation;
-    auto cancelFlag = std::make_shared<std::atomic<bool>>(false);
-    m_cancel = cancelFlag;
-    m_jobRunning = true;
-    m_loading = false;
-    setBusy(true);
+    const auto [gen, cancelFlag] = beginJob(false);
     auto data = m_data;
     auto analysis = m_analysis;
     const io::Edits edits = m_edits;

@@ -80,6 +80,9 @@ class SessionController : public QObject {
     void preparationFailed(const QString& message);
 
   private:
+    /// Stops the job in progress and starts the bookkeeping of a new one: its generation and
+    /// its own cancel flag.
+    std::pair<uint64_t, std::shared_ptr<std::atomic<bool>>> beginJob(bool loading);
     void startLoad(const QString& folder, bool reload);
     void startRecompute(std::vector<std::string> reprepare);
     /// Starts what makes the shown analysis reflect m_edits, when no job runs.
