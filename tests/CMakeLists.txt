@@ -10,6 +10,14 @@ add_test(NAME core_includes_no_qt_or_vtk
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_includes.cmake)
 set_tests_properties(core_includes_no_qt_or_vtk PROPERTIES LABELS core)
 
+# The simulator's truth is a second implementation: its objects call no judged function.
+find_program(KINFRAME_NM NAMES nm REQUIRED)
+add_test(NAME simulator_truth_is_independent
+         COMMAND ${CMAKE_COMMAND} -DNM=${KINFRAME_NM} -DCORE_LIB=$<TARGET_FILE:kinframe_core>
+                 -DSIM_DIR=${CMAKE_SOURCE_DIR}/core/src/sim
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_simulator_independent.cmake)
+set_tests_properties(simulator_truth_is_independent PROPERTIES LABELS core)
+
 # Every C++ file stays formatted by the committed .clang-format (STYLE.md).
 find_program(KINFRAME_CLANG_FORMAT NAMES clang-format clang-format-14)
 if(KINFRAME_CLANG_FORMAT)
@@ -90,6 +98,7 @@ if(KINFRAME_BUILD_GUI)
   target_link_libraries(test_gui PRIVATE kinframe_app kinframe_snapshot Qt6::Test GTest::gtest kinframe_warnings)
   target_compile_definitions(test_gui PRIVATE ${KINFRAME_SNAPSHOT_DEFS}
     KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+  target_include_directories(test_gui PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/integration")
   gtest_discover_tests(test_gui PROPERTIES LABELS widgets DISCOVERY_TIMEOUT 60 TIMEOUT 600)
 
   add_executable(test_controller snapshot/test_controller.cpp)

@@ -7,6 +7,7 @@
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/statistics.h"
 #include "kinframe/sim/simulator.h"
+#include "simulated.h"
 #include "truth.h"
 
 #include <gtest/gtest.h>
@@ -25,18 +26,13 @@ const std::string kTemp = std::string(KINFRAME_TEST_TEMP) + "/pipeline";
 std::string makeSession(const std::string& name, const std::string& preset, bool ideal,
                         int subjects = 0) {
     const std::string dir = kTemp + "/" + name;
-    if (fs::exists(dir + "/session.json")) {
-        return dir;
-    }
     auto o = sim::makePreset(preset);
     EXPECT_TRUE(o.ok());
-    o->outDir = dir;
     o->ideal = ideal;
     if (subjects > 0) {
         o->subjects = subjects;
     }
-    const auto st = sim::simulateSession(*o);
-    EXPECT_TRUE(st.ok()) << st.error().str();
+    EXPECT_TRUE(test::simulateOnce(*o, dir)) << dir;
     return dir;
 }
 
@@ -150,6 +146,53 @@ TEST(PipelineNoisy, AnglesEventsAndKinectChoiceAgainstTheTruth) {
     }
     EXPECT_GE(chosenRight, 45)
         << "the Kinect with the smaller error must be chosen in 90 % of trials";
+}
+
+TEST(SimulatorTruth, TenPercentCrossingsLieWhereTheProfileSaysTheyMust) {
+    // The truth carries two pairs of events: the profile's own onset and end, and the 10 %-of-peak
+    // crossings of the noise-free representative point. A raised-cosine lobe 0.5 (1 − cos 2πu)
+    // reaches 10 % of its peak at u = acos(0.8) / 2π = 0.1024 of the duration; a point's chord
+    // grows slower than its angle, so large rotations cross a little earlier.
+    const std::string dir = makeSession("noisy", "demo", false, 1);
+    const auto session = io::loadSession(dir + "/session.json");
+    ASSERT_TRUE(session.ok());
+    const double uLobe = std::acos(0.8) / (2 * M_PI);
+    int singleLobe = 0;
+    for (const auto& subject : session->subjects) {
+        for (const auto& trial : subject.trials) {
+            const test::Truth truth = test::readTruth(trial.truth);
+            ASSERT_TRUE(truth.events.count("mb")) << trial.truth;
+            const auto [onset, end] = truth.repetition;
+            const double d = end - onset;
+            const auto [start, stop] = truth.events.at("mb");
+            EXPECT_LT(start, stop) << trial.truth;
+            EXPECT_LE(start, onset + 0.5 * d) << trial.truth;
+            if (trial.movement == "forearm_pronation") {
+                // The forearm cluster turns about its own long axis: its peak displacement is a
+                // few centimetres, and the trunk sway alone can pass 10 % of it before the onset.
+                continue;
+            }
+            // Nothing else moves the point before the profile starts, except the knee that hip
+            // rotation bends during the quarter-duration before it.
+            const double lead = trial.movement == "hip_rotation" ? 0.25 * d : 0.0;
+            EXPECT_GE(start, onset - lead - 1e-9) << trial.truth;
+            EXPECT_LE(stop, end + lead + 1e-9) << trial.truth;
+            if (trial.movement == "elbow_flexion" || trial.movement == "knee_flexion" ||
+                trial.movement == "shoulder_abduction" || trial.movement == "hip_abduction") {
+                ++singleLobe;
+                EXPECT_NEAR((start - onset) / d, uLobe, 0.04) << trial.truth;
+                EXPECT_NEAR((end - stop) / d, uLobe, 0.04) << trial.truth;
+            }
+            // Each Kinect's events are the same instants in its own clock.
+            for (const char* k : {"kinect1", "kinect2"}) {
+                ASSERT_TRUE(truth.events.count(k)) << trial.truth;
+                EXPECT_NEAR(truth.events.at(k).second - truth.events.at(k).first, stop - start,
+                            1e-5)
+                    << trial.truth;
+            }
+        }
+    }
+    EXPECT_EQ(singleLobe, 4 * 5);
 }
 
 TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShould) {

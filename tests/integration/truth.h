@@ -3,6 +3,7 @@
 
 #include "kinframe/signal/spline.h"
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,7 +13,8 @@
 namespace kinframe::test {
 
 struct Truth {
-    std::map<std::string, std::pair<double, double>> events; // stream → start, end
+    std::map<std::string, std::pair<double, double>> events; // 10 %-of-peak crossings per stream
+    std::pair<double, double> repetition{NAN, NAN};          // the profile's onset and end (MB)
     std::map<std::string, double> kinectError;               // kinect1/kinect2 → metres
     std::vector<std::string> columns;
     std::vector<double> time;
@@ -41,6 +43,9 @@ inline Truth readTruth(const std::string& path) {
             double a = 0, b = 0;
             ss >> stream >> a >> b;
             t.events[stream] = {a, b};
+        } else if (line.rfind("# repetition mb ", 0) == 0) {
+            std::istringstream ss(line.substr(16));
+            ss >> t.repetition.first >> t.repetition.second;
         } else if (line.rfind("# kinect_error_m ", 0) == 0) {
             std::istringstream ss(line.substr(17));
             std::string name;

@@ -6,6 +6,7 @@
 #include "SessionController.h"
 #include "gui_test_support.h"
 #include "kinframe/sim/simulator.h"
+#include "simulated.h"
 #include "snapshot.h"
 
 #include "kinframe/widgets/CurvePlot.h"
@@ -34,12 +35,8 @@ std::string copyMini(const std::string& name) {
 // The demo session (2 subjects × 10 movements × 5), simulated once into the build folder.
 std::string makeDemo() {
     const std::string dir = kTemp + "/gui/demo";
-    if (!fs::exists(dir + "/session.json")) {
-        auto o = sim::makePreset("demo");
-        o->outDir = dir;
-        if (!sim::simulateSession(*o).ok()) {
-            return "";
-        }
+    if (!test::simulateOnce(*sim::makePreset("demo"), dir)) {
+        return "";
     }
     fs::remove(dir + "/kinframe.json");
     return dir;

@@ -1,19 +1,16 @@
-// The synthetic session generator (SIMULATOR.md).
-//
-// Body coordinates: x anterior, y up, z right (metres), floor at y = 0; the lab frame is Z up
-// with the subject facing +X (lab = (x, −z, y)). Joint rotations are R_z(flexion) R_y(rotation)
-// R_x(abduction) of the child relative to the parent; the left side is the mirror image
-// (M R M with M = diag(1, 1, −1)).
+// The synthetic session generator (SIMULATOR.md): trials, their files and the session manifest.
+// The body and its movements are in body.h, the ground truth in truth.h.
 
 #include "kinframe/sim/simulator.h"
 
-#include "kinframe/geometry/euler.h"
+#include "body.h"
+#include "truth.h"
+
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/model/movements.h"
-#include "kinframe/signal/sync.h"
 #include "kinframe/sim/rng.h"
 
 #include <nlohmann/json.hpp>
@@ -30,423 +27,8 @@ namespace kinframe::sim {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kMbRate = 100.0;
 constexpr double kKinectRate = 30.0;
-
-Vec3 bodyToLab(const Vec3& b) {
-    return Vec3(b.x(), -b.z(), b.y());
-}
-Mat3 rotZYX(double f, double r, double a) {
-    return makeAxisRotation(2, f) * makeAxisRotation(1, r) * makeAxisRotation(0, a);
-}
-const Mat3 kMirror = Vec3(1, 1, -1).asDiagonal();
-Vec3 mirror(const Vec3& v) {
-    return Vec3(v.x(), v.y(), -v.z());
-}
-
-// Raised-cosine lobe on [0, 1]: 0 → 1 → 0 with zero velocity at both ends.
-double lobe(double u) {
-    return (u <= 0.0 || u >= 1.0) ? 0.0 : 0.5 * (1.0 - std::cos(2.0 * M_PI * u));
-}
-// A lobe on [a, b] of u.
-double lobeIn(double u, double a, double b) {
-    return lobe((u - a) / (b - a));
-}
-// Ramp 0 → 1 on [a, b] (half raised cosine), held at 1 after b.
-double rampIn(double u, double a, double b) {
-    if (u <= a) {
-        return 0.0;
-    }
-    if (u >= b) {
-        return 1.0;
-    }
-    return 0.5 * (1.0 - std::cos(M_PI * (u - a) / (b - a)));
-}
-
-struct Anthropometry {
-    double height = 1.75;
-    double thigh = 0, leg = 0, arm = 0, forearm = 0, hand = 0, pelvisWidth = 0;
-};
-
-// Joint rotations of one instant (radians), right and left.
-struct Pose {
-    Vec3 pelvisPos = Vec3::Zero(); // body coordinates of the pelvis origin (mid-ASIS)
-    Mat3 pelvis = Mat3::Identity();
-    Mat3 trunk = Mat3::Identity();
-    Mat3 head = Mat3::Identity();
-    std::array<Mat3, 2> shoulder{Mat3::Identity(), Mat3::Identity()}; // 0 right, 1 left
-    std::array<Mat3, 2> elbow{Mat3::Identity(), Mat3::Identity()};
-    std::array<Mat3, 2> hip{Mat3::Identity(), Mat3::Identity()};
-    std::array<Mat3, 2> knee{Mat3::Identity(), Mat3::Identity()};
-};
-
-struct SensorPose {
-    Vec3 positionLab;
-    Mat3 R_lab_camera; // columns: camera X, Y, Z in lab coordinates
-    double yawDeg = 0;
-    double noiseScale = 1.0;
-};
-
-struct Subject {
-    std::string id;
-    Anthropometry a;
-    double kneeRestDeg = 6, elbowRestDeg = 15;
-    std::map<std::string, Vec3> misplacement; // anatomical marker → offset (segment frame)
-    std::map<std::string, std::array<Vec3, 4>> clusters; // cluster → markers in the segment frame
-    std::map<std::string, Vec3> clusterArtefactDir;      // unit direction of soft-tissue motion
-    std::array<SensorPose, 2> sensors;
-    std::array<std::array<Vec3, 25>, 2> kinectOffset{}; // per sensor, per joint (body frame)
-};
-
-// Positions of one instant: measured MB labels (body.json order) and the 25 Kinect joint centres.
-struct Positions {
-    std::vector<Vec3> mb;     // noisy-geometry landmarks (misplaced), clusters with artefact
-    std::vector<Vec3> mbTrue; // noise-free landmarks, rigid clusters
-    std::array<Vec3, 25> kinect{};
-};
-
-// Segment frames of the body (rotation and origin in body coordinates).
-struct Segments {
-    Mat3 pelvis, trunk, head;
-    std::array<Mat3, 2> arm, forearm, thigh, leg;
-    Vec3 pelvisO, trunkO, headO;
-    std::array<Vec3, 2> gh, elbowC, wristC, hjc, kneeC, ankleC;
-};
-
-Segments placeSegments(const Subject& s, const Pose& p) {
-    const Anthropometry& a = s.a;
-    const double H = a.height;
-    const double pw = a.pelvisWidth;
-    Segments g;
-    g.pelvis = p.pelvis;
-    g.pelvisO = p.pelvisPos;
-    g.trunk = g.pelvis * p.trunk;
-    g.trunkO = g.pelvisO + g.pelvis * Vec3(-0.05, 0.02 * H, 0.0);
-    g.head = g.trunk * p.head;
-    g.headO = g.trunkO + g.trunk * Vec3(-0.02, 0.29 * H, 0.0);
-    for (int side = 0; side < 2; ++side) {
-        const auto M = [side](const Vec3& v) { return side == 0 ? v : mirror(v); };
-        const auto MR = [side](const Mat3& R) {
-            return side == 0 ? R : Mat3(kMirror * R * kMirror);
-        };
-        g.hjc[side] = g.pelvisO + g.pelvis * M(Vec3(-0.19 * pw, -0.30 * pw, 0.36 * pw));
-        g.thigh[side] = g.pelvis * MR(p.hip[side]);
-        g.kneeC[side] = g.hjc[side] + g.thigh[side] * Vec3(0, -a.thigh, 0);
-        g.leg[side] = g.thigh[side] * MR(p.knee[side]);
-        g.ankleC[side] = g.kneeC[side] + g.leg[side] * Vec3(0, -a.leg, 0);
-        g.gh[side] = g.trunkO + g.trunk * M(Vec3(-0.005, 0.24 * H, 0.105 * H));
-        g.arm[side] = g.trunk * MR(p.shoulder[side]);
-        g.elbowC[side] = g.gh[side] + g.arm[side] * Vec3(0, -a.arm, 0);
-        g.forearm[side] = g.arm[side] * MR(p.elbow[side]);
-        g.wristC[side] = g.elbowC[side] + g.forearm[side] * Vec3(0, -a.forearm, 0);
-    }
-    return g;
-}
-
-// Anatomical landmarks: (segment, local position) of each label, right side; "L…" mirrors "R…".
-struct Landmark {
-    enum Seg { Pelvis, Trunk, Head, Thigh, Leg, Arm, Forearm } seg;
-    Vec3 local; // relative to the segment origin (joint centre), right side
-};
-
-std::map<std::string, Landmark> makeLandmarks(const Anthropometry& a) {
-    const double H = a.height;
-    const double pw = a.pelvisWidth;
-    const double depth = 0.09 * H;
-    std::map<std::string, Landmark> m;
-    m["RASI"] = {Landmark::Pelvis, {0, 0, pw / 2}};
-    m["RPSI"] = {Landmark::Pelvis,
-                 {-depth, 0, 0.045}}; // level with the ASIS: Bell's frame is the pelvis frame
-    m["CLAV"] = {Landmark::Trunk, {0.07, 0.26 * H, 0}};
-    m["C7"] = {Landmark::Trunk, {-0.07, 0.285 * H, 0}};
-    m["STRN"] = {Landmark::Trunk, {0.095, 0.16 * H, 0}};
-    m["T8"] = {Landmark::Trunk, {-0.105, 0.16 * H, 0}};
-    m["RSHO"] = {Landmark::Trunk, {-0.005, 0.265 * H, 0.12 * H}};
-    m["RFHD"] = {Landmark::Head, {0.095, 0.075 * H, 0.055}};
-    m["RBHD"] = {Landmark::Head, {-0.075, 0.085 * H, 0.055}};
-    m["RKNEL"] = {Landmark::Thigh, {0, -a.thigh, 0.05}}; // femoral epicondyles, on the flexion axis
-    m["RKNEM"] = {Landmark::Thigh, {0, -a.thigh, -0.05}};
-    m["RANKL"] = {Landmark::Leg, {0, -a.leg, 0.036}};
-    m["RANKM"] = {Landmark::Leg, {0, -a.leg, -0.036}};
-    m["RELBL"] = {Landmark::Arm, {0, -a.arm, 0.035}}; // humeral epicondyles
-    m["RELBM"] = {Landmark::Arm, {0, -a.arm, -0.035}};
-    m["RWRR"] = {Landmark::Forearm, {0.025, -a.forearm, 0.0}};
-    m["RWRU"] = {Landmark::Forearm, {-0.025, -a.forearm, 0.0}};
-    return m;
-}
-
-Vec3 placeLandmark(const Segments& g, const Landmark& l, int side) {
-    const Vec3 v = side == 0 ? l.local : mirror(l.local);
-    switch (l.seg) {
-    case Landmark::Pelvis:
-        return g.pelvisO + g.pelvis * v;
-    case Landmark::Trunk:
-        return g.trunkO + g.trunk * v;
-    case Landmark::Head:
-        return g.headO + g.head * v;
-    case Landmark::Thigh:
-        return g.hjc[side] + g.thigh[side] * v;
-    case Landmark::Leg:
-        return g.kneeC[side] + g.leg[side] * v;
-    case Landmark::Arm:
-        return g.gh[side] + g.arm[side] * v;
-    case Landmark::Forearm:
-        return g.elbowC[side] + g.forearm[side] * v;
-    }
-    return Vec3::Zero();
-}
-
-// Segment frame and origin carrying a cluster.
-std::pair<Mat3, Vec3> clusterSegment(const Segments& g, const std::string& cluster) {
-    const int side = cluster[0] == 'R' ? 0 : 1;
-    const std::string seg = cluster.substr(1);
-    if (seg == "TH") {
-        return {g.thigh[side], g.hjc[side]};
-    }
-    if (seg == "SK") {
-        return {g.leg[side], g.kneeC[side]};
-    }
-    if (seg == "UA") {
-        return {g.arm[side], g.gh[side]};
-    }
-    return {g.forearm[side], g.elbowC[side]};
-}
-
-std::array<Vec3, 25> placeKinectJoints(const Subject& s, const Segments& g) {
-    const double H = s.a.height;
-    const double pw = s.a.pelvisWidth;
-    std::array<Vec3, 25> k{};
-    k[0] = g.pelvisO + g.pelvis * Vec3(-0.19 * pw, -0.30 * pw + 0.04, 0); // SpineBase
-    k[1] = g.trunkO + g.trunk * Vec3(-0.06, 0.12 * H, 0);                 // SpineMid
-    k[2] = g.headO + g.head * Vec3(0.025, 0.012 * H, 0);                  // Neck
-    k[3] = g.headO + g.head * Vec3(0.02, 0.07 * H, 0);                    // Head
-    k[20] = g.trunkO + g.trunk * Vec3(-0.03, 0.255 * H, 0);               // SpineShoulder
-    // Left arm 4..7, right arm 8..11, left leg 12..15, right leg 16..19, tips 21..24.
-    for (int side = 0; side < 2; ++side) {
-        const int arm = side == 0 ? 8 : 4;
-        const int leg = side == 0 ? 16 : 12;
-        const int tip = side == 0 ? 23 : 21;
-        const auto M = [side](const Vec3& v) { return side == 0 ? v : mirror(v); };
-        k[static_cast<size_t>(arm)] = g.gh[side];
-        k[static_cast<size_t>(arm + 1)] = g.elbowC[side];
-        k[static_cast<size_t>(arm + 2)] = g.wristC[side];
-        k[static_cast<size_t>(arm + 3)] =
-            g.wristC[side] + g.forearm[side] * Vec3(0, -0.35 * s.a.hand, 0);
-        k[static_cast<size_t>(tip)] =
-            g.wristC[side] + g.forearm[side] * Vec3(0, -0.9 * s.a.hand, 0);
-        k[static_cast<size_t>(tip + 1)] =
-            g.wristC[side] + g.forearm[side] * M(Vec3(0.035, -0.35 * s.a.hand, 0.005));
-        k[static_cast<size_t>(leg)] = g.hjc[side];
-        k[static_cast<size_t>(leg + 1)] = g.kneeC[side];
-        k[static_cast<size_t>(leg + 2)] = g.ankleC[side];
-        k[static_cast<size_t>(leg + 3)] = g.ankleC[side] + g.leg[side] * Vec3(0.10, -0.035, 0);
-    }
-    return k;
-}
-
-// --- movements ----------------------------------------------------------------------------------
-
-struct TrialPlan {
-    std::string movement; // "" for the static trial
-    double quiet1 = 1.5, duration = 4.0, quiet2 = 1.5;
-    double amplitude = 1.0;            // the ±15 % factor
-    std::array<double, 3> crossTalk{}; // secondary-axis factors
-    double swayPhase1 = 0, swayPhase2 = 0;
-    [[nodiscard]] double total() const { return quiet1 + duration + quiet2; }
-};
-
-// The pose at MB-clock time t.
-Pose makePose(const Subject& s, const TrialPlan& plan, double t) {
-    Pose p;
-    const double H = s.a.height;
-    p.pelvisPos = Vec3(0, 0.039 * H + s.a.thigh + s.a.leg + 0.30 * s.a.pelvisWidth, 0);
-    const double sway1 = 1.0 * kDeg * std::sin(2 * M_PI * 0.23 * t + plan.swayPhase1);
-    const double sway2 = 0.8 * kDeg * std::sin(2 * M_PI * 0.31 * t + plan.swayPhase2);
-    double trunkLean = sway2;
-    const double kneeRest = -s.kneeRestDeg * kDeg;
-    const double elbowRest = s.elbowRestDeg * kDeg;
-    for (int side = 0; side < 2; ++side) {
-        p.knee[side] = rotZYX(kneeRest, 0, 0);
-        p.elbow[side] = rotZYX(elbowRest, 0, 0);
-    }
-    const double u = (t - plan.quiet1) / plan.duration;
-    const double A = plan.amplitude;
-    const auto& ct = plan.crossTalk;
-    const std::string& m = plan.movement;
-    // Primary angle (radians) and where it goes.
-    if (m == "shoulder_flexion") {
-        const double f = A * (150 * lobeIn(u, 0, 0.65) - 40 * lobeIn(u, 0.65, 1.0)) * kDeg;
-        p.shoulder[0] = rotZYX(f, ct[0] * f, ct[1] * std::abs(f));
-    } else if (m == "shoulder_abduction") {
-        const double a = -A * 150 * lobeIn(u, 0, 1) * kDeg;
-        p.shoulder[0] = rotZYX(ct[0] * std::abs(a), ct[1] * a, a);
-    } else if (m == "shoulder_transverse") {
-        const double raise = 90 * kDeg * (rampIn(u, 0, 0.2) - rampIn(u, 0.8, 1.0));
-        const double tr = A * (-40 * lobeIn(u, 0.2, 0.5) + 40 * lobeIn(u, 0.5, 0.8)) * kDeg;
-        p.shoulder[0] = rotZYX(raise, ct[0] * tr, tr);
-    } else if (m == "shoulder_rotation") {
-        const double r = A * (60 * lobeIn(u, 0, 0.5) - 60 * lobeIn(u, 0.5, 1.0)) * kDeg;
-        p.shoulder[0] = rotZYX(ct[0] * std::abs(r), r, ct[1] * r);
-        p.elbow[0] = rotZYX(90 * kDeg, 0, 0);
-    } else if (m == "elbow_flexion") {
-        const double f = A * 130 * lobeIn(u, 0, 1) * kDeg;
-        p.elbow[0] = rotZYX(elbowRest + f, ct[0] * f, 0);
-        p.shoulder[0] = rotZYX(ct[1] * f, 0, 0);
-    } else if (m == "forearm_pronation") {
-        const double r = A * (70 * lobeIn(u, 0, 0.5) - 70 * lobeIn(u, 0.5, 1.0)) * kDeg;
-        p.elbow[0] = rotZYX(elbowRest + ct[0] * std::abs(r), r, 0);
-    } else if (m == "hip_flexion") {
-        const double f = A * (70 * lobeIn(u, 0, 0.65) - 20 * lobeIn(u, 0.65, 1.0)) * kDeg;
-        p.hip[0] = rotZYX(f, ct[0] * f, ct[1] * std::abs(f));
-        p.knee[0] = rotZYX(kneeRest - 0.3 * std::max(0.0, f), 0, 0);
-    } else if (m == "hip_abduction") {
-        const double a = -A * 35 * lobeIn(u, 0, 1) * kDeg;
-        p.hip[0] = rotZYX(ct[0] * std::abs(a), ct[1] * a, a);
-        trunkLean += 0.15 * a; // the trunk leans to the other side
-    } else if (m == "knee_flexion") {
-        const double f = -A * 90 * lobeIn(u, 0, 1) * kDeg;
-        p.knee[0] = rotZYX(kneeRest + f, ct[0] * f, ct[1] * f);
-        p.hip[0] = rotZYX(-0.05 * f, 0, 0);
-    } else if (m == "hip_rotation") {
-        // With the knee at 90°, as the shoulder rotation is done with the elbow at 90°.
-        const double r = A * (30 * lobeIn(u, 0, 0.5) - 30 * lobeIn(u, 0.5, 1.0)) * kDeg;
-        p.hip[0] = rotZYX(ct[0] * std::abs(r), r, ct[1] * r);
-        p.knee[0] = rotZYX(-90 * kDeg * (rampIn(u, -0.25, 0.0) - rampIn(u, 1.0, 1.25)), 0, 0);
-    }
-    p.trunk = rotZYX(sway1, 0, trunkLean);
-    p.head = rotZYX(-0.5 * sway1, 0, -0.5 * trunkLean);
-    return p;
-}
-
-// --- subjects -----------------------------------------------------------------------------------
-
-Subject makeSubject(int index, Rng& rng, bool ideal, const BodyModel& model) {
-    Subject s;
-    char id[16];
-    std::snprintf(id, sizeof id, "S%02d", index + 1);
-    s.id = id;
-    auto& a = s.a;
-    a.height = rng.uniform(1.55, 1.85);
-    a.thigh = 0.245 * a.height;
-    a.leg = 0.246 * a.height;
-    a.arm = 0.186 * a.height;
-    a.forearm = 0.146 * a.height;
-    a.hand = 0.108 * a.height;
-    a.pelvisWidth = 0.16 * a.height * rng.uniform(0.95, 1.05);
-    s.kneeRestDeg = rng.uniform(4, 8);
-    s.elbowRestDeg = rng.uniform(10, 20);
-    for (int i = 0; i < model.anatomicalCount; ++i) {
-        const std::string& label = model.mbLabels[static_cast<size_t>(i)];
-        Vec3 dir(rng.normal(), rng.normal(), rng.normal());
-        dir.normalize();
-        s.misplacement[label] = ideal ? Vec3::Zero() : Vec3(dir * rng.uniform(0.005, 0.010));
-    }
-    for (const ClusterDef& c : model.clusters) {
-        // Four markers 6-9 cm apart on the lateral side of the segment, not coplanar.
-        const std::string seg = c.name.substr(1);
-        const double len = seg == "TH"   ? a.thigh
-                           : seg == "SK" ? a.leg
-                           : seg == "UA" ? a.arm
-                                         : a.forearm;
-        const double radius = seg == "TH"   ? 0.085
-                              : seg == "SK" ? 0.06
-                              : seg == "UA" ? 0.055
-                                            : 0.045;
-        const Vec3 base(0.01, -0.45 * len, radius);
-        std::array<Vec3, 4> m{};
-        const double d = rng.uniform(0.06, 0.09);
-        m[0] = base;
-        m[1] = base + Vec3(0, -d, 0);
-        m[2] = base + Vec3(d * 0.8, -0.5 * d, 0.01);
-        m[3] = base + Vec3(0.3 * d, -0.4 * d, 0.05);
-        for (auto& v : m) {
-            v += Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.003;
-        }
-        s.clusters[c.name] = m;
-        Vec3 dir(rng.normal(), rng.normal(), rng.normal());
-        s.clusterArtefactDir[c.name] = dir.normalized();
-    }
-    // Two sensors 2.5 m in front, 0.7 m high, one to each side, facing the subject.
-    // One sensor nearly in front (10-20° of yaw), the other well off-axis (30-40°), on either
-    // side at random: the farther off-axis one is the noisier, so the choice of Kinect matters.
-    const double nearYaw = rng.uniform(10, 20);
-    const double farYaw = rng.uniform(30, 40);
-    const bool firstNear = rng.uniform() < 0.5;
-    const double yaws[2] = {firstNear ? nearYaw : farYaw, -(firstNear ? farYaw : nearYaw)};
-    for (int k = 0; k < 2; ++k) {
-        SensorPose& sp = s.sensors[static_cast<size_t>(k)];
-        sp.yawDeg = yaws[k];
-        const double y = yaws[k] * kDeg;
-        const Vec3 toSensor(std::cos(y), std::sin(y), 0.0); // lab, from the subject
-        sp.positionLab = 2.5 * toSensor + Vec3(0, 0, 0.7);
-        const Vec3 zc = -toSensor;    // camera Z: away from the sensor, toward the subject
-        const Vec3 yc(0, 0, 1);       // camera Y: up
-        const Vec3 xc = yc.cross(zc); // camera X: the sensor's left
-        sp.R_lab_camera.col(0) = xc;
-        sp.R_lab_camera.col(1) = yc;
-        sp.R_lab_camera.col(2) = zc;
-        sp.noiseScale = 0.5 + 3.0 * std::pow((std::abs(yaws[k]) - 10.0) / 30.0, 2);
-        for (size_t j = 0; j < 25; ++j) {
-            Vec3 dir(rng.normal(), rng.normal(), rng.normal());
-            Vec3 off = dir.normalized() * rng.uniform(0.01, 0.04);
-            if (j == 12 || j == 16) { // hips: wider and higher
-                off = Vec3(0.0, rng.uniform(0.02, 0.04),
-                           (j == 16 ? 1.0 : -1.0) * rng.uniform(0.02, 0.04));
-            }
-            s.kinectOffset[static_cast<size_t>(k)][j] = ideal ? Vec3::Zero() : off;
-        }
-    }
-    return s;
-}
-
-Positions placeAll(const Subject& s, const BodyModel& model, const Pose& pose,
-                   const std::map<std::string, Landmark>& lm, double artefactAngle, bool ideal) {
-    const Segments g = placeSegments(s, pose);
-    Positions out;
-    out.mb.assign(static_cast<size_t>(model.measuredCount), Vec3::Zero());
-    out.mbTrue = out.mb;
-    for (int i = 0; i < model.anatomicalCount; ++i) {
-        const std::string& label = model.mbLabels[static_cast<size_t>(i)];
-        const bool left = label[0] == 'L' && lm.count("R" + label.substr(1)) == 1;
-        const std::string key = left ? "R" + label.substr(1) : label;
-        const auto it = lm.find(key);
-        if (it == lm.end()) {
-            continue;
-        }
-        const int side = left ? 1 : 0;
-        const Vec3 p = placeLandmark(g, it->second, side);
-        out.mbTrue[static_cast<size_t>(i)] = p;
-        // Misplacement is fixed on the segment: rotate it with the segment.
-        Landmark moved = it->second;
-        const Vec3 mis = s.misplacement.at(label);
-        moved.local += side == 0 ? mis : mirror(mis);
-        out.mb[static_cast<size_t>(i)] = placeLandmark(g, moved, side);
-    }
-    for (const ClusterDef& c : model.clusters) {
-        const auto [R, o] = clusterSegment(g, c.name);
-        const int side = c.name[0] == 'R' ? 0 : 1;
-        const Vec3 artefact =
-            ideal ? Vec3::Zero() : Vec3(s.clusterArtefactDir.at(c.name) * 0.004 * artefactAngle);
-        for (size_t j = 0; j < 4; ++j) {
-            const Vec3 local =
-                side == 0 ? s.clusters.at(c.name)[j] : mirror(s.clusters.at(c.name)[j]);
-            out.mbTrue[static_cast<size_t>(c.markers[j])] = o + R * local;
-            out.mb[static_cast<size_t>(c.markers[j])] = o + R * (local + artefact);
-        }
-    }
-    out.kinect = placeKinectJoints(s, g);
-    return out;
-}
-
-// The angle driving soft-tissue artefact: the largest joint rotation of the primary side.
-double primaryAngle(const Pose& p) {
-    double m = 0;
-    for (const Mat3* R : {&p.shoulder[0], &p.elbow[0], &p.hip[0], &p.knee[0]}) {
-        m = std::max(m, calcRotationAngle(Mat3::Identity(), *R));
-    }
-    return m;
-}
 
 // --- writing ------------------------------------------------------------------------------------
 
@@ -478,8 +60,8 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
     mb.rateHz = kMbRate;
     mb.labels.assign(model.mbLabels.begin(), model.mbLabels.begin() + model.measuredCount);
     const size_t nm = mb.labels.size();
-    std::vector<std::vector<Vec3>> truePoints; // noise-free landmarks (+ derived) per MB sample
-    truePoints.reserve(nMb);
+    std::vector<Pose> poses; // the applied pose of every MB sample: the truth's source
+    poses.reserve(nMb);
     const auto movement = findMovement(movements, plan.movement);
     const int clusterIndex = movement ? model.findCluster(movement->mbCluster).value_or(-1) : -1;
     std::vector<Vec3> repMb;
@@ -496,19 +78,15 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
             mb.samples.push_back(bodyToLab(p));
             mb.missing.push_back(0);
         }
-        std::vector<Vec3> tp(model.mbLabels.size(), Vec3::Zero());
-        for (size_t j = 0; j < nm; ++j) {
-            tp[j] = bodyToLab(pos.mbTrue[j]);
-        }
-        calcDerivedPoints(model, tp);
         if (clusterIndex >= 0) {
+            // The representative point: the noise-free centroid of the movement's cluster.
             Vec3 c = Vec3::Zero();
             for (int m : model.clusters[static_cast<size_t>(clusterIndex)].markers) {
-                c += tp[static_cast<size_t>(m)];
+                c += bodyToLab(pos.mbTrue[static_cast<size_t>(m)]);
             }
             repMb.push_back(c / 4.0);
         }
-        truePoints.push_back(std::move(tp));
+        poses.push_back(pose);
     }
     // Dropouts: a few gaps of 5-50 samples, more on the small arm clusters.
     if (!ideal) {
@@ -641,28 +219,27 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
         }
     }
 
-    // Ground truth: joint angles on the preset's frames from the noise-free landmarks.
+    // Ground truth: the rotations applied along the chain, and the simulator's own events.
     if (movement) {
-        std::string csv = "# kinframe-truth 1\n";
+        std::string csv = "# kinframe-truth 2\n";
         char buf[256];
-        // True events: where the noise-free representative point's displacement first and
-        // last exceeds 10 % of its peak (the movement's start and end as the seed marks them).
-        const auto mbEv = proposeEvents(mb.times, repMb);
-        if (mbEv) {
-            std::snprintf(buf, sizeof buf, "# events mb %.6f %.6f\n", mbEv->startS, mbEv->endS);
+        // True events (10 %-of-peak crossings of the noise-free representative point: what
+        // auto events aim at), in each stream's clock (the body moves with the MB clock).
+        const auto crossings = findTenPercentCrossings(mb.times, repMb);
+        if (crossings) {
+            std::snprintf(buf, sizeof buf, "# events mb %.6f %.6f\n", crossings->first,
+                          crossings->second);
             csv += buf;
-        }
-        for (size_t k = 0; k < 2; ++k) {
-            if (repKinect[k].empty()) {
-                continue;
-            }
-            // The same instants in the sensor's clock (the body moves with the MB clock).
-            if (mbEv) {
-                std::snprintf(buf, sizeof buf, "# events kinect%zu %.6f %.6f\n", k + 1,
-                              mbEv->startS + clockOffset[k], mbEv->endS + clockOffset[k]);
-                csv += buf;
+            for (size_t k = 0; k < 2; ++k) {
+                if (!repKinect[k].empty()) {
+                    std::snprintf(buf, sizeof buf, "# events kinect%zu %.6f %.6f\n", k + 1,
+                                  crossings->first + clockOffset[k],
+                                  crossings->second + clockOffset[k]);
+                    csv += buf;
+                }
             }
         }
+        // The profile's own onset and end.
         std::snprintf(buf, sizeof buf, "# repetition mb %.6f %.6f\n", plan.quiet1,
                       plan.quiet1 + plan.duration);
         csv += buf;
@@ -671,59 +248,19 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
                       errN[1] ? std::sqrt(errSq[1] / errN[1]) : 0.0);
         csv += buf;
         csv += "time_s";
+        std::vector<const JointDef*> joints;
         for (const JointDef& j : model.joints) {
-            csv += "," + j.name + ".xi," + j.name + ".zeta," + j.name + ".eta";
+            if (getJointRotation(Pose{}, j.name)) {
+                joints.push_back(&j);
+                csv += "," + j.name + ".xi," + j.name + ".zeta," + j.name + ".eta";
+            }
         }
         csv += "\n";
-        const EulerSequence zyx = *findEulerSequence("ZYX");
-        // Limb segments carry the preset's frame rigidly: the frame the preset builds from the
-        // landmarks in the rest pose, fixed to the bone (what the clusters track). Trunk and head
-        // frames are built from their landmarks at every sample, as the pipeline does.
-        const Mat3 B2L = (Mat3() << 1, 0, 0, 0, 0, -1, 0, 1, 0).finished();
-        TrialPlan restPlan;
-        restPlan.movement = "";
-        const Pose restPose = makePose(s, restPlan, 0.0);
-        const Segments restSeg = placeSegments(s, restPose);
-        const Positions restPos = placeAll(s, model, restPose, lm, 0.0, true);
-        std::vector<Vec3> restPts(model.mbLabels.size(), Vec3::Zero());
-        for (size_t j = 0; j < nm; ++j) {
-            restPts[j] = bodyToLab(restPos.mbTrue[j]);
-        }
-        calcDerivedPoints(model, restPts);
-        auto boneOf = [&](const Segments& g, const SegmentDef& seg) -> std::optional<Mat3> {
-            if (seg.cluster < 0) {
-                return std::nullopt;
-            }
-            const auto [R, o] =
-                clusterSegment(g, model.clusters[static_cast<size_t>(seg.cluster)].name);
-            (void)o;
-            return Mat3(B2L * R);
-        };
-        std::vector<Mat3> offset(model.segments.size(), Mat3::Identity());
-        for (size_t sIdx = 0; sIdx < model.segments.size(); ++sIdx) {
-            if (const auto bone = boneOf(restSeg, model.segments[sIdx])) {
-                unsigned flags = 0;
-                offset[sIdx] = bone->transpose() *
-                               calcThreePointFrame(model.segments[sIdx].mb, restPts, flags).R;
-            }
-        }
-        std::vector<Mat3> R(model.segments.size());
-        for (size_t k = 0; k < truePoints.size(); ++k) {
-            const Segments g = placeSegments(s, makePose(s, plan, mb.times[k]));
-            for (size_t sIdx = 0; sIdx < model.segments.size(); ++sIdx) {
-                if (const auto bone = boneOf(g, model.segments[sIdx])) {
-                    R[sIdx] = *bone * offset[sIdx];
-                } else {
-                    unsigned flags = 0;
-                    R[sIdx] = calcThreePointFrame(model.segments[sIdx].mb, truePoints[k], flags).R;
-                }
-            }
+        for (size_t k = 0; k < poses.size(); ++k) {
             std::snprintf(buf, sizeof buf, "%.5f", mb.times[k]);
             csv += buf;
-            for (const JointDef& j : model.joints) {
-                const Mat3 rel =
-                    R[static_cast<size_t>(j.parent)].transpose() * R[static_cast<size_t>(j.child)];
-                const auto ang = reportPerAxis(decomposeEuler(rel, zyx), zyx);
+            for (const JointDef* j : joints) {
+                const auto ang = getAnglesZYX(*getJointRotation(poses[k], j->name));
                 std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f", ang[0] / kDeg, ang[1] / kDeg,
                               ang[2] / kDeg);
                 csv += buf;

@@ -1,0 +1,34 @@
+#pragma once
+// Sessions simulated once into the build folder and reused by later tests of the same build.
+
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/sim/simulator.h"
+
+#include <filesystem>
+#include <string>
+
+namespace kinframe::test {
+
+/// Simulates `options` into `dir` unless this very executable already did: a session left by an
+/// earlier build may come from an older simulator, so a stamp (the executable's mtime) decides.
+/// Returns false when the simulation fails.
+inline bool simulateOnce(sim::SimulationOptions options, const std::string& dir) {
+    namespace fs = std::filesystem;
+    const std::string stamp =
+        std::to_string(fs::last_write_time("/proc/self/exe").time_since_epoch().count());
+    if (fs::exists(dir + "/session.json") && fs::exists(dir + "/.stamp")) {
+        const auto old = io::readWholeFile(dir + "/.stamp");
+        if (old.ok() && *old == stamp) {
+            return true;
+        }
+    }
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    options.outDir = dir;
+    if (!sim::simulateSession(options).ok()) {
+        return false;
+    }
+    return io::writeFileAtomically(dir + "/.stamp", stamp).ok();
+}
+
+} // namespace kinframe::test
