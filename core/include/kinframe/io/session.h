@@ -2,9 +2,9 @@
 // The session manifest (session.json) and the user's edits (kinframe.json), FORMATS.md.
 
 #include "kinframe/model/segment_frames.h"
-#include "kinframe/pipeline/statistics.h"
 #include "kinframe/signal/sync.h"
 #include "kinframe/util/result.h"
+#include "kinframe/util/settings.h"
 
 #include <functional>
 #include <map>
@@ -63,14 +63,6 @@ struct TrialEvents {
     std::optional<EventPair> kinect2;
     std::string source = "manual"; // or "auto"
     bool operator==(const TrialEvents&) const = default;
-};
-
-/// Session-wide processing settings.
-struct Settings {
-    std::string filter = "wavelet"; // or "butterworth"
-    BandMode band = BandMode::Thesis;
-    std::string euler = "ZYX";
-    bool operator==(const Settings&) const = default;
 };
 
 /// Everything the user edits (kinframe.json). Unknown keys are kept verbatim and written back.

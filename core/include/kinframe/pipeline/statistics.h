@@ -3,6 +3,7 @@
 // ranking and the Dawson & Trapp labels.
 
 #include "kinframe/signal/correlation.h"
+#include "kinframe/util/settings.h"
 
 #include <optional>
 #include <span>
@@ -18,9 +19,6 @@ struct MeanSdCurve {
     int n = 0;
 };
 MeanSdCurve calcMeanSd(std::span<const std::vector<double>> curves);
-
-/// thesis: band = mean of the per-subject SD curves; between: SD of the subject means.
-enum class BandMode { Thesis, Between };
 
 /// Cohort curve from subject means and SDs with the chosen band.
 MeanSdCurve calcCohortCurve(std::span<const std::vector<double>> subjectMeans,

@@ -1,0 +1,23 @@
+#pragma once
+// The session-wide processing settings a user edits (kinframe.json "settings", FORMATS.md),
+// below both io, which reads and writes them, and pipeline, which applies them.
+
+#include <string>
+
+namespace kinframe {
+
+/// How the SD band of a cohort curve is formed (METHODS.md §8): thesis = the mean of the
+/// per-subject SD curves; between = the SD of the subject means.
+enum class BandMode { Thesis, Between };
+
+namespace io {
+
+struct Settings {
+    std::string filter = "wavelet"; // or "butterworth"
+    BandMode band = BandMode::Thesis;
+    std::string euler = "ZYX";
+    bool operator==(const Settings&) const = default;
+};
+
+} // namespace io
+} // namespace kinframe
