@@ -160,9 +160,8 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                 }
                 edits = *fromFile;
             }
-            pipeline::ProcessingOptions o;
+            pipeline::ProcessingOptions o = pipeline::makeProcessingOptions(edits);
             o.keepFullRate = true;
-            o.filter = edits.settings.filter;
             auto data = pipeline::prepareSession(
                 *session, edits, o, true,
                 [this, gen, post](size_t done, size_t total, const std::string& what) {

@@ -178,8 +178,10 @@ int runProcess(const ProcessArgs& a) {
         }
         edits->settings.euler = a.euler;
     }
-    pipeline::ProcessingOptions options;
-    options.filter = a.filter.empty() ? edits->settings.filter : a.filter;
+    pipeline::ProcessingOptions options = pipeline::makeProcessingOptions(*edits);
+    if (!a.filter.empty()) {
+        options.filter = a.filter;
+    }
     options.jobs = a.jobs;
     options.mbWavelet = {a.wavelet, a.mbLevel};
     options.kinectWavelet = {a.wavelet, a.kinectLevel};
@@ -357,9 +359,8 @@ std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::st
         std::cerr << "kinframe-cli " << command << ": no trial " << key << " in " << folder << '\n';
         return std::nullopt;
     }
-    pipeline::ProcessingOptions po;
+    pipeline::ProcessingOptions po = pipeline::makeProcessingOptions(*edits);
     po.keepFullRate = true;
-    po.filter = edits->settings.filter;
     auto data = pipeline::prepareSession(one, *edits, po);
     if (!data) {
         std::cerr << "kinframe-cli " << command << ": " << data.error().str() << '\n';

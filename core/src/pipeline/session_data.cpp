@@ -543,6 +543,12 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
 
 } // namespace
 
+ProcessingOptions makeProcessingOptions(const io::Edits& edits) {
+    ProcessingOptions o;
+    o.filter = edits.settings.filter;
+    return o;
+}
+
 Result<SessionData> prepareSession(const io::Session& session, const io::Edits& edits,
                                    const ProcessingOptions& options, bool keepGoing,
                                    const ProgressFn& progress, const std::atomic<bool>* cancel) {

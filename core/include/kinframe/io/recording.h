@@ -83,6 +83,18 @@ Status writeTrc(const Recording& r, const std::string& path);
 Status writeKinectCsv(const Recording& r, const std::string& path);
 Status writeQtmTsv(const Recording& r, const std::string& path);
 
+/// C3D processor types (the parameter section's fourth byte: 84, 85, 86).
+enum class C3dProcessor { Intel, Dec, Mips };
+struct C3dWriteOptions {
+    C3dProcessor processor = C3dProcessor::Intel;
+    bool floatData = true; // false: int16 coordinates with a positive POINT:SCALE
+};
+/// A C3D file of the recording's points in millimetres (POINT group; no analog data); missing
+/// samples have residual −1. Refuses more than 65,535 points or a non-positive rate.
+Status writeC3d(const Recording& r, const std::string& path, const C3dWriteOptions& options = {});
+/// The bytes writeC3d writes.
+Result<std::string> formatC3d(const Recording& r, const C3dWriteOptions& options = {});
+
 /// The 25 Kinect SDK joint names in JointType order.
 const std::vector<std::string>& getKinectJointNames();
 

@@ -30,6 +30,9 @@ struct ProcessingOptions {
     int jobs = 0;              // 0: all cores
 };
 
+/// The default options with what the user's edits choose (the filter of the settings).
+ProcessingOptions makeProcessingOptions(const io::Edits& edits);
+
 /// What processing did to a trial (the quality report).
 struct TrialQuality {
     size_t mbSamplesFilled = 0;

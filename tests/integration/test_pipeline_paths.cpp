@@ -1,0 +1,219 @@
+// Paths the default settings never take, end to end on the ideal mini session against the
+// simulator's truth: C3D input in every byte order and number type, the Butterworth filter, the
+// svd cluster fit, and a non-ZYX Euler sequence.
+
+#include "kinframe/io/recording.h"
+#include "kinframe/io/session.h"
+#include "kinframe/pipeline/analysis.h"
+#include "pipeline_support.h"
+#include "truth.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+
+using namespace kinframe;
+using namespace kinframe::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string idealMini() {
+    return makeSession("ideal", "mini", true);
+}
+
+// A copy of a session whose MB recordings went through `change` (given the recording, it writes
+// the new file and returns its path).
+std::string
+copySession(const std::string& src, const std::string& name,
+            const std::function<std::string(const io::Recording&, const std::string&)>& change) {
+    const std::string dst = kTemp + "/" + name;
+    fs::remove_all(dst);
+    fs::copy(src, dst, fs::copy_options::recursive);
+    auto session = io::loadSession(dst);
+    EXPECT_TRUE(session.ok()) << session.error().str();
+    auto rewrite = [&](std::string& path) {
+        auto rec = io::readRecording(path);
+        ASSERT_TRUE(rec.ok()) << rec.error().str();
+        const std::string written = change(*rec, path);
+        if (written != path) {
+            fs::remove(path); // the new file must be what is read
+            path = written;
+        }
+    };
+    for (auto& s : session->subjects) {
+        rewrite(s.staticMb);
+        for (auto& t : s.trials) {
+            rewrite(t.mb);
+        }
+    }
+    EXPECT_TRUE(io::saveSession(*session).ok());
+    return dst;
+}
+
+// The largest difference, over every trial and axis of its analysed joint, between two runs.
+double maxDiffOfAnalysedJoints(const Processed& a, const Processed& b) {
+    double m = 0;
+    const auto& d = *a.data;
+    EXPECT_EQ(d.trials.size(), b.data->trials.size());
+    for (size_t ti = 0; ti < d.trials.size(); ++ti) {
+        const auto& mv = d.movements[static_cast<size_t>(d.trials[ti].movementIndex)];
+        const size_t joint = static_cast<size_t>(*d.model.findJoint(mv.joint));
+        for (int axis = 0; axis < 3; ++axis) {
+            m = std::max(m, maxAbsDiff(slice(a.analysis->getMbAngles(ti), joint, axis),
+                                       slice(b.analysis->getMbAngles(ti), joint, axis)));
+        }
+    }
+    return m;
+}
+
+// The largest error of the MB angles of each trial's analysed joint against the truth, given
+// the truth's angles per axis at the 101 normalised times (ξ ζ η).
+double maxErrorAgainstTruth(
+    const Processed& p,
+    const std::function<std::array<std::vector<double>, 3>(const Truth&, const std::string& joint,
+                                                           double start, double end)>& want) {
+    double m = 0;
+    const auto& d = *p.data;
+    for (size_t ti = 0; ti < d.trials.size(); ++ti) {
+        const auto& t = d.trials[ti];
+        const auto& mv = d.movements[static_cast<size_t>(t.movementIndex)];
+        const size_t joint = static_cast<size_t>(*d.model.findJoint(mv.joint));
+        const auto truth =
+            want(readTruth(t.truthPath), mv.joint, t.mbEvents.startS, t.mbEvents.endS);
+        for (int axis = 0; axis < 3; ++axis) {
+            m = std::max(m, maxAbsDiff(slice(p.analysis->getMbAngles(ti), joint, axis),
+                                       truth[static_cast<size_t>(axis)]));
+        }
+    }
+    return m;
+}
+
+std::array<std::vector<double>, 3> truthZyx(const Truth& truth, const std::string& joint,
+                                            double start, double end) {
+    return {truth.normalised(joint + ".xi", start, end),
+            truth.normalised(joint + ".zeta", start, end),
+            truth.normalised(joint + ".eta", start, end)};
+}
+
+} // namespace
+
+TEST(PipelinePaths, C3dInEveryByteOrderAndNumberTypeGivesTheAnglesOfTheTsv) {
+    const std::string mini = idealMini();
+    const Processed tsv = process(mini);
+    struct Case {
+        const char* name;
+        io::C3dWriteOptions options;
+        double tolerance; // degrees
+    };
+    // Float data carry the TSV's 3 decimals exactly enough; int16 data round each coordinate to
+    // the scale (largest coordinate / 32,000, about 0.06 mm here), which tilts a frame built
+    // from markers 60 mm apart by up to about 0.05°, on each side of a joint.
+    const Case cases[] = {
+        {"c3d_mips_float", {io::C3dProcessor::Mips, true}, 1e-3},
+        {"c3d_dec_float", {io::C3dProcessor::Dec, true}, 1e-3},
+        {"c3d_intel_int16", {io::C3dProcessor::Intel, false}, 0.1},
+        {"c3d_mips_int16", {io::C3dProcessor::Mips, false}, 0.1},
+    };
+    for (const Case& c : cases) {
+        const std::string dir =
+            copySession(mini, c.name, [&](const io::Recording& r, const std::string& path) {
+                const std::string out = fs::path(path).replace_extension(".c3d").string();
+                EXPECT_TRUE(io::writeC3d(r, out, c.options).ok());
+                return out;
+            });
+        ASSERT_FALSE(fs::exists(dir + "/S01/static/mb.tsv"));
+        const Processed p = process(dir);
+        EXPECT_EQ(p.data->trials.size(), 6u) << c.name;
+        EXPECT_LT(maxDiffOfAnalysedJoints(tsv, p), c.tolerance) << c.name;
+        EXPECT_LT(maxErrorAgainstTruth(p, truthZyx), 0.5) << c.name;
+    }
+}
+
+TEST(PipelinePaths, ButterworthFollowsTheTruth) {
+    const std::string mini = idealMini();
+    io::Edits edits;
+    edits.settings.filter = "butterworth";
+    const Processed butter = process(mini, edits);
+    EXPECT_EQ(butter.data->options.filter, "butterworth");
+    EXPECT_LT(maxErrorAgainstTruth(butter, truthZyx), 0.5);
+    // It is another filter, not the wavelet under another name.
+    EXPECT_GT(maxDiffOfAnalysedJoints(butter, process(mini)), 1e-3);
+}
+
+TEST(PipelinePaths, SvdClusterFitFollowsTheTruthAndUsesAllFourMarkers) {
+    const std::string mini = idealMini();
+    pipeline::ProcessingOptions svd;
+    svd.clusterFit = ClusterFit::Svd;
+    const Processed fitted = process(mini, {}, svd);
+    EXPECT_LT(maxErrorAgainstTruth(fitted, truthZyx), 0.5);
+
+    // Shake the fourth marker of every cluster by ±1 cm in the movement trials: the three-marker
+    // basis (markers 1-3) does not see it, the least-squares fit of all four does.
+    const std::string shaken = copySession(
+        mini, "shaken_fourth_marker", [](const io::Recording& r, const std::string& path) {
+            if (path.find("/static/") != std::string::npos) {
+                return path;
+            }
+            io::Recording moved = r;
+            const size_t nl = r.labels.size();
+            for (size_t j = 0; j < nl; ++j) {
+                if (r.labels[j].size() == 4 && r.labels[j][3] == '4') { // RTH4, LFA4, …
+                    for (size_t k = 0; k < r.times.size(); ++k) {
+                        moved.samples[k * nl + j].x() +=
+                            0.01 * std::sin(2 * M_PI * 0.7 * r.times[k]);
+                    }
+                }
+            }
+            EXPECT_TRUE(io::writeQtmTsv(moved, path).ok());
+            return path;
+        });
+    // The events stay where the unshaken run put them (auto events follow the cluster's
+    // centroid, which the fourth marker moves).
+    const Processed basis = process(mini);
+    io::Edits fixed;
+    for (const auto& t : basis.data->trials) {
+        auto& ev = fixed.events[t.key]; // every stream's, or they are all proposed again
+        ev.mb = t.mbEvents;
+        ev.kinect1 = t.kinectEvents.at(0);
+        ev.kinect2 = t.kinectEvents.at(1);
+    }
+    const Processed basisShaken = process(shaken, fixed);
+    const Processed svdShaken = process(shaken, fixed, svd);
+    EXPECT_LT(maxDiffOfAnalysedJoints(basisShaken, basis), 1e-6);
+    EXPECT_GT(maxDiffOfAnalysedJoints(svdShaken, fitted), 0.1);
+}
+
+TEST(PipelinePaths, NonZyxSequenceGivesTheTruthInThatSequence) {
+    // The truth's ZYX angles rebuilt into the rotation and decomposed as XYZ by this test's own
+    // formulas: R = R_x(α) R_y(β) R_z(γ) has R₀₂ = sin β, R₁₂ = −sin α cos β, R₂₂ = cos α cos β,
+    // R₀₁ = −cos β sin γ, R₀₀ = cos β cos γ. Reported per axis: about ξ (z) γ, ζ (y) β, η (x) α.
+    const auto truthXyz = [](const Truth& truth, const std::string& joint, double start,
+                             double end) {
+        const auto zyx = truthZyx(truth, joint, start, end);
+        std::array<std::vector<double>, 3> out;
+        const double deg = M_PI / 180;
+        for (size_t p = 0; p < zyx[0].size(); ++p) {
+            const double z = zyx[0][p] * deg, y = zyx[1][p] * deg, x = zyx[2][p] * deg;
+            const Eigen::Matrix3d R = (Eigen::AngleAxisd(z, Eigen::Vector3d::UnitZ()) *
+                                       Eigen::AngleAxisd(y, Eigen::Vector3d::UnitY()) *
+                                       Eigen::AngleAxisd(x, Eigen::Vector3d::UnitX()))
+                                          .toRotationMatrix();
+            const double beta = std::asin(std::clamp(R(0, 2), -1.0, 1.0));
+            const double alpha = std::atan2(-R(1, 2), R(2, 2));
+            const double gamma = std::atan2(-R(0, 1), R(0, 0));
+            out[0].push_back(gamma / deg);
+            out[1].push_back(beta / deg);
+            out[2].push_back(alpha / deg);
+        }
+        return out;
+    };
+    const std::string mini = idealMini();
+    io::Edits edits;
+    edits.settings.euler = "XYZ";
+    const Processed xyz = process(mini, edits);
+    EXPECT_LT(maxErrorAgainstTruth(xyz, truthXyz), 0.5);
+    // And it is not the ZYX result: shoulder flexion to 150° with cross-talk tells them apart.
+    EXPECT_GT(maxDiffOfAnalysedJoints(xyz, process(mini)), 1.0);
+}
