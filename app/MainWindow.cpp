@@ -552,13 +552,9 @@ void MainWindow::recommend() {
     if (d == nullptr) {
         return;
     }
-    io::Edits e = m_controller->getEdits();
-    for (const auto& [seg, method] : m_controller->getSnapshot().tables.recommendation) {
-        SegmentSettings st = e.getSegmentSettings(seg);
-        st.method = findMethod(method).value_or(st.method);
-        e.methods[seg] = st;
-    }
-    m_controller->applyEdits(e, tr("Recommend methods"));
+    m_controller->applyEdits(
+        pipeline::applyRecommendation(m_controller->getEdits(), m_controller->getSnapshot().tables),
+        tr("Recommend methods"));
 }
 
 void MainWindow::selectTrial(int index) {

@@ -217,3 +217,119 @@ TEST(PipelinePaths, NonZyxSequenceGivesTheTruthInThatSequence) {
     // And it is not the ZYX result: shoulder flexion to 150° with cross-talk tells them apart.
     EXPECT_GT(maxDiffOfAnalysedJoints(xyz, process(mini)), 1.0);
 }
+
+namespace {
+
+// The ranking's overall row 1 of a segment.
+const pipeline::RankingRow* overallBest(const pipeline::CohortTables& t, const std::string& seg) {
+    for (const auto& row : t.ranking) {
+        if (row.segment == seg && row.movement.empty() && row.rank == 1) {
+            return &row;
+        }
+    }
+    return nullptr;
+}
+
+} // namespace
+
+TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
+    // The right thigh's methods for the hip (child R_thigh, parent abdomen): every method uses the
+    // thigh's n = RH − RK; only TP reads the left hip joint (a = LH − RH), and PT through the
+    // static trial's TP frame it starts from; the abdomen (SM − SB, RH − SB) never does. Shaking
+    // LH in every Kinect file must therefore leave the five other methods' scores for the right
+    // thigh exactly as they were, drop TP's and PT's, and make the recommendation the best of
+    // the five in the clean ranking. Segments that never read LH (arm, forearm) keep theirs.
+    const std::string clean = makeSession("ideal_demo", "demo", true, 1);
+    io::Edits edits; // every segment TP: what the recommendation must move away from
+    const Processed before = process(clean, edits);
+    const auto scores = [](const pipeline::CohortTables& t, const std::string& seg) {
+        std::map<std::string, std::pair<double, double>> out;
+        for (const auto& row : t.ranking) {
+            if (row.segment == seg && row.movement.empty()) {
+                out[row.method] = {row.meanR, row.meanRmse};
+            }
+        }
+        return out;
+    };
+    const auto thighBefore = scores(before.analysis->getTables(), "R_thigh");
+    ASSERT_EQ(thighBefore.size(), std::size(kAllMethods));
+    std::string bestOther;
+    for (const auto& row : before.analysis->getTables().ranking) {
+        if (row.segment == "R_thigh" && row.movement.empty() && row.method != "TP" &&
+            row.method != "PT" && bestOther.empty()) {
+            bestOther = row.method; // rows are in rank order
+        }
+    }
+
+    const std::string shaken =
+        copySession(clean, "shaken_left_hip",
+                    [](const io::Recording&, const std::string& path) { return path; });
+    auto session = io::loadSession(shaken);
+    ASSERT_TRUE(session.ok());
+    const size_t hipLeft = 12;
+    ASSERT_EQ(io::getKinectJointNames()[hipLeft], "HipLeft");
+    auto shake = [&](const std::string& path) {
+        auto k = io::readRecording(path);
+        ASSERT_TRUE(k.ok()) << k.error().str();
+        for (size_t f = 0; f < k->times.size(); ++f) {
+            k->samples[f * 25 + hipLeft] += Vec3(0.08 * std::sin(2 * M_PI * 0.9 * k->times[f]),
+                                                 0.06 * std::cos(2 * M_PI * 1.3 * k->times[f]),
+                                                 0.05 * std::sin(2 * M_PI * 0.4 * k->times[f]));
+        }
+        ASSERT_TRUE(io::writeKinectCsv(*k, path).ok());
+    };
+    for (const auto& s : session->subjects) {
+        for (const auto& path : s.staticKinect) {
+            shake(path);
+        }
+        for (const auto& t : s.trials) {
+            for (const auto& path : t.kinect) {
+                shake(path);
+            }
+        }
+    }
+    const Processed after = process(shaken, edits);
+    const auto& t = after.analysis->getTables();
+    const auto thighAfter = scores(t, "R_thigh");
+    for (const auto& [method, score] : thighBefore) {
+        if (method == "TP" || method == "PT") {
+            EXPECT_LT(thighAfter.at(method).first, score.first - 0.05) << method << " must lose";
+        } else {
+            EXPECT_NEAR(thighAfter.at(method).first, score.first, 1e-9) << method;
+            EXPECT_NEAR(thighAfter.at(method).second, score.second, 1e-9) << method;
+        }
+    }
+    EXPECT_EQ(t.recommendation.at("R_thigh"), bestOther);
+    for (const char* seg : {"R_arm", "R_forearm"}) {
+        EXPECT_EQ(scores(t, seg), scores(before.analysis->getTables(), seg)) << seg;
+    }
+
+    // Recommend applies it: the hip's "selected" rows, averaged over the axes as the ranking
+    // does, are the recommended method's ranking scores of each hip movement.
+    const io::Edits recommended = pipeline::applyRecommendation(edits, t);
+    EXPECT_EQ(std::string(toString(recommended.getSegmentSettings("R_thigh").method)), bestOther);
+    pipeline::Analysis applied(after.data);
+    applied.recompute(pipeline::makeAnalysisSettings(after.data->model, recommended));
+    const auto& d = *after.data;
+    const int hip = *d.model.findJoint("R_hip");
+    int compared = 0;
+    for (const auto& row : t.ranking) {
+        if (row.segment != "R_thigh" || row.movement.empty() || row.method != bestOther) {
+            continue;
+        }
+        double sum = 0;
+        int n = 0;
+        for (const auto& sel : applied.getTables().stats) {
+            if (sel.joint == hip && sel.method == "selected" &&
+                d.movements[static_cast<size_t>(sel.movement)].id == row.movement &&
+                sel.r.n > 0) {
+                sum += sel.r.mean;
+                ++n;
+            }
+        }
+        ASSERT_GT(n, 0) << row.movement;
+        EXPECT_NEAR(sum / n, row.meanR, 1e-12) << row.movement;
+        ++compared;
+    }
+    EXPECT_EQ(compared, 3); // hip flexion, abduction and rotation
+}

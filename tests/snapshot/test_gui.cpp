@@ -13,6 +13,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QMouseEvent>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTest>
@@ -138,6 +139,26 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     const double after = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
     EXPECT_NE(before, after);
     EXPECT_EQ(before, statOf(*c, "elbow_flexion", "R_elbow", "TP", 0)); // selected was all TP
+
+    // Recommend: every segment takes the ranking's method, shown in its combo; Undo restores SF.
+    const io::Edits expected =
+        pipeline::applyRecommendation(c->getEdits(), c->getSnapshot().tables);
+    QPushButton* recommend = nullptr;
+    for (auto* b : w.findChildren<QPushButton*>()) {
+        if (b->text() == QStringLiteral("Recommend")) {
+            recommend = b;
+        }
+    }
+    ASSERT_NE(recommend, nullptr);
+    QTest::mouseClick(recommend, Qt::LeftButton);
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_EQ(c->getEdits().methods, expected.methods);
+    const std::string forearmMethod = c->getSnapshot().tables.recommendation.at("R_forearm");
+    EXPECT_EQ(combo->currentText().toStdString(), forearmMethod);
+    c->getUndoStack()->undo();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_EQ(c->getEdits().getSegmentSettings("R_forearm").method, Method::SF);
+    EXPECT_EQ(statOf(*c, "elbow_flexion", "R_elbow", "selected", 0), after);
 
     // Saved atomically at every edit; reopening finds the same state.
     auto saved = io::loadEdits(dir + "/kinframe.json");

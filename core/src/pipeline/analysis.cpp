@@ -29,6 +29,16 @@ SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, const std
 
 } // namespace
 
+io::Edits applyRecommendation(const io::Edits& edits, const CohortTables& tables) {
+    io::Edits e = edits;
+    for (const auto& [segment, method] : tables.recommendation) {
+        SegmentSettings st = e.getSegmentSettings(segment);
+        st.method = findMethod(method).value_or(st.method);
+        e.methods[segment] = st;
+    }
+    return e;
+}
+
 AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& edits) {
     AnalysisSettings a;
     for (const SegmentDef& s : model.segments) {

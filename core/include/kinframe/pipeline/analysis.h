@@ -70,6 +70,10 @@ struct CohortTables {
     std::map<std::string, std::string> recommendation; // segment → method
 };
 
+/// The edits with each segment's method set to the tables' recommendation (alignment and
+/// branch kept): what the Recommend button applies.
+io::Edits applyRecommendation(const io::Edits& edits, const CohortTables& tables);
+
 class Analysis {
   public:
     explicit Analysis(std::shared_ptr<const SessionData> data);
