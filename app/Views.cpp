@@ -1,6 +1,7 @@
 #include "Views.h"
 
 #include "kinframe/pipeline/statistics.h"
+#include "kinframe/pipeline/views.h"
 #include "kinframe/scene/scene.h"
 
 #include <QPainter>
@@ -32,11 +33,6 @@ QColor getAxisColor(int axis) {
 }
 
 namespace {
-std::vector<double> sliceCurve(const std::vector<double>& a, int joint, int axis) {
-    const size_t off = (static_cast<size_t>(joint) * 3 + static_cast<size_t>(axis)) * 101;
-    return std::vector<double>(a.begin() + static_cast<long>(off),
-                               a.begin() + static_cast<long>(off + 101));
-}
 const QColor kOverlay[] = {QColor(140, 60, 160), QColor(200, 120, 20), QColor(20, 150, 150),
                            QColor(120, 120, 20), QColor(200, 60, 120), QColor(60, 90, 200),
                            QColor(90, 160, 60),  QColor(120, 80, 40)};
@@ -85,33 +81,20 @@ std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size
         return out;
     }
     // Subject or trial: the trials in scope, mean ± SD over them.
-    std::vector<size_t> trials;
-    for (size_t i = 0; i < d->trials.size(); ++i) {
-        const auto& o = d->trials[i];
-        const bool same = scope == Scope::Trial
-                              ? i == trial
-                              : (o.subject == t.subject && o.movement == t.movement);
-        if (same && (!o.excluded || scope == Scope::Trial)) {
-            trials.push_back(i);
-        }
-    }
-    std::vector<std::vector<double>> mb;
+    const std::vector<size_t> trials = pipeline::selectScopeTrials(*d, trial, scope);
+    std::vector<const std::vector<double>*> mb;
     for (size_t i : trials) {
-        mb.push_back(sliceCurve(snap.mbAngles[i], joint, axis));
+        mb.push_back(&snap.mbAngles[i]);
     }
-    add(QObject::tr("MB (n = %1)").arg(mb.size()), QColor(110, 110, 115), calcMeanSd(mb), false);
+    add(QObject::tr("MB (n = %1)").arg(mb.size()), QColor(110, 110, 115),
+        pipeline::calcScopeCurve(mb, joint, axis), false);
     for (size_t r = 0; r < rows.size(); ++r) {
-        std::vector<std::vector<double>> k;
+        std::vector<const std::vector<double>*> k;
         for (size_t i : trials) {
-            k.push_back(sliceCurve(snap.kinect[i].at(rows[r]), joint, axis));
+            k.push_back(&snap.kinect[i].at(rows[r]));
         }
         add(QString::fromStdString(rows[r]), r == 0 ? getAxisColor(axis) : kOverlay[r % 8],
-            calcMeanSd(k), r > 0);
-    }
-    if (scope == Scope::Trial) {
-        for (auto& curve : out) {
-            curve.sd.clear();
-        }
+            pipeline::calcScopeCurve(k, joint, axis), r > 0);
     }
     return out;
 }
@@ -119,51 +102,21 @@ std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size
 std::vector<SyncTrace> makeSyncTraces(const SessionController& c, size_t trial) {
     std::vector<SyncTrace> out;
     const auto* d = c.getData();
-    if (d == nullptr || trial >= d->trials.size()) {
+    if (d == nullptr) {
         return out;
     }
-    const auto& t = d->trials[trial];
-    const auto& mv = d->movements[static_cast<size_t>(t.movementIndex)];
-    const auto cluster = d->model.findCluster(mv.mbCluster);
-    const auto joint = d->model.findKinectIndex(mv.kinectJoint);
-    auto component = [](const std::vector<Vec3>& p) {
-        const int axis = findLargestRangeAxis(p);
-        std::vector<double> v;
-        for (const auto& q : p) {
-            v.push_back(q[axis]);
-        }
-        return v;
-    };
-    if (cluster) {
+    for (const auto& t : pipeline::makeSyncTraces(*d, trial)) {
         SyncTrace s;
-        s.name = QObject::tr("MB %1 (centroid)").arg(QString::fromStdString(mv.mbCluster));
-        std::vector<Vec3> p;
-        const size_t L = t.mbFull.points;
-        for (size_t k = 0; k < t.mbFull.samples; ++k) {
-            Vec3 m = Vec3::Zero();
-            for (int idx : d->model.clusters[static_cast<size_t>(*cluster)].markers) {
-                m += t.mbFull.data[k * L + static_cast<size_t>(idx)];
-            }
-            p.push_back(m / 4.0);
-            s.t.push_back(t.mbFull.timeAt(k));
-        }
-        s.v = component(p);
-        s.startS = t.mbEvents.startS;
-        s.endS = t.mbEvents.endS;
-        out.push_back(s);
-    }
-    for (size_t k = 0; k < t.kinectFull.size() && joint; ++k) {
-        SyncTrace s;
-        s.name = QObject::tr("Kinect %1 %2").arg(k + 1).arg(QString::fromStdString(mv.kinectJoint));
-        std::vector<Vec3> p;
-        for (size_t i = 0; i < t.kinectFull[k].samples; ++i) {
-            p.push_back(t.kinectFull[k].data[i * 25 + static_cast<size_t>(*joint)]);
-            s.t.push_back(t.kinectFull[k].timeAt(i));
-        }
-        s.v = component(p);
-        s.startS = t.kinectEvents[k].startS;
-        s.endS = t.kinectEvents[k].endS;
-        out.push_back(s);
+        s.name = t.stream == "mb"
+                     ? QObject::tr("MB %1 (centroid)").arg(QString::fromStdString(t.point))
+                     : QObject::tr("Kinect %1 %2")
+                           .arg(QString::fromStdString(t.stream.substr(6)))
+                           .arg(QString::fromStdString(t.point));
+        s.t = t.t;
+        s.v = t.v;
+        s.startS = t.startS;
+        s.endS = t.endS;
+        out.push_back(std::move(s));
     }
     return out;
 }

@@ -3,6 +3,7 @@
 // functions (the widgets only display the results).
 
 #include "SessionController.h"
+#include "kinframe/pipeline/views.h"
 #include "kinframe/widgets/CurvePlot.h"
 
 #include <QString>
@@ -11,7 +12,7 @@
 
 namespace kinframe::app {
 
-enum class Scope { Cohort, Subject, Trial };
+using Scope = pipeline::Scope;
 
 /// MB and Kinect mean ± SD curves of one joint and axis for the scope around trial.
 std::vector<widgets::PlotCurve> makeAngleCurves(const SessionController& c, size_t trial,

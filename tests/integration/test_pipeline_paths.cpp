@@ -5,6 +5,7 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/views.h"
 #include "pipeline_support.h"
 #include "truth.h"
 
@@ -218,20 +219,6 @@ TEST(PipelinePaths, NonZyxSequenceGivesTheTruthInThatSequence) {
     EXPECT_GT(maxDiffOfAnalysedJoints(xyz, process(mini)), 1.0);
 }
 
-namespace {
-
-// The ranking's overall row 1 of a segment.
-const pipeline::RankingRow* overallBest(const pipeline::CohortTables& t, const std::string& seg) {
-    for (const auto& row : t.ranking) {
-        if (row.segment == seg && row.movement.empty() && row.rank == 1) {
-            return &row;
-        }
-    }
-    return nullptr;
-}
-
-} // namespace
-
 TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     // The right thigh's methods for the hip (child R_thigh, parent abdomen): every method uses the
     // thigh's n = RH − RK; only TP reads the left hip joint (a = LH − RH), and PT through the
@@ -321,8 +308,7 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
         int n = 0;
         for (const auto& sel : applied.getTables().stats) {
             if (sel.joint == hip && sel.method == "selected" &&
-                d.movements[static_cast<size_t>(sel.movement)].id == row.movement &&
-                sel.r.n > 0) {
+                d.movements[static_cast<size_t>(sel.movement)].id == row.movement && sel.r.n > 0) {
                 sum += sel.r.mean;
                 ++n;
             }
@@ -332,4 +318,70 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
         ++compared;
     }
     EXPECT_EQ(compared, 3); // hip flexion, abduction and rotation
+}
+
+TEST(PipelineViews, ScopeCurvesAndSyncTracesComeFromTheTrialsInScope) {
+    const std::string mini = idealMini();
+    pipeline::ProcessingOptions full;
+    full.keepFullRate = true;
+    const Processed p = process(mini, {}, full);
+    const auto& d = *p.data;
+    size_t knee1 = d.trials.size();
+    for (size_t i = 0; i < d.trials.size(); ++i) {
+        if (d.trials[i].key == "S01/knee_flexion/1") {
+            knee1 = i;
+        }
+    }
+    ASSERT_LT(knee1, d.trials.size());
+    const auto subject = pipeline::selectScopeTrials(d, knee1, pipeline::Scope::Subject);
+    ASSERT_EQ(subject.size(), 2u); // both knee-flexion repetitions of S01
+    EXPECT_EQ(pipeline::selectScopeTrials(d, knee1, pipeline::Scope::Trial),
+              std::vector<size_t>{knee1});
+    const int knee = *d.model.findJoint("R_knee");
+    std::vector<const std::vector<double>*> mb;
+    for (size_t i : subject) {
+        mb.push_back(&p.analysis->getMbAngles(i));
+    }
+    const MeanSdCurve c = pipeline::calcScopeCurve(mb, knee, 0);
+    const auto a0 = slice(*mb[0], static_cast<size_t>(knee), 0);
+    const auto a1 = slice(*mb[1], static_cast<size_t>(knee), 0);
+    ASSERT_EQ(c.mean.size(), 101u);
+    for (size_t k = 0; k < 101; ++k) {
+        EXPECT_NEAR(c.mean[k], 0.5 * (a0[k] + a1[k]), 1e-9);
+        EXPECT_NEAR(c.sd[k], std::abs(a0[k] - a1[k]) / std::sqrt(2.0), 1e-9); // ddof = 1
+    }
+    EXPECT_TRUE(pipeline::calcScopeCurve(std::span(mb).first(1), knee, 0).sd.empty());
+
+    // The Sync tab's MB trace is the RSK centroid's component of largest range, at full rate,
+    // with the trial's events; then one trace per Kinect.
+    const auto traces = pipeline::makeSyncTraces(d, knee1);
+    ASSERT_EQ(traces.size(), 3u);
+    const auto& t = d.trials[knee1];
+    EXPECT_EQ(traces[0].stream, "mb");
+    EXPECT_EQ(traces[0].point, "RSK");
+    EXPECT_EQ(traces[1].stream, "kinect1");
+    EXPECT_EQ(traces[0].startS, t.mbEvents.startS);
+    EXPECT_EQ(traces[2].endS, t.kinectEvents[1].endS);
+    ASSERT_EQ(traces[0].v.size(), t.mbFull.samples);
+    const auto& rsk = d.model.clusters[static_cast<size_t>(*d.model.findCluster("RSK"))];
+    double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+    std::vector<Vec3> centroid;
+    for (size_t k = 0; k < t.mbFull.samples; ++k) {
+        Vec3 sum = Vec3::Zero();
+        for (int m : rsk.markers) {
+            sum += t.mbFull.data[k * t.mbFull.points + static_cast<size_t>(m)];
+        }
+        centroid.push_back(sum / 4.0);
+        for (int c3 = 0; c3 < 3; ++c3) {
+            lo[c3] = std::min(lo[c3], centroid.back()[c3]);
+            hi[c3] = std::max(hi[c3], centroid.back()[c3]);
+        }
+    }
+    int axis = 0;
+    for (int c3 = 1; c3 < 3; ++c3) {
+        axis = hi[c3] - lo[c3] > hi[axis] - lo[axis] ? c3 : axis;
+    }
+    for (size_t k = 0; k < centroid.size(); k += 37) {
+        EXPECT_NEAR(traces[0].v[k], centroid[k][axis], 1e-12);
+    }
 }

@@ -224,25 +224,6 @@ Result<UniformStream> loadKinect(const std::string& path, const ProcessingOption
     return prepareKinect(*rec, o, q);
 }
 
-std::vector<Vec3> trajectory(const UniformStream& s, size_t point) {
-    std::vector<Vec3> t(s.samples);
-    for (size_t k = 0; k < s.samples; ++k) {
-        t[k] = s.data[k * s.points + point];
-    }
-    return t;
-}
-
-std::vector<Vec3> centroidTrajectory(const UniformStream& s, const ClusterDef& c) {
-    std::vector<Vec3> t(s.samples, Vec3::Zero());
-    for (size_t k = 0; k < s.samples; ++k) {
-        for (int m : c.markers) {
-            t[k] += s.data[k * s.points + static_cast<size_t>(m)];
-        }
-        t[k] /= 4.0;
-    }
-    return t;
-}
-
 std::vector<double> times(const UniformStream& s) {
     std::vector<double> t(s.samples);
     for (size_t k = 0; k < s.samples; ++k) {
@@ -385,14 +366,14 @@ Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& mode
         return makeError("movement " + m.id + ": unknown representative cluster or joint");
     }
     auto mbEv = proposeEvents(
-        times(s.mb), centroidTrajectory(s.mb, model.clusters[static_cast<size_t>(*cluster)]));
+        times(s.mb), calcCentroidTrajectory(s.mb, model.clusters[static_cast<size_t>(*cluster)]));
     if (!mbEv) {
         return withContext(mbEv.error(), t.mb, "event proposal");
     }
     ev.mb = *mbEv;
     for (size_t k = 0; k < s.kinect.size(); ++k) {
-        auto kEv =
-            proposeEvents(times(s.kinect[k]), trajectory(s.kinect[k], static_cast<size_t>(*joint)));
+        auto kEv = proposeEvents(times(s.kinect[k]),
+                                 getPointTrajectory(s.kinect[k], static_cast<size_t>(*joint)));
         if (!kEv) {
             return withContext(kEv.error(), t.kinect[k], "event proposal");
         }
@@ -470,13 +451,14 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     const auto joint = model.findKinectIndex(mv.kinectJoint);
     std::vector<std::vector<Vec3>> clusterMarkers;
     for (int m : model.clusters[static_cast<size_t>(*cluster)].markers) {
-        clusterMarkers.push_back(
-            crop(trajectory(streams->mb, static_cast<size_t>(m)), streams->mb, pt.mbEvents));
+        clusterMarkers.push_back(crop(getPointTrajectory(streams->mb, static_cast<size_t>(m)),
+                                      streams->mb, pt.mbEvents));
     }
     std::vector<std::vector<Vec3>> kinectJoints;
     for (size_t k = 0; k < streams->kinect.size(); ++k) {
-        kinectJoints.push_back(crop(trajectory(streams->kinect[k], static_cast<size_t>(*joint)),
-                                    streams->kinect[k], pt.kinectEvents[k]));
+        kinectJoints.push_back(
+            crop(getPointTrajectory(streams->kinect[k], static_cast<size_t>(*joint)),
+                 streams->kinect[k], pt.kinectEvents[k]));
     }
     const KinectChoice choice = chooseKinect(clusterMarkers, kinectJoints);
     pt.kinectCorrelation = choice.correlations;
@@ -542,6 +524,25 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
 }
 
 } // namespace
+
+std::vector<Vec3> getPointTrajectory(const UniformStream& s, size_t point) {
+    std::vector<Vec3> t(s.samples);
+    for (size_t k = 0; k < s.samples; ++k) {
+        t[k] = s.data[k * s.points + point];
+    }
+    return t;
+}
+
+std::vector<Vec3> calcCentroidTrajectory(const UniformStream& s, const ClusterDef& c) {
+    std::vector<Vec3> t(s.samples, Vec3::Zero());
+    for (size_t k = 0; k < s.samples; ++k) {
+        for (int m : c.markers) {
+            t[k] += s.data[k * s.points + static_cast<size_t>(m)];
+        }
+        t[k] /= static_cast<double>(c.markers.size());
+    }
+    return t;
+}
 
 ProcessingOptions makeProcessingOptions(const io::Edits& edits) {
     ProcessingOptions o;

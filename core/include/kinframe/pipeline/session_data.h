@@ -53,6 +53,11 @@ struct UniformStream {
     [[nodiscard]] double endTime() const { return samples == 0 ? t0 : timeAt(samples - 1); }
 };
 
+/// A point's trajectory in a stream.
+std::vector<Vec3> getPointTrajectory(const UniformStream& s, size_t point);
+/// The centroid of a cluster's markers in an MB stream: the movement's representative point.
+std::vector<Vec3> calcCentroidTrajectory(const UniformStream& s, const ClusterDef& c);
+
 struct PreparedTrial {
     std::string key;
     std::string subject;
