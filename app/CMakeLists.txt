@@ -14,7 +14,14 @@ if(KINFRAME_BUILD_GUI)
   target_link_libraries(kinframe_app PUBLIC kinframe_widgets Qt6::Widgets Qt6::Charts Qt6::Svg PRIVATE kinframe_warnings)
   add_executable(kinframe main_gui.cpp)
   target_link_libraries(kinframe PRIVATE kinframe_app kinframe_warnings)
-  # `plot` draws the GUI's own panels offscreen (Qt's offscreen platform, no display needed).
-  target_link_libraries(kinframe-cli PRIVATE kinframe_app)
+  # `plot` draws the GUI's own panels offscreen (Qt's offscreen platform, no display needed)
+  # with the widgets' panel drawing; the CLI never links the application library.
+  target_sources(kinframe-cli PRIVATE cli_panels.cpp cli_panels.h)
+  target_link_libraries(kinframe-cli PRIVATE kinframe_widgets)
   target_compile_definitions(kinframe-cli PRIVATE KINFRAME_WITH_PANELS)
+endif()
+# The CLI draws with the widgets alone (DESIGN.md): linking the application library is a mistake.
+get_target_property(KINFRAME_CLI_LIBS kinframe-cli LINK_LIBRARIES)
+if("kinframe_app" IN_LIST KINFRAME_CLI_LIBS)
+  message(FATAL_ERROR "kinframe-cli must not link kinframe_app")
 endif()

@@ -656,7 +656,7 @@ void MainWindow::exportPlots() {
         const QString name = QFileInfo(path).path() + QLatin1Char('/') +
                              QFileInfo(path).completeBaseName() +
                              QStringLiteral("_%1.").arg(kAxisNames[i++]) + QFileInfo(path).suffix();
-        saveWidgetPicture(p, name);
+        widgets::saveWidgetPicture(p, name);
     }
 }
 

@@ -3,6 +3,7 @@
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/session_data.h"
 #include "kinframe/widgets/CurvePlot.h"
+#include "kinframe/widgets/Panels.h"
 
 #include <QComboBox>
 #include <QHBoxLayout>
@@ -18,14 +19,8 @@
 namespace kinframe::app {
 
 namespace {
-const char* const kAxisLabels[3] = {"about ξ (flexion/extension)", "about ζ (int./ext. rotation)",
-                                    "about η (abduction/adduction)"};
-
 int analysedJoint(const SessionController& c, int trial) {
-    const auto* d = c.getData();
-    const auto& mv =
-        d->movements[static_cast<size_t>(d->trials[static_cast<size_t>(trial)].movementIndex)];
-    return d->model.findJoint(mv.joint).value_or(0);
+    return widgets::getAnalysedJoint(*c.getData(), static_cast<size_t>(trial));
 }
 
 void fillJoints(QComboBox* box, const SessionController& c) {
@@ -51,16 +46,9 @@ SyncTab::SyncTab(SessionController* c, QWidget* parent) : QWidget(parent), m_c(c
     bar->addWidget(m_choice, 1);
     bar->addWidget(m_override);
     layout->addLayout(bar);
-    auto* plots = new QHBoxLayout;
-    for (int s = 0; s < 3; ++s) {
-        auto* p = new widgets::CurvePlot;
-        p->setAxisTitles(tr("time (s, own clock)"), tr("position (m)"));
-        connect(p, &widgets::CurvePlot::eventMoved, this,
-                [this, s](int i, double x) { onEventMoved(s, i, x); });
-        plots->addWidget(p);
-        m_plots.push_back(p);
-    }
-    layout->addLayout(plots, 1);
+    m_plots = new widgets::SyncPlots;
+    connect(m_plots, &widgets::SyncPlots::eventMoved, this, &SyncTab::onEventMoved);
+    layout->addWidget(m_plots, 1);
     connect(detect, &QPushButton::clicked, this, &SyncTab::autoDetect);
     connect(m_override, qOverload<int>(&QComboBox::activated), this, &SyncTab::overrideKinect);
 }
@@ -71,22 +59,7 @@ void SyncTab::showTrial(int trial) {
     if (d == nullptr || trial < 0) {
         return;
     }
-    const auto traces = makeSyncTraces(*m_c, static_cast<size_t>(trial));
-    for (size_t i = 0; i < m_plots.size(); ++i) {
-        m_plots[i]->setVisible(i < traces.size());
-        if (i >= traces.size()) {
-            continue;
-        }
-        const auto& tr = traces[i];
-        m_plots[i]->setTitle(tr.name);
-        m_plots[i]->setCurves({{tr.name,
-                                i == 0 ? QColor(110, 110, 115) : QColor(230, 130, 30),
-                                tr.t,
-                                tr.v,
-                                {},
-                                false}});
-        m_plots[i]->setEventLines({tr.startS, tr.endS}, true);
-    }
+    m_plots->show(pipeline::makeSyncTraces(*d, static_cast<size_t>(trial)));
     const auto& t = d->trials[static_cast<size_t>(trial)];
     QString corr;
     for (size_t k = 0; k < t.kinectCorrelation.size(); ++k) {
@@ -156,6 +129,10 @@ void SyncTab::overrideKinect(int index) {
     m_c->applyEdits(e, tr("Choose the Kinect of %1").arg(QString::fromStdString(key)));
 }
 
+const std::vector<widgets::CurvePlot*>& SyncTab::getPlots() const {
+    return m_plots->getPlots();
+}
+
 // --- Angles ------------------------------------------------------------------------------------
 
 AnglesTab::AnglesTab(SessionController* c, QWidget* parent) : QWidget(parent), m_c(c) {
@@ -178,13 +155,8 @@ AnglesTab::AnglesTab(SessionController* c, QWidget* parent) : QWidget(parent), m
     side->addWidget(new QLabel(tr("Kinect methods")));
     side->addWidget(m_overlay, 1);
     layout->addLayout(side);
-    for (int a = 0; a < 3; ++a) {
-        auto* p = new widgets::CurvePlot;
-        p->setTitle(tr(kAxisLabels[a]));
-        p->setAxisTitles(tr("% of movement"), tr("angle (°)"));
-        layout->addWidget(p, 1);
-        m_plots.push_back(p);
-    }
+    m_plots = new widgets::AnglePlots;
+    layout->addWidget(m_plots, 1);
     connect(m_scope, qOverload<int>(&QComboBox::currentIndexChanged), this, &AnglesTab::refresh);
     connect(m_joint, qOverload<int>(&QComboBox::currentIndexChanged), this, &AnglesTab::refresh);
     connect(m_overlay, &QListWidget::itemChanged, this, &AnglesTab::refresh);
@@ -211,11 +183,13 @@ void AnglesTab::refresh() {
     }
     const int joint = m_joint->currentData().toInt() < 0 ? analysedJoint(*m_c, m_trial)
                                                          : m_joint->currentData().toInt();
-    for (int a = 0; a < 3; ++a) {
-        m_plots[static_cast<size_t>(a)]->setCurves(
-            makeAngleCurves(*m_c, static_cast<size_t>(m_trial),
-                            static_cast<Scope>(m_scope->currentIndex()), joint, a, rows));
-    }
+    m_plots->show(*m_c->getData(), m_c->getSnapshot().tables, makeAngleSource(*m_c),
+                  m_c->getEdits().settings.band, static_cast<size_t>(m_trial),
+                  static_cast<pipeline::Scope>(m_scope->currentIndex()), joint, rows);
+}
+
+const std::vector<widgets::CurvePlot*>& AnglesTab::getPlots() const {
+    return m_plots->getPlots();
 }
 
 // --- Statistics --------------------------------------------------------------------------------
@@ -223,15 +197,13 @@ void AnglesTab::refresh() {
 StatsTab::StatsTab(SessionController* c, QWidget* parent) : QWidget(parent), m_c(c) {
     auto* layout = new QVBoxLayout(this);
     auto* bar = new QHBoxLayout;
-    m_title = new QLabel;
     m_joint = new QComboBox;
-    bar->addWidget(m_title, 1);
+    bar->addStretch(1);
     bar->addWidget(new QLabel(tr("Joint")));
     bar->addWidget(m_joint);
     layout->addLayout(bar);
-    m_table = new QTableWidget;
-    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    layout->addWidget(m_table, 1);
+    m_panel = new widgets::StatsPanel;
+    layout->addWidget(m_panel, 1);
     connect(m_joint, qOverload<int>(&QComboBox::currentIndexChanged), this, &StatsTab::refresh);
 }
 
@@ -249,73 +221,17 @@ void StatsTab::refresh() {
     if (d == nullptr || m_trial < 0) {
         return;
     }
-    const auto& t = d->trials[static_cast<size_t>(m_trial)];
     const int joint = m_joint->currentData().toInt() < 0 ? analysedJoint(*m_c, m_trial)
                                                          : m_joint->currentData().toInt();
-    m_title->setText(
-        tr("%1 — %2: Pearson r and RMSE (°), mean ± SD over subjects")
-            .arg(QString::fromStdString(d->movements[static_cast<size_t>(t.movementIndex)].name))
-            .arg(QString::fromStdString(d->model.joints[static_cast<size_t>(joint)].name)));
-    const auto& rows = pipeline::kMethodRows;
-    m_table->clear();
-    m_table->setRowCount(static_cast<int>(rows.size()));
-    m_table->setColumnCount(7);
-    m_table->setHorizontalHeaderLabels(
-        {tr("r ξ"), tr("r ζ"), tr("r η"), tr("RMSE ξ"), tr("RMSE ζ"), tr("RMSE η"), tr("n")});
-    std::array<double, 3> bestR{-2, -2, -2};
-    std::array<int, 3> bestRow{-1, -1, -1};
-    for (const auto& s : m_c->getSnapshot().tables.stats) {
-        if (s.movement != t.movementIndex || s.joint != joint) {
-            continue;
-        }
-        const int r =
-            static_cast<int>(std::find(rows.begin(), rows.end(), s.method) - rows.begin());
-        m_table->setVerticalHeaderItem(r, new QTableWidgetItem(QString::fromStdString(s.method)));
-        auto* ri = new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.r, 2)));
-        ri->setToolTip(QString::fromStdString(labelCorrelation(s.r.mean)) +
-                       (s.r.excluded > 0
-                            ? tr("; %1 subject(s) with r n/a left out").arg(s.r.excluded)
-                            : QString()));
-        m_table->setItem(r, s.axis, ri);
-        m_table->setItem(
-            r, 3 + s.axis,
-            new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.rmse, 1))));
-        m_table->setItem(r, 6, new QTableWidgetItem(QString::number(s.r.n)));
-        if (s.method != "selected" && std::isfinite(s.r.mean) &&
-            s.r.mean > bestR[static_cast<size_t>(s.axis)]) {
-            bestR[static_cast<size_t>(s.axis)] = s.r.mean;
-            bestRow[static_cast<size_t>(s.axis)] = r;
-        }
-    }
-    for (int a = 0; a < 3; ++a) {
-        if (auto* item = bestRow[static_cast<size_t>(a)] >= 0
-                             ? m_table->item(bestRow[static_cast<size_t>(a)], a)
-                             : nullptr) {
-            item->setBackground(getAxisColor(a).lighter(170));
-            QFont f = item->font();
-            f.setBold(true);
-            item->setFont(f);
-        }
-    }
-    m_table->resizeColumnsToContents();
+    m_panel->show(*d, m_c->getSnapshot().tables, static_cast<size_t>(m_trial), joint);
+}
+
+QTableWidget* StatsTab::getTable() const {
+    return m_panel->getTable();
 }
 
 QString StatsTab::toCsv() const {
-    QString out = QStringLiteral("method");
-    for (int c = 0; c < m_table->columnCount(); ++c) {
-        out += QLatin1Char(',') + m_table->horizontalHeaderItem(c)->text();
-    }
-    out += QLatin1Char('\n');
-    for (int r = 0; r < m_table->rowCount(); ++r) {
-        out += m_table->verticalHeaderItem(r) ? m_table->verticalHeaderItem(r)->text() : QString();
-        for (int c = 0; c < m_table->columnCount(); ++c) {
-            out += QStringLiteral(",\"") +
-                   (m_table->item(r, c) ? m_table->item(r, c)->text() : QString()) +
-                   QLatin1Char('"');
-        }
-        out += QLatin1Char('\n');
-    }
-    return out;
+    return m_panel->toCsv();
 }
 
 // --- Quality -----------------------------------------------------------------------------------

@@ -13,8 +13,11 @@ class QListWidget;
 class QTableWidget;
 
 namespace kinframe::widgets {
+class AnglePlots;
 class CurvePlot;
-}
+class StatsPanel;
+class SyncPlots;
+} // namespace kinframe::widgets
 
 namespace kinframe::app {
 
@@ -24,7 +27,7 @@ class SyncTab : public QWidget {
     SyncTab(SessionController* c, QWidget* parent = nullptr);
     void showTrial(int trial);
     /// The MB, Kinect 1 and Kinect 2 plots (for tests).
-    [[nodiscard]] const std::vector<widgets::CurvePlot*>& getPlots() const { return m_plots; }
+    [[nodiscard]] const std::vector<widgets::CurvePlot*>& getPlots() const;
 
   private:
     void onEventMoved(int stream, int index, double x);
@@ -32,7 +35,7 @@ class SyncTab : public QWidget {
     void overrideKinect(int index);
     SessionController* m_c;
     int m_trial = -1;
-    std::vector<widgets::CurvePlot*> m_plots;
+    widgets::SyncPlots* m_plots = nullptr;
     QLabel* m_choice = nullptr;
     QComboBox* m_override = nullptr;
 };
@@ -42,7 +45,7 @@ class AnglesTab : public QWidget {
   public:
     AnglesTab(SessionController* c, QWidget* parent = nullptr);
     void showTrial(int trial);
-    [[nodiscard]] std::vector<widgets::CurvePlot*> getPlots() const { return m_plots; }
+    [[nodiscard]] const std::vector<widgets::CurvePlot*>& getPlots() const;
 
   private:
     void refresh();
@@ -51,7 +54,7 @@ class AnglesTab : public QWidget {
     QComboBox* m_scope = nullptr;
     QComboBox* m_joint = nullptr;
     QListWidget* m_overlay = nullptr;
-    std::vector<widgets::CurvePlot*> m_plots;
+    widgets::AnglePlots* m_plots = nullptr;
 };
 
 class StatsTab : public QWidget {
@@ -59,7 +62,7 @@ class StatsTab : public QWidget {
   public:
     StatsTab(SessionController* c, QWidget* parent = nullptr);
     void showTrial(int trial);
-    [[nodiscard]] QTableWidget* getTable() const { return m_table; }
+    [[nodiscard]] QTableWidget* getTable() const;
     /// The table as CSV text.
     [[nodiscard]] QString toCsv() const;
 
@@ -68,8 +71,7 @@ class StatsTab : public QWidget {
     SessionController* m_c;
     int m_trial = -1;
     QComboBox* m_joint = nullptr;
-    QLabel* m_title = nullptr;
-    QTableWidget* m_table = nullptr;
+    widgets::StatsPanel* m_panel = nullptr;
 };
 
 class QualityTab : public QWidget {

@@ -1,7 +1,6 @@
 #include "Render.h"
 
 #include "MainWindow.h"
-#include "Panels.h"
 #include "kinframe/scene/trial_scene.h"
 #include "kinframe/widgets/CurvePlot.h"
 
@@ -36,51 +35,6 @@ bool waitLoaded(SessionController& c, int timeoutMs = 600000) {
 }
 
 } // namespace
-
-int renderPanel(const PanelRequest& r) {
-    SessionController c;
-    c.open(QString::fromStdString(r.session));
-    if (!waitLoaded(c)) {
-        std::fprintf(stderr, "kinframe-cli plot: could not load %s\n", r.session.c_str());
-        return 1;
-    }
-    int trial = -1;
-    const std::string key = r.subject + "/" + r.movement + "/" + std::to_string(r.repetition);
-    for (size_t i = 0; i < c.getData()->trials.size(); ++i) {
-        if (c.getData()->trials[i].key == key) {
-            trial = static_cast<int>(i);
-        }
-    }
-    if (trial < 0) {
-        std::fprintf(stderr, "kinframe-cli plot: no trial %s in %s\n", key.c_str(),
-                     r.session.c_str());
-        return 1;
-    }
-    QWidget* panel = nullptr;
-    if (r.panel == "angles") {
-        auto* p = new AnglesTab(&c);
-        p->showTrial(trial);
-        panel = p;
-    } else if (r.panel == "sync") {
-        auto* p = new SyncTab(&c);
-        p->showTrial(trial);
-        panel = p;
-    } else {
-        auto* p = new StatsTab(&c);
-        p->showTrial(trial);
-        panel = p;
-    }
-    panel->resize(r.width, r.height);
-    panel->show();
-    QApplication::processEvents();
-    const bool saved = saveWidgetPicture(panel, QString::fromStdString(r.out));
-    delete panel;
-    if (!saved) {
-        std::fprintf(stderr, "kinframe-cli plot: could not write %s\n", r.out.c_str());
-        return 1;
-    }
-    return 0;
-}
 
 int runGuiBenchmark(const QString& session) {
     MainWindow w;

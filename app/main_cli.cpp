@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #ifdef KINFRAME_WITH_PANELS
-#include "Render.h"
+#include "cli_panels.h"
 
 #include <QApplication>
 #endif
@@ -444,9 +444,10 @@ int runCli(int argc, char** argv) {
 
 #ifdef KINFRAME_WITH_PANELS
     auto* plot = app.add_subcommand("plot", "Draw a GUI panel of one trial offscreen (PNG or SVG)");
-    kinframe::app::PanelRequest pr;
+    kinframe::cli::PanelRequest pr;
+    std::string plotSession;
     std::string plotSize = "1200x400";
-    plot->add_option("SESSION", pr.session, "Session folder")->required();
+    plot->add_option("SESSION", plotSession, "Session folder")->required();
     plot->add_option("--subject", pr.subject, "Subject id, e.g. S01")->required();
     plot->add_option("--movement", pr.movement, "Movement id")->required();
     plot->add_option("--trial", pr.repetition, "Repetition number")->check(CLI::PositiveNumber);
@@ -563,10 +564,14 @@ int runCli(int argc, char** argv) {
         }
         pr.width = pw;
         pr.height = ph;
+        auto loaded = loadSessionAndEdits(plotSession, "plot");
+        if (!loaded) {
+            return 1;
+        }
         qputenv("QT_QPA_PLATFORM", "offscreen");
         int qargc = 1;
         QApplication qapp(qargc, argv);
-        return kinframe::app::renderPanel(pr);
+        return kinframe::cli::drawPanel(loaded->first, loaded->second, pr);
     }
 #endif
 #ifdef KINFRAME_WITH_SCENE

@@ -42,7 +42,7 @@ TEST(SnapshotSelfCheck, AMissingKinectCurveAndBandFails) {
     const auto c = compareEdited("panel_angles", [](cv::Mat& img) {
         size_t n = 0;
         for (int y = 40; y < 300; ++y) {
-            for (int x = 640; x < 865; ++x) {
+            for (int x = 468; x < 768; ++x) {
                 auto& p = img.at<cv::Vec3b>(y, x);
                 const int hi = std::max({p[0], p[1], p[2]});
                 const int lo = std::min({p[0], p[1], p[2]});
@@ -62,7 +62,7 @@ TEST(SnapshotSelfCheck, AMissingMbBandFails) {
     const auto c = compareEdited("panel_angles", [](cv::Mat& img) {
         size_t n = 0;
         for (int y = 40; y < 300; ++y) {
-            for (int x = 345; x < 560; ++x) {
+            for (int x = 77; x < 363; ++x) {
                 auto& p = img.at<cv::Vec3b>(y, x);
                 const int hi = std::max({p[0], p[1], p[2]});
                 const int lo = std::min({p[0], p[1], p[2]});
@@ -81,8 +81,8 @@ TEST(SnapshotSelfCheck, AMissingTableColumnFails) {
     // The "RMSE ξ" column of the Statistics panel (header and values) blanked.
     const auto c = compareEdited("panel_statistics", [](cv::Mat& img) {
         size_t n = 0;
-        for (int y = 41; y < 297; ++y) {
-            for (int x = 193; x < 243; ++x) {
+        for (int y = 27; y < 284; ++y) {
+            for (int x = 187; x < 239; ++x) {
                 auto& p = img.at<cv::Vec3b>(y, x);
                 if (p != cv::Vec3b(255, 255, 255)) {
                     ++n;

@@ -1,0 +1,76 @@
+#include "cli_panels.h"
+
+#include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/session_data.h"
+#include "kinframe/pipeline/views.h"
+#include "kinframe/widgets/Panels.h"
+
+#include <QApplication>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+
+namespace kinframe::cli {
+
+int drawPanel(const io::Session& session, const io::Edits& edits, const PanelRequest& r) {
+    pipeline::ProcessingOptions po = pipeline::makeProcessingOptions(edits);
+    po.keepFullRate = r.panel == "sync"; // the Sync plots show the full-rate streams
+    auto prepared = pipeline::prepareSession(session, edits, po);
+    if (!prepared) {
+        std::fprintf(stderr, "kinframe-cli plot: %s\n", prepared.error().str().c_str());
+        return 1;
+    }
+    const auto data = std::make_shared<const pipeline::SessionData>(std::move(*prepared));
+    pipeline::Analysis analysis(data);
+    analysis.recompute(pipeline::makeAnalysisSettings(data->model, edits));
+    const std::string key = r.subject + "/" + r.movement + "/" + std::to_string(r.repetition);
+    size_t trial = data->trials.size();
+    for (size_t i = 0; i < data->trials.size(); ++i) {
+        if (data->trials[i].key == key) {
+            trial = i;
+        }
+    }
+    if (trial == data->trials.size()) {
+        std::fprintf(stderr, "kinframe-cli plot: no trial %s in %s\n", key.c_str(),
+                     session.folder.c_str());
+        return 1;
+    }
+    const int joint = widgets::getAnalysedJoint(*data, trial);
+    std::unique_ptr<QWidget> panel;
+    if (r.panel == "angles") {
+        // The window's default view: cohort scope, the analysed joint, the "selected" row.
+        std::map<std::pair<size_t, std::string>, std::vector<double>> kinect;
+        widgets::AngleSource source;
+        source.mb = [&](size_t t) { return &analysis.getMbAngles(t); };
+        source.kinect = [&](size_t t, const std::string& row) {
+            auto [it, added] = kinect.try_emplace({t, row});
+            if (added) {
+                it->second = analysis.getKinectAngles(t, row);
+            }
+            return &it->second;
+        };
+        auto p = std::make_unique<widgets::AnglePlots>();
+        p->show(*data, analysis.getTables(), source, edits.settings.band, trial,
+                pipeline::Scope::Cohort, joint, {"selected"});
+        panel = std::move(p);
+    } else if (r.panel == "sync") {
+        auto p = std::make_unique<widgets::SyncPlots>();
+        p->show(pipeline::makeSyncTraces(*data, trial));
+        panel = std::move(p);
+    } else {
+        auto p = std::make_unique<widgets::StatsPanel>();
+        p->show(*data, analysis.getTables(), trial, joint);
+        panel = std::move(p);
+    }
+    panel->resize(r.width, r.height);
+    panel->show();
+    QApplication::processEvents();
+    if (!widgets::saveWidgetPicture(panel.get(), QString::fromStdString(r.out))) {
+        std::fprintf(stderr, "kinframe-cli plot: could not write %s\n", r.out.c_str());
+        return 1;
+    }
+    return 0;
+}
+
+} // namespace kinframe::cli

@@ -1,0 +1,25 @@
+#pragma once
+// `kinframe-cli plot`: one of the analysis panels of a trial drawn offscreen by the widgets the
+// main window shows (kinframe/widgets/Panels.h), without the window or its controller.
+
+#include "kinframe/io/session.h"
+
+#include <string>
+
+namespace kinframe::cli {
+
+struct PanelRequest {
+    std::string subject;
+    std::string movement;
+    int repetition = 1;
+    std::string panel = "angles"; // angles, sync, statistics
+    int width = 1200;
+    int height = 400;
+    std::string out; // .png or .svg
+};
+
+/// Processes the session, draws the panel of the trial and writes the picture. Needs a
+/// QApplication. Returns 0, or 1 with a message on stderr.
+int drawPanel(const io::Session& session, const io::Edits& edits, const PanelRequest& r);
+
+} // namespace kinframe::cli

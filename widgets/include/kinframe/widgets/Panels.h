@@ -1,0 +1,88 @@
+#pragma once
+// The analysis panels' drawing, shared by the main window's tabs and `kinframe-cli plot`: the
+// three angle plots, the three Sync plots and the statistics table, each filled from core's
+// results (the curves and rows are core's; these widgets only lay them out and colour them).
+
+#include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/views.h"
+#include "kinframe/widgets/CurvePlot.h"
+
+#include <QWidget>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+class QLabel;
+class QTableWidget;
+
+namespace kinframe::widgets {
+
+/// Colour of an axis (ξ blue, ζ green, η red); the reference is grey.
+QColor getAxisColor(int axis);
+/// Saves a widget as PNG, or as SVG when the path ends in .svg; false on failure.
+bool saveWidgetPicture(QWidget* widget, const QString& path);
+/// The joint a trial's movement analyses.
+int getAnalysedJoint(const pipeline::SessionData& d, size_t trial);
+
+/// Where per-trial angles come from (joints × 3 axes × 101, degrees): MB, and a method row.
+struct AngleSource {
+    std::function<const std::vector<double>*(size_t trial)> mb;
+    std::function<const std::vector<double>*(size_t trial, const std::string& row)> kinect;
+};
+
+/// The curves of one axis: MB then each method row, over the scope around trial. Cohort scope
+/// takes the tables' cohort curves (the MB band over the subjects of the first row's cell).
+std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
+                                       const pipeline::CohortTables& tables,
+                                       const AngleSource& source, BandMode band, size_t trial,
+                                       pipeline::Scope scope, int joint, int axis,
+                                       const std::vector<std::string>& rows);
+
+/// Three plots, about ξ, ζ and η.
+class AnglePlots : public QWidget {
+    Q_OBJECT
+  public:
+    explicit AnglePlots(QWidget* parent = nullptr);
+    void show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
+              const AngleSource& source, BandMode band, size_t trial, pipeline::Scope scope,
+              int joint, const std::vector<std::string>& rows);
+    [[nodiscard]] const std::vector<CurvePlot*>& getPlots() const { return m_plots; }
+
+  private:
+    std::vector<CurvePlot*> m_plots;
+};
+
+/// One plot per stream (MB, Kinect 1, Kinect 2) with its draggable event lines.
+class SyncPlots : public QWidget {
+    Q_OBJECT
+  public:
+    explicit SyncPlots(QWidget* parent = nullptr);
+    void show(const std::vector<pipeline::SyncTrace>& traces);
+    [[nodiscard]] const std::vector<CurvePlot*>& getPlots() const { return m_plots; }
+
+  signals:
+    /// An event line was dragged: stream 0 MB, 1-2 Kinect; index 0 start, 1 end.
+    void eventMoved(int stream, int index, double x);
+
+  private:
+    std::vector<CurvePlot*> m_plots;
+};
+
+/// r and RMSE per method row and axis of one movement and joint, the best r per axis marked.
+class StatsPanel : public QWidget {
+    Q_OBJECT
+  public:
+    explicit StatsPanel(QWidget* parent = nullptr);
+    void show(const pipeline::SessionData& d, const pipeline::CohortTables& tables, size_t trial,
+              int joint);
+    [[nodiscard]] QTableWidget* getTable() const { return m_table; }
+    /// The table as CSV text.
+    [[nodiscard]] QString toCsv() const;
+
+  private:
+    QLabel* m_title = nullptr;
+    QTableWidget* m_table = nullptr;
+};
+
+} // namespace kinframe::widgets

@@ -1,0 +1,250 @@
+#include "kinframe/widgets/Panels.h"
+
+#include "kinframe/pipeline/exports.h"
+#include "kinframe/pipeline/statistics.h"
+#include "kinframe/scene/scene.h"
+
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPainter>
+#include <QSvgGenerator>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace kinframe::widgets {
+
+namespace {
+const char* const kAxisLabels[3] = {"about ξ (flexion/extension)", "about ζ (int./ext. rotation)",
+                                    "about η (abduction/adduction)"};
+const QColor kReference(110, 110, 115);
+const QColor kOverlay[] = {QColor(140, 60, 160), QColor(200, 120, 20), QColor(20, 150, 150),
+                           QColor(120, 120, 20), QColor(200, 60, 120), QColor(60, 90, 200),
+                           QColor(90, 160, 60),  QColor(120, 80, 40)};
+} // namespace
+
+QColor getAxisColor(int axis) {
+    const scene::Color c = axis == 0   ? scene::kXiColor
+                           : axis == 1 ? scene::kZetaColor
+                                       : scene::kEtaColor;
+    return QColor::fromRgbF(static_cast<float>(c.r), static_cast<float>(c.g),
+                            static_cast<float>(c.b));
+}
+
+bool saveWidgetPicture(QWidget* widget, const QString& path) {
+    if (path.endsWith(QStringLiteral(".svg"))) {
+        QSvgGenerator svg;
+        svg.setFileName(path);
+        svg.setSize(widget->size());
+        svg.setViewBox(widget->rect());
+        QPainter painter(&svg);
+        widget->render(&painter);
+        return painter.end();
+    }
+    return widget->grab().save(path, "PNG");
+}
+
+int getAnalysedJoint(const pipeline::SessionData& d, size_t trial) {
+    const auto& mv = d.movements[static_cast<size_t>(d.trials[trial].movementIndex)];
+    return d.model.findJoint(mv.joint).value_or(0);
+}
+
+std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
+                                       const pipeline::CohortTables& tables,
+                                       const AngleSource& source, BandMode band, size_t trial,
+                                       pipeline::Scope scope, int joint, int axis,
+                                       const std::vector<std::string>& rows) {
+    std::vector<PlotCurve> out;
+    if (trial >= d.trials.size()) {
+        return out;
+    }
+    const auto& t = d.trials[trial];
+    std::vector<double> x(101);
+    for (int p = 0; p <= 100; ++p) {
+        x[static_cast<size_t>(p)] = p;
+    }
+    auto add = [&](const QString& name, const QColor& color, const MeanSdCurve& m, bool dashed) {
+        out.push_back({name, color, x, m.mean, m.sd, dashed});
+    };
+    auto rowColor = [&](size_t r) { return r == 0 ? getAxisColor(axis) : kOverlay[r % 8]; };
+    if (scope == pipeline::Scope::Cohort) {
+        const QString bandName = band == BandMode::Thesis
+                                     ? QStringLiteral("band: mean of subject SDs")
+                                     : QStringLiteral("band: SD of subject means");
+        for (const auto& row : tables.curves) {
+            // The MB band over the subjects of the method shown first (its cell's subjects).
+            if (row.movement == t.movementIndex && row.joint == joint && row.axis == axis &&
+                row.system == "mb" && !rows.empty() && row.method == rows[0]) {
+                add(QObject::tr("MB (n = %1, %2)").arg(row.curve.n).arg(bandName), kReference,
+                    row.curve, false);
+            }
+        }
+        for (size_t r = 0; r < rows.size(); ++r) {
+            for (const auto& row : tables.curves) {
+                if (row.movement == t.movementIndex && row.joint == joint && row.axis == axis &&
+                    row.system == "kinect" && row.method == rows[r]) {
+                    add(QString::fromStdString(rows[r]), rowColor(r), row.curve, r > 0);
+                }
+            }
+        }
+        return out;
+    }
+    const std::vector<size_t> trials = pipeline::selectScopeTrials(d, trial, scope);
+    std::vector<const std::vector<double>*> mb;
+    for (size_t i : trials) {
+        mb.push_back(source.mb(i));
+    }
+    add(QObject::tr("MB (n = %1)").arg(mb.size()), kReference,
+        pipeline::calcScopeCurve(mb, joint, axis), false);
+    for (size_t r = 0; r < rows.size(); ++r) {
+        std::vector<const std::vector<double>*> k;
+        for (size_t i : trials) {
+            k.push_back(source.kinect(i, rows[r]));
+        }
+        add(QString::fromStdString(rows[r]), rowColor(r), pipeline::calcScopeCurve(k, joint, axis),
+            r > 0);
+    }
+    return out;
+}
+
+AnglePlots::AnglePlots(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    for (int a = 0; a < 3; ++a) {
+        auto* p = new CurvePlot;
+        p->setTitle(tr(kAxisLabels[a]));
+        p->setAxisTitles(tr("% of movement"), tr("angle (°)"));
+        layout->addWidget(p, 1);
+        m_plots.push_back(p);
+    }
+}
+
+void AnglePlots::show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
+                      const AngleSource& source, BandMode band, size_t trial, pipeline::Scope scope,
+                      int joint, const std::vector<std::string>& rows) {
+    for (int a = 0; a < 3; ++a) {
+        m_plots[static_cast<size_t>(a)]->setCurves(
+            makeAngleCurves(d, tables, source, band, trial, scope, joint, a, rows));
+    }
+}
+
+SyncPlots::SyncPlots(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QHBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    for (int s = 0; s < 3; ++s) {
+        auto* p = new CurvePlot;
+        p->setAxisTitles(tr("time (s, own clock)"), tr("position (m)"));
+        connect(p, &CurvePlot::eventMoved, this,
+                [this, s](int i, double x) { emit eventMoved(s, i, x); });
+        layout->addWidget(p);
+        m_plots.push_back(p);
+    }
+}
+
+void SyncPlots::show(const std::vector<pipeline::SyncTrace>& traces) {
+    for (size_t i = 0; i < m_plots.size(); ++i) {
+        m_plots[i]->setVisible(i < traces.size());
+        if (i >= traces.size()) {
+            continue;
+        }
+        const auto& t = traces[i];
+        const QString name =
+            t.stream == "mb"
+                ? tr("MB %1 (centroid)").arg(QString::fromStdString(t.point))
+                : tr("Kinect %1 %2")
+                      .arg(QString::fromStdString(t.stream.substr(std::string("kinect").size())))
+                      .arg(QString::fromStdString(t.point));
+        m_plots[i]->setTitle(name);
+        m_plots[i]->setCurves(
+            {{name, i == 0 ? kReference : QColor(230, 130, 30), t.t, t.v, {}, false}});
+        m_plots[i]->setEventLines({t.startS, t.endS}, true);
+    }
+}
+
+StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(6, 6, 6, 6);
+    m_title = new QLabel;
+    layout->addWidget(m_title);
+    m_table = new QTableWidget;
+    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    layout->addWidget(m_table, 1);
+}
+
+void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
+                      size_t trial, int joint) {
+    if (trial >= d.trials.size()) {
+        return;
+    }
+    const auto& t = d.trials[trial];
+    m_title->setText(
+        tr("%1 — %2: Pearson r and RMSE (°), mean ± SD over subjects")
+            .arg(QString::fromStdString(d.movements[static_cast<size_t>(t.movementIndex)].name))
+            .arg(QString::fromStdString(d.model.joints[static_cast<size_t>(joint)].name)));
+    const auto& rows = pipeline::kMethodRows;
+    m_table->clear();
+    m_table->setRowCount(static_cast<int>(rows.size()));
+    m_table->setColumnCount(7);
+    m_table->setHorizontalHeaderLabels(
+        {tr("r ξ"), tr("r ζ"), tr("r η"), tr("RMSE ξ"), tr("RMSE ζ"), tr("RMSE η"), tr("n")});
+    std::array<double, 3> bestR{-2, -2, -2};
+    std::array<int, 3> bestRow{-1, -1, -1};
+    for (const auto& s : tables.stats) {
+        if (s.movement != t.movementIndex || s.joint != joint) {
+            continue;
+        }
+        const int r =
+            static_cast<int>(std::find(rows.begin(), rows.end(), s.method) - rows.begin());
+        m_table->setVerticalHeaderItem(r, new QTableWidgetItem(QString::fromStdString(s.method)));
+        auto* ri = new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.r, 2)));
+        ri->setToolTip(QString::fromStdString(labelCorrelation(s.r.mean)) +
+                       (s.r.excluded > 0
+                            ? tr("; %1 subject(s) with r n/a left out").arg(s.r.excluded)
+                            : QString()));
+        m_table->setItem(r, s.axis, ri);
+        m_table->setItem(
+            r, 3 + s.axis,
+            new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.rmse, 1))));
+        m_table->setItem(r, 6, new QTableWidgetItem(QString::number(s.r.n)));
+        if (s.method != "selected" && std::isfinite(s.r.mean) &&
+            s.r.mean > bestR[static_cast<size_t>(s.axis)]) {
+            bestR[static_cast<size_t>(s.axis)] = s.r.mean;
+            bestRow[static_cast<size_t>(s.axis)] = r;
+        }
+    }
+    for (int a = 0; a < 3; ++a) {
+        if (auto* item = bestRow[static_cast<size_t>(a)] >= 0
+                             ? m_table->item(bestRow[static_cast<size_t>(a)], a)
+                             : nullptr) {
+            item->setBackground(getAxisColor(a).lighter(170));
+            QFont f = item->font();
+            f.setBold(true);
+            item->setFont(f);
+        }
+    }
+    m_table->resizeColumnsToContents();
+}
+
+QString StatsPanel::toCsv() const {
+    QString out = QStringLiteral("method");
+    for (int c = 0; c < m_table->columnCount(); ++c) {
+        out += QLatin1Char(',') + m_table->horizontalHeaderItem(c)->text();
+    }
+    out += QLatin1Char('\n');
+    for (int r = 0; r < m_table->rowCount(); ++r) {
+        out += m_table->verticalHeaderItem(r) ? m_table->verticalHeaderItem(r)->text() : QString();
+        for (int c = 0; c < m_table->columnCount(); ++c) {
+            out += QStringLiteral(",\"") +
+                   (m_table->item(r, c) ? m_table->item(r, c)->text() : QString()) +
+                   QLatin1Char('"');
+        }
+        out += QLatin1Char('\n');
+    }
+    return out;
+}
+
+} // namespace kinframe::widgets
