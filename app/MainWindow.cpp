@@ -1,5 +1,8 @@
 #include "MainWindow.h"
 
+#include "Menus.h"
+#include "Playback.h"
+
 #include "Panels.h"
 #include "kinframe/geometry/euler.h"
 #include "kinframe/geometry/methods.h"
@@ -52,7 +55,7 @@ MainWindow::MainWindow(QWidget* parent)
     setObjectName(QStringLiteral("KinFrameMainWindow"));
     setCentralWidget(buildCentre());
     buildDocks();
-    buildMenus();
+    buildMainMenus(*this);
     m_progress = new QProgressBar;
     m_progress->setMaximumWidth(240);
     m_progress->setVisible(false);
@@ -100,20 +103,6 @@ MainWindow::MainWindow(QWidget* parent)
     connect(m_controller, &SessionController::loaded, this, &MainWindow::onLoaded);
     connect(m_controller, &SessionController::analysisUpdated, this,
             &MainWindow::onAnalysisUpdated);
-    m_timer.setInterval(20);
-    connect(&m_timer, &QTimer::timeout, this, [this] {
-        const auto* d = m_controller->getData();
-        if (d == nullptr || m_trial < 0) {
-            return;
-        }
-        const auto& full = d->trials[static_cast<size_t>(m_trial)].mbFull;
-        double t =
-            m_time + 0.02 * m_speed->currentData().toDouble(); // the recording's real rate × speed
-        if (t > full.endTime()) {
-            t = full.t0;
-        }
-        setTime(t);
-    });
     resize(1400, 900);
     QSettings settings;
     restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
@@ -131,35 +120,11 @@ QWidget* MainWindow::buildCentre() {
     m_view->setContent(scene::SceneContent{});
     m_view->setMinimumSize(320, 240);
     layout->addWidget(m_view, 1);
-    auto* bar = new QWidget;
-    bar->setObjectName(QStringLiteral("timeline"));
-    auto* row = new QHBoxLayout(bar);
-    row->setContentsMargins(6, 4, 6, 4);
-    m_play = new QToolButton;
-    m_play->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
-    m_play->setToolTip(tr("Play / pause (Space); step with the arrow keys"));
-    m_play->setEnabled(false);
-    m_slider = new widgets::Timeline;
-    m_slider->setRange(0, 0);
-    m_slider->setEnabled(false);
-    m_speed = new QComboBox;
-    for (double s : {0.25, 0.5, 1.0, 2.0}) {
-        m_speed->addItem(QStringLiteral("%1×").arg(s), s);
-    }
-    m_speed->setCurrentIndex(2);
-    m_timeLabel = new QLabel(QStringLiteral("0.00 s · 0 %"));
-    m_timeLabel->setMinimumWidth(150);
-    row->addWidget(m_play);
-    row->addWidget(m_slider, 1);
-    row->addWidget(m_speed);
-    row->addWidget(m_timeLabel);
-    layout->addWidget(bar);
-    connect(m_play, &QToolButton::clicked, this, &MainWindow::togglePlay);
-    connect(m_slider, &QSlider::valueChanged, this, [this](int v) {
-        const auto* d = m_controller->getData();
-        if (d != nullptr && m_trial >= 0) {
-            setTime(d->trials[static_cast<size_t>(m_trial)].mbFull.timeAt(static_cast<size_t>(v)));
-        }
+    m_playback = new PlaybackBar;
+    layout->addWidget(m_playback);
+    connect(m_playback, &PlaybackBar::timeChanged, this, [this](double t) {
+        m_time = t;
+        updateScene();
     });
     return centre;
 }
@@ -216,160 +181,6 @@ void MainWindow::buildDocks() {
     addDockWidget(Qt::BottomDockWidgetArea, tabsDock);
     resizeDocks({treeDock, methodsDock}, {280, 330}, Qt::Horizontal);
     resizeDocks({tabsDock}, {300}, Qt::Vertical);
-}
-
-void MainWindow::buildMenus() {
-    QMenu* file = menuBar()->addMenu(tr("&File"));
-    QAction* open = file->addAction(tr("&Open session…"));
-    open->setShortcut(QKeySequence::Open);
-    connect(open, &QAction::triggered, this, [this] {
-        const QString dir = QFileDialog::getExistingDirectory(this, tr("Open session folder"));
-        if (!dir.isEmpty()) {
-            openSession(dir);
-        }
-    });
-    m_recentMenu = file->addMenu(tr("Open &recent"));
-    auto fillRecent = [this] {
-        m_recentMenu->clear();
-        for (const QString& p : QSettings().value(QStringLiteral("recent")).toStringList()) {
-            connect(m_recentMenu->addAction(p), &QAction::triggered, this,
-                    [this, p] { openSession(p); });
-        }
-    };
-    connect(m_recentMenu, &QMenu::aboutToShow, this, fillRecent);
-    file->addSeparator();
-    connect(file->addAction(tr("Export statistics table (CSV)…")), &QAction::triggered, this,
-            [this] {
-                const QString path = QFileDialog::getSaveFileName(
-                    this, tr("Export table"), QStringLiteral("stats.csv"), tr("CSV (*.csv)"));
-                QFile f(path);
-                if (!path.isEmpty() && f.open(QIODevice::WriteOnly)) {
-                    f.write(m_stats->toCsv().toUtf8());
-                }
-            });
-    connect(file->addAction(tr("Export angle plots (PNG/SVG)…")), &QAction::triggered, this,
-            &MainWindow::exportPlots);
-    connect(file->addAction(tr("Export 3D view (PNG)…")), &QAction::triggered, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(
-            this, tr("Export 3D view"), QStringLiteral("view.png"), tr("PNG (*.png)"));
-        if (!path.isEmpty()) {
-            m_view->grabFramebuffer().save(path);
-        }
-    });
-    connect(file->addAction(tr("Export playback (MP4)…")), &QAction::triggered, this, [this] {
-        if (m_view3d.data == nullptr) {
-            return;
-        }
-        const QString path = QFileDialog::getSaveFileName(
-            this, tr("Export playback"), QStringLiteral("trial.mp4"), tr("MP4 (*.mp4)"));
-        if (path.isEmpty()) {
-            return;
-        }
-        QApplication::setOverrideCursor(Qt::WaitCursor);
-        const auto st = scene::writeTrialVideo(m_view3d, 1280, 720, scene::CameraPreset::Oblique,
-                                               m_sceneOptions, path.toStdString());
-        QApplication::restoreOverrideCursor();
-        statusBar()->showMessage(st ? tr("Wrote %1").arg(path)
-                                    : tr("Video not written: %1").arg(qs(st.error().str())));
-    });
-    file->addSeparator();
-    QAction* quit = file->addAction(tr("&Quit"));
-    quit->setShortcut(QKeySequence::Quit);
-    connect(quit, &QAction::triggered, this, &QWidget::close);
-
-    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
-    QAction* undo = m_controller->getUndoStack()->createUndoAction(this, tr("&Undo"));
-    undo->setShortcut(QKeySequence::Undo);
-    QAction* redo = m_controller->getUndoStack()->createRedoAction(this, tr("&Redo"));
-    redo->setShortcut(QKeySequence::Redo);
-    edit->addAction(undo);
-    edit->addAction(redo);
-    connect(edit->addAction(tr("Exclude / include the subject of this trial")), &QAction::triggered,
-            this, [this] {
-                const auto* d = m_controller->getData();
-                if (d == nullptr || m_trial < 0) {
-                    return;
-                }
-                io::Edits e = m_controller->getEdits();
-                const std::string id = d->trials[static_cast<size_t>(m_trial)].subject;
-                auto& ex = e.excludedSubjects;
-                const auto it = std::find(ex.begin(), ex.end(), id);
-                it == ex.end() ? ex.push_back(id) : static_cast<void>(ex.erase(it));
-                m_controller->applyEdits(e, tr("Exclude/include %1").arg(qs(id)));
-            });
-
-    // Session settings (kinframe.json "settings"), undoable like every edit.
-    QMenu* settingsMenu = menuBar()->addMenu(tr("&Settings"));
-    QMenu* band = settingsMenu->addMenu(tr("SD band"));
-    QMenu* euler = settingsMenu->addMenu(tr("Euler/Cardan sequence"));
-    QMenu* filter = settingsMenu->addMenu(tr("Low-pass filter"));
-    auto editSettings = [this](const std::function<void(io::Settings&)>& change,
-                               const QString& text) {
-        if (m_controller->getData() == nullptr) {
-            return;
-        }
-        io::Edits e = m_controller->getEdits();
-        change(e.settings);
-        m_controller->applyEdits(e, text);
-    };
-    const std::pair<QString, BandMode> bands[] = {
-        {tr("Mean of the subjects' SD curves (thesis)"), BandMode::Thesis},
-        {tr("SD of the subject means (between)"), BandMode::Between}};
-    for (const auto& [name, mode] : bands) {
-        const BandMode m = mode;
-        connect(band->addAction(name), &QAction::triggered, this, [editSettings, m] {
-            editSettings([m](io::Settings& s) { s.band = m; }, QObject::tr("SD band"));
-        });
-    }
-    for (const auto& seq : makeAllEulerSequences()) {
-        const std::string name = seq.name();
-        connect(euler->addAction(qs(name)), &QAction::triggered, this, [editSettings, name] {
-            editSettings([name](io::Settings& s) { s.euler = name; },
-                         QObject::tr("Euler sequence %1").arg(qs(name)));
-        });
-    }
-    for (const char* f : {"wavelet", "butterworth"}) {
-        const std::string name = f;
-        connect(filter->addAction(qs(name)), &QAction::triggered, this, [editSettings, name] {
-            editSettings([name](io::Settings& s) { s.filter = name; },
-                         QObject::tr("Filter %1").arg(qs(name)));
-        });
-    }
-
-    QMenu* view = menuBar()->addMenu(tr("&View"));
-    const std::pair<QString, scene::CameraPreset> presets[] = {
-        {tr("Front (1)"), scene::CameraPreset::Front},
-        {tr("Side (2)"), scene::CameraPreset::Side},
-        {tr("Top (3)"), scene::CameraPreset::Top},
-        {tr("Oblique (0)"), scene::CameraPreset::Oblique}};
-    for (const auto& [name, preset] : presets) {
-        const scene::CameraPreset p = preset;
-        connect(view->addAction(name), &QAction::triggered, this,
-                [this, p] { m_view->setCameraPreset(p); });
-    }
-    view->addSeparator();
-    auto toggle = [this, view](const QString& name, const QString& key, bool& flag) {
-        flag = QSettings().value(QStringLiteral("view/") + key, flag).toBool();
-        QAction* a = view->addAction(name);
-        a->setCheckable(true);
-        a->setChecked(flag);
-        connect(a, &QAction::toggled, this, [this, key, &flag](bool on) {
-            flag = on;
-            QSettings().setValue(QStringLiteral("view/") + key, on);
-            updateScene();
-        });
-    };
-    toggle(tr("Frame triads"), QStringLiteral("triads"), m_sceneOptions.showTriads);
-    toggle(tr("Markers"), QStringLiteral("markers"), m_sceneOptions.showMarkers);
-    toggle(tr("Side by side"), QStringLiteral("sideBySide"), m_sceneOptions.sideBySide);
-
-    QMenu* help = menuBar()->addMenu(tr("&Help"));
-    connect(help->addAction(tr("&About KinFrame")), &QAction::triggered, this, [this] {
-        QMessageBox::about(
-            this, tr("About KinFrame"),
-            tr("KinFrame %1\nKinect segment frames against a marker-based reference.")
-                .arg(QString::fromLatin1(kVersion)));
-    });
 }
 
 void MainWindow::openSession(const QString& path) {
@@ -577,28 +388,17 @@ void MainWindow::selectTrial(int index) {
     m_viewData = m_controller->getSharedData(); // what m_view3d points into stays alive
     m_view3d =
         scene::makeTrialView(*d, static_cast<size_t>(index), m_controller->getSnapshot().selected);
-    {
-        const QSignalBlocker block(m_slider);
-        m_slider->setRange(0, static_cast<int>(t.mbFull.samples) - 1);
-        m_slider->setEnabled(true);
-        m_slider->setMarkers(
-            static_cast<int>(std::lround((t.mbEvents.startS - t.mbFull.t0) * 100.0)),
-            static_cast<int>(std::lround((t.mbEvents.endS - t.mbFull.t0) * 100.0)));
-    }
-    m_play->setEnabled(true);
-    setTime(same ? m_time : t.mbEvents.startS);
+    m_playback->setTrial(t, same);
     m_sync->showTrial(index);
     m_angles->showTrial(index);
     m_stats->showTrial(index);
 }
 
 void MainWindow::clearTrialView() {
-    m_timer.stop();
+    m_playback->clear();
     m_view3d = scene::TrialView{};
     m_viewData.reset();
     m_view->setContent(scene::SceneContent{});
-    m_slider->setEnabled(false);
-    m_play->setEnabled(false);
 }
 
 void MainWindow::showTab(const QString& title) {
@@ -609,62 +409,17 @@ void MainWindow::showTab(const QString& title) {
     }
 }
 
-void MainWindow::setTime(double t) {
-    const auto* d = m_controller->getData();
-    if (d == nullptr || m_trial < 0) {
-        return;
-    }
-    const auto& tr_ = d->trials[static_cast<size_t>(m_trial)];
-    m_time = t;
-    const int k = static_cast<int>(std::lround((t - tr_.mbFull.t0) * 100.0));
-    {
-        const QSignalBlocker block(m_slider);
-        m_slider->setValue(k);
-    }
-    const double pct =
-        100.0 * (t - tr_.mbEvents.startS) / (tr_.mbEvents.endS - tr_.mbEvents.startS);
-    m_timeLabel->setText(tr("%1 s · %2 %").arg(t, 0, 'f', 2).arg(pct, 0, 'f', 0));
-    updateScene();
-}
-
 void MainWindow::updateScene() {
     if (m_view3d.data != nullptr) {
         m_view->setContent(scene::makeTrialScene(m_view3d, m_time, m_sceneOptions));
     }
 }
 
-void MainWindow::togglePlay() {
-    if (m_timer.isActive()) {
-        m_timer.stop();
-        m_play->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
-    } else {
-        m_timer.start();
-        m_play->setIcon(style()->standardIcon(QStyle::SP_MediaPause));
-    }
-}
-
-void MainWindow::exportPlots() {
-    const QString path =
-        QFileDialog::getSaveFileName(this, tr("Export angle plots"), QStringLiteral("angles.png"),
-                                     tr("PNG (*.png);;SVG (*.svg)"));
-    if (path.isEmpty()) {
-        return;
-    }
-    const auto plots = m_angles->getPlots();
-    int i = 0;
-    for (auto* p : plots) {
-        const QString name = QFileInfo(path).path() + QLatin1Char('/') +
-                             QFileInfo(path).completeBaseName() +
-                             QStringLiteral("_%1.").arg(kAxisNames[i++]) + QFileInfo(path).suffix();
-        widgets::saveWidgetPicture(p, name);
-    }
-}
-
 void MainWindow::keyPressEvent(QKeyEvent* e) {
     if (e->key() == Qt::Key_Space) {
-        togglePlay();
+        m_playback->togglePlay();
     } else if (e->key() == Qt::Key_Right || e->key() == Qt::Key_Left) {
-        m_slider->setValue(m_slider->value() + (e->key() == Qt::Key_Right ? 1 : -1));
+        m_playback->step(e->key() == Qt::Key_Right ? 1 : -1);
     } else {
         QMainWindow::keyPressEvent(e);
     }

@@ -27,6 +27,7 @@ class Timeline;
 
 namespace kinframe::app {
 
+class PlaybackBar;
 class SyncTab;
 class AnglesTab;
 class StatsTab;
@@ -51,13 +52,14 @@ class MainWindow : public QMainWindow {
     /// Panels, for tests that drive the window as a user does.
     [[nodiscard]] SyncTab* getSyncTab() const { return m_sync; }
     [[nodiscard]] QTableWidget* getMethodsTable() const { return m_methods; }
+    [[nodiscard]] PlaybackBar* getPlayback() const { return m_playback; }
 
   protected:
     void closeEvent(class QCloseEvent* e) override;
     void keyPressEvent(class QKeyEvent* e) override;
 
   private:
-    void buildMenus();
+    friend void buildMainMenus(MainWindow& w); // Menus.cpp
     QWidget* buildCentre();
     void buildDocks();
     void onLoaded();
@@ -68,11 +70,8 @@ class MainWindow : public QMainWindow {
     void onMethodEdited(int row);
     void recommend();
     void updateScene();
-    void setTime(double mbTimeS);
-    void togglePlay();
     void clearTrialView();
     void addRecent(const QString& path);
-    void exportPlots();
 
     SessionController* m_controller = nullptr;
     widgets::VtkView* m_view = nullptr;
@@ -83,15 +82,10 @@ class MainWindow : public QMainWindow {
     AnglesTab* m_angles = nullptr;
     StatsTab* m_stats = nullptr;
     QualityTab* m_quality = nullptr;
-    widgets::Timeline* m_slider = nullptr;
-    QLabel* m_timeLabel = nullptr;
-    QToolButton* m_play = nullptr;
-    QComboBox* m_speed = nullptr;
+    PlaybackBar* m_playback = nullptr;
     QProgressBar* m_progress = nullptr;
     QPushButton* m_cancel = nullptr;
     QMenu* m_recentMenu = nullptr;
-    QTimer m_timer;
-    double m_playClock = 0.0;
     int m_trial = -1;
     double m_time = 0.0;
     scene::TrialView m_view3d;

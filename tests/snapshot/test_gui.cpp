@@ -3,6 +3,7 @@
 
 #include "MainWindow.h"
 #include "Panels.h"
+#include "Playback.h"
 #include "SessionController.h"
 #include "gui_test_support.h"
 #include "kinframe/sim/simulator.h"
@@ -86,6 +87,12 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     w.selectTrial(elbow);
     EXPECT_EQ(w.getSelectedTrial(), elbow);
     const auto original = c->getData()->trials[static_cast<size_t>(elbow)].mbEvents;
+    // The timeline starts at the movement's start; the arrow keys step one 100 Hz sample.
+    EXPECT_NEAR(w.getPlayback()->getTime(), original.startS, 1e-9);
+    QTest::keyClick(&w, Qt::Key_Right);
+    QTest::keyClick(&w, Qt::Key_Right);
+    QTest::keyClick(&w, Qt::Key_Left);
+    EXPECT_NEAR(w.getPlayback()->getTime(), original.startS + 0.01, 0.006);
 
     // Drag the MB start event 0.2 s to the right in the Sync tab, as a user does.
     w.showTab(QStringLiteral("Sync"));

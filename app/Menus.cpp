@@ -1,0 +1,231 @@
+// The main window's menus: File (open, recent, exports), Edit (undo, redo, exclusion), Settings
+// (band, Euler sequence, filter), View (camera presets, what the 3D view shows) and Help.
+
+#include "Menus.h"
+
+#include "MainWindow.h"
+#include "Panels.h"
+#include "kinframe/geometry/euler.h"
+#include "kinframe/model/movements.h"
+#include "kinframe/scene/trial_scene.h"
+#include "kinframe/version.h"
+#include "kinframe/widgets/Panels.h"
+#include "kinframe/widgets/VtkView.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+#include <QUndoStack>
+
+#include <algorithm>
+#include <functional>
+
+namespace kinframe::app {
+
+namespace {
+
+QString qs(const std::string& s) {
+    return QString::fromStdString(s);
+}
+
+// One picture per axis: angles_xi.png, angles_zeta.png, angles_eta.png.
+void exportAnglePlots(QWidget* parent, const std::vector<widgets::CurvePlot*>& plots) {
+    const QString path = QFileDialog::getSaveFileName(parent, MainWindow::tr("Export angle plots"),
+                                                      QStringLiteral("angles.png"),
+                                                      MainWindow::tr("PNG (*.png);;SVG (*.svg)"));
+    if (path.isEmpty()) {
+        return;
+    }
+    int i = 0;
+    for (auto* p : plots) {
+        const QString name = QFileInfo(path).path() + QLatin1Char('/') +
+                             QFileInfo(path).completeBaseName() +
+                             QStringLiteral("_%1.").arg(kAxisNames[i++]) + QFileInfo(path).suffix();
+        widgets::saveWidgetPicture(p, name);
+    }
+}
+
+} // namespace
+
+void buildMainMenus(MainWindow& w) {
+    MainWindow* self = &w;
+    QMenu* file = self->menuBar()->addMenu(MainWindow::tr("&File"));
+    QAction* open = file->addAction(MainWindow::tr("&Open session…"));
+    open->setShortcut(QKeySequence::Open);
+    QObject::connect(open, &QAction::triggered, self, [self] {
+        const QString dir =
+            QFileDialog::getExistingDirectory(self, MainWindow::tr("Open session folder"));
+        if (!dir.isEmpty()) {
+            self->openSession(dir);
+        }
+    });
+    self->m_recentMenu = file->addMenu(MainWindow::tr("Open &recent"));
+    auto fillRecent = [self] {
+        self->m_recentMenu->clear();
+        for (const QString& p : QSettings().value(QStringLiteral("recent")).toStringList()) {
+            QObject::connect(self->m_recentMenu->addAction(p), &QAction::triggered, self,
+                             [self, p] { self->openSession(p); });
+        }
+    };
+    QObject::connect(self->m_recentMenu, &QMenu::aboutToShow, self, fillRecent);
+    file->addSeparator();
+    QObject::connect(file->addAction(MainWindow::tr("Export statistics table (CSV)…")),
+                     &QAction::triggered, self, [self] {
+                         const QString path = QFileDialog::getSaveFileName(
+                             self, MainWindow::tr("Export table"), QStringLiteral("stats.csv"),
+                             MainWindow::tr("CSV (*.csv)"));
+                         QFile f(path);
+                         if (!path.isEmpty() && f.open(QIODevice::WriteOnly)) {
+                             f.write(self->m_stats->toCsv().toUtf8());
+                         }
+                     });
+    QObject::connect(file->addAction(MainWindow::tr("Export angle plots (PNG/SVG)…")),
+                     &QAction::triggered, self,
+                     [self] { exportAnglePlots(self, self->m_angles->getPlots()); });
+    QObject::connect(file->addAction(MainWindow::tr("Export 3D view (PNG)…")), &QAction::triggered,
+                     self, [self] {
+                         const QString path = QFileDialog::getSaveFileName(
+                             self, MainWindow::tr("Export 3D view"), QStringLiteral("view.png"),
+                             MainWindow::tr("PNG (*.png)"));
+                         if (!path.isEmpty()) {
+                             self->m_view->grabFramebuffer().save(path);
+                         }
+                     });
+    QObject::connect(
+        file->addAction(MainWindow::tr("Export playback (MP4)…")), &QAction::triggered, self,
+        [self] {
+            if (self->m_view3d.data == nullptr) {
+                return;
+            }
+            const QString path = QFileDialog::getSaveFileName(
+                self, MainWindow::tr("Export playback"), QStringLiteral("trial.mp4"),
+                MainWindow::tr("MP4 (*.mp4)"));
+            if (path.isEmpty()) {
+                return;
+            }
+            QApplication::setOverrideCursor(Qt::WaitCursor);
+            const auto st =
+                scene::writeTrialVideo(self->m_view3d, 1280, 720, scene::CameraPreset::Oblique,
+                                       self->m_sceneOptions, path.toStdString());
+            QApplication::restoreOverrideCursor();
+            self->statusBar()->showMessage(
+                st ? MainWindow::tr("Wrote %1").arg(path)
+                   : MainWindow::tr("Video not written: %1").arg(qs(st.error().str())));
+        });
+    file->addSeparator();
+    QAction* quit = file->addAction(MainWindow::tr("&Quit"));
+    quit->setShortcut(QKeySequence::Quit);
+    QObject::connect(quit, &QAction::triggered, self, &QWidget::close);
+
+    QMenu* edit = self->menuBar()->addMenu(MainWindow::tr("&Edit"));
+    QAction* undo =
+        self->m_controller->getUndoStack()->createUndoAction(self, MainWindow::tr("&Undo"));
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo =
+        self->m_controller->getUndoStack()->createRedoAction(self, MainWindow::tr("&Redo"));
+    redo->setShortcut(QKeySequence::Redo);
+    edit->addAction(undo);
+    edit->addAction(redo);
+    QObject::connect(
+        edit->addAction(MainWindow::tr("Exclude / include the subject of self trial")),
+        &QAction::triggered, self, [self] {
+            const auto* d = self->m_controller->getData();
+            if (d == nullptr || self->m_trial < 0) {
+                return;
+            }
+            io::Edits e = self->m_controller->getEdits();
+            const std::string id = d->trials[static_cast<size_t>(self->m_trial)].subject;
+            auto& ex = e.excludedSubjects;
+            const auto it = std::find(ex.begin(), ex.end(), id);
+            it == ex.end() ? ex.push_back(id) : static_cast<void>(ex.erase(it));
+            self->m_controller->applyEdits(e, MainWindow::tr("Exclude/include %1").arg(qs(id)));
+        });
+
+    // Session settings (kinframe.json "settings"), undoable like every edit.
+    QMenu* settingsMenu = self->menuBar()->addMenu(MainWindow::tr("&Settings"));
+    QMenu* band = settingsMenu->addMenu(MainWindow::tr("SD band"));
+    QMenu* euler = settingsMenu->addMenu(MainWindow::tr("Euler/Cardan sequence"));
+    QMenu* filter = settingsMenu->addMenu(MainWindow::tr("Low-pass filter"));
+    auto editSettings = [self](const std::function<void(io::Settings&)>& change,
+                               const QString& text) {
+        if (self->m_controller->getData() == nullptr) {
+            return;
+        }
+        io::Edits e = self->m_controller->getEdits();
+        change(e.settings);
+        self->m_controller->applyEdits(e, text);
+    };
+    const std::pair<QString, BandMode> bands[] = {
+        {MainWindow::tr("Mean of the subjects' SD curves (thesis)"), BandMode::Thesis},
+        {MainWindow::tr("SD of the subject means (between)"), BandMode::Between}};
+    for (const auto& [name, mode] : bands) {
+        const BandMode m = mode;
+        QObject::connect(band->addAction(name), &QAction::triggered, self, [editSettings, m] {
+            editSettings([m](io::Settings& s) { s.band = m; }, QObject::tr("SD band"));
+        });
+    }
+    for (const auto& seq : makeAllEulerSequences()) {
+        const std::string name = seq.name();
+        QObject::connect(euler->addAction(qs(name)), &QAction::triggered, self,
+                         [editSettings, name] {
+                             editSettings([name](io::Settings& s) { s.euler = name; },
+                                          QObject::tr("Euler sequence %1").arg(qs(name)));
+                         });
+    }
+    for (const char* f : {"wavelet", "butterworth"}) {
+        const std::string name = f;
+        QObject::connect(filter->addAction(qs(name)), &QAction::triggered, self,
+                         [editSettings, name] {
+                             editSettings([name](io::Settings& s) { s.filter = name; },
+                                          QObject::tr("Filter %1").arg(qs(name)));
+                         });
+    }
+
+    QMenu* view = self->menuBar()->addMenu(MainWindow::tr("&View"));
+    const std::pair<QString, scene::CameraPreset> presets[] = {
+        {MainWindow::tr("Front (1)"), scene::CameraPreset::Front},
+        {MainWindow::tr("Side (2)"), scene::CameraPreset::Side},
+        {MainWindow::tr("Top (3)"), scene::CameraPreset::Top},
+        {MainWindow::tr("Oblique (0)"), scene::CameraPreset::Oblique}};
+    for (const auto& [name, preset] : presets) {
+        const scene::CameraPreset p = preset;
+        QObject::connect(view->addAction(name), &QAction::triggered, self,
+                         [self, p] { self->m_view->setCameraPreset(p); });
+    }
+    view->addSeparator();
+    auto toggle = [self, view](const QString& name, const QString& key, bool& flag) {
+        flag = QSettings().value(QStringLiteral("view/") + key, flag).toBool();
+        QAction* a = view->addAction(name);
+        a->setCheckable(true);
+        a->setChecked(flag);
+        QObject::connect(a, &QAction::toggled, self, [self, key, &flag](bool on) {
+            flag = on;
+            QSettings().setValue(QStringLiteral("view/") + key, on);
+            self->updateScene();
+        });
+    };
+    toggle(MainWindow::tr("Frame triads"), QStringLiteral("triads"),
+           self->m_sceneOptions.showTriads);
+    toggle(MainWindow::tr("Markers"), QStringLiteral("markers"), self->m_sceneOptions.showMarkers);
+    toggle(MainWindow::tr("Side by side"), QStringLiteral("sideBySide"),
+           self->m_sceneOptions.sideBySide);
+
+    QMenu* help = self->menuBar()->addMenu(MainWindow::tr("&Help"));
+    QObject::connect(
+        help->addAction(MainWindow::tr("&About KinFrame")), &QAction::triggered, self, [self] {
+            QMessageBox::about(
+                self, MainWindow::tr("About KinFrame"),
+                MainWindow::tr(
+                    "KinFrame %1\nKinect segment frames against a marker-based reference.")
+                    .arg(QString::fromLatin1(kVersion)));
+        });
+}
+
+} // namespace kinframe::app
