@@ -186,48 +186,89 @@ const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint
     return it->second;
 }
 
-bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel) {
-    const SessionData& d = *m_data;
-    const BodyModel& model = d.model;
-    const size_t S = model.segments.size();
-    const size_t J = model.joints.size();
-    const size_t T = d.trials.size();
-    if (settings.selected.size() != S) {
-        throw std::logic_error("Analysis::recompute: one SegmentSettings per segment expected");
-    }
-    const AnalysisSettings previous = m_settings;
-    m_settings = settings;
-    if (m_cache->band != static_cast<int>(settings.band) ||
-        m_cache->excludeOutliers != settings.excludeOutliers ||
-        m_cache->euler != settings.euler.name()) {
-        m_cache->stats.assign(d.movements.size() * J, {});
-        m_cache->mbStats.assign(d.movements.size() * J, {});
-        m_cache->band = static_cast<int>(settings.band);
-        m_cache->excludeOutliers = settings.excludeOutliers;
-    }
-    if (m_cache->euler != settings.euler.name()) {
-        for (auto& t : m_cache->trials) {
-            for (auto& a : t.angles) {
-                a.clear();
+// What one recomputation shares between its steps: the settings, the trials grouped by
+// movement and subject, and pointers to each trial's cached angle series (std::map nodes do not
+// move, so the pointers stay valid while the caches are only added to).
+struct Analysis::Pass {
+    Pass(const SessionData& data, const AnalysisSettings& s, const Cache& c)
+        : d(data), settings(s), cache(c), S(data.model.segments.size()),
+          J(data.model.joints.size()), T(data.trials.size()), M(data.movements.size()),
+          NS(data.subjects.size()), R(kMethodRows.size()), rowAngles(T * R * J, nullptr),
+          rankAngles(T), bySubject(M, std::vector<std::vector<size_t>>(NS)) {
+        for (const MovementDef& m : d.movements) {
+            if (auto j = d.model.findJoint(m.joint)) {
+                analysedJoints.insert(*j);
             }
-            t.mb.clear();
         }
-        m_cache->euler = settings.euler.name();
+        // Trials by movement and subject (excluded ones left out).
+        for (size_t ti = 0; ti < T; ++ti) {
+            const PreparedTrial& t = d.trials[ti];
+            if (!t.excluded) {
+                bySubject[static_cast<size_t>(t.movementIndex)][static_cast<size_t>(t.subjectIndex)]
+                    .push_back(ti);
+            }
+        }
     }
-    auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
 
-    // Ranking variants: the child segment of each analysed joint takes every method.
-    std::set<int> analysedJoints;
-    for (const MovementDef& m : d.movements) {
-        if (auto j = model.findJoint(m.joint)) {
-            analysedJoints.insert(*j);
-        }
+    struct SubjectCurves {
+        std::vector<std::string> ids;
+        std::vector<std::vector<double>> mean, sd;
+    };
+
+    /// One curve of a trial: method row r (or MB when r < 0), joint j, axis a.
+    [[nodiscard]] std::vector<double> curveOf(size_t ti, int r, size_t j, int a) const {
+        const std::vector<double>& src =
+            r < 0 ? cache.trials[ti].mb : *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
+        const size_t off = (r < 0 ? j * 3 * kP : 0) + static_cast<size_t>(a) * kP;
+        return std::vector<double>(src.begin() + static_cast<long>(off),
+                                   src.begin() + static_cast<long>(off + kP));
     }
-    // Phase 1: fill the caches (per trial, in parallel; each trial owns its cache). The angle
-    // series are then read through pointers into the caches (std::map nodes do not move).
-    const size_t R = kMethodRows.size();
-    std::vector<const std::vector<double>*> rowAngles(T * R * J, nullptr);
-    std::vector<std::vector<const std::vector<double>*>> rankAngles(T); // per trial: per method
+    /// Per subject of movement m: the mean and SD of its trials' curves.
+    [[nodiscard]] SubjectCurves
+    subjectCurves(size_t m, const std::function<std::vector<double>(size_t)>& curve) const {
+        SubjectCurves sc;
+        for (size_t s = 0; s < NS; ++s) {
+            const auto& trials = bySubject[m][s];
+            if (trials.empty()) {
+                continue;
+            }
+            std::vector<std::vector<double>> cs;
+            for (size_t ti : trials) {
+                cs.push_back(curve(ti));
+            }
+            const MeanSdCurve ms = calcMeanSd(cs);
+            sc.ids.push_back(d.subjects[s].id);
+            sc.mean.push_back(ms.mean);
+            sc.sd.push_back(ms.n >= 2 ? ms.sd : std::vector<double>(kP, 0.0));
+        }
+        return sc;
+    }
+    [[nodiscard]] size_t countSubjects(size_t m) const {
+        size_t n = 0;
+        for (const auto& trials : bySubject[m]) {
+            n += trials.empty() ? 0 : 1;
+        }
+        return n;
+    }
+
+    const SessionData& d;
+    const AnalysisSettings& settings;
+    const Cache& cache;
+    const size_t S, J, T, M, NS, R;
+    std::set<int> analysedJoints;                      // the joints some movement analyses
+    std::vector<const std::vector<double>*> rowAngles; // (trial, row, joint)
+    std::vector<std::vector<const std::vector<double>*>> rankAngles; // per trial: per method
+    std::vector<std::vector<std::vector<size_t>>> bySubject;         // movement, subject → trials
+};
+
+bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
+    const SessionData& d = p.d;
+    const BodyModel& model = d.model;
+    const AnalysisSettings& settings = p.settings;
+    [[maybe_unused]] const size_t S = p.S, J = p.J, T = p.T, M = p.M, R = p.R;
+    auto& rowAngles = p.rowAngles;
+    auto& rankAngles = p.rankAngles;
+    // Per trial, in parallel: each trial owns its cache.
     tbb::parallel_for(size_t(0), T, [&](size_t ti) {
         if (cancelled()) {
             return;
@@ -275,62 +316,21 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             }
         }
     });
-    if (cancelled()) {
-        m_settings = previous;
-        return false;
-    }
+    return !cancelled();
+}
 
-    // Trials by movement and subject (excluded ones left out).
-    const size_t M = d.movements.size();
-    const size_t NS = d.subjects.size();
-    std::vector<std::vector<std::vector<size_t>>> bySubject(M,
-                                                            std::vector<std::vector<size_t>>(NS));
-    for (size_t ti = 0; ti < T; ++ti) {
-        const PreparedTrial& t = d.trials[ti];
-        if (!t.excluded) {
-            bySubject[static_cast<size_t>(t.movementIndex)][static_cast<size_t>(t.subjectIndex)]
-                .push_back(ti);
-        }
-    }
-    auto bySubjectCount = [&](size_t m) {
-        size_t n = 0;
-        for (const auto& trials : bySubject[m]) {
-            n += trials.empty() ? 0 : 1;
-        }
-        return n;
+void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
+    const SessionData& d = p.d;
+    const BodyModel& model = d.model;
+    const AnalysisSettings& settings = p.settings;
+    [[maybe_unused]] const size_t S = p.S, J = p.J, T = p.T, M = p.M, R = p.R;
+    using SubjectCurves = Pass::SubjectCurves;
+    auto curveOf = [&p](size_t ti, int r, size_t j, int a) { return p.curveOf(ti, r, j, a); };
+    auto subjectCurves = [&p](size_t m, const std::function<std::vector<double>(size_t)>& curve) {
+        return p.subjectCurves(m, curve);
     };
-    CohortTables tables;
+    auto bySubjectCount = [&p](size_t m) { return p.countSubjects(m); };
     std::mutex mutex;
-    // One curve of a trial: kinect row r (or MB when r < 0), joint j, axis a.
-    auto curveOf = [&](size_t ti, int r, size_t j, int a) {
-        const std::vector<double>& src =
-            r < 0 ? m_cache->trials[ti].mb : *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
-        const size_t off = (r < 0 ? j * 3 * kP : 0) + static_cast<size_t>(a) * kP;
-        return std::vector<double>(src.begin() + static_cast<long>(off),
-                                   src.begin() + static_cast<long>(off + kP));
-    };
-    struct SubjectCurves {
-        std::vector<std::string> ids;
-        std::vector<std::vector<double>> mean, sd;
-    };
-    auto subjectCurves = [&](size_t m, const std::function<std::vector<double>(size_t)>& curve) {
-        SubjectCurves sc;
-        for (size_t s = 0; s < NS; ++s) {
-            const auto& trials = bySubject[m][s];
-            if (trials.empty()) {
-                continue;
-            }
-            std::vector<std::vector<double>> cs;
-            for (size_t ti : trials) {
-                cs.push_back(curve(ti));
-            }
-            const MeanSdCurve ms = calcMeanSd(cs);
-            sc.ids.push_back(d.subjects[s].id);
-            sc.mean.push_back(ms.mean);
-            sc.sd.push_back(ms.n >= 2 ? ms.sd : std::vector<double>(kP, 0.0));
-        }
-        return sc;
-    };
     tbb::parallel_for(size_t(0), M * J, [&](size_t mj) {
         const size_t m = mj / J;
         const size_t j = mj % J;
@@ -460,8 +460,22 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
                                 std::find(kMethodRows.begin(), kMethodRows.end(), b.method);
                      });
     std::stable_sort(tables.curves.begin(), tables.curves.end(), order);
+}
 
-    // Ranking and recommendation (METHODS.md §8).
+// Ranking and recommendation (METHODS.md §8): per segment that is the child of an analysed
+// joint, every method of the child with the parent at its selected settings.
+void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
+    const SessionData& d = p.d;
+    const BodyModel& model = d.model;
+    const AnalysisSettings& settings = p.settings;
+    [[maybe_unused]] const size_t S = p.S, J = p.J, T = p.T, M = p.M, R = p.R;
+    const auto& analysedJoints = p.analysedJoints;
+    const auto& rankAngles = p.rankAngles;
+    using SubjectCurves = Pass::SubjectCurves;
+    auto curveOf = [&p](size_t ti, int r, size_t j, int a) { return p.curveOf(ti, r, j, a); };
+    auto subjectCurves = [&p](size_t m, const std::function<std::vector<double>(size_t)>& curve) {
+        return p.subjectCurves(m, curve);
+    };
     for (size_t s = 0; s < S; ++s) {
         const std::string& seg = model.segments[s].name;
         int joint = -1;
@@ -566,6 +580,45 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
         }
         tables.recommendation[seg] = ranked.front().method;
     }
+}
+
+bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel) {
+    const SessionData& d = *m_data;
+    const BodyModel& model = d.model;
+    const size_t S = model.segments.size();
+    const size_t J = model.joints.size();
+    if (settings.selected.size() != S) {
+        throw std::logic_error("Analysis::recompute: one SegmentSettings per segment expected");
+    }
+    const AnalysisSettings previous = m_settings;
+    m_settings = settings;
+    if (m_cache->band != static_cast<int>(settings.band) ||
+        m_cache->excludeOutliers != settings.excludeOutliers ||
+        m_cache->euler != settings.euler.name()) {
+        m_cache->stats.assign(d.movements.size() * J, {});
+        m_cache->mbStats.assign(d.movements.size() * J, {});
+        m_cache->band = static_cast<int>(settings.band);
+        m_cache->excludeOutliers = settings.excludeOutliers;
+    }
+    if (m_cache->euler != settings.euler.name()) {
+        for (auto& t : m_cache->trials) {
+            for (auto& a : t.angles) {
+                a.clear();
+            }
+            t.mb.clear();
+        }
+        m_cache->euler = settings.euler.name();
+    }
+    auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
+
+    Pass pass(d, m_settings, *m_cache);
+    if (!fillCaches(pass, cancelled)) {
+        m_settings = previous;
+        return false;
+    }
+    CohortTables tables;
+    buildStatistics(pass, tables);
+    buildRanking(pass, tables);
     m_tables = std::move(tables);
     return true;
 }

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -106,6 +107,14 @@ class Analysis {
                                                 const SegmentSettings& ps,
                                                 const SegmentSettings& cs) const;
     struct Cache;
+    struct Pass; // what one recomputation shares between its steps
+    /// Step 1: every trial's MB angles and the angle series of every method row and ranking
+    /// variant (per trial, in parallel). False when cancelled.
+    bool fillCaches(Pass& p, const std::function<bool()>& cancelled);
+    /// Step 2: the statistics rows and cohort curves of every movement × joint × row × axis.
+    void buildStatistics(const Pass& p, CohortTables& tables);
+    /// Step 3: the ranking of each segment's methods and the recommendation.
+    static void buildRanking(const Pass& p, CohortTables& tables);
     std::shared_ptr<const SessionData> m_data;
     std::unique_ptr<Cache> m_cache;
     AnalysisSettings m_settings;
