@@ -1,9 +1,8 @@
 #include "kinframe/pipeline/session_data.h"
 
+#include "streams.h"
+
 #include "kinframe/io/recording.h"
-#include "kinframe/signal/butterworth.h"
-#include "kinframe/signal/gaps.h"
-#include "kinframe/signal/spline.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -16,251 +15,7 @@ namespace kinframe::pipeline {
 
 namespace {
 
-constexpr double kRate = 100.0;
-
-Error withContext(Error e, const std::string& file, const std::string& context) {
-    if (e.file.empty()) {
-        e.file = file;
-    }
-    e.message = context + (e.message.empty() ? "" : ": " + e.message);
-    return e;
-}
-
-// Low-pass of one coordinate series per the options (METHODS.md §7).
-Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilter& wavelet,
-                                    const ProcessingOptions& o, TrialQuality& q,
-                                    const std::string& what) {
-    if (o.filter == "butterworth") {
-        auto ra = calcResidualAnalysis(x, kRate);
-        if (!ra) {
-            return ra.error();
-        }
-        return filtfilt(makeButterworthLowPass(ra->chosenHz, kRate), x);
-    }
-    int clamped = 0;
-    auto y = applyWaveletFilter(x, wavelet, &clamped);
-    if (y && clamped > 0) {
-        const std::string w =
-            "wavelet level lowered to " + std::to_string(clamped) + " (" + what + " is short)";
-        if (q.warnings.empty() || q.warnings.back() != w) {
-            q.warnings.push_back(w);
-        }
-    }
-    return y;
-}
-
-// A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
-Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
-                                const std::map<std::string, std::string>& markerMap,
-                                bool requireAll, const ProcessingOptions& o, TrialQuality& q) {
-    const size_t n = rec.frameCount();
-    const size_t labels = model.mbLabels.size();
-    // Uniform 100 Hz is what QTM writes; other rates are resampled by the spline below.
-    std::vector<int> column(static_cast<size_t>(model.measuredCount), -1);
-    std::vector<bool> optional(static_cast<size_t>(model.measuredCount), false);
-    for (const SegmentDef& s : model.segments) {
-        if (s.cluster >= 0) {
-            for (int l : s.landmarks) {
-                optional[static_cast<size_t>(l)] = !requireAll;
-            }
-        }
-    }
-    for (int i = 0; i < model.measuredCount; ++i) {
-        const std::string& label = model.mbLabels[static_cast<size_t>(i)];
-        const auto mapped = markerMap.find(label);
-        const std::string want = mapped == markerMap.end() ? label : mapped->second;
-        for (size_t c = 0; c < rec.labelCount(); ++c) {
-            if (rec.labels[c] == want) {
-                column[static_cast<size_t>(i)] = static_cast<int>(c);
-            }
-        }
-        if (column[static_cast<size_t>(i)] < 0 && !optional[static_cast<size_t>(i)]) {
-            Error e;
-            e.file = rec.file;
-            e.expected = "marker " + want +
-                         (mapped == markerMap.end() ? "" : " (mapped from " + label + ")");
-            e.found = "no such label among " + std::to_string(rec.labelCount());
-            return e;
-        }
-    }
-    if (n < 10) {
-        return makeError("only " + std::to_string(n) + " frames", rec.file);
-    }
-    UniformStream out;
-    out.t0 = rec.times.front();
-    out.points = labels;
-    // The uniform grid of the recording (QTM: exactly 100 Hz from the first frame).
-    const double span = rec.times.back() - rec.times.front();
-    out.samples = static_cast<size_t>(std::floor(span * kRate + 1e-6)) + 1;
-    out.data.assign(out.samples * labels, Vec3::Constant(NAN));
-    const bool onGrid = std::abs(rec.rateHz - kRate) < 1e-9 && out.samples == n;
-    std::vector<double> xyz(3 * n), col(n), colOut(out.samples);
-    std::vector<unsigned char> miss(n);
-    std::vector<double> grid(out.samples);
-    for (size_t k = 0; k < out.samples; ++k) {
-        grid[k] = out.timeAt(k);
-    }
-    for (int i = 0; i < model.measuredCount; ++i) {
-        const int c = column[static_cast<size_t>(i)];
-        if (c < 0) {
-            continue;
-        }
-        for (size_t k = 0; k < n; ++k) {
-            const Vec3& p = rec.at(k, static_cast<size_t>(c));
-            xyz[3 * k] = p.x();
-            xyz[3 * k + 1] = p.y();
-            xyz[3 * k + 2] = p.z();
-            miss[k] = rec.isMissing(k, static_cast<size_t>(c));
-        }
-        const std::string& name = model.mbLabels[static_cast<size_t>(i)];
-        auto rep = fillPointGaps(rec.times, xyz, miss, name);
-        if (!rep) {
-            return withContext(rep.error(), rec.file, "gap filling");
-        }
-        q.mbSamplesFilled += rep->missing;
-        for (const Gap& g : rep->longerThan(0.5)) {
-            char buf[128];
-            std::snprintf(buf, sizeof buf, "%s: %.2f s gap at %.2f s", name.c_str(), g.durationS,
-                          rec.times[g.first]);
-            q.longGaps.emplace_back(buf);
-        }
-        for (size_t d = 0; d < 3; ++d) {
-            for (size_t k = 0; k < n; ++k) {
-                col[k] = xyz[3 * k + d];
-            }
-            if (!onGrid) {
-                auto s = CubicSpline::make(rec.times, col);
-                if (!s) {
-                    return withContext(s.error(), rec.file, name);
-                }
-                s->evalSorted(grid, colOut);
-            } else {
-                colOut = col;
-            }
-            auto f = lowPass(colOut, o.mbWavelet, o, q, "the marker recording");
-            if (!f) {
-                return withContext(f.error(), rec.file, "filtering " + name);
-            }
-            for (size_t k = 0; k < out.samples; ++k) {
-                out.data[k * labels + static_cast<size_t>(i)][static_cast<long>(d)] = (*f)[k];
-            }
-        }
-    }
-    for (size_t k = 0; k < out.samples; ++k) {
-        calcDerivedPoints(model, std::span<Vec3>(out.data).subspan(k * labels, labels));
-    }
-    return out;
-}
-
-// A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
-Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
-                                    TrialQuality& q) {
-    const size_t n = rec.frameCount();
-    if (rec.labelCount() != 25) {
-        return makeError("expected the 25 Kinect joints", rec.file);
-    }
-    if (n < 10) {
-        return makeError("only " + std::to_string(n) + " body frames", rec.file);
-    }
-    std::vector<double> values(n * 75);
-    std::vector<double> xyz(3 * n);
-    std::vector<int> states(n);
-    for (size_t j = 0; j < 25; ++j) {
-        for (size_t k = 0; k < n; ++k) {
-            const Vec3& p = rec.at(k, j);
-            xyz[3 * k] = p.x();
-            xyz[3 * k + 1] = p.y();
-            xyz[3 * k + 2] = p.z();
-            states[k] = rec.states.empty() ? (rec.isMissing(k, j) ? 0 : 2) : rec.states[k * 25 + j];
-        }
-        size_t inferred = 0;
-        const auto mask = makeKinectMissingMask(xyz, states, &inferred);
-        q.kinectInferred += inferred;
-        auto rep = fillPointGaps(rec.times, xyz, mask, rec.labels[j]);
-        if (!rep) {
-            return withContext(rep.error(), rec.file, "gap filling");
-        }
-        q.kinectSamplesFilled += rep->missing;
-        for (size_t k = 0; k < n; ++k) {
-            for (size_t d = 0; d < 3; ++d) {
-                values[k * 75 + 3 * j + d] = xyz[3 * k + d];
-            }
-        }
-    }
-    auto rs = resampleUniform(rec.times, values, 75, kRate, rec.firstDataLine, rec.file);
-    if (!rs) {
-        return rs.error();
-    }
-    q.kinectDuplicates += rs->duplicatesDropped;
-    UniformStream out;
-    out.t0 = rs->t0;
-    out.samples = rs->samples;
-    out.points = 25;
-    out.data.assign(out.samples * 25, Vec3::Zero());
-    std::vector<double> col(out.samples);
-    for (size_t c = 0; c < 75; ++c) {
-        for (size_t k = 0; k < out.samples; ++k) {
-            col[k] = rs->values[k * 75 + c];
-        }
-        auto f = lowPass(col, o.kinectWavelet, o, q, "the Kinect recording");
-        if (!f) {
-            return withContext(f.error(), rec.file, "filtering");
-        }
-        for (size_t k = 0; k < out.samples; ++k) {
-            out.data[k * 25 + c / 3][static_cast<long>(c % 3)] = (*f)[k];
-        }
-    }
-    return out;
-}
-
-// Reads and prepares one Kinect recording; bytes counts the input read.
-Result<UniformStream> loadKinect(const std::string& path, const ProcessingOptions& o,
-                                 TrialQuality& q, double& bytes) {
-    auto rec = io::readRecording(path);
-    if (!rec) {
-        return rec.error();
-    }
-    bytes += static_cast<double>(std::filesystem::file_size(path));
-    return prepareKinect(*rec, o, q);
-}
-
-std::vector<double> times(const UniformStream& s) {
-    std::vector<double> t(s.samples);
-    for (size_t k = 0; k < s.samples; ++k) {
-        t[k] = s.timeAt(k);
-    }
-    return t;
-}
-
-// Points of a stream at the 101 normalised times of the events.
-Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev, size_t firstPoint,
-                                    size_t count, const std::string& file) {
-    auto plan = TimeNormalisation::make(times(s), ev);
-    if (!plan) {
-        Error e = plan.error();
-        e.file = file;
-        return e;
-    }
-    std::vector<Vec3> out(101 * count, Vec3::Constant(NAN));
-    std::vector<double> y(s.samples), normalised(101);
-    for (size_t j = 0; j < count; ++j) {
-        for (size_t d = 0; d < 3; ++d) {
-            bool finite = true;
-            for (size_t k = 0; k < s.samples; ++k) {
-                y[k] = s.data[k * s.points + firstPoint + j][static_cast<long>(d)];
-                finite = finite && std::isfinite(y[k]);
-            }
-            if (!finite) {
-                continue; // an absent optional marker stays NaN
-            }
-            plan->evaluate(y, normalised);
-            for (size_t p = 0; p < 101; ++p) {
-                out[p * count + j][static_cast<long>(d)] = normalised[p];
-            }
-        }
-    }
-    return out;
-}
+using namespace detail;
 
 Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Session& session,
                                        const BodyModel& model, const ProcessingOptions& o,
@@ -380,18 +135,6 @@ Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& mode
         (k == 0 ? ev.kinect1 : ev.kinect2) = *kEv;
     }
     return ev;
-}
-
-// The part of a trajectory between the events.
-std::vector<Vec3> crop(const std::vector<Vec3>& traj, const UniformStream& s, const EventPair& ev) {
-    std::vector<Vec3> out;
-    for (size_t k = 0; k < s.samples; ++k) {
-        const double t = s.timeAt(k);
-        if (t >= ev.startS - 1e-9 && t <= ev.endS + 1e-9) {
-            out.push_back(traj[k]);
-        }
-    }
-    return out;
 }
 
 Result<PreparedTrial>
@@ -524,25 +267,6 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
 }
 
 } // namespace
-
-std::vector<Vec3> getPointTrajectory(const UniformStream& s, size_t point) {
-    std::vector<Vec3> t(s.samples);
-    for (size_t k = 0; k < s.samples; ++k) {
-        t[k] = s.data[k * s.points + point];
-    }
-    return t;
-}
-
-std::vector<Vec3> calcCentroidTrajectory(const UniformStream& s, const ClusterDef& c) {
-    std::vector<Vec3> t(s.samples, Vec3::Zero());
-    for (size_t k = 0; k < s.samples; ++k) {
-        for (int m : c.markers) {
-            t[k] += s.data[k * s.points + static_cast<size_t>(m)];
-        }
-        t[k] /= static_cast<double>(c.markers.size());
-    }
-    return t;
-}
 
 ProcessingOptions makeProcessingOptions(const io::Edits& edits) {
     ProcessingOptions o;

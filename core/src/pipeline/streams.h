@@ -1,0 +1,40 @@
+#pragma once
+// Stream preparation, internal to the pipeline: what session_data.cpp does to each recording
+// before trials are synchronised and normalised (METHODS.md §7).
+
+#include "kinframe/io/recording.h"
+#include "kinframe/pipeline/session_data.h"
+
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace kinframe::pipeline::detail {
+
+/// The error with the file (when it has none) and a context before its message.
+Error withContext(Error e, const std::string& file, const std::string& context);
+/// Low-pass of one coordinate series per the options (wavelet, or Butterworth at the cut-off of
+/// the residual analysis); a lowered wavelet level is noted in the quality record.
+Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilter& wavelet,
+                                    const ProcessingOptions& o, TrialQuality& q,
+                                    const std::string& what);
+/// A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
+Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
+                                const std::map<std::string, std::string>& markerMap,
+                                bool requireAll, const ProcessingOptions& o, TrialQuality& q);
+/// A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
+Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
+                                    TrialQuality& q);
+/// Reads and prepares one Kinect recording; bytes counts the input read.
+Result<UniformStream> loadKinect(const std::string& path, const ProcessingOptions& o,
+                                 TrialQuality& q, double& bytes);
+/// The sample times of a stream.
+std::vector<double> times(const UniformStream& s);
+/// Points [firstPoint, firstPoint + count) at the 101 normalised times of the events.
+Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev, size_t firstPoint,
+                                    size_t count, const std::string& file);
+/// The part of a trajectory between the events.
+std::vector<Vec3> crop(const std::vector<Vec3>& traj, const UniformStream& s, const EventPair& ev);
+
+} // namespace kinframe::pipeline::detail
