@@ -11,7 +11,9 @@
 #include <QSvgGenerator>
 #include <QTimer>
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 
 namespace kinframe::app {
 
@@ -54,23 +56,41 @@ int runGuiBenchmark(const QString& session) {
                 "drawing %.2f s)\n",
                 openS, loadedS, openS - loadedS);
 
-    // Method change to updated plots: analysisUpdated() runs the window's refresh first.
+    // Method change to updated plots: analysisUpdated() runs the window's refresh first. Each
+    // change goes to a (method, alignment, branch) of R_forearm not used before in this run, so
+    // nothing is cached; the figure is the median of seven.
     auto* c = w.getController();
-    double best = 1e9;
-    for (int i = 0; i < 4; ++i) {
+    const io::Edits original = c->getEdits();
+    const SegmentSettings changes[] = {
+        {Method::EB, AlignMode::Off, BranchMode::Exact},
+        {Method::HH, AlignMode::Static, BranchMode::Exact},
+        {Method::SP, AlignMode::Quadrant, BranchMode::None},
+        {Method::SF, AlignMode::Off, BranchMode::Thesis},
+        {Method::PM, AlignMode::Static, BranchMode::None},
+        {Method::PT, AlignMode::Off, BranchMode::Exact},
+        {Method::EB, AlignMode::Quadrant, BranchMode::Thesis},
+    };
+    std::vector<double> ms;
+    for (const SegmentSettings& change : changes) {
         io::Edits e = c->getEdits();
-        e.methods["R_forearm"] = {i % 2 == 0 ? Method::EB : Method::TP, AlignMode::Off,
-                                  BranchMode::Exact};
+        e.methods["R_forearm"] = change;
         QEventLoop loop;
         QObject::connect(c, &SessionController::analysisUpdated, &loop, &QEventLoop::quit);
         clock.restart();
         c->applyEdits(e, QStringLiteral("benchmark"));
         loop.exec();
         QApplication::processEvents();
-        best = std::min(best, clock.elapsed() / 1000.0);
+        ms.push_back(static_cast<double>(clock.elapsed()));
     }
-    std::printf("method change to updated plots: %.0f ms (best of 4; aim < 200 ms)\n",
-                best * 1000.0);
+    std::vector<double> sorted = ms;
+    std::sort(sorted.begin(), sorted.end());
+    QString each;
+    for (double v : ms) {
+        each += QStringLiteral(" %1").arg(v, 0, 'f', 0);
+    }
+    std::printf("method change to updated plots: %.0f ms (median of %zu changes to settings not "
+                "computed before:%s ms; aim < 200 ms)\n",
+                sorted[sorted.size() / 2], sorted.size(), qPrintable(each));
 
     // Offscreen playback at 1280×720.
     const auto* d = c->getData();
@@ -89,9 +109,7 @@ int runGuiBenchmark(const QString& session) {
     }
     std::printf("offscreen playback at 1280x720: %.1f frames/s (aim >= 30)\n",
                 static_cast<double>(frames) / (clock.elapsed() / 1000.0));
-    io::Edits restore = c->getEdits();
-    restore.methods.erase("R_forearm");
-    c->applyEdits(restore, QStringLiteral("benchmark"));
+    c->applyEdits(original, QStringLiteral("benchmark")); // the user's own methods again
     return 0;
 }
 

@@ -5,6 +5,10 @@ foreach(src IN LISTS KINFRAME_BENCH_SOURCES)
   add_executable(${name} "${src}")
   target_link_libraries(${name} PRIVATE kinframe_core benchmark::benchmark)
 endforeach()
+# The signal step is timed on the pipeline's own (internal) stream preparation.
+target_include_directories(bench_signal PRIVATE "${CMAKE_SOURCE_DIR}/core/src/pipeline")
+target_compile_definitions(bench_signal PRIVATE
+  KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
 
 # kill -9 during autosave (a program that prints a count, run by scripts/bench.sh).
 add_executable(autosave_kill autosave_kill.cpp)

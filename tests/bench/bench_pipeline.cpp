@@ -1,5 +1,6 @@
-// Recomputing the cohort after one segment's method changes (aim: under 100 ms for the
-// 28-subject cohort). The session comes from KINFRAME_BENCH_SESSION (scripts/bench.sh makes it).
+// Recomputing the cohort after one segment's setting changes (aim: under 100 ms for the
+// 28-subject cohort), cold (a setting not yet computed) and warm (cached), as medians. The
+// session comes from KINFRAME_BENCH_SESSION (scripts/bench.sh makes it).
 
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
@@ -42,46 +43,63 @@ Fixture* getFixture() {
     return f;
 }
 
-void BM_RecomputeAfterOneMethodChange(benchmark::State& state) {
+// What a user waits for after choosing a setting not used before: the frames and angles of that
+// segment computed anew for every trial, then the tables. Each repetition is one recompute to a
+// (method, alignment, branch) combination of R_leg never used before in this run; the median of
+// the repetitions is the figure.
+void BM_RecomputeAfterANewSetting(benchmark::State& state) {
     Fixture* f = getFixture();
     if (f == nullptr) {
         state.SkipWithError(
             "set KINFRAME_BENCH_SESSION to a session folder (scripts/bench.sh does)");
         return;
     }
-    const size_t thigh = static_cast<size_t>(*f->data->model.findSegment("R_thigh"));
-    bool flip = false;
+    static int next = 0; // across repetitions: never the same combination twice
+    const size_t leg = static_cast<size_t>(*f->data->model.findSegment("R_leg"));
+    const Method methods[] = {Method::HH, Method::EB, Method::SP,
+                              Method::SF, Method::PM, Method::PT};
+    const AlignMode aligns[] = {AlignMode::Off, AlignMode::Static, AlignMode::Quadrant};
+    const BranchMode branches[] = {BranchMode::Exact, BranchMode::None, BranchMode::Thesis};
     for (auto _ : state) {
-        // Alternate between two methods: after the first two iterations both are cached, as
-        // in the GUI when a user goes back and forth; the first change is timed separately.
-        f->settings.selected[thigh].method = flip ? Method::EB : Method::HH;
-        flip = !flip;
+        const int i = next++;
+        f->settings.selected[leg] = {methods[i % 6], aligns[(i / 6) % 3], branches[(i / 18) % 3]};
         f->analysis->recompute(f->settings);
     }
     state.counters["trials"] = static_cast<double>(f->data->trials.size());
-    state.SetLabel("aim < 100 ms");
+    state.SetLabel("cold: a setting not cached (aim < 100 ms)");
 }
 
-void BM_RecomputeAfterANewMethod(benchmark::State& state) {
+// Going back and forth between two settings already computed: cache hits, for comparison.
+void BM_RecomputeBetweenTwoCachedSettings(benchmark::State& state) {
     Fixture* f = getFixture();
     if (f == nullptr) {
         state.SkipWithError("set KINFRAME_BENCH_SESSION");
         return;
     }
-    const size_t leg = static_cast<size_t>(*f->data->model.findSegment("R_leg"));
-    int i = 0;
-    const AlignMode aligns[] = {AlignMode::Quadrant, AlignMode::Static, AlignMode::Off};
-    const BranchMode branches[] = {BranchMode::None, BranchMode::Thesis, BranchMode::Exact};
+    const size_t thigh = static_cast<size_t>(*f->data->model.findSegment("R_thigh"));
+    f->settings.selected[thigh].method = Method::EB;
+    f->analysis->recompute(f->settings);
+    f->settings.selected[thigh].method = Method::HH;
+    f->analysis->recompute(f->settings); // both cached from here on, untimed
+    bool flip = false;
     for (auto _ : state) {
-        // A setting never seen before: frames and angles of that segment are computed anew.
-        f->settings.selected[leg] = {Method::SP, aligns[i % 3], branches[(i / 3) % 3]};
-        ++i;
+        f->settings.selected[thigh].method = flip ? Method::HH : Method::EB;
+        flip = !flip;
         f->analysis->recompute(f->settings);
     }
+    state.SetLabel("warm: both settings cached");
 }
 
 } // namespace
 
-BENCHMARK(BM_RecomputeAfterOneMethodChange)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK(BM_RecomputeAfterANewMethod)->Unit(benchmark::kMillisecond)->Iterations(8);
+BENCHMARK(BM_RecomputeAfterANewSetting)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(9)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_RecomputeBetweenTwoCachedSettings)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(9)
+    ->ReportAggregatesOnly(true);
 BENCHMARK_MAIN();

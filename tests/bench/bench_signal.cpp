@@ -1,8 +1,12 @@
-// Gap filling and wavelet filtering of one coordinate, and the signal step of a whole trial:
-// 62 markers × 3 × 1000 samples (MB) + 2 Kinects × 25 joints × 3 × 300 samples.
+// Gap filling and wavelet filtering of one coordinate, and the signal step of a whole trial with
+// the pipeline's own preparation and default settings.
 
+#include "kinframe/io/recording.h"
+#include "kinframe/model/body_model.h"
+#include "kinframe/pipeline/session_data.h"
 #include "kinframe/signal/gaps.h"
 #include "kinframe/signal/wavelet.h"
+#include "streams.h"
 
 #include <benchmark/benchmark.h>
 
@@ -70,26 +74,38 @@ void BM_GapFillAndWaveletOneCoordinate(benchmark::State& state) {
     }
 }
 
+// The signal step of one real-sized trial as the pipeline runs it, default settings: the MB
+// recording (62 markers, 100 Hz) gap-filled and filtered (db4 level 3) with its derived points,
+// and both Kinect recordings (25 joints, ~30 Hz with jitter and dropped frames) gap-filled,
+// resampled to 100 Hz and filtered (db4 level 5). Files are read once, outside the timing.
 void BM_SignalStepOfOneTrial(benchmark::State& state) {
-    std::vector<PointData> mb, kinect;
-    for (int i = 0; i < 62; ++i) {
-        mb.push_back(makePoint(1000, 100.0, i));
+    const std::string dir =
+        std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini/S01/elbow_flexion/1/";
+    auto model = loadBodyModel(getDefaultModelsDir(), "thesis");
+    auto mb = io::readRecording(dir + "mb.tsv");
+    auto k1 = io::readRecording(dir + "kinect1.csv");
+    auto k2 = io::readRecording(dir + "kinect2.csv");
+    if (!model || !mb || !k1 || !k2) {
+        state.SkipWithError("the committed mini session is needed");
+        return;
     }
-    for (int i = 0; i < 50; ++i) {
-        kinect.push_back(makePoint(300, 30.0, i));
-    }
-    std::vector<double> column;
+    const pipeline::ProcessingOptions options; // the defaults
     for (auto _ : state) {
-        auto m = mb;
-        auto k = kinect;
-        for (auto& p : m) {
-            processPoint(p, {"db4", 3}, column);
+        pipeline::TrialQuality q;
+        auto a = pipeline::detail::prepareMb(*mb, *model, {}, true, options, q);
+        auto b = pipeline::detail::prepareKinect(*k1, options, q);
+        auto c = pipeline::detail::prepareKinect(*k2, options, q);
+        if (!a || !b || !c) {
+            state.SkipWithError("preparation failed");
+            return;
         }
-        for (auto& p : k) {
-            processPoint(p, {"db4", 6}, column);
-        }
+        benchmark::DoNotOptimize(a);
+        benchmark::DoNotOptimize(b);
+        benchmark::DoNotOptimize(c);
     }
-    state.SetLabel("one trial (aim < 5 ms)");
+    state.counters["mb_samples"] = static_cast<double>(mb->frameCount());
+    state.counters["kinect_samples"] = static_cast<double>(k1->frameCount() + k2->frameCount());
+    state.SetLabel("one trial, default levels, Kinect resampling included (aim < 5 ms)");
 }
 
 } // namespace
