@@ -266,15 +266,32 @@ TEST(Simulator, CommittedMiniSessionMatchesTheSimulator) {
 // One subject's Kinect made an outlier (its right elbow and wrist joints swapped in every
 // elbow-flexion recording): the table, both bands and the ranking leave out the same subject.
 TEST(PipelineOutliers, OneSetOfSubjectsForTheTableTheBandsAndTheRanking) {
+    // Six subjects (seed 1), simulated once; the test works on a fresh copy each run.
+    auto o = sim::makePreset("demo");
+    ASSERT_TRUE(o.ok());
+    o->subjects = 6;
+    o->repetitions = 2;
+    o->movements = {"elbow_flexion"};
+    o->seed = 1;
+    const std::string clean = kTemp + "/outlier_clean";
+    ASSERT_TRUE(test::simulateOnce(*o, clean));
+    const auto elbowJoint = [](const pipeline::SessionData& d) {
+        return *d.model.findJoint("R_elbow");
+    };
+    {
+        // The premise: no subject of the clean session is an outlier of the elbow's TP cells,
+        // so the one made below is the only one.
+        const auto c = process(clean);
+        for (const auto& row : c.analysis->getTables().stats) {
+            if (row.method == "TP" && row.joint == elbowJoint(*c.data)) {
+                ASSERT_TRUE(row.outliers.empty()) << "axis " << row.axis << ": " << row.outliers[0];
+            }
+        }
+    }
     const std::string dir = kTemp + "/outlier";
-    if (!fs::exists(dir + "/session.json")) {
-        auto o = sim::makePreset("demo");
-        ASSERT_TRUE(o.ok());
-        o->outDir = dir;
-        o->subjects = 6;
-        o->repetitions = 2;
-        o->movements = {"elbow_flexion"};
-        ASSERT_TRUE(sim::simulateSession(*o).ok());
+    fs::remove_all(dir);
+    fs::copy(clean, dir, fs::copy_options::recursive);
+    {
         auto session = io::loadSession(dir);
         ASSERT_TRUE(session.ok());
         const auto& names = io::getKinectJointNames();
