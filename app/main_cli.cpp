@@ -284,6 +284,10 @@ int runInfo(const std::string& file, bool asJson) {
         j["frames"] = r.frameCount();
         j["first_frame"] = r.firstFrame;
         j["duration_s"] = duration;
+        // What each label carries: a position, and a joint orientation or a 6-DoF body.
+        j["content"] = r.hasBodies()         ? "6-DoF bodies"
+                       : r.hasOrientations() ? "positions and joint orientations"
+                                             : "positions";
         j["labels"] = nlohmann::json::array();
         for (size_t i = 0; i < r.labelCount(); ++i) {
             nlohmann::json l;
@@ -309,6 +313,11 @@ int runInfo(const std::string& file, bool asJson) {
               << "  rate      " << r.rateHz << " Hz\n"
               << "  frames    " << r.frameCount() << " (first " << r.firstFrame << ", " << duration
               << " s)\n"
+              << "  content   "
+              << (r.hasBodies()         ? "6-DoF bodies (position and rotation)"
+                  : r.hasOrientations() ? "positions and joint orientations (quaternions)"
+                                        : "positions")
+              << '\n'
               << "  labels    " << r.labelCount() << '\n';
     for (size_t i = 0; i < r.labelCount(); ++i) {
         const size_t miss = r.countMissing(i);
@@ -385,7 +394,8 @@ int runCli(int argc, char** argv) {
                                    "missing samples, events, warnings");
     std::string infoFile;
     bool infoJson = false;
-    info->add_option("FILE", infoFile, "A QTM TSV, C3D, TRC or Kinect recording")->required();
+    info->add_option("FILE", infoFile, "A QTM TSV (3D or 6D), C3D, TRC, Kinect or Vicon recording")
+        ->required();
     info->add_flag("--json", infoJson, "Print JSON");
 
     auto* proc =

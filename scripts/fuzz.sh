@@ -23,12 +23,15 @@ mini="$here/sample_sessions/mini/S01/static"
 regressions="$here/tests/fuzz/regressions"
 mkdir -p "$out/crashes" "$out/logs"
 declare -A seeds=(
-  [qtm_tsv]="$samples/qtm_tsv $mini"
+  [qtm_tsv]="$samples/qtm_tsv $samples/qtm_6d $mini"
   [trc]="$samples/trc"
   [kinect_csv]="$mini"
   [kinectreader_csv]="$samples/kinect"
   [ntu_skeleton]="$samples/kinect"
   [c3d]="$samples/c3d"
+  [keraal_kinect]="$samples/keraal"
+  [keraal_vicon]="$samples/keraal"
+  [kinect_sdk_text]="$samples/kinect"
 )
 run_one() {
   local reader="$1"
@@ -64,7 +67,7 @@ echo "fuzz: each target for ${seconds} s or ${runs} runs (-1: no run limit), ${j
   | tee -a "$out/report.txt"
 status=0
 pids=()
-for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d}; do
+for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d keraal_kinect keraal_vicon kinect_sdk_text}; do
   run_one "$reader" &
   pids+=($!)
   if [ "${#pids[@]}" -ge "$jobs" ]; then

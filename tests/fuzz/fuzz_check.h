@@ -29,6 +29,20 @@ inline std::string problem(const Result<io::Recording>& r, const std::string& na
         (!rec.states.empty() && rec.states.size() != cells)) {
         return "arrays that do not match frames × labels";
     }
+    if ((!rec.orientations.empty() && rec.orientations.size() != cells) ||
+        (!rec.rotations.empty() && rec.rotations.size() != cells)) {
+        return "orientations or rotations that do not match frames × labels";
+    }
+    for (const auto& q : rec.orientations) {
+        if (q.allFinite() ? std::abs(q.norm() - 1.0) > 1e-9 : !q.array().isNaN().all()) {
+            return "an orientation neither a unit quaternion nor NaN";
+        }
+    }
+    for (const auto& R : rec.rotations) {
+        if (R.allFinite() ? std::abs(R.determinant() - 1.0) > 0.011 : !R.array().isNaN().all()) {
+            return "a body rotation neither a rotation nor NaN";
+        }
+    }
     for (size_t k = 0; k < rec.times.size(); ++k) {
         if (!std::isfinite(rec.times[k]) || (k > 0 && !(rec.times[k] > rec.times[k - 1]))) {
             return "times that are not finite and increasing at frame " + std::to_string(k);

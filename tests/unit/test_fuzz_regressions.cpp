@@ -25,6 +25,9 @@ TEST(FuzzRegressions, EveryKeptInputIsHandled) {
         {"ntu_skeleton",
          [](std::string_view t, const std::string& n) { return io::parseNtuSkeleton(t, n); }},
         {"c3d", io::parseC3d},
+        {"keraal_kinect", io::parseKeraalKinect},
+        {"keraal_vicon", io::parseKeraalVicon},
+        {"kinect_sdk_text", io::parseKinectSdkText},
     };
     const fs::path root = fs::path(KINFRAME_FUZZ_REGRESSIONS_DIR);
     ASSERT_TRUE(fs::is_directory(root)) << root;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -328,6 +330,82 @@ TEST(ReaderFaults, KinectReaderCsv) {
     auto r = parseKinectReaderCsv(kinectReaderText(), "l.csv");
     ASSERT_TRUE(r.ok());
     EXPECT_NEAR(r->times[1], 0.0333333, 1e-9);
+}
+
+namespace {
+
+std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4f", v);
+    return b;
+}
+
+// Rows of n × (x y z, 4 orientation numbers) as KERAAL writes them; quaternion (qa qb qc qd).
+std::string poseRows(size_t n, int rows, double scale, const char* quaternion) {
+    std::string s;
+    for (int k = 0; k < rows; ++k) {
+        for (size_t j = 0; j < n; ++j) {
+            s += (j ? " " : "") + num(scale * (0.1 + 0.01 * static_cast<double>(j) + 0.001 * k)) +
+                 " " + num(scale * 0.2) + " " + num(scale * 2.0) + " " + quaternion;
+        }
+        s += "\n";
+    }
+    return s;
+}
+
+std::string sdkText() {
+    std::string s;
+    for (int k = 0; k < 3; ++k) {
+        s += std::to_string(k) + " " + std::to_string(50 + 33 * k);
+        for (int j = 0; j < 25; ++j) {
+            s += " 2 " + num(0.1 + 0.01 * j) + " " + num(0.2 + 0.001 * k) + " 2.0000 0 0 0 1";
+        }
+        s += "\r\n";
+    }
+    return s;
+}
+
+std::string qtm6dText() {
+    std::string s = "NO_OF_FRAMES\t3\nFREQUENCY\t100\nDATA_INCLUDED\t6D\nBODY_NAMES\tA\tB\n"
+                    " X\t Y\t Z\t Yaw\t Pitch\t Roll\t Residual\t Rot[0]\t Rot[1]\t Rot[2]\t "
+                    "Rot[3]\t Rot[4]\t Rot[5]\t Rot[6]\t Rot[7]\t Rot[8]\n";
+    for (int k = 0; k < 3; ++k) {
+        for (int b = 0; b < 2; ++b) {
+            s += num(100.0 + b + k) + "\t" + num(200.0) + "\t" + num(300.0) +
+                 "\t0\t0\t0\t0.5\t1\t0\t0\t0\t1\t0\t0\t0\t1\t\t"; // an empty column after each body
+        }
+        s += "\n";
+    }
+    return s;
+}
+
+} // namespace
+
+TEST(ReaderFaults, KeraalKinect) {
+    // Frame 1 (line 2), joint 3, x: field 21 of 175.
+    checkMutations(poseRows(25, 3, 1.0, "1 0 0 0"), parseKeraalKinect, "txt",
+                   {2, 21, 0, 1, 3, false, true});
+}
+
+TEST(ReaderFaults, KeraalVicon) {
+    // Frame 2 (line 3), target 5, y: field 36 of 119.
+    checkMutations(poseRows(17, 3, 1000.0, "0 0 0 1"), parseKeraalVicon, "txt",
+                   {3, 36, 0, 2, 5, false, true});
+}
+
+TEST(ReaderFaults, KinectSdkText) {
+    // Frame 1 (line 2), joint 4, z: after frame and time, 8 fields per joint, z the 4th.
+    checkMutations(sdkText(), parseKinectSdkText, "txt", {2, 2 + 8 * 4 + 3, 0, 1, 4, false, true});
+}
+
+TEST(ReaderFaults, Qtm6d) {
+    // Frame 1 (line 7), body B, Y: field 17 + 1.
+    checkMutations(qtm6dText(), parseQtmTsv, "tsv", {7, 18, '\t', 1, 1, true});
+    auto r = parseQtmTsv(qtm6dText(), "b.tsv");
+    ASSERT_TRUE(r.ok()) << r.error().str();
+    EXPECT_EQ(r->format, "qtm-6d");
+    ASSERT_EQ(r->rotations.size(), 6u);
+    EXPECT_EQ(r->rotations[0], Mat3::Identity());
 }
 
 TEST(ReaderFaults, C3dTruncatedAndCorrupted) {

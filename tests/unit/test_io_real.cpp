@@ -1,6 +1,7 @@
 // Readers on the real recordings in ../shared/real_samples (skipped with a message when absent).
 
 #include "kinframe/io/recording.h"
+#include "real_samples.h"
 
 #include <gtest/gtest.h>
 
@@ -9,16 +10,7 @@
 using namespace kinframe;
 using namespace kinframe::io;
 
-namespace {
-std::string sample(const std::string& rel) {
-    return std::string(KINFRAME_REAL_SAMPLES_DIR) + "/" + rel;
-}
-
-#define REQUIRE_SAMPLE(path)                                                                       \
-    if (!std::filesystem::exists(path)) {                                                          \
-        GTEST_SKIP() << "real sample not found: " << (path) << " (set KINFRAME_REAL_SAMPLES_DIR)"; \
-    }
-} // namespace
+using kinframe::test::sample;
 
 TEST(RealSamples, QualisysTsv) {
     const auto path = sample("qtm_tsv/reiv27_Measurement1.tsv");

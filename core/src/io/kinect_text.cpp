@@ -4,6 +4,7 @@
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
+#include "read_text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -189,6 +190,7 @@ Result<Recording> parseNtu(LineReader& in, int body) {
         std::string id;
         std::vector<Vec3> joints;
         std::vector<int> states;
+        std::vector<Eigen::Vector4d> orientations; // (w, x, y, z) as the file stores them
         std::vector<size_t> frames;
     };
     std::vector<BodyTrack> bodies;
@@ -229,7 +231,7 @@ Result<Recording> parseNtu(LineReader& in, int body) {
                 }
             }
             if (track == nullptr) {
-                bodies.push_back({id, {}, {}, {}});
+                bodies.push_back({id, {}, {}, {}, {}});
                 track = &bodies.back();
             }
             track->frames.push_back(static_cast<size_t>(k));
@@ -253,6 +255,18 @@ Result<Recording> parseNtu(LineReader& in, int body) {
                     return in.makeErrorAt(columnOf(line, f, 11), "a tracking state 0, 1 or 2",
                                           quote(f[11]));
                 }
+                // Fields 7-10: the joint orientation, w x y z (checked on a real file: its
+                // y axis lies along the bone from the parent joint).
+                double q[4];
+                bool qOk = true;
+                for (size_t c = 0; c < 4; ++c) {
+                    qOk = parseDouble(f[7 + c], q[c]) && std::isfinite(q[c]) && qOk;
+                }
+                const Eigen::Vector4d qv(q[0], q[1], q[2], q[3]);
+                const double qn = qOk ? qv.norm() : 0.0;
+                track->orientations.push_back(
+                    qn > 0.5 && qn < 1.5 ? Eigen::Vector4d(qv / qn)
+                                         : Eigen::Vector4d(Eigen::Vector4d::Constant(kNaN)));
                 track->joints.push_back(Vec3(v[0], v[1], v[2]));
                 track->states.push_back(static_cast<int>(st));
             }
@@ -289,8 +303,12 @@ Result<Recording> parseNtu(LineReader& in, int body) {
             if (present) {
                 const Vec3& p = t.joints[next * kJoints + j];
                 pushJoint(r, p.x(), p.y(), p.z(), t.states[next * kJoints + j]);
+                r.orientations.push_back(r.missing.back() != 0
+                                             ? Eigen::Vector4d(Eigen::Vector4d::Constant(kNaN))
+                                             : t.orientations[next * kJoints + j]);
             } else {
                 pushJoint(r, kNaN, kNaN, kNaN, 0);
+                r.orientations.push_back(Eigen::Vector4d::Constant(kNaN));
             }
         }
         next += present ? 1 : 0;
@@ -373,14 +391,6 @@ Result<Recording> parseKinectReader(LineReader& in) {
     return r;
 }
 
-template <class F> Result<Recording> fromPath(const std::string& path, F&& parse) {
-    auto in = LineReader::open(path);
-    if (!in) {
-        return in.error();
-    }
-    return finishRead(parse(*in));
-}
-
 } // namespace
 
 const std::vector<std::string>& getKinectJointNames() {
@@ -394,21 +404,21 @@ const std::vector<std::string>& getKinectJointNames() {
 }
 
 Result<Recording> readKinectCsv(const std::string& path) {
-    return fromPath(path, [](LineReader& in) { return parseKinframe(in); });
+    return detail::readTextFile(path, [](LineReader& in) { return parseKinframe(in); });
 }
 Result<Recording> parseKinectCsv(std::string_view text, const std::string& name) {
     LineReader in = LineReader::fromMemory(text, name);
     return finishRead(parseKinframe(in));
 }
 Result<Recording> readNtuSkeleton(const std::string& path, int body) {
-    return fromPath(path, [body](LineReader& in) { return parseNtu(in, body); });
+    return detail::readTextFile(path, [body](LineReader& in) { return parseNtu(in, body); });
 }
 Result<Recording> parseNtuSkeleton(std::string_view text, const std::string& name, int body) {
     LineReader in = LineReader::fromMemory(text, name);
     return finishRead(parseNtu(in, body));
 }
 Result<Recording> readKinectReaderCsv(const std::string& path) {
-    return fromPath(path, [](LineReader& in) { return parseKinectReader(in); });
+    return detail::readTextFile(path, [](LineReader& in) { return parseKinectReader(in); });
 }
 Result<Recording> parseKinectReaderCsv(std::string_view text, const std::string& name) {
     LineReader in = LineReader::fromMemory(text, name);

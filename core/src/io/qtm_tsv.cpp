@@ -52,6 +52,122 @@ bool parseRowFast(std::string_view line, size_t count, double* values, unsigned 
     return true;
 }
 
+// A 6D file's rows: per body X Y Z (mm), three angles, Residual and Rot[0]..Rot[8], an empty
+// column between bodies (2010 layout), optionally after Frame and Time columns. Rot[0..8] hold
+// the body → lab rotation column by column: with that reading the matrix is R_z(yaw) R_y(pitch)
+// R_x(roll) of the same row's angles (right-handed, degrees), which tests/unit/
+// test_io_orientations.cpp checks on the real export. Missing bodies (empty, NaN or all zero)
+// are NaN.
+Result<Recording> parse6d(LineReader& in, Recording r, const std::vector<std::string>& bodies,
+                          const std::vector<std::string>& columns, std::string_view firstLine,
+                          long long claimedFrames) {
+    r.format = "qtm-6d";
+    r.labels = bodies;
+    const size_t nb = bodies.size();
+    const bool frameTime = !columns.empty() && columns[0] == "Frame";
+    // Each body's first column (X) and, relative to it, Residual and Rot[0].
+    std::vector<size_t> xAt;
+    size_t rotOff = 7;
+    for (size_t i = 0; i < columns.size(); ++i) {
+        const std::string& c = columns[i];
+        if (c == "X" || (c.size() > 2 && c.compare(c.size() - 2, 2, " X") == 0)) {
+            xAt.push_back(i);
+        }
+        if (c == "Rot[0]" && !xAt.empty() && xAt.size() == 1) {
+            rotOff = i - xAt[0];
+        }
+    }
+    if (xAt.size() != nb) {
+        // The 2010 layout names the columns once: bodies follow each other 17 columns apart.
+        const size_t first = frameTime ? 2 : 0;
+        xAt.clear();
+        for (size_t b = 0; b < nb; ++b) {
+            xAt.push_back(first + 17 * b);
+        }
+    }
+    if (r.rateHz <= 0) {
+        return makeError("no FREQUENCY line in the header", in.name());
+    }
+    if (claimedFrames > 0) {
+        const size_t cap = clampCount(claimedFrames, in.totalBytes(), 16 * nb);
+        r.times.reserve(cap);
+    }
+    std::vector<std::string_view> f;
+    std::string_view line = firstLine;
+    bool pending = !firstLine.empty();
+    while (pending || in.next(line)) {
+        pending = false;
+        if (trim(line).empty()) {
+            continue;
+        }
+        if (r.times.empty() && r.firstDataLine == 0) {
+            r.firstDataLine = in.lineNumber();
+        }
+        splitFields(line, '\t', f);
+        const size_t need = xAt.back() + rotOff + 9;
+        if (f.size() < need) {
+            return in.makeErrorAt(columnOf(line, f, f.size() - 1),
+                                  std::to_string(need) + " tab-separated fields for " +
+                                      std::to_string(nb) + " bodies",
+                                  std::to_string(f.size()));
+        }
+        double t = static_cast<double>(r.times.size()) / r.rateHz;
+        if (frameTime && (!parseDouble(f[1], t) || !std::isfinite(t))) {
+            return in.makeErrorAt(columnOf(line, f, 1), "a time in seconds", quote(f[1]));
+        }
+        if (!r.times.empty() && !(t > r.times.back())) {
+            return in.makeErrorAt(columnOf(line, f, frameTime ? 1 : 0),
+                                  "a time after " + std::to_string(r.times.back()),
+                                  std::to_string(t));
+        }
+        r.times.push_back(t);
+        for (size_t b = 0; b < nb; ++b) {
+            double v[12];
+            bool empty = false;
+            const size_t at[12] = {xAt[b],
+                                   xAt[b] + 1,
+                                   xAt[b] + 2,
+                                   xAt[b] + rotOff,
+                                   xAt[b] + rotOff + 1,
+                                   xAt[b] + rotOff + 2,
+                                   xAt[b] + rotOff + 3,
+                                   xAt[b] + rotOff + 4,
+                                   xAt[b] + rotOff + 5,
+                                   xAt[b] + rotOff + 6,
+                                   xAt[b] + rotOff + 7,
+                                   xAt[b] + rotOff + 8};
+            for (size_t c = 0; c < 12; ++c) {
+                if (trim(f[at[c]]).empty()) {
+                    empty = true;
+                    v[c] = kNaN;
+                } else if (!parseDouble(f[at[c]], v[c]) || std::isinf(v[c])) {
+                    return in.makeErrorAt(columnOf(line, f, at[c]),
+                                          std::string(c < 3 ? "a coordinate in mm" : "a number") +
+                                              " for body " + bodies[b],
+                                          quote(f[at[c]]));
+                }
+            }
+            Mat3 R;
+            R << v[3], v[6], v[9], v[4], v[7], v[10], v[5], v[8], v[11]; // column by column
+            const bool miss = empty || !R.allFinite() || !Vec3(v[0], v[1], v[2]).allFinite() ||
+                              (v[0] == 0 && v[1] == 0 && v[2] == 0) ||
+                              std::abs(R.determinant() - 1.0) > 0.01;
+            r.missing.push_back(miss ? 1 : 0);
+            r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN))
+                                     : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
+            r.rotations.push_back(miss ? Mat3(Mat3::Constant(kNaN)) : R);
+        }
+    }
+    if (r.times.empty()) {
+        return makeError("no data rows", in.name());
+    }
+    if (claimedFrames >= 0 && static_cast<long long>(r.times.size()) != claimedFrames) {
+        r.warnings.push_back("NO_OF_FRAMES says " + std::to_string(claimedFrames) +
+                             " but the file has " + std::to_string(r.times.size()) + " data rows");
+    }
+    return r;
+}
+
 Result<Recording> parseQtm(LineReader& in) {
     Recording r;
     r.format = "qtm-tsv";
@@ -62,8 +178,8 @@ Result<Recording> parseQtm(LineReader& in) {
     std::vector<std::string_view> f;
     std::string_view line;
     bool pendingData = false;
-    std::vector<std::pair<std::string, long long>> eventFrames;
-    std::vector<double> eventTimes;
+    std::vector<std::string> bodyNames;
+    std::vector<std::string> columnNames; // a 6D file's column line (" X", " Y", … or Frame …)
     while (in.next(line)) {
         if (trim(line).empty()) {
             continue;
@@ -104,6 +220,23 @@ Result<Recording> parseQtm(LineReader& in) {
                 }
                 r.labels.emplace_back(trim(f[i]));
             }
+        } else if (key == "BODY_NAMES") {
+            for (size_t i = 1; i < f.size(); ++i) {
+                if (i + 1 == f.size() && trim(f[i]).empty()) {
+                    break;
+                }
+                bodyNames.emplace_back(trim(f[i]));
+            }
+        } else if (!bodyNames.empty() && (key == "X" || key == "Frame")) {
+            // A 6D file's column line: once per file (2010 layout) or with Frame/Time and
+            // each body's name (current layout).
+            for (const auto& c : f) {
+                columnNames.emplace_back(trim(c));
+            }
+            if (key == "Frame") {
+                r.firstDataLine = in.lineNumber() + 1;
+                break;
+            }
         } else if (key == "EVENT") {
             // EVENT <name> <frame> <time>
             long long frame = 0;
@@ -121,11 +254,15 @@ Result<Recording> parseQtm(LineReader& in) {
         // Other keys (NO_OF_CAMERAS, DESCRIPTION, TIME_STAMP, DATA_INCLUDED, TRAJECTORY_TYPES,
         // FILE_VERSION, ANALOG…) carry nothing KinFrame needs.
     }
+    if (r.labels.empty() && !bodyNames.empty()) {
+        return parse6d(in, std::move(r), bodyNames, columnNames, pendingData ? line : "",
+                       claimedFrames);
+    }
     if (r.labels.empty()) {
         Error e;
         e.file = in.name();
         e.line = in.lineNumber();
-        e.expected = "a MARKER_NAMES line before the data";
+        e.expected = "a MARKER_NAMES (3D) or BODY_NAMES (6D) line before the data";
         e.found = pendingData || haveFrameTimeHeader ? "data" : "the end of the file";
         return e;
     }

@@ -130,6 +130,12 @@ Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
             if (!r.states.empty()) {
                 r.states[out * m + j] = r.states[k * m + j];
             }
+            if (!r.orientations.empty()) {
+                r.orientations[out * m + j] = r.orientations[k * m + j];
+            }
+            if (!r.rotations.empty()) {
+                r.rotations[out * m + j] = r.rotations[k * m + j];
+            }
         }
         ++out;
     }
@@ -139,6 +145,12 @@ Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
     if (!r.states.empty()) {
         r.states.resize(out * m);
     }
+    if (!r.orientations.empty()) {
+        r.orientations.resize(out * m);
+    }
+    if (!r.rotations.empty()) {
+        r.rotations.resize(out * m);
+    }
     return Ok{};
 }
 
@@ -147,7 +159,7 @@ std::string sniffFormat(const std::string& path) {
     if (!f) {
         return "";
     }
-    std::string head(4096, '\0');
+    std::string head(16384, '\0');
     f.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<size_t>(f.gcount()));
     if (head.size() >= 512 && static_cast<unsigned char>(head[1]) == 0x50) {
@@ -167,7 +179,7 @@ std::string sniffFormat(const std::string& path) {
                                      "NO_OF_CAMERAS"};
     for (auto k : keys) {
         if (h.substr(0, k.size()) == k) {
-            return "qtm-tsv";
+            return h.find("\nBODY_NAMES") != std::string_view::npos ? "qtm-6d" : "qtm-tsv";
         }
     }
     // Comma-separated rows of 101 fields starting with a tick count: KinectReader.
@@ -183,6 +195,27 @@ std::string sniffFormat(const std::string& path) {
     // A lone frame count, then a body count: NTU RGB+D.
     if (!first.empty() && first.find_first_not_of("0123456789\r") == std::string_view::npos) {
         return "ntu-skeleton";
+    }
+    // Whitespace-separated numbers, recognised by how many a line holds: 25 × 7 (KERAAL
+    // Kinect), 17 × 7 (KERAAL Vicon), 2 + 25 × 8 or 2 + 25 × 7 (a Kinect SDK text dump).
+    if (eol != std::string_view::npos &&
+        first.find_first_not_of("0123456789+-.eE \t\r") == std::string_view::npos) {
+        size_t fields = 0;
+        bool inField = false;
+        for (char c : first) {
+            const bool space = c == ' ' || c == '\t' || c == '\r';
+            fields += !space && !inField ? 1 : 0;
+            inField = !space;
+        }
+        if (fields == 175) {
+            return "keraal-kinect";
+        }
+        if (fields == 119) {
+            return "keraal-vicon";
+        }
+        if (fields == 202 || fields == 177) {
+            return "kinect-sdk-text";
+        }
     }
     return "";
 }
@@ -202,7 +235,7 @@ Result<Recording> readRecording(const std::string& path) {
             format = "ntu-skeleton";
         }
     }
-    if (format == "qtm-tsv") {
+    if (format == "qtm-tsv" || format == "qtm-6d") {
         return readQtmTsv(path);
     }
     if (format == "trc") {
@@ -220,6 +253,15 @@ Result<Recording> readRecording(const std::string& path) {
     if (format == "kinectreader-csv") {
         return readKinectReaderCsv(path);
     }
+    if (format == "keraal-kinect") {
+        return readKeraalKinect(path);
+    }
+    if (format == "keraal-vicon") {
+        return readKeraalVicon(path);
+    }
+    if (format == "kinect-sdk-text") {
+        return readKinectSdkText(path);
+    }
     std::ifstream probe(path);
     if (!probe) {
         return makeError("cannot open file", path);
@@ -227,7 +269,8 @@ Result<Recording> readRecording(const std::string& path) {
     Error e;
     e.file = path;
     e.line = 1;
-    e.expected = "a QTM TSV, C3D, TRC, KinFrame Kinect CSV, NTU .skeleton or KinectReader CSV file";
+    e.expected = "a QTM TSV (3D or 6D), C3D, TRC, KinFrame Kinect CSV, NTU .skeleton, KinectReader "
+                 "CSV, KERAAL Kinect or Vicon text, or Kinect SDK text file";
     e.found = "content of none of these";
     return e;
 }

@@ -16,8 +16,8 @@ struct RecordingEvent {
 };
 
 struct Recording {
-    std::string
-        format; // "qtm-tsv", "c3d", "trc", "kinframe-kinect", "ntu-skeleton", "kinectreader-csv"
+    std::string format; // "qtm-tsv", "qtm-6d", "c3d", "trc", "kinframe-kinect", "ntu-skeleton",
+                        // "kinectreader-csv", "keraal-kinect", "keraal-vicon", "kinect-sdk-text"
     std::string file;
     std::vector<std::string> labels;
     double rateHz = 0.0;                // nominal rate (Kinect streams are irregular: see times)
@@ -26,6 +26,12 @@ struct Recording {
     std::vector<Vec3> samples;          // frames × labels, frame-major, metres
     std::vector<unsigned char> missing; // frames × labels
     std::vector<int> states;            // Kinect tracking states (frames × labels), else empty
+    /// Joint orientations where the file has them (Kinect SDK): unit quaternions stored
+    /// (w, x, y, z) whatever the file's order, frames × labels, NaN where missing; else empty.
+    std::vector<Eigen::Vector4d> orientations;
+    /// 6-DoF bodies (QTM 6D, Vicon targets): each label's rotation body → lab, frames × labels,
+    /// NaN where missing; samples then hold the bodies' origins. Empty for marker data.
+    std::vector<Mat3> rotations;
     std::vector<RecordingEvent> events;
     std::vector<std::string> warnings;
     std::string sensor;    // Kinect sensor name where the file says it
@@ -36,6 +42,8 @@ struct Recording {
     [[nodiscard]] const Vec3& at(size_t frame, size_t label) const {
         return samples[frame * labels.size() + label];
     }
+    [[nodiscard]] bool hasOrientations() const { return !orientations.empty(); }
+    [[nodiscard]] bool hasBodies() const { return !rotations.empty(); }
     [[nodiscard]] bool isMissing(size_t frame, size_t label) const {
         return missing[frame * labels.size() + label] != 0;
     }
@@ -77,6 +85,15 @@ Result<Recording> readKinectReaderCsv(const std::string& path);
 Result<Recording> parseKinectReaderCsv(std::string_view text, const std::string& name);
 Result<Recording> readC3d(const std::string& path);
 Result<Recording> parseC3d(std::string_view bytes, const std::string& name);
+// Pose text with orientations: KERAAL Kinect (25 joints, w x y z), KERAAL Vicon (17 targets
+// as 6-DoF bodies, x y z w), and a Kinect v2 SDK text dump (frame, ms, states, x y z w).
+// A QTM 6D TSV is read by readQtmTsv (format "qtm-6d", bodies in rotations).
+Result<Recording> readKeraalKinect(const std::string& path);
+Result<Recording> parseKeraalKinect(std::string_view text, const std::string& name);
+Result<Recording> readKeraalVicon(const std::string& path);
+Result<Recording> parseKeraalVicon(std::string_view text, const std::string& name);
+Result<Recording> readKinectSdkText(const std::string& path);
+Result<Recording> parseKinectSdkText(std::string_view text, const std::string& name);
 
 /// Writers (atomic: temporary file in the same folder, fsync, rename).
 Status writeTrc(const Recording& r, const std::string& path);
