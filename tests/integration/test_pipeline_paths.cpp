@@ -385,3 +385,55 @@ TEST(PipelineViews, ScopeCurvesAndSyncTracesComeFromTheTrialsInScope) {
         EXPECT_NEAR(traces[0].v[k], centroid[k][axis], 1e-12);
     }
 }
+
+TEST(PipelineGeodesic, TheGeodesicErrorIsTheAngleBetweenTheMbAndKinectRotations) {
+    // The joint's MB and Kinect relative rotations rebuilt here from their ZYX angles (the
+    // default sequence, per axis ξ ζ η) with Eigen, and the angle of R_mbᵀ R_kinect averaged over
+    // each trial's samples and the subject's trials: the stats row's geo_mean.
+    const std::string mini = idealMini();
+    const Processed p = process(mini);
+    const auto& d = *p.data;
+    const auto rot = [](const std::vector<double>& a, size_t joint, size_t k) {
+        const double deg = M_PI / 180;
+        const size_t o = joint * 3 * 101;
+        return Eigen::Matrix3d(Eigen::AngleAxisd(a[o + k] * deg, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(a[o + 101 + k] * deg, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(a[o + 202 + k] * deg, Eigen::Vector3d::UnitX()));
+    };
+    int checked = 0;
+    for (size_t m = 0; m < d.movements.size(); ++m) {
+        const size_t joint = static_cast<size_t>(*d.model.findJoint(d.movements[m].joint));
+        for (const char* method : {"TP", "HH", "PT"}) {
+            double sum = 0;
+            int trials = 0;
+            for (size_t ti = 0; ti < d.trials.size(); ++ti) {
+                if (static_cast<size_t>(d.trials[ti].movementIndex) != m) {
+                    continue;
+                }
+                const auto& mb = p.analysis->getMbAngles(ti);
+                const auto k = p.analysis->getKinectAngles(ti, method);
+                double trialSum = 0;
+                for (size_t s = 0; s < 101; ++s) {
+                    const Eigen::Matrix3d diff = rot(mb, joint, s).transpose() * rot(k, joint, s);
+                    trialSum +=
+                        std::acos(std::clamp((diff.trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI;
+                }
+                sum += trialSum / 101;
+                ++trials;
+            }
+            if (trials == 0) {
+                continue; // a movement the mini session does not record
+            }
+            for (const auto& row : p.analysis->getTables().stats) {
+                if (static_cast<size_t>(row.movement) == m &&
+                    static_cast<size_t>(row.joint) == joint && row.method == method) {
+                    EXPECT_NEAR(row.geo.mean, sum / trials, 1e-6)
+                        << d.movements[m].id << " " << method;
+                    EXPECT_EQ(row.geo.n, 1); // one subject
+                    ++checked;
+                }
+            }
+        }
+    }
+    EXPECT_EQ(checked, 3 * 3 * 3); // movements × methods × axis rows
+}

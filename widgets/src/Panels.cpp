@@ -182,15 +182,15 @@ void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTabl
     }
     const auto& t = d.trials[trial];
     m_title->setText(
-        tr("%1 — %2: Pearson r and RMSE (°), mean ± SD over subjects")
+        tr("%1 — %2: Pearson r, RMSE and geodesic error (°), mean ± SD over subjects")
             .arg(QString::fromStdString(d.movements[static_cast<size_t>(t.movementIndex)].name))
             .arg(QString::fromStdString(d.model.joints[static_cast<size_t>(joint)].name)));
     const auto& rows = pipeline::kMethodRows;
     m_table->clear();
     m_table->setRowCount(static_cast<int>(rows.size()));
-    m_table->setColumnCount(7);
-    m_table->setHorizontalHeaderLabels(
-        {tr("r ξ"), tr("r ζ"), tr("r η"), tr("RMSE ξ"), tr("RMSE ζ"), tr("RMSE η"), tr("n")});
+    m_table->setColumnCount(8);
+    m_table->setHorizontalHeaderLabels({tr("r ξ"), tr("r ζ"), tr("r η"), tr("RMSE ξ"), tr("RMSE ζ"),
+                                        tr("RMSE η"), tr("n"), tr("geodesic")});
     std::array<double, 3> bestR{-2, -2, -2};
     std::array<int, 3> bestRow{-1, -1, -1};
     for (const auto& s : tables.stats) {
@@ -210,6 +210,10 @@ void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTabl
             r, 3 + s.axis,
             new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.rmse, 1))));
         m_table->setItem(r, 6, new QTableWidgetItem(QString::number(s.r.n)));
+        auto* gi = new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.geo, 1)));
+        gi->setToolTip(tr("geodesic error (°): the angle between the MB and Kinect relative "
+                          "rotations of the joint, mean ± SD over subjects"));
+        m_table->setItem(r, 7, gi);
         if (s.method != "selected" && std::isfinite(s.r.mean) &&
             s.r.mean > bestR[static_cast<size_t>(s.axis)]) {
             bestR[static_cast<size_t>(s.axis)] = s.r.mean;

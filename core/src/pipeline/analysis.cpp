@@ -166,7 +166,8 @@ std::vector<double> Analysis::getKinectAngles(size_t trial, const std::string& r
         const SegmentSettings ps = rowSettings(m_settings, static_cast<size_t>(jd.parent), row);
         const SegmentSettings cs = rowSettings(m_settings, static_cast<size_t>(jd.child), row);
         const std::vector<double>& a = findOrCalcAngles(trial, j, ps, cs);
-        std::copy(a.begin(), a.end(), out.begin() + static_cast<long>(j * 3 * kP));
+        std::copy(a.begin(), a.begin() + static_cast<long>(3 * kP),
+                  out.begin() + static_cast<long>(j * 3 * kP)); // the angles, not the geodesic
     }
     return out;
 }
@@ -181,7 +182,22 @@ const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint
     if (it == cache.end()) {
         const auto Rp = getKinectFrames(trial, static_cast<size_t>(jd.parent), ps);
         const auto Rc = getKinectFrames(trial, static_cast<size_t>(jd.child), cs);
-        it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr)).first;
+        std::vector<double> a = calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr);
+        // A fourth block: the geodesic error, the angle of R_mbᵀ R_kinect of the joint's
+        // relative rotations (degrees; decomposition-free, immune to Euler branches).
+        const PreparedTrial& t = m_data->trials[trial];
+        const size_t S = m_data->model.segments.size();
+        a.resize(4 * kP, NAN);
+        for (size_t p = 0; p < kP && t.mbFrames.size() >= kP * S; ++p) {
+            const Mat3& Mp = t.mbFrames[p * S + static_cast<size_t>(jd.parent)];
+            const Mat3& Mc = t.mbFrames[p * S + static_cast<size_t>(jd.child)];
+            if (Mp.allFinite() && Mc.allFinite() && Rp[p].allFinite() && Rc[p].allFinite()) {
+                const Mat3 mbRel = Mp.transpose() * Mc;
+                const Mat3 kRel = Rp[p].transpose() * Rc[p];
+                a[3 * kP + p] = calcRotationAngle(mbRel, kRel) * kRadToDeg;
+            }
+        }
+        it = cache.emplace(key, std::move(a)).first;
     }
     return it->second;
 }
@@ -222,6 +238,12 @@ struct Analysis::Pass {
         const size_t off = (r < 0 ? j * 3 * kP : 0) + static_cast<size_t>(a) * kP;
         return std::vector<double>(src.begin() + static_cast<long>(off),
                                    src.begin() + static_cast<long>(off + kP));
+    }
+    /// The geodesic error curve of a trial: method row r, joint j (degrees).
+    [[nodiscard]] std::vector<double> geodesicOf(size_t ti, int r, size_t j) const {
+        const std::vector<double>& src = *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
+        return std::vector<double>(src.begin() + static_cast<long>(3 * kP),
+                                   src.begin() + static_cast<long>(4 * kP));
     }
     /// Per subject of movement m: the mean and SD of its trials' curves.
     [[nodiscard]] SubjectCurves
@@ -398,7 +420,10 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                     row.axis = a;
                     // One set of subjects for every statistic of the cell: the table, both
                     // bands and (below) the ranking leave out the MB and the Kinect outliers.
-                    std::vector<double> rs, rmses;
+                    // The geodesic error of each subject: the mean over its trials' samples.
+                    const SubjectCurves geo = subjectCurves(
+                        m, [&](size_t ti) { return p.geodesicOf(ti, static_cast<int>(r), j); });
+                    std::vector<double> rs, rmses, geos;
                     std::vector<std::vector<double>> keptK, keptKSd, keptMb, keptMbSd;
                     for (size_t s = 0; s < k.ids.size(); ++s) {
                         if (settings.excludeOutliers && (mbOut[s] || kOut[s])) {
@@ -407,6 +432,15 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                         }
                         rs.push_back(calcPearson(k.mean[s], mbc.mean[s]));
                         rmses.push_back(calcRmse(k.mean[s], mbc.mean[s]));
+                        double sum = 0;
+                        int n = 0;
+                        for (double g : geo.mean[s]) {
+                            if (std::isfinite(g)) {
+                                sum += g;
+                                ++n;
+                            }
+                        }
+                        geos.push_back(n > 0 ? sum / n : NAN);
                         keptK.push_back(k.mean[s]);
                         keptKSd.push_back(k.sd[s]);
                         keptMb.push_back(mbc.mean[s]);
@@ -414,6 +448,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                     }
                     row.r = summarise(rs);
                     row.rmse = summarise(rmses);
+                    row.geo = summarise(geos);
                     if (analysed && !keptK.empty()) {
                         entry.curve =
                             CohortCurveRow{static_cast<int>(m),

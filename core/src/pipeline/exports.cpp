@@ -44,7 +44,8 @@ std::string formatMeanSd(const Summary& s, int decimals) {
 
 std::string formatStatsCsv(const Analysis& a) {
     const SessionData& d = a.getData();
-    std::string out = "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers\n";
+    std::string out = "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers,"
+                      "geo_mean,geo_sd\n";
     for (const StatRow& s : a.getTables().stats) {
         std::string outl;
         for (const auto& o : s.outliers) {
@@ -54,7 +55,8 @@ std::string formatStatsCsv(const Analysis& a) {
                d.model.joints[static_cast<size_t>(s.joint)].name + "," + s.method + "," +
                axisName(s.axis) + "," + num(s.r.mean) + "," + num(s.r.sd) + "," + num(s.rmse.mean) +
                "," + num(s.rmse.sd) + "," + std::to_string(s.r.n) + "," +
-               std::to_string(s.r.excluded) + "," + outl + "\n";
+               std::to_string(s.r.excluded) + "," + outl + "," + num(s.geo.mean) + "," +
+               num(s.geo.sd) + "\n";
     }
     return out;
 }
@@ -209,7 +211,9 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
                              {"rmse_sd", val(r.rmse.sd)},
                              {"n", r.r.n},
                              {"n_na", r.r.excluded},
-                             {"outliers", r.outliers}});
+                             {"outliers", r.outliers},
+                             {"geo_mean", val(r.geo.mean)},
+                             {"geo_sd", val(r.geo.sd)}});
     }
     s["stats"] = statsJson;
     nlohmann::json failures = nlohmann::json::array();

@@ -49,6 +49,7 @@ struct StatRow {
     int axis = 0;
     Summary r;
     Summary rmse;
+    Summary geo; // geodesic error of the joint (degrees), the same on its three axis rows
     std::vector<std::string> outliers; // subjects left out
 };
 
