@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <set>
@@ -53,6 +54,7 @@ struct Analysis::Cache {
     struct Trial {
         std::vector<std::map<Key, FrameSeries>> frames;                         // per segment
         std::vector<std::map<std::pair<Key, Key>, std::vector<double>>> angles; // per joint
+        std::vector<std::vector<Mat3>> mbRel; // per joint: MB relative rotations (101)
         std::vector<double> mb;
         int mbGimbal = 0;
     };
@@ -79,6 +81,7 @@ Analysis::Analysis(std::shared_ptr<const SessionData> data)
     for (auto& t : m_cache->trials) {
         t.frames.resize(m_data->model.segments.size());
         t.angles.resize(m_data->model.joints.size());
+        t.mbRel.resize(m_data->model.joints.size());
     }
 }
 
@@ -87,17 +90,25 @@ Analysis::~Analysis() = default;
 namespace {
 
 // Angles (degrees, unwrapped) of R_parentᵀ R_child per axis: 3 × 101.
+// With reference (101 relative rotations), a fourth block follows: the geodesic error, the angle
+// of referenceᵀ R_rel per sample in degrees (from the trace, cos θ = (tr(AᵀB) − 1) / 2).
 std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride,
                                size_t parentOffset, std::span<const Mat3> child, size_t childStride,
-                               size_t childOffset, const EulerSequence& seq, int* gimbal) {
-    std::vector<double> out(3 * kP, NAN);
+                               size_t childOffset, const EulerSequence& seq, int* gimbal,
+                               const std::vector<Mat3>* reference = nullptr) {
+    std::vector<double> out((reference != nullptr ? 4 : 3) * kP, NAN);
     for (size_t p = 0; p < kP; ++p) {
         const Mat3& Rp = parent[p * parentStride + parentOffset];
         const Mat3& Rc = child[p * childStride + childOffset];
         if (!Rp.allFinite() || !Rc.allFinite()) {
             continue;
         }
-        const EulerAngles e = decomposeEuler(Rp.transpose() * Rc, seq);
+        const Mat3 rel = Rp.transpose() * Rc;
+        if (reference != nullptr && (*reference)[p].allFinite()) {
+            const double c = (((*reference)[p].array() * rel.array()).sum() - 1.0) / 2.0;
+            out[3 * kP + p] = std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg;
+        }
+        const EulerAngles e = decomposeEuler(rel, seq);
         if (e.gimbal && gimbal != nullptr) {
             ++*gimbal;
         }
@@ -182,22 +193,20 @@ const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint
     if (it == cache.end()) {
         const auto Rp = getKinectFrames(trial, static_cast<size_t>(jd.parent), ps);
         const auto Rc = getKinectFrames(trial, static_cast<size_t>(jd.child), cs);
-        std::vector<double> a = calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr);
-        // A fourth block: the geodesic error, the angle of R_mbᵀ R_kinect of the joint's
-        // relative rotations (degrees; decomposition-free, immune to Euler branches).
-        const PreparedTrial& t = m_data->trials[trial];
-        const size_t S = m_data->model.segments.size();
-        a.resize(4 * kP, NAN);
-        for (size_t p = 0; p < kP && t.mbFrames.size() >= kP * S; ++p) {
-            const Mat3& Mp = t.mbFrames[p * S + static_cast<size_t>(jd.parent)];
-            const Mat3& Mc = t.mbFrames[p * S + static_cast<size_t>(jd.child)];
-            if (Mp.allFinite() && Mc.allFinite() && Rp[p].allFinite() && Rc[p].allFinite()) {
-                const Mat3 mbRel = Mp.transpose() * Mc;
-                const Mat3 kRel = Rp[p].transpose() * Rc[p];
-                a[3 * kP + p] = calcRotationAngle(mbRel, kRel) * kRadToDeg;
+        // A fourth block: the geodesic error against the joint's MB relative rotations
+        // (degrees; decomposition-free, immune to Euler branches).
+        auto& mbRel = m_cache->trials[trial].mbRel[joint];
+        if (mbRel.empty()) {
+            const PreparedTrial& t = m_data->trials[trial];
+            const size_t S = m_data->model.segments.size();
+            mbRel.assign(kP, Mat3::Constant(NAN));
+            for (size_t p = 0; p < kP && t.mbFrames.size() >= kP * S; ++p) {
+                mbRel[p] = t.mbFrames[p * S + static_cast<size_t>(jd.parent)].transpose() *
+                           t.mbFrames[p * S + static_cast<size_t>(jd.child)];
             }
         }
-        it = cache.emplace(key, std::move(a)).first;
+        it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr, &mbRel))
+                 .first;
     }
     return it->second;
 }
