@@ -2,6 +2,7 @@
 // simulator's truth: C3D input in every byte order and number type, the Butterworth filter, the
 // svd cluster fit, and a non-ZYX Euler sequence.
 
+#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
@@ -436,4 +437,71 @@ TEST(PipelineGeodesic, TheGeodesicErrorIsTheAngleBetweenTheMbAndKinectRotations)
         }
     }
     EXPECT_EQ(checked, 3 * 3 * 3); // movements × methods × axis rows
+}
+
+TEST(PipelinePaths, StreamsWithoutTimeColumnsTakeTheSessionsNominalRate) {
+    // One trial's Kinect files rewritten as KERAAL text (positions, identity orientations, no
+    // time column): read at the nominal 30 Hz, or at the session's rates_hz.
+    const std::string mini = idealMini();
+    const auto writeKeraal = [](const io::Recording& k, const std::string& path) {
+        std::string text;
+        char buf[64];
+        for (size_t f = 0; f < k.frameCount(); ++f) {
+            for (size_t j = 0; j < 25; ++j) {
+                const Vec3 p = k.isMissing(f, j) ? Vec3::Zero() : k.at(f, j);
+                std::snprintf(buf, sizeof buf, "%s%.6f %.6f %.6f 1 0 0 0", j ? " " : "", p.x(),
+                              p.y(), p.z());
+                text += buf;
+            }
+            text += "\n";
+        }
+        ASSERT_TRUE(io::writeFileAtomically(path, text).ok());
+    };
+    const auto kinectSamples = [&](double rate) {
+        const std::string dir =
+            copySession(mini, "no_time_column",
+                        [](const io::Recording&, const std::string& path) { return path; });
+        auto session = io::loadSession(dir);
+        EXPECT_TRUE(session.ok());
+        for (auto& s : session->subjects) {
+            for (auto& t : s.trials) {
+                if (t.movement == "knee_flexion" && t.repetition == 1) {
+                    for (auto& k : t.kinect) {
+                        auto rec = io::readRecording(k);
+                        EXPECT_TRUE(rec.ok());
+                        const std::string txt = k + ".txt";
+                        writeKeraal(*rec, txt);
+                        std::filesystem::remove(k);
+                        k = txt;
+                    }
+                }
+            }
+        }
+        if (rate > 0) {
+            session->ratesHz["kinect"] = rate;
+        }
+        EXPECT_TRUE(io::saveSession(*session).ok());
+        pipeline::ProcessingOptions full;
+        full.keepFullRate = true;
+        const Processed p = process(dir, {}, full);
+        for (const auto& t : p.data->trials) {
+            if (t.key == "S01/knee_flexion/1") {
+                EXPECT_EQ(t.kinectFull.size(), 2u);
+                bool noted = false;
+                for (const auto& w : t.quality.warnings) {
+                    noted = noted || w.find("rates_hz") != std::string::npos;
+                }
+                EXPECT_EQ(noted, rate > 0 && rate != 30.0);
+                return t.kinectFull.at(0).samples;
+            }
+        }
+        ADD_FAILURE() << "the trial was not prepared";
+        return size_t{0};
+    };
+    const size_t nominal = kinectSamples(0);
+    ASSERT_GT(nominal, 300u);
+    EXPECT_EQ(kinectSamples(30), nominal);
+    // At 15 Hz the same frames span twice the time: about twice the 100 Hz samples.
+    const size_t slow = kinectSamples(15);
+    EXPECT_NEAR(static_cast<double>(slow) / static_cast<double>(nominal), 2.0, 0.01);
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
 
 using namespace kinframe;
 
@@ -165,4 +166,32 @@ TEST(Session, UnknownKeysSurviveAtEveryDepthOfTheManifest) {
     auto again = io::loadSession(dir);
     ASSERT_TRUE(again.ok()) << again.error().str();
     EXPECT_EQ(again->subjects[0].trials[0].mb, s->subjects[0].trials[0].mb);
+}
+
+TEST(SessionFiles, RatesHzAreReadCheckedAndWrittenBack) {
+    const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/rates_hz";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir + "/a.tsv") << "";
+    std::ofstream(dir + "/k.txt") << ""; // the manifest only checks that files exist
+    auto write = [&](const std::string& extra) {
+        std::ofstream(dir + "/session.json")
+            << R"({"format": "kinframe-session", "version": 1, )" << extra
+            << R"("subjects": [{"id": "S01", "trials": [{"movement": "knee_flexion", )"
+            << R"("repetition": 1, "mb": "a.tsv", "kinect": ["k.txt"]}]}]})";
+    };
+    write(R"("rates_hz": {"mb": 60, "kinect": 30}, "streams_started_together": true, )");
+    auto s = io::loadSession(dir);
+    ASSERT_TRUE(s.ok()) << (s.ok() ? "" : s.error().str());
+    EXPECT_EQ(s->ratesHz.at("mb"), 60.0);
+    EXPECT_EQ(s->ratesHz.at("kinect"), 30.0);
+    EXPECT_TRUE(s->streamsStartedTogether);
+    ASSERT_TRUE(io::saveSession(*s).ok());
+    auto again = io::loadSession(dir);
+    ASSERT_TRUE(again.ok());
+    EXPECT_EQ(again->ratesHz, s->ratesHz);
+    EXPECT_TRUE(again->streamsStartedTogether);
+    write(R"("rates_hz": {"kinect": -3}, )");
+    auto bad = io::loadSession(dir);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().str().find("rates_hz"), std::string::npos) << bad.error().str();
 }

@@ -109,6 +109,7 @@ Result<Recording> parseFixedRows(LineReader& in, const std::string& format, size
     if (r.times.empty()) {
         return makeError("no data rows", in.name());
     }
+    r.nominalTimes = true;
     r.warnings.push_back("no time column: nominal " + std::to_string(static_cast<int>(nominalHz)) +
                          " Hz (a session's rates_hz sets the rate)");
     return r;

@@ -104,6 +104,24 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
                 s.markerMap[k] = v.get<std::string>();
             }
         }
+        if (j.contains("rates_hz")) {
+            const auto& rates = j.at("rates_hz");
+            if (!rates.is_object()) {
+                return manifestError(file, "rates_hz",
+                                     "expected an object such as {\"mb\": 60, \"kinect\": 30}");
+            }
+            for (const auto& [k, v] : rates.items()) {
+                if ((k != "mb" && k != "kinect") || !v.is_number() ||
+                    !(v.get<double>() > 0 && v.get<double>() < 100000)) {
+                    return manifestError(file, "rates_hz",
+                                         "expected \"mb\" or \"kinect\" with a positive rate in "
+                                         "Hz, found \"" +
+                                             k + "\": " + v.dump());
+                }
+                s.ratesHz[k] = v.get<double>();
+            }
+        }
+        s.streamsStartedTogether = j.value("streams_started_together", false);
         for (const auto& sj : j.at("subjects")) {
             SubjectRef sub;
             sub.id = sj.at("id").get<std::string>();
@@ -235,6 +253,16 @@ Status saveSession(const Session& s) {
         j["marker_map"] = s.markerMap;
     } else {
         j.erase("marker_map");
+    }
+    if (!s.ratesHz.empty()) {
+        j["rates_hz"] = s.ratesHz;
+    } else {
+        j.erase("rates_hz");
+    }
+    if (s.streamsStartedTogether) {
+        j["streams_started_together"] = true;
+    } else {
+        j.erase("streams_started_together");
     }
     return writeFileAtomically(s.folder + "/session.json", j.dump(2) + "\n");
 }

@@ -35,6 +35,7 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     }
     bytes += static_cast<double>(std::filesystem::file_size(ref.staticMb));
     TrialQuality q;
+    applySessionRate(*rec, session, "mb", q);
     auto mb = prepareMb(*rec, model, session.markerMap, true, o, q);
     if (!mb) {
         return withContext(mb.error(), ref.staticMb, "static trial of " + ref.id);
@@ -64,7 +65,7 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
         ps.calibrated[s] = true;
     }
     for (const auto& kpath : ref.staticKinect) {
-        auto ks = loadKinect(kpath, o, q, bytes);
+        auto ks = loadKinect(kpath, session, o, q, bytes);
         if (!ks) {
             return withContext(ks.error(), kpath, "static trial of " + ref.id);
         }
@@ -93,6 +94,7 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
         return rec.error();
     }
     bytes += static_cast<double>(std::filesystem::file_size(t.mb));
+    applySessionRate(*rec, session, "mb", q);
     for (const auto& w : rec->warnings) {
         q.warnings.push_back(t.mb + ": " + w);
     }
@@ -102,7 +104,7 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
     }
     out.mb = std::move(*mb);
     for (const auto& kpath : t.kinect) {
-        auto ks = loadKinect(kpath, o, q, bytes);
+        auto ks = loadKinect(kpath, session, o, q, bytes);
         if (!ks) {
             return ks.error();
         }

@@ -215,13 +215,25 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
 }
 
 // Reads and prepares one Kinect recording; bytes counts the input read.
-Result<UniformStream> loadKinect(const std::string& path, const ProcessingOptions& o,
-                                 TrialQuality& q, double& bytes) {
+void applySessionRate(io::Recording& rec, const io::Session& session, const std::string& device,
+                      TrialQuality& q) {
+    const auto it = session.ratesHz.find(device);
+    if (!rec.nominalTimes || it == session.ratesHz.end() || it->second == rec.rateHz) {
+        return;
+    }
+    rec.setNominalRate(it->second);
+    q.warnings.push_back(rec.file + ": no time column; " + std::to_string(it->second) +
+                         " Hz from the session's rates_hz");
+}
+
+Result<UniformStream> loadKinect(const std::string& path, const io::Session& session,
+                                 const ProcessingOptions& o, TrialQuality& q, double& bytes) {
     auto rec = io::readRecording(path);
     if (!rec) {
         return rec.error();
     }
     bytes += static_cast<double>(std::filesystem::file_size(path));
+    applySessionRate(*rec, session, "kinect", q);
     return prepareKinect(*rec, o, q);
 }
 

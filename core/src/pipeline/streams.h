@@ -3,6 +3,7 @@
 // before trials are synchronised and normalised (METHODS.md §7).
 
 #include "kinframe/io/recording.h"
+#include "kinframe/io/session.h"
 #include "kinframe/pipeline/session_data.h"
 
 #include <map>
@@ -26,9 +27,14 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
 /// A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
 Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
                                     TrialQuality& q);
-/// Reads and prepares one Kinect recording; bytes counts the input read.
-Result<UniformStream> loadKinect(const std::string& path, const ProcessingOptions& o,
-                                 TrialQuality& q, double& bytes);
+/// A recording without time columns takes the session's nominal rate for its device ("mb",
+/// "kinect") when the session gives one (`rates_hz`), noted in the quality record.
+void applySessionRate(io::Recording& rec, const io::Session& session, const std::string& device,
+                      TrialQuality& q);
+/// Reads and prepares one Kinect recording (at the session's nominal rate where it has no time
+/// column); bytes counts the input read.
+Result<UniformStream> loadKinect(const std::string& path, const io::Session& session,
+                                 const ProcessingOptions& o, TrialQuality& q, double& bytes);
 /// The sample times of a stream.
 std::vector<double> times(const UniformStream& s);
 /// Points [firstPoint, firstPoint + count) at the 101 normalised times of the events.

@@ -34,8 +34,9 @@ struct Recording {
     std::vector<Mat3> rotations;
     std::vector<RecordingEvent> events;
     std::vector<std::string> warnings;
-    std::string sensor;    // Kinect sensor name where the file says it
-    int firstDataLine = 0; // text formats: line of the first data row
+    std::string sensor;        // Kinect sensor name where the file says it
+    bool nominalTimes = false; // the file has no time column: times are frame / rateHz
+    int firstDataLine = 0;     // text formats: line of the first data row
 
     [[nodiscard]] size_t frameCount() const { return times.size(); }
     [[nodiscard]] size_t labelCount() const { return labels.size(); }
@@ -46,6 +47,13 @@ struct Recording {
     [[nodiscard]] bool hasBodies() const { return !rotations.empty(); }
     [[nodiscard]] bool isMissing(size_t frame, size_t label) const {
         return missing[frame * labels.size() + label] != 0;
+    }
+    /// A file without time columns at another nominal rate: times become frame / hz.
+    void setNominalRate(double hz) {
+        rateHz = hz;
+        for (size_t k = 0; k < times.size(); ++k) {
+            times[k] = static_cast<double>(k) / hz;
+        }
     }
     /// Number of missing samples of one label.
     [[nodiscard]] size_t countMissing(size_t label) const;

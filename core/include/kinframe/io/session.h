@@ -35,6 +35,10 @@ struct Session {
     std::string model = "thesis";
     std::vector<SubjectRef> subjects;
     std::map<std::string, std::string> markerMap; // KinFrame label → the lab's label
+    /// Nominal rates ("mb", "kinect") for recordings without time columns (`rates_hz`).
+    std::map<std::string, double> ratesHz;
+    /// The streams were started together (`streams_started_together`): lag refinement may run.
+    bool streamsStartedTogether = false;
     /// The manifest as read (JSON text): saveSession keeps every key KinFrame does not know,
     /// at every depth (subjects by id, trials by movement and repetition).
     std::string sourceJson;
