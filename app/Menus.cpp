@@ -134,7 +134,7 @@ void buildMainMenus(MainWindow& w) {
     edit->addAction(undo);
     edit->addAction(redo);
     QObject::connect(
-        edit->addAction(MainWindow::tr("Exclude / include the subject of self trial")),
+        edit->addAction(MainWindow::tr("Exclude / include the subject of this trial")),
         &QAction::triggered, self, [self] {
             const auto* d = self->m_controller->getData();
             if (d == nullptr || self->m_trial < 0) {
