@@ -296,7 +296,7 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
     const SessionData& d = p.d;
     const BodyModel& model = d.model;
     const AnalysisSettings& settings = p.settings;
-    [[maybe_unused]] const size_t S = p.S, J = p.J, T = p.T, M = p.M, R = p.R;
+    const size_t S = p.S, J = p.J, T = p.T, R = p.R;
     auto& rowAngles = p.rowAngles;
     auto& rankAngles = p.rankAngles;
     // Per trial, in parallel: each trial owns its cache.
@@ -354,13 +354,8 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
     const SessionData& d = p.d;
     const BodyModel& model = d.model;
     const AnalysisSettings& settings = p.settings;
-    [[maybe_unused]] const size_t S = p.S, J = p.J, T = p.T, M = p.M, R = p.R;
+    const size_t J = p.J, M = p.M;
     using SubjectCurves = Pass::SubjectCurves;
-    auto curveOf = [&p](size_t ti, int r, size_t j, int a) { return p.curveOf(ti, r, j, a); };
-    auto subjectCurves = [&p](size_t m, const std::function<std::vector<double>(size_t)>& curve) {
-        return p.subjectCurves(m, curve);
-    };
-    auto bySubjectCount = [&p](size_t m) { return p.countSubjects(m); };
     std::mutex mutex;
     tbb::parallel_for(size_t(0), M * J, [&](size_t mj) {
         const size_t m = mj / J;
@@ -375,7 +370,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
             std::optional<SubjectCurves> mb; // built only when a row is not cached
             auto mbCurves = [&]() -> const SubjectCurves& {
                 if (!mb) {
-                    mb = subjectCurves(m, [&](size_t ti) { return curveOf(ti, -1, j, a); });
+                    mb = p.subjectCurves(m, [&](size_t ti) { return p.curveOf(ti, -1, j, a); });
                 }
                 return *mb;
             };
@@ -408,7 +403,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                 curves.push_back(*mbIt->second.second);
             }
             const std::vector<bool>& mbOut = mbIt->second.first;
-            if (bySubjectCount(m) == 0) {
+            if (p.countSubjects(m) == 0) {
                 continue;
             }
             for (size_t r = 0; r < kMethodRows.size(); ++r) {
@@ -419,8 +414,8 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                 auto it = cache.find(key);
                 if (it == cache.end()) {
                     const SubjectCurves& mbc = mbCurves();
-                    const SubjectCurves k = subjectCurves(
-                        m, [&](size_t ti) { return curveOf(ti, static_cast<int>(r), j, a); });
+                    const SubjectCurves k = p.subjectCurves(
+                        m, [&](size_t ti) { return p.curveOf(ti, static_cast<int>(r), j, a); });
                     const std::vector<bool> kOut = findOutlierCurves(k.mean);
                     Cache::StatEntry entry;
                     StatRow& row = entry.row;
@@ -430,7 +425,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                     // One set of subjects for every statistic of the cell: the table, both
                     // bands and (below) the ranking leave out the MB and the Kinect outliers.
                     // The geodesic error of each subject: the mean over its trials' samples.
-                    const SubjectCurves geo = subjectCurves(
+                    const SubjectCurves geo = p.subjectCurves(
                         m, [&](size_t ti) { return p.geodesicOf(ti, static_cast<int>(r), j); });
                     std::vector<double> rs, rmses, geos;
                     std::vector<std::vector<double>> keptK, keptKSd, keptMb, keptMbSd;
@@ -512,14 +507,10 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
     const SessionData& d = p.d;
     const BodyModel& model = d.model;
     const AnalysisSettings& settings = p.settings;
-    [[maybe_unused]] const size_t S = p.S, J = p.J, T = p.T, M = p.M, R = p.R;
+    const size_t S = p.S, M = p.M;
     const auto& analysedJoints = p.analysedJoints;
     const auto& rankAngles = p.rankAngles;
     using SubjectCurves = Pass::SubjectCurves;
-    auto curveOf = [&p](size_t ti, int r, size_t j, int a) { return p.curveOf(ti, r, j, a); };
-    auto subjectCurves = [&p](size_t m, const std::function<std::vector<double>(size_t)>& curve) {
-        return p.subjectCurves(m, curve);
-    };
     for (size_t s = 0; s < S; ++s) {
         const std::string& seg = model.segments[s].name;
         int joint = -1;
@@ -552,10 +543,10 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
                 double rSum = 0, eSum = 0;
                 int n = 0;
                 for (int a = 0; a < 3; ++a) {
-                    const SubjectCurves mb = subjectCurves(m, [&](size_t ti) {
-                        return curveOf(ti, -1, static_cast<size_t>(joint), a);
+                    const SubjectCurves mb = p.subjectCurves(m, [&](size_t ti) {
+                        return p.curveOf(ti, -1, static_cast<size_t>(joint), a);
                     });
-                    const SubjectCurves k = subjectCurves(m, [&](size_t ti) {
+                    const SubjectCurves k = p.subjectCurves(m, [&](size_t ti) {
                         const auto& src = *rankAngles[ti][mi];
                         return std::vector<double>(src.begin() + a * static_cast<long>(kP),
                                                    src.begin() + (a + 1) * static_cast<long>(kP));
