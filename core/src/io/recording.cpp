@@ -118,39 +118,29 @@ Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
         w += ", …";
     }
     r.warnings.push_back(w);
-    size_t out = 0;
-    for (size_t k = 0; k < n; ++k) {
-        if (drop[k]) {
-            continue;
+    // Keeps the samples not dropped in every per-sample array the recording has.
+    const auto compact = [&](auto& v, size_t width) {
+        if (v.empty()) {
+            return;
         }
-        r.times[out] = r.times[k];
-        for (size_t j = 0; j < m; ++j) {
-            r.samples[out * m + j] = r.samples[k * m + j];
-            r.missing[out * m + j] = r.missing[k * m + j];
-            if (!r.states.empty()) {
-                r.states[out * m + j] = r.states[k * m + j];
+        size_t out = 0;
+        for (size_t k = 0; k < n; ++k) {
+            if (drop[k]) {
+                continue;
             }
-            if (!r.orientations.empty()) {
-                r.orientations[out * m + j] = r.orientations[k * m + j];
+            for (size_t j = 0; j < width; ++j) {
+                v[out * width + j] = v[k * width + j];
             }
-            if (!r.rotations.empty()) {
-                r.rotations[out * m + j] = r.rotations[k * m + j];
-            }
+            ++out;
         }
-        ++out;
-    }
-    r.times.resize(out);
-    r.samples.resize(out * m);
-    r.missing.resize(out * m);
-    if (!r.states.empty()) {
-        r.states.resize(out * m);
-    }
-    if (!r.orientations.empty()) {
-        r.orientations.resize(out * m);
-    }
-    if (!r.rotations.empty()) {
-        r.rotations.resize(out * m);
-    }
+        v.resize(out * width);
+    };
+    compact(r.times, 1);
+    compact(r.samples, m);
+    compact(r.missing, m);
+    compact(r.states, m);
+    compact(r.orientations, m);
+    compact(r.rotations, m);
     return Ok{};
 }
 
@@ -200,13 +190,13 @@ std::string sniffFormat(const std::string& path) {
     // Kinect), 17 × 7 (KERAAL Vicon), 2 + 25 × 8 or 2 + 25 × 7 (a Kinect SDK text dump).
     if (eol != std::string_view::npos &&
         first.find_first_not_of("0123456789+-.eE \t\r") == std::string_view::npos) {
-        size_t fields = 0;
-        bool inField = false;
-        for (char c : first) {
-            const bool space = c == ' ' || c == '\t' || c == '\r';
-            fields += !space && !inField ? 1 : 0;
-            inField = !space;
+        std::string_view row = first;
+        if (!row.empty() && row.back() == '\r') {
+            row.remove_suffix(1);
         }
+        std::vector<std::string_view> f;
+        splitWhitespace(row, f);
+        const size_t fields = f.size();
         if (fields == 175) {
             return "keraal-kinect";
         }
