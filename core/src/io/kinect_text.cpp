@@ -18,10 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr size_t kJoints = 25;
 
 void pushJoint(Recording& r, double x, double y, double z, int state) {
-    const bool miss = state == 0 || std::isnan(x) || std::isnan(y) || std::isnan(z) ||
-                      (x == 0 && y == 0 && z == 0);
-    r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : Vec3(x, y, z));
-    r.missing.push_back(miss ? 1 : 0);
+    detail::pushPosition(r, Vec3(x, y, z), state == 0);
     r.states.push_back(state);
 }
 

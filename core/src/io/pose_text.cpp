@@ -52,12 +52,6 @@ Status parseNumbers(const LineReader& in, std::string_view line,
     return Ok{};
 }
 
-void pushPoint(Recording& r, const Vec3& p, int state) {
-    const bool miss = state == 0 || !p.allFinite() || (p.x() == 0 && p.y() == 0 && p.z() == 0);
-    r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN)) : p);
-    r.missing.push_back(miss ? 1 : 0);
-}
-
 // Rows of n × 7 numbers (position, 4 orientation numbers), no time column.
 Result<Recording> parseFixedRows(LineReader& in, const std::string& format, size_t n,
                                  double toMetres, Order order, double nominalHz,
@@ -95,7 +89,7 @@ Result<Recording> parseFixedRows(LineReader& in, const std::string& format, size
             }
             const Vec3 p = Vec3(v[0], v[1], v[2]) * toMetres;
             const Eigen::Vector4d q = toQuaternion(v + 3, order);
-            pushPoint(r, p, 2);
+            detail::pushPosition(r, p, false);
             if (asBodies) {
                 const bool ok = q.allFinite() && r.missing.back() == 0;
                 r.rotations.push_back(
@@ -191,7 +185,7 @@ Result<Recording> parseSdkText(LineReader& in) {
                 !st) {
                 return st.error();
             }
-            pushPoint(r, Vec3(v[0], v[1], v[2]), state);
+            detail::pushPosition(r, Vec3(v[0], v[1], v[2]), state == 0);
             r.states.push_back(state);
             r.orientations.push_back(state == 0 ? kNoOrientation
                                                 : toQuaternion(v + 3, Order::Xyzw));

@@ -4,9 +4,19 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 
+#include <limits>
 #include <string>
 
 namespace kinframe::io::detail {
+
+/// Appends one sample of a label: missing (NaN, flagged) when untracked, NaN, or exactly 0, 0, 0
+/// (what Kinect recorders write for a joint they did not see).
+inline void pushPosition(Recording& r, const Vec3& p, bool untracked) {
+    const bool miss =
+        untracked || p.array().isNaN().any() || (p.x() == 0 && p.y() == 0 && p.z() == 0);
+    r.samples.push_back(miss ? Vec3(Vec3::Constant(std::numeric_limits<double>::quiet_NaN())) : p);
+    r.missing.push_back(miss ? 1 : 0);
+}
 
 template <class F> Result<Recording> readTextFile(const std::string& path, F&& parse) {
     auto in = LineReader::open(path);
