@@ -276,6 +276,10 @@ int runInfo(const std::string& file, bool asJson) {
     }
     const auto& r = *rec;
     const double duration = r.times.empty() ? 0.0 : r.times.back() - r.times.front();
+    // What each label carries: a position, and a joint orientation or a 6-DoF body.
+    const char* content = r.hasBodies()         ? "6-DoF bodies (position and rotation)"
+                          : r.hasOrientations() ? "positions and joint orientations"
+                                                : "positions";
     if (asJson) {
         nlohmann::json j;
         j["file"] = kinframe::io::toUtf8(file);
@@ -284,10 +288,7 @@ int runInfo(const std::string& file, bool asJson) {
         j["frames"] = r.frameCount();
         j["first_frame"] = r.firstFrame;
         j["duration_s"] = duration;
-        // What each label carries: a position, and a joint orientation or a 6-DoF body.
-        j["content"] = r.hasBodies()         ? "6-DoF bodies"
-                       : r.hasOrientations() ? "positions and joint orientations"
-                                             : "positions";
+        j["content"] = content;
         j["labels"] = nlohmann::json::array();
         for (size_t i = 0; i < r.labelCount(); ++i) {
             nlohmann::json l;
@@ -313,11 +314,7 @@ int runInfo(const std::string& file, bool asJson) {
               << "  rate      " << r.rateHz << " Hz\n"
               << "  frames    " << r.frameCount() << " (first " << r.firstFrame << ", " << duration
               << " s)\n"
-              << "  content   "
-              << (r.hasBodies()         ? "6-DoF bodies (position and rotation)"
-                  : r.hasOrientations() ? "positions and joint orientations (quaternions)"
-                                        : "positions")
-              << '\n'
+              << "  content   " << content << '\n'
               << "  labels    " << r.labelCount() << '\n';
     for (size_t i = 0; i < r.labelCount(); ++i) {
         const size_t miss = r.countMissing(i);

@@ -223,18 +223,28 @@ TEST(CliInfo, JsonOnEveryFormat) {
     if (!fs::exists(real)) {
         GTEST_SKIP() << "real samples not found: " << real;
     }
-    const std::map<std::string, std::string> expected = {
-        {"qtm_tsv/reiv27_Measurement1.tsv", "qtm-tsv"},
-        {"c3d/btk_Eb015pi.c3d", "c3d"},
-        {"trc/btk_Gait.trc", "trc"},
-        {"kinect/labanotation_Ges01_wavehand.csv", "kinectreader-csv"},
-        {"kinect/S001C001P001R001A011.skeleton", "ntu-skeleton"},
+    // File → format and what its labels carry.
+    const std::map<std::string, std::pair<std::string, std::string>> expected = {
+        {"qtm_tsv/reiv27_Measurement1.tsv", {"qtm-tsv", "positions"}},
+        {"qtm_6d/imusim_stand_6D.tsv", {"qtm-6d", "6-DoF bodies (position and rotation)"}},
+        {"c3d/btk_Eb015pi.c3d", {"c3d", "positions"}},
+        {"trc/btk_Gait.trc", {"trc", "positions"}},
+        {"kinect/labanotation_Ges01_wavehand.csv", {"kinectreader-csv", "positions"}},
+        {"kinect/S001C001P001R001A011.skeleton",
+         {"ntu-skeleton", "positions and joint orientations"}},
+        {"kinect/khokhlova_JointsInfo_withZeros.txt",
+         {"kinect-sdk-text", "positions and joint orientations"}},
+        {"keraal/G3-Kinect-ELK-P1T1-Unknown-C-0.txt",
+         {"keraal-kinect", "positions and joint orientations"}},
+        {"keraal/G3-Vicon-ELK-P1T1-Unknown-C-0.txt",
+         {"keraal-vicon", "6-DoF bodies (position and rotation)"}},
     };
-    for (const auto& [file, format] : expected) {
+    for (const auto& [file, want] : expected) {
         const CliRun r = runCli("info --json \"" + (real / file).string() + "\"");
         ASSERT_EQ(r.code, 0) << file << "\n" << r.output;
         const auto j = nlohmann::json::parse(r.output);
-        EXPECT_EQ(j["format"], format) << file;
+        EXPECT_EQ(j["format"], want.first) << file;
+        EXPECT_EQ(j["content"], want.second) << file;
         EXPECT_GT(j["frames"].get<int>(), 0) << file;
     }
     const CliRun k = runCli("info --json \"" + kMini + "/S01/static/kinect1.csv\"");
