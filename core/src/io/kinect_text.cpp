@@ -255,15 +255,13 @@ Result<Recording> parseNtu(LineReader& in, int body) {
                 // Fields 7-10: the joint orientation, w x y z (checked on a real file: its
                 // y axis lies along the bone from the parent joint).
                 double q[4];
-                bool qOk = true;
                 for (size_t c = 0; c < 4; ++c) {
-                    qOk = parseDouble(f[7 + c], q[c]) && std::isfinite(q[c]) && qOk;
+                    if (!parseDouble(f[7 + c], q[c])) {
+                        q[c] = kNaN; // an orientation it cannot read is none, not an error
+                    }
                 }
-                const Eigen::Vector4d qv(q[0], q[1], q[2], q[3]);
-                const double qn = qOk ? qv.norm() : 0.0;
                 track->orientations.push_back(
-                    qn > 0.5 && qn < 1.5 ? Eigen::Vector4d(qv / qn)
-                                         : Eigen::Vector4d(Eigen::Vector4d::Constant(kNaN)));
+                    detail::toQuaternion(q, detail::QuaternionOrder::Wxyz));
                 track->joints.push_back(Vec3(v[0], v[1], v[2]));
                 track->states.push_back(static_cast<int>(st));
             }

@@ -20,24 +20,11 @@ namespace kinframe::io {
 
 namespace {
 
+using detail::QuaternionOrder;
+using detail::toQuaternion;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr size_t kJoints = 25;
 constexpr size_t kTargets = 17;
-const Eigen::Vector4d kNoOrientation = Eigen::Vector4d::Constant(kNaN);
-
-enum class Order { Wxyz, Xyzw };
-
-// Four numbers as a unit quaternion (w, x, y, z); all zeros (the SDK's "none") or a norm far
-// from 1 give NaN.
-Eigen::Vector4d toQuaternion(const double* v, Order order) {
-    const Eigen::Vector4d q = order == Order::Wxyz ? Eigen::Vector4d(v[0], v[1], v[2], v[3])
-                                                   : Eigen::Vector4d(v[3], v[0], v[1], v[2]);
-    const double n = q.norm();
-    if (!(n > 0.5 && n < 1.5)) {
-        return kNoOrientation;
-    }
-    return q / n;
-}
 
 // Parses `count` numbers of fields from `first`; an error at the first that is not one.
 Status parseNumbers(const LineReader& in, std::string_view line,
@@ -54,7 +41,7 @@ Status parseNumbers(const LineReader& in, std::string_view line,
 
 // Rows of n × 7 numbers (position, 4 orientation numbers), no time column.
 Result<Recording> parseFixedRows(LineReader& in, const std::string& format, size_t n,
-                                 double toMetres, Order order, double nominalHz,
+                                 double toMetres, QuaternionOrder order, double nominalHz,
                                  const std::vector<std::string>& labels, bool asBodies) {
     Recording r;
     r.format = format;
@@ -187,8 +174,8 @@ Result<Recording> parseSdkText(LineReader& in) {
             }
             detail::pushPosition(r, Vec3(v[0], v[1], v[2]), state == 0);
             r.states.push_back(state);
-            r.orientations.push_back(state == 0 ? kNoOrientation
-                                                : toQuaternion(v + 3, Order::Xyzw));
+            r.orientations.push_back(state == 0 ? Eigen::Vector4d(Eigen::Vector4d::Constant(kNaN))
+                                                : toQuaternion(v + 3, QuaternionOrder::Xyzw));
         }
     }
     if (r.times.empty()) {
@@ -220,11 +207,11 @@ const std::vector<std::string>& keraalTargetNames() {
 }
 
 Result<Recording> parseKeraalKinectIn(LineReader& in) {
-    return parseFixedRows(in, "keraal-kinect", kJoints, 1.0, Order::Wxyz, 30.0,
+    return parseFixedRows(in, "keraal-kinect", kJoints, 1.0, QuaternionOrder::Wxyz, 30.0,
                           getKinectJointNames(), false);
 }
 Result<Recording> parseKeraalViconIn(LineReader& in) {
-    return parseFixedRows(in, "keraal-vicon", kTargets, 0.001, Order::Xyzw, 60.0,
+    return parseFixedRows(in, "keraal-vicon", kTargets, 0.001, QuaternionOrder::Xyzw, 60.0,
                           keraalTargetNames(), true);
 }
 
