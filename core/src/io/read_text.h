@@ -1,5 +1,6 @@
 #pragma once
-// How every text reader opens its file: a LineReader over the path, the parser, finishRead.
+// What the text readers share: opening a file (LineReader, parser, finishRead), appending a
+// position, reading an orientation quaternion.
 
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
