@@ -1,5 +1,6 @@
 // kinframe-cli: batch processing and offscreen pictures, without a window.
 
+#include "kinframe/io/keraal.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/io/text.h"
@@ -25,6 +26,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -233,7 +235,9 @@ int runEventsAuto(const std::string& folder) {
     const io::Session* session = &loaded->first;
     io::Edits* edits = &loaded->second;
     auto model = loadBodyModel(getDefaultModelsDir(), session->model);
-    auto movements = loadMovements(getDefaultMovementsPath());
+    auto movements = session->movements.empty()
+                         ? loadMovements(getDefaultMovementsPath())
+                         : Result<std::vector<MovementDef>>(session->movements);
     if (!model || !movements) {
         std::cerr << "kinframe-cli events auto: "
                   << (!model ? model.error().str() : movements.error().str()) << '\n';
@@ -380,6 +384,38 @@ std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::st
 }
 #endif
 
+int runImportKeraal(const std::string& dir, const std::string& out, bool force) {
+    namespace fs = std::filesystem;
+    if (fs::exists(fs::path(out) / "session.json") && !force) {
+        std::cerr << "kinframe-cli import keraal: " << out
+                  << "/session.json exists; --force replaces it\n";
+        return 1;
+    }
+    std::vector<std::string> notes;
+    auto s = kinframe::io::makeKeraalSession(dir, out, &notes);
+    if (!s) {
+        std::cerr << "kinframe-cli import keraal: " << s.error().str() << '\n';
+        return 1;
+    }
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (auto st = kinframe::io::saveSession(*s); !st) {
+        std::cerr << "kinframe-cli import keraal: " << st.error().str() << '\n';
+        return 1;
+    }
+    size_t trials = 0;
+    for (const auto& sub : s->subjects) {
+        trials += sub.trials.size();
+    }
+    for (const auto& n : notes) {
+        std::cout << "note: " << n << '\n';
+    }
+    std::cout << "wrote " << s->folder << "/session.json: " << s->subjects.size() << " subject(s), "
+              << trials << " trial(s), " << s->movements.size()
+              << " exercise(s); rates 60/30 Hz, bodies anchored at rest (no static trial)\n";
+    return 0;
+}
+
 int runCli(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
@@ -432,6 +468,18 @@ int runCli(int argc, char** argv) {
     std::string eventsSession;
     eventsAuto->add_option("SESSION", eventsSession, "Session folder")->required();
     events->require_subcommand(1);
+
+    auto* import = app.add_subcommand("import", "Make a session from a dataset's own files");
+    auto* importKeraal = import->add_subcommand(
+        "keraal", "Pair the KERAAL Kinect and Vicon files of a folder into a session");
+    std::string keraalDir, keraalOut;
+    bool keraalForce = false;
+    importKeraal->add_option("DIR", keraalDir, "Folder of G<g>-Kinect-… and G<g>-Vicon-… files")
+        ->required();
+    importKeraal->add_option("--out", keraalOut, "Session folder to write session.json into")
+        ->required();
+    importKeraal->add_flag("--force", keraalForce, "Replace an existing session.json");
+    import->require_subcommand(1);
 
     auto* sim = app.add_subcommand("simulate", "Write a synthetic session with ground truth");
     kinframe::sim::SimulationOptions simOptions;
@@ -519,6 +567,9 @@ int runCli(int argc, char** argv) {
     }
     if (proc->parsed()) {
         return runProcess(pa);
+    }
+    if (importKeraal->parsed()) {
+        return runImportKeraal(keraalDir, keraalOut, keraalForce);
     }
     if (eventsAuto->parsed()) {
         return runEventsAuto(eventsSession);

@@ -42,10 +42,12 @@ target_include_directories(test_core PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 gtest_discover_tests(test_core PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
 # End-to-end pipeline tests against the simulator's ground truth.
-add_executable(test_pipeline integration/test_pipeline.cpp integration/test_pipeline_paths.cpp)
+add_executable(test_pipeline integration/test_pipeline.cpp integration/test_pipeline_paths.cpp
+               integration/test_real_recording.cpp)
 target_link_libraries(test_pipeline PRIVATE kinframe_core GTest::gtest_main kinframe_warnings)
 target_compile_definitions(test_pipeline PRIVATE
   KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}"
+  KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}"
   KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
 gtest_discover_tests(test_pipeline PROPERTIES LABELS "core;integration" DISCOVERY_TIMEOUT 60 TIMEOUT 900)
 

@@ -251,3 +251,40 @@ TEST(CliInfo, JsonOnEveryFormat) {
     ASSERT_EQ(k.code, 0) << k.output;
     EXPECT_EQ(nlohmann::json::parse(k.output)["format"], "kinframe-kinect");
 }
+
+// README "A real recording": import, events auto and process on the KERAAL pair as a user
+// types them; every export carries KS, the geodesic columns and the trial's lag.
+TEST(CliImport, KeraalThenEventsThenProcessWritesEveryExport) {
+    const std::string keraal = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/keraal";
+    if (!std::filesystem::exists(keraal)) {
+        GTEST_SKIP() << "real sample not found: " << keraal;
+    }
+    const std::string dir = tempDir("import_keraal");
+    const std::string session = dir + "/elk";
+    const CliRun imp = runCli("import keraal \"" + keraal + "\" --out \"" + session + "\"");
+    ASSERT_EQ(imp.code, 0) << imp.output;
+    EXPECT_NE(imp.output.find("1 subject(s), 1 trial(s), 1 exercise(s)"), std::string::npos);
+    // A second import does not replace the session unasked.
+    EXPECT_EQ(runCli("import keraal \"" + keraal + "\" --out \"" + session + "\"").code, 1);
+    const CliRun ev = runCli("events auto \"" + session + "\"");
+    ASSERT_EQ(ev.code, 0) << ev.output;
+    EXPECT_NE(ev.output.find("proposed events for 1 trials"), std::string::npos) << ev.output;
+    const std::string out = dir + "/out";
+    const CliRun pr = runCli("process \"" + session + "\" --out \"" + out + "\" --quiet");
+    ASSERT_EQ(pr.code, 0) << pr.output;
+    EXPECT_NE(firstLine(out + "/stats.csv").find(",geo_mean,geo_sd"), std::string::npos);
+    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    ASSERT_TRUE(stats.ok());
+    EXPECT_NE(stats->find("ELK,R_elbow,KS,xi,"), std::string::npos);
+    EXPECT_NE(stats->find("ELK,L_shoulder,KS,eta,"), std::string::npos);
+    const std::string qHeader = firstLine(out + "/quality.csv");
+    EXPECT_NE(qHeader.find(",kinect_lag_s,reference,warnings"), std::string::npos) << qHeader;
+    const auto quality = kinframe::io::readWholeFile(out + "/quality.csv");
+    ASSERT_TRUE(quality.ok());
+    EXPECT_NE(quality->find(",anchored to Kinect,"), std::string::npos);
+    EXPECT_NE(quality->find("bodies left_arm and left_forearm look swapped"), std::string::npos);
+    const auto summary = nlohmann::json::parse(*kinframe::io::readWholeFile(out + "/summary.json"));
+    ASSERT_EQ(summary.at("trials").size(), 1u);
+    EXPECT_TRUE(summary.at("trials")[0].at("lag_refined").get<bool>());
+    EXPECT_LT(std::abs(summary.at("trials")[0].at("kinect_lag_s").get<double>()), 0.2);
+}

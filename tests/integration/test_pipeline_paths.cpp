@@ -280,6 +280,11 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     const auto& t = after.analysis->getTables();
     const auto thighAfter = scores(t, "R_thigh");
     for (const auto& [method, score] : thighBefore) {
+        if (method == "KS") {
+            // These Kinect files have no orientations: KS is n/a (NaN), never a number.
+            EXPECT_TRUE(std::isnan(score.first) && std::isnan(thighAfter.at(method).first));
+            continue;
+        }
         if (method == "TP" || method == "PT") {
             EXPECT_LT(thighAfter.at(method).first, score.first - 0.05) << method << " must lose";
         } else {
@@ -289,7 +294,12 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     }
     EXPECT_EQ(t.recommendation.at("R_thigh"), bestOther);
     for (const char* seg : {"R_arm", "R_forearm"}) {
-        EXPECT_EQ(scores(t, seg), scores(before.analysis->getTables(), seg)) << seg;
+        auto a = scores(t, seg);
+        auto b = scores(before.analysis->getTables(), seg);
+        EXPECT_TRUE(std::isnan(a.at("KS").first) && std::isnan(b.at("KS").first));
+        a.erase("KS");
+        b.erase("KS");
+        EXPECT_EQ(a, b) << seg;
     }
 
     // Recommend applies it: the hip's "selected" rows, averaged over the axes as the ranking

@@ -11,6 +11,8 @@
 
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
+#include "kinframe/model/body_model.h"
+#include "kinframe/model/segment_frames.h"
 #include "real_samples.h"
 
 #include <Eigen/Geometry>
@@ -229,4 +231,47 @@ TEST(Orientations, BadRowsNameTheirLineAndColumn) {
     auto q = parseQtmTsv("NO_OF_FRAMES\t1\nFREQUENCY\t100\nBODY_NAMES\tA\n X\n1\t2\t3\n", "q.tsv");
     ASSERT_FALSE(q.ok());
     EXPECT_EQ(q.error().line, 5);
+}
+
+// KS (METHODS.md §10): the model's signed axis permutation turns the SDK orientation of each
+// segment's distal joint into [η ζ ξ]; on the real files its ζ lies along the segment's
+// Kinect two-point n (proximal-pointing) and its reversed sign would not. The twist is left to
+// the static alignment (§4.4), so only ζ is judged.
+TEST(Orientations, KsAxesPutZetaAlongTheSegmentOnRealFiles) {
+    auto model = loadBodyModel(getDefaultModelsDir(), "thesis");
+    ASSERT_TRUE(model.ok()) << model.error().str();
+    for (const char* file : {"keraal/G3-Kinect-ELK-P1T1-Unknown-C-0.txt",
+                             "kinect/khokhlova_JointsInfo_withZeros.txt"}) {
+        const auto path = sample(file);
+        REQUIRE_SAMPLE(path);
+        auto r = readRecording(path);
+        ASSERT_TRUE(r.ok()) << r.error().str();
+        for (const SegmentDef& seg : model->segments) {
+            if (seg.ksJoint < 0) {
+                EXPECT_EQ(seg.name, "head"); // the head joint is a leaf: no orientation
+                continue;
+            }
+            std::vector<double> cosines;
+            for (size_t k = 0; k < r->frameCount(); ++k) {
+                std::vector<Vec3> sample(kKinectWithOrientations, Vec3::Constant(NAN));
+                for (size_t j = 0; j < 25; ++j) {
+                    sample[j] = r->at(k, j);
+                    const Eigen::Vector4d& q = r->orientations[k * 25 + j];
+                    if (q.allFinite() && q.norm() > 0.5) {
+                        const Mat3 R = toMatrix(q);
+                        for (size_t c = 0; c < 3; ++c) {
+                            sample[25 + 3 * j + c] = R.col(static_cast<long>(c));
+                        }
+                    }
+                }
+                const Mat3 ks = calcKsFrame(seg, sample);
+                const Vec3 n = calcTwoPointDirection(seg, sample);
+                if (ks.allFinite() && n.allFinite()) {
+                    cosines.push_back(ks.col(1).dot(n));
+                }
+            }
+            ASSERT_GT(cosines.size(), 100u) << file << " " << seg.name;
+            EXPECT_GT(median(cosines), 0.9) << file << " " << seg.name;
+        }
+    }
 }

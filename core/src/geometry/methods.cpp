@@ -24,6 +24,8 @@ std::string_view toString(Method m) {
         return "PM";
     case Method::PT:
         return "PT";
+    case Method::KS:
+        return "KS";
     }
     return "?";
 }

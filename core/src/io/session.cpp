@@ -122,6 +122,33 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
             }
         }
         s.streamsStartedTogether = j.value("streams_started_together", false);
+        if (j.contains("bodies")) {
+            const auto& bodies = j.at("bodies");
+            if (!bodies.is_object()) {
+                return manifestError(file, "bodies",
+                                     "expected an object of segment → body name, such as "
+                                     "{\"R_arm\": \"right_arm\"}");
+            }
+            for (const auto& [k, v] : bodies.items()) {
+                if (!v.is_string() && !v.is_number_integer()) {
+                    return manifestError(file, "bodies." + k,
+                                         "expected a body name or index, found " + v.dump());
+                }
+                s.bodies[k] = v.is_string() ? v.get<std::string>() : std::to_string(v.get<int>());
+            }
+        }
+        s.referenceAnchor = j.value("reference_anchor", "static");
+        if (s.referenceAnchor != "static" && s.referenceAnchor != "rest") {
+            return manifestError(file, "reference_anchor",
+                                 "expected static or rest, found \"" + s.referenceAnchor + "\"");
+        }
+        if (j.contains("movements")) {
+            auto mv = parseMovements(j.at("movements").dump(), file);
+            if (!mv) {
+                return manifestError(file, "movements", mv.error().message);
+            }
+            s.movements = std::move(*mv);
+        }
         for (const auto& sj : j.at("subjects")) {
             SubjectRef sub;
             sub.id = sj.at("id").get<std::string>();
@@ -263,6 +290,28 @@ Status saveSession(const Session& s) {
         j["streams_started_together"] = true;
     } else {
         j.erase("streams_started_together");
+    }
+    if (!s.bodies.empty()) {
+        j["bodies"] = s.bodies;
+    } else {
+        j.erase("bodies");
+    }
+    if (s.referenceAnchor != "static") {
+        j["reference_anchor"] = s.referenceAnchor;
+    } else {
+        j.erase("reference_anchor");
+    }
+    if (!s.movements.empty() && !j.contains("movements")) {
+        json list = json::array();
+        for (const MovementDef& m : s.movements) {
+            list.push_back({{"id", m.id},
+                            {"name", m.name},
+                            {"joints", m.joints},
+                            {"primary_axis", kAxisNames[m.primaryAxis]},
+                            {"kinect_joint", m.kinectJoint},
+                            {"mb_cluster", m.mbCluster}});
+        }
+        j["movements"] = list;
     }
     return writeFileAtomically(s.folder + "/session.json", j.dump(2) + "\n");
 }

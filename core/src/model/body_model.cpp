@@ -217,6 +217,30 @@ Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string&
             seg.mb = readThreePoint(s.at("mb"), mbResolve);
             seg.kinect = readThreePoint(s.at("kinect"), kResolve);
             seg.kinectN = readDiff(s.at("kinect").at("n"), kResolve);
+            if (s.at("kinect").contains("ks")) {
+                const json& ks = s.at("kinect").at("ks");
+                seg.ksJoint = kResolve(ks.at("joint").get<std::string>());
+                const json& axes = ks.at("axes");
+                if (!axes.is_array() || axes.size() != 3) {
+                    return makeError(where + ": ks.axes must list three signed axes", presetPath);
+                }
+                for (int c = 0; c < 3; ++c) {
+                    const std::string a = axes.at(static_cast<size_t>(c)).get<std::string>();
+                    const bool neg = !a.empty() && a[0] == '-';
+                    const std::string name = neg ? a.substr(1) : a;
+                    if (name != "x" && name != "y" && name != "z") {
+                        return makeError(where + ": ks.axes entry \"" + a +
+                                             "\" is not x, y or z with an optional sign",
+                                         presetPath);
+                    }
+                    seg.ksAxes.col(c) = Vec3::Zero();
+                    seg.ksAxes(name[0] - 'x', c) = neg ? -1.0 : 1.0;
+                }
+                if (std::abs(seg.ksAxes.determinant() - 1.0) > 1e-9) {
+                    return makeError(where + ": ks.axes must form a right-handed frame",
+                                     presetPath);
+                }
+            }
             if (s.contains("cluster")) {
                 const auto c = m.findCluster(s.at("cluster").get<std::string>());
                 if (!c) {

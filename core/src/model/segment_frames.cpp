@@ -1,6 +1,26 @@
 #include "kinframe/model/segment_frames.h"
 
+#include "kinframe/geometry/fit.h"
+
 namespace kinframe {
+
+Mat3 calcKsFrame(const SegmentDef& seg, std::span<const Vec3> sample) {
+    if (seg.ksJoint < 0 || sample.size() < kKinectWithOrientations) {
+        return makeNanMatrix();
+    }
+    Mat3 R;
+    for (size_t c = 0; c < 3; ++c) {
+        R.col(static_cast<long>(c)) =
+            sample[kKinectJoints + 3 * static_cast<size_t>(seg.ksJoint) + c];
+    }
+    // Resampling between two samples whose twist flips (the SDK's arm and wrist frames do)
+    // blends them: the nearest rotation keeps the bone axis and takes one of the twists. Only a
+    // matrix with no rotation near it (missing, or degenerate) is invalid.
+    if (!R.allFinite() || R.determinant() < 1e-6) {
+        return makeNanMatrix();
+    }
+    return projectToRotation(R) * seg.ksAxes;
+}
 
 StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3> joints) {
     StaticReference ref;
@@ -11,6 +31,7 @@ StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3>
     if (ref.valid) {
         ref.n = n;
         ref.R_tp = tp.R;
+        ref.R_ks = calcKsFrame(seg, joints);
     }
     return ref;
 }
@@ -28,6 +49,27 @@ FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3>
                                     const StaticReference& staticRef) {
     const size_t perSample = samples == 0 ? 0 : joints.size() / samples;
     FrameSeries out;
+    if (settings.method == Method::KS) {
+        // KS (§10): the SDK orientation of the distal joint, statically aligned about ζ to the
+        // TP frame at the reference sample (the static trial's, else the trial's first).
+        out.R.assign(samples, makeNanMatrix());
+        out.flags.assign(samples, kFlagInvalid);
+        StaticReference ref = staticRef;
+        for (size_t k = 0; k < samples && !(ref.valid && ref.R_ks.allFinite()); ++k) {
+            ref = makeStaticReference(seg, sampleAt(joints, k, perSample));
+        }
+        const Mat3 alignment = ref.valid && ref.R_ks.allFinite()
+                                   ? calcAlignment(AlignMode::Static, ref.R_ks, ref.R_tp)
+                                   : Mat3::Identity();
+        for (size_t k = 0; k < samples; ++k) {
+            const Mat3 R = calcKsFrame(seg, sampleAt(joints, k, perSample));
+            if (R.allFinite()) {
+                out.R[k] = R * alignment;
+                out.flags[k] = 0u;
+            }
+        }
+        return out;
+    }
     if (settings.method == Method::TP) {
         out.R.resize(samples);
         out.flags.assign(samples, 0u);

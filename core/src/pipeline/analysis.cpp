@@ -148,6 +148,8 @@ std::vector<Mat3> Analysis::getKinectFrames(size_t trial, size_t segment,
     StaticReference ref;
     if (static_cast<size_t>(t.chosenKinect) < subj.staticRef.size()) {
         ref = subj.staticRef[static_cast<size_t>(t.chosenKinect)][segment];
+    } else if (segment < t.restRef.size()) {
+        ref = t.restRef[segment]; // no Kinect static: the trial's rest windows
     }
     FrameSeries fs =
         calcKinectSegmentSeries(m_data->model.segments[segment], t.kinectNorm, kP, s, ref);
@@ -221,8 +223,10 @@ struct Analysis::Pass {
           NS(data.subjects.size()), R(kMethodRows.size()), rowAngles(T * R * J, nullptr),
           rankAngles(T), bySubject(M, std::vector<std::vector<size_t>>(NS)) {
         for (const MovementDef& m : d.movements) {
-            if (auto j = d.model.findJoint(m.joint)) {
-                analysedJoints.insert(*j);
+            for (const std::string& name : m.joints) {
+                if (auto j = d.model.findJoint(name)) {
+                    analysedJoints.insert(*j);
+                }
             }
         }
         // Trials by movement and subject (excluded ones left out).
@@ -288,8 +292,9 @@ struct Analysis::Pass {
     const size_t S, J, T, M, NS, R;
     std::set<int> analysedJoints;                      // the joints some movement analyses
     std::vector<const std::vector<double>*> rowAngles; // (trial, row, joint)
-    std::vector<std::vector<const std::vector<double>*>> rankAngles; // per trial: per method
-    std::vector<std::vector<std::vector<size_t>>> bySubject;         // movement, subject → trials
+    // Per trial: for each joint its movement analyses, the angles of each method of the child.
+    std::vector<std::map<int, std::vector<const std::vector<double>*>>> rankAngles;
+    std::vector<std::vector<std::vector<size_t>>> bySubject; // movement, subject → trials
 };
 
 bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
@@ -328,15 +333,19 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
                     rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r]));
             }
         }
-        const auto joint = model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
-        if (joint) {
+        for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
+            const auto joint = model.findJoint(name);
+            if (!joint) {
+                continue;
+            }
             const JointDef& jd = model.joints[static_cast<size_t>(*joint)];
+            auto& perMethod = rankAngles[ti][*joint];
             for (Method m : kAllMethods) {
                 SegmentSettings cs = settings.selected[static_cast<size_t>(jd.child)];
                 cs.method = m;
-                rankAngles[ti].push_back(anglesOf(static_cast<size_t>(*joint),
-                                                  settings.selected[static_cast<size_t>(jd.parent)],
-                                                  cs));
+                perMethod.push_back(anglesOf(static_cast<size_t>(*joint),
+                                             settings.selected[static_cast<size_t>(jd.parent)],
+                                             cs));
             }
         }
         // Frames are cheap to rebuild and large to keep: only the selected ones stay cached.
@@ -361,7 +370,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
         const size_t m = mj / J;
         const size_t j = mj % J;
         const JointDef& jd = model.joints[j];
-        const bool analysed = jd.name == d.movements[m].joint;
+        const bool analysed = d.movements[m].analyses(jd.name);
         auto& cache = m_cache->stats[mj];
         auto& mbCache = m_cache->mbStats[mj];
         std::vector<CohortCurveRow> curves;
@@ -535,7 +544,7 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
             overallRmse(std::size(kAllMethods), 0.0);
         std::vector<int> overallN(std::size(kAllMethods), 0);
         for (size_t m = 0; m < M; ++m) {
-            if (d.movements[m].joint != jname) {
+            if (!d.movements[m].analyses(jname)) {
                 continue;
             }
             std::vector<MethodScore> scores;
@@ -547,7 +556,7 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
                         return p.curveOf(ti, -1, static_cast<size_t>(joint), a);
                     });
                     const SubjectCurves k = p.subjectCurves(m, [&](size_t ti) {
-                        const auto& src = *rankAngles[ti][mi];
+                        const auto& src = *rankAngles[ti].at(joint)[mi];
                         return std::vector<double>(src.begin() + a * static_cast<long>(kP),
                                                    src.begin() + (a + 1) * static_cast<long>(kP));
                     });

@@ -76,7 +76,7 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     // prefix is built once per curve and the numbers are written with to_chars.
     std::string curves = "subject,movement,repetition,joint,system,method,axis,percent,angle_deg\n";
     curves.reserve(d.trials.size() * 9 * 3 * 101 * 64);
-    char buf[256];
+    char buf[512];
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
         const auto joint = model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
@@ -134,7 +134,7 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
         "subject,movement,repetition,mb_samples_filled,kinect_samples_filled,kinect_inferred,"
         "long_gaps,ill_conditioned_frames,invalid_frames,branch_switches,gimbal_samples,kinect_"
         "chosen,"
-        "kinect_correlation,choice_overridden,events,excluded,warnings\n";
+        "kinect_correlation,choice_overridden,events,excluded,kinect_lag_s,reference,warnings\n";
     nlohmann::json trialsJson = nlohmann::json::array();
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
@@ -151,12 +151,13 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
             warnings += (warnings.empty() ? "" : "; ") + w;
         }
         std::snprintf(
-            buf, sizeof buf, "%s,%s,%d,%zu,%zu,%zu,%zu,%d,%d,%d,%d,kinect%d,%s,%s,%s,%s,\"",
+            buf, sizeof buf, "%s,%s,%d,%zu,%zu,%zu,%zu,%d,%d,%d,%d,kinect%d,%s,%s,%s,%s,%s,%s,\"",
             t.subject.c_str(), t.movement.c_str(), t.repetition, t.quality.mbSamplesFilled,
             t.quality.kinectSamplesFilled, t.quality.kinectInferred, t.quality.longGaps.size(),
             fq.illConditioned + mbIll, fq.invalid, fq.branchSwitches, a.getMbGimbalCount(ti),
             t.chosenKinect + 1, num(corr, 4).c_str(), t.choiceOverridden ? "yes" : "no",
-            t.eventsAuto ? "auto" : "manual", t.excluded ? "yes" : "no");
+            t.eventsAuto ? "auto" : "manual", t.excluded ? "yes" : "no",
+            num(t.kinectLagS, 4).c_str(), t.reference.c_str());
         quality += buf + warnings + "\"\n";
         nlohmann::json tj;
         tj["key"] = t.key;
@@ -167,6 +168,9 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
                                                               t.kinectEvents[k].endS};
         }
         tj["kinect_chosen"] = "kinect" + std::to_string(t.chosenKinect + 1);
+        tj["kinect_lag_s"] = t.kinectLagS;
+        tj["lag_refined"] = t.lagRefined;
+        tj["reference"] = t.reference;
         tj["kinect_correlation"] = t.kinectCorrelation;
         tj["long_gaps"] = t.quality.longGaps;
         tj["warnings"] = t.quality.warnings;

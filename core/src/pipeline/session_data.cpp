@@ -1,6 +1,9 @@
 #include "kinframe/pipeline/session_data.h"
 
+#include "bodies.h"
 #include "streams.h"
+
+#include "kinframe/signal/correlation.h"
 
 #include "kinframe/io/recording.h"
 
@@ -25,9 +28,12 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     ps.calibration.resize(model.segments.size());
     ps.calibrated.assign(model.segments.size(), false);
     if (ref.staticMb.empty()) {
-        return makeError("subject " + ref.id +
-                             " has no static trial; cluster calibration needs one",
-                         session.folder + "/session.json");
+        if (session.bodies.empty()) {
+            return makeError("subject " + ref.id +
+                                 " has no static trial; cluster calibration needs one",
+                             session.folder + "/session.json");
+        }
+        return ps; // bodies aligned at rest (FORMATS.md Additions: `static` may be absent)
     }
     auto rec = io::readRecording(ref.staticMb);
     if (!rec) {
@@ -36,7 +42,8 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     bytes += static_cast<double>(std::filesystem::file_size(ref.staticMb));
     TrialQuality q;
     applySessionRate(*rec, session, "mb", q);
-    auto mb = prepareMb(*rec, model, session.markerMap, true, o, q);
+    auto mb = prepareMb(*rec, model, session.markerMap, session.bodies.empty(), o, q,
+                        !session.bodies.empty());
     if (!mb) {
         return withContext(mb.error(), ref.staticMb, "static trial of " + ref.id);
     }
@@ -49,7 +56,7 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     ps.staticMbFirst = samples.front();
     for (size_t s = 0; s < model.segments.size(); ++s) {
         const SegmentDef& seg = model.segments[s];
-        if (seg.cluster < 0) {
+        if (seg.cluster < 0 || session.bodies.count(seg.name) != 0) {
             continue;
         }
         std::vector<Mat3> R(samples.size());
@@ -69,7 +76,7 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
         if (!ks) {
             return withContext(ks.error(), kpath, "static trial of " + ref.id);
         }
-        const std::span<const Vec3> first(ks->data.data(), 25);
+        const std::span<const Vec3> first(ks->data.data(), ks->points);
         std::vector<StaticReference> refs;
         for (const SegmentDef& seg : model.segments) {
             refs.push_back(makeStaticReference(seg, first));
@@ -77,12 +84,38 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
         ps.staticRef.push_back(refs);
         ps.staticKinectFirst.emplace_back(first.begin(), first.end());
     }
+    // Bodies: the static alignment against the anatomical frame from markers.
+    const size_t S = model.segments.size();
+    ps.bodyAlign.assign(S, makeNanMatrix());
+    if (!session.bodies.empty() && rec->hasBodies()) {
+        auto bs = prepareBodies(*rec, o, q);
+        if (!bs) {
+            return withContext(bs.error(), ref.staticMb, "static trial of " + ref.id);
+        }
+        for (size_t s = 0; s < S; ++s) {
+            const auto it = session.bodies.find(model.segments[s].name);
+            const int b = it == session.bodies.end() ? -1 : findBody(rec->labels, it->second);
+            if (b < 0) {
+                continue;
+            }
+            const Mat3 Rb = getBodyRotation(bs->data, bs->points, static_cast<size_t>(b), 0);
+            unsigned flags = 0;
+            const Frame m = calcThreePointFrame(model.segments[s].mb, samples.front(), flags);
+            // Without the segment's markers the static trial cannot anchor the body (the
+            // Kinect anchor needs the registration of a trial): the trial's rest windows do.
+            if (m.isValid()) {
+                ps.bodyAlign[s] = calcBodyAlignment({Rb}, {m.R});
+            }
+        }
+    }
     return ps;
 }
 
 struct LoadedStreams {
     UniformStream mb;
     std::vector<UniformStream> kinect;
+    UniformStream bodies; // 6-DoF input: 4 points per body
+    std::vector<std::string> bodyLabels;
 };
 
 Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyModel& model,
@@ -98,11 +131,19 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
     for (const auto& w : rec->warnings) {
         q.warnings.push_back(t.mb + ": " + w);
     }
-    auto mb = prepareMb(*rec, model, session.markerMap, false, o, q);
+    auto mb = prepareMb(*rec, model, session.markerMap, false, o, q, !session.bodies.empty());
     if (!mb) {
         return mb.error();
     }
     out.mb = std::move(*mb);
+    if (!session.bodies.empty()) {
+        auto b = prepareBodies(*rec, o, q);
+        if (!b) {
+            return b.error();
+        }
+        out.bodies = std::move(*b);
+        out.bodyLabels = rec->labels;
+    }
     for (const auto& kpath : t.kinect) {
         auto ks = loadKinect(kpath, session, o, q, bytes);
         if (!ks) {
@@ -113,8 +154,29 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
     return out;
 }
 
-Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& model,
-                                   const MovementDef& m, const io::TrialRef& t) {
+// The movement's representative MB point: its cluster's centroid, or, where the cluster's
+// segment is tracked by a body, that body's origin.
+std::vector<Vec3> getRepresentativeMb(const LoadedStreams& s, const io::Session& session,
+                                      const BodyModel& model, int cluster) {
+    for (const SegmentDef& seg : model.segments) {
+        const auto it = session.bodies.find(seg.name);
+        if (seg.cluster == cluster && it != session.bodies.end()) {
+            const int b = findBody(s.bodyLabels, it->second);
+            if (b >= 0) {
+                std::vector<Vec3> t(s.bodies.samples);
+                for (size_t k = 0; k < t.size(); ++k) {
+                    t[k] = getBodyOrigin(s.bodies.data, s.bodies.points, static_cast<size_t>(b), k);
+                }
+                return t;
+            }
+        }
+    }
+    return calcCentroidTrajectory(s.mb, model.clusters[static_cast<size_t>(cluster)]);
+}
+
+Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const io::Session& session,
+                                   const BodyModel& model, const MovementDef& m,
+                                   const io::TrialRef& t) {
     io::TrialEvents ev;
     ev.source = "auto";
     const auto cluster = model.findCluster(m.mbCluster);
@@ -122,8 +184,7 @@ Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& mode
     if (!cluster || !joint) {
         return makeError("movement " + m.id + ": unknown representative cluster or joint");
     }
-    auto mbEv = proposeEvents(
-        times(s.mb), calcCentroidTrajectory(s.mb, model.clusters[static_cast<size_t>(*cluster)]));
+    auto mbEv = proposeEvents(times(s.mb), getRepresentativeMb(s, session, model, *cluster));
     if (!mbEv) {
         return withContext(mbEv.error(), t.mb, "event proposal");
     }
@@ -137,6 +198,234 @@ Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const BodyModel& mode
         (k == 0 ? ev.kinect1 : ev.kinect2) = *kEv;
     }
     return ev;
+}
+
+// The lag (s) that best aligns the speed of the MB representative point with that of the
+// Kinect joint (both on 100 Hz grids starting at mbT0 and kT0), searched within ±2 s, refined by
+// a parabola through the peak; nullopt without a clear peak (r < 0.5).
+std::optional<double> refineLag(const std::vector<Vec3>& mb, double mbT0,
+                                const std::vector<Vec3>& kinect, double kT0) {
+    auto speed = [](const std::vector<Vec3>& p) {
+        std::vector<double> v(p.size(), NAN);
+        for (size_t k = 1; k + 1 < p.size(); ++k) {
+            v[k] = (p[k + 1] - p[k - 1]).norm() * 50.0;
+        }
+        return v;
+    };
+    const std::vector<double> vm = speed(mb), vk = speed(kinect);
+    const int base = static_cast<int>(std::lround((mbT0 - kT0) * 100.0));
+    std::vector<double> rs;
+    std::vector<int> lags;
+    for (int l = -200; l <= 200; ++l) {
+        std::vector<double> a, b;
+        for (size_t i = 1; i + 1 < vm.size(); ++i) {
+            const long j = static_cast<long>(i) + base + l;
+            if (j >= 1 && j + 1 < static_cast<long>(vk.size())) {
+                a.push_back(vm[i]);
+                b.push_back(vk[static_cast<size_t>(j)]);
+            }
+        }
+        lags.push_back(l);
+        rs.push_back(a.size() > 100 ? calcPearson(a, b) : NAN);
+    }
+    size_t best = rs.size();
+    for (size_t i = 0; i < rs.size(); ++i) {
+        if (std::isfinite(rs[i]) && (best == rs.size() || rs[i] > rs[best])) {
+            best = i;
+        }
+    }
+    if (best == rs.size() || rs[best] < 0.5) {
+        return std::nullopt;
+    }
+    double offset = 0.0;
+    if (best > 0 && best + 1 < rs.size() && std::isfinite(rs[best - 1]) &&
+        std::isfinite(rs[best + 1])) {
+        const double den = rs[best - 1] - 2.0 * rs[best] + rs[best + 1];
+        if (den < 0) {
+            offset = 0.5 * (rs[best - 1] - rs[best + 1]) / den;
+        }
+    }
+    // The Kinect sample j of MB sample i at lag l (samples): j = i + base + l.
+    return (static_cast<double>(lags[best]) + offset) / 100.0;
+}
+
+// 6-DoF body references: each mapped segment's MB frames are its body's rotations times a
+// constant alignment (static trial, else rest windows against markers or the Kinect TP frame),
+// after the check that the body rides on the segment.
+Status applyBodies(const io::Session& session, const BodyModel& model,
+                   const PreparedSubject& subject, const LoadedStreams& streams,
+                   const io::TrialRef& t, PreparedTrial& pt) {
+    const size_t S = model.segments.size();
+    const size_t kc = static_cast<size_t>(pt.chosenKinect);
+    const UniformStream& ks = streams.kinect[kc];
+    const UniformStream& bs = streams.bodies;
+    std::vector<int> bodyOf(S, -1);
+    for (size_t s = 0; s < S; ++s) {
+        const auto it = session.bodies.find(model.segments[s].name);
+        if (it == session.bodies.end()) {
+            continue;
+        }
+        bodyOf[s] = findBody(streams.bodyLabels, it->second);
+        if (bodyOf[s] < 0) {
+            std::string names;
+            for (const auto& l : streams.bodyLabels) {
+                names += (names.empty() ? "" : ", ") + l;
+            }
+            return makeError("session.json bodies: segment " + model.segments[s].name +
+                                 " names body \"" + it->second + "\", which " + t.mb +
+                                 " does not have (its bodies: " + names + ")",
+                             session.folder + "/session.json");
+        }
+    }
+    for (const auto& [seg, body] : session.bodies) {
+        if (!model.findSegment(seg)) {
+            return makeError("session.json bodies: no segment \"" + seg + "\" in model " +
+                                 model.name,
+                             session.folder + "/session.json");
+        }
+    }
+    auto bN = normalise(bs, pt.mbEvents, 0, bs.points, t.mb);
+    if (!bN) {
+        return withContext(bN.error(), t.mb, pt.key + " (marker-based events)");
+    }
+    const size_t kPoints = pt.kinectNorm.size() / 101;
+    const BodyReport report = checkBodies(model, bodyOf, *bN, bs.points, pt.kinectNorm, kPoints);
+    pt.kinectToMb = report.kinectToMb;
+    for (const BodyCheck& c : report.checks) {
+        if (c.rides) {
+            continue;
+        }
+        const std::string& seg = model.segments[static_cast<size_t>(c.segment)].name;
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "body %s does not ride on %s, the segment it is mapped to: it stays "
+                      "%.2f m from the Kinect %s (median) but %.2f m from %s; %s is left out "
+                      "(n/a) — check the bodies map in session.json",
+                      streams.bodyLabels[static_cast<size_t>(c.body)].c_str(), seg.c_str(),
+                      c.ownDistance, seg.c_str(), c.closestDistance,
+                      model.segments[static_cast<size_t>(c.closestSegment)].name.c_str(),
+                      seg.c_str());
+        pt.quality.warnings.emplace_back(buf);
+    }
+    // Two bodies that each ride on the other's segment: their labels are swapped.
+    for (const BodyCheck& c : report.checks) {
+        for (const BodyCheck& o : report.checks) {
+            if (!c.rides && !o.rides && c.segment < o.segment && c.closestSegment == o.segment &&
+                o.closestSegment == c.segment) {
+                pt.quality.warnings.push_back(
+                    "bodies " + streams.bodyLabels[static_cast<size_t>(c.body)] + " and " +
+                    streams.bodyLabels[static_cast<size_t>(o.body)] + " look swapped: map " +
+                    model.segments[static_cast<size_t>(c.segment)].name + " to " +
+                    streams.bodyLabels[static_cast<size_t>(o.body)] + " and " +
+                    model.segments[static_cast<size_t>(o.segment)].name + " to " +
+                    streams.bodyLabels[static_cast<size_t>(c.body)] + " in session.json bodies");
+            }
+        }
+    }
+    for (const BodyCheck& c : report.checks) {
+        if (!c.rides) {
+            bodyOf[static_cast<size_t>(c.segment)] = -1;
+        }
+    }
+    // Rest windows: 0.5 s before the start event and after the end event (MB clock), with the
+    // Kinect sample of the same instant through the events' linear map.
+    const EventPair& me = pt.mbEvents;
+    const EventPair& ke = pt.kinectEvents[kc];
+    std::vector<size_t> restMb, restK;
+    for (size_t i = 0; i < bs.samples; ++i) {
+        const double tm = bs.timeAt(i);
+        const bool inRest = (tm >= me.startS - 0.5 && tm <= me.startS + 1e-9) ||
+                            (tm >= me.endS - 1e-9 && tm <= me.endS + 0.5);
+        if (!inRest) {
+            continue;
+        }
+        const double tk = ke.startS + (tm - me.startS) * (ke.endS - ke.startS) /
+                                          std::max(1e-9, me.endS - me.startS);
+        const long j = std::lround((tk - ks.t0) * 100.0);
+        if (j >= 0 && j < static_cast<long>(ks.samples)) {
+            restMb.push_back(i);
+            restK.push_back(static_cast<size_t>(j));
+        }
+    }
+    auto kinectSample = [&](size_t j) {
+        return std::span<const Vec3>(ks.data.data() + j * ks.points, ks.points);
+    };
+    // Kinect references at rest, for the methods' alignment where there is no Kinect static.
+    pt.restRef.assign(S, StaticReference{});
+    for (size_t s = 0; s < S && !restK.empty(); ++s) {
+        std::vector<Mat3> tp, ksR;
+        Vec3 n = Vec3::Zero();
+        for (size_t j : restK) {
+            const StaticReference r = makeStaticReference(model.segments[s], kinectSample(j));
+            if (r.valid) {
+                tp.push_back(r.R_tp);
+                n += r.n;
+                if (r.R_ks.allFinite()) {
+                    ksR.push_back(r.R_ks);
+                }
+            }
+        }
+        if (!tp.empty() && n.norm() > 1e-9) {
+            StaticReference& r = pt.restRef[s];
+            r.valid = true;
+            r.n = n.normalized();
+            r.R_tp = calcMeanRotation(tp);
+            if (!ksR.empty()) {
+                r.R_ks = calcMeanRotation(ksR);
+            }
+        }
+    }
+    const size_t L = model.mbLabels.size();
+    bool anchoredToKinect = false;
+    for (size_t s = 0; s < S; ++s) {
+        if (bodyOf[s] < 0) {
+            if (session.bodies.count(model.segments[s].name) != 0) {
+                for (size_t p = 0; p < 101; ++p) {
+                    pt.mbFrames[p * S + s] = makeNanMatrix();
+                    pt.mbFlags[p * S + s] |= kFlagInvalid;
+                }
+            }
+            continue;
+        }
+        const size_t b = static_cast<size_t>(bodyOf[s]);
+        Mat3 A = makeNanMatrix();
+        if (session.referenceAnchor == "static" && s < subject.bodyAlign.size() &&
+            subject.bodyAlign[s].allFinite()) {
+            A = subject.bodyAlign[s];
+        } else {
+            std::vector<Mat3> body, markers, kinect;
+            for (size_t r = 0; r < restMb.size(); ++r) {
+                body.push_back(getBodyRotation(bs.data, bs.points, b, restMb[r]));
+                std::vector<Vec3> pts(streams.mb.data.begin() + static_cast<long>(restMb[r] * L),
+                                      streams.mb.data.begin() +
+                                          static_cast<long>((restMb[r] + 1) * L));
+                unsigned flags = 0;
+                markers.push_back(calcThreePointFrame(model.segments[s].mb, pts, flags).R);
+                flags = 0;
+                kinect.push_back(
+                    calcThreePointFrame(model.segments[s].kinect, kinectSample(restK[r]), flags).R);
+            }
+            A = calcBodyAlignment(body, markers);
+            if (!A.allFinite() && report.kinectToMb.valid) {
+                // The Kinect TP frame carried into the MB world by the body check's
+                // registration W: R_body · A = W · R_tp at rest, so that joint angles compare
+                // rotations of one world.
+                for (Mat3& R : kinect) {
+                    R = report.kinectToMb.R * R;
+                }
+                A = calcBodyAlignment(body, kinect);
+                anchoredToKinect = anchoredToKinect || A.allFinite();
+            }
+        }
+        for (size_t p = 0; p < 101; ++p) {
+            const Mat3 R = getBodyRotation(*bN, bs.points, b, p);
+            const bool ok = R.allFinite() && A.allFinite();
+            pt.mbFrames[p * S + s] = ok ? Mat3(R * A) : makeNanMatrix();
+            pt.mbFlags[p * S + s] = ok ? 0u : kFlagInvalid;
+        }
+    }
+    pt.reference = anchoredToKinect ? "anchored to Kinect" : "bodies";
+    return Ok{};
 }
 
 Result<PreparedTrial>
@@ -179,7 +468,7 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     if (complete) {
         ev = found->second;
     } else {
-        auto a = autoEvents(*streams, model, mv, t);
+        auto a = autoEvents(*streams, session, model, mv, t);
         if (!a) {
             return a.error();
         }
@@ -195,8 +484,13 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     const auto cluster = model.findCluster(mv.mbCluster);
     const auto joint = model.findKinectIndex(mv.kinectJoint);
     std::vector<std::vector<Vec3>> clusterMarkers;
-    for (int m : model.clusters[static_cast<size_t>(*cluster)].markers) {
-        clusterMarkers.push_back(crop(getPointTrajectory(streams->mb, static_cast<size_t>(m)),
+    if (session.bodies.empty()) {
+        for (int m : model.clusters[static_cast<size_t>(*cluster)].markers) {
+            clusterMarkers.push_back(crop(getPointTrajectory(streams->mb, static_cast<size_t>(m)),
+                                          streams->mb, pt.mbEvents));
+        }
+    } else {
+        clusterMarkers.push_back(crop(getRepresentativeMb(*streams, session, model, *cluster),
                                       streams->mb, pt.mbEvents));
     }
     std::vector<std::vector<Vec3>> kinectJoints;
@@ -215,6 +509,30 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
             pt.chosenKinect = wanted;
         }
     }
+    // The Kinect–MB lag (t_kinect − t_mb): from the events, or, for streams started together,
+    // refined by cross-correlating the speeds of the representative points; auto Kinect events
+    // then follow the MB events by that lag.
+    {
+        const size_t kc = static_cast<size_t>(pt.chosenKinect);
+        const EventPair& ke = pt.kinectEvents[kc];
+        pt.kinectLagS = 0.5 * ((ke.startS - pt.mbEvents.startS) + (ke.endS - pt.mbEvents.endS));
+        if (session.streamsStartedTogether) {
+            const auto lag =
+                refineLag(getRepresentativeMb(*streams, session, model, *cluster), streams->mb.t0,
+                          getPointTrajectory(streams->kinect[kc], static_cast<size_t>(*joint)),
+                          streams->kinect[kc].t0);
+            if (lag) {
+                pt.kinectLagS = *lag;
+                pt.lagRefined = true;
+                if (pt.eventsAuto) {
+                    pt.kinectEvents[kc] = {pt.mbEvents.startS + *lag, pt.mbEvents.endS + *lag};
+                }
+            } else {
+                pt.quality.warnings.push_back("lag refinement: no clear cross-correlation peak; "
+                                              "the events' lag is kept");
+            }
+        }
+    }
     // Time normalisation of the metric positions.
     auto mbN =
         normalise(streams->mb, pt.mbEvents, 0, static_cast<size_t>(model.measuredCount), t.mb);
@@ -231,7 +549,8 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
                   mbNorm.begin() + static_cast<long>(p * L));
     }
     const size_t k = static_cast<size_t>(pt.chosenKinect);
-    auto kN = normalise(streams->kinect[k], pt.kinectEvents[k], 0, 25, t.kinect[k]);
+    auto kN = normalise(streams->kinect[k], pt.kinectEvents[k], 0, streams->kinect[k].points,
+                        t.kinect[k]);
     if (!kN) {
         return withContext(kN.error(), t.kinect[k], pt.key + " (Kinect events)");
     }
@@ -261,9 +580,17 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
             }
         }
     }
+    if (!session.bodies.empty()) {
+        auto st = applyBodies(session, model, subject, *streams, t, pt);
+        if (!st) {
+            return st.error();
+        }
+    }
     if (o.keepFullRate) {
         pt.mbFull = std::move(streams->mb);
         pt.kinectFull = std::move(streams->kinect);
+        pt.bodiesFull = std::move(streams->bodies);
+        pt.bodyLabels = std::move(streams->bodyLabels);
     }
     return pt;
 }
@@ -291,7 +618,7 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
     if (!movements) {
         return movements.error();
     }
-    d.movements = std::move(*movements);
+    d.movements = session.movements.empty() ? std::move(*movements) : session.movements;
 
     struct Job {
         int subject;
@@ -407,7 +734,7 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
     if (!streams) {
         return streams.error();
     }
-    return autoEvents(*streams, model, *mv, trial);
+    return autoEvents(*streams, session, model, *mv, trial);
 }
 
 } // namespace kinframe::pipeline

@@ -53,7 +53,8 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
 // A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
 Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
                                 const std::map<std::string, std::string>& markerMap,
-                                bool requireAll, const ProcessingOptions& o, TrialQuality& q) {
+                                bool requireAll, const ProcessingOptions& o, TrialQuality& q,
+                                bool allOptional) {
     const size_t n = rec.frameCount();
     const size_t labels = model.mbLabels.size();
     // Uniform 100 Hz is what QTM writes; other rates are resampled by the spline below.
@@ -67,6 +68,7 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
         }
     }
     for (int i = 0; i < model.measuredCount; ++i) {
+        optional[static_cast<size_t>(i)] = optional[static_cast<size_t>(i)] || allOptional;
         const std::string& label = model.mbLabels[static_cast<size_t>(i)];
         const auto mapped = markerMap.find(label);
         const std::string want = mapped == markerMap.end() ? label : mapped->second;
@@ -153,6 +155,79 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
     return out;
 }
 
+// 6-DoF bodies: per body its origin and its rotation's three columns as four points, gap-filled,
+// resampled to 100 Hz and filtered like markers; rotations are projected back onto SO(3) where
+// they are used (getBodyRotation).
+Result<UniformStream> prepareBodies(const io::Recording& rec, const ProcessingOptions& o,
+                                    TrialQuality& q) {
+    const size_t n = rec.frameCount();
+    const size_t B = rec.labelCount();
+    if (!rec.hasBodies()) {
+        return makeError("expected 6-DoF bodies (a QTM 6D or Vicon target file)", rec.file);
+    }
+    if (n < 10) {
+        return makeError("only " + std::to_string(n) + " frames", rec.file);
+    }
+    UniformStream out;
+    out.t0 = rec.times.front();
+    out.points = 4 * B;
+    const double span = rec.times.back() - rec.times.front();
+    out.samples = static_cast<size_t>(std::floor(span * kRate + 1e-6)) + 1;
+    out.data.assign(out.samples * out.points, Vec3::Constant(NAN));
+    std::vector<double> grid(out.samples), col(n), colOut(out.samples), xyz(3 * n);
+    for (size_t k = 0; k < out.samples; ++k) {
+        grid[k] = out.timeAt(k);
+    }
+    std::vector<unsigned char> miss(n);
+    for (size_t b = 0; b < B; ++b) {
+        size_t present = 0;
+        for (size_t k = 0; k < n; ++k) {
+            miss[k] = rec.isMissing(k, b) || !rec.rotations[k * B + b].allFinite();
+            present += miss[k] ? 0 : 1;
+        }
+        if (present < 2) {
+            q.warnings.push_back(rec.file + ": body " + rec.labels[b] + " is never tracked");
+            continue;
+        }
+        for (size_t v = 0; v < 4; ++v) {
+            for (size_t k = 0; k < n; ++k) {
+                const Vec3 p = v == 0
+                                   ? rec.at(k, b)
+                                   : Vec3(rec.rotations[k * B + b].col(static_cast<long>(v - 1)));
+                for (size_t d = 0; d < 3; ++d) {
+                    xyz[3 * k + d] = miss[k] ? NAN : p[static_cast<long>(d)];
+                }
+            }
+            const std::string name = rec.labels[b] + (v == 0 ? "" : " rotation");
+            auto rep = fillPointGaps(rec.times, xyz, miss, name);
+            if (!rep) {
+                return withContext(rep.error(), rec.file, "gap filling");
+            }
+            if (v == 0) {
+                q.mbSamplesFilled += rep->missing;
+            }
+            for (size_t d = 0; d < 3; ++d) {
+                for (size_t k = 0; k < n; ++k) {
+                    col[k] = xyz[3 * k + d];
+                }
+                auto s = CubicSpline::make(rec.times, col);
+                if (!s) {
+                    return withContext(s.error(), rec.file, name);
+                }
+                s->evalSorted(grid, colOut);
+                auto f = lowPass(colOut, o.mbWavelet, o, q, "the body recording");
+                if (!f) {
+                    return withContext(f.error(), rec.file, "filtering " + name);
+                }
+                for (size_t k = 0; k < out.samples; ++k) {
+                    out.data[k * out.points + 4 * b + v][static_cast<long>(d)] = (*f)[k];
+                }
+            }
+        }
+    }
+    return out;
+}
+
 // A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
 Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
                                     TrialQuality& q) {
@@ -163,7 +238,12 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
     if (n < 10) {
         return makeError("only " + std::to_string(n) + " body frames", rec.file);
     }
-    std::vector<double> values(n * 75);
+    // Positions, then (where the file has them) each joint's SDK rotation as three column
+    // vectors: gap filling, resampling and filtering treat them as points, and KS projects the
+    // result back onto SO(3) (calcKsFrame).
+    const size_t P = rec.hasOrientations() ? kKinectWithOrientations : kKinectJoints;
+    const size_t C = 3 * P;
+    std::vector<double> values(n * C, NAN);
     std::vector<double> xyz(3 * n);
     std::vector<int> states(n);
     for (size_t j = 0; j < 25; ++j) {
@@ -184,11 +264,58 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
         q.kinectSamplesFilled += rep->missing;
         for (size_t k = 0; k < n; ++k) {
             for (size_t d = 0; d < 3; ++d) {
-                values[k * 75 + 3 * j + d] = xyz[3 * k + d];
+                values[k * C + 3 * j + d] = xyz[3 * k + d];
+            }
+        }
+        if (P == kKinectJoints) {
+            continue;
+        }
+        // The orientation's columns, missing where the quaternion is (leaf joints: always).
+        std::vector<unsigned char> qMissing(n, 0);
+        size_t present = 0;
+        std::vector<double> cols(9 * n);
+        for (size_t k = 0; k < n; ++k) {
+            const Eigen::Vector4d& o = rec.orientations[k * 25 + j];
+            qMissing[k] = o.allFinite() && states[k] != 0 ? 0 : 1;
+            present += qMissing[k] ? 0 : 1;
+            const Mat3 R = qMissing[k] ? makeNanMatrix()
+                                       : Mat3(Eigen::Quaterniond(o[0], o[1], o[2], o[3])
+                                                  .normalized()
+                                                  .toRotationMatrix());
+            for (size_t c = 0; c < 9; ++c) {
+                cols[9 * k + c] = R(static_cast<long>(c % 3), static_cast<long>(c / 3));
+            }
+        }
+        if (present < 2) {
+            continue; // a leaf joint, or never tracked: stays NaN
+        }
+        for (size_t c = 0; c < 3; ++c) {
+            for (size_t k = 0; k < n; ++k) {
+                for (size_t d = 0; d < 3; ++d) {
+                    xyz[3 * k + d] = cols[9 * k + 3 * c + d];
+                }
+            }
+            auto orep = fillPointGaps(rec.times, xyz, qMissing, rec.labels[j] + " orientation");
+            if (!orep) {
+                return withContext(orep.error(), rec.file, "gap filling");
+            }
+            for (size_t k = 0; k < n; ++k) {
+                for (size_t d = 0; d < 3; ++d) {
+                    values[k * C + 3 * (kKinectJoints + 3 * j + c) + d] = xyz[3 * k + d];
+                }
             }
         }
     }
-    auto rs = resampleUniform(rec.times, values, 75, kRate, rec.firstDataLine, rec.file);
+    // Orientations a joint does not have (leaf joints) are absent columns: resampled as zeros,
+    // NaN again after.
+    std::vector<bool> absent(C, false);
+    for (size_t c = 0; c < C; ++c) {
+        absent[c] = !std::isfinite(values[c]);
+        for (size_t k = 0; absent[c] && k < n; ++k) {
+            values[k * C + c] = 0.0;
+        }
+    }
+    auto rs = resampleUniform(rec.times, values, C, kRate, rec.firstDataLine, rec.file);
     if (!rs) {
         return rs.error();
     }
@@ -196,19 +323,31 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
     UniformStream out;
     out.t0 = rs->t0;
     out.samples = rs->samples;
-    out.points = 25;
-    out.data.assign(out.samples * 25, Vec3::Zero());
+    out.points = P;
+    out.data.assign(out.samples * P, Vec3::Constant(NAN));
     std::vector<double> col(out.samples);
-    for (size_t c = 0; c < 75; ++c) {
+    for (size_t c = 0; c < C; ++c) {
+        if (absent[c]) {
+            continue; // an orientation the joint does not have: stays NaN
+        }
         for (size_t k = 0; k < out.samples; ++k) {
-            col[k] = rs->values[k * 75 + c];
+            col[k] = rs->values[k * C + c];
+        }
+        if (c >= 3 * kKinectJoints) {
+            // Orientations are not low-passed: the SDK smooths them itself, and its arm and
+            // wrist frames flip their twist between frames (README "A real recording"), which a
+            // low-pass would blend into matrices that are no rotation.
+            for (size_t k = 0; k < out.samples; ++k) {
+                out.data[k * P + c / 3][static_cast<long>(c % 3)] = col[k];
+            }
+            continue;
         }
         auto f = lowPass(col, o.kinectWavelet, o, q, "the Kinect recording");
         if (!f) {
             return withContext(f.error(), rec.file, "filtering");
         }
         for (size_t k = 0; k < out.samples; ++k) {
-            out.data[k * 25 + c / 3][static_cast<long>(c % 3)] = (*f)[k];
+            out.data[k * P + c / 3][static_cast<long>(c % 3)] = (*f)[k];
         }
     }
     return out;

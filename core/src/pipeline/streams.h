@@ -23,7 +23,12 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
 /// A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
 Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
                                 const std::map<std::string, std::string>& markerMap,
-                                bool requireAll, const ProcessingOptions& o, TrialQuality& q);
+                                bool requireAll, const ProcessingOptions& o, TrialQuality& q,
+                                bool allOptional = false);
+/// 6-DoF bodies: per body 4 points (origin, then the rotation's columns), gap-filled, at 100 Hz,
+/// filtered.
+Result<UniformStream> prepareBodies(const io::Recording& rec, const ProcessingOptions& o,
+                                    TrialQuality& q);
 /// A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
 Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
                                     TrialQuality& q);

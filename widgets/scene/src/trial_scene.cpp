@@ -81,6 +81,8 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
             }
         }
         v.registration = calcRigidFit(src, dst);
+    } else if (t.kinectToMb.valid) {
+        v.registration = t.kinectToMb; // no static: the registration of the body check
     }
     if (k >= t.kinectFull.size()) {
         return v;
@@ -99,6 +101,8 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
         StaticReference ref;
         if (k < subj.staticRef.size()) {
             ref = subj.staticRef[k][s];
+        } else if (s < t.restRef.size()) {
+            ref = t.restRef[s];
         }
         const FrameSeries fs =
             calcKinectSegmentSeries(model.segments[s], ks.data, ks.samples, selected[s], ref);
@@ -175,7 +179,7 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
         sk.pointRadius = 0.016;
         sk.stickRadius = 0.008;
         for (size_t j = 0; j < 25; ++j) {
-            sk.points.push_back(v.kinectLab[k * 25 + j] + shift);
+            sk.points.push_back(v.kinectLab[k * ks.points + j] + shift);
         }
         sk.sticks = v.kinectBones;
         c.skeletons.push_back(sk);

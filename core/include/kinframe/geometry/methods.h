@@ -10,11 +10,12 @@
 namespace kinframe {
 
 /// TP three points; HH Householder; EB Eberly; SP square plate; SF spherical;
-/// PM projection matrix; PT parallel transport.
-enum class Method { TP, HH, EB, SP, SF, PM, PT };
+/// PM projection matrix; PT parallel transport; KS the sensor's own joint orientation
+/// (METHODS.md §10), where the Kinect file has orientations.
+enum class Method { TP, HH, EB, SP, SF, PM, PT, KS };
 
 inline constexpr Method kAllMethods[] = {Method::TP, Method::HH, Method::EB, Method::SP,
-                                         Method::SF, Method::PM, Method::PT};
+                                         Method::SF, Method::PM, Method::PT, Method::KS};
 
 /// The method's two-letter name ("TP", "HH", …).
 std::string_view toString(Method m);

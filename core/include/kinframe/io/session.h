@@ -1,6 +1,7 @@
 #pragma once
 // The session manifest (session.json) and the user's edits (kinframe.json), FORMATS.md.
 
+#include "kinframe/model/movements.h"
 #include "kinframe/model/segment_frames.h"
 #include "kinframe/signal/sync.h"
 #include "kinframe/util/result.h"
@@ -39,6 +40,14 @@ struct Session {
     std::map<std::string, double> ratesHz;
     /// The streams were started together (`streams_started_together`): lag refinement may run.
     bool streamsStartedTogether = false;
+    /// Segments tracked by 6-DoF bodies instead of markers (`bodies`): segment → body name.
+    std::map<std::string, std::string> bodies;
+    /// Where a body's alignment to its segment comes from (`reference_anchor`): "static" (the
+    /// static trial, where there is one) or "rest" (the start and end windows of each trial).
+    std::string referenceAnchor = "static";
+    /// The session's own movement definitions (`movements`), used instead of the built-in ones
+    /// of resources/movements.json when present.
+    std::vector<MovementDef> movements;
     /// The manifest as read (JSON text): saveSession keeps every key KinFrame does not know,
     /// at every depth (subjects by id, trials by movement and repetition).
     std::string sourceJson;

@@ -34,11 +34,13 @@ struct ThreePointDef {
 
 struct SegmentDef {
     std::string name;
-    ThreePointDef mb;           // indices into BodyModel::mbLabels
-    ThreePointDef kinect;       // indices into BodyModel::kinectLabels
-    PointDiff kinectN;          // the two-point n (proximal-pointing)
-    int cluster = -1;           // index into BodyModel::clusters, or −1 (trunk, head)
-    std::vector<int> landmarks; // anatomical markers rebuilt from the cluster (§5)
+    ThreePointDef mb;               // indices into BodyModel::mbLabels
+    ThreePointDef kinect;           // indices into BodyModel::kinectLabels
+    PointDiff kinectN;              // the two-point n (proximal-pointing)
+    int cluster = -1;               // index into BodyModel::clusters, or −1 (trunk, head)
+    std::vector<int> landmarks;     // anatomical markers rebuilt from the cluster (§5)
+    int ksJoint = -1;               // Kinect joint whose SDK orientation KS uses, or −1 (§10)
+    Mat3 ksAxes = Mat3::Identity(); // SDK axes → [η ζ ξ]: frame = R_sdk · ksAxes
 };
 
 struct JointDef {

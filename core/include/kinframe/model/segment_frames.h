@@ -5,6 +5,7 @@
 #include "kinframe/geometry/correction.h"
 #include "kinframe/model/body_model.h"
 
+#include <limits>
 #include <span>
 #include <string>
 
@@ -24,9 +25,20 @@ struct StaticReference {
     Vec3 n = Vec3::UnitY();
     Mat3 R_tp = Mat3::Identity();
     bool valid = false;
+    /// The segment's KS frame (SDK orientation · ksAxes) at that sample; NaN without one.
+    Mat3 R_ks = Mat3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
-/// Reference of segment seg from one Kinect sample (25 joints).
+/// Points per Kinect sample: the 25 joints, then (where the file has orientations) each
+/// joint's SDK rotation as its three columns (point 25 + 3j + c is column c of joint j).
+inline constexpr size_t kKinectJoints = 25;
+inline constexpr size_t kKinectWithOrientations = 100;
+
+/// The KS frame of seg at one Kinect sample (25 or 100 points): the SDK rotation of its
+/// ksJoint, projected onto SO(3), times ksAxes; NaN where there is none.
+Mat3 calcKsFrame(const SegmentDef& seg, std::span<const Vec3> sample);
+
+/// Reference of segment seg from one Kinect sample (25 joints, or 100 with orientations).
 StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3> joints);
 
 /// Rotations of one segment over a Kinect series (sample-major, 25 joints per sample) with the

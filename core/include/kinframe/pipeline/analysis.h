@@ -19,8 +19,8 @@
 namespace kinframe::pipeline {
 
 /// The statistics rows: every Kinect segment with one method, and "selected".
-inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP",
-                                                     "SF", "PM", "PT", "selected"};
+inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP",      "SF",
+                                                     "PM", "PT", "KS", "selected"};
 
 /// What the analysis depends on besides the prepared data.
 struct AnalysisSettings {

@@ -3,6 +3,7 @@
 // positions and marker-based frames, from which methods, angles and statistics are
 // recomputed without touching the files again.
 
+#include "kinframe/geometry/fit.h"
 #include "kinframe/io/session.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/model/cluster.h"
@@ -76,14 +77,30 @@ struct PreparedTrial {
 
     std::vector<Mat3> mbFrames;    // 101 × segments
     std::vector<unsigned> mbFlags; // 101 × segments
-    std::vector<Vec3> kinectNorm;  // 101 × 25, the chosen sensor
+    std::vector<Vec3> kinectNorm;  // 101 × 25 (or 100 with orientations), the chosen sensor
 
     TrialQuality quality;
     std::string truthPath;
+    /// What the MB frames come from (quality.csv `reference`): "markers", "bodies" (aligned by
+    /// the static trial or by markers at rest), or "anchored to Kinect" (aligned to the Kinect
+    /// TP frame at rest: TP then agrees at rest by construction).
+    std::string reference = "markers";
+    /// t_kinect − t_mb of the same instant for the chosen Kinect (quality.csv `kinect_lag_s`):
+    /// the mean of the start and end event differences, or the refined lag.
+    double kinectLagS = 0.0;
+    bool lagRefined = false;
+    /// Kinect references from the trial's rest windows (per segment), used where the subject
+    /// has no Kinect static trial.
+    std::vector<StaticReference> restRef;
+    /// Registration of the Kinect camera onto the MB world from the body check (display where
+    /// there is no static trial); invalid otherwise.
+    RigidFit kinectToMb;
 
     // Full-rate streams for display (ProcessingOptions::keepFullRate).
     UniformStream mbFull; // all MB labels incl. derived
     std::vector<UniformStream> kinectFull;
+    UniformStream bodiesFull;            // 4 points per body: origin, rotation columns
+    std::vector<std::string> bodyLabels; // the bodies of bodiesFull
 };
 
 struct PreparedSubject {
@@ -92,7 +109,10 @@ struct PreparedSubject {
     std::vector<bool> calibrated;                        // per segment
     std::vector<std::vector<StaticReference>> staticRef; // per sensor, per segment
     std::vector<Vec3> staticMbFirst;                     // first static MB sample (all labels)
-    std::vector<std::vector<Vec3>> staticKinectFirst;    // per sensor, 25 joints
+    std::vector<std::vector<Vec3>> staticKinectFirst;    // per sensor, 25 (or 100) points
+    /// Per segment tracked by a body: the static trial's alignment (R_body · A = the anatomical
+    /// frame from the static markers), NaN where there is none.
+    std::vector<Mat3> bodyAlign;
 };
 
 /// Progress: done of total, and what was just finished.
