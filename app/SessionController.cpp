@@ -32,11 +32,13 @@ AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a) {
     const size_t n = a.getData().trials.size();
     for (size_t i = 0; i < n; ++i) {
         s.mbAngles.push_back(a.getMbAngles(i));
-        std::map<std::string, std::vector<double>> rows;
+        std::map<std::string, std::vector<double>> rows, geo;
         for (const auto& r : pipeline::kMethodRows) {
             rows[r] = a.getKinectAngles(i, r);
+            geo[r] = a.getGeodesicErrors(i, r);
         }
         s.kinect.push_back(std::move(rows));
+        s.geodesic.push_back(std::move(geo));
         s.kinectQuality.push_back(a.getKinectQuality(i));
         s.mbGimbal.push_back(a.getMbGimbalCount(i));
     }

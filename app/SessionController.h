@@ -26,9 +26,10 @@ namespace kinframe::app {
 /// What the views show, published after each recomputation.
 struct AnalysisSnapshot {
     pipeline::CohortTables tables;
-    std::vector<std::vector<double>> mbAngles;                      // per trial
-    std::vector<std::map<std::string, std::vector<double>>> kinect; // per trial, per method row
-    std::vector<FrameQuality> kinectQuality;                        // per trial
+    std::vector<std::vector<double>> mbAngles;                        // per trial
+    std::vector<std::map<std::string, std::vector<double>>> kinect;   // per trial, per method row
+    std::vector<std::map<std::string, std::vector<double>>> geodesic; // the same, geodesic error
+    std::vector<FrameQuality> kinectQuality;                          // per trial
     std::vector<int> mbGimbal;
     std::vector<SegmentSettings> selected;
     double seconds = 0.0;

@@ -16,6 +16,14 @@ widgets::AngleSource makeAngleSource(const SessionController& c) {
         const auto it = k[trial].find(row);
         return it == k[trial].end() ? nullptr : &it->second;
     };
+    s.geodesic = [&c](size_t trial, const std::string& row) -> const std::vector<double>* {
+        const auto& g = c.getSnapshot().geodesic;
+        if (trial >= g.size()) {
+            return nullptr;
+        }
+        const auto it = g[trial].find(row);
+        return it == g[trial].end() ? nullptr : &it->second;
+    };
     return s;
 }
 

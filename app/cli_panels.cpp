@@ -50,6 +50,14 @@ int drawPanel(const io::Session& session, const io::Edits& edits, const PanelReq
             }
             return &it->second;
         };
+        std::map<std::pair<size_t, std::string>, std::vector<double>> geodesic;
+        source.geodesic = [&](size_t t, const std::string& row) {
+            auto [it, added] = geodesic.try_emplace({t, row});
+            if (added) {
+                it->second = analysis.getGeodesicErrors(t, row);
+            }
+            return &it->second;
+        };
         auto p = std::make_unique<widgets::AnglePlots>();
         p->show(*data, analysis.getTables(), source, edits.settings.band, trial,
                 pipeline::Scope::Cohort, joint, {"selected"});

@@ -42,7 +42,7 @@ TEST(SnapshotSelfCheck, AMissingKinectCurveAndBandFails) {
     const auto c = compareEdited("panel_angles", [](cv::Mat& img) {
         size_t n = 0;
         for (int y = 40; y < 300; ++y) {
-            for (int x = 468; x < 768; ++x) {
+            for (int x = 360; x < 580; ++x) {
                 auto& p = img.at<cv::Vec3b>(y, x);
                 const int hi = std::max({p[0], p[1], p[2]});
                 const int lo = std::min({p[0], p[1], p[2]});
@@ -62,7 +62,7 @@ TEST(SnapshotSelfCheck, AMissingMbBandFails) {
     const auto c = compareEdited("panel_angles", [](cv::Mat& img) {
         size_t n = 0;
         for (int y = 40; y < 300; ++y) {
-            for (int x = 77; x < 363; ++x) {
+            for (int x = 70; x < 270; ++x) {
                 auto& p = img.at<cv::Vec3b>(y, x);
                 const int hi = std::max({p[0], p[1], p[2]});
                 const int lo = std::min({p[0], p[1], p[2]});
@@ -77,11 +77,31 @@ TEST(SnapshotSelfCheck, AMissingMbBandFails) {
     EXPECT_FALSE(snapshot::passes(c)) << "SSIM " << c.ssim << ", worst tile " << c.minTileSsim;
 }
 
+TEST(SnapshotSelfCheck, AMissingGeodesicCurveFails) {
+    // The fourth plot of the Angles panel: the geodesic error curve and its band painted white.
+    const auto c = compareEdited("panel_angles", [](cv::Mat& img) {
+        size_t n = 0;
+        for (int y = 30; y < 310; ++y) {
+            for (int x = 965; x < 1175; ++x) {
+                auto& p = img.at<cv::Vec3b>(y, x);
+                const int hi = std::max({p[0], p[1], p[2]});
+                const int lo = std::min({p[0], p[1], p[2]});
+                if (hi - lo > 25) {
+                    p = cv::Vec3b(255, 255, 255);
+                    ++n;
+                }
+            }
+        }
+        return n;
+    });
+    EXPECT_FALSE(snapshot::passes(c)) << "SSIM " << c.ssim << ", worst tile " << c.minTileSsim;
+}
+
 TEST(SnapshotSelfCheck, AMissingTableColumnFails) {
     // The "RMSE ξ" column of the Statistics panel (header and values) blanked.
     const auto c = compareEdited("panel_statistics", [](cv::Mat& img) {
         size_t n = 0;
-        for (int y = 27; y < 284; ++y) {
+        for (int y = 27; y < 314; ++y) {
             for (int x = 187; x < 239; ++x) {
                 auto& p = img.at<cv::Vec3b>(y, x);
                 if (p != cv::Vec3b(255, 255, 255)) {

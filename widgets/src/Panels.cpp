@@ -111,6 +111,41 @@ std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
     return out;
 }
 
+std::vector<PlotCurve> makeGeodesicCurves(const pipeline::SessionData& d, const AngleSource& source,
+                                          size_t trial, pipeline::Scope scope, int joint,
+                                          const std::vector<std::string>& rows) {
+    std::vector<PlotCurve> out;
+    if (trial >= d.trials.size() || !source.geodesic) {
+        return out;
+    }
+    std::vector<double> x(101);
+    for (int p = 0; p <= 100; ++p) {
+        x[static_cast<size_t>(p)] = p;
+    }
+    // Over the scope's trials (the cohort scope: every trial of the movement).
+    const std::vector<size_t> trials = pipeline::selectScopeTrials(d, trial, scope);
+    for (size_t r = 0; r < rows.size(); ++r) {
+        std::vector<std::vector<double>> g;
+        const size_t off = static_cast<size_t>(joint) * 101;
+        for (size_t i : trials) {
+            const std::vector<double>* e = source.geodesic(i, rows[r]);
+            if (e != nullptr && e->size() >= off + 101) {
+                g.emplace_back(e->begin() + static_cast<long>(off),
+                               e->begin() + static_cast<long>(off + 101));
+            }
+        }
+        MeanSdCurve m = calcMeanSd(g);
+        if (g.size() < 2) {
+            m.sd.clear();
+        }
+        out.push_back({QObject::tr("%1 (n = %2 trials)")
+                           .arg(QString::fromStdString(rows[r]))
+                           .arg(trials.size()),
+                       r == 0 ? QColor(150, 60, 160) : kOverlay[r % 8], x, m.mean, m.sd, r > 0});
+    }
+    return out;
+}
+
 AnglePlots::AnglePlots(QWidget* parent) : QWidget(parent) {
     auto* layout = new QHBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -121,6 +156,12 @@ AnglePlots::AnglePlots(QWidget* parent) : QWidget(parent) {
         layout->addWidget(p, 1);
         m_plots.push_back(p);
     }
+    // The geodesic error of the joint: the angle of R_mbᵀ R_kinect, free of any decomposition.
+    auto* g = new CurvePlot;
+    g->setTitle(tr("geodesic error"));
+    g->setAxisTitles(tr("% of movement"), tr("error (°)"));
+    layout->addWidget(g, 1);
+    m_plots.push_back(g);
 }
 
 void AnglePlots::show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
@@ -130,6 +171,8 @@ void AnglePlots::show(const pipeline::SessionData& d, const pipeline::CohortTabl
         m_plots[static_cast<size_t>(a)]->setCurves(
             makeAngleCurves(d, tables, source, band, trial, scope, joint, a, rows));
     }
+    m_plots[3]->setVisible(static_cast<bool>(source.geodesic));
+    m_plots[3]->setCurves(makeGeodesicCurves(d, source, trial, scope, joint, rows));
 }
 
 SyncPlots::SyncPlots(QWidget* parent) : QWidget(parent) {
@@ -154,7 +197,9 @@ void SyncPlots::show(const std::vector<pipeline::SyncTrace>& traces) {
         const auto& t = traces[i];
         const QString name =
             t.stream == "mb"
-                ? tr("MB %1 (centroid)").arg(QString::fromStdString(t.point))
+                ? (t.point.size() > 5 && t.point.ends_with(" body")
+                       ? tr("MB %1").arg(QString::fromStdString(t.point))
+                       : tr("MB %1 (centroid)").arg(QString::fromStdString(t.point)))
                 : tr("Kinect %1 %2")
                       .arg(QString::fromStdString(t.stream.substr(std::string("kinect").size())))
                       .arg(QString::fromStdString(t.point));

@@ -185,6 +185,20 @@ std::vector<double> Analysis::getKinectAngles(size_t trial, const std::string& r
     return out;
 }
 
+std::vector<double> Analysis::getGeodesicErrors(size_t trial, const std::string& row) const {
+    const BodyModel& model = m_data->model;
+    std::vector<double> out(model.joints.size() * kP, NAN);
+    for (size_t j = 0; j < model.joints.size(); ++j) {
+        const JointDef& jd = model.joints[j];
+        const SegmentSettings ps = rowSettings(m_settings, static_cast<size_t>(jd.parent), row);
+        const SegmentSettings cs = rowSettings(m_settings, static_cast<size_t>(jd.child), row);
+        const std::vector<double>& a = findOrCalcAngles(trial, j, ps, cs);
+        std::copy(a.begin() + static_cast<long>(3 * kP), a.begin() + static_cast<long>(4 * kP),
+                  out.begin() + static_cast<long>(j * kP));
+    }
+    return out;
+}
+
 const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint,
                                                       const SegmentSettings& ps,
                                                       const SegmentSettings& cs) const {

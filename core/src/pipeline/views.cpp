@@ -69,7 +69,25 @@ std::vector<SyncTrace> makeSyncTraces(const SessionData& d, size_t trial) {
     }
     const PreparedTrial& t = d.trials[trial];
     const MovementDef& mv = d.movements[static_cast<size_t>(t.movementIndex)];
-    if (const auto cluster = d.model.findCluster(mv.mbCluster); cluster && t.mbFull.samples > 0) {
+    const auto cluster = d.model.findCluster(mv.mbCluster);
+    // A cluster whose segment is tracked by a body: the body's origin stands for it.
+    int body = -1;
+    for (const SegmentDef& seg : d.model.segments) {
+        const auto it = d.session.bodies.find(seg.name);
+        if (cluster && seg.cluster == *cluster && it != d.session.bodies.end()) {
+            for (size_t b = 0; b < t.bodyLabels.size(); ++b) {
+                body = t.bodyLabels[b] == it->second ? static_cast<int>(b) : body;
+            }
+        }
+    }
+    if (body >= 0 && t.bodiesFull.samples > 0) {
+        std::vector<Vec3> origin(t.bodiesFull.samples);
+        for (size_t k = 0; k < origin.size(); ++k) {
+            origin[k] = t.bodiesFull.data[k * t.bodiesFull.points + 4 * static_cast<size_t>(body)];
+        }
+        out.push_back(makeTrace("mb", t.bodyLabels[static_cast<size_t>(body)] + " body",
+                                t.bodiesFull, origin, t.mbEvents));
+    } else if (cluster && t.mbFull.samples > 0) {
         out.push_back(makeTrace(
             "mb", mv.mbCluster, t.mbFull,
             calcCentroidTrajectory(t.mbFull, d.model.clusters[static_cast<size_t>(*cluster)]),

@@ -1,5 +1,7 @@
 #include "kinframe/scene/trial_scene.h"
 
+#include "kinframe/geometry/fit.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -169,6 +171,27 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
                 c.triads.push_back({f, 0.10});
             }
         }
+    }
+    // 6-DoF bodies (rigid targets) at the nearest 100 Hz sample: each drawn as its own frame.
+    if (t.bodiesFull.samples > 0) {
+        const pipeline::UniformStream& bs = t.bodiesFull;
+        const size_t k = sampleAt(bs.t0, bs.samples, mbTimeS);
+        Skeleton origins;
+        origins.color = kReferenceGrey;
+        origins.pointRadius = 0.012;
+        for (size_t b = 0; 4 * b + 3 < bs.points; ++b) {
+            Mat3 R;
+            for (size_t col = 0; col < 3; ++col) {
+                R.col(static_cast<long>(col)) = bs.data[k * bs.points + 4 * b + 1 + col];
+            }
+            const Vec3 origin = bs.data[k * bs.points + 4 * b];
+            if (!R.allFinite() || !origin.allFinite() || R.determinant() < 1e-6) {
+                continue;
+            }
+            origins.points.push_back(origin);
+            c.triads.push_back({Frame{projectToRotation(R), origin}, 0.08});
+        }
+        c.skeletons.push_back(origins);
     }
     // Kinect skeleton at the corresponding Kinect time.
     if (v.kinectSamples > 0) {

@@ -94,6 +94,10 @@ class Analysis {
     /// Kinect angles of a trial for a method row ("TP" … "selected"), same layout.
     [[nodiscard]] std::vector<double> getKinectAngles(size_t trial,
                                                       const std::string& methodRow) const;
+    /// Geodesic error of a trial's joints for a method row (degrees, METHODS.md §10): joints ×
+    /// 101 (index j·101 + p).
+    [[nodiscard]] std::vector<double> getGeodesicErrors(size_t trial,
+                                                        const std::string& methodRow) const;
     /// Kinect frames of a trial, one segment, its selected settings (101 rotations).
     [[nodiscard]] std::vector<Mat3> getKinectFrames(size_t trial, size_t segment,
                                                     const SegmentSettings& s) const;

@@ -29,6 +29,8 @@ int getAnalysedJoint(const pipeline::SessionData& d, size_t trial);
 struct AngleSource {
     std::function<const std::vector<double>*(size_t trial)> mb;
     std::function<const std::vector<double>*(size_t trial, const std::string& row)> kinect;
+    /// Geodesic errors, joints × 101; may be empty (no geodesic plot).
+    std::function<const std::vector<double>*(size_t trial, const std::string& row)> geodesic;
 };
 
 /// The curves of one axis: MB then each method row, over the scope around trial. Cohort scope
@@ -52,6 +54,11 @@ class AnglePlots : public QWidget {
   private:
     std::vector<CurvePlot*> m_plots;
 };
+
+/// The geodesic error curves (mean ± SD over the scope's trials) of each row, joint joint.
+std::vector<PlotCurve> makeGeodesicCurves(const pipeline::SessionData& d, const AngleSource& source,
+                                          size_t trial, pipeline::Scope scope, int joint,
+                                          const std::vector<std::string>& rows);
 
 /// One plot per stream (MB, Kinect 1, Kinect 2) with its draggable event lines.
 class SyncPlots : public QWidget {
