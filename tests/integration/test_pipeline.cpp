@@ -12,8 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 using namespace kinframe;
 namespace fs = std::filesystem;
@@ -360,4 +362,78 @@ TEST(PipelineOutliers, OneSetOfSubjectsForTheTableTheBandsAndTheRanking) {
     // NaN-safe percentiles (numpy.nanpercentile's values).
     EXPECT_DOUBLE_EQ(calcPercentile({1.0, NAN, 3.0, 2.0}, 50.0), 2.0);
     EXPECT_TRUE(std::isnan(calcPercentile({NAN, NAN}, 50.0)));
+}
+
+// KS on a simulated cohort (SIMULATOR.md: the Kinect files carry SDK-convention orientations):
+// the ideal session's KS angles follow the truth of every axis of each movement's joint, to the
+// constant that the static twist alignment leaves; the noisy demo's (2° orientation error) to a
+// few degrees. KS reads the orientations only: its frames do not depend on the joint positions
+// of the segment's own bone.
+TEST(PipelineKs, SensorOrientationsFollowTheTruthOnSimulatedSessions) {
+    for (const bool ideal : {true, false}) {
+        const std::string dir =
+            ideal ? makeSession("ideal", "mini", true) : makeSession("noisy", "demo", false, 1);
+        const Processed p = process(dir);
+        const auto& d = *p.data;
+        ASSERT_FALSE(d.trials.empty());
+        // Per movement: the lowest r and the largest RMSE (offset removed) on the primary axis,
+        // and the largest RMSE on the other two.
+        std::map<std::string, std::array<double, 3>> worst;
+        for (size_t ti = 0; ti < d.trials.size(); ++ti) {
+            const auto& t = d.trials[ti];
+            ASSERT_EQ(t.kinectNorm.size(), 101u * 100u) << "orientations ride with the joints";
+            const test::Truth truth = test::readTruth(t.truthPath);
+            const auto& mv = d.movements[static_cast<size_t>(t.movementIndex)];
+            const size_t joint = static_cast<size_t>(*d.model.findJoint(mv.joint));
+            const auto ks = p.analysis->getKinectAngles(ti, "KS");
+            auto& w = worst.try_emplace(mv.id, std::array<double, 3>{1.0, 0.0, 0.0}).first->second;
+            for (int axis = 0; axis < 3; ++axis) {
+                const auto want = truth.normalised(mv.joint + "." + kAxisNames[axis],
+                                                   t.mbEvents.startS, t.mbEvents.endS);
+                const double e = rmseWithoutOffset(slice(ks, joint, axis), want);
+                if (axis == mv.primaryAxis) {
+                    w[0] = std::min(w[0], calcPearson(slice(ks, joint, axis), want));
+                    w[1] = std::max(w[1], e);
+                } else {
+                    w[2] = std::max(w[2], e);
+                }
+            }
+        }
+        for (const auto& [movement, w] : worst) {
+            std::printf("KS, %s %s: primary r ≥ %.3f, RMSE ≤ %.1f°; other axes ≤ %.1f°\n",
+                        ideal ? "ideal" : "noisy", movement.c_str(), w[0], w[1], w[2]);
+            if (ideal) {
+                EXPECT_GT(w[0], 0.998) << movement;
+                EXPECT_LT(w[1], 3.5) << movement;
+                EXPECT_LT(w[2], 7.5) << movement; // the twist the alignment to TP leaves
+            } else if (movement != "forearm_pronation") {
+                EXPECT_GT(w[0], 0.93) << movement;
+                EXPECT_LT(w[1], 10.0) << movement;
+            }
+            // (forearm pronation is the forearm's twist itself, which the static alignment takes
+            // from the TP forearm frame at rest: ill-conditioned with the elbow nearly straight.)
+        }
+        // What alignment cannot blur: each limb's KS ζ lies along its Kinect bone (n).
+        for (const char* name :
+             {"R_arm", "R_forearm", "R_thigh", "R_leg", "L_arm", "L_forearm", "L_thigh", "L_leg"}) {
+            const SegmentDef& seg =
+                d.model.segments[static_cast<size_t>(*d.model.findSegment(name))];
+            std::vector<double> zetaError;
+            for (const auto& t : d.trials) {
+                for (size_t k = 0; k < 101; ++k) {
+                    const std::span<const Vec3> sample(t.kinectNorm.data() + k * 100, 100);
+                    const Mat3 R = calcKsFrame(seg, sample);
+                    const Vec3 n = calcTwoPointDirection(seg, sample);
+                    zetaError.push_back(std::acos(std::clamp(R.col(1).dot(n), -1.0, 1.0)) * 180 /
+                                        M_PI);
+                }
+            }
+            std::sort(zetaError.begin(), zetaError.end());
+            const double medianZeta = zetaError[zetaError.size() / 2];
+            EXPECT_LT(medianZeta, ideal ? 0.5 : 12.0)
+                << name; // noisy: the joints are off the bones
+            std::printf("KS, %s %s: median angle of ζ to the Kinect bone %.2f°\n",
+                        ideal ? "ideal" : "noisy", name, medianZeta);
+        }
+    }
 }

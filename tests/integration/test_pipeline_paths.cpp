@@ -222,11 +222,12 @@ TEST(PipelinePaths, NonZyxSequenceGivesTheTruthInThatSequence) {
 
 TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     // The right thigh's methods for the hip (child R_thigh, parent abdomen): every method uses the
-    // thigh's n = RH − RK; only TP reads the left hip joint (a = LH − RH), and PT through the
-    // static trial's TP frame it starts from; the abdomen (SM − SB, RH − SB) never does. Shaking
-    // LH in every Kinect file must therefore leave the five other methods' scores for the right
-    // thigh exactly as they were, drop TP's and PT's, and make the recommendation the best of
-    // the five in the clean ranking. Segments that never read LH (arm, forearm) keep theirs.
+    // thigh's n = RH − RK; only TP reads the left hip joint (a = LH − RH), PT through the static
+    // trial's TP frame it starts from, and KS (the sensor's orientations) through the TP frame it
+    // is aligned to; the abdomen (SM − SB, RH − SB) never does. Shaking LH in every Kinect file
+    // must therefore leave the five other methods' scores for the right thigh exactly as they
+    // were, drop TP's and PT's, move KS's, and make the recommendation the best of the five in
+    // the clean ranking. Segments that never read LH (arm, forearm) keep theirs.
     const std::string clean = makeSession("ideal_demo", "demo", true, 1);
     io::Edits edits; // every segment TP: what the recommendation must move away from
     const Processed before = process(clean, edits);
@@ -244,7 +245,7 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     std::string bestOther;
     for (const auto& row : before.analysis->getTables().ranking) {
         if (row.segment == "R_thigh" && row.movement.empty() && row.method != "TP" &&
-            row.method != "PT" && bestOther.empty()) {
+            row.method != "PT" && row.method != "KS" && bestOther.empty()) {
             bestOther = row.method; // rows are in rank order
         }
     }
@@ -281,8 +282,9 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     const auto thighAfter = scores(t, "R_thigh");
     for (const auto& [method, score] : thighBefore) {
         if (method == "KS") {
-            // These Kinect files have no orientations: KS is n/a (NaN), never a number.
-            EXPECT_TRUE(std::isnan(score.first) && std::isnan(thighAfter.at(method).first));
+            EXPECT_TRUE(std::isfinite(score.first)); // the simulator writes orientations
+            EXPECT_GT(std::abs(thighAfter.at(method).first - score.first), 1e-6)
+                << "KS is aligned to the shaken TP frame";
             continue;
         }
         if (method == "TP" || method == "PT") {
@@ -294,12 +296,7 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     }
     EXPECT_EQ(t.recommendation.at("R_thigh"), bestOther);
     for (const char* seg : {"R_arm", "R_forearm"}) {
-        auto a = scores(t, seg);
-        auto b = scores(before.analysis->getTables(), seg);
-        EXPECT_TRUE(std::isnan(a.at("KS").first) && std::isnan(b.at("KS").first));
-        a.erase("KS");
-        b.erase("KS");
-        EXPECT_EQ(a, b) << seg;
+        EXPECT_EQ(scores(t, seg), scores(before.analysis->getTables(), seg)) << seg;
     }
 
     // Recommend applies it: the hip's "selected" rows, averaged over the axes as the ranking

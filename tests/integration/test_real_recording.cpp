@@ -207,4 +207,3 @@ TEST(RealRecording, DetectorFindsTwoRightTargetsExchanged) {
     EXPECT_FALSE(mentions(w, "does not ride on R_thigh"));
     EXPECT_EQ(p.find("R_elbow", "TP", 0)->r.n, 0);
 }
-

@@ -160,7 +160,9 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     QTest::mouseClick(recommend, Qt::LeftButton);
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_EQ(c->getEdits().methods, expected.methods);
-    const std::string forearmMethod = c->getSnapshot().tables.recommendation.at("R_forearm");
+    // The applied method (the recommendation of the tables it was taken from; the ranking after
+    // the change, with the parents moved, may recommend another).
+    const std::string forearmMethod(toString(expected.getSegmentSettings("R_forearm").method));
     EXPECT_EQ(combo->currentText().toStdString(), forearmMethod);
     c->getUndoStack()->undo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));

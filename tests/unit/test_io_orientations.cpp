@@ -9,6 +9,7 @@
 //   random directions (median 0.5).
 // - A QTM 6D row gives both the matrix Rot[0..8] and the angles Yaw, Pitch, Roll.
 
+#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 #include "kinframe/model/body_model.h"
@@ -274,4 +275,54 @@ TEST(Orientations, KsAxesPutZetaAlongTheSegmentOnRealFiles) {
             EXPECT_GT(median(cosines), 0.9) << file << " " << seg.name;
         }
     }
+}
+
+// The KinFrame Kinect CSV carries orientations in optional columns Joint.qw/.qx/.qy/.qz (the
+// simulator writes them): written and read back, zeros and nan are "none", three of the four
+// columns are an error naming the joint.
+TEST(Orientations, KinframeKinectCsvRoundTripsOrientationColumns) {
+    Recording r;
+    r.format = "kinframe-kinect";
+    r.labels = getKinectJointNames();
+    r.rateHz = 30;
+    for (int k = 0; k < 3; ++k) {
+        r.times.push_back(k / 30.0);
+        for (size_t j = 0; j < 25; ++j) {
+            r.samples.emplace_back(0.1 * static_cast<double>(j), 1.0, 2.0 + k);
+            r.missing.push_back(0);
+            r.states.push_back(2);
+            const Eigen::Quaterniond q(Eigen::AngleAxisd(0.1 * k + 0.01 * static_cast<double>(j),
+                                                         Vec3(1, 2, 3).normalized()));
+            r.orientations.push_back(j == 9 || j == 17 ? Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())
+                                                       : Eigen::Vector4d::Constant(NAN));
+        }
+    }
+    const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/orient_csv";
+    std::filesystem::create_directories(dir);
+    ASSERT_TRUE(writeKinectCsv(r, dir + "/k.csv"));
+    const auto text = readWholeFile(dir + "/k.csv");
+    ASSERT_TRUE(text.ok());
+    EXPECT_NE(text->find("ElbowRight.qw,ElbowRight.qx,ElbowRight.qy,ElbowRight.qz"),
+              std::string::npos);
+    EXPECT_EQ(text->find("Head.qw"), std::string::npos); // no orientation, no columns
+    auto back = readRecording(dir + "/k.csv");
+    ASSERT_TRUE(back.ok()) << back.error().str();
+    ASSERT_EQ(back->orientations.size(), 75u);
+    for (size_t i = 0; i < 75; ++i) {
+        const size_t j = i % 25;
+        if (j == 9 || j == 17) {
+            EXPECT_NEAR((back->orientations[i] - r.orientations[i]).norm(), 0.0, 1e-4);
+        } else {
+            EXPECT_FALSE(back->orientations[i].allFinite());
+        }
+    }
+    // Three of the four columns of a joint.
+    std::string cut = *text;
+    const auto p = cut.find(",ElbowRight.qz");
+    ASSERT_NE(p, std::string::npos);
+    cut.erase(p, std::string(",ElbowRight.qz").size());
+    auto bad = parseKinectCsv(cut, "cut.csv");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().str().find("ElbowRight.qw .qx .qy .qz"), std::string::npos)
+        << bad.error().str();
 }

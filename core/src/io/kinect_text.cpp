@@ -7,6 +7,7 @@
 #include "read_text.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -37,6 +38,8 @@ Result<Recording> parseKinframe(LineReader& in) {
     std::vector<std::string_view> f;
     // Header comments, then the column line.
     std::vector<int> colX(kJoints, -1), colY(kJoints, -1), colZ(kJoints, -1), colState(kJoints, -1);
+    // Optional SDK orientation columns Joint.qw/.qx/.qy/.qz (all four, or none).
+    std::vector<std::array<int, 4>> colQ(kJoints, {-1, -1, -1, -1});
     int colTime = -1;
     size_t columns = 0;
     bool sawMagic = false;
@@ -78,6 +81,10 @@ Result<Recording> parseKinframe(LineReader& in) {
                                 : comp == "y"     ? &colY[j]
                                 : comp == "z"     ? &colZ[j]
                                 : comp == "state" ? &colState[j]
+                                : comp == "qw"    ? &colQ[j][0]
+                                : comp == "qx"    ? &colQ[j][1]
+                                : comp == "qy"    ? &colQ[j][2]
+                                : comp == "qz"    ? &colQ[j][3]
                                                   : nullptr;
                     if (slot != nullptr) {
                         if (*slot >= 0) {
@@ -109,6 +116,17 @@ Result<Recording> parseKinframe(LineReader& in) {
                                       "a column " + r.labels[j] + comps[c], "none");
             }
         }
+    }
+    bool anyQ = false;
+    for (size_t j = 0; j < kJoints; ++j) {
+        const int present = static_cast<int>(
+            std::count_if(colQ[j].begin(), colQ[j].end(), [](int c) { return c >= 0; }));
+        if (present != 0 && present != 4) {
+            return in.makeErrorAt(static_cast<int>(line.size()) + 1,
+                                  "all four columns " + r.labels[j] + ".qw .qx .qy .qz",
+                                  std::to_string(present) + " of them");
+        }
+        anyQ = anyQ || present == 4;
     }
     std::vector<int> lines;
     bool first = true;
@@ -153,6 +171,25 @@ Result<Recording> parseKinframe(LineReader& in) {
                                       quote(f[cs]));
             }
             pushJoint(r, v[0], v[1], v[2], static_cast<int>(st));
+            if (!anyQ) {
+                continue;
+            }
+            Eigen::Vector4d q = Eigen::Vector4d::Constant(kNaN);
+            if (colQ[j][0] >= 0) {
+                for (size_t c = 0; c < 4; ++c) {
+                    const size_t cq = static_cast<size_t>(colQ[j][c]);
+                    // nan: the sensor gave no orientation there; infinity and text are errors.
+                    if (!parseDouble(f[cq], q[static_cast<long>(c)]) ||
+                        std::isinf(q[static_cast<long>(c)])) {
+                        return in.makeErrorAt(columnOf(line, f, cq), "an orientation number",
+                                              quote(f[cq]));
+                    }
+                }
+                if (!(q.norm() > 0.5)) {
+                    q = Eigen::Vector4d::Constant(kNaN); // zeros: no orientation (leaf joints)
+                }
+            }
+            r.orientations.push_back(q); // as written: a copy writes the same numbers back
         }
     }
     if (r.times.empty()) {
@@ -428,9 +465,20 @@ Status writeKinectCsv(const Recording& r, const std::string& path) {
     if (!r.sensor.empty()) {
         out += "# sensor: " + r.sensor + "\n";
     }
+    // Orientation columns (w x y z, 4 decimals) for the joints that have one somewhere.
+    std::vector<bool> hasQ(kJoints, false);
+    for (size_t k = 0; k < r.frameCount() && r.hasOrientations(); ++k) {
+        for (size_t j = 0; j < kJoints; ++j) {
+            hasQ[j] = hasQ[j] || r.orientations[k * kJoints + j].allFinite();
+        }
+    }
     out += "time_s";
-    for (const auto& l : r.labels) {
+    for (size_t j = 0; j < kJoints; ++j) {
+        const std::string& l = r.labels[j];
         out += "," + l + ".x," + l + ".y," + l + ".z," + l + ".state";
+        if (hasQ[j]) {
+            out += "," + l + ".qw," + l + ".qx," + l + ".qy," + l + ".qz";
+        }
     }
     out += "\n";
     char buf[96];
@@ -447,6 +495,15 @@ Status writeKinectCsv(const Recording& r, const std::string& path) {
                 std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%d", p.x(), p.y(), p.z(), state);
             }
             out += buf;
+            if (hasQ[j]) {
+                const Eigen::Vector4d& q = r.orientations[k * kJoints + j];
+                if (q.allFinite()) {
+                    std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%.4f", q[0], q[1], q[2], q[3]);
+                } else {
+                    std::snprintf(buf, sizeof buf, ",nan,nan,nan,nan");
+                }
+                out += buf;
+            }
         }
         out += "\n";
     }

@@ -153,6 +153,30 @@ std::pair<Mat3, Vec3> clusterSegment(const Segments& g, const std::string& clust
     return {g.forearm[side], g.elbowC[side]};
 }
 
+std::array<std::pair<bool, Mat3>, 25> placeKinectOrientations(const Segments& g) {
+    std::array<std::pair<bool, Mat3>, 25> out{};
+    for (auto& o : out) {
+        o = {false, Mat3::Identity()};
+    }
+    auto limb = [](const Mat3& B) {
+        Mat3 S;
+        S.col(0) = B.col(2);
+        S.col(1) = -B.col(1);
+        S.col(2) = B.col(0);
+        return S;
+    };
+    out[1] = {true, g.pelvis}; // SpineMid: the bone from SpineBase
+    out[20] = {true, g.chest}; // SpineShoulder: the bone from SpineMid
+    for (size_t side = 0; side < 2; ++side) {
+        const bool right = side == 0;
+        out[right ? 9 : 5] = {true, limb(g.arm[side])};      // elbow
+        out[right ? 10 : 6] = {true, limb(g.forearm[side])}; // wrist
+        out[right ? 17 : 13] = {true, limb(g.thigh[side])};  // knee
+        out[right ? 18 : 14] = {true, limb(g.leg[side])};    // ankle
+    }
+    return out;
+}
+
 std::array<Vec3, 25> placeKinectJoints(const Subject& s, const Segments& g) {
     const double H = s.a.height;
     const double pw = s.a.pelvisWidth;

@@ -103,6 +103,12 @@ struct Landmark {
 Segments placeSegments(const Subject& s, const Pose& p);
 std::map<std::string, Landmark> makeLandmarks(const Anthropometry& a);
 std::array<Vec3, 25> placeKinectJoints(const Subject& s, const Segments& g);
+/// The SDK-convention orientation (body coordinates) of the bones that end at Kinect joints:
+/// each bone's frame with its y axis along the bone from the parent joint (distal for the limbs,
+/// up for the trunk): limbs [right, −proximal, anterior], trunk [anterior, proximal, right].
+/// Given for SpineMid (pelvis bone), SpineShoulder (chest), the elbows (arms), wrists
+/// (forearms), knees (thighs) and ankles (legs); the other joints get none (false).
+std::array<std::pair<bool, Mat3>, 25> placeKinectOrientations(const Segments& g);
 /// The bone frame and origin a cluster ("RTH", "LFA", …) rides on.
 std::pair<Mat3, Vec3> clusterSegment(const Segments& g, const std::string& cluster);
 /// The pose at MB-clock time t.

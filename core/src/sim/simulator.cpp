@@ -13,6 +13,7 @@
 #include "kinframe/model/movements.h"
 #include "kinframe/sim/rng.h"
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -153,6 +154,10 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
                                rng.uniform(0, 2 * M_PI));
             }
         }
+        // The orientations' tracking error draws from a stream of its own (forked from a copy),
+        // so that the positions' noise is the same as without orientations.
+        Rng copy = rng;
+        Rng qrng = copy.fork(0x4B53 + k);
         for (double tm = -lead[k]; tm <= T + trail[k]; tm += 1.0 / kKinectRate) {
             double tau = tm; // body time (MB clock)
             if (!ideal) {
@@ -164,6 +169,7 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
             const Pose pose = makePose(s, plan, tau);
             const Segments g = placeSegments(s, pose);
             const std::array<Vec3, 25> joints = placeKinectJoints(s, g);
+            const auto orientations = placeKinectOrientations(g);
             const Vec3 bodyCentre = g.pelvisO + g.pelvis * Vec3(-0.05, 0.1, 0);
             kr.times.push_back(tau + clockOffset[k]);
             for (size_t j = 0; j < 25; ++j) {
@@ -203,6 +209,24 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
                 const Vec3 lab = bodyToLab(p);
                 const Vec3 cam = sp.R_lab_camera.transpose() * (lab - sp.positionLab);
                 kr.samples.push_back(cam);
+                // The SDK orientation in camera axes, with a 2° (RMS) tracking error.
+                Eigen::Vector4d q = Eigen::Vector4d::Constant(NAN);
+                if (orientations[j].first) {
+                    Mat3 S;
+                    for (int c = 0; c < 3; ++c) {
+                        S.col(c) = sp.R_lab_camera.transpose() *
+                                   bodyToLab(Vec3(orientations[j].second.col(c)));
+                    }
+                    if (!ideal) {
+                        const Vec3 axis =
+                            Vec3(qrng.normal(), qrng.normal(), qrng.normal()).normalized();
+                        S = Eigen::AngleAxisd(qrng.normal() * 2.0 * kDeg, axis).toRotationMatrix() *
+                            S;
+                    }
+                    const Eigen::Quaterniond e(S);
+                    q = Eigen::Vector4d(e.w(), e.x(), e.y(), e.z());
+                }
+                kr.orientations.push_back(q);
                 kr.missing.push_back(0);
                 kr.states.push_back(state);
                 if (static_cast<int>(j) == repJoint && tau >= 0 && tau <= T) {
