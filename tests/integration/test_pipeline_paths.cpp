@@ -6,12 +6,14 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/views.h"
 #include "pipeline_support.h"
 #include "truth.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 
@@ -296,7 +298,16 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     }
     EXPECT_EQ(t.recommendation.at("R_thigh"), bestOther);
     for (const char* seg : {"R_arm", "R_forearm"}) {
-        EXPECT_EQ(scores(t, seg), scores(before.analysis->getTables(), seg)) << seg;
+        // Exactly, but KS: the rewritten files' quaternions are the read ones (normalised) at 4
+        // decimals again, a change of ~1e-6 in its scores.
+        const auto a = scores(t, seg);
+        const auto b = scores(before.analysis->getTables(), seg);
+        ASSERT_EQ(a.size(), b.size());
+        for (const auto& [method, score] : b) {
+            const double tol = method == "KS" ? 1e-4 : 0.0;
+            EXPECT_NEAR(a.at(method).first, score.first, tol) << seg << " " << method;
+            EXPECT_NEAR(a.at(method).second, score.second, tol) << seg << " " << method;
+        }
     }
 
     // Recommend applies it: the hip's "selected" rows, averaged over the axes as the ranking
@@ -511,4 +522,98 @@ TEST(PipelinePaths, StreamsWithoutTimeColumnsTakeTheSessionsNominalRate) {
     // At 15 Hz the same frames span twice the time: about twice the 100 Hz samples.
     const size_t slow = kinectSamples(15);
     EXPECT_NEAR(static_cast<double>(slow) / static_cast<double>(nominal), 2.0, 0.01);
+}
+
+// agreement.csv (METHODS.md §10): each cell's Bland–Altman and ICC are taken over the same
+// subjects as its r and RMSE (outliers left out), from the subject-mean curves: recomputed here
+// from each trial's angles with plain means (the functions themselves are checked against scipy
+// in test_agreement.cpp).
+TEST(PipelineAgreement, EachCellAgreesOverItsOwnSubjects) {
+    const std::string dir = makeSession("agreement4", "mini", false, 4);
+    const Processed p = process(dir);
+    const auto& d = *p.data;
+    ASSERT_EQ(d.subjects.size(), 4u);
+    int checked = 0;
+    for (const auto& row : p.analysis->getTables().stats) {
+        const auto& mv = d.movements[static_cast<size_t>(row.movement)];
+        if (d.model.joints[static_cast<size_t>(row.joint)].name != mv.joint ||
+            (row.method != "TP" && row.method != "KS" && row.method != "selected")) {
+            continue;
+        }
+        std::vector<std::vector<double>> kMeans, mbMeans;
+        for (const auto& subj : d.subjects) {
+            if (std::find(row.outliers.begin(), row.outliers.end(), subj.id) !=
+                row.outliers.end()) {
+                continue;
+            }
+            std::vector<double> k(101, 0.0), m(101, 0.0);
+            int trials = 0;
+            for (size_t ti = 0; ti < d.trials.size(); ++ti) {
+                const auto& t = d.trials[ti];
+                if (t.subject != subj.id || t.movementIndex != row.movement || t.excluded) {
+                    continue;
+                }
+                const auto ka = slice(p.analysis->getKinectAngles(ti, row.method),
+                                      static_cast<size_t>(row.joint), row.axis);
+                const auto ma =
+                    slice(p.analysis->getMbAngles(ti), static_cast<size_t>(row.joint), row.axis);
+                for (size_t q = 0; q < 101; ++q) {
+                    k[q] += ka[q];
+                    m[q] += ma[q];
+                }
+                ++trials;
+            }
+            ASSERT_GT(trials, 0);
+            for (size_t q = 0; q < 101; ++q) {
+                k[q] /= trials;
+                m[q] /= trials;
+            }
+            kMeans.push_back(k);
+            mbMeans.push_back(m);
+        }
+        const size_t n = kMeans.size();
+        ASSERT_GE(n, 3u);
+        EXPECT_EQ(row.rom.n, static_cast<int>(n));
+        double sum = 0, sumSq = 0;
+        std::vector<double> romDiff;
+        std::vector<std::vector<double>> romPairs;
+        for (size_t s = 0; s < n; ++s) {
+            for (size_t q = 0; q < 101; ++q) {
+                sum += kMeans[s][q] - mbMeans[s][q];
+            }
+            const auto [klo, khi] = std::minmax_element(kMeans[s].begin(), kMeans[s].end());
+            const auto [mlo, mhi] = std::minmax_element(mbMeans[s].begin(), mbMeans[s].end());
+            romDiff.push_back((*khi - *klo) - (*mhi - *mlo));
+            romPairs.push_back({*khi - *klo, *mhi - *mlo});
+        }
+        const double bias = sum / (101.0 * static_cast<double>(n));
+        for (size_t s = 0; s < n; ++s) {
+            for (size_t q = 0; q < 101; ++q) {
+                const double e = kMeans[s][q] - mbMeans[s][q] - bias;
+                sumSq += e * e;
+            }
+        }
+        const double sd = std::sqrt(sumSq / (101.0 * static_cast<double>(n) - 1.0));
+        EXPECT_NEAR(row.pooled.bias, bias, 1e-9) << mv.id << " " << row.method;
+        EXPECT_NEAR(row.pooled.sd, sd, 1e-9);
+        EXPECT_NEAR(row.pooled.loaHigh, bias + 1.96 * sd, 1e-9);
+        double romMean = 0;
+        for (double v : romDiff) {
+            romMean += v / static_cast<double>(n);
+        }
+        EXPECT_NEAR(row.rom.bias, romMean, 1e-9);
+        const IccPair icc = calcIcc(romPairs);
+        EXPECT_NEAR(row.romIcc.icc21.value, icc.icc21.value, 1e-12);
+        EXPECT_NEAR(row.romIcc.icc31.ciHigh, icc.icc31.ciHigh, 1e-12);
+        ++checked;
+    }
+    EXPECT_EQ(checked, 3 * 3 * 3); // movements × rows × axes
+    // The export: FORMATS.md's columns; every row of a 4-subject cell has numbers.
+    const std::string csv = pipeline::formatAgreementCsv(*p.analysis);
+    EXPECT_EQ(csv.substr(0, csv.find('\n')),
+              "movement,joint,method,axis,n,bias,sd_diff,loa_low,loa_high,rom_bias,rom_sd_diff,"
+              "rom_loa_low,rom_loa_high,rom_bias_ci_low,rom_bias_ci_high,rom_loa_low_ci_low,"
+              "rom_loa_low_ci_high,rom_loa_high_ci_low,rom_loa_high_ci_high,icc21,icc21_ci_low,"
+              "icc21_ci_high,icc31,icc31_ci_low,icc31_ci_high");
+    EXPECT_NE(csv.find("\nelbow_flexion,R_elbow,selected,xi,4,"), std::string::npos);
 }

@@ -189,7 +189,8 @@ Result<Recording> parseKinframe(LineReader& in) {
                     q = Eigen::Vector4d::Constant(kNaN); // zeros: no orientation (leaf joints)
                 }
             }
-            r.orientations.push_back(q); // as written: a copy writes the same numbers back
+            // Kept as a unit quaternion (Recording's contract; the fuzzers check it).
+            r.orientations.push_back(q.allFinite() ? Eigen::Vector4d(q.normalized()) : q);
         }
     }
     if (r.times.empty()) {

@@ -227,6 +227,41 @@ const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint
     return it->second;
 }
 
+namespace {
+
+// Agreement of one cell over its kept subjects' mean curves (METHODS.md §10): the pooled
+// samples' differences, the per-subject range of motion, and its ICCs. n < 3 subjects: NaN.
+void calcAgreement(const std::vector<std::vector<double>>& kinect,
+                   const std::vector<std::vector<double>>& mb, StatRow& row) {
+    const size_t n = kinect.size();
+    std::vector<double> pooled, romDiff;
+    std::vector<std::vector<double>> romPairs;
+    auto range = [](const std::vector<double>& c) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (double v : c) {
+            if (std::isfinite(v)) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+        }
+        return hi >= lo ? hi - lo : NAN;
+    };
+    for (size_t s = 0; s < n; ++s) {
+        for (size_t p = 0; p < kinect[s].size() && p < mb[s].size(); ++p) {
+            pooled.push_back(kinect[s][p] - mb[s][p]);
+        }
+        const double rk = range(kinect[s]), rm = range(mb[s]);
+        romDiff.push_back(rk - rm);
+        romPairs.push_back({rk, rm});
+    }
+    row.pooled = calcBlandAltman(n < 3 ? std::vector<double>{} : pooled);
+    row.pooled.n = static_cast<int>(n);
+    row.rom = calcBlandAltman(romDiff);
+    row.romIcc = calcIcc(romPairs);
+}
+
+} // namespace
+
 // What one recomputation shares between its steps: the settings, the trials grouped by
 // movement and subject, and pointers to each trial's cached angle series (std::map nodes do not
 // move, so the pointers stay valid while the caches are only added to).
@@ -476,6 +511,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                     row.r = summarise(rs);
                     row.rmse = summarise(rmses);
                     row.geo = summarise(geos);
+                    calcAgreement(keptK, keptMb, row);
                     if (analysed && !keptK.empty()) {
                         entry.curve =
                             CohortCurveRow{static_cast<int>(m),

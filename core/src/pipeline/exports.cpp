@@ -42,6 +42,34 @@ std::string formatMeanSd(const Summary& s, int decimals) {
     return buf;
 }
 
+std::string formatAgreementCsv(const Analysis& a) {
+    const SessionData& d = a.getData();
+    auto v = [](double x) { return std::isfinite(x) ? num(x) : std::string("n/a"); };
+    std::string out = "movement,joint,method,axis,n,bias,sd_diff,loa_low,loa_high,rom_bias,"
+                      "rom_sd_diff,rom_loa_low,rom_loa_high,rom_bias_ci_low,rom_bias_ci_high,"
+                      "rom_loa_low_ci_low,rom_loa_low_ci_high,rom_loa_high_ci_low,"
+                      "rom_loa_high_ci_high,icc21,icc21_ci_low,icc21_ci_high,icc31,icc31_ci_low,"
+                      "icc31_ci_high\n";
+    for (const StatRow& s : a.getTables().stats) {
+        const BlandAltman& p = s.pooled;
+        const BlandAltman& r = s.rom;
+        const IccPair& i = s.romIcc;
+        const double values[] = {
+            p.bias,        p.sd,           p.loaLow,       p.loaHigh,       r.bias,
+            r.sd,          r.loaLow,       r.loaHigh,      r.biasCiLow,     r.biasCiHigh,
+            r.loaLowCiLow, r.loaLowCiHigh, r.loaHighCiLow, r.loaHighCiHigh, i.icc21.value,
+            i.icc21.ciLow, i.icc21.ciHigh, i.icc31.value,  i.icc31.ciLow,   i.icc31.ciHigh};
+        out += d.movements[static_cast<size_t>(s.movement)].id + "," +
+               d.model.joints[static_cast<size_t>(s.joint)].name + "," + s.method + "," +
+               axisName(s.axis) + "," + std::to_string(r.n);
+        for (double x : values) {
+            out += "," + v(x);
+        }
+        out += "\n";
+    }
+    return out;
+}
+
 std::string formatStatsCsv(const Analysis& a) {
     const SessionData& d = a.getData();
     std::string out = "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers,"
@@ -237,6 +265,11 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     }
     if (auto r =
             io::writeFileAtomically((fs::path(outDir) / "stats.csv").string(), formatStatsCsv(a));
+        !r) {
+        return r;
+    }
+    if (auto r = io::writeFileAtomically((fs::path(outDir) / "agreement.csv").string(),
+                                         formatAgreementCsv(a));
         !r) {
         return r;
     }

@@ -5,6 +5,7 @@
 // depends on it.
 
 #include "kinframe/geometry/euler.h"
+#include "kinframe/pipeline/agreement.h"
 #include "kinframe/pipeline/session_data.h"
 #include "kinframe/pipeline/statistics.h"
 
@@ -51,6 +52,12 @@ struct StatRow {
     Summary rmse;
     Summary geo; // geodesic error of the joint (degrees), the same on its three axis rows
     std::vector<std::string> outliers; // subjects left out
+    // Agreement over the same subjects (METHODS.md §10, agreement.csv): Bland–Altman on the
+    // pooled samples of the subject-mean curves and on per-subject range of motion, and the
+    // ICCs of range of motion; NaN below 3 subjects.
+    BlandAltman pooled;
+    BlandAltman rom;
+    IccPair romIcc;
 };
 
 struct RankingRow {

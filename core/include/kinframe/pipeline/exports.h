@@ -1,6 +1,6 @@
 #pragma once
 // The exports of `kinframe-cli process --out DIR` (FORMATS.md): curves.csv, cohort.csv,
-// stats.csv, ranking.csv, quality.csv and summary.json, each written atomically.
+// stats.csv, agreement.csv, ranking.csv, quality.csv and summary.json, each written atomically.
 
 #include "kinframe/pipeline/analysis.h"
 
@@ -13,6 +13,10 @@ Status writeExports(const Analysis& analysis, const std::string& outDir);
 
 /// The statistics table as CSV text (also the GUI's "export table").
 std::string formatStatsCsv(const Analysis& analysis);
+
+/// agreement.csv (FORMATS.md Additions): Bland–Altman and ICC per movement × joint × method ×
+/// axis, n/a below 3 subjects.
+std::string formatAgreementCsv(const Analysis& analysis);
 
 /// "mean ± sd" with the given decimals, or "n/a".
 std::string formatMeanSd(const Summary& s, int decimals);
