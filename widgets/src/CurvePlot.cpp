@@ -9,10 +9,33 @@
 #include <QPen>
 #include <QValueAxis>
 
+#include "kinframe/util/ticks.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace kinframe::widgets {
+
+namespace {
+
+// Ticks every step from 0 (labels with the decimals the step needs); the range is the ticks'
+// when widen is set.
+void applyNiceTicks(QValueAxis* axis, const NiceTicks& t, bool widen) {
+    if (widen) {
+        axis->setRange(t.lo - 1e-9 * t.step, t.hi + 1e-9 * t.step); // both end ticks drawn
+    }
+    axis->setTickType(QValueAxis::TicksDynamic);
+    axis->setTickAnchor(0.0);
+    axis->setTickInterval(t.step);
+    const double frac = t.step - std::floor(t.step);
+    const int decimals =
+        frac < 1e-9 ? 0
+                    : std::min(6, static_cast<int>(std::ceil(-std::log10(frac) - 1e-9)) +
+                                      (std::abs(frac * 10 - std::round(frac * 10)) < 1e-9 ? 0 : 1));
+    axis->setLabelFormat(QStringLiteral("%.") + QString::number(decimals) + QStringLiteral("f"));
+}
+
+} // namespace
 
 CurvePlot::CurvePlot(QWidget* parent) : QChartView(parent) {
     m_chart = new QChart;
@@ -94,8 +117,12 @@ void CurvePlot::setCurves(const std::vector<PlotCurve>& curves) {
         xlo = 0;
         xhi = 100;
     }
-    const double pad = std::max(1e-6, 0.05 * (hi - lo));
-    m_y->setRange(lo - pad, hi + pad);
+    // Nice ticks: whole steps (multiples of 15 or 45 for degrees) from a multiple of the step.
+    const bool degrees = m_y->titleText().contains(QChar(0x00B0));
+    applyNiceTicks(m_y, calcNiceTicks(lo, hi, 4, degrees), true);
+    // The x axis keeps the data's range (time from the first sample, 0-100 %), ticked at whole
+    // steps from a multiple of the step.
+    applyNiceTicks(m_x, calcNiceTicks(xlo, xhi > xlo ? xhi : xlo + 1, 4, false), false);
     m_x->setRange(xlo, xhi > xlo ? xhi : xlo + 1);
     redrawEvents();
 }
