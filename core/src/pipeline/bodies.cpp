@@ -34,6 +34,27 @@ Mat3 getBodyRotation(const std::vector<Vec3>& data, size_t points, size_t b, siz
     return projectToRotation(R);
 }
 
+int findClusterBody(const BodyModel& model, const io::Session& session,
+                    const std::vector<std::string>& labels, int cluster) {
+    for (const SegmentDef& seg : model.segments) {
+        const auto it = session.bodies.find(seg.name);
+        if (seg.cluster == cluster && it != session.bodies.end()) {
+            if (const int b = findBody(labels, it->second); b >= 0) {
+                return b;
+            }
+        }
+    }
+    return -1;
+}
+
+std::vector<Vec3> getBodyOriginTrajectory(const UniformStream& s, size_t b) {
+    std::vector<Vec3> t(s.samples);
+    for (size_t k = 0; k < t.size(); ++k) {
+        t[k] = getBodyOrigin(s.data, s.points, b, k);
+    }
+    return t;
+}
+
 Mat3 calcBodyAlignment(const std::vector<Mat3>& body, const std::vector<Mat3>& anchor) {
     Mat3 sum = Mat3::Zero();
     int n = 0;

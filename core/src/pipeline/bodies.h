@@ -21,6 +21,13 @@ int findBody(const std::vector<std::string>& labels, const std::string& name);
 Vec3 getBodyOrigin(const std::vector<Vec3>& data, size_t points, size_t b, size_t k);
 Mat3 getBodyRotation(const std::vector<Vec3>& data, size_t points, size_t b, size_t k);
 
+/// The body standing for the segment of cluster (session `bodies`: the cluster's segment mapped
+/// to a body among labels), or −1.
+int findClusterBody(const BodyModel& model, const io::Session& session,
+                    const std::vector<std::string>& labels, int cluster);
+/// The origin trajectory of body b in a body stream.
+std::vector<Vec3> getBodyOriginTrajectory(const UniformStream& s, size_t b);
+
 /// The constant rotation A with R_body · A ≈ R_anchor over pairs of samples (the chordal mean
 /// of R_bodyᵀ R_anchor); NaN without a finite pair.
 Mat3 calcBodyAlignment(const std::vector<Mat3>& body, const std::vector<Mat3>& anchor);

@@ -158,18 +158,8 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
 // segment is tracked by a body, that body's origin.
 std::vector<Vec3> getRepresentativeMb(const LoadedStreams& s, const io::Session& session,
                                       const BodyModel& model, int cluster) {
-    for (const SegmentDef& seg : model.segments) {
-        const auto it = session.bodies.find(seg.name);
-        if (seg.cluster == cluster && it != session.bodies.end()) {
-            const int b = findBody(s.bodyLabels, it->second);
-            if (b >= 0) {
-                std::vector<Vec3> t(s.bodies.samples);
-                for (size_t k = 0; k < t.size(); ++k) {
-                    t[k] = getBodyOrigin(s.bodies.data, s.bodies.points, static_cast<size_t>(b), k);
-                }
-                return t;
-            }
-        }
+    if (const int b = findClusterBody(model, session, s.bodyLabels, cluster); b >= 0) {
+        return getBodyOriginTrajectory(s.bodies, static_cast<size_t>(b));
     }
     return calcCentroidTrajectory(s.mb, model.clusters[static_cast<size_t>(cluster)]);
 }

@@ -2,6 +2,8 @@
 
 #include "kinframe/pipeline/views.h"
 
+#include "bodies.h"
+
 #include "kinframe/signal/sync.h"
 
 namespace kinframe::pipeline {
@@ -70,23 +72,14 @@ std::vector<SyncTrace> makeSyncTraces(const SessionData& d, size_t trial) {
     const PreparedTrial& t = d.trials[trial];
     const MovementDef& mv = d.movements[static_cast<size_t>(t.movementIndex)];
     const auto cluster = d.model.findCluster(mv.mbCluster);
-    // A cluster whose segment is tracked by a body: the body's origin stands for it.
-    int body = -1;
-    for (const SegmentDef& seg : d.model.segments) {
-        const auto it = d.session.bodies.find(seg.name);
-        if (cluster && seg.cluster == *cluster && it != d.session.bodies.end()) {
-            for (size_t b = 0; b < t.bodyLabels.size(); ++b) {
-                body = t.bodyLabels[b] == it->second ? static_cast<int>(b) : body;
-            }
-        }
-    }
+    // A cluster whose segment is tracked by a body: the body's origin stands for it, found as
+    // event proposal finds it.
+    const int body =
+        cluster ? detail::findClusterBody(d.model, d.session, t.bodyLabels, *cluster) : -1;
     if (body >= 0 && t.bodiesFull.samples > 0) {
-        std::vector<Vec3> origin(t.bodiesFull.samples);
-        for (size_t k = 0; k < origin.size(); ++k) {
-            origin[k] = t.bodiesFull.data[k * t.bodiesFull.points + 4 * static_cast<size_t>(body)];
-        }
-        out.push_back(makeTrace("mb", t.bodyLabels[static_cast<size_t>(body)] + " body",
-                                t.bodiesFull, origin, t.mbEvents));
+        out.push_back(makeTrace(
+            "mb", t.bodyLabels[static_cast<size_t>(body)] + " body", t.bodiesFull,
+            detail::getBodyOriginTrajectory(t.bodiesFull, static_cast<size_t>(body)), t.mbEvents));
     } else if (cluster && t.mbFull.samples > 0) {
         out.push_back(makeTrace(
             "mb", mv.mbCluster, t.mbFull,
