@@ -4,6 +4,7 @@
 #include "kinframe/io/keraal.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
+#include "kinframe/io/session_init.h"
 #include "kinframe/io/text.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
@@ -609,6 +610,75 @@ int runImportKeraal(const std::string& dir, const std::string& out, bool force) 
     return 0;
 }
 
+struct InitArgs {
+    std::string folder, pattern, model = "thesis", out;
+    bool strict = false, dryRun = false, force = false;
+};
+
+int runInit(const InitArgs& a) {
+    namespace fs = std::filesystem;
+    const std::string cmd = "kinframe-cli init: ";
+    if (a.model != "thesis" && a.model != "isb") {
+        std::cerr << cmd << "--model must be thesis or isb, not " << a.model << '\n';
+        return 2;
+    }
+    // --out: the session folder, or its session.json.
+    std::string sessionFolder = a.out.empty() ? a.folder : a.out;
+    if (fs::path(sessionFolder).extension() == ".json") {
+        if (fs::path(sessionFolder).filename() != "session.json") {
+            std::cerr << cmd << "--out " << a.out
+                      << ": a session's manifest is named session.json (or give its folder)\n";
+            return 2;
+        }
+        sessionFolder = fs::path(sessionFolder).parent_path().string();
+    }
+    sessionFolder =
+        fs::absolute(sessionFolder.empty() ? "." : sessionFolder).lexically_normal().string();
+    if (!sessionFolder.empty() && sessionFolder.back() == '/') {
+        sessionFolder.pop_back();
+    }
+    const std::string manifest = sessionFolder + "/session.json";
+    if (!a.dryRun && !a.force && fs::exists(manifest)) {
+        std::cerr << cmd << manifest << " exists; --force replaces it\n";
+        return 1;
+    }
+    kinframe::io::InitOptions o;
+    o.pattern = a.pattern;
+    o.model = a.model;
+    auto r = kinframe::io::scanRecordingsFolder(a.folder, o);
+    if (!r) {
+        std::cerr << cmd << r.error().str() << '\n';
+        return 1;
+    }
+    std::cout << kinframe::io::formatInitReport(*r);
+    const auto session =
+        kinframe::io::makeInitSession(*r, sessionFolder, r->markers.getMarkerMap());
+    if (session.subjects.empty()) {
+        std::cerr << cmd << "no trial could be placed in " << a.folder
+                  << " (a trial needs an MB file and a Kinect file of one subject, movement and "
+                     "repetition)\n";
+        return 1;
+    }
+    if (a.strict && r->countUnplaced() > 0) {
+        std::cerr << cmd << r->countUnplaced()
+                  << " file(s) not placed (--strict); nothing written\n";
+        return 1;
+    }
+    if (a.dryRun) {
+        std::cout << "\ndry run: " << manifest << " not written\n";
+        return 0;
+    }
+    std::error_code ec;
+    fs::create_directories(sessionFolder, ec);
+    if (auto st = kinframe::io::saveSession(session); !st) {
+        std::cerr << cmd << st.error().str() << '\n';
+        return 1;
+    }
+    std::cout << "\nwrote " << manifest << ": " << session.subjects.size() << " subject(s), "
+              << r->countTrials() << " trial(s)\n";
+    return 0;
+}
+
 int runCli(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
@@ -679,6 +749,22 @@ int runCli(int argc, char** argv) {
     std::string eventsSession;
     eventsAuto->add_option("SESSION", eventsSession, "Session folder")->required();
     events->require_subcommand(1);
+
+    auto* init = app.add_subcommand(
+        "init", "Make a session from a folder of recordings: find, place and pair every file");
+    InitArgs ia;
+    init->add_option("FOLDER", ia.folder,
+                     "Folder of MB and Kinect recordings (searched recursively)")
+        ->required();
+    init->add_option("--pattern", ia.pattern,
+                     "Path layout, e.g. {subject}/{movement}/{repetition}/{device} (placeholders "
+                     "{subject} {movement} {repetition} {device}; * any text); default: the "
+                     "common layouts");
+    init->add_option("--model", ia.model, "Segment preset: thesis or isb");
+    init->add_option("--out", ia.out, "Session folder or its session.json (default: FOLDER)");
+    init->add_flag("--strict", ia.strict, "Any file not placed is an error");
+    init->add_flag("--dry-run", ia.dryRun, "Print what would be written; write nothing");
+    init->add_flag("--force", ia.force, "Replace an existing session.json");
 
     auto* import = app.add_subcommand("import", "Make a session from a dataset's own files");
     auto* importKeraal = import->add_subcommand(
@@ -797,6 +883,9 @@ int runCli(int argc, char** argv) {
     }
     if (proc->parsed()) {
         return runProcess(pa);
+    }
+    if (init->parsed()) {
+        return runInit(ia);
     }
     if (importKeraal->parsed()) {
         return runImportKeraal(keraalDir, keraalOut, keraalForce);
