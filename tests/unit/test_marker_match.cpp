@@ -107,7 +107,10 @@ TEST(MarkerMatch, ExactNamesWinOverSynonyms) {
     EXPECT_EQ(p.matched.at("RKNEL"), "RKNEL");
     EXPECT_EQ(p.matched.at("RASI"), "Subject:RASI");
     EXPECT_EQ(p.duplicates, (std::vector<std::string>{"RKNE (also RKNEL)", "R_ASIS (also RASI)"}));
-    EXPECT_EQ(p.getMarkerMap(), (std::map<std::string, std::string>{{"RASI", "Subject:RASI"}}));
+    // The map leaves a subject prefix out; other names are stored.
+    EXPECT_TRUE(p.getMarkerMap().empty());
+    const auto q = proposeMarkerMap(model(), {"Jane:R_IAS", "LASI"}, synonyms());
+    EXPECT_EQ(q.getMarkerMap(), (std::map<std::string, std::string>{{"RASI", "R_IAS"}}));
 }
 
 TEST(MarkerMatch, SegmentsWithoutTheirMarkersAreUnavailable) {

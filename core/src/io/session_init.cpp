@@ -641,8 +641,10 @@ std::string formatInitReport(const InitResult& r) {
     o << "\nMarker map (model " << r.model << ", from " << r.staticLabels.size()
       << " labels): " << r.markers.matched.size() << " marker(s) matched, "
       << r.markers.unmatchedMarkers.size() << " unmatched\n";
-    for (const auto& [marker, label] : r.markers.getMarkerMap()) {
-        o << "  " << marker << " <- " << label << '\n';
+    for (const auto& [marker, label] : r.markers.matched) {
+        if (marker != label) {
+            o << "  " << marker << " <- " << label << '\n';
+        }
     }
     if (!r.markers.unmatchedMarkers.empty()) {
         o << "  unmatched model markers:";

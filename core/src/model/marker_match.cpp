@@ -174,8 +174,12 @@ std::string matchMarkerLabel(const std::string& label, const MarkerSynonyms& syn
 std::map<std::string, std::string> MarkerMapProposal::getMarkerMap() const {
     std::map<std::string, std::string> out;
     for (const auto& [marker, label] : matched) {
-        if (marker != label) {
-            out[marker] = label;
+        // A subject prefix is not stored: it differs between subjects, and the readers' labels
+        // are found behind it (prepareMb).
+        const auto colon = label.find_last_of(':');
+        const std::string name = colon == std::string::npos ? label : label.substr(colon + 1);
+        if (marker != name) {
+            out[marker] = name;
         }
     }
     return out;

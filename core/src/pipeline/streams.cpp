@@ -72,8 +72,17 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
         const std::string& label = model.mbLabels[static_cast<size_t>(i)];
         const auto mapped = markerMap.find(label);
         const std::string want = mapped == markerMap.end() ? label : mapped->second;
+        // The label itself, else the label behind a subject prefix ("Jane:RASI", as Vicon
+        // Nexus writes each subject's markers).
         for (size_t c = 0; c < rec.labelCount(); ++c) {
             if (rec.labels[c] == want) {
+                column[static_cast<size_t>(i)] = static_cast<int>(c);
+            }
+        }
+        for (size_t c = 0; c < rec.labelCount() && column[static_cast<size_t>(i)] < 0; ++c) {
+            const auto colon = rec.labels[c].find_last_of(':');
+            if (colon != std::string::npos &&
+                rec.labels[c].compare(colon + 1, std::string::npos, want) == 0) {
                 column[static_cast<size_t>(i)] = static_cast<int>(c);
             }
         }

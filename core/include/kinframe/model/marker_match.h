@@ -40,7 +40,9 @@ struct MarkerMapProposal {
     std::vector<std::string> unusedLabels;
     /// Labels that name a marker an earlier label already took: "label (also RASI)".
     std::vector<std::string> duplicates;
-    /// The session's marker_map: the matched pairs whose label is not the marker's own name.
+    /// The session's marker_map: the matched pairs whose label, without a subject prefix
+    /// ("Jane:"), is not the marker's own name; the prefix is left out (labels are found behind
+    /// one when a session is processed).
     [[nodiscard]] std::map<std::string, std::string> getMarkerMap() const;
 };
 

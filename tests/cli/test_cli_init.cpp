@@ -1,0 +1,256 @@
+// `kinframe-cli init` on folders a lab might have: one simulated session laid out three ways
+// must give the trials of the simulator's own session.json (per subject the static trial, and
+// each trial's movement, repetition and Kinect files, the very same files); a folder with an
+// unknown movement, a Kinect file without its MB partner and a C3D static whose labels carry a
+// "Subject:" prefix is reported as such and still processes.
+
+#include "cli_run.h"
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/io/recording.h"
+#include "kinframe/io/session.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <functional>
+
+using kinframe::test::CliRun;
+using kinframe::test::runCli;
+namespace fs = std::filesystem;
+namespace io = kinframe::io;
+
+namespace {
+const std::string kTemp = KINFRAME_TEST_TEMP;
+
+std::string tempDir(const std::string& name) {
+    const std::string d = kTemp + "/cli_init/" + name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+// The simulated session, once per test binary: 2 subjects × 3 movements × 2 repetitions.
+const io::Session& simulated() {
+    static const io::Session s = [] {
+        const std::string dir = tempDir("simulated");
+        const CliRun r =
+            runCli("simulate --preset mini --subjects 2 --seed 5 --quiet --out \"" + dir + "\"");
+        EXPECT_EQ(r.code, 0) << r.output;
+        return io::loadSession(dir).value();
+    }();
+    return s;
+}
+
+void linkInto(const std::string& from, const std::string& to) {
+    fs::create_directories(fs::path(to).parent_path());
+    std::error_code ec;
+    fs::create_hard_link(from, to, ec);
+    if (ec) {
+        fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+    }
+}
+
+std::string ext(const std::string& p) {
+    return fs::path(p).extension().string();
+}
+
+// Lays the simulated recordings out in dir: name(subject, movement, repetition, device) gives
+// each file's path without extension (repetition 0 and movement "static" for static trials).
+using Namer =
+    std::function<std::string(const std::string&, const std::string&, int, const std::string&)>;
+void layOut(const io::Session& s, const std::string& dir, const Namer& name) {
+    for (const auto& sub : s.subjects) {
+        linkInto(sub.staticMb, dir + "/" + name(sub.id, "static", 0, "mb") + ext(sub.staticMb));
+        for (size_t k = 0; k < sub.staticKinect.size(); ++k) {
+            const std::string d = "kinect" + std::to_string(k + 1);
+            linkInto(sub.staticKinect[k],
+                     dir + "/" + name(sub.id, "static", 0, d) + ext(sub.staticKinect[k]));
+        }
+        for (const auto& t : sub.trials) {
+            linkInto(t.mb, dir + "/" + name(sub.id, t.movement, t.repetition, "mb") + ext(t.mb));
+            for (size_t k = 0; k < t.kinect.size(); ++k) {
+                const std::string d = "kinect" + std::to_string(k + 1);
+                linkInto(t.kinect[k],
+                         dir + "/" + name(sub.id, t.movement, t.repetition, d) + ext(t.kinect[k]));
+            }
+        }
+    }
+}
+
+std::string twoDigits(int n) {
+    char b[16];
+    std::snprintf(b, sizeof b, "%02d", n);
+    return b;
+}
+
+// "knee_flexion" → "KneeFlex": how a lab might abbreviate it.
+std::string camel(const std::string& id) {
+    std::string out;
+    bool up = true;
+    for (char c : id) {
+        if (c == '_') {
+            up = true;
+            continue;
+        }
+        out += up ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+        up = false;
+    }
+    const auto f = out.find("Flexion");
+    return f == std::string::npos ? out : out.substr(0, f) + "Flex";
+}
+
+// The same trials, the same files: init's session against the simulator's, subject by subject.
+void expectSameTrials(const io::Session& got, const io::Session& want) {
+    ASSERT_EQ(got.subjects.size(), want.subjects.size());
+    for (size_t i = 0; i < want.subjects.size(); ++i) {
+        const auto& g = got.subjects[i];
+        const auto& w = want.subjects[i];
+        SCOPED_TRACE(w.id + " as " + g.id);
+        ASSERT_FALSE(g.staticMb.empty());
+        EXPECT_TRUE(fs::equivalent(g.staticMb, w.staticMb)) << g.staticMb;
+        ASSERT_EQ(g.staticKinect.size(), w.staticKinect.size());
+        for (size_t k = 0; k < w.staticKinect.size(); ++k) {
+            EXPECT_TRUE(fs::equivalent(g.staticKinect[k], w.staticKinect[k]));
+        }
+        ASSERT_EQ(g.trials.size(), w.trials.size());
+        for (const auto& wt : w.trials) {
+            const auto gt = std::find_if(g.trials.begin(), g.trials.end(), [&](const auto& t) {
+                return t.movement == wt.movement && t.repetition == wt.repetition;
+            });
+            ASSERT_NE(gt, g.trials.end()) << wt.movement << " " << wt.repetition;
+            EXPECT_TRUE(fs::equivalent(gt->mb, wt.mb)) << gt->mb;
+            ASSERT_EQ(gt->kinect.size(), wt.kinect.size());
+            for (size_t k = 0; k < wt.kinect.size(); ++k) {
+                EXPECT_TRUE(fs::equivalent(gt->kinect[k], wt.kinect[k])) << gt->kinect[k];
+            }
+        }
+    }
+}
+
+io::Session initAndLoad(const std::string& dir, const std::string& extra = "") {
+    const CliRun r = runCli("init \"" + dir + "\" " + extra);
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("Not placed"), std::string::npos) << r.output;
+    auto s = io::loadSession(dir);
+    EXPECT_TRUE(s) << (s ? "" : s.error().str());
+    return s ? *s : io::Session{};
+}
+
+} // namespace
+
+TEST(CliInit, NestedFoldersAsTheSimulatorWritesThem) {
+    const std::string dir = tempDir("nested");
+    layOut(simulated(), dir,
+           [](const std::string& s, const std::string& m, int rep, const std::string& d) {
+               return s + "/" + m + (rep > 0 ? "/" + std::to_string(rep) : "") + "/" + d;
+           });
+    expectSameTrials(initAndLoad(dir), simulated());
+}
+
+TEST(CliInit, FlatFileNamesWithTwoDigitRepetitions) {
+    const std::string dir = tempDir("flat");
+    const Namer flat = [](const std::string& s, const std::string& m, int rep,
+                          const std::string& d) {
+        return s + "_" + m + (rep > 0 ? "_" + twoDigits(rep) : "") + "_" + d;
+    };
+    layOut(simulated(), dir, flat);
+    expectSameTrials(initAndLoad(dir), simulated());
+    // The same layout through an explicit pattern (statics have no repetition: they fail it).
+    const CliRun r = runCli(
+        "init \"" + dir + "\" --dry-run --pattern \"{subject}_{movement}_{repetition}_{device}\"");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("S01_static_mb.tsv: the path does not match the pattern"),
+              std::string::npos)
+        << r.output;
+}
+
+TEST(CliInit, SubjectFoldersWithAbbreviatedMovementsAndAStaticFile) {
+    const std::string dir = tempDir("subject_folders");
+    layOut(simulated(), dir,
+           [](const std::string& s, const std::string& m, int rep, const std::string& d) {
+               const std::string subject = "subject" + s.substr(1); // S01 → subject01
+               const std::string dev = d == "mb" ? "" : "_" + d;
+               return subject + "/" + (rep > 0 ? camel(m) + "_" + twoDigits(rep) : "static") + dev;
+           });
+    const io::Session got = initAndLoad(dir);
+    expectSameTrials(got, simulated());
+    ASSERT_FALSE(got.subjects.empty());
+    EXPECT_EQ(got.subjects[0].id, "subject01"); // ids as the folders give them
+}
+
+TEST(CliInit, ReportsAnUnknownMovementAnOrphanKinectAndMapsPrefixedC3dLabels) {
+    const io::Session& sim = simulated();
+    const std::string dir = tempDir("lab");
+    const auto& sub = sim.subjects[0];
+    // The static trial as a C3D whose labels carry the subject's name, as Vicon writes them.
+    auto st = io::readRecording(sub.staticMb);
+    ASSERT_TRUE(st) << st.error().str();
+    for (auto& l : st->labels) {
+        l = "Jane:" + l;
+    }
+    fs::create_directories(dir + "/S01/static");
+    const auto written = io::writeC3d(*st, dir + "/S01/static/mb.c3d");
+    ASSERT_TRUE(written) << written.error().str();
+    for (size_t k = 0; k < sub.staticKinect.size(); ++k) {
+        linkInto(sub.staticKinect[k], dir + "/S01/static/kinect" + std::to_string(k + 1) + ".csv");
+    }
+    // Repetition 1 of every movement, one of them renamed to a movement KinFrame does not know;
+    // repetition 2 of knee flexion without its MB file.
+    int n = 0;
+    for (const auto& t : sub.trials) {
+        const bool unknown = t.movement == "elbow_flexion";
+        const std::string m = unknown ? "jumping_jacks" : t.movement;
+        const std::string base = dir + "/S01/" + m + "/" + std::to_string(t.repetition) + "/";
+        if (t.repetition == 1 || (t.movement == "knee_flexion" && t.repetition == 2)) {
+            if (t.repetition == 1) {
+                linkInto(t.mb, base + "mb.tsv");
+                n += unknown ? 0 : 1;
+            }
+            linkInto(t.kinect[0], base + "kinect1.csv");
+        }
+    }
+    linkInto(sub.trials[0].truth, dir + "/S01/notes.csv"); // not a recording: ignored
+    const CliRun r = runCli("init \"" + dir + "\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* want :
+         {"S01/jumping_jacks/1/mb.tsv: unknown movement 'jumping_jacks'",
+          "S01/jumping_jacks/1/kinect1.csv: unknown movement 'jumping_jacks'",
+          "S01/knee_flexion/2/kinect1.csv: Kinect file without its MB partner (S01/knee_flexion/2)",
+          "Not placed (3)", "RASI <- Jane:RASI", "62 marker(s) matched, 0 unmatched",
+          "1 other file(s) ignored"}) {
+        EXPECT_NE(r.output.find(want), std::string::npos) << want << "\n" << r.output;
+    }
+    auto s = io::loadSession(dir);
+    ASSERT_TRUE(s) << s.error().str();
+    ASSERT_EQ(s->subjects.size(), 1U);
+    EXPECT_EQ(s->subjects[0].trials.size(), static_cast<size_t>(n));
+    // The prefix differs from subject to subject: the map does not store it (every label here
+    // is KinFrame's own name behind it), and the session processes, static and trials alike.
+    EXPECT_TRUE(s->markerMap.empty());
+    const CliRun p = runCli("process \"" + dir + "\" --out \"" + dir + "/out\" --quiet");
+    EXPECT_EQ(p.code, 0) << p.output;
+    EXPECT_TRUE(fs::exists(dir + "/out/stats.csv"));
+
+    // --strict: the unplaced files are an error and nothing is written; an existing
+    // session.json is not replaced without --force; --dry-run writes nothing.
+    const std::string before = *io::readWholeFile(dir + "/session.json");
+    EXPECT_EQ(runCli("init \"" + dir + "\"").code, 1);
+    EXPECT_EQ(runCli("init \"" + dir + "\" --force --strict").code, 1);
+    EXPECT_EQ(runCli("init \"" + dir + "\" --force --dry-run").code, 0);
+    EXPECT_EQ(*io::readWholeFile(dir + "/session.json"), before);
+}
+
+TEST(CliInit, NothingUsableIsExitOneAndWritesNothing) {
+    const std::string dir = tempDir("nothing");
+    linkInto(simulated().subjects[0].trials[0].kinect[0], dir + "/S01/knee_flexion/1/kinect1.csv");
+    const CliRun r = runCli("init \"" + dir + "\"");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("Kinect file without its MB partner"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir + "/session.json"));
+    EXPECT_EQ(runCli("init \"" + dir + "/missing\"").code, 1);
+    const CliRun bad = runCli("init \"" + dir + "\" --pattern \"{subject}/{take}\"");
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.output.find("unknown placeholder {take}"), std::string::npos) << bad.output;
+    EXPECT_EQ(runCli("init \"" + dir + "\" --model nonsense").code, 2);
+}
