@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <sstream>
 
 using kinframe::test::CliRun;
 using kinframe::test::runCli;
@@ -30,10 +31,13 @@ std::string tempDir(const std::string& name) {
     return d;
 }
 
-// The simulated session, once per test binary: 2 subjects × 3 movements × 2 repetitions.
+// The simulated session, once per test (ctest runs tests side by side, each in a folder of its
+// own): 2 subjects × 3 movements × 2 repetitions.
 const io::Session& simulated() {
     static const io::Session s = [] {
-        const std::string dir = tempDir("simulated");
+        const std::string dir =
+            tempDir(std::string("simulated_") +
+                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
         const CliRun r =
             runCli("simulate --preset mini --subjects 2 --seed 5 --quiet --out \"" + dir + "\"");
         EXPECT_EQ(r.code, 0) << r.output;
@@ -253,4 +257,64 @@ TEST(CliInit, NothingUsableIsExitOneAndWritesNothing) {
     EXPECT_EQ(bad.code, 1);
     EXPECT_NE(bad.output.find("unknown placeholder {take}"), std::string::npos) << bad.output;
     EXPECT_EQ(runCli("init \"" + dir + "\" --model nonsense").code, 2);
+}
+
+namespace {
+std::vector<std::string> readLines(const std::string& path) {
+    std::vector<std::string> out;
+    std::istringstream ss(*io::readWholeFile(path));
+    for (std::string l; std::getline(ss, l);) {
+        out.push_back(l);
+    }
+    return out;
+}
+} // namespace
+
+TEST(CliInit, AMarkerTheLabLacksMakesItsSegmentUnavailableNotTheTrialFail) {
+    // The committed mini session, once as it is and once with RANKM mapped to a label its
+    // files do not have (a lab without medial malleolus markers).
+    const std::string dir = tempDir("unavailable");
+    fs::copy(std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini", dir + "/full",
+             fs::copy_options::recursive);
+    fs::copy(std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini", dir + "/lacking",
+             fs::copy_options::recursive);
+    auto j = nlohmann::json::parse(*io::readWholeFile(dir + "/lacking/session.json"));
+    j["marker_map"] = {{"RANKM", "R_MEDIAL_MALLEOLUS"}};
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/lacking/session.json", j.dump(2)));
+    for (const char* s : {"full", "lacking"}) {
+        const CliRun r = runCli("process \"" + dir + "/" + s + "\" --out \"" + dir + "/" + s +
+                                "/out\" --quiet --no-cache");
+        ASSERT_EQ(r.code, 0) << s << ": " << r.output;
+    }
+    const auto full = readLines(dir + "/full/out/stats.csv");
+    const auto lacking = readLines(dir + "/lacking/out/stats.csv");
+    ASSERT_EQ(full.size(), lacking.size());
+    size_t knee = 0;
+    for (size_t i = 0; i < full.size(); ++i) {
+        if (full[i].find(",R_knee,") == std::string::npos) {
+            EXPECT_EQ(lacking[i], full[i]); // every other joint exactly as before
+            continue;
+        }
+        // R_knee: no r, no RMSE, n = 0 (the right leg's frame needs RANKM).
+        ++knee;
+        const auto c = full[i].find(",R_knee,");
+        EXPECT_EQ(lacking[i].substr(0, c), full[i].substr(0, c));
+        EXPECT_NE(lacking[i].find(",,,,,0,"), std::string::npos) << lacking[i];
+        EXPECT_EQ(full[i].find(",,,,,0,"), std::string::npos) << full[i];
+    }
+    EXPECT_GT(knee, 0U);
+    // Left out of the ranking, and said why; the quality report names the segment per trial.
+    for (const auto& l : readLines(dir + "/lacking/out/ranking.csv")) {
+        if (l.rfind("R_leg,", 0) == 0) {
+            EXPECT_NE(l.find(",,,,,\"segment R_leg unavailable (no RANKM)"), std::string::npos)
+                << l;
+        }
+    }
+    const auto quality = readLines(dir + "/lacking/out/quality.csv");
+    ASSERT_GT(quality.size(), 1U);
+    EXPECT_NE(quality[0].find(",warnings,unavailable_segments"), std::string::npos);
+    for (size_t i = 1; i < quality.size(); ++i) {
+        EXPECT_NE(quality[i].find(",\"R_leg: no RANKM\""), std::string::npos) << quality[i];
+    }
+    EXPECT_NE(readLines(dir + "/full/out/quality.csv")[1].find(",\"\""), std::string::npos);
 }

@@ -215,10 +215,25 @@ TEST(PipelineErrors, MissingFileAndMissingClusterMarker) {
     ASSERT_TRUE(io::writeFileAtomically(dir + "/S01/static/mb.tsv", text).ok());
     auto session = io::loadSession(dir);
     ASSERT_TRUE(session.ok());
+    // The static trial lacks a marker of the right thigh's cluster: the session is prepared,
+    // the right thigh is unavailable in every trial (never calibrated, never computed from
+    // other markers), every other segment is as before.
     auto data = pipeline::prepareSession(*session, {}, {});
-    ASSERT_FALSE(data.ok());
-    EXPECT_NE(data.error().str().find("static/mb.tsv"), std::string::npos) << data.error().str();
-    EXPECT_NE(data.error().str().find("RTH3"), std::string::npos) << data.error().str();
+    ASSERT_TRUE(data.ok()) << data.error().str();
+    const auto thigh = static_cast<size_t>(*data->model.findSegment("R_thigh"));
+    const auto forearm = static_cast<size_t>(*data->model.findSegment("R_forearm"));
+    const size_t S = data->model.segments.size();
+    EXPECT_FALSE(data->subjects[0].calibrated[thigh]);
+    for (const auto& t : data->trials) {
+        ASSERT_EQ(t.unavailable.size(), S);
+        for (size_t s = 0; s < S; ++s) {
+            EXPECT_EQ(t.unavailable[s], s == thigh ? "no RTH3" : "") << t.key << " " << s;
+        }
+        for (size_t p = 0; p < 101; ++p) {
+            EXPECT_FALSE(t.mbFrames[p * S + thigh].allFinite());
+            EXPECT_TRUE(t.mbFrames[p * S + forearm].allFinite());
+        }
+    }
 }
 
 TEST(Simulator, SameSeedSameBytes) {

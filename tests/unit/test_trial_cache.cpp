@@ -64,6 +64,7 @@ PreparedTrial makeTrial() {
     t.kinectFull[1].points = 1;
     t.kinectFull[1].data = {Vec3(1, 1, 1)};
     t.bodyLabels = {"thigh", "shank"};
+    t.unavailable = {"", "no RANKM, RANKL", ""};
     return t;
 }
 
@@ -101,6 +102,7 @@ TEST(TrialCache, EveryFieldRoundTrips) {
     EXPECT_TRUE(sameBits(back->mbFull.data, t.mbFull.data));
     EXPECT_EQ(back->kinectFull.size(), 2u);
     EXPECT_EQ(back->bodyLabels, t.bodyLabels);
+    EXPECT_EQ(back->unavailable, t.unavailable);
     // Encoding what was decoded gives the same bytes: nothing is lost on the way.
     EXPECT_EQ(encodePreparedTrial(*back, "sig-1"), bytes);
 }

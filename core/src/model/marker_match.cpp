@@ -225,15 +225,24 @@ MarkerMapProposal proposeMarkerMap(const BodyModel& model, const std::vector<std
     return p;
 }
 
-std::map<std::string, std::string> findUnavailableSegments(const BodyModel& model,
-                                                           const std::vector<bool>& present) {
+std::vector<int> getSegmentMarkers(const BodyModel& model, const SegmentDef& segment,
+                                   bool fromCluster) {
+    std::set<int> points;
+    if (segment.cluster >= 0) {
+        for (int m : model.clusters[static_cast<size_t>(segment.cluster)].markers) {
+            points.insert(m);
+        }
+        if (fromCluster) {
+            return {points.begin(), points.end()};
+        }
+    }
     // The measured markers a point needs: itself, or a derived point's inputs.
-    std::function<void(int, std::set<int>&)> need = [&](int point, std::set<int>& out) {
+    std::function<void(int)> need = [&](int point) {
         if (point < 0) {
             return;
         }
         if (point < model.measuredCount) {
-            out.insert(point);
+            points.insert(point);
             return;
         }
         for (const DerivedPoint& d : model.derived) {
@@ -242,35 +251,40 @@ std::map<std::string, std::string> findUnavailableSegments(const BodyModel& mode
             }
             if (d.kind == DerivedPoint::Kind::Mean) {
                 for (int i : d.inputs) {
-                    need(i, out);
+                    need(i);
                 }
             } else {
                 for (int i : model.pelvis) {
-                    need(i, out);
+                    need(i);
                 }
             }
         }
     };
+    const ThreePointDef& d = segment.mb;
+    for (int p : {d.ends[0], d.ends[1], d.zeta.from, d.zeta.to, d.a.from, d.a.to}) {
+        need(p);
+    }
+    return {points.begin(), points.end()};
+}
+
+std::string describeMissingMarkers(const BodyModel& model, const std::vector<int>& markers,
+                                   const std::vector<bool>& present) {
+    std::string missing;
+    for (int p : markers) {
+        if (static_cast<size_t>(p) >= present.size() || !present[static_cast<size_t>(p)]) {
+            missing += (missing.empty() ? "" : ", ") + model.mbLabels[static_cast<size_t>(p)];
+        }
+    }
+    return missing.empty() ? "" : "no " + missing;
+}
+
+std::map<std::string, std::string> findUnavailableSegments(const BodyModel& model,
+                                                           const std::vector<bool>& present) {
     std::map<std::string, std::string> out;
     for (const SegmentDef& s : model.segments) {
-        std::set<int> points;
-        for (int p :
-             {s.mb.ends[0], s.mb.ends[1], s.mb.zeta.from, s.mb.zeta.to, s.mb.a.from, s.mb.a.to}) {
-            need(p, points);
-        }
-        if (s.cluster >= 0) {
-            for (int m : model.clusters[static_cast<size_t>(s.cluster)].markers) {
-                points.insert(m);
-            }
-        }
-        std::string missing;
-        for (int p : points) {
-            if (static_cast<size_t>(p) >= present.size() || !present[static_cast<size_t>(p)]) {
-                missing += (missing.empty() ? "" : ", ") + model.mbLabels[static_cast<size_t>(p)];
-            }
-        }
-        if (!missing.empty()) {
-            out[s.name] = "no " + missing;
+        if (auto why = describeMissingMarkers(model, getSegmentMarkers(model, s, false), present);
+            !why.empty()) {
+            out[s.name] = why;
         }
     }
     return out;

@@ -593,6 +593,18 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
             continue;
         }
         const std::string& jname = model.joints[static_cast<size_t>(joint)].name;
+        // Why the joint may have no values: a segment of it unavailable in some trial.
+        std::string unavailableNote;
+        for (const PreparedTrial& t : d.trials) {
+            for (int js : {model.joints[static_cast<size_t>(joint)].parent, static_cast<int>(s)}) {
+                const auto u = static_cast<size_t>(js);
+                if (unavailableNote.empty() && u < t.unavailable.size() &&
+                    !t.unavailable[u].empty()) {
+                    unavailableNote = "segment " + model.segments[u].name + " unavailable (" +
+                                      t.unavailable[u] + ")";
+                }
+            }
+        }
         std::vector<double> overallR(std::size(kAllMethods), 0.0),
             overallRmse(std::size(kAllMethods), 0.0);
         std::vector<int> overallN(std::size(kAllMethods), 0);
@@ -650,7 +662,9 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
                 row.joint = jname;
                 row.movement = d.movements[m].id;
                 row.method = ranked[i].method;
-                row.rank = static_cast<int>(i + 1);
+                // A method without a value (an unavailable segment, no subject) is not ranked.
+                row.rank = std::isfinite(ranked[i].meanR) ? static_cast<int>(i + 1) : 0;
+                row.note = row.rank == 0 ? unavailableNote : "";
                 row.meanR = ranked[i].meanR;
                 row.meanRmse = ranked[i].meanRmse;
                 tables.ranking.push_back(row);
@@ -668,14 +682,20 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
             row.segment = seg;
             row.joint = jname;
             row.method = ranked[i].method;
-            row.rank = static_cast<int>(i + 1);
+            const bool ranks = std::isfinite(ranked[i].meanR);
+            row.rank = ranks ? static_cast<int>(i + 1) : 0;
             row.meanR = ranked[i].meanR;
             row.meanRmse = ranked[i].meanRmse;
-            row.recommended = i == 0;
-            row.note = "mean r over the joint's three axes and its movements";
+            row.recommended = i == 0 && ranks;
+            row.note = ranks ? "mean r over the joint's three axes and its movements"
+                             : (unavailableNote.empty() ? "no value: not ranked"
+                                                        : unavailableNote + ": not ranked");
             tables.ranking.push_back(row);
         }
-        tables.recommendation[seg] = ranked.front().method;
+        // Nothing to rank: the selected method is kept, not a recommendation by default.
+        tables.recommendation[seg] = std::isfinite(ranked.front().meanR)
+                                         ? ranked.front().method
+                                         : std::string(toString(settings.selected[s].method));
     }
 }
 

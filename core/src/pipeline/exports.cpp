@@ -194,15 +194,16 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     std::string ranking = "segment,joint,movement,method,rank,r_mean,rmse_mean,recommended,note\n";
     for (const RankingRow& r : tables.ranking) {
         ranking += r.segment + "," + r.joint + "," + r.movement + "," + r.method + "," +
-                   std::to_string(r.rank) + "," + num(r.meanR) + "," + num(r.meanRmse) + "," +
-                   (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
+                   (r.rank > 0 ? std::to_string(r.rank) : "") + "," + num(r.meanR) + "," +
+                   num(r.meanRmse) + "," + (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
     }
     // quality.csv
     std::string quality =
         "subject,movement,repetition,mb_samples_filled,kinect_samples_filled,kinect_inferred,"
         "long_gaps,ill_conditioned_frames,invalid_frames,branch_switches,gimbal_samples,kinect_"
         "chosen,"
-        "kinect_correlation,choice_overridden,events,excluded,kinect_lag_s,reference,warnings\n";
+        "kinect_correlation,choice_overridden,events,excluded,kinect_lag_s,reference,warnings,"
+        "unavailable_segments\n";
     nlohmann::json trialsJson = nlohmann::json::array();
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
@@ -226,7 +227,17 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
             t.chosenKinect + 1, num(corr, 4).c_str(), t.choiceOverridden ? "yes" : "no",
             t.eventsAuto ? "auto" : "manual", t.excluded ? "yes" : "no",
             num(t.kinectLagS, 4).c_str(), t.reference.c_str());
-        quality += buf + warnings + "\"\n";
+        // Segments without their markers: "R_leg: no RANKM; L_leg: no LANKM".
+        std::string unavailable;
+        nlohmann::json unavailableJson = nlohmann::json::object();
+        for (size_t s = 0; s < t.unavailable.size() && s < d.model.segments.size(); ++s) {
+            if (!t.unavailable[s].empty()) {
+                unavailable += (unavailable.empty() ? "" : "; ") + d.model.segments[s].name + ": " +
+                               t.unavailable[s];
+                unavailableJson[d.model.segments[s].name] = t.unavailable[s];
+            }
+        }
+        quality += buf + warnings + "\",\"" + unavailable + "\"\n";
         nlohmann::json tj;
         tj["key"] = t.key;
         tj["events"] = {{"mb", {t.mbEvents.startS, t.mbEvents.endS}},
@@ -242,6 +253,7 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
         tj["kinect_correlation"] = t.kinectCorrelation;
         tj["long_gaps"] = t.quality.longGaps;
         tj["warnings"] = t.quality.warnings;
+        tj["unavailable_segments"] = unavailableJson;
         trialsJson.push_back(tj);
     }
     // summary.json

@@ -7,6 +7,7 @@
 
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
+#include "kinframe/model/marker_match.h"
 #include "kinframe/pipeline/trial_cache.h"
 #include "kinframe/version.h"
 
@@ -46,10 +47,20 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     bytes += static_cast<double>(std::filesystem::file_size(ref.staticMb));
     TrialQuality q;
     applySessionRate(*rec, session, "mb", q);
+    std::vector<bool> present;
     auto mb = prepareMb(*rec, model, session.markerMap, session.bodies.empty(), o, q,
-                        !session.bodies.empty());
+                        !session.bodies.empty(), &present);
     if (!mb) {
         return withContext(mb.error(), ref.staticMb, "static trial of " + ref.id);
+    }
+    // Segments whose markers the static trial lacks are unavailable: never calibrated or
+    // computed from other markers (a body tracks its segment without them).
+    ps.unavailable.assign(model.segments.size(), "");
+    for (size_t s = 0; s < model.segments.size(); ++s) {
+        if (session.bodies.count(model.segments[s].name) == 0) {
+            ps.unavailable[s] = describeMissingMarkers(
+                model, getSegmentMarkers(model, model.segments[s], false), present);
+        }
     }
     const size_t L = model.mbLabels.size();
     std::vector<std::vector<Vec3>> samples(mb->samples);
@@ -60,7 +71,7 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     ps.staticMbFirst = samples.front();
     for (size_t s = 0; s < model.segments.size(); ++s) {
         const SegmentDef& seg = model.segments[s];
-        if (seg.cluster < 0 || session.bodies.count(seg.name) != 0) {
+        if (seg.cluster < 0 || session.bodies.count(seg.name) != 0 || !ps.unavailable[s].empty()) {
             continue;
         }
         std::vector<Mat3> R(samples.size());
@@ -124,7 +135,8 @@ struct LoadedStreams {
 
 Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyModel& model,
                                        const io::TrialRef& t, const ProcessingOptions& o,
-                                       TrialQuality& q, double& bytes) {
+                                       TrialQuality& q, double& bytes,
+                                       std::vector<bool>* present = nullptr) {
     LoadedStreams out;
     auto rec = io::readRecording(t.mb);
     if (!rec) {
@@ -135,7 +147,8 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
     for (const auto& w : rec->warnings) {
         q.warnings.push_back(t.mb + ": " + w);
     }
-    auto mb = prepareMb(*rec, model, session.markerMap, false, o, q, !session.bodies.empty());
+    auto mb =
+        prepareMb(*rec, model, session.markerMap, false, o, q, !session.bodies.empty(), present);
     if (!mb) {
         return mb.error();
     }
@@ -451,9 +464,34 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     }
     const MovementDef& mv = movements[static_cast<size_t>(pt.movementIndex)];
     pt.excluded = isExcluded(edits, subject.id, pt.key);
-    auto streams = loadTrialStreams(session, model, t, o, pt.quality, bytes);
+    std::vector<bool> present;
+    auto streams = loadTrialStreams(session, model, t, o, pt.quality, bytes, &present);
     if (!streams) {
         return streams.error();
+    }
+    // Unavailable segments: the static trial's, and those whose markers this trial lacks (a
+    // calibrated cluster's four, else the three-point definition's).
+    const size_t S = model.segments.size();
+    pt.unavailable.assign(S, "");
+    for (size_t s = 0; s < S; ++s) {
+        if (session.bodies.count(model.segments[s].name) != 0) {
+            continue;
+        }
+        pt.unavailable[s] = s < subject.unavailable.size() ? subject.unavailable[s] : "";
+        if (pt.unavailable[s].empty()) {
+            pt.unavailable[s] = describeMissingMarkers(
+                model, getSegmentMarkers(model, model.segments[s], subject.calibrated[s]), present);
+        }
+    }
+    // The movement's representative cluster drives the events and the Kinect choice.
+    if (const auto c = model.findCluster(mv.mbCluster); c && session.bodies.empty()) {
+        const auto& markers = model.clusters[static_cast<size_t>(*c)].markers;
+        const std::vector<int> need(markers.begin(), markers.end());
+        if (auto why = describeMissingMarkers(model, need, present); !why.empty()) {
+            return makeError(pt.key + ": the movement's representative cluster " + mv.mbCluster +
+                                 " is needed for its events (" + why + ")",
+                             t.mb);
+        }
     }
     // Events: the user's, else proposed (and marked auto).
     io::TrialEvents ev;
@@ -552,7 +590,6 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     }
     pt.kinectNorm = std::move(*kN);
     // Marker-based frames: clusters for the limbs (static calibration), markers for the rest.
-    const size_t S = model.segments.size();
     pt.mbFrames.assign(101 * S, makeNanMatrix());
     pt.mbFlags.assign(101 * S, 0u);
     for (size_t p = 0; p < 101; ++p) {
@@ -568,7 +605,9 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
         calcDerivedPoints(model, pts);
         for (size_t s = 0; s < S; ++s) {
             unsigned& flags = pt.mbFlags[p * S + s];
-            if (subject.calibrated[s]) {
+            if (!pt.unavailable[s].empty()) {
+                flags |= kFlagInvalid; // never from other markers
+            } else if (subject.calibrated[s]) {
                 pt.mbFrames[p * S + s] = poses[s].valid ? poses[s].R : makeNanMatrix();
                 flags |= poses[s].valid ? 0u : kFlagInvalid;
             } else {

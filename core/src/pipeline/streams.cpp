@@ -8,6 +8,7 @@
 #include "kinframe/signal/gaps.h"
 #include "kinframe/signal/spline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -54,7 +55,7 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
 Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
                                 const std::map<std::string, std::string>& markerMap,
                                 bool requireAll, const ProcessingOptions& o, TrialQuality& q,
-                                bool allOptional) {
+                                bool allOptional, std::vector<bool>* present) {
     const size_t n = rec.frameCount();
     const size_t labels = model.mbLabels.size();
     // Uniform 100 Hz is what QTM writes; other rates are resampled by the spline below.
@@ -86,12 +87,26 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
                 column[static_cast<size_t>(i)] = static_cast<int>(c);
             }
         }
-        if (column[static_cast<size_t>(i)] < 0 && !optional[static_cast<size_t>(i)]) {
+        if (column[static_cast<size_t>(i)] < 0 && !optional[static_cast<size_t>(i)] &&
+            present == nullptr) {
             Error e;
             e.file = rec.file;
             e.expected = "marker " + want +
                          (mapped == markerMap.end() ? "" : " (mapped from " + label + ")");
             e.found = "no such label among " + std::to_string(rec.labelCount());
+            return e;
+        }
+    }
+    if (present != nullptr) {
+        present->assign(column.size(), false);
+        for (size_t i = 0; i < column.size(); ++i) {
+            (*present)[i] = column[i] >= 0;
+        }
+        if (std::find(present->begin(), present->end(), true) == present->end() && !allOptional) {
+            Error e;
+            e.file = rec.file;
+            e.expected = "some of the model's markers (a marker_map names a lab's labels)";
+            e.found = "none among " + std::to_string(rec.labelCount()) + " labels";
             return e;
         }
     }

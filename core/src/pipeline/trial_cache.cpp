@@ -13,8 +13,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 1\n";
-constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 1\n";
+constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 2\n";
+constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
 
 // Appends values in the machine's byte order (a cache is read where it was written).
@@ -259,6 +259,7 @@ template <class A, class Trial> void visitTrial(A& a, Trial& t) {
     a(t.reference);
     a(t.kinectLagS);
     a(t.lagRefined);
+    a(t.unavailable);
     a(t.restRef);
     a(t.kinectToMb);
     a(t.mbFull);
@@ -275,6 +276,7 @@ template <class A, class Subject> void visitSubject(A& a, Subject& s) {
     a(s.staticMbFirst);
     a(s.staticKinectFirst);
     a(s.bodyAlign);
+    a(s.unavailable);
 }
 
 // magic, signature, payload, then the payload's own hash.

@@ -51,6 +51,16 @@ struct MarkerMapProposal {
 MarkerMapProposal proposeMarkerMap(const BodyModel& model, const std::vector<std::string>& labels,
                                    const MarkerSynonyms& synonyms);
 
+/// The measured markers (indices into mbLabels) a segment's frame needs: with fromCluster, a
+/// calibrated cluster's four markers (a trial); otherwise the markers of its three-point
+/// definition, derived points expanded, and its cluster's markers (a static trial).
+std::vector<int> getSegmentMarkers(const BodyModel& model, const SegmentDef& segment,
+                                   bool fromCluster);
+
+/// "no RANKM, RANKL" when some of the markers are not present, else "".
+std::string describeMissingMarkers(const BodyModel& model, const std::vector<int>& markers,
+                                   const std::vector<bool>& present);
+
 /// The segments that cannot be computed from the markers present: per segment not listed, its
 /// reason ("R_leg: no RANKM"). present holds the model's measured labels that a file has.
 std::map<std::string, std::string> findUnavailableSegments(const BodyModel& model,

@@ -96,6 +96,9 @@ struct PreparedTrial {
     /// the mean of the start and end event differences, or the refined lag.
     double kinectLagS = 0.0;
     bool lagRefined = false;
+    /// Per segment, why its marker-based frame cannot be computed ("no RANKM" in the static
+    /// trial or in this one), "" when it can: its frames are NaN and its joints n/a.
+    std::vector<std::string> unavailable;
     /// Kinect references from the trial's rest windows (per segment), used where the subject
     /// has no Kinect static trial.
     std::vector<StaticReference> restRef;
@@ -120,6 +123,8 @@ struct PreparedSubject {
     /// Per segment tracked by a body: the static trial's alignment (R_body · A = the anatomical
     /// frame from the static markers), NaN where there is none.
     std::vector<Mat3> bodyAlign;
+    /// Per segment, the markers its static trial lacks ("no RANKM, RANKL"), "" when it has them.
+    std::vector<std::string> unavailable;
 };
 
 /// Progress: done of total, and what was just finished.
