@@ -1,4 +1,5 @@
 #include "MainWindow.h"
+#include "NewSessionWizard.h"
 
 #include "Menus.h"
 #include "Playback.h"
@@ -195,6 +196,15 @@ void MainWindow::openSession(const QString& path) {
     setWindowTitle(tr("KinFrame — %1").arg(QFileInfo(folder).fileName()));
     statusBar()->showMessage(tr("Loading %1 …").arg(folder));
     m_controller->open(folder);
+}
+
+bool MainWindow::runNewSessionWizard(const QString& folder) {
+    NewSessionWizard wizard(this, folder);
+    if (wizard.exec() != QDialog::Accepted || wizard.getWrittenManifest().isEmpty()) {
+        return false;
+    }
+    openSession(QFileInfo(wizard.getWrittenManifest()).absolutePath());
+    return true;
 }
 
 void MainWindow::addRecent(const QString& path) {

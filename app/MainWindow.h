@@ -42,6 +42,9 @@ class MainWindow : public QMainWindow {
 
     /// Opens a session folder (loading runs in the background).
     void openSession(const QString& path);
+    /// File ▸ New session from folder…: the wizard, then the session it wrote is opened.
+    /// Returns whether a session was created.
+    bool runNewSessionWizard(const QString& folder = {});
     [[nodiscard]] SessionController* getController() { return m_controller; }
     /// Selects a trial by index (the tree follows).
     void selectTrial(int index);

@@ -114,6 +114,8 @@ void buildMainMenus(MainWindow& w) {
             self->openSession(dir);
         }
     });
+    QObject::connect(file->addAction(MainWindow::tr("&New session from folder…")),
+                     &QAction::triggered, self, [self] { self->runNewSessionWizard(); });
     self->m_recentMenu = file->addMenu(MainWindow::tr("Open &recent"));
     auto fillRecent = [self] {
         self->m_recentMenu->clear();

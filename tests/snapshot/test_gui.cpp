@@ -2,6 +2,7 @@
 // undo/redo, autosave and reopen; the main window on the mini session as a snapshot.
 
 #include "MainWindow.h"
+#include "NewSessionWizard.h"
 #include "Panels.h"
 #include "Playback.h"
 #include "SessionController.h"
@@ -13,11 +14,13 @@
 #include "kinframe/widgets/CurvePlot.h"
 #include <QApplication>
 #include <QComboBox>
+#include <QListWidget>
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTest>
+#include <QTimer>
 
 #include <gtest/gtest.h>
 
@@ -258,4 +261,100 @@ TEST(Gui, MainWindowOnTheMiniSessionMatchesBaseline) {
 
 int main(int argc, char** argv) {
     return kinframe::test::runGuiTests(argc, argv);
+}
+
+// File ▸ New session from folder… on a simulated folder without its session.json: every page
+// in turn (and back once), one trial excluded, one marker set to none, Create; the session
+// written is opened, with the right leg unavailable. The pages are saved as pictures (README).
+TEST(Gui, NewSessionWizardTakesAFolderOfRecordingsToAnOpenedSession) {
+    sim::SimulationOptions o;
+    o.subjects = 2;
+    o.repetitions = 2;
+    o.seed = 9;
+    o.movements = {"shoulder_flexion", "knee_flexion", "elbow_flexion"};
+    o.name = "lab";
+    const std::string dir = kTemp + "/gui/wizard_lab";
+    ASSERT_TRUE(test::simulateOnce(o, dir));
+    fs::remove(dir + "/session.json");
+    fs::remove(dir + "/kinframe.json");
+    app::MainWindow w;
+    w.resize(1280, 900);
+    w.show();
+    const std::string shots = kTemp + "/gui/wizard_pages";
+    fs::create_directories(shots);
+    bool driven = false;
+    QTimer::singleShot(300, [&] {
+        auto* wiz = qobject_cast<app::NewSessionWizard*>(QApplication::activeModalWidget());
+        if (wiz == nullptr) {
+            ADD_FAILURE() << "the wizard did not open";
+            return;
+        }
+        auto shot = [&](int n) {
+            QTest::qWait(150);
+            wiz->grab().save(
+                QString::fromStdString(shots + "/wizard_" + std::to_string(n) + ".png"));
+        };
+        auto finish = [&] {
+            driven = !::testing::Test::HasFailure();
+            if (!driven) {
+                wiz->reject();
+            }
+        };
+        EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::FolderPage);
+        shot(1);
+        wiz->next();
+        EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::TrialsPage);
+        QTableWidget* trials = wiz->getTrialsTable();
+        EXPECT_EQ(trials->rowCount(), 2 + 2 * 3 * 2);   // two statics, twelve trials
+        trials->item(3, 4)->setCheckState(Qt::Checked); // exclude one trial
+        shot(2);
+        wiz->back();
+        EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::FolderPage);
+        wiz->next();
+        EXPECT_EQ(trials->item(3, 4)->checkState(), Qt::Checked); // the edit survived
+        EXPECT_EQ(wiz->getUnplacedList()->count(), 1);            // "(every recording was placed)"
+        wiz->next();
+        EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::ModelPage);
+        shot(3);
+        wiz->next();
+        EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::MarkersPage);
+        QTableWidget* markers = wiz->getMarkersTable();
+        EXPECT_EQ(markers->rowCount(), 62);
+        for (int r = 0; r < markers->rowCount(); ++r) {
+            if (markers->item(r, 0)->text() == QStringLiteral("RANKM")) {
+                qobject_cast<QComboBox*>(markers->cellWidget(r, 1))->setCurrentIndex(0);
+            }
+        }
+        EXPECT_EQ(wiz->getEditedMarkers().at("RANKM"), "");
+        EXPECT_EQ(wiz->getEditedMarkers().at("RANKL"), "RANKL");
+        for (int r = 0; r < markers->rowCount(); ++r) {
+            if (markers->item(r, 0)->text() == QStringLiteral("RKNEL")) {
+                markers->setCurrentCell(r, 0); // the preview shows it in orange
+            }
+        }
+        shot(4);
+        wiz->next();
+        EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::CreatePage);
+        EXPECT_FALSE(fs::exists(dir + "/session.json")); // nothing written before Create
+        shot(5);
+        finish();
+        if (driven) {
+            wiz->button(QWizard::FinishButton)->click();
+        }
+    });
+    QSignalSpy loaded(w.getController(), SIGNAL(loaded()));
+    const bool created = w.runNewSessionWizard(QString::fromStdString(dir));
+    ASSERT_TRUE(driven);
+    ASSERT_TRUE(created);
+    ASSERT_TRUE(loaded.wait(120000));
+    const auto* d = w.getController()->getData();
+    ASSERT_NE(d, nullptr);
+    EXPECT_EQ(d->subjects.size(), 2U);
+    EXPECT_EQ(d->trials.size(), 11U);
+    EXPECT_EQ(d->session.markerMap.at("RANKM"), "");
+    const auto leg = static_cast<size_t>(*d->model.findSegment("R_leg"));
+    for (const auto& t : d->trials) {
+        ASSERT_EQ(t.unavailable.size(), d->model.segments.size());
+        EXPECT_EQ(t.unavailable[leg], "no RANKM") << t.key;
+    }
 }

@@ -530,6 +530,23 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
             out.notes.push_back(src + ": " + rec.error().str());
             continue;
         }
+        if (out.staticLabels.empty() && rec->frameCount() > 0) {
+            size_t best = 0, bestCount = 0;
+            for (size_t k = 0; k < rec->frameCount(); ++k) {
+                size_t c = 0;
+                for (size_t l = 0; l < rec->labelCount(); ++l) {
+                    c += !rec->isMissing(k, l) && rec->at(k, l).allFinite() ? 1 : 0;
+                }
+                if (c > bestCount) {
+                    best = k;
+                    bestCount = c;
+                }
+            }
+            for (size_t l = 0; l < rec->labelCount(); ++l) {
+                out.staticPositions.push_back(rec->isMissing(best, l) ? Vec3::Constant(NAN)
+                                                                      : rec->at(best, l));
+            }
+        }
         for (const auto& l : rec->labels) {
             if (std::find(out.staticLabels.begin(), out.staticLabels.end(), l) ==
                 out.staticLabels.end()) {
@@ -537,13 +554,65 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
             }
         }
     }
-    out.markers = proposeMarkerMap(*model, out.staticLabels, *synonyms);
+    out.staticPositions.resize(out.staticLabels.size(), Vec3::Constant(NAN));
+    if (auto st = updateInitModel(out, options.model); !st) {
+        return st.error();
+    }
+    return out;
+}
+
+Result<std::map<std::string, std::string>>
+findInitUnavailableSegments(const std::string& modelName,
+                            const std::map<std::string, std::string>& matched) {
+    auto model = loadBodyModel(getDefaultModelsDir(), modelName);
+    if (!model) {
+        return model.error();
+    }
     std::vector<bool> present(static_cast<size_t>(model->measuredCount), false);
     for (int i = 0; i < model->measuredCount; ++i) {
-        present[static_cast<size_t>(i)] =
-            out.markers.matched.count(model->mbLabels[static_cast<size_t>(i)]) != 0;
+        const auto it = matched.find(model->mbLabels[static_cast<size_t>(i)]);
+        present[static_cast<size_t>(i)] = it != matched.end() && !it->second.empty();
     }
-    out.unavailableSegments = findUnavailableSegments(*model, present);
+    return findUnavailableSegments(*model, present);
+}
+
+Status updateInitModel(InitResult& r, const std::string& modelName) {
+    auto model = loadBodyModel(getDefaultModelsDir(), modelName);
+    if (!model) {
+        return model.error();
+    }
+    auto synonyms = loadMarkerSynonyms(getDefaultMarkerSynonymsPath());
+    if (!synonyms) {
+        return synonyms.error();
+    }
+    r.model = modelName;
+    r.markers = proposeMarkerMap(*model, r.staticLabels, *synonyms);
+    auto un = findInitUnavailableSegments(modelName, r.markers.matched);
+    if (!un) {
+        return un.error();
+    }
+    r.unavailableSegments = *un;
+    return Ok{};
+}
+
+std::map<std::string, std::string>
+makeInitMarkerMap(const InitResult& r, const std::map<std::string, std::string>& edited) {
+    MarkerMapProposal p;
+    std::map<std::string, std::string> none;
+    for (const auto& [marker, label] : edited) {
+        if (!label.empty()) {
+            p.matched[marker] = label;
+            continue;
+        }
+        for (const auto& l : r.staticLabels) {
+            const auto colon = l.find_last_of(':');
+            if ((colon == std::string::npos ? l : l.substr(colon + 1)) == marker) {
+                none[marker] = "";
+            }
+        }
+    }
+    auto out = p.getMarkerMap();
+    out.insert(none.begin(), none.end());
     return out;
 }
 

@@ -75,12 +75,14 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
         const std::string want = mapped == markerMap.end() ? label : mapped->second;
         // The label itself, else the label behind a subject prefix ("Jane:RASI", as Vicon
         // Nexus writes each subject's markers).
-        for (size_t c = 0; c < rec.labelCount(); ++c) {
+        // (A marker mapped to "" has no label: the lab does not have it.)
+        for (size_t c = 0; c < rec.labelCount() && !want.empty(); ++c) {
             if (rec.labels[c] == want) {
                 column[static_cast<size_t>(i)] = static_cast<int>(c);
             }
         }
-        for (size_t c = 0; c < rec.labelCount() && column[static_cast<size_t>(i)] < 0; ++c) {
+        for (size_t c = 0;
+             c < rec.labelCount() && column[static_cast<size_t>(i)] < 0 && !want.empty(); ++c) {
             const auto colon = rec.labels[c].find_last_of(':');
             if (colon != std::string::npos &&
                 rec.labels[c].compare(colon + 1, std::string::npos, want) == 0) {

@@ -60,6 +60,9 @@ struct InitResult {
     std::vector<std::string> staticLabels; // the labels the proposal was made from
     /// Segments whose markers the proposal leaves unmatched: segment → "no RANKM, RANKL".
     std::map<std::string, std::string> unavailableSegments;
+    /// Where each of staticLabels is in the first static trial (its first frame where most
+    /// labels are tracked; NaN for a label missing there): the wizard's 3D preview.
+    std::vector<Vec3> staticPositions;
     std::vector<std::string> notes;
     [[nodiscard]] size_t countUnplaced() const;
     [[nodiscard]] size_t countTrials() const; // placed, not static, not excluded
@@ -78,6 +81,22 @@ std::string matchMovementName(const std::string& name, const std::vector<Movemen
 /// Scans folder recursively. An error only when the folder cannot be read or the pattern is
 /// malformed; what cannot be placed is in files, with its reason.
 Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOptions& options);
+
+/// Proposes the marker map again for another model preset (or after the labels changed), and
+/// the segments it leaves unavailable.
+Status updateInitModel(InitResult& r, const std::string& model);
+
+/// The segments a marker map (model marker → file label, a label "" for none) leaves without
+/// their markers: segment → "no RANKM".
+Result<std::map<std::string, std::string>>
+findInitUnavailableSegments(const std::string& model,
+                            const std::map<std::string, std::string>& matched);
+
+/// The session's marker_map from an edited map (model marker → file label, "" for none): a
+/// label other than the marker's own name (a subject prefix left out) is stored; a marker set
+/// to none whose own name is among the labels is stored as "", so that it is not found by name.
+std::map<std::string, std::string>
+makeInitMarkerMap(const InitResult& r, const std::map<std::string, std::string>& edited);
 
 /// The session the trials describe (paths absolute, folder = sessionFolder, marker_map from
 /// the proposal or the edited map given).
