@@ -318,3 +318,30 @@ TEST(CliInit, AMarkerTheLabLacksMakesItsSegmentUnavailableNotTheTrialFail) {
     }
     EXPECT_NE(readLines(dir + "/full/out/quality.csv")[1].find(",\"\""), std::string::npos);
 }
+
+TEST(CliInit, AStaticTrialNamedOtherwiseIsTheRecordingWithLeastMotion) {
+    // The static trials under a name init does not know ("pose"), beside a movement it does not
+    // know either ("jumping_jacks", really elbow flexion): the one that moves least is taken.
+    const io::Session& sim = simulated();
+    const std::string dir = tempDir("least_motion");
+    layOut(sim, dir, [](const std::string& s, const std::string& m, int rep, const std::string& d) {
+        const std::string name = m == "static"          ? "pose"
+                                 : m == "elbow_flexion" ? "jumping_jacks"
+                                                        : m;
+        return s + "/" + name + "/" + std::to_string(std::max(rep, 1)) + "/" + d;
+    });
+    const CliRun r = runCli("init \"" + dir + "\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("S01/pose/1/mb.tsv taken as the static trial (least motion"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("unknown movement 'jumping_jacks'"), std::string::npos) << r.output;
+    auto got = io::loadSession(dir);
+    ASSERT_TRUE(got) << got.error().str();
+    ASSERT_EQ(got->subjects.size(), sim.subjects.size());
+    for (size_t i = 0; i < sim.subjects.size(); ++i) {
+        EXPECT_TRUE(fs::equivalent(got->subjects[i].staticMb, sim.subjects[i].staticMb));
+        EXPECT_EQ(got->subjects[i].staticKinect.size(), sim.subjects[i].staticKinect.size());
+        EXPECT_EQ(got->subjects[i].trials.size(), sim.subjects[i].trials.size() - 2);
+    }
+}
