@@ -147,7 +147,12 @@ TEST(CliInit, NestedFoldersAsTheSimulatorWritesThem) {
     const std::string dir = tempDir("nested");
     layOut(simulated(), dir,
            [](const std::string& s, const std::string& m, int rep, const std::string& d) {
-               return s + "/" + m + (rep > 0 ? "/" + std::to_string(rep) : "") + "/" + d;
+               std::string path = s + "/" + m;
+               if (rep > 0) {
+                   path += '/';
+                   path += std::to_string(rep);
+               }
+               return path + "/" + d;
            });
     expectSameTrials(initAndLoad(dir), simulated());
 }
@@ -156,7 +161,12 @@ TEST(CliInit, FlatFileNamesWithTwoDigitRepetitions) {
     const std::string dir = tempDir("flat");
     const Namer flat = [](const std::string& s, const std::string& m, int rep,
                           const std::string& d) {
-        return s + "_" + m + (rep > 0 ? "_" + twoDigits(rep) : "") + "_" + d;
+        std::string name = s + "_" + m;
+        if (rep > 0) {
+            name += '_';
+            name += twoDigits(rep);
+        }
+        return name + "_" + d;
     };
     layOut(simulated(), dir, flat);
     expectSameTrials(initAndLoad(dir), simulated());
@@ -174,7 +184,7 @@ TEST(CliInit, SubjectFoldersWithAbbreviatedMovementsAndAStaticFile) {
     layOut(simulated(), dir,
            [](const std::string& s, const std::string& m, int rep, const std::string& d) {
                const std::string subject = "subject" + s.substr(1); // S01 → subject01
-               const std::string dev = d == "mb" ? "" : "_" + d;
+               const std::string dev = d == "mb" ? std::string() : std::string("_") + d;
                return subject + "/" + (rep > 0 ? camel(m) + "_" + twoDigits(rep) : "static") + dev;
            });
     const io::Session got = initAndLoad(dir);

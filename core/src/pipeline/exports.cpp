@@ -63,7 +63,8 @@ std::string formatAgreementCsv(const Analysis& a) {
                d.model.joints[static_cast<size_t>(s.joint)].name + "," + s.method + "," +
                axisName(s.axis) + "," + std::to_string(r.n);
         for (double x : values) {
-            out += "," + v(x);
+            out += ',';
+            out += v(x);
         }
         out += "\n";
     }
