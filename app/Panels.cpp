@@ -336,10 +336,11 @@ void QualityTab::refresh() {
     const auto& snap = m_c->getSnapshot();
     m_table->clear();
     m_table->setRowCount(static_cast<int>(d->trials.size()));
-    m_table->setColumnCount(9);
+    m_table->setColumnCount(10);
     m_table->setHorizontalHeaderLabels({tr("trial"), tr("MB filled"), tr("Kinect filled"),
                                         tr("inferred"), tr("long gaps"), tr("ill-conditioned"),
-                                        tr("branch switches"), tr("gimbal"), tr("warnings")});
+                                        tr("branch switches"), tr("gimbal"),
+                                        tr("unavailable segments"), tr("warnings")});
     for (size_t i = 0; i < d->trials.size(); ++i) {
         const auto& t = d->trials[i];
         const int r = static_cast<int>(i);
@@ -351,6 +352,14 @@ void QualityTab::refresh() {
         for (const auto& g : t.quality.longGaps) {
             warnings += QString::fromStdString(g) + QStringLiteral("; ");
         }
+        QString unavailable;
+        for (size_t s = 0; s < t.unavailable.size() && s < d->model.segments.size(); ++s) {
+            if (!t.unavailable[s].empty()) {
+                unavailable +=
+                    QString::fromStdString(d->model.segments[s].name + ": " + t.unavailable[s]) +
+                    QStringLiteral("; ");
+            }
+        }
         const QString cells[] = {QString::fromStdString(t.key),
                                  QString::number(t.quality.mbSamplesFilled),
                                  QString::number(t.quality.kinectSamplesFilled),
@@ -359,8 +368,9 @@ void QualityTab::refresh() {
                                  QString::number(q.illConditioned),
                                  QString::number(q.branchSwitches),
                                  QString::number(i < snap.mbGimbal.size() ? snap.mbGimbal[i] : 0),
+                                 unavailable,
                                  warnings};
-        for (int c = 0; c < 9; ++c) {
+        for (int c = 0; c < 10; ++c) {
             m_table->setItem(r, c, new QTableWidgetItem(cells[c]));
         }
     }
