@@ -396,11 +396,11 @@ void MainWindow::selectTrial(int index) {
             }
         }
     }
-    const auto& t = d->trials[static_cast<size_t>(index)];
-    m_viewData = m_controller->getSharedData(); // what m_view3d points into stays alive
-    m_view3d =
-        scene::makeTrialView(*d, static_cast<size_t>(index), m_controller->getSnapshot().selected);
-    m_playback->setTrial(t, same);
+    // The trial with its full-rate streams; what m_view3d points into stays alive.
+    const auto [display, shown] = m_controller->getDisplayTrial(index);
+    m_viewData = display;
+    m_view3d = scene::makeTrialView(*display, shown, m_controller->getSnapshot().selected);
+    m_playback->setTrial(display->trials[shown], same);
     m_sync->showTrial(index);
     m_angles->showTrial(index);
     m_stats->showTrial(index);

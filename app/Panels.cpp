@@ -97,7 +97,8 @@ void SyncTab::showTrial(int trial) {
     if (d == nullptr || trial < 0) {
         return;
     }
-    m_plots->show(pipeline::makeSyncTraces(*d, static_cast<size_t>(trial)));
+    const auto [display, shown] = m_c->getDisplayTrial(trial); // full-rate streams
+    m_plots->show(pipeline::makeSyncTraces(*display, shown));
     const auto& t = d->trials[static_cast<size_t>(trial)];
     QString corr;
     for (size_t k = 0; k < t.kinectCorrelation.size(); ++k) {

@@ -9,6 +9,7 @@
 #include <QEventLoop>
 #include <QPainter>
 #include <QSvgGenerator>
+#include <QTemporaryDir>
 #include <QTimer>
 
 #include <algorithm>
@@ -55,6 +56,10 @@ int runGuiBenchmark(const QString& session) {
         win.repaint();
         return std::make_pair(loadedS, clock.elapsed() / 1000.0);
     };
+    // The prepared-trial cache in a folder of this run's own: the first open finds it empty
+    // (cold: every trial prepared from its recordings and written), the second reads it.
+    QTemporaryDir cacheDir;
+    qputenv("KINFRAME_CACHE_DIR", cacheDir.path().toLocal8Bit());
     double coldS = 0;
     {
         MainWindow cold;
@@ -64,16 +69,18 @@ int runGuiBenchmark(const QString& session) {
         }
         coldS = t->second;
     }
-    std::printf("cold open: %.2f s (the first open in this process; aim < 25 s)\n", coldS);
+    std::printf("cold open: %.2f s (an empty prepared-trial cache: every trial prepared from its "
+                "recordings and written to the cache; aim < 25 s)\n",
+                coldS);
     MainWindow w;
     const auto opened = openTimed(w);
     if (!opened) {
         return 1;
     }
     const auto [loadedS, openS] = *opened;
-    std::printf("open to first rendered frame: %.2f s (the second open; the window does not read "
-                "the prepared-trial cache yet; aim < 2 s; loading and analysis %.2f s, drawing "
-                "%.2f s)\n",
+    std::printf("open to first rendered frame: %.2f s (the second open, from the prepared-trial "
+                "cache; aim < 2 s; loading and analysis %.2f s, the shown trial's full-rate "
+                "streams and drawing %.2f s)\n",
                 openS, loadedS, openS - loadedS);
 
     // Method change to updated plots: analysisUpdated() runs the window's refresh first. Each
@@ -129,10 +136,10 @@ int runGuiBenchmark(const QString& session) {
                 fullMs, qPrintable(fullEach));
 
     // Offscreen playback at 1280×720.
-    const auto* d = c->getData();
-    const auto view = scene::makeTrialView(*d, 0, c->getSnapshot().selected);
+    const auto [d, shown] = c->getDisplayTrial(0);
+    const auto view = scene::makeTrialView(*d, shown, c->getSnapshot().selected);
     scene::OffscreenRenderer renderer(1280, 720);
-    const auto& t = d->trials.front();
+    const auto& t = d->trials[shown];
     const size_t frames = std::min<size_t>(t.mbFull.samples, 300);
     clock.restart();
     for (size_t k = 0; k < frames; ++k) {

@@ -186,11 +186,12 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                 }
                 edits = *fromFile;
             }
+            // From the prepared-trial cache (the same files `kinframe-cli process` reads and
+            // writes), without full-rate streams: getDisplayTrial prepares those of the trial
+            // shown.
             pipeline::ProcessingOptions o = pipeline::makeProcessingOptions(edits);
-            o.keepFullRate = true;
-            // The prepared-trial cache is not used here yet: the window keeps every trial's
-            // full-rate streams, which would make its files larger than the recordings.
-            o.useCache = false;
+            o.keepFullRate = false;
+            o.useCache = true;
             auto data = pipeline::prepareSession(
                 *session, edits, o, true,
                 [this, gen, post](size_t done, size_t total, const std::string& what) {
@@ -283,6 +284,38 @@ void SessionController::save() {
     } else {
         emit saved(QString::fromStdString(path));
     }
+}
+
+std::pair<std::shared_ptr<const pipeline::SessionData>, size_t>
+SessionController::getDisplayTrial(int trial) {
+    if (!m_data || trial < 0 || static_cast<size_t>(trial) >= m_data->trials.size()) {
+        return {nullptr, 0};
+    }
+    const pipeline::PreparedTrial& t = m_data->trials[static_cast<size_t>(trial)];
+    if (t.mbFull.samples > 0) {
+        return {m_data, static_cast<size_t>(trial)};
+    }
+    if (m_display && m_displayOf.lock() == m_data && m_displayKey == t.key) {
+        return {m_display, 0};
+    }
+    auto full = pipeline::prepareDisplayTrial(*m_data, static_cast<size_t>(trial), m_computedEdits);
+    if (!full) {
+        emit preparationFailed(
+            tr("%1: its recordings could not be read again for the 3D view: %2")
+                .arg(QString::fromStdString(t.key), QString::fromStdString(full.error().str())));
+        return {m_data, static_cast<size_t>(trial)};
+    }
+    auto copy = std::make_shared<pipeline::SessionData>();
+    copy->session = m_data->session;
+    copy->model = m_data->model;
+    copy->movements = m_data->movements;
+    copy->options = m_data->options;
+    copy->subjects = m_data->subjects;
+    copy->trials.push_back(std::move(*full));
+    m_display = copy;
+    m_displayOf = m_data;
+    m_displayKey = t.key;
+    return {m_display, 0};
 }
 
 void SessionController::startRecompute(std::vector<std::string> reprepare) {

@@ -56,6 +56,11 @@ class SessionController : public QObject {
     [[nodiscard]] std::shared_ptr<const pipeline::SessionData> getSharedData() const {
         return m_data;
     }
+    /// Session data that holds a trial's full-rate streams (3D view, playback, sync plots) and
+    /// the trial's index in it. The window's data comes from the prepared-trial cache without
+    /// them, so the trial is prepared again from its recordings on first use (kept until
+    /// another trial is asked for or the data changes). Null data when there is no such trial.
+    std::pair<std::shared_ptr<const pipeline::SessionData>, size_t> getDisplayTrial(int trial);
     [[nodiscard]] const io::Edits& getEdits() const { return m_edits; }
     [[nodiscard]] const AnalysisSnapshot& getSnapshot() const { return *m_snapshot; }
     [[nodiscard]] QUndoStack* getUndoStack() { return &m_undo; }
@@ -98,6 +103,10 @@ class SessionController : public QObject {
     QString m_folder; // of the session shown
     uint64_t m_sessionSerial = 0;
     std::shared_ptr<const pipeline::SessionData> m_data;
+    // getDisplayTrial's last answer: for which data and trial.
+    std::shared_ptr<const pipeline::SessionData> m_display;
+    std::weak_ptr<const pipeline::SessionData> m_displayOf;
+    std::string m_displayKey;
     std::shared_ptr<pipeline::Analysis> m_analysis;
     io::Edits m_edits;         // the user's, saved
     io::Edits m_computedEdits; // what m_data and m_snapshot reflect

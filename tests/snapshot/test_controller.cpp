@@ -272,3 +272,58 @@ TEST(Controller, ASessionWithNoTrialLeavesNoDanglingView) {
 int main(int argc, char** argv) {
     return kinframe::test::runGuiTests(argc, argv);
 }
+
+// The window reads the prepared-trial cache: a second open prepares nothing, and the trial it
+// shows gets its full-rate streams from the recordings, with the very events, Kinect choice and
+// frames of the cached trial.
+TEST(Controller, ASecondOpenReadsTheCacheAndTheShownTrialGetsItsStreams) {
+    const std::string dir = copyMini("cache_open");
+    app::SessionController first;
+    ASSERT_TRUE(openAndWait(first, dir));
+    const size_t n = first.getData()->trials.size() + first.getData()->subjects.size();
+    EXPECT_EQ(first.getData()->cacheMisses, n); // a fresh copy: nothing cached yet
+    app::SessionController second;
+    ASSERT_TRUE(openAndWait(second, dir));
+    const auto* d = second.getData();
+    EXPECT_EQ(d->cacheHits, n);
+    EXPECT_EQ(d->cacheMisses, 0U);
+    const auto& cached = d->trials[2];
+    EXPECT_EQ(cached.mbFull.samples, 0U); // the window's data keeps no full-rate streams
+    const auto [display, shown] = second.getDisplayTrial(2);
+    ASSERT_NE(display, nullptr);
+    const auto& full = display->trials[shown];
+    EXPECT_EQ(full.key, cached.key);
+    EXPECT_GT(full.mbFull.samples, 100U);
+    ASSERT_EQ(full.kinectFull.size(), 2U);
+    EXPECT_GT(full.kinectFull[0].samples, 100U);
+    EXPECT_EQ(full.mbEvents.startS, cached.mbEvents.startS);
+    EXPECT_EQ(full.mbEvents.endS, cached.mbEvents.endS);
+    EXPECT_EQ(full.chosenKinect, cached.chosenKinect);
+    ASSERT_EQ(full.mbFrames.size(), cached.mbFrames.size());
+    for (size_t i = 0; i < full.mbFrames.size(); ++i) {
+        ASSERT_TRUE(full.mbFrames[i].cwiseEqual(cached.mbFrames[i]).all() ||
+                    (full.mbFrames[i].hasNaN() && cached.mbFrames[i].hasNaN()))
+            << i;
+    }
+    EXPECT_EQ(full.kinectNorm.size(), cached.kinectNorm.size());
+    // Asked again for the same trial and data: the same answer, not prepared again.
+    EXPECT_EQ(second.getDisplayTrial(2).first, display);
+    EXPECT_NE(second.getDisplayTrial(1).first, display);
+    // Events moved by the user: the shown trial's streams follow the edited trial (the data
+    // read above is replaced: what is compared is copied first).
+    const std::string key = cached.key;
+    io::Edits e = second.getEdits();
+    io::TrialEvents ev;
+    ev.mb = EventPair{cached.mbEvents.startS + 0.25, cached.mbEvents.endS - 0.25};
+    ev.kinect1 = cached.kinectEvents[0];
+    ev.kinect2 = cached.kinectEvents[1];
+    e.events[key] = ev;
+    second.applyEdits(e, QStringLiteral("move the MB events"));
+    ASSERT_TRUE(waitIdle(second));
+    const auto [moved, at] = second.getDisplayTrial(2);
+    ASSERT_NE(moved, nullptr);
+    EXPECT_EQ(moved->trials[at].key, key);
+    EXPECT_EQ(moved->trials[at].mbEvents.startS, ev.mb->startS);
+    EXPECT_EQ(moved->trials[at].mbEvents.endS, ev.mb->endS);
+    EXPECT_GT(moved->trials[at].mbFull.samples, 100U);
+}

@@ -917,3 +917,40 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
 }
 
 } // namespace kinframe::pipeline
+
+namespace kinframe::pipeline {
+
+Result<PreparedTrial> prepareDisplayTrial(const SessionData& d, size_t trial,
+                                          const io::Edits& edits) {
+    if (trial >= d.trials.size()) {
+        return makeError("no trial " + std::to_string(trial));
+    }
+    const PreparedTrial& t = d.trials[trial];
+    const auto si = static_cast<size_t>(t.subjectIndex);
+    if (si >= d.subjects.size()) {
+        return makeError(t.key + ": its subject is not prepared");
+    }
+    for (const io::SubjectRef& sub : d.session.subjects) {
+        if (sub.id != t.subject) {
+            continue;
+        }
+        for (const io::TrialRef& ref : sub.trials) {
+            if (ref.movement != t.movement || ref.repetition != t.repetition) {
+                continue;
+            }
+            ProcessingOptions o = d.options;
+            o.keepFullRate = true;
+            o.useCache = false;
+            double bytes = 0;
+            auto full = prepareTrial(d.session, edits, d.model, d.movements, d.subjects[si],
+                                     t.subjectIndex, ref, o, bytes);
+            if (full) {
+                full->subjectIndex = t.subjectIndex;
+            }
+            return full;
+        }
+    }
+    return makeError(t.key + ": not in the session", d.session.folder + "/session.json");
+}
+
+} // namespace kinframe::pipeline

@@ -162,6 +162,12 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
                                    const ProgressFn& progress = {},
                                    const std::atomic<bool>* cancel = nullptr);
 
+/// One prepared trial again from its recordings, with its full-rate streams (the 3D view, the
+/// playback and the sync plots of a window whose session data does not keep them): the same
+/// events, Kinect choice and frames as d.trials[trial] under the same edits.
+Result<PreparedTrial> prepareDisplayTrial(const SessionData& d, size_t trial,
+                                          const io::Edits& edits);
+
 /// Proposes events for one trial's streams (MB and each Kinect) without a cache: used by
 /// `events auto`. Returns the pair per stream in each stream's clock.
 Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const BodyModel& model,
