@@ -370,7 +370,8 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
                                                  }
                                                  return s;
                                              }()
-                                       : "unknown movement '" + r.movementRaw + "'";
+                                       : "unknown movement '" + r.movementRaw +
+                                             "' (subject read as " + r.subject + ")";
         } else {
             f.movement = r.movement;
             f.isStatic = r.movement == "static";
@@ -706,6 +707,10 @@ std::string formatInitReport(const InitResult& r) {
     }
     for (const auto& n : r.notes) {
         o << "note: " << n << '\n';
+    }
+    if (r.staticLabels.empty()) {
+        o << "\nMarker map: no MB trial placed, no labels to match\n";
+        return o.str();
     }
     o << "\nMarker map (model " << r.model << ", from " << r.staticLabels.size()
       << " labels): " << r.markers.matched.size() << " marker(s) matched, "
