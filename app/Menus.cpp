@@ -173,11 +173,24 @@ void buildMainMenus(MainWindow& w) {
             if (path.isEmpty()) {
                 return;
             }
-            QApplication::setOverrideCursor(Qt::WaitCursor);
-            const auto st =
-                scene::writeTrialVideo(self->m_view3d, 1280, 720, scene::CameraPreset::Oblique,
-                                       self->m_sceneOptions, path.toStdString());
-            QApplication::restoreOverrideCursor();
+            // Frame by frame on the GUI thread (VTK and Qt draw there), events handled between
+            // frames: the window stays usable, and Cancel leaves no file.
+            // The trial as it is now, kept alive while events may change what the window shows.
+            const scene::TrialView view = self->m_view3d;
+            const auto keep = self->m_viewData;
+            QProgressDialog dialog(MainWindow::tr("Rendering the playback…"),
+                                   MainWindow::tr("Cancel"), 0, 100, self);
+            dialog.setWindowModality(Qt::WindowModal);
+            dialog.setMinimumDuration(300);
+            const auto st = scene::writeTrialVideo(view, 1280, 720, scene::CameraPreset::Oblique,
+                                                   self->m_sceneOptions, path.toStdString(),
+                                                   nullptr, [&dialog](size_t done, size_t total) {
+                                                       dialog.setMaximum(static_cast<int>(total));
+                                                       dialog.setValue(static_cast<int>(done));
+                                                       QApplication::processEvents();
+                                                       return !dialog.wasCanceled();
+                                                   });
+            dialog.reset();
             self->statusBar()->showMessage(
                 st ? MainWindow::tr("Wrote %1").arg(path)
                    : MainWindow::tr("Video not written: %1").arg(qs(st.error().str())));

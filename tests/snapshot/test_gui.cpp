@@ -7,6 +7,8 @@
 #include "Playback.h"
 #include "SessionController.h"
 #include "gui_test_support.h"
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/scene/trial_scene.h"
 #include "kinframe/sim/simulator.h"
 #include "simulated.h"
 #include "snapshot.h"
@@ -357,4 +359,52 @@ TEST(Gui, NewSessionWizardTakesAFolderOfRecordingsToAnOpenedSession) {
         ASSERT_EQ(t.unavailable.size(), d->model.segments.size());
         EXPECT_EQ(t.unavailable[leg], "no RANKM") << t.key;
     }
+}
+
+// The playback video (File ▸ Export playback): progress after every frame, Cancel leaves no
+// file (neither the target nor the partial one), a whole video replaces its target only at the
+// end.
+TEST(Gui, PlaybackVideoReportsProgressAndACancelLeavesNoFile) {
+    const std::string dir = copyMini("video_cancel");
+    app::MainWindow w;
+    w.resize(1280, 900);
+    w.show();
+    auto* c = w.getController();
+    w.openSession(QString::fromStdString(dir));
+    ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
+    w.selectTrial(0);
+    const scene::TrialView& view = w.getTrialView();
+    ASSERT_NE(view.data, nullptr);
+    const size_t frames = view.data->trials[view.trial].mbFull.samples;
+    ASSERT_GT(frames, 100U);
+    const std::string out = kTemp + "/gui/video_cancel.mp4";
+    fs::remove(out);
+    size_t calls = 0;
+    const auto cancelled = scene::writeTrialVideo(view, 160, 120, scene::CameraPreset::Front, {},
+                                                  out, nullptr, [&](size_t done, size_t total) {
+                                                      ++calls;
+                                                      EXPECT_EQ(done, calls);
+                                                      EXPECT_EQ(total, frames);
+                                                      return done < 5;
+                                                  });
+    ASSERT_FALSE(cancelled);
+    EXPECT_EQ(cancelled.error().message, "cancelled");
+    EXPECT_EQ(calls, 5U);
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(out + ".partial.mp4"));
+    // An older file at the target stays whole until the new one is complete.
+    ASSERT_TRUE(io::writeFileAtomically(out, "an older video"));
+    calls = 0;
+    const auto whole = scene::writeTrialVideo(
+        view, 160, 120, scene::CameraPreset::Front, {}, out, nullptr, [&](size_t done, size_t) {
+            ++calls;
+            if (done == 3) {
+                EXPECT_EQ(*io::readWholeFile(out), "an older video");
+            }
+            return true;
+        });
+    ASSERT_TRUE(whole) << whole.error().str();
+    EXPECT_EQ(calls, frames);
+    EXPECT_GT(fs::file_size(out), 1000U);
+    EXPECT_FALSE(fs::exists(out + ".partial.mp4"));
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 namespace kinframe::scene {
 
@@ -221,29 +222,47 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
 
 Status writeTrialVideo(const TrialView& view, int width, int height, CameraPreset preset,
                        const TrialSceneOptions& options, const std::string& path,
-                       double* framesPerSecond) {
+                       double* framesPerSecond, const VideoProgress& progress) {
     if (view.data == nullptr) {
         return makeError("no trial to render");
     }
     const pipeline::PreparedTrial& t = view.data->trials[view.trial];
     OffscreenRenderer renderer(width, height);
-    cv::VideoWriter writer(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 100.0,
+    // Beside the target (same folder, an .mp4 name for OpenCV's container choice), renamed
+    // onto it when whole.
+    const std::string partial = path + ".partial.mp4";
+    cv::VideoWriter writer(partial, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 100.0,
                            cv::Size(width, height));
     if (!writer.isOpened()) {
         return makeError("cannot open an MP4 writer (OpenCV videoio, mp4v)", path);
     }
+    auto discard = [&](Error e) {
+        writer.release();
+        std::error_code ec;
+        std::filesystem::remove(partial, ec);
+        return e;
+    };
     const auto t0 = std::chrono::steady_clock::now();
     cv::Mat bgr(height, width, CV_8UC3);
     for (size_t k = 0; k < t.mbFull.samples; ++k) {
         auto rgb = renderer.render(makeTrialScene(view, t.mbFull.timeAt(k), options), preset);
         if (!rgb) {
-            return rgb.error();
+            return discard(rgb.error());
         }
         const cv::Mat frame(height, width, CV_8UC3, rgb->data());
         cv::cvtColor(frame, bgr, cv::COLOR_RGB2BGR);
         writer.write(bgr);
+        if (progress && !progress(k + 1, t.mbFull.samples)) {
+            return discard(makeError("cancelled", path));
+        }
     }
     writer.release();
+    std::error_code ec;
+    std::filesystem::rename(partial, path, ec);
+    if (ec) {
+        return discard(
+            makeError("cannot rename the finished video onto it: " + ec.message(), path));
+    }
     if (framesPerSecond != nullptr) {
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

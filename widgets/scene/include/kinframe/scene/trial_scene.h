@@ -37,11 +37,16 @@ struct TrialSceneOptions {
 SceneContent makeTrialScene(const TrialView& view, double mbTimeS,
                             const TrialSceneOptions& options = {});
 
+/// Called after each frame written with (frames done, frames in all); false cancels.
+using VideoProgress = std::function<bool(size_t done, size_t total)>;
+
 /// Renders the trial's playback (every MB frame, at its 100 Hz) offscreen into an MP4 (OpenCV
-/// VideoWriter, mp4v). framesPerSecond (optional) receives the rendering rate achieved.
+/// VideoWriter, mp4v), written beside path and renamed onto it when whole: a failed or
+/// cancelled video leaves nothing. framesPerSecond (optional) receives the rendering rate
+/// achieved; progress (optional) may cancel ("cancelled").
 Status writeTrialVideo(const TrialView& view, int width, int height, CameraPreset preset,
                        const TrialSceneOptions& options, const std::string& path,
-                       double* framesPerSecond = nullptr);
+                       double* framesPerSecond = nullptr, const VideoProgress& progress = {});
 
 /// The Kinect-clock time that corresponds to an MB-clock time (linear through the events).
 double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS);
