@@ -54,6 +54,14 @@ bool waitFor(QObject* obj, const char* signal, int ms = 120000) {
     return spy.wait(ms);
 }
 
+// Shows the window at the tests' size, opens dir in it and waits until it has loaded.
+bool openInWindow(app::MainWindow& w, const std::string& dir) {
+    w.resize(1280, 900);
+    w.show();
+    w.openSession(QString::fromStdString(dir));
+    return waitFor(w.getController(), SIGNAL(loaded()));
+}
+
 double statOf(const app::SessionController& c, const std::string& movement,
               const std::string& joint, const std::string& method, int axis) {
     const auto* d = c.getData();
@@ -199,11 +207,8 @@ TEST(Gui, AgreementTabComparesMethodsAndFollowsAMethodChange) {
     ASSERT_TRUE(test::simulateOnce(o, dir));
     fs::remove(dir + "/kinframe.json");
     app::MainWindow w;
-    w.resize(1280, 900);
-    w.show();
+    ASSERT_TRUE(openInWindow(w, dir));
     auto* c = w.getController();
-    w.openSession(QString::fromStdString(dir));
-    ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
     w.selectTrial(0);
     w.showTab(QStringLiteral("Agreement"));
     app::AgreementTab* tab = w.getAgreementTab();
@@ -367,11 +372,7 @@ TEST(Gui, NewSessionWizardTakesAFolderOfRecordingsToAnOpenedSession) {
 TEST(Gui, PlaybackVideoReportsProgressAndACancelLeavesNoFile) {
     const std::string dir = copyMini("video_cancel");
     app::MainWindow w;
-    w.resize(1280, 900);
-    w.show();
-    auto* c = w.getController();
-    w.openSession(QString::fromStdString(dir));
-    ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
+    ASSERT_TRUE(openInWindow(w, dir));
     w.selectTrial(0);
     const scene::TrialView& view = w.getTrialView();
     ASSERT_NE(view.data, nullptr);
