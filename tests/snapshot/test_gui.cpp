@@ -14,6 +14,7 @@
 #include "snapshot.h"
 
 #include "kinframe/widgets/CurvePlot.h"
+#include "kinframe/widgets/Panels.h"
 #include <QApplication>
 #include <QComboBox>
 #include <QListWidget>
@@ -360,10 +361,21 @@ TEST(Gui, NewSessionWizardTakesAFolderOfRecordingsToAnOpenedSession) {
     EXPECT_EQ(d->trials.size(), 11U);
     EXPECT_EQ(d->session.markerMap.at("RANKM"), "");
     const auto leg = static_cast<size_t>(*d->model.findSegment("R_leg"));
-    for (const auto& t : d->trials) {
+    size_t knee = d->trials.size();
+    for (size_t i = 0; i < d->trials.size(); ++i) {
+        const auto& t = d->trials[i];
         ASSERT_EQ(t.unavailable.size(), d->model.segments.size());
         EXPECT_EQ(t.unavailable[leg], "no RANKM") << t.key;
+        knee = t.movement == "knee_flexion" ? i : knee;
     }
+    // The statistics say why the knee is n/a.
+    ASSERT_LT(knee, d->trials.size());
+    widgets::StatsPanel stats;
+    stats.show(*d, w.getController()->getSnapshot().tables, knee, *d->model.findJoint("R_knee"));
+    EXPECT_TRUE(
+        stats.getTitle().contains(QStringLiteral("R_leg unavailable (no RANKM) in 4 trial(s)")))
+        << stats.getTitle().toStdString();
+    EXPECT_EQ(stats.getTable()->item(0, 0)->text(), QStringLiteral("n/a"));
 }
 
 // The playback video (File ▸ Export playback): progress after every frame, Cancel leaves no

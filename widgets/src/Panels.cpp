@@ -221,16 +221,43 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
     layout->addWidget(m_table, 1);
 }
 
+QString StatsPanel::getTitle() const {
+    return m_title->text();
+}
+
 void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
                       size_t trial, int joint) {
     if (trial >= d.trials.size()) {
         return;
     }
     const auto& t = d.trials[trial];
+    // Why the joint may be n/a: a segment of it without its markers in some of the movement's
+    // trials (quality.csv's unavailable_segments).
+    QString unavailable;
+    const auto& jd = d.model.joints[static_cast<size_t>(joint)];
+    for (int seg : {jd.parent, jd.child}) {
+        const auto s = static_cast<size_t>(seg);
+        size_t count = 0;
+        std::string why;
+        for (const auto& o : d.trials) {
+            if (o.movementIndex == t.movementIndex && s < o.unavailable.size() &&
+                !o.unavailable[s].empty()) {
+                ++count;
+                why = o.unavailable[s];
+            }
+        }
+        if (count > 0) {
+            unavailable += tr(" — %1 unavailable (%2) in %3 trial(s)")
+                               .arg(QString::fromStdString(d.model.segments[s].name),
+                                    QString::fromStdString(why))
+                               .arg(count);
+        }
+    }
     m_title->setText(
         tr("%1 — %2: Pearson r, RMSE and geodesic error (°), mean ± SD over subjects")
             .arg(QString::fromStdString(d.movements[static_cast<size_t>(t.movementIndex)].name))
-            .arg(QString::fromStdString(d.model.joints[static_cast<size_t>(joint)].name)));
+            .arg(QString::fromStdString(jd.name)) +
+        unavailable);
     const auto& rows = pipeline::kMethodRows;
     m_table->clear();
     m_table->setRowCount(static_cast<int>(rows.size()));

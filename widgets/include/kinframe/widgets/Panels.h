@@ -84,6 +84,8 @@ class StatsPanel : public QWidget {
     void show(const pipeline::SessionData& d, const pipeline::CohortTables& tables, size_t trial,
               int joint);
     [[nodiscard]] QTableWidget* getTable() const { return m_table; }
+    /// The title: movement, joint, and the joint's segments unavailable in its trials.
+    [[nodiscard]] QString getTitle() const;
     /// The table as CSV text.
     [[nodiscard]] QString toCsv() const;
 
