@@ -348,8 +348,17 @@ std::string safeName(const std::string& key) {
 } // namespace
 
 Signature& Signature::add(std::string_view bytes) {
-    for (unsigned char c : bytes) {
-        m_h ^= c;
+    // Eight bytes at a time (a multiply and a fold per word: the payload checksums and input
+    // hashes of a cohort's open are hundreds of megabytes), then the tail byte by byte.
+    size_t i = 0;
+    for (; i + 8 <= bytes.size(); i += 8) {
+        uint64_t w = 0;
+        std::memcpy(&w, bytes.data() + i, 8);
+        m_h = (m_h ^ w) * 0x9E3779B97F4A7C15ull;
+        m_h ^= m_h >> 29;
+    }
+    for (; i < bytes.size(); ++i) {
+        m_h ^= static_cast<unsigned char>(bytes[i]);
         m_h *= 1099511628211ull;
     }
     // Length-delimited, so that ("ab", "c") and ("a", "bc") differ.

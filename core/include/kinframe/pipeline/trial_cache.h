@@ -16,7 +16,8 @@
 
 namespace kinframe::pipeline {
 
-/// FNV-1a, 64 bits, over what is fed to it.
+/// A 64-bit hash of what is fed to it: eight bytes at a time (multiply and fold), FNV-1a for the
+/// tail, each piece length-delimited.
 class Signature {
   public:
     Signature& add(std::string_view bytes);
