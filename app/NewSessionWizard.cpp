@@ -21,6 +21,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -478,13 +479,20 @@ void NewSessionWizard::fillSummary() {
         unmatched += l.empty() ? 1 : 0;
     }
     std::set<std::string> subjects;
-    size_t trials = 0, statics = 0;
+    size_t trials = 0, statics = 0, excluded = 0;
     for (const io::FoundTrial& t : m_result.trials) {
         if (!t.excluded) {
             subjects.insert(t.subject);
             (t.isStatic ? statics : trials) += 1;
+        } else if (!t.isStatic) {
+            ++excluded;
         }
     }
+    const QString excludedNote =
+        excluded == 0 ? QString()
+                      : tr("<p>%1 trial(s) excluded: kept in the session, excluded in "
+                           "kinframe.json (Edit ▸ Exclude / include brings them back).</p>")
+                            .arg(excluded);
     QString unavailable;
     if (auto un = io::findInitUnavailableSegments(m_result.model, edited); un && !un->empty()) {
         QStringList segs;
@@ -507,7 +515,7 @@ void NewSessionWizard::fillSummary() {
                            .arg(qs(m_result.model))
                            .arg(unmatched)
                            .arg(m_result.countUnplaced()) +
-                       unavailable);
+                       unavailable + excludedNote);
     m_replace->setVisible(std::filesystem::exists(m_result.folder + "/session.json"));
 }
 
@@ -518,15 +526,47 @@ bool NewSessionWizard::create() {
                              tr("%1 exists: tick \"Replace\" to write over it.").arg(qs(manifest)));
         return false;
     }
-    const io::Session s = io::makeInitSession(m_result, m_result.folder,
+    // Excluded movement trials stay in the session, excluded in kinframe.json (Edit ▸ Exclude /
+    // include brings them back); an excluded static trial is left out.
+    io::InitResult kept = m_result;
+    std::vector<std::string> excluded;
+    for (io::FoundTrial& t : kept.trials) {
+        if (t.excluded && !t.isStatic) {
+            io::TrialRef ref;
+            ref.movement = t.movement;
+            ref.repetition = t.repetition;
+            excluded.push_back(io::Session::makeTrialKey(t.subject, ref));
+            t.excluded = false;
+        }
+    }
+    const io::Session s = io::makeInitSession(kept, m_result.folder,
                                               io::makeInitMarkerMap(m_result, getEditedMarkers()));
     if (s.subjects.empty()) {
         QMessageBox::warning(this, windowTitle(), tr("No trial is left to write."));
         return false;
     }
+    auto edits = io::loadEdits(s.getEditsPath());
+    if (!edits || !edits->readOnlyReason.empty()) {
+        QMessageBox::warning(this, windowTitle(),
+                             edits ? qs(s.getEditsPath() + ": " + edits->readOnlyReason)
+                                   : qs(edits.error().str()));
+        return false;
+    }
+    for (const auto& key : excluded) {
+        if (std::find(edits->excludedTrials.begin(), edits->excludedTrials.end(), key) ==
+            edits->excludedTrials.end()) {
+            edits->excludedTrials.push_back(key);
+        }
+    }
     if (auto st = io::saveSession(s); !st) {
         QMessageBox::warning(this, windowTitle(), qs(st.error().str()));
         return false;
+    }
+    if (!excluded.empty()) {
+        if (auto st = io::saveEdits(*edits, s.getEditsPath()); !st) {
+            QMessageBox::warning(this, windowTitle(), qs(st.error().str()));
+            return false;
+        }
     }
     m_written = qs(manifest);
     return true;

@@ -358,7 +358,14 @@ TEST(Gui, NewSessionWizardTakesAFolderOfRecordingsToAnOpenedSession) {
     const auto* d = w.getController()->getData();
     ASSERT_NE(d, nullptr);
     EXPECT_EQ(d->subjects.size(), 2U);
-    EXPECT_EQ(d->trials.size(), 11U);
+    // The excluded trial stays in the session, excluded in kinframe.json.
+    EXPECT_EQ(d->trials.size(), 12U);
+    EXPECT_EQ(
+        std::count_if(d->trials.begin(), d->trials.end(), [](const auto& t) { return t.excluded; }),
+        1);
+    const auto edits = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(edits) << edits.error().str();
+    EXPECT_EQ(edits->excludedTrials, std::vector<std::string>{"S01/elbow_flexion/1"});
     EXPECT_EQ(d->session.markerMap.at("RANKM"), "");
     const auto leg = static_cast<size_t>(*d->model.findSegment("R_leg"));
     size_t knee = d->trials.size();
