@@ -171,32 +171,28 @@ FrameQuality Analysis::getKinectQuality(size_t trial) const {
     return total;
 }
 
-std::vector<double> Analysis::getKinectAngles(size_t trial, const std::string& row) const {
+std::vector<double> Analysis::getJointBlocks(size_t trial, const std::string& row, size_t first,
+                                             size_t count) const {
     const BodyModel& model = m_data->model;
-    std::vector<double> out(model.joints.size() * 3 * kP, NAN);
+    std::vector<double> out(model.joints.size() * count * kP, NAN);
     for (size_t j = 0; j < model.joints.size(); ++j) {
         const JointDef& jd = model.joints[j];
         const SegmentSettings ps = rowSettings(m_settings, static_cast<size_t>(jd.parent), row);
         const SegmentSettings cs = rowSettings(m_settings, static_cast<size_t>(jd.child), row);
         const std::vector<double>& a = findOrCalcAngles(trial, j, ps, cs);
-        std::copy(a.begin(), a.begin() + static_cast<long>(3 * kP),
-                  out.begin() + static_cast<long>(j * 3 * kP)); // the angles, not the geodesic
+        std::copy(a.begin() + static_cast<long>(first * kP),
+                  a.begin() + static_cast<long>((first + count) * kP),
+                  out.begin() + static_cast<long>(j * count * kP));
     }
     return out;
 }
 
+std::vector<double> Analysis::getKinectAngles(size_t trial, const std::string& row) const {
+    return getJointBlocks(trial, row, 0, 3); // the angles, not the geodesic
+}
+
 std::vector<double> Analysis::getGeodesicErrors(size_t trial, const std::string& row) const {
-    const BodyModel& model = m_data->model;
-    std::vector<double> out(model.joints.size() * kP, NAN);
-    for (size_t j = 0; j < model.joints.size(); ++j) {
-        const JointDef& jd = model.joints[j];
-        const SegmentSettings ps = rowSettings(m_settings, static_cast<size_t>(jd.parent), row);
-        const SegmentSettings cs = rowSettings(m_settings, static_cast<size_t>(jd.child), row);
-        const std::vector<double>& a = findOrCalcAngles(trial, j, ps, cs);
-        std::copy(a.begin() + static_cast<long>(3 * kP), a.begin() + static_cast<long>(4 * kP),
-                  out.begin() + static_cast<long>(j * kP));
-    }
-    return out;
+    return getJointBlocks(trial, row, 3, 1);
 }
 
 const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint,

@@ -118,6 +118,10 @@ class Analysis {
     [[nodiscard]] int getMbGimbalCount(size_t trial) const;
 
   private:
+    /// Per joint, blocks [first, first + count) of 101 values of the row's cached joint series
+    /// (blocks 0-2 the three angles, 3 the geodesic error), joint after joint.
+    [[nodiscard]] std::vector<double> getJointBlocks(size_t trial, const std::string& methodRow,
+                                                     size_t first, size_t count) const;
     /// Cached angles (3 × 101, degrees) of joint with the given parent and child settings.
     const std::vector<double>& findOrCalcAngles(size_t trial, size_t joint,
                                                 const SegmentSettings& ps,
