@@ -353,14 +353,8 @@ void QualityTab::refresh() {
         for (const auto& g : t.quality.longGaps) {
             warnings += QString::fromStdString(g) + QStringLiteral("; ");
         }
-        QString unavailable;
-        for (size_t s = 0; s < t.unavailable.size() && s < d->model.segments.size(); ++s) {
-            if (!t.unavailable[s].empty()) {
-                unavailable +=
-                    QString::fromStdString(d->model.segments[s].name + ": " + t.unavailable[s]) +
-                    QStringLiteral("; ");
-            }
-        }
+        const QString unavailable =
+            QString::fromStdString(pipeline::describeUnavailableSegments(d->model, t));
         const QString cells[] = {QString::fromStdString(t.key),
                                  QString::number(t.quality.mbSamplesFilled),
                                  QString::number(t.quality.kinectSamplesFilled),

@@ -91,9 +91,10 @@ void BM_SignalStepOfOneTrial(benchmark::State& state) {
         return;
     }
     const pipeline::ProcessingOptions options; // the defaults
+    std::vector<bool> present;
     for (auto _ : state) {
         pipeline::TrialQuality q;
-        auto a = pipeline::detail::prepareMb(*mb, *model, {}, true, options, q);
+        auto a = pipeline::detail::prepareMb(*mb, *model, {}, options, q, false, present);
         auto b = pipeline::detail::prepareKinect(*k1, options, q);
         auto c = pipeline::detail::prepareKinect(*k2, options, q);
         if (!a || !b || !c) {

@@ -57,6 +57,11 @@ std::string lower(std::string s) {
 
 } // namespace
 
+std::string_view stripSubjectPrefix(std::string_view label) {
+    const auto colon = label.find_last_of(':');
+    return colon == std::string_view::npos ? label : label.substr(colon + 1);
+}
+
 std::vector<std::string> splitNameWords(const std::string& label) {
     std::vector<std::string> words;
     std::string cur;
@@ -122,9 +127,7 @@ std::string matchSided(const std::string& name, const MarkerSynonyms& s) {
 } // namespace
 
 std::string matchMarkerLabel(const std::string& label, const MarkerSynonyms& synonyms) {
-    const auto colon = label.find_last_of(':');
-    const std::vector<std::string> w =
-        splitNameWords(colon == std::string::npos ? label : label.substr(colon + 1));
+    const std::vector<std::string> w = splitNameWords(std::string(stripSubjectPrefix(label)));
     if (w.empty()) {
         return "";
     }
@@ -176,10 +179,8 @@ std::map<std::string, std::string> MarkerMapProposal::getMarkerMap() const {
     for (const auto& [marker, label] : matched) {
         // A subject prefix is not stored: it differs between subjects, and the readers' labels
         // are found behind it (prepareMb).
-        const auto colon = label.find_last_of(':');
-        const std::string name = colon == std::string::npos ? label : label.substr(colon + 1);
-        if (marker != name) {
-            out[marker] = name;
+        if (const std::string_view name = stripSubjectPrefix(label); marker != name) {
+            out[marker] = std::string(name);
         }
     }
     return out;

@@ -229,16 +229,13 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
             t.eventsAuto ? "auto" : "manual", t.excluded ? "yes" : "no",
             num(t.kinectLagS, 4).c_str(), t.reference.c_str());
         // Segments without their markers: "R_leg: no RANKM; L_leg: no LANKM".
-        std::string unavailable;
         nlohmann::json unavailableJson = nlohmann::json::object();
         for (size_t s = 0; s < t.unavailable.size() && s < d.model.segments.size(); ++s) {
             if (!t.unavailable[s].empty()) {
-                unavailable += (unavailable.empty() ? "" : "; ") + d.model.segments[s].name + ": " +
-                               t.unavailable[s];
                 unavailableJson[d.model.segments[s].name] = t.unavailable[s];
             }
         }
-        quality += buf + warnings + "\",\"" + unavailable + "\"\n";
+        quality += buf + warnings + "\",\"" + describeUnavailableSegments(d.model, t) + "\"\n";
         nlohmann::json tj;
         tj["key"] = t.key;
         tj["events"] = {{"mb", {t.mbEvents.startS, t.mbEvents.endS}},

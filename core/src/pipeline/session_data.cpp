@@ -48,8 +48,7 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     TrialQuality q;
     applySessionRate(*rec, session, "mb", q);
     std::vector<bool> present;
-    auto mb = prepareMb(*rec, model, session.markerMap, session.bodies.empty(), o, q,
-                        !session.bodies.empty(), &present);
+    auto mb = prepareMb(*rec, model, session.markerMap, o, q, !session.bodies.empty(), present);
     if (!mb) {
         return withContext(mb.error(), ref.staticMb, "static trial of " + ref.id);
     }
@@ -131,12 +130,12 @@ struct LoadedStreams {
     std::vector<UniformStream> kinect;
     UniformStream bodies; // 6-DoF input: 4 points per body
     std::vector<std::string> bodyLabels;
+    std::vector<bool> markersPresent; // the model's measured markers the MB file has
 };
 
 Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyModel& model,
                                        const io::TrialRef& t, const ProcessingOptions& o,
-                                       TrialQuality& q, double& bytes,
-                                       std::vector<bool>* present = nullptr) {
+                                       TrialQuality& q, double& bytes) {
     LoadedStreams out;
     auto rec = io::readRecording(t.mb);
     if (!rec) {
@@ -147,8 +146,8 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
     for (const auto& w : rec->warnings) {
         q.warnings.push_back(t.mb + ": " + w);
     }
-    auto mb =
-        prepareMb(*rec, model, session.markerMap, false, o, q, !session.bodies.empty(), present);
+    auto mb = prepareMb(*rec, model, session.markerMap, o, q, !session.bodies.empty(),
+                        out.markersPresent);
     if (!mb) {
         return mb.error();
     }
@@ -179,6 +178,26 @@ std::vector<Vec3> getRepresentativeMb(const LoadedStreams& s, const io::Session&
         return getBodyOriginTrajectory(s.bodies, static_cast<size_t>(b));
     }
     return calcCentroidTrajectory(s.mb, model.clusters[static_cast<size_t>(cluster)]);
+}
+
+// The movement's representative cluster drives the events and the Kinect choice: a trial
+// whose MB file lacks one of its markers cannot be synchronised (where no body tracks it).
+Status checkRepresentativeCluster(const LoadedStreams& s, const io::Session& session,
+                                  const BodyModel& model, const MovementDef& mv,
+                                  const std::string& key, const std::string& file) {
+    const auto c = model.findCluster(mv.mbCluster);
+    if (!c || !session.bodies.empty()) {
+        return Ok{};
+    }
+    const auto& markers = model.clusters[static_cast<size_t>(*c)].markers;
+    if (auto why =
+            describeMissingMarkers(model, {markers.begin(), markers.end()}, s.markersPresent);
+        !why.empty()) {
+        return makeError(key + ": the movement's representative cluster " + mv.mbCluster +
+                             " is needed for its events (" + why + ")",
+                         file);
+    }
+    return Ok{};
 }
 
 Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const io::Session& session,
@@ -464,11 +483,11 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     }
     const MovementDef& mv = movements[static_cast<size_t>(pt.movementIndex)];
     pt.excluded = isExcluded(edits, subject.id, pt.key);
-    std::vector<bool> present;
-    auto streams = loadTrialStreams(session, model, t, o, pt.quality, bytes, &present);
+    auto streams = loadTrialStreams(session, model, t, o, pt.quality, bytes);
     if (!streams) {
         return streams.error();
     }
+    const std::vector<bool>& present = streams->markersPresent;
     // Unavailable segments: the static trial's, and those whose markers this trial lacks (a
     // calibrated cluster's four, else the three-point definition's).
     const size_t S = model.segments.size();
@@ -483,15 +502,8 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
                 model, getSegmentMarkers(model, model.segments[s], subject.calibrated[s]), present);
         }
     }
-    // The movement's representative cluster drives the events and the Kinect choice.
-    if (const auto c = model.findCluster(mv.mbCluster); c && session.bodies.empty()) {
-        const auto& markers = model.clusters[static_cast<size_t>(*c)].markers;
-        const std::vector<int> need(markers.begin(), markers.end());
-        if (auto why = describeMissingMarkers(model, need, present); !why.empty()) {
-            return makeError(pt.key + ": the movement's representative cluster " + mv.mbCluster +
-                                 " is needed for its events (" + why + ")",
-                             t.mb);
-        }
+    if (auto st = checkRepresentativeCluster(*streams, session, model, mv, pt.key, t.mb); !st) {
+        return st.error();
     }
     // Events: the user's, else proposed (and marked auto).
     io::TrialEvents ev;
@@ -913,12 +925,23 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
     if (!streams) {
         return streams.error();
     }
+    if (auto st = checkRepresentativeCluster(*streams, session, model, *mv,
+                                             io::Session::makeTrialKey(subject, trial), trial.mb);
+        !st) {
+        return st.error();
+    }
     return autoEvents(*streams, session, model, *mv, trial);
 }
 
-} // namespace kinframe::pipeline
-
-namespace kinframe::pipeline {
+std::string describeUnavailableSegments(const BodyModel& model, const PreparedTrial& t) {
+    std::string out;
+    for (size_t s = 0; s < t.unavailable.size() && s < model.segments.size(); ++s) {
+        if (!t.unavailable[s].empty()) {
+            out += (out.empty() ? "" : "; ") + model.segments[s].name + ": " + t.unavailable[s];
+        }
+    }
+    return out;
+}
 
 Result<PreparedTrial> prepareDisplayTrial(const SessionData& d, size_t trial,
                                           const io::Edits& edits) {
@@ -930,27 +953,21 @@ Result<PreparedTrial> prepareDisplayTrial(const SessionData& d, size_t trial,
     if (si >= d.subjects.size()) {
         return makeError(t.key + ": its subject is not prepared");
     }
-    for (const io::SubjectRef& sub : d.session.subjects) {
-        if (sub.id != t.subject) {
-            continue;
-        }
-        for (const io::TrialRef& ref : sub.trials) {
-            if (ref.movement != t.movement || ref.repetition != t.repetition) {
-                continue;
-            }
-            ProcessingOptions o = d.options;
-            o.keepFullRate = true;
-            o.useCache = false;
-            double bytes = 0;
-            auto full = prepareTrial(d.session, edits, d.model, d.movements, d.subjects[si],
-                                     t.subjectIndex, ref, o, bytes);
-            if (full) {
-                full->subjectIndex = t.subjectIndex;
-            }
-            return full;
-        }
+    const io::Session one =
+        d.session.selectTrials([&t](const std::string& k) { return k == t.key; });
+    if (one.subjects.empty()) {
+        return makeError(t.key + ": not in the session", d.session.folder + "/session.json");
     }
-    return makeError(t.key + ": not in the session", d.session.folder + "/session.json");
+    ProcessingOptions o = d.options;
+    o.keepFullRate = true;
+    o.useCache = false;
+    double bytes = 0;
+    auto full = prepareTrial(d.session, edits, d.model, d.movements, d.subjects[si], t.subjectIndex,
+                             one.subjects.front().trials.front(), o, bytes);
+    if (full) {
+        full->subjectIndex = t.subjectIndex;
+    }
+    return full;
 }
 
 } // namespace kinframe::pipeline

@@ -4,6 +4,7 @@
 #include "streams.h"
 
 #include "kinframe/io/recording.h"
+#include "kinframe/model/marker_match.h"
 #include "kinframe/signal/butterworth.h"
 #include "kinframe/signal/gaps.h"
 #include "kinframe/signal/spline.h"
@@ -54,63 +55,36 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
 // A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
 Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
                                 const std::map<std::string, std::string>& markerMap,
-                                bool requireAll, const ProcessingOptions& o, TrialQuality& q,
-                                bool allOptional, std::vector<bool>* present) {
+                                const ProcessingOptions& o, TrialQuality& q, bool allOptional,
+                                std::vector<bool>& present) {
     const size_t n = rec.frameCount();
     const size_t labels = model.mbLabels.size();
     // Uniform 100 Hz is what QTM writes; other rates are resampled by the spline below.
     std::vector<int> column(static_cast<size_t>(model.measuredCount), -1);
-    std::vector<bool> optional(static_cast<size_t>(model.measuredCount), false);
-    for (const SegmentDef& s : model.segments) {
-        if (s.cluster >= 0) {
-            for (int l : s.landmarks) {
-                optional[static_cast<size_t>(l)] = !requireAll;
-            }
-        }
-    }
-    for (int i = 0; i < model.measuredCount; ++i) {
-        optional[static_cast<size_t>(i)] = optional[static_cast<size_t>(i)] || allOptional;
-        const std::string& label = model.mbLabels[static_cast<size_t>(i)];
+    present.assign(column.size(), false);
+    for (size_t i = 0; i < column.size(); ++i) {
+        const std::string& label = model.mbLabels[i];
         const auto mapped = markerMap.find(label);
         const std::string want = mapped == markerMap.end() ? label : mapped->second;
-        // The label itself, else the label behind a subject prefix ("Jane:RASI", as Vicon
-        // Nexus writes each subject's markers).
-        // (A marker mapped to "" has no label: the lab does not have it.)
+        // The label itself, else the label behind a subject prefix; a marker mapped to "" has
+        // no label (the lab does not have it).
         for (size_t c = 0; c < rec.labelCount() && !want.empty(); ++c) {
             if (rec.labels[c] == want) {
-                column[static_cast<size_t>(i)] = static_cast<int>(c);
+                column[i] = static_cast<int>(c);
+                break;
+            }
+            if (column[i] < 0 && stripSubjectPrefix(rec.labels[c]) == want) {
+                column[i] = static_cast<int>(c);
             }
         }
-        for (size_t c = 0;
-             c < rec.labelCount() && column[static_cast<size_t>(i)] < 0 && !want.empty(); ++c) {
-            const auto colon = rec.labels[c].find_last_of(':');
-            if (colon != std::string::npos &&
-                rec.labels[c].compare(colon + 1, std::string::npos, want) == 0) {
-                column[static_cast<size_t>(i)] = static_cast<int>(c);
-            }
-        }
-        if (column[static_cast<size_t>(i)] < 0 && !optional[static_cast<size_t>(i)] &&
-            present == nullptr) {
-            Error e;
-            e.file = rec.file;
-            e.expected = "marker " + want +
-                         (mapped == markerMap.end() ? "" : " (mapped from " + label + ")");
-            e.found = "no such label among " + std::to_string(rec.labelCount());
-            return e;
-        }
+        present[i] = column[i] >= 0;
     }
-    if (present != nullptr) {
-        present->assign(column.size(), false);
-        for (size_t i = 0; i < column.size(); ++i) {
-            (*present)[i] = column[i] >= 0;
-        }
-        if (std::find(present->begin(), present->end(), true) == present->end() && !allOptional) {
-            Error e;
-            e.file = rec.file;
-            e.expected = "some of the model's markers (a marker_map names a lab's labels)";
-            e.found = "none among " + std::to_string(rec.labelCount()) + " labels";
-            return e;
-        }
+    if (std::find(present.begin(), present.end(), true) == present.end() && !allOptional) {
+        Error e;
+        e.file = rec.file;
+        e.expected = "some of the model's markers (a marker_map names a lab's labels)";
+        e.found = "none among " + std::to_string(rec.labelCount()) + " labels";
+        return e;
     }
     if (n < 10) {
         return makeError("only " + std::to_string(n) + " frames", rec.file);

@@ -21,13 +21,13 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
                                     const ProcessingOptions& o, TrialQuality& q,
                                     const std::string& what);
 /// A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
-/// Without present, a required marker the file lacks is an error; with it, the markers found
-/// are marked there and the others left NaN (their segments are unavailable), and only a file
-/// with none of the model's markers is an error.
+/// present marks the model's measured markers the file has (the others stay NaN: their
+/// segments are unavailable); only a file with none of them is an error, unless allOptional
+/// (6-DoF bodies track the segments).
 Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
                                 const std::map<std::string, std::string>& markerMap,
-                                bool requireAll, const ProcessingOptions& o, TrialQuality& q,
-                                bool allOptional = false, std::vector<bool>* present = nullptr);
+                                const ProcessingOptions& o, TrialQuality& q, bool allOptional,
+                                std::vector<bool>& present);
 /// 6-DoF bodies: per body 4 points (origin, then the rotation's columns), gap-filled, at 100 Hz,
 /// filtered.
 Result<UniformStream> prepareBodies(const io::Recording& rec, const ProcessingOptions& o,

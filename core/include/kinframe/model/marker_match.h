@@ -8,6 +8,7 @@
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace kinframe {
@@ -23,6 +24,10 @@ struct MarkerSynonyms {
 Result<MarkerSynonyms> loadMarkerSynonyms(const std::string& path);
 /// resources/models/marker_synonyms.json of the source tree.
 std::string getDefaultMarkerSynonymsPath();
+
+/// A label without its subject prefix ("Jane:RASI" → "RASI", as Vicon Nexus writes each
+/// subject's markers); the label itself when it has none.
+std::string_view stripSubjectPrefix(std::string_view label);
 
 /// The words of a name as labs write them: split at separators and where a lower-case letter
 /// meets an upper-case one ("RightASIS" → right, asis; "Knee_Flex" → knee, flex), lower-cased.

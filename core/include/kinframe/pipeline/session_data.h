@@ -162,6 +162,10 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
                                    const ProgressFn& progress = {},
                                    const std::atomic<bool>* cancel = nullptr);
 
+/// A trial's unavailable segments with the markers each lacks: "R_leg: no RANKM; L_leg: no
+/// LANKM" ("" when every segment is available).
+std::string describeUnavailableSegments(const BodyModel& model, const PreparedTrial& t);
+
 /// One prepared trial again from its recordings, with its full-rate streams (the 3D view, the
 /// playback and the sync plots of a window whose session data does not keep them): the same
 /// events, Kinect choice and frames as d.trials[trial] under the same edits.
