@@ -51,6 +51,15 @@ QTableWidgetItem* makeReadOnly(const QString& text) {
     return it;
 }
 
+// A table of rows without row numbers, its last column stretched.
+QTableWidget* makeTable(const QStringList& headers) {
+    auto* t = new QTableWidget(0, static_cast<int>(headers.size()));
+    t->setHorizontalHeaderLabels(headers);
+    t->horizontalHeader()->setStretchLastSection(true);
+    t->verticalHeader()->setVisible(false);
+    return t;
+}
+
 QTableWidgetItem* makeCheck(bool on) {
     auto* it = new QTableWidgetItem;
     it->setFlags((it->flags() | Qt::ItemIsUserCheckable) & ~Qt::ItemIsEditable);
@@ -76,6 +85,15 @@ class NewSessionWizard::Page : public QWizardPage {
     void changed() { emit completeChanged(); }
 };
 
+NewSessionWizard::Page* NewSessionWizard::addPage(int id, const QString& title,
+                                                  const QString& subTitle) {
+    auto* page = new Page;
+    page->setTitle(title);
+    page->setSubTitle(subTitle);
+    setPage(id, page);
+    return page;
+}
+
 NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWizard(parent) {
     setWindowTitle(tr("New session from folder"));
     setWizardStyle(QWizard::ClassicStyle);
@@ -84,11 +102,10 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
     resize(980, 640);
 
     // 1. The folder.
-    auto* folderPage = new Page;
-    folderPage->setTitle(tr("Folder of recordings"));
-    folderPage->setSubTitle(tr("KinFrame looks through the folder and its subfolders, tells MB "
-                               "and Kinect recordings apart by their content and places each by "
-                               "its path."));
+    Page* folderPage = addPage(FolderPage, tr("Folder of recordings"),
+                               tr("KinFrame looks through the folder and its subfolders, tells MB "
+                                  "and Kinect recordings apart by their content and places each by "
+                                  "its path."));
     {
         auto* lay = new QVBoxLayout(folderPage);
         auto* row = new QHBoxLayout;
@@ -127,20 +144,16 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
                 [folderPage] { folderPage->changed(); });
         folderPage->onValidate = [this] { return scanFolder(); };
     }
-    setPage(FolderPage, folderPage);
 
     // 2. The trials found.
-    auto* trialsPage = new Page;
-    trialsPage->setTitle(tr("Trials found"));
-    trialsPage->setSubTitle(tr("Subject, movement and repetition can be edited; tick Static for a "
-                               "subject's static trial, Excluded to leave a trial out."));
+    Page* trialsPage =
+        addPage(TrialsPage, tr("Trials found"),
+                tr("Subject, movement and repetition can be edited; tick Static for a "
+                   "subject's static trial, Excluded to leave a trial out."));
     {
         auto* lay = new QVBoxLayout(trialsPage);
-        m_trials = new QTableWidget(0, 7);
-        m_trials->setHorizontalHeaderLabels({tr("Subject"), tr("Movement"), tr("Rep."),
-                                             tr("Static"), tr("Excluded"), tr("MB"), tr("Kinect")});
-        m_trials->horizontalHeader()->setStretchLastSection(true);
-        m_trials->verticalHeader()->setVisible(false);
+        m_trials = makeTable({tr("Subject"), tr("Movement"), tr("Rep."), tr("Static"),
+                              tr("Excluded"), tr("MB"), tr("Kinect")});
         lay->addWidget(m_trials, 3);
         m_trialsNote = new QLabel;
         m_trialsNote->setWordWrap(true);
@@ -151,13 +164,12 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
         trialsPage->onInit = [this] { fillTrials(); };
         trialsPage->onValidate = [this] { return readTrials(); };
     }
-    setPage(TrialsPage, trialsPage);
 
     // 3. The model.
-    auto* modelPage = new Page;
-    modelPage->setTitle(tr("Segment model"));
-    modelPage->setSubTitle(tr("How each segment's frame is built from the markers and the Kinect "
-                              "joints (resources/models)."));
+    Page* modelPage =
+        addPage(ModelPage, tr("Segment model"),
+                tr("How each segment's frame is built from the markers and the Kinect "
+                   "joints (resources/models)."));
     {
         auto* lay = new QVBoxLayout(modelPage);
         m_model = new QButtonGroup(this);
@@ -186,22 +198,17 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
             return true;
         };
     }
-    setPage(ModelPage, modelPage);
 
     // 4. The marker map.
-    auto* markersPage = new Page;
-    markersPage->setTitle(tr("Marker map"));
-    markersPage->setSubTitle(tr("Each model marker and the label of the lab's file it is; the "
-                                "static trial's markers on the right, the selected one in "
-                                "orange. A segment whose markers are left empty is unavailable "
-                                "(n/a), never computed from other markers."));
+    Page* markersPage =
+        addPage(MarkersPage, tr("Marker map"),
+                tr("Each model marker and the label of the lab's file it is; the static trial's "
+                   "markers on the right, the selected one in orange. A segment whose markers "
+                   "are left empty is unavailable (n/a), never computed from other markers."));
     {
         auto* lay = new QVBoxLayout(markersPage);
         auto* split = new QSplitter;
-        m_markers = new QTableWidget(0, 2);
-        m_markers->setHorizontalHeaderLabels({tr("Model marker"), tr("File label")});
-        m_markers->horizontalHeader()->setStretchLastSection(true);
-        m_markers->verticalHeader()->setVisible(false);
+        m_markers = makeTable({tr("Model marker"), tr("File label")});
         m_markers->setSelectionBehavior(QAbstractItemView::SelectRows);
         m_markers->setSelectionMode(QAbstractItemView::SingleSelection);
         split->addWidget(m_markers);
@@ -220,11 +227,9 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
             }
         };
     }
-    setPage(MarkersPage, markersPage);
 
     // 5. Create.
-    auto* createPage = new Page;
-    createPage->setTitle(tr("Create the session"));
+    Page* createPage = addPage(CreatePage, tr("Create the session"), QString());
     {
         auto* lay = new QVBoxLayout(createPage);
         m_summary = new QLabel;
@@ -237,7 +242,6 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
         createPage->onInit = [this] { fillSummary(); };
         createPage->onValidate = [this] { return create(); };
     }
-    setPage(CreatePage, createPage);
 }
 
 bool NewSessionWizard::scanFolder() {

@@ -44,6 +44,8 @@ class NewSessionWizard : public QWizard {
 
   private:
     class Page;
+    /// A page of the wizard at id, with its title and subtitle.
+    Page* addPage(int id, const QString& title, const QString& subTitle);
     bool scanFolder();
     void fillTrials();
     bool readTrials();

@@ -328,18 +328,20 @@ TEST(Gui, NewSessionWizardTakesAFolderOfRecordingsToAnOpenedSession) {
         EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::MarkersPage);
         QTableWidget* markers = wiz->getMarkersTable();
         EXPECT_EQ(markers->rowCount(), 62);
-        for (int r = 0; r < markers->rowCount(); ++r) {
-            if (markers->item(r, 0)->text() == QStringLiteral("RANKM")) {
-                qobject_cast<QComboBox*>(markers->cellWidget(r, 1))->setCurrentIndex(0);
+        auto rowOf = [markers](const QString& marker) {
+            for (int r = 0; r < markers->rowCount(); ++r) {
+                if (markers->item(r, 0)->text() == marker) {
+                    return r;
+                }
             }
-        }
+            ADD_FAILURE() << "no row for " << marker.toStdString();
+            return 0;
+        };
+        qobject_cast<QComboBox*>(markers->cellWidget(rowOf(QStringLiteral("RANKM")), 1))
+            ->setCurrentIndex(0);
         EXPECT_EQ(wiz->getEditedMarkers().at("RANKM"), "");
         EXPECT_EQ(wiz->getEditedMarkers().at("RANKL"), "RANKL");
-        for (int r = 0; r < markers->rowCount(); ++r) {
-            if (markers->item(r, 0)->text() == QStringLiteral("RKNEL")) {
-                markers->setCurrentCell(r, 0); // the preview shows it in orange
-            }
-        }
+        markers->setCurrentCell(rowOf(QStringLiteral("RKNEL")), 0); // the preview: in orange
         shot(4);
         wiz->next();
         EXPECT_EQ(wiz->currentId(), app::NewSessionWizard::CreatePage);

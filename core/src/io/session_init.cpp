@@ -228,6 +228,25 @@ double calcMotion(const Recording& r) {
     return used == 0 ? INFINITY : sum / static_cast<double>(used);
 }
 
+// The segments a map (model marker → label, "" for none) leaves without their markers.
+std::map<std::string, std::string>
+findMatchedUnavailable(const BodyModel& model, const std::map<std::string, std::string>& matched) {
+    std::vector<bool> present(static_cast<size_t>(model.measuredCount), false);
+    for (size_t i = 0; i < present.size(); ++i) {
+        const auto it = matched.find(model.mbLabels[i]);
+        present[i] = it != matched.end() && !it->second.empty();
+    }
+    return findUnavailableSegments(model, present);
+}
+
+// The marker map proposed from r's labels for a model, and the segments it leaves unavailable.
+void proposeInitMarkers(InitResult& r, const std::string& modelName, const BodyModel& model,
+                        const MarkerSynonyms& synonyms) {
+    r.model = modelName;
+    r.markers = proposeMarkerMap(model, r.staticLabels, synonyms);
+    r.unavailableSegments = findMatchedUnavailable(model, r.markers.matched);
+}
+
 std::string trialName(const std::string& subject, const std::string& movement, int rep) {
     return subject + "/" + movement + (movement == "static" ? "" : "/" + std::to_string(rep));
 }
@@ -332,6 +351,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         std::map<int, std::vector<size_t>> kinect; // by index
     };
     std::map<std::tuple<std::string, std::string, int>, Group> groups;
+    std::vector<bool> unknownMovement; // per file
     for (const auto& rel : paths) {
         FoundFile f;
         f.path = rel;
@@ -340,6 +360,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         if (f.device.empty()) {
             f.reason = "not a recording KinFrame reads";
             out.files.push_back(f);
+            unknownMovement.push_back(false);
             continue;
         }
         const auto dot = rel.find_last_of('.');
@@ -352,6 +373,8 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         f.subject = r.subject;
         f.repetition = r.repetition;
         f.kinectIndex = f.device == "kinect" ? std::max(1, r.named.index) : 0;
+        // A movement no id matches (not an ambiguous one): a candidate for a static trial.
+        bool unknown = false;
         if (r.score < 0) {
             f.reason = options.pattern.empty()
                            ? "the path gives no subject and movement in any known layout"
@@ -362,6 +385,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
             std::vector<std::string> cand;
             matchMovementName(r.movementRaw, movements, &cand);
             f.movement = r.movementRaw;
+            unknown = cand.size() <= 1;
             f.reason = cand.size() > 1 ? "movement '" + r.movementRaw + "' could be any of " +
                                              [&] {
                                                  std::string s;
@@ -376,6 +400,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
             f.movement = r.movement;
             f.isStatic = r.movement == "static";
         }
+        unknownMovement.push_back(unknown);
         out.files.push_back(f);
     }
     // Unknown movements: groups of their own, candidates for a subject's static by least motion.
@@ -385,7 +410,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
     std::set<size_t> numbered;
     for (size_t i = 0; i < out.files.size(); ++i) {
         FoundFile& f = out.files[i];
-        const bool isUnknown = f.reason.rfind("unknown movement", 0) == 0;
+        const bool isUnknown = unknownMovement[i];
         if (f.device.empty() || (!f.reason.empty() && !isUnknown)) {
             continue;
         }
@@ -491,9 +516,8 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         if (numbered.count(g.mb[0]) != 0) {
             t.note = "repetition from file order";
         }
-        if (out.files[g.mb[0]].isStatic &&
-            !isStaticName(joinWords(splitNameWords(out.files[g.mb[0]].movement)))) {
-            t.note = "static by least motion";
+        if (t.isStatic && out.files[g.mb[0]].movement != "static") {
+            t.note = "static by least motion"; // the file keeps the name its path gives
         }
         out.trials.push_back(t);
     }
@@ -556,9 +580,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         }
     }
     out.staticPositions.resize(out.staticLabels.size(), Vec3::Constant(NAN));
-    if (auto st = updateInitModel(out, options.model); !st) {
-        return st.error();
-    }
+    proposeInitMarkers(out, options.model, *model, *synonyms);
     return out;
 }
 
@@ -569,12 +591,7 @@ findInitUnavailableSegments(const std::string& modelName,
     if (!model) {
         return model.error();
     }
-    std::vector<bool> present(static_cast<size_t>(model->measuredCount), false);
-    for (int i = 0; i < model->measuredCount; ++i) {
-        const auto it = matched.find(model->mbLabels[static_cast<size_t>(i)]);
-        present[static_cast<size_t>(i)] = it != matched.end() && !it->second.empty();
-    }
-    return findUnavailableSegments(*model, present);
+    return findMatchedUnavailable(*model, matched);
 }
 
 Status updateInitModel(InitResult& r, const std::string& modelName) {
@@ -586,13 +603,7 @@ Status updateInitModel(InitResult& r, const std::string& modelName) {
     if (!synonyms) {
         return synonyms.error();
     }
-    r.model = modelName;
-    r.markers = proposeMarkerMap(*model, r.staticLabels, *synonyms);
-    auto un = findInitUnavailableSegments(modelName, r.markers.matched);
-    if (!un) {
-        return un.error();
-    }
-    r.unavailableSegments = *un;
+    proposeInitMarkers(r, modelName, *model, *synonyms);
     return Ok{};
 }
 
@@ -606,8 +617,7 @@ makeInitMarkerMap(const InitResult& r, const std::map<std::string, std::string>&
             continue;
         }
         for (const auto& l : r.staticLabels) {
-            const auto colon = l.find_last_of(':');
-            if ((colon == std::string::npos ? l : l.substr(colon + 1)) == marker) {
+            if (stripSubjectPrefix(l) == marker) {
                 none[marker] = "";
             }
         }
