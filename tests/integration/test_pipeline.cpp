@@ -264,7 +264,15 @@ TEST(Simulator, CommittedMiniSessionMatchesTheSimulator) {
     fs::remove_all(o->outDir);
     ASSERT_TRUE(sim::simulateSession(*o).ok());
     size_t compared = 0;
-    for (const auto& e : fs::recursive_directory_iterator(committed)) {
+    // What KinFrame writes into a session folder (the user's edits, the prepared-trial cache
+    // the window and `process` keep there) is not the simulator's.
+    for (auto it = fs::recursive_directory_iterator(committed);
+         it != fs::recursive_directory_iterator(); ++it) {
+        const auto& e = *it;
+        if (e.is_directory() && e.path().filename() == ".kinframe-cache") {
+            it.disable_recursion_pending();
+            continue;
+        }
         if (!e.is_regular_file() || e.path().filename() == "kinframe.json") {
             continue;
         }
