@@ -28,40 +28,29 @@ class EditsCommand : public QUndoCommand {
     io::Edits m_after;
 };
 
-// The snapshot of an analysis. The fixed method rows (TP … KS) depend on the prepared data,
-// the Euler sequence and each segment's alignment and branch mode, not on the methods chosen:
-// when only methods changed since `previous`, its rows are shared and only "selected" is
-// computed again.
-AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a, const AnalysisSnapshot* previous) {
+// The snapshot of an analysis: the tables and pointers to the analysis's cached series (no
+// copy of the cohort's angles; a row that did not change keeps the very same series).
+AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a) {
     AnalysisSnapshot s;
     s.tables = a.getTables();
     s.selected = a.getSettings().selected;
     s.euler = a.getSettings().euler.name();
     s.data = &a.getData();
     const size_t n = a.getData().trials.size();
-    bool reuse = previous != nullptr && previous->data == s.data && previous->euler == s.euler &&
-                 previous->selected.size() == s.selected.size() && previous->kinect.size() == n;
-    for (size_t k = 0; reuse && k < s.selected.size(); ++k) {
-        reuse = previous->selected[k].align == s.selected[k].align &&
-                previous->selected[k].branch == s.selected[k].branch;
-    }
+    const size_t J = a.getData().model.joints.size();
+    const size_t R = pipeline::kMethodRows.size();
+    s.joints = J;
     s.mbAngles.resize(n);
-    s.kinect.resize(n);
-    s.geodesic.resize(n);
+    s.kinect.assign(n, std::vector<AnalysisSnapshot::Curves>(R * J));
     s.kinectQuality.resize(n);
     s.mbGimbal.resize(n);
     // Trials are independent and the analysis is only read: every core takes its share.
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
-        s.mbAngles[i] = a.getMbAngles(i);
-        for (const auto& r : pipeline::kMethodRows) {
-            if (reuse && r != "selected") {
-                s.kinect[i][r] = previous->kinect[i].at(r);
-                s.geodesic[i][r] = previous->geodesic[i].at(r);
-                continue;
+        s.mbAngles[i] = a.getMbAnglesShared(i);
+        for (size_t r = 0; r < R; ++r) {
+            for (size_t j = 0; j < J; ++j) {
+                s.kinect[i][r * J + j] = a.getJointSeries(i, pipeline::kMethodRows[r], j);
             }
-            s.kinect[i][r] = std::make_shared<const std::vector<double>>(a.getKinectAngles(i, r));
-            s.geodesic[i][r] =
-                std::make_shared<const std::vector<double>>(a.getGeodesicErrors(i, r));
         }
         s.kinectQuality[i] = a.getKinectQuality(i);
         s.mbGimbal[i] = a.getMbGimbalCount(i);
@@ -98,6 +87,17 @@ std::vector<std::string> trialsToReprepare(const pipeline::SessionData& data, co
 }
 
 } // namespace
+
+const std::vector<double>* AnalysisSnapshot::getJointSeries(size_t trial, const std::string& row,
+                                                            size_t joint) const {
+    const auto r = std::find(pipeline::kMethodRows.begin(), pipeline::kMethodRows.end(), row);
+    if (trial >= kinect.size() || r == pipeline::kMethodRows.end() || joint >= joints) {
+        return nullptr;
+    }
+    const auto& c =
+        kinect[trial][static_cast<size_t>(r - pipeline::kMethodRows.begin()) * joints + joint];
+    return c.get();
+}
 
 SessionController::SessionController(QObject* parent) : QObject(parent) {}
 
@@ -214,7 +214,7 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                 fail(tr("cancelled"));
                 return;
             }
-            auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr));
+            auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis));
             post([this, gen, shared, analysis, snap, edits, folder, reload] {
                 if (gen != m_generation) {
                     return; // a later open or reload superseded this one
@@ -322,9 +322,8 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
     const auto [gen, cancelFlag] = beginJob(false);
     auto data = m_data;
     auto analysis = m_analysis;
-    auto previous = m_snapshot;
     const io::Edits edits = m_edits;
-    m_worker = std::thread([this, gen, cancelFlag, data, analysis, previous, edits, reprepare] {
+    m_worker = std::thread([this, gen, cancelFlag, data, analysis, edits, reprepare] {
         const auto t0 = std::chrono::steady_clock::now();
         auto useData = data;
         auto useAnalysis = analysis;
@@ -398,7 +397,7 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
         }
         std::shared_ptr<AnalysisSnapshot> snap;
         if (ok) {
-            snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*useAnalysis, previous.get()));
+            snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*useAnalysis));
             snap->seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }

@@ -24,13 +24,19 @@
 namespace kinframe::app {
 
 /// What the views show, published after each recomputation.
+/// The per-trial series are the analysis's own, shared (immutable once computed), not copies.
 struct AnalysisSnapshot {
-    using Curves = std::shared_ptr<const std::vector<double>>;
+    using Curves = pipeline::Analysis::Series;
     pipeline::CohortTables tables;
-    std::vector<std::vector<double>> mbAngles;           // per trial
-    std::vector<std::map<std::string, Curves>> kinect;   // per trial, per method row
-    std::vector<std::map<std::string, Curves>> geodesic; // the same, geodesic error
-    std::vector<FrameQuality> kinectQuality;             // per trial
+    std::vector<Curves> mbAngles; // per trial: joints × 3 axes × 101
+    /// Per trial, per method row (kMethodRows order) and joint: the joint's three angles and
+    /// its geodesic error (4 × 101), index row · joints + joint.
+    std::vector<std::vector<Curves>> kinect;
+    size_t joints = 0;
+    /// A trial's series of a method row and joint; null when there is none.
+    [[nodiscard]] const std::vector<double>* getJointSeries(size_t trial, const std::string& row,
+                                                            size_t joint) const;
+    std::vector<FrameQuality> kinectQuality; // per trial
     std::vector<int> mbGimbal;
     std::vector<SegmentSettings> selected;
     std::string euler;                           // the sequence the angles are in

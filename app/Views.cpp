@@ -6,23 +6,11 @@ widgets::AngleSource makeAngleSource(const SessionController& c) {
     widgets::AngleSource s;
     s.mb = [&c](size_t trial) -> const std::vector<double>* {
         const auto& a = c.getSnapshot().mbAngles;
-        return trial < a.size() ? &a[trial] : nullptr;
+        return trial < a.size() ? a[trial].get() : nullptr;
     };
-    s.kinect = [&c](size_t trial, const std::string& row) -> const std::vector<double>* {
-        const auto& k = c.getSnapshot().kinect;
-        if (trial >= k.size()) {
-            return nullptr;
-        }
-        const auto it = k[trial].find(row);
-        return it == k[trial].end() ? nullptr : it->second.get();
-    };
-    s.geodesic = [&c](size_t trial, const std::string& row) -> const std::vector<double>* {
-        const auto& g = c.getSnapshot().geodesic;
-        if (trial >= g.size()) {
-            return nullptr;
-        }
-        const auto it = g[trial].find(row);
-        return it == g[trial].end() ? nullptr : it->second.get();
+    s.kinect = [&c](size_t trial, const std::string& row, int joint) -> const std::vector<double>* {
+        return joint < 0 ? nullptr
+                         : c.getSnapshot().getJointSeries(trial, row, static_cast<size_t>(joint));
     };
     return s;
 }

@@ -112,28 +112,53 @@ TEST(Controller, SnapshotRowsAreSharedOnlyWhenTheyCannotHaveChanged) {
     auto expectFresh = [&c, &same](const char* when) {
         pipeline::Analysis fresh(c.getSharedData());
         fresh.recompute(pipeline::makeAnalysisSettings(c.getData()->model, c.getEdits()));
+        const size_t J = c.getData()->model.joints.size();
         for (size_t t = 0; t < c.getData()->trials.size(); ++t) {
             for (const auto& r : pipeline::kMethodRows) {
-                EXPECT_TRUE(same(*c.getSnapshot().kinect[t].at(r), fresh.getKinectAngles(t, r)))
-                    << when << ", trial " << t << ", row " << r;
-                EXPECT_TRUE(same(*c.getSnapshot().geodesic[t].at(r), fresh.getGeodesicErrors(t, r)))
-                    << when << ", trial " << t << ", row " << r;
+                const auto angles = fresh.getKinectAngles(t, r); // joints × 3 × 101
+                const auto geo = fresh.getGeodesicErrors(t, r);  // joints × 101
+                for (size_t j = 0; j < J; ++j) {
+                    const std::vector<double>* got = c.getSnapshot().getJointSeries(t, r, j);
+                    ASSERT_NE(got, nullptr);
+                    std::vector<double> want(angles.begin() + static_cast<long>(j * 303),
+                                             angles.begin() + static_cast<long>((j + 1) * 303));
+                    want.insert(want.end(), geo.begin() + static_cast<long>(j * 101),
+                                geo.begin() + static_cast<long>((j + 1) * 101));
+                    EXPECT_TRUE(same(*got, want))
+                        << when << ", trial " << t << ", row " << r << ", joint " << j;
+                }
             }
         }
     };
-    const auto tpBefore = c.getSnapshot().kinect[0].at("TP");
-    const auto selectedBefore = c.getSnapshot().kinect[0].at("selected");
+    // The joint whose child is R_forearm: its rows follow that segment's settings.
+    const auto& model = c.getData()->model;
+    const std::optional<int> forearm = model.findSegment("R_forearm");
+    ASSERT_TRUE(forearm);
+    size_t elbow = model.joints.size();
+    for (size_t j = 0; j < model.joints.size(); ++j) {
+        if (model.joints[j].child == *forearm) {
+            elbow = j;
+        }
+    }
+    ASSERT_LT(elbow, model.joints.size());
+    const auto series = [&c](const std::string& row, size_t j) {
+        return c.getSnapshot().getJointSeries(0, row, j);
+    };
+    // Held, so that a series computed again cannot take the same address.
+    const auto tpBefore = c.getSnapshot().kinect[0][elbow]; // TP, the first row
+    ASSERT_EQ(tpBefore.get(), series("TP", elbow));
+    const std::vector<double> selectedBefore = *series("selected", elbow);
     c.applyEdits(withMethod(c.getEdits(), "R_forearm", Method::SF), QStringLiteral("method"));
     ASSERT_TRUE(waitIdle(c));
-    EXPECT_EQ(c.getSnapshot().kinect[0].at("TP"), tpBefore); // shared, not recomputed
-    EXPECT_FALSE(same(*c.getSnapshot().kinect[0].at("selected"), *selectedBefore));
+    EXPECT_EQ(series("TP", elbow), tpBefore.get()); // shared, not recomputed
+    EXPECT_FALSE(same(*series("selected", elbow), selectedBefore));
     expectFresh("after a method change");
 
     io::Edits aligned = c.getEdits();
     aligned.methods["R_forearm"].align = AlignMode::Static;
     c.applyEdits(aligned, QStringLiteral("align"));
     ASSERT_TRUE(waitIdle(c));
-    EXPECT_NE(c.getSnapshot().kinect[0].at("TP"), tpBefore); // computed again
+    EXPECT_NE(series("TP", elbow), tpBefore.get()); // computed again
     expectFresh("after an alignment change");
 }
 

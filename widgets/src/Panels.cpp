@@ -104,10 +104,10 @@ std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
     for (size_t r = 0; r < rows.size(); ++r) {
         std::vector<const std::vector<double>*> k;
         for (size_t i : trials) {
-            k.push_back(source.kinect(i, rows[r]));
+            k.push_back(source.kinect(i, rows[r], joint));
         }
-        add(QString::fromStdString(rows[r]), rowColor(r), pipeline::calcScopeCurve(k, joint, axis),
-            r > 0);
+        add(QString::fromStdString(rows[r]), rowColor(r),
+            pipeline::calcScopeCurveAt(k, static_cast<size_t>(axis) * 101), r > 0);
     }
     return out;
 }
@@ -116,7 +116,7 @@ std::vector<PlotCurve> makeGeodesicCurves(const pipeline::SessionData& d, const 
                                           size_t trial, pipeline::Scope scope, int joint,
                                           const std::vector<std::string>& rows) {
     std::vector<PlotCurve> out;
-    if (trial >= d.trials.size() || !source.geodesic) {
+    if (trial >= d.trials.size() || !source.geodesic || joint < 0) {
         return out;
     }
     std::vector<double> x(101);
@@ -126,19 +126,12 @@ std::vector<PlotCurve> makeGeodesicCurves(const pipeline::SessionData& d, const 
     // Over the scope's trials (the cohort scope: every trial of the movement).
     const std::vector<size_t> trials = pipeline::selectScopeTrials(d, trial, scope);
     for (size_t r = 0; r < rows.size(); ++r) {
-        std::vector<std::vector<double>> g;
-        const size_t off = static_cast<size_t>(joint) * 101;
+        std::vector<const std::vector<double>*> g;
         for (size_t i : trials) {
-            const std::vector<double>* e = source.geodesic(i, rows[r]);
-            if (e != nullptr && e->size() >= off + 101) {
-                g.emplace_back(e->begin() + static_cast<long>(off),
-                               e->begin() + static_cast<long>(off + 101));
-            }
+            g.push_back(source.kinect(i, rows[r], joint));
         }
-        MeanSdCurve m = calcMeanSd(g);
-        if (g.size() < 2) {
-            m.sd.clear();
-        }
+        // As for the angles: a single trial has no band.
+        const MeanSdCurve m = pipeline::calcScopeCurveAt(g, 3 * 101);
         out.push_back({QObject::tr("%1 (n = %2 trials)")
                            .arg(QString::fromStdString(rows[r]))
                            .arg(trials.size()),
@@ -172,7 +165,7 @@ void AnglePlots::show(const pipeline::SessionData& d, const pipeline::CohortTabl
         m_plots[static_cast<size_t>(a)]->setCurves(
             makeAngleCurves(d, tables, source, band, trial, scope, joint, a, rows));
     }
-    m_plots[3]->setVisible(static_cast<bool>(source.geodesic));
+    m_plots[3]->setVisible(source.geodesic);
     m_plots[3]->setCurves(makeGeodesicCurves(d, source, trial, scope, joint, rows));
 }
 

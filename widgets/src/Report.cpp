@@ -185,24 +185,13 @@ std::optional<size_t> findPageTrial(const pipeline::SessionData& d, int movement
 } // namespace
 
 AngleSource makeAnalysisAngleSource(const pipeline::Analysis& analysis) {
-    using Cache = std::map<std::pair<size_t, std::string>, std::vector<double>>;
-    auto kinect = std::make_shared<Cache>();
-    auto geodesic = std::make_shared<Cache>();
     AngleSource s;
     s.mb = [&analysis](size_t t) { return &analysis.getMbAngles(t); };
-    s.kinect = [&analysis, kinect](size_t t, const std::string& row) {
-        auto [it, added] = kinect->try_emplace({t, row});
-        if (added) {
-            it->second = analysis.getKinectAngles(t, row);
-        }
-        return &it->second;
-    };
-    s.geodesic = [&analysis, geodesic](size_t t, const std::string& row) {
-        auto [it, added] = geodesic->try_emplace({t, row});
-        if (added) {
-            it->second = analysis.getGeodesicErrors(t, row);
-        }
-        return &it->second;
+    // The analysis keeps each series it computes (in its cache) while it lives.
+    s.kinect = [&analysis](size_t t, const std::string& row,
+                           int joint) -> const std::vector<double>* {
+        return joint < 0 ? nullptr
+                         : analysis.getJointSeries(t, row, static_cast<size_t>(joint)).get();
     };
     return s;
 }

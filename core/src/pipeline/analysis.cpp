@@ -52,10 +52,10 @@ AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& e
 
 struct Analysis::Cache {
     struct Trial {
-        std::vector<std::map<Key, FrameSeries>> frames;                         // per segment
-        std::vector<std::map<std::pair<Key, Key>, std::vector<double>>> angles; // per joint
+        std::vector<std::map<Key, FrameSeries>> frames;            // per segment
+        std::vector<std::map<std::pair<Key, Key>, Series>> angles; // per joint
         std::vector<std::vector<Mat3>> mbRel; // per joint: MB relative rotations (101)
-        std::vector<double> mb;
+        Series mb;
         int mbGimbal = 0;
     };
     std::vector<Trial> trials;
@@ -129,7 +129,21 @@ std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride
 } // namespace
 
 const std::vector<double>& Analysis::getMbAngles(size_t trial) const {
+    static const std::vector<double> kNone;
+    const Series& mb = m_cache->trials[trial].mb;
+    return mb ? *mb : kNone;
+}
+
+Analysis::Series Analysis::getMbAnglesShared(size_t trial) const {
     return m_cache->trials[trial].mb;
+}
+
+Analysis::Series Analysis::getJointSeries(size_t trial, const std::string& row,
+                                          size_t joint) const {
+    const JointDef& jd = m_data->model.joints[joint];
+    return findOrCalcAngles(trial, joint,
+                            rowSettings(m_settings, static_cast<size_t>(jd.parent), row),
+                            rowSettings(m_settings, static_cast<size_t>(jd.child), row));
 }
 
 int Analysis::getMbGimbalCount(size_t trial) const {
@@ -138,6 +152,11 @@ int Analysis::getMbGimbalCount(size_t trial) const {
 
 std::vector<Mat3> Analysis::getKinectFrames(size_t trial, size_t segment,
                                             const SegmentSettings& s) const {
+    return findOrCalcFrames(trial, segment, s);
+}
+
+const std::vector<Mat3>& Analysis::findOrCalcFrames(size_t trial, size_t segment,
+                                                    const SegmentSettings& s) const {
     auto& cache = m_cache->trials[trial].frames[segment];
     auto it = cache.find(makeKey(s));
     if (it != cache.end()) {
@@ -159,7 +178,7 @@ std::vector<Mat3> Analysis::getKinectFrames(size_t trial, size_t segment,
 FrameQuality Analysis::getKinectQuality(size_t trial) const {
     FrameQuality total;
     for (size_t s = 0; s < m_data->model.segments.size(); ++s) {
-        (void)getKinectFrames(trial, s, m_settings.selected[s]);
+        (void)findOrCalcFrames(trial, s, m_settings.selected[s]);
         const auto& fs = m_cache->trials[trial].frames[s].at(makeKey(m_settings.selected[s]));
         const FrameQuality q = summariseFlags(fs.flags);
         total.samples += q.samples;
@@ -179,7 +198,7 @@ std::vector<double> Analysis::getJointBlocks(size_t trial, const std::string& ro
         const JointDef& jd = model.joints[j];
         const SegmentSettings ps = rowSettings(m_settings, static_cast<size_t>(jd.parent), row);
         const SegmentSettings cs = rowSettings(m_settings, static_cast<size_t>(jd.child), row);
-        const std::vector<double>& a = findOrCalcAngles(trial, j, ps, cs);
+        const std::vector<double>& a = *findOrCalcAngles(trial, j, ps, cs);
         std::copy(a.begin() + static_cast<long>(first * kP),
                   a.begin() + static_cast<long>((first + count) * kP),
                   out.begin() + static_cast<long>(j * count * kP));
@@ -195,16 +214,16 @@ std::vector<double> Analysis::getGeodesicErrors(size_t trial, const std::string&
     return getJointBlocks(trial, row, 3, 1);
 }
 
-const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint,
-                                                      const SegmentSettings& ps,
-                                                      const SegmentSettings& cs) const {
+const Analysis::Series& Analysis::findOrCalcAngles(size_t trial, size_t joint,
+                                                   const SegmentSettings& ps,
+                                                   const SegmentSettings& cs) const {
     const JointDef& jd = m_data->model.joints[joint];
     auto& cache = m_cache->trials[trial].angles[joint];
     const auto key = std::make_pair(makeKey(ps), makeKey(cs));
     auto it = cache.find(key);
     if (it == cache.end()) {
-        const auto Rp = getKinectFrames(trial, static_cast<size_t>(jd.parent), ps);
-        const auto Rc = getKinectFrames(trial, static_cast<size_t>(jd.child), cs);
+        const auto& Rp = findOrCalcFrames(trial, static_cast<size_t>(jd.parent), ps);
+        const auto& Rc = findOrCalcFrames(trial, static_cast<size_t>(jd.child), cs);
         // A fourth block: the geodesic error against the joint's MB relative rotations
         // (degrees; decomposition-free, immune to Euler branches).
         auto& mbRel = m_cache->trials[trial].mbRel[joint];
@@ -217,7 +236,9 @@ const std::vector<double>& Analysis::findOrCalcAngles(size_t trial, size_t joint
                            t.mbFrames[p * S + static_cast<size_t>(jd.child)];
             }
         }
-        it = cache.emplace(key, calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr, &mbRel))
+        it = cache
+                 .emplace(key, std::make_shared<const std::vector<double>>(calcAngles(
+                                   Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr, &mbRel)))
                  .first;
     }
     return it->second;
@@ -295,7 +316,7 @@ struct Analysis::Pass {
     /// One curve of a trial: method row r (or MB when r < 0), joint j, axis a.
     [[nodiscard]] std::vector<double> curveOf(size_t ti, int r, size_t j, int a) const {
         const std::vector<double>& src =
-            r < 0 ? cache.trials[ti].mb : *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
+            r < 0 ? *cache.trials[ti].mb : *rowAngles[(ti * R + static_cast<size_t>(r)) * J + j];
         const size_t off = (r < 0 ? j * 3 * kP : 0) + static_cast<size_t>(a) * kP;
         return std::vector<double>(src.begin() + static_cast<long>(off),
                                    src.begin() + static_cast<long>(off + kP));
@@ -359,19 +380,20 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
         }
         const PreparedTrial& t = d.trials[ti];
         auto& c = m_cache->trials[ti];
-        if (c.mb.empty()) {
-            c.mb.assign(J * 3 * kP, NAN);
+        if (!c.mb) {
+            auto mb = std::make_shared<std::vector<double>>(J * 3 * kP, NAN);
             c.mbGimbal = 0;
             for (size_t j = 0; j < J; ++j) {
                 const JointDef& jd = model.joints[j];
                 const auto a =
                     calcAngles(t.mbFrames, S, static_cast<size_t>(jd.parent), t.mbFrames, S,
                                static_cast<size_t>(jd.child), settings.euler, &c.mbGimbal);
-                std::copy(a.begin(), a.end(), c.mb.begin() + static_cast<long>(j * 3 * kP));
+                std::copy(a.begin(), a.end(), mb->begin() + static_cast<long>(j * 3 * kP));
             }
+            c.mb = std::move(mb);
         }
         auto anglesOf = [&](size_t j, const SegmentSettings& ps, const SegmentSettings& cs) {
-            return &findOrCalcAngles(ti, j, ps, cs);
+            return findOrCalcAngles(ti, j, ps, cs).get();
         };
         for (size_t r = 0; r < R; ++r) {
             for (size_t j = 0; j < J; ++j) {
@@ -718,7 +740,7 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
             for (auto& a : t.angles) {
                 a.clear();
             }
-            t.mb.clear();
+            t.mb.reset();
         }
         m_cache->euler = settings.euler.name();
     }

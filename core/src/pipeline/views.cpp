@@ -29,8 +29,12 @@ std::vector<size_t> selectScopeTrials(const SessionData& d, size_t trial, Scope 
 
 MeanSdCurve calcScopeCurve(std::span<const std::vector<double>* const> perTrial, int joint,
                            int axis) {
+    return calcScopeCurveAt(perTrial,
+                            (static_cast<size_t>(joint) * 3 + static_cast<size_t>(axis)) * 101);
+}
+
+MeanSdCurve calcScopeCurveAt(std::span<const std::vector<double>* const> perTrial, size_t off) {
     constexpr size_t kP = 101;
-    const size_t off = (static_cast<size_t>(joint) * 3 + static_cast<size_t>(axis)) * kP;
     std::vector<std::vector<double>> curves;
     for (const auto* a : perTrial) {
         if (a != nullptr && a->size() >= off + kP) {

@@ -100,8 +100,16 @@ class Analysis {
     [[nodiscard]] const SessionData& getData() const { return *m_data; }
     [[nodiscard]] const AnalysisSettings& getSettings() const { return m_settings; }
 
+    /// The analysis's per-trial series, shared with whoever keeps them (the window's snapshot):
+    /// immutable once computed, so nothing is copied.
+    using Series = std::shared_ptr<const std::vector<double>>;
     /// MB angles of a trial in degrees: joints × 3 axes × 101 (index (j·3 + axis)·101 + p).
     [[nodiscard]] const std::vector<double>& getMbAngles(size_t trial) const;
+    [[nodiscard]] Series getMbAnglesShared(size_t trial) const;
+    /// One joint of a trial for a method row ("TP" … "selected"): its three angles (degrees,
+    /// index axis·101 + p) and then its geodesic error (index 3·101 + p), computed on first use.
+    [[nodiscard]] Series getJointSeries(size_t trial, const std::string& methodRow,
+                                        size_t joint) const;
     /// Kinect angles of a trial for a method row ("TP" … "selected"), same layout.
     [[nodiscard]] std::vector<double> getKinectAngles(size_t trial,
                                                       const std::string& methodRow) const;
@@ -122,10 +130,13 @@ class Analysis {
     /// (blocks 0-2 the three angles, 3 the geodesic error), joint after joint.
     [[nodiscard]] std::vector<double> getJointBlocks(size_t trial, const std::string& methodRow,
                                                      size_t first, size_t count) const;
-    /// Cached angles (3 × 101, degrees) of joint with the given parent and child settings.
-    const std::vector<double>& findOrCalcAngles(size_t trial, size_t joint,
-                                                const SegmentSettings& ps,
-                                                const SegmentSettings& cs) const;
+    /// Cached angles (3 × 101, degrees, then the geodesic error) of joint with the given parent
+    /// and child settings.
+    const Series& findOrCalcAngles(size_t trial, size_t joint, const SegmentSettings& ps,
+                                   const SegmentSettings& cs) const;
+    /// Cached frames of a segment (computed on first use; a reference into the cache).
+    const std::vector<Mat3>& findOrCalcFrames(size_t trial, size_t segment,
+                                              const SegmentSettings& s) const;
     struct Cache;
     struct Pass; // what one recomputation shares between its steps
     /// Step 1: every trial's MB angles and the angle series of every method row and ranking

@@ -22,6 +22,9 @@ std::vector<size_t> selectScopeTrials(const SessionData& d, size_t trial, Scope 
 /// analysis gives them (joints × 3 axes × 101). A single trial has no band (empty SD).
 MeanSdCurve calcScopeCurve(std::span<const std::vector<double>* const> perTrial, int joint,
                            int axis);
+/// The same over the 101 values at `offset` of each trial's series (any layout: a joint's own
+/// series gives an axis at axis · 101, its geodesic error at 3 · 101).
+MeanSdCurve calcScopeCurveAt(std::span<const std::vector<double>* const> perTrial, size_t offset);
 
 /// A stream's representative trajectory (its component of largest range, METHODS.md §7) at the
 /// full rate in its own clock, with the trial's events in that clock.

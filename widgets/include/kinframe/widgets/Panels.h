@@ -25,12 +25,13 @@ bool saveWidgetPicture(QWidget* widget, const QString& path);
 /// The joint a trial's movement analyses.
 int getAnalysedJoint(const pipeline::SessionData& d, size_t trial);
 
-/// Where per-trial angles come from (joints × 3 axes × 101, degrees): MB, and a method row.
+/// Where per-trial angles come from (degrees): MB (joints × 3 axes × 101), and one joint of a
+/// method row (its three angles, axis · 101 + p, then its geodesic error at 3 · 101 + p).
 struct AngleSource {
     std::function<const std::vector<double>*(size_t trial)> mb;
-    std::function<const std::vector<double>*(size_t trial, const std::string& row)> kinect;
-    /// Geodesic errors, joints × 101; may be empty (no geodesic plot).
-    std::function<const std::vector<double>*(size_t trial, const std::string& row)> geodesic;
+    std::function<const std::vector<double>*(size_t trial, const std::string& row, int joint)>
+        kinect;
+    bool geodesic = true; // false: no geodesic plot
 };
 
 /// The curves of one axis: MB then each method row, over the scope around trial. Cohort scope
