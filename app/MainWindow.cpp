@@ -375,9 +375,9 @@ void MainWindow::recommend() {
     if (d == nullptr) {
         return;
     }
-    m_controller->applyEdits(
-        pipeline::applyRecommendation(m_controller->getEdits(), m_controller->getSnapshot().tables),
-        tr("Recommend methods"));
+    m_controller->applyEdits(pipeline::applyRecommendation(m_controller->getEdits(),
+                                                           *m_controller->getSnapshot().tables),
+                             tr("Recommend methods"));
 }
 
 void MainWindow::selectTrial(int index) {

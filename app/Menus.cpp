@@ -86,7 +86,7 @@ void exportReport(MainWindow* w) {
     widgets::ReportOptions o;
     o.out = path.toStdString();
     const auto written = widgets::writeReport(
-        *c->getData(), c->getSnapshot().tables, makeAngleSource(*c), c->getEdits(), o,
+        *c->getData(), *c->getSnapshot().tables, makeAngleSource(*c), c->getEdits(), o,
         [&dialog](int page, int total) {
             dialog.setMaximum(total);
             dialog.setValue(page);

@@ -204,7 +204,7 @@ void AnglesTab::refresh() {
     }
     const std::vector<std::string> rows = getCheckedRows(m_overlay);
     const int joint = chosenJoint(m_joint, *m_c, m_trial);
-    m_plots->show(*m_c->getData(), m_c->getSnapshot().tables, makeAngleSource(*m_c),
+    m_plots->show(*m_c->getData(), *m_c->getSnapshot().tables, makeAngleSource(*m_c),
                   m_c->getEdits().settings.band, static_cast<size_t>(m_trial),
                   static_cast<pipeline::Scope>(m_scope->currentIndex()), joint, rows);
 }
@@ -242,7 +242,7 @@ void StatsTab::refresh() {
     if (d == nullptr || m_trial < 0) {
         return;
     }
-    m_panel->show(*d, m_c->getSnapshot().tables, static_cast<size_t>(m_trial),
+    m_panel->show(*d, *m_c->getSnapshot().tables, static_cast<size_t>(m_trial),
                   chosenJoint(m_joint, *m_c, m_trial));
 }
 
@@ -303,7 +303,7 @@ void AgreementTab::refresh() {
     }
     const std::vector<std::string> rows = getCheckedRows(m_rows);
     const int joint = chosenJoint(m_joint, *m_c, m_trial);
-    m_panel->show(*d, m_c->getSnapshot().tables,
+    m_panel->show(*d, *m_c->getSnapshot().tables,
                   d->trials[static_cast<size_t>(m_trial)].movementIndex, joint,
                   m_axis->currentIndex(), rows);
 }

@@ -32,7 +32,7 @@ class EditsCommand : public QUndoCommand {
 // copy of the cohort's angles; a row that did not change keeps the very same series).
 AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a) {
     AnalysisSnapshot s;
-    s.tables = a.getTables();
+    s.tables = a.getSharedTables();
     s.selected = a.getSettings().selected;
     s.euler = a.getSettings().euler.name();
     s.data = &a.getData();

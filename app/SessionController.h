@@ -27,7 +27,9 @@ namespace kinframe::app {
 /// The per-trial series are the analysis's own, shared (immutable once computed), not copies.
 struct AnalysisSnapshot {
     using Curves = pipeline::Analysis::Series;
-    pipeline::CohortTables tables;
+    // The analysis's own tables, shared; empty ones before the first analysis.
+    std::shared_ptr<const pipeline::CohortTables> tables =
+        std::make_shared<const pipeline::CohortTables>();
     std::vector<Curves> mbAngles; // per trial: joints × 3 axes × 101
     /// Per trial, per method row (kMethodRows order) and joint: the joint's three angles and
     /// its geodesic error (4 × 101), index row · joints + joint.

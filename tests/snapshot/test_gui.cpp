@@ -66,7 +66,7 @@ bool openInWindow(app::MainWindow& w, const std::string& dir) {
 double statOf(const app::SessionController& c, const std::string& movement,
               const std::string& joint, const std::string& method, int axis) {
     const auto* d = c.getData();
-    for (const auto& s : c.getSnapshot().tables.stats) {
+    for (const auto& s : c.getSnapshot().tables->stats) {
         if (d->movements[static_cast<size_t>(s.movement)].id == movement &&
             d->model.joints[static_cast<size_t>(s.joint)].name == joint && s.method == method &&
             s.axis == axis) {
@@ -163,7 +163,7 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
 
     // Recommend: every segment takes the ranking's method, shown in its combo; Undo restores SF.
     const io::Edits expected =
-        pipeline::applyRecommendation(c->getEdits(), c->getSnapshot().tables);
+        pipeline::applyRecommendation(c->getEdits(), *c->getSnapshot().tables);
     QPushButton* recommend = nullptr;
     for (auto* b : w.findChildren<QPushButton*>()) {
         if (b->text() == QStringLiteral("Recommend")) {
@@ -380,7 +380,7 @@ TEST(Gui, NewSessionWizardTakesAFolderOfRecordingsToAnOpenedSession) {
     // The statistics say why the knee is n/a.
     ASSERT_LT(knee, d->trials.size());
     widgets::StatsPanel stats;
-    stats.show(*d, w.getController()->getSnapshot().tables, knee, *d->model.findJoint("R_knee"));
+    stats.show(*d, *w.getController()->getSnapshot().tables, knee, *d->model.findJoint("R_knee"));
     EXPECT_TRUE(
         stats.getTitle().contains(QStringLiteral("R_leg unavailable (no RANKM) in 4 trial(s)")))
         << stats.getTitle().toStdString();

@@ -189,7 +189,7 @@ TEST(Report, FromTheWindowsControllerAndCancelled) {
     widgets::ReportOptions o;
     o.out = kTemp + "/report/from_window.pdf";
     fs::remove(o.out);
-    const auto figures = widgets::writeReport(*c.getData(), c.getSnapshot().tables,
+    const auto figures = widgets::writeReport(*c.getData(), *c.getSnapshot().tables,
                                               app::makeAngleSource(c), c.getEdits(), o);
     ASSERT_TRUE(figures.ok()) << figures.error().str();
     const std::string prefix = kTemp + "/report/window";
@@ -202,7 +202,7 @@ TEST(Report, FromTheWindowsControllerAndCancelled) {
     o.out = kTemp + "/report/cancelled.pdf";
     fs::remove(o.out);
     const auto cancelled =
-        widgets::writeReport(*c.getData(), c.getSnapshot().tables, app::makeAngleSource(c),
+        widgets::writeReport(*c.getData(), *c.getSnapshot().tables, app::makeAngleSource(c),
                              c.getEdits(), o, [](int page, int) { return page < 2; });
     EXPECT_FALSE(cancelled.ok());
     EXPECT_FALSE(fs::exists(o.out));

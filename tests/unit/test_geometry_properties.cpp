@@ -5,6 +5,7 @@
 #include "kinframe/geometry/fit.h"
 #include "kinframe/geometry/methods.h"
 
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -338,4 +339,47 @@ TEST(RotationMean, IsARotationAndFixesReflections) {
     Mat3 reflect = Mat3::Identity();
     reflect(2, 2) = -1;
     EXPECT_NEAR(projectToRotation(reflect).determinant(), 1.0, 1e-15);
+}
+
+// The nearest rotation equals the SVD's U·diag(1, 1, det(U Vᵀ))·Vᵀ, computed here with Eigen's
+// divide-and-conquer SVD (not the Jacobi SVD nor the Newton iteration KinFrame uses), for
+// near-rotations (what resampled Kinect frames are), far-from-orthogonal and badly conditioned
+// matrices with det > 0, scaled ones, and det < 0 (a reflection to undo).
+TEST(RotationMean, NearestRotationEqualsTheSvdProjection) {
+    auto svdProjection = [](const Mat3& M) {
+        Eigen::BDCSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Mat3 D = Mat3::Identity();
+        D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+        return Mat3(svd.matrixU() * D * svd.matrixV().transpose());
+    };
+    std::mt19937 rng(7);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    auto randomRotation = [&] {
+        return Mat3(
+            Eigen::AngleAxisd(3.0 * n01(rng), Vec3(n01(rng), n01(rng), n01(rng)).normalized())
+                .toRotationMatrix());
+    };
+    auto noise = [&](double s) {
+        Mat3 E;
+        for (int k = 0; k < 9; ++k) {
+            E(k / 3, k % 3) = s * n01(rng);
+        }
+        return E;
+    };
+    int cases = 0;
+    for (int i = 0; i < 2000; ++i) {
+        const Mat3 R = randomRotation();
+        Mat3 Ms[] = {R + noise(1e-3), R + noise(0.3), 40.0 * (R + noise(0.1)), R * noise(1.0),
+                     // nearly singular: one direction squashed to 1e-5
+                     R * Vec3(1.0, 1.0, 1e-5).asDiagonal() * randomRotation()};
+        for (const Mat3& M : Ms) {
+            const Mat3 got = projectToRotation(M);
+            const Mat3 want = svdProjection(M);
+            ASSERT_LT((got - want).cwiseAbs().maxCoeff(), 1e-10) << M;
+            EXPECT_NEAR(got.determinant(), 1.0, 1e-12);
+            EXPECT_LT((got.transpose() * got - Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 10000);
 }

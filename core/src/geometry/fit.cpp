@@ -1,12 +1,45 @@
 #include "kinframe/geometry/fit.h"
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <stdexcept>
 
 namespace kinframe {
 
+namespace {
+
+// The orthogonal polar factor of M by Newton's iteration X ← (γX + X⁻ᵀ/γ) / 2 with determinant
+// scaling γ = |det X|^(−1/3) while far from converged (Higham, 1986). For det M > 0 it is the
+// rotation U Vᵀ of the SVD, at a fraction of the cost; false when the iteration does not settle
+// (the SVD decides then).
+bool calcPolarRotation(const Mat3& M, Mat3& out) {
+    Mat3 X = M;
+    double change = INFINITY;
+    for (int k = 0; k < 40; ++k) {
+        const double d = X.determinant();
+        if (!(d > 0.0) || !std::isfinite(d)) {
+            return false;
+        }
+        const double g = change > 1e-2 ? std::cbrt(1.0 / d) : 1.0;
+        const Mat3 Y = 0.5 * (g * X + X.inverse().transpose() / g);
+        change = (Y - X).cwiseAbs().maxCoeff();
+        X = Y;
+        if (change < 1e-14) {
+            out = X;
+            return true;
+        }
+    }
+    return false;
+}
+
+} // namespace
+
 Mat3 projectToRotation(const Mat3& M) {
+    if (Mat3 R; M.allFinite() && M.determinant() > 1e-9 * std::pow(M.norm(), 3) &&
+                calcPolarRotation(M, R)) {
+        return R;
+    }
     Eigen::JacobiSVD<Mat3> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Mat3& U = svd.matrixU();
     const Mat3& V = svd.matrixV();

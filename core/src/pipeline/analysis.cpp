@@ -54,7 +54,6 @@ struct Analysis::Cache {
     struct Trial {
         std::vector<std::map<Key, FrameSeries>> frames;            // per segment
         std::vector<std::map<std::pair<Key, Key>, Series>> angles; // per joint
-        std::vector<std::vector<Mat3>> mbRel; // per joint: MB relative rotations (101)
         Series mb;
         int mbGimbal = 0;
     };
@@ -81,7 +80,6 @@ Analysis::Analysis(std::shared_ptr<const SessionData> data)
     for (auto& t : m_cache->trials) {
         t.frames.resize(m_data->model.segments.size());
         t.angles.resize(m_data->model.joints.size());
-        t.mbRel.resize(m_data->model.joints.size());
     }
 }
 
@@ -225,16 +223,15 @@ const Analysis::Series& Analysis::findOrCalcAngles(size_t trial, size_t joint,
         const auto& Rp = findOrCalcFrames(trial, static_cast<size_t>(jd.parent), ps);
         const auto& Rc = findOrCalcFrames(trial, static_cast<size_t>(jd.child), cs);
         // A fourth block: the geodesic error against the joint's MB relative rotations
-        // (degrees; decomposition-free, immune to Euler branches).
-        auto& mbRel = m_cache->trials[trial].mbRel[joint];
-        if (mbRel.empty()) {
-            const PreparedTrial& t = m_data->trials[trial];
-            const size_t S = m_data->model.segments.size();
-            mbRel.assign(kP, Mat3::Constant(NAN));
-            for (size_t p = 0; p < kP && t.mbFrames.size() >= kP * S; ++p) {
-                mbRel[p] = t.mbFrames[p * S + static_cast<size_t>(jd.parent)].transpose() *
-                           t.mbFrames[p * S + static_cast<size_t>(jd.child)];
-            }
+        // (degrees; decomposition-free, immune to Euler branches). Formed again each time (a
+        // few microseconds) rather than kept: the cohort's would be a hundred megabytes.
+        thread_local std::vector<Mat3> mbRel;
+        const PreparedTrial& t = m_data->trials[trial];
+        const size_t S = m_data->model.segments.size();
+        mbRel.assign(kP, Mat3::Constant(NAN));
+        for (size_t p = 0; p < kP && t.mbFrames.size() >= kP * S; ++p) {
+            mbRel[p] = t.mbFrames[p * S + static_cast<size_t>(jd.parent)].transpose() *
+                       t.mbFrames[p * S + static_cast<size_t>(jd.child)];
         }
         it = cache
                  .emplace(key, std::make_shared<const std::vector<double>>(calcAngles(
@@ -630,14 +627,24 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
             if (!d.movements[m].analyses(jname)) {
                 continue;
             }
+            // The MB side of every method's comparison, per axis: its subject curves and
+            // outliers.
+            std::vector<SubjectCurves> mbAxes;
+            std::vector<std::vector<bool>> mbOutAxes;
+            for (int a = 0; a < 3; ++a) {
+                mbAxes.push_back(p.subjectCurves(m, [&](size_t ti) {
+                    return p.curveOf(ti, -1, static_cast<size_t>(joint), a);
+                }));
+                mbOutAxes.push_back(mbAxes.back().ids.empty()
+                                        ? std::vector<bool>{}
+                                        : findOutlierCurves(mbAxes.back().mean));
+            }
             std::vector<MethodScore> scores;
             for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
                 double rSum = 0, eSum = 0;
                 int n = 0;
                 for (int a = 0; a < 3; ++a) {
-                    const SubjectCurves mb = p.subjectCurves(m, [&](size_t ti) {
-                        return p.curveOf(ti, -1, static_cast<size_t>(joint), a);
-                    });
+                    const SubjectCurves& mb = mbAxes[static_cast<size_t>(a)];
                     const SubjectCurves k = p.subjectCurves(m, [&](size_t ti) {
                         const auto& src = *rankAngles[ti].at(joint)[mi];
                         return std::vector<double>(src.begin() + a * static_cast<long>(kP),
@@ -646,7 +653,7 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
                     // The same rule as the table's: MB and Kinect outliers left out.
                     std::vector<bool> mbOut, kOut;
                     if (settings.excludeOutliers && !k.ids.empty()) {
-                        mbOut = findOutlierCurves(mb.mean);
+                        mbOut = mbOutAxes[static_cast<size_t>(a)];
                         kOut = findOutlierCurves(k.mean);
                     }
                     std::vector<double> rs, es;
@@ -754,7 +761,7 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
     CohortTables tables;
     buildStatistics(pass, tables);
     buildRanking(pass, tables);
-    m_tables = std::move(tables);
+    m_tables = std::make_shared<const CohortTables>(std::move(tables));
     return true;
 }
 

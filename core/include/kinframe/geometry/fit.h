@@ -8,7 +8,9 @@
 
 namespace kinframe {
 
-/// Nearest rotation (Frobenius) to M: the SVD projection with the det = +1 fix.
+/// Nearest rotation (Frobenius) to M: the SVD projection with the det = +1 fix (for a
+/// well-conditioned M with det M > 0, the same rotation from the polar decomposition's Newton
+/// iteration, which is several times faster).
 Mat3 projectToRotation(const Mat3& M);
 
 /// Mean of rotations projected back onto SO(3); precondition: R not empty.

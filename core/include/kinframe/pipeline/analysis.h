@@ -96,7 +96,9 @@ class Analysis {
     /// the change leaves valid. Returns false when cancelled (the tables are then unchanged).
     bool recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel = nullptr);
 
-    [[nodiscard]] const CohortTables& getTables() const { return m_tables; }
+    [[nodiscard]] const CohortTables& getTables() const { return *m_tables; }
+    /// The same tables, shared (a later recompute makes new ones, these stay as they are).
+    [[nodiscard]] std::shared_ptr<const CohortTables> getSharedTables() const { return m_tables; }
     [[nodiscard]] const SessionData& getData() const { return *m_data; }
     [[nodiscard]] const AnalysisSettings& getSettings() const { return m_settings; }
 
@@ -149,7 +151,7 @@ class Analysis {
     std::shared_ptr<const SessionData> m_data;
     std::unique_ptr<Cache> m_cache;
     AnalysisSettings m_settings;
-    CohortTables m_tables;
+    std::shared_ptr<const CohortTables> m_tables = std::make_shared<const CohortTables>();
 };
 
 } // namespace kinframe::pipeline
