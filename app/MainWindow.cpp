@@ -256,6 +256,12 @@ void MainWindow::onAnalysisUpdated() {
 
 void MainWindow::fillTree() {
     const auto* d = m_controller->getData();
+    // What the tree shows comes from the prepared data only (events, Kinect choice, flags):
+    // a recomputation of the same data (a method change) leaves it as it is.
+    if (d != nullptr && m_treeData.lock() == m_controller->getSharedData()) {
+        return;
+    }
+    m_treeData = m_controller->getSharedData();
     const QSignalBlocker block(m_tree);
     m_tree->clear();
     if (d == nullptr) {

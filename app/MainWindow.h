@@ -96,6 +96,7 @@ class MainWindow : public QMainWindow {
     double m_time = 0.0;
     scene::TrialView m_view3d;
     std::shared_ptr<const pipeline::SessionData> m_viewData; // what m_view3d points into
+    std::weak_ptr<const pipeline::SessionData> m_treeData;   // the data the tree was filled from
     scene::TrialSceneOptions m_sceneOptions;
     bool m_fillingMethods = false;
 };

@@ -14,6 +14,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <array>
+
 #include <cmath>
 
 namespace kinframe::app {
@@ -335,6 +337,27 @@ void QualityTab::refresh() {
         return;
     }
     const auto& snap = m_c->getSnapshot();
+    auto analysed = [&snap](size_t i) {
+        const auto& q = i < snap.kinectQuality.size() ? snap.kinectQuality[i] : FrameQuality{};
+        return std::array<QString, 3>{
+            QString::number(q.illConditioned), QString::number(q.branchSwitches),
+            QString::number(i < snap.mbGimbal.size() ? snap.mbGimbal[i] : 0)};
+    };
+    constexpr int kFirstAnalysed = 5; // the columns analysed() gives
+    if (m_shown.lock() == m_c->getSharedData() &&
+        m_table->rowCount() == static_cast<int>(d->trials.size())) {
+        for (size_t i = 0; i < d->trials.size(); ++i) {
+            const auto cells = analysed(i);
+            for (int c = 0; c < 3; ++c) {
+                QTableWidgetItem* item = m_table->item(static_cast<int>(i), kFirstAnalysed + c);
+                if (item != nullptr && item->text() != cells[static_cast<size_t>(c)]) {
+                    item->setText(cells[static_cast<size_t>(c)]);
+                }
+            }
+        }
+        return;
+    }
+    m_shown = m_c->getSharedData();
     m_table->clear();
     m_table->setRowCount(static_cast<int>(d->trials.size()));
     m_table->setColumnCount(10);
@@ -345,7 +368,6 @@ void QualityTab::refresh() {
     for (size_t i = 0; i < d->trials.size(); ++i) {
         const auto& t = d->trials[i];
         const int r = static_cast<int>(i);
-        const auto& q = i < snap.kinectQuality.size() ? snap.kinectQuality[i] : FrameQuality{};
         QString warnings;
         for (const auto& w : t.quality.warnings) {
             warnings += QString::fromStdString(w) + QStringLiteral("; ");
@@ -360,9 +382,9 @@ void QualityTab::refresh() {
                                  QString::number(t.quality.kinectSamplesFilled),
                                  QString::number(t.quality.kinectInferred),
                                  QString::number(t.quality.longGaps.size()),
-                                 QString::number(q.illConditioned),
-                                 QString::number(q.branchSwitches),
-                                 QString::number(i < snap.mbGimbal.size() ? snap.mbGimbal[i] : 0),
+                                 analysed(i)[0],
+                                 analysed(i)[1],
+                                 analysed(i)[2],
                                  unavailable,
                                  warnings};
         for (int c = 0; c < 10; ++c) {

@@ -104,11 +104,14 @@ class QualityTab : public QWidget {
     Q_OBJECT
   public:
     QualityTab(SessionController* c, QWidget* parent = nullptr);
+    /// Fills the table for new data; after a recomputation of the same data only the columns
+    /// that come from the analysis (ill-conditioned, branch switches, gimbal) are set again.
     void refresh();
 
   private:
     SessionController* m_c;
     QTableWidget* m_table = nullptr;
+    std::weak_ptr<const pipeline::SessionData> m_shown; // the data the rows were built for
 };
 
 } // namespace kinframe::app

@@ -89,8 +89,14 @@ int runGuiBenchmark(const QString& session) {
     // not used before, which recompute every method row of the trials.
     auto* c = w.getController();
     const io::Edits original = c->getEdits();
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    std::vector<double> background; // the recomputation's own time, per change
     auto timeChanges = [&](const std::vector<SegmentSettings>& changes) {
         std::vector<double> ms;
+        background.clear();
         for (const SegmentSettings& change : changes) {
             io::Edits e = c->getEdits();
             e.methods["R_forearm"] = change;
@@ -98,17 +104,18 @@ int runGuiBenchmark(const QString& session) {
             QObject::connect(c, &SessionController::analysisUpdated, &loop, &QEventLoop::quit);
             clock.restart();
             c->applyEdits(e, QStringLiteral("benchmark"));
+            fprintf(stderr, "TRACE applyEdits %lld ms\n", (long long)clock.elapsed());
             loop.exec();
+            fprintf(stderr, "TRACE loop done %lld ms\n", (long long)clock.elapsed());
             QApplication::processEvents();
             ms.push_back(static_cast<double>(clock.elapsed()));
+            background.push_back(1000.0 * c->getSnapshot().seconds);
         }
-        std::vector<double> sorted = ms;
-        std::sort(sorted.begin(), sorted.end());
         QString each;
         for (double v : ms) {
             each += QStringLiteral(" %1").arg(v, 0, 'f', 0);
         }
-        return std::make_pair(sorted[sorted.size() / 2], each);
+        return std::make_pair(median(ms), each);
     };
     const SegmentSettings now = c->getEdits().getSegmentSettings("R_forearm");
     std::vector<SegmentSettings> methods;
@@ -120,8 +127,9 @@ int runGuiBenchmark(const QString& session) {
     }
     const auto [methodMs, methodEach] = timeChanges(methods);
     std::printf("method change to updated plots: %.0f ms (median of %zu changes to methods not "
-                "chosen before:%s ms; aim < 100 ms)\n",
-                methodMs, methods.size(), qPrintable(methodEach));
+                "chosen before:%s ms; aim < 100 ms; of which the background recomputation "
+                "%.0f ms, the rest the window's update)\n",
+                methodMs, methods.size(), qPrintable(methodEach), median(background));
     const auto [fullMs, fullEach] = timeChanges({
         {Method::EB, AlignMode::Static, BranchMode::Thesis},
         {Method::HH, AlignMode::Quadrant, BranchMode::None},

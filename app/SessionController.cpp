@@ -29,8 +29,11 @@ class EditsCommand : public QUndoCommand {
 };
 
 // The snapshot of an analysis: the tables and pointers to the analysis's cached series (no
-// copy of the cohort's angles; a row that did not change keeps the very same series).
-AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a) {
+// copy of the cohort's angles). The fixed method rows (TP … KS) depend on the prepared data,
+// the Euler sequence and each segment's alignment and branch mode, not on the methods chosen:
+// when only methods changed since `previous`, its pointers are taken as they are and only
+// "selected" is looked up again.
+AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a, const AnalysisSnapshot* previous) {
     AnalysisSnapshot s;
     s.tables = a.getSharedTables();
     s.selected = a.getSettings().selected;
@@ -39,15 +42,27 @@ AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a) {
     const size_t n = a.getData().trials.size();
     const size_t J = a.getData().model.joints.size();
     const size_t R = pipeline::kMethodRows.size();
+    bool reuse = previous != nullptr && previous->data == s.data && previous->euler == s.euler &&
+                 previous->selected.size() == s.selected.size() && previous->kinect.size() == n &&
+                 previous->joints == J;
+    for (size_t k = 0; reuse && k < s.selected.size(); ++k) {
+        reuse = previous->selected[k].align == s.selected[k].align &&
+                previous->selected[k].branch == s.selected[k].branch;
+    }
     s.joints = J;
     s.mbAngles.resize(n);
-    s.kinect.assign(n, std::vector<AnalysisSnapshot::Curves>(R * J));
+    s.kinect.resize(n);
     s.kinectQuality.resize(n);
     s.mbGimbal.resize(n);
     // Trials are independent and the analysis is only read: every core takes its share.
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
         s.mbAngles[i] = a.getMbAnglesShared(i);
-        for (size_t r = 0; r < R; ++r) {
+        if (reuse) {
+            s.kinect[i] = previous->kinect[i];
+        } else {
+            s.kinect[i].resize(R * J);
+        }
+        for (size_t r = reuse ? R - 1 : 0; r < R; ++r) { // "selected" is the last row
             for (size_t j = 0; j < J; ++j) {
                 s.kinect[i][r * J + j] = a.getJointSeries(i, pipeline::kMethodRows[r], j);
             }
@@ -214,7 +229,7 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                 fail(tr("cancelled"));
                 return;
             }
-            auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis));
+            auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr));
             post([this, gen, shared, analysis, snap, edits, folder, reload] {
                 if (gen != m_generation) {
                     return; // a later open or reload superseded this one
@@ -322,8 +337,9 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
     const auto [gen, cancelFlag] = beginJob(false);
     auto data = m_data;
     auto analysis = m_analysis;
+    auto previous = m_snapshot;
     const io::Edits edits = m_edits;
-    m_worker = std::thread([this, gen, cancelFlag, data, analysis, edits, reprepare] {
+    m_worker = std::thread([this, gen, cancelFlag, data, analysis, previous, edits, reprepare] {
         const auto t0 = std::chrono::steady_clock::now();
         auto useData = data;
         auto useAnalysis = analysis;
@@ -397,7 +413,7 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
         }
         std::shared_ptr<AnalysisSnapshot> snap;
         if (ok) {
-            snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*useAnalysis));
+            snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*useAnalysis, previous.get()));
             snap->seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }

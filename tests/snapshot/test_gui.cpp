@@ -24,6 +24,8 @@
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
+#include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
 
 #include <gtest/gtest.h>
 
@@ -125,6 +127,17 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     const double dragged = c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS;
     EXPECT_NEAR(dragged, original.startS + 0.2, 0.02); // within the pixel resolution of the plot
     EXPECT_FALSE(c->getData()->trials[static_cast<size_t>(elbow)].eventsAuto);
+    // The tree follows the new data: the trial's events are now marked by hand.
+    auto* tree = w.findChild<QTreeWidget*>();
+    ASSERT_NE(tree, nullptr);
+    QString eventsShown;
+    for (QTreeWidgetItemIterator it(tree); *it != nullptr; ++it) {
+        if ((*it)->data(0, Qt::UserRole).isValid() &&
+            (*it)->data(0, Qt::UserRole).toInt() == elbow) {
+            eventsShown = (*it)->text(1);
+        }
+    }
+    EXPECT_EQ(eventsShown, QStringLiteral("marked"));
     EXPECT_EQ(c->getUndoStack()->count(), 1);
 
     c->getUndoStack()->undo();
@@ -134,6 +147,37 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     c->getUndoStack()->redo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_EQ(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, dragged);
+
+    // The Quality tab's analysed columns (ill-conditioned, branch switches, gimbal), per trial.
+    QTableWidget* quality = nullptr;
+    for (auto* t : w.findChildren<QTableWidget*>()) {
+        if (t->columnCount() > 5 && t->horizontalHeaderItem(5) != nullptr &&
+            t->horizontalHeaderItem(5)->text() == QStringLiteral("ill-conditioned")) {
+            quality = t;
+        }
+    }
+    ASSERT_NE(quality, nullptr);
+    auto qualityShown = [quality] {
+        std::vector<QString> v;
+        for (int r = 0; r < quality->rowCount(); ++r) {
+            for (int col = 5; col < 8; ++col) {
+                v.push_back(quality->item(r, col)->text());
+            }
+        }
+        return v;
+    };
+    auto qualityOfSnapshot = [c] {
+        std::vector<QString> v;
+        const auto& snap = c->getSnapshot();
+        for (size_t i = 0; i < snap.kinectQuality.size(); ++i) {
+            v.push_back(QString::number(snap.kinectQuality[i].illConditioned));
+            v.push_back(QString::number(snap.kinectQuality[i].branchSwitches));
+            v.push_back(QString::number(snap.mbGimbal[i]));
+        }
+        return v;
+    };
+    const std::vector<QString> qualityBefore = qualityShown();
+    EXPECT_EQ(qualityBefore, qualityOfSnapshot());
 
     // Change the right forearm's method: the "selected" statistics of the elbow change.
     const double before = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
@@ -154,11 +198,17 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
         if (k < 3) {
             ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
         }
+        if (k == 0) {
+            // HH's frames switch branches where TP's do not: the Quality tab shows the counts.
+            EXPECT_NE(qualityOfSnapshot(), qualityBefore);
+            EXPECT_EQ(qualityShown(), qualityOfSnapshot());
+        }
     }
     EXPECT_EQ(c->getEdits().getSegmentSettings("R_forearm").method, Method::SF);
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     const double after = statOf(*c, "elbow_flexion", "R_elbow", "selected", 0);
     EXPECT_NE(before, after);
+    EXPECT_EQ(qualityShown(), qualityOfSnapshot()); // SF's counts (back to TP's)
     EXPECT_EQ(before, statOf(*c, "elbow_flexion", "R_elbow", "TP", 0)); // selected was all TP
 
     // Recommend: every segment takes the ranking's method, shown in its combo; Undo restores SF.
