@@ -100,7 +100,13 @@ void SyncTab::showTrial(int trial) {
         return;
     }
     const auto [display, shown] = m_c->getDisplayTrial(trial); // full-rate streams
-    m_plots->show(pipeline::makeSyncTraces(*display, shown));
+    // Drawn again only for other streams or events: a method change leaves the traces as
+    // they are (drawing them was most of the window's work after one).
+    if (m_plotted.lock() != display || m_plottedTrial != shown) {
+        m_plots->show(pipeline::makeSyncTraces(*display, shown));
+        m_plotted = display;
+        m_plottedTrial = shown;
+    }
     const auto& t = d->trials[static_cast<size_t>(trial)];
     QString corr;
     for (size_t k = 0; k < t.kinectCorrelation.size(); ++k) {

@@ -37,6 +37,9 @@ class SyncTab : public QWidget {
     SessionController* m_c;
     int m_trial = -1;
     widgets::SyncPlots* m_plots = nullptr;
+    // The full-rate data the plots were drawn from (they depend on nothing else).
+    std::weak_ptr<const pipeline::SessionData> m_plotted;
+    size_t m_plottedTrial = 0;
     QLabel* m_choice = nullptr;
     QComboBox* m_override = nullptr;
 };

@@ -93,10 +93,13 @@ int runGuiBenchmark(const QString& session) {
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
     };
-    std::vector<double> background; // the recomputation's own time, per change
+    // Per change: the recomputation's own time (in the background) and the drawing after the
+    // window's handlers.
+    std::vector<double> background, drawing;
     auto timeChanges = [&](const std::vector<SegmentSettings>& changes) {
         std::vector<double> ms;
         background.clear();
+        drawing.clear();
         for (const SegmentSettings& change : changes) {
             io::Edits e = c->getEdits();
             e.methods["R_forearm"] = change;
@@ -104,12 +107,12 @@ int runGuiBenchmark(const QString& session) {
             QObject::connect(c, &SessionController::analysisUpdated, &loop, &QEventLoop::quit);
             clock.restart();
             c->applyEdits(e, QStringLiteral("benchmark"));
-            fprintf(stderr, "TRACE applyEdits %lld ms\n", (long long)clock.elapsed());
-            loop.exec();
-            fprintf(stderr, "TRACE loop done %lld ms\n", (long long)clock.elapsed());
-            QApplication::processEvents();
+            loop.exec(); // the window's own analysisUpdated() handlers have run
+            const double handled = static_cast<double>(clock.elapsed());
+            QApplication::processEvents(); // and drawn
             ms.push_back(static_cast<double>(clock.elapsed()));
             background.push_back(1000.0 * c->getSnapshot().seconds);
+            drawing.push_back(ms.back() - handled);
         }
         QString each;
         for (double v : ms) {
@@ -127,9 +130,10 @@ int runGuiBenchmark(const QString& session) {
     }
     const auto [methodMs, methodEach] = timeChanges(methods);
     std::printf("method change to updated plots: %.0f ms (median of %zu changes to methods not "
-                "chosen before:%s ms; aim < 100 ms; of which the background recomputation "
-                "%.0f ms, the rest the window's update)\n",
-                methodMs, methods.size(), qPrintable(methodEach), median(background));
+                "chosen before:%s ms; aim < 100 ms; medians: the background recomputation "
+                "%.0f ms, drawing %.0f ms, the rest the window's handlers and event delivery)\n",
+                methodMs, methods.size(), qPrintable(methodEach), median(background),
+                median(drawing));
     const auto [fullMs, fullEach] = timeChanges({
         {Method::EB, AlignMode::Static, BranchMode::Thesis},
         {Method::HH, AlignMode::Quadrant, BranchMode::None},

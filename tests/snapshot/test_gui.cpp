@@ -140,10 +140,14 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
     EXPECT_EQ(eventsShown, QStringLiteral("marked"));
     EXPECT_EQ(c->getUndoStack()->count(), 1);
 
+    // The Sync plot shows the moved event (drawn again for the re-prepared data), and after
+    // Undo the original one.
+    EXPECT_EQ(plot->getEventLines().front(), dragged);
     c->getUndoStack()->undo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_NEAR(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, original.startS,
                 1e-12);
+    EXPECT_NEAR(plot->getEventLines().front(), original.startS, 1e-12);
     c->getUndoStack()->redo();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_EQ(c->getData()->trials[static_cast<size_t>(elbow)].mbEvents.startS, dragged);
