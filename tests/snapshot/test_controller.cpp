@@ -112,6 +112,22 @@ TEST(Controller, SnapshotRowsAreSharedOnlyWhenTheyCannotHaveChanged) {
     auto expectFresh = [&c, &same](const char* when) {
         pipeline::Analysis fresh(c.getSharedData());
         fresh.recompute(pipeline::makeAnalysisSettings(c.getData()->model, c.getEdits()));
+        // The ranking (kept per segment across recomputations) too.
+        const auto& got = c.getSnapshot().tables->ranking;
+        const auto& want = fresh.getTables().ranking;
+        ASSERT_EQ(got.size(), want.size()) << when;
+        auto sameValue = [](double x, double y) {
+            return x == y || (std::isnan(x) && std::isnan(y));
+        };
+        for (size_t i = 0; i < got.size(); ++i) {
+            EXPECT_TRUE(got[i].segment == want[i].segment && got[i].movement == want[i].movement &&
+                        got[i].method == want[i].method && got[i].rank == want[i].rank &&
+                        sameValue(got[i].meanR, want[i].meanR) &&
+                        sameValue(got[i].meanRmse, want[i].meanRmse) &&
+                        got[i].recommended == want[i].recommended && got[i].note == want[i].note)
+                << when << ", ranking row " << i;
+        }
+        EXPECT_EQ(c.getSnapshot().tables->recommendation, fresh.getTables().recommendation) << when;
         const size_t J = c.getData()->model.joints.size();
         for (size_t t = 0; t < c.getData()->trials.size(); ++t) {
             for (const auto& r : pipeline::kMethodRows) {
@@ -160,6 +176,23 @@ TEST(Controller, SnapshotRowsAreSharedOnlyWhenTheyCannotHaveChanged) {
     ASSERT_TRUE(waitIdle(c));
     EXPECT_NE(series("TP", elbow), tpBefore.get()); // computed again
     expectFresh("after an alignment change");
+
+    // The thigh is the knee's parent: the leg's ranking follows its method.
+    const auto legRanking = [&c] {
+        std::vector<double> r;
+        for (const auto& row : c.getSnapshot().tables->ranking) {
+            if (row.segment == "R_leg") {
+                r.push_back(row.meanR);
+            }
+        }
+        return r;
+    };
+    const std::vector<double> legBefore = legRanking();
+    ASSERT_FALSE(legBefore.empty());
+    c.applyEdits(withMethod(c.getEdits(), "R_thigh", Method::HH), QStringLiteral("method"));
+    ASSERT_TRUE(waitIdle(c));
+    EXPECT_NE(legRanking(), legBefore);
+    expectFresh("after a parent's method change");
 }
 
 TEST(Controller, UndoNeverWritesOneSessionsEditsIntoAnother) {

@@ -70,6 +70,13 @@ struct Analysis::Cache {
         stats; // M × J, key (axis, parent, child)
     std::vector<std::map<int, std::pair<std::vector<bool>, std::optional<CohortCurveRow>>>>
         mbStats; // per axis
+    // Ranking rows per (segment, parent's settings, own alignment, own branch mode); no
+    // recommendation when nothing ranks (the selected method is kept).
+    struct RankingEntry {
+        std::vector<RankingRow> rows;
+        std::optional<std::string> recommended;
+    };
+    std::map<std::tuple<size_t, Key, int, int>, RankingEntry> ranking;
     int band = -1;
     bool excludeOutliers = true;
 };
@@ -580,7 +587,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
 
 // Ranking and recommendation (METHODS.md §8): per segment that is the child of an analysed
 // joint, every method of the child with the parent at its selected settings.
-void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
+void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
     const SessionData& d = p.d;
     const BodyModel& model = d.model;
     const AnalysisSettings& settings = p.settings;
@@ -608,6 +615,21 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
             continue;
         }
         const std::string& jname = model.joints[static_cast<size_t>(joint)].name;
+        // The segment's rows depend on its parent's settings and its own alignment and branch
+        // mode (every method of it is ranked), not on the other segments': computed once.
+        const JointDef& jd = model.joints[static_cast<size_t>(joint)];
+        const auto key =
+            std::make_tuple(s, makeKey(settings.selected[static_cast<size_t>(jd.parent)]),
+                            static_cast<int>(settings.selected[s].align),
+                            static_cast<int>(settings.selected[s].branch));
+        if (const auto it = m_cache->ranking.find(key); it != m_cache->ranking.end()) {
+            tables.ranking.insert(tables.ranking.end(), it->second.rows.begin(),
+                                  it->second.rows.end());
+            tables.recommendation[seg] =
+                it->second.recommended.value_or(std::string(toString(settings.selected[s].method)));
+            continue;
+        }
+        const size_t firstRow = tables.ranking.size();
         // Why the joint may have no values: a segment of it unavailable in some trial.
         std::string unavailableNote;
         for (const PreparedTrial& t : d.trials) {
@@ -718,9 +740,15 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) {
             tables.ranking.push_back(row);
         }
         // Nothing to rank: the selected method is kept, not a recommendation by default.
-        tables.recommendation[seg] = std::isfinite(ranked.front().meanR)
-                                         ? ranked.front().method
-                                         : std::string(toString(settings.selected[s].method));
+        Cache::RankingEntry entry;
+        entry.rows.assign(tables.ranking.begin() + static_cast<long>(firstRow),
+                          tables.ranking.end());
+        if (std::isfinite(ranked.front().meanR)) {
+            entry.recommended = ranked.front().method;
+        }
+        tables.recommendation[seg] =
+            entry.recommended.value_or(std::string(toString(settings.selected[s].method)));
+        m_cache->ranking.emplace(key, std::move(entry));
     }
 }
 
@@ -739,6 +767,7 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
         m_cache->euler != settings.euler.name()) {
         m_cache->stats.assign(d.movements.size() * J, {});
         m_cache->mbStats.assign(d.movements.size() * J, {});
+        m_cache->ranking.clear();
         m_cache->band = static_cast<int>(settings.band);
         m_cache->excludeOutliers = settings.excludeOutliers;
     }

@@ -146,8 +146,9 @@ class Analysis {
     bool fillCaches(Pass& p, const std::function<bool()>& cancelled);
     /// Step 2: the statistics rows and cohort curves of every movement × joint × row × axis.
     void buildStatistics(const Pass& p, CohortTables& tables);
-    /// Step 3: the ranking of each segment's methods and the recommendation.
-    static void buildRanking(const Pass& p, CohortTables& tables);
+    /// Step 3: the ranking of each segment's methods and the recommendation (cached per
+    /// segment and the settings it depends on).
+    void buildRanking(const Pass& p, CohortTables& tables) const;
     std::shared_ptr<const SessionData> m_data;
     std::unique_ptr<Cache> m_cache;
     AnalysisSettings m_settings;
