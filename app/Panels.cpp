@@ -383,14 +383,15 @@ void QualityTab::refresh() {
         }
         const QString unavailable =
             QString::fromStdString(pipeline::describeUnavailableSegments(d->model, t));
+        const auto fromAnalysis = analysed(i);
         const QString cells[] = {QString::fromStdString(t.key),
                                  QString::number(t.quality.mbSamplesFilled),
                                  QString::number(t.quality.kinectSamplesFilled),
                                  QString::number(t.quality.kinectInferred),
                                  QString::number(t.quality.longGaps.size()),
-                                 analysed(i)[0],
-                                 analysed(i)[1],
-                                 analysed(i)[2],
+                                 fromAnalysis[0],
+                                 fromAnalysis[1],
+                                 fromAnalysis[2],
                                  unavailable,
                                  warnings};
         for (int c = 0; c < 10; ++c) {

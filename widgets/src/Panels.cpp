@@ -116,7 +116,7 @@ std::vector<PlotCurve> makeGeodesicCurves(const pipeline::SessionData& d, const 
                                           size_t trial, pipeline::Scope scope, int joint,
                                           const std::vector<std::string>& rows) {
     std::vector<PlotCurve> out;
-    if (trial >= d.trials.size() || !source.geodesic || joint < 0) {
+    if (trial >= d.trials.size() || joint < 0) {
         return out;
     }
     std::vector<double> x(101);
@@ -165,7 +165,6 @@ void AnglePlots::show(const pipeline::SessionData& d, const pipeline::CohortTabl
         m_plots[static_cast<size_t>(a)]->setCurves(
             makeAngleCurves(d, tables, source, band, trial, scope, joint, a, rows));
     }
-    m_plots[3]->setVisible(source.geodesic);
     m_plots[3]->setCurves(makeGeodesicCurves(d, source, trial, scope, joint, rows));
 }
 

@@ -595,6 +595,13 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
     const auto& analysedJoints = p.analysedJoints;
     const auto& rankAngles = p.rankAngles;
     using SubjectCurves = Pass::SubjectCurves;
+    // A segment's rows and recommendation into the tables; nothing ranked: the selected method
+    // is kept, not a recommendation by default.
+    auto apply = [&](size_t s, const Cache::RankingEntry& e) {
+        tables.ranking.insert(tables.ranking.end(), e.rows.begin(), e.rows.end());
+        tables.recommendation[model.segments[s].name] =
+            e.recommended.value_or(std::string(toString(settings.selected[s].method)));
+    };
     for (size_t s = 0; s < S; ++s) {
         const std::string& seg = model.segments[s].name;
         int joint = -1;
@@ -623,17 +630,14 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                             static_cast<int>(settings.selected[s].align),
                             static_cast<int>(settings.selected[s].branch));
         if (const auto it = m_cache->ranking.find(key); it != m_cache->ranking.end()) {
-            tables.ranking.insert(tables.ranking.end(), it->second.rows.begin(),
-                                  it->second.rows.end());
-            tables.recommendation[seg] =
-                it->second.recommended.value_or(std::string(toString(settings.selected[s].method)));
+            apply(s, it->second);
             continue;
         }
-        const size_t firstRow = tables.ranking.size();
+        Cache::RankingEntry entry;
         // Why the joint may have no values: a segment of it unavailable in some trial.
         std::string unavailableNote;
         for (const PreparedTrial& t : d.trials) {
-            for (int js : {model.joints[static_cast<size_t>(joint)].parent, static_cast<int>(s)}) {
+            for (int js : {jd.parent, static_cast<int>(s)}) {
                 const auto u = static_cast<size_t>(js);
                 if (unavailableNote.empty() && u < t.unavailable.size() &&
                     !t.unavailable[u].empty()) {
@@ -714,7 +718,7 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                 row.note = row.rank == 0 ? unavailableNote : "";
                 row.meanR = ranked[i].meanR;
                 row.meanRmse = ranked[i].meanRmse;
-                tables.ranking.push_back(row);
+                entry.rows.push_back(row);
             }
         }
         std::vector<MethodScore> overall;
@@ -737,18 +741,12 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
             row.note = ranks ? "mean r over the joint's three axes and its movements"
                              : (unavailableNote.empty() ? "no value: not ranked"
                                                         : unavailableNote + ": not ranked");
-            tables.ranking.push_back(row);
+            entry.rows.push_back(row);
         }
-        // Nothing to rank: the selected method is kept, not a recommendation by default.
-        Cache::RankingEntry entry;
-        entry.rows.assign(tables.ranking.begin() + static_cast<long>(firstRow),
-                          tables.ranking.end());
         if (std::isfinite(ranked.front().meanR)) {
             entry.recommended = ranked.front().method;
         }
-        tables.recommendation[seg] =
-            entry.recommended.value_or(std::string(toString(settings.selected[s].method)));
-        m_cache->ranking.emplace(key, std::move(entry));
+        apply(s, m_cache->ranking.emplace(key, std::move(entry)).first->second);
     }
 }
 

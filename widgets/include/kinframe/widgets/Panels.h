@@ -31,7 +31,6 @@ struct AngleSource {
     std::function<const std::vector<double>*(size_t trial)> mb;
     std::function<const std::vector<double>*(size_t trial, const std::string& row, int joint)>
         kinect;
-    bool geodesic = true; // false: no geodesic plot
 };
 
 /// The curves of one axis: MB then each method row, over the scope around trial. Cohort scope
