@@ -3,7 +3,7 @@ file(GLOB KINFRAME_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/
 foreach(src IN LISTS KINFRAME_BENCH_SOURCES)
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
-  target_link_libraries(${name} PRIVATE kinframe_core benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE kinframe_core benchmark::benchmark TBB::tbb)
 endforeach()
 # The signal step is timed on the pipeline's own (internal) stream preparation.
 target_include_directories(bench_signal PRIVATE "${CMAKE_SOURCE_DIR}/core/src/pipeline")

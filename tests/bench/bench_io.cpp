@@ -5,6 +5,7 @@
 #include "kinframe/io/recording.h"
 
 #include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -48,18 +49,32 @@ double peakRssBytes() {
     return 0;
 }
 
-void BM_QtmTsvThroughput(benchmark::State& state) {
+// Reading a 100 MB QTM TSV file: on every core (each block's rows in two halves on two
+// threads), and in an arena of one thread, the speed per core.
+void qtmTsvThroughput(benchmark::State& state, int threads, const char* label) {
     const std::string path = makeTsv(60000, "bench_60k.tsv"); // about 100 MB
     const auto bytes = static_cast<int64_t>(std::filesystem::file_size(path));
+    tbb::task_arena arena(threads);
     for (auto _ : state) {
-        auto r = io::readQtmTsv(path);
-        if (!r) {
-            state.SkipWithError(r.error().str().c_str());
-        }
-        benchmark::DoNotOptimize(r);
+        arena.execute([&] {
+            auto r = io::readQtmTsv(path);
+            if (!r) {
+                state.SkipWithError(r.error().str().c_str());
+            }
+            benchmark::DoNotOptimize(r);
+        });
     }
     state.SetBytesProcessed(state.iterations() * bytes);
-    state.SetLabel("MB/s = bytes_per_second (aim 200 MB/s)");
+    state.SetLabel(label);
+}
+
+void BM_QtmTsvThroughput(benchmark::State& state) {
+    qtmTsvThroughput(state, tbb::this_task_arena::max_concurrency(),
+                     "MB/s = bytes_per_second, every core of this machine");
+}
+
+void BM_QtmTsvThroughputOneCore(benchmark::State& state) {
+    qtmTsvThroughput(state, 1, "MB/s = bytes_per_second, one core (aim >= 500 MB/s per core)");
 }
 
 void BM_C3dThroughput(benchmark::State& state) {
@@ -107,6 +122,7 @@ void BM_LargeTsvPeakMemory(benchmark::State& state) {
 
 } // namespace
 
-BENCHMARK(BM_QtmTsvThroughput)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QtmTsvThroughput)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_QtmTsvThroughputOneCore)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_C3dThroughput)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LargeTsvPeakMemory)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -2,8 +2,11 @@
 
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
+#include "kinframe/util/allocator.h"
 
-#include <charconv>
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -35,8 +38,7 @@ bool parseRowFast(std::string_view line, size_t count, double* values, unsigned 
             values[i] = kNaN;
         } else {
             empty[i] = 0;
-            const auto [q, ec] = std::from_chars(p, fieldEnd, values[i]);
-            if (ec != std::errc() || q != fieldEnd) {
+            if (!parseNumber(p, fieldEnd, values[i])) {
                 return false;
             }
         }
@@ -168,6 +170,154 @@ Result<Recording> parse6d(LineReader& in, Recording r, const std::vector<std::st
     return r;
 }
 
+// What a 3D file's data rows look like once the header and the first row have been read.
+struct RowLayout {
+    size_t markers = 0;
+    size_t cols = 0;        // fields in a row
+    bool frameTime = false; // Frame and Time columns first
+    double rateHz = 0;
+};
+
+// What parseRows accepted of its text: whole lines only.
+struct Accepted {
+    size_t rows = 0;
+    size_t bytes = 0;
+    int lines = 0;      // rows and blank lines
+    bool whole = false; // every line of the text
+};
+
+// The rows of `text` that the line-by-line fast path would accept, stored from row `row0` (the
+// frame index when the file has no time column) until the first row it would not accept or
+// `maxRows` rows (NO_OF_FRAMES). `previousTime` is the row before's, or −∞ when the caller checks
+// the first row's time itself.
+Accepted parseRows(std::string_view text, const RowLayout& layout, size_t row0, double previousTime,
+                   size_t maxRows, double* times, Vec3* samples, unsigned char* missing) {
+    Accepted out;
+    std::vector<double> values(layout.cols);
+    std::vector<unsigned char> empty(layout.cols);
+    const size_t c0 = layout.frameTime ? 2 : 0;
+    double last = previousTime;
+    size_t pos = 0;
+    while (pos < text.size()) {
+        const size_t nl = text.find('\n', pos);
+        const size_t next = nl == std::string_view::npos ? text.size() : nl + 1;
+        std::string_view line = text.substr(pos, (nl == std::string_view::npos ? next : nl) - pos);
+        if (!line.empty() && line.back() == '\r') {
+            line.remove_suffix(1);
+        }
+        if (!trim(line).empty()) {
+            if (out.rows == maxRows ||
+                !parseRowFast(line, layout.cols, values.data(), empty.data())) {
+                return out;
+            }
+            const size_t row = row0 + out.rows;
+            const double t =
+                layout.frameTime ? values[1] : static_cast<double>(row) / layout.rateHz;
+            if (layout.frameTime &&
+                (empty[0] || empty[1] || !std::isfinite(t) || values[0] != std::floor(values[0]))) {
+                return out;
+            }
+            if (!(t > last)) {
+                return out;
+            }
+            for (size_t c = c0; c < layout.cols; ++c) {
+                if (!empty[c] && std::isinf(values[c])) {
+                    return out;
+                }
+            }
+            times[out.rows] = t;
+            Vec3* s = samples + out.rows * layout.markers;
+            unsigned char* miss = missing + out.rows * layout.markers;
+            for (size_t j = 0; j < layout.markers; ++j) {
+                const double* v = &values[c0 + 3 * j];
+                const unsigned char* e = &empty[c0 + 3 * j];
+                const bool gone = e[0] || e[1] || e[2] || std::isnan(v[0]) || std::isnan(v[1]) ||
+                                  std::isnan(v[2]) || (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
+                miss[j] = gone ? 1 : 0;
+                s[j] = gone ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3);
+            }
+            last = t;
+            ++out.rows;
+        }
+        ++out.lines;
+        out.bytes = next;
+        pos = next;
+    }
+    out.whole = true;
+    return out;
+}
+
+size_t countLines(std::string_view text) {
+    const auto n = static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
+    return n + (!text.empty() && text.back() != '\n' ? 1 : 0);
+}
+
+// Reads rows block by block while parseRows accepts them, each block in two halves on two
+// threads; returns at the first row it does not accept (the line-by-line path then reads it and
+// says what is wrong) or at the end. The result equals reading row by row.
+void parseBulk(LineReader& in, Recording& r, const RowLayout& layout, long long claimedFrames) {
+    constexpr size_t kSplitBytes = 64 * 1024; // smaller blocks are not worth a second thread
+    const size_t m = layout.markers;
+    while (true) {
+        const std::string_view block = in.peekLines();
+        const size_t base = r.times.size();
+        const size_t maxRows = claimedFrames < 0
+                                   ? std::numeric_limits<size_t>::max()
+                                   : static_cast<size_t>(std::max<long long>(
+                                         0, claimedFrames - static_cast<long long>(base)));
+        if (block.empty() || base == 0 || maxRows == 0) {
+            return;
+        }
+        size_t cut = block.size();
+        if (block.size() >= kSplitBytes) {
+            const size_t nl = block.find('\n', block.size() / 2);
+            if (nl != std::string_view::npos && nl + 1 < block.size()) {
+                cut = nl + 1;
+            }
+        }
+        const std::string_view part[2] = {block.substr(0, cut), block.substr(cut)};
+        const size_t lines0 = countLines(part[0]);
+        const size_t lines = lines0 + countLines(part[1]);
+        r.times.resize(base + lines);
+        r.samples.resize((base + lines) * m); // Vec3's constructor leaves the memory untouched
+        r.missing.resize((base + lines) * m);
+        Accepted got[2];
+        auto parse = [&](int i) {
+            const size_t row0 = base + (i == 0 ? 0 : lines0);
+            const size_t room = i == 0 ? maxRows : (maxRows > lines0 ? maxRows - lines0 : 0);
+            const double previous =
+                i == 0 ? r.times[base - 1] : -std::numeric_limits<double>::infinity();
+            got[i] = parseRows(part[i], layout, row0, previous, room, r.times.data() + row0,
+                               r.samples.data() + row0 * m, r.missing.data() + row0 * m);
+        };
+        if (part[1].empty()) {
+            parse(0);
+        } else {
+            tbb::parallel_invoke([&] { parse(0); }, [&] { parse(1); });
+        }
+        size_t rows = got[0].rows;
+        size_t bytes = got[0].bytes;
+        int accepted = got[0].lines;
+        bool whole = got[0].whole && part[1].empty();
+        // The second half counts when the first was whole without blank lines (so its rows start
+        // where they were stored) and its first time follows the first half's last.
+        if (got[0].whole && !part[1].empty() && got[0].rows == lines0 &&
+            (got[1].rows == 0 || r.times[base + lines0] > r.times[base + lines0 - 1])) {
+            rows += got[1].rows;
+            bytes += got[1].bytes;
+            accepted += got[1].lines;
+            whole = got[1].whole;
+        }
+        r.times.resize(base + rows);
+        r.samples.resize((base + rows) * m);
+        r.missing.resize((base + rows) * m);
+        in.skip(bytes, accepted);
+        if (!whole) {
+            return;
+        }
+    }
+}
+
 Result<Recording> parseQtm(LineReader& in) {
     Recording r;
     r.format = "qtm-tsv";
@@ -285,12 +435,23 @@ Result<Recording> parseQtm(LineReader& in) {
         r.times.reserve(cap);
         r.samples.reserve(cap * m);
         r.missing.reserve(cap * m);
+        adviseHugePages(r.samples.data(), r.samples.capacity() * sizeof(Vec3));
     }
     int withFrameTime = haveFrameTimeHeader ? 1 : -1; // −1: decided by the first data row
     bool first = true;
     std::vector<double> fastValues;
     std::vector<unsigned char> fastEmpty;
-    while (pendingData || in.next(line)) {
+    while (true) {
+        if (!pendingData) {
+            if (!first && withFrameTime >= 0) {
+                parseBulk(in, r,
+                          {m, coords + (withFrameTime ? 2U : 0U), withFrameTime == 1, r.rateHz},
+                          claimedFrames);
+            }
+            if (!in.next(line)) {
+                break;
+            }
+        }
         pendingData = false;
         if (trim(line).empty()) {
             continue;

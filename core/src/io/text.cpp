@@ -88,6 +88,43 @@ bool LineReader::next(std::string_view& line) {
     return true;
 }
 
+std::string_view LineReader::peekLines() {
+    if (m_first) {
+        return {};
+    }
+    std::string_view data;
+    bool atEnd = true;
+    if (m_file) {
+        while (true) {
+            data = std::string_view(m_buffer).substr(m_pos);
+            if (m_eof || data.find('\n') != std::string_view::npos) {
+                break;
+            }
+            fill();
+        }
+        atEnd = m_eof;
+    } else {
+        data = m_memory.substr(m_pos);
+        if (data.size() > kBlock) {
+            // About one block, extended to the end of its last line.
+            const size_t nl = data.find('\n', kBlock);
+            if (nl != std::string_view::npos && nl + 1 < data.size()) {
+                data = data.substr(0, nl + 1);
+                atEnd = false;
+            }
+        }
+    }
+    if (atEnd) {
+        return data; // the rest: whole lines, the last perhaps without its '\n'
+    }
+    return data.substr(0, data.rfind('\n') + 1);
+}
+
+void LineReader::skip(size_t bytes, int lines) {
+    m_pos += bytes;
+    m_line += lines;
+}
+
 Status LineReader::expectNext(std::string_view& line, const std::string& what) {
     if (next(line)) {
         return Ok{};

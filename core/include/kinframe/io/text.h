@@ -4,6 +4,8 @@
 
 #include "kinframe/util/result.h"
 
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -31,6 +33,13 @@ class LineReader {
     [[nodiscard]] size_t totalBytes() const { return m_total; }
     /// An error at column (1-based) of the current line.
     [[nodiscard]] Error makeErrorAt(int column, std::string expected, std::string found) const;
+
+    /// For readers that parse rows in bulk: the whole lines already read ahead (about one block,
+    /// at least one line unless at the end), each ending in '\n' except perhaps the text's last;
+    /// empty at the end, or before the first line has been read by next(). Nothing is consumed.
+    std::string_view peekLines();
+    /// Consumes the first `bytes` of what peekLines() returned, `lines` whole lines.
+    void skip(size_t bytes, int lines);
 
   private:
     bool fill();
@@ -73,6 +82,44 @@ std::string toUtf8(std::string_view s);
 /// A count claimed by a header, clamped to what `available` bytes can hold at `bytesPerItem`
 /// each (at least 1 byte per item): no allocation is ever sized by a header field alone.
 size_t clampCount(long long claimed, size_t available, size_t bytesPerItem);
+
+/// [first, last) as a double exactly as std::from_chars reads it, the whole range and in range.
+/// A plain decimal of at most 15 digits ("-812.345") is converted directly: its digits as an
+/// integer below 2^53 divided by a power of ten up to 1e22, both exact doubles, so the one
+/// rounding of the division gives the correctly rounded value (Clinger's fast path). Anything
+/// else (exponents, longer mantissas, "nan", a leading '+') is left to std::from_chars.
+inline bool parseNumber(const char* first, const char* last, double& out) {
+    static constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+    const char* p = first;
+    const bool negative = p != last && *p == '-';
+    p += negative ? 1 : 0;
+    uint64_t mantissa = 0;
+    const char* digits = p;
+    while (p != last && static_cast<unsigned>(*p - '0') < 10U) {
+        mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+        ++p;
+    }
+    long count = p - digits;
+    long fraction = 0;
+    if (p != last && *p == '.') {
+        ++p;
+        const char* f = p;
+        while (p != last && static_cast<unsigned>(*p - '0') < 10U) {
+            mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+            ++p;
+        }
+        fraction = p - f;
+        count += fraction;
+    }
+    if (p == last && count > 0 && count <= 15) {
+        const double v = static_cast<double>(mantissa) / kPow10[fraction];
+        out = negative ? -v : v;
+        return true;
+    }
+    const auto [q, ec] = std::from_chars(first, last, out);
+    return ec == std::errc() && q == last;
+}
 
 /// Trims spaces and tabs.
 std::string_view trim(std::string_view s);

@@ -1,0 +1,309 @@
+// The QTM TSV reader's bulk path (blocks of rows in two halves on two threads, numbers by a
+// direct decimal conversion) against independent expectations: every value as glibc's strtod
+// reads its field, every time, every gap, and errors at the line and column of the bad row,
+// whether that row falls inside a block, at the cut between its halves or at a block's end.
+
+#include "kinframe/io/recording.h"
+#include "kinframe/io/text.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace kinframe;
+using namespace kinframe::io;
+
+namespace {
+
+// A plain decimal or exponent form that std::from_chars accepts whole.
+std::string randomNumber(std::mt19937_64& rng) {
+    std::uniform_int_distribution<int> digit(0, 9);
+    std::uniform_int_distribution<int> count(0, 18);
+    std::string s;
+    if (rng() % 2 == 0) {
+        s += '-';
+    }
+    const int whole = count(rng);
+    const int fraction = rng() % 4 == 0 ? 0 : count(rng);
+    for (int i = 0; i < whole; ++i) {
+        s += static_cast<char>('0' + digit(rng));
+    }
+    if (fraction > 0 || rng() % 3 == 0) {
+        s += '.';
+        for (int i = 0; i < fraction; ++i) {
+            s += static_cast<char>('0' + digit(rng));
+        }
+    }
+    if (whole + fraction == 0) {
+        s += '7';
+    }
+    if (rng() % 10 == 0) {
+        s += 'e' + std::to_string(static_cast<int>(rng() % 41) - 20);
+    }
+    return s;
+}
+
+bool strtodWhole(const std::string& s, double& out) {
+    char* end = nullptr;
+    out = std::strtod(s.c_str(), &end);
+    return end == s.c_str() + s.size();
+}
+
+TEST(ReaderBulk, NumbersAreReadExactlyAsStrtodReadsThem) {
+    std::mt19937_64 rng(20261215);
+    size_t fast = 0;
+    for (int i = 0; i < 300000; ++i) {
+        const std::string s = randomNumber(rng);
+        double expected = 0;
+        ASSERT_TRUE(strtodWhole(s, expected)) << s;
+        double got = 0;
+        ASSERT_TRUE(parseNumber(s.data(), s.data() + s.size(), got)) << s;
+        // Bit for bit (the sign of zero included).
+        ASSERT_EQ(std::memcmp(&got, &expected, sizeof got), 0)
+            << s << ": " << got << " instead of " << expected;
+        fast += s.size() <= 16 && s.find('e') == std::string::npos ? 1 : 0;
+    }
+    EXPECT_GT(fast, 50000u); // the direct conversion was exercised, not only the fallback
+    // What is not a whole number is refused, as by std::from_chars.
+    for (const char* bad : {"", "-", ".", "-.", "1.2.3", "12x", "1-2", "--1", " 1", "1 ", "+1"}) {
+        double v = 0;
+        EXPECT_FALSE(parseNumber(bad, bad + std::strlen(bad), v)) << '"' << bad << '"';
+    }
+}
+
+struct Expected {
+    std::vector<double> times;
+    std::vector<double> values; // frames × markers × 3, metres; NaN where missing
+    std::vector<unsigned char> missing;
+};
+
+struct Options {
+    size_t frames = 12000;
+    size_t markers = 20;
+    bool frameTime = true;
+    bool crlf = false;
+    size_t blankEvery = 0; // a blank line before every n-th row
+};
+
+// A 3D TSV written here (not by KinFrame's writer) and what reading it must give: each field
+// as strtod reads it, × 1e-3; empty fields and 0, 0, 0 as gaps.
+std::string makeTsv(const Options& o, Expected& e, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    const char* nl = o.crlf ? "\r\n" : "\n";
+    std::string s = "NO_OF_FRAMES\t" + std::to_string(o.frames) + nl + "NO_OF_CAMERAS\t8" + nl +
+                    "NO_OF_MARKERS\t" + std::to_string(o.markers) + nl + "FREQUENCY\t100" + nl +
+                    "DATA_INCLUDED\t3D" + nl + "MARKER_NAMES";
+    for (size_t j = 0; j < o.markers; ++j) {
+        s += "\tM" + std::to_string(j);
+    }
+    s += nl;
+    if (o.frameTime) {
+        s += "Frame\tTime";
+        for (size_t j = 0; j < o.markers; ++j) {
+            s += "\tM" + std::to_string(j) + " X\tM" + std::to_string(j) + " Y\tM" +
+                 std::to_string(j) + " Z";
+        }
+        s += nl;
+    }
+    char buf[64];
+    for (size_t k = 0; k < o.frames; ++k) {
+        if (o.blankEvery > 0 && k > 0 && k % o.blankEvery == 0) {
+            s += nl;
+        }
+        if (o.frameTime) {
+            std::snprintf(buf, sizeof buf, "%zu\t%.5f", k + 1, static_cast<double>(k) / 100.0);
+            s += buf;
+            double t = 0;
+            strtodWhole(std::strchr(buf, '\t') + 1, t);
+            e.times.push_back(t);
+        } else {
+            e.times.push_back(static_cast<double>(k) / 100.0);
+        }
+        for (size_t j = 0; j < o.markers; ++j) {
+            const int kind = static_cast<int>(rng() % 50);
+            if (j > 0 || o.frameTime) {
+                s += '\t';
+            }
+            if (kind == 0) {
+                s += "\t\t"; // a gap: three empty fields
+                e.missing.push_back(1);
+                e.values.insert(e.values.end(), 3, NAN);
+                continue;
+            }
+            if (kind == 1) {
+                s += "0.000\t0.000\t0.000"; // QTM's other way of writing a gap
+                e.missing.push_back(1);
+                e.values.insert(e.values.end(), 3, NAN);
+                continue;
+            }
+            e.missing.push_back(0);
+            for (int c = 0; c < 3; ++c) {
+                std::string field;
+                if (kind == 2 && c == 1) {
+                    field = randomNumber(rng); // any form, long mantissas and exponents too
+                } else {
+                    std::snprintf(buf, sizeof buf, kind == 3 ? "%.6f" : "%.3f",
+                                  std::uniform_real_distribution<double>(-3000, 3000)(rng));
+                    field = buf;
+                }
+                if (c > 0) {
+                    s += '\t';
+                }
+                s += field;
+                double v = 0;
+                strtodWhole(field, v);
+                e.values.push_back(v * 1e-3);
+            }
+        }
+        s += nl;
+    }
+    return s;
+}
+
+void expectEqual(const Recording& r, const Expected& e, size_t markers) {
+    ASSERT_EQ(r.frameCount(), e.times.size());
+    ASSERT_EQ(r.samples.size(), e.times.size() * markers);
+    for (size_t k = 0; k < e.times.size(); ++k) {
+        ASSERT_EQ(r.times[k], e.times[k]) << "frame " << k;
+        for (size_t j = 0; j < markers; ++j) {
+            const size_t i = k * markers + j;
+            ASSERT_EQ(r.missing[i], e.missing[i]) << "frame " << k << " marker " << j;
+            for (int c = 0; c < 3; ++c) {
+                const double want = e.values[3 * i + c];
+                if (std::isnan(want)) {
+                    ASSERT_TRUE(std::isnan(r.samples[i][c])) << "frame " << k;
+                } else {
+                    ASSERT_EQ(r.samples[i][c], want) << "frame " << k << " marker " << j;
+                }
+            }
+        }
+    }
+}
+
+std::string writeFile(const std::string& text, const std::string& name) {
+    const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/bulk";
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/" + name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+}
+
+// Both ways in: from a file (read in blocks) and from memory.
+void expectBothReads(const std::string& text, const Expected& e, size_t markers,
+                     const std::string& name) {
+    auto fromMemory = parseQtmTsv(text, name);
+    ASSERT_TRUE(fromMemory.ok()) << fromMemory.error().str();
+    expectEqual(*fromMemory, e, markers);
+    auto fromFile = readQtmTsv(writeFile(text, name));
+    ASSERT_TRUE(fromFile.ok()) << fromFile.error().str();
+    expectEqual(*fromFile, e, markers);
+    EXPECT_TRUE(fromFile->warnings.empty());
+}
+
+TEST(ReaderBulk, ALargeFileReadsAsEveryFieldSays) {
+    Options o; // about 4 MB: several blocks, each cut in two
+    Expected e;
+    const std::string text = makeTsv(o, e, 1);
+    ASSERT_GT(text.size(), size_t{3} << 20);
+    expectBothReads(text, e, o.markers, "large.tsv");
+}
+
+TEST(ReaderBulk, CrlfBlankLinesAndNoTimeColumns) {
+    Options o;
+    o.crlf = true;
+    o.blankEvery = 997;
+    Expected e;
+    expectBothReads(makeTsv(o, e, 2), e, o.markers, "crlf.tsv");
+    Options plain;
+    plain.frameTime = false;
+    plain.blankEvery = 3001;
+    Expected p;
+    expectBothReads(makeTsv(plain, p, 3), p, plain.markers, "plain.tsv");
+}
+
+// The line number (1-based) of data row k (0-based) after headerLines lines.
+int lineOfRow(size_t k, size_t headerLines) {
+    return static_cast<int>(headerLines + k + 1);
+}
+
+// The data row (0-based) where the bulk path cuts the block it reads from memory after the
+// first row (the line after the first '\n' past half of what remains).
+size_t rowAtCut(const std::string& text, size_t headerLines) {
+    size_t pos = 0;
+    for (size_t l = 0; l < headerLines + 1; ++l) {
+        pos = text.find('\n', pos) + 1;
+    }
+    const std::string_view rest = std::string_view(text).substr(pos);
+    const size_t cut = rest.find('\n', rest.size() / 2) + 1;
+    return 1 + static_cast<size_t>(std::count(rest.begin(), rest.begin() + cut, '\n'));
+}
+
+TEST(ReaderBulk, ABadRowAnywhereIsReportedAtItsLine) {
+    Options o;
+    o.frames = 3000; // under one block in memory: one cut, at a row computed below
+    o.markers = 10;
+    Expected e;
+    const std::string valid = makeTsv(o, e, 4);
+    const size_t header = 7; // six header lines and the Frame/Time line
+    const size_t cut = rowAtCut(valid, header);
+    ASSERT_GT(cut, 100u);
+    for (const size_t k : {size_t{1}, size_t{2}, cut - 1, cut, cut + 1, o.frames - 1}) {
+        // Row k's time equal to row k−1's: "a time after …" at row k's line, field 2.
+        std::string text = valid;
+        size_t at = 0;
+        for (size_t l = 0; l < header + k; ++l) {
+            at = text.find('\n', at) + 1;
+        }
+        const size_t tab = text.find('\t', at);
+        const size_t tab2 = text.find('\t', tab + 1);
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.5f", static_cast<double>(k - 1) / 100.0);
+        text.replace(tab + 1, tab2 - tab - 1, buf);
+        auto r = parseQtmTsv(text, "t.tsv");
+        ASSERT_FALSE(r.ok()) << "row " << k;
+        EXPECT_EQ(r.error().line, lineOfRow(k, header)) << r.error().str();
+        EXPECT_EQ(r.error().column, static_cast<int>(tab - at + 2)) << r.error().str();
+        EXPECT_NE(r.error().str().find("a time after"), std::string::npos) << r.error().str();
+        // A bad coordinate in the same row: named with its marker.
+        std::string bad = valid;
+        const size_t field = bad.find('\t', bad.find('\t', at) + 1) + 1; // first coordinate
+        const size_t fieldEnd = bad.find('\t', field);
+        bad.replace(field, fieldEnd - field, "12x");
+        auto b = parseQtmTsv(bad, "b.tsv");
+        ASSERT_FALSE(b.ok()) << "row " << k;
+        EXPECT_EQ(b.error().line, lineOfRow(k, header)) << b.error().str();
+        EXPECT_EQ(b.error().column, static_cast<int>(field - at + 1)) << b.error().str();
+        EXPECT_NE(b.error().str().find("found \"12x\""), std::string::npos) << b.error().str();
+    }
+}
+
+TEST(ReaderBulk, RowsBeyondNoOfFramesAreAnErrorAndFewerAWarning) {
+    Options o;
+    o.frames = 20000;
+    o.markers = 6;
+    Expected e;
+    const std::string valid = makeTsv(o, e, 5);
+    std::string fewer = valid;
+    fewer.replace(0, fewer.find('\n'), "NO_OF_FRAMES\t15000");
+    auto r = readQtmTsv(writeFile(fewer, "fewer.tsv"));
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().line, 7 + 15000 + 1) << r.error().str();
+    EXPECT_NE(r.error().str().find("NO_OF_FRAMES (15000)"), std::string::npos) << r.error().str();
+    std::string more = valid;
+    more.replace(0, more.find('\n'), "NO_OF_FRAMES\t25000");
+    auto w = readQtmTsv(writeFile(more, "more.tsv"));
+    ASSERT_TRUE(w.ok()) << w.error().str();
+    EXPECT_EQ(w->frameCount(), 20000u);
+    ASSERT_EQ(w->warnings.size(), 1u);
+}
+
+} // namespace
