@@ -195,3 +195,46 @@ TEST(SessionFiles, RatesHzAreReadCheckedAndWrittenBack) {
     ASSERT_FALSE(bad.ok());
     EXPECT_NE(bad.error().str().find("rates_hz"), std::string::npos) << bad.error().str();
 }
+
+TEST(AtomicFile, AWriterInPiecesReplacesTheTargetOnlyOnCommit) {
+    namespace fs = std::filesystem;
+    const std::string dir = tempDir("pieces");
+    const std::string path = dir + "/curves.csv";
+    ASSERT_TRUE(io::writeFileAtomically(path, "old\n").ok());
+    auto files = [&] {
+        size_t n = 0;
+        for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) {
+            ++n;
+        }
+        return n;
+    };
+    {
+        // Abandoned half way (an export that fails later): the old file stays, no temporary.
+        auto w = io::AtomicFileWriter::open(path);
+        ASSERT_TRUE(w.ok()) << w.error().str();
+        ASSERT_TRUE(w->append("new, ").ok());
+        EXPECT_EQ(files(), 2u); // the target and the temporary file beside it
+        EXPECT_EQ(*io::readWholeFile(path), "old\n");
+    }
+    EXPECT_EQ(files(), 1u);
+    EXPECT_EQ(*io::readWholeFile(path), "old\n");
+    auto w = io::AtomicFileWriter::open(path);
+    ASSERT_TRUE(w.ok());
+    std::string expected;
+    for (int i = 0; i < 1000; ++i) {
+        const std::string piece = "piece " + std::to_string(i) + "\n";
+        ASSERT_TRUE(w->append(piece).ok());
+        expected += piece;
+    }
+    EXPECT_EQ(*io::readWholeFile(path), "old\n");
+    ASSERT_TRUE(w->commit().ok());
+    EXPECT_EQ(*io::readWholeFile(path), expected);
+    EXPECT_EQ(files(), 1u);
+    EXPECT_FALSE(w->append("more").ok()); // committed: nothing more goes in
+    EXPECT_FALSE(w->commit().ok());
+    EXPECT_EQ(*io::readWholeFile(path), expected);
+    // A folder that does not exist: an error naming the file.
+    auto none = io::AtomicFileWriter::open(dir + "/missing/x.csv");
+    ASSERT_FALSE(none.ok());
+    EXPECT_NE(none.error().str().find("x.csv"), std::string::npos) << none.error().str();
+}

@@ -12,7 +12,7 @@
 
 namespace kinframe::io {
 
-Status writeFileAtomically(const std::string& path, std::string_view content, bool durable) {
+Result<AtomicFileWriter> AtomicFileWriter::open(const std::string& path) {
     namespace fs = std::filesystem;
     const fs::path target(path);
     const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
@@ -27,39 +27,97 @@ Status writeFileAtomically(const std::string& path, std::string_view content, bo
         return makeError(std::string("cannot create a temporary file: ") + std::strerror(errno),
                          path);
     }
-    const std::string tmp(name.data());
+    AtomicFileWriter w;
+    w.m_path = path;
+    w.m_tmp = name.data();
+    w.m_fd = fd;
+    return w;
+}
+
+AtomicFileWriter::AtomicFileWriter(AtomicFileWriter&& o) noexcept
+    : m_path(std::move(o.m_path)), m_tmp(std::move(o.m_tmp)), m_fd(o.m_fd) {
+    o.m_fd = -1;
+    o.m_tmp.clear();
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+    if (m_fd >= 0) {
+        ::close(m_fd);
+    }
+    if (!m_tmp.empty()) {
+        ::unlink(m_tmp.c_str());
+    }
+}
+
+Status AtomicFileWriter::fail(const std::string& what) {
+    const std::string why = what + ": " + std::strerror(errno);
+    if (m_fd >= 0) {
+        ::close(m_fd);
+        m_fd = -1;
+    }
+    if (!m_tmp.empty()) {
+        ::unlink(m_tmp.c_str());
+        m_tmp.clear();
+    }
+    return makeError(why, m_path);
+}
+
+Status AtomicFileWriter::append(std::string_view bytes) {
+    if (m_fd < 0) {
+        return makeError("write after a failed write", m_path);
+    }
     size_t done = 0;
-    while (done < content.size()) {
-        const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(m_fd, bytes.data() + done, bytes.size() - done);
         if (n < 0) {
             if (errno == EINTR) {
                 continue;
             }
-            const std::string why = std::strerror(errno);
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            return makeError("write failed: " + why, path);
+            return fail("write failed");
         }
         done += static_cast<size_t>(n);
     }
-    ::fchmod(fd, 0644);
-    if ((durable && ::fsync(fd) != 0) || ::close(fd) != 0) {
-        const std::string why = std::strerror(errno);
-        ::unlink(tmp.c_str());
-        return makeError("fsync failed: " + why, path);
+    return Ok{};
+}
+
+Status AtomicFileWriter::commit(bool durable) {
+    if (m_fd < 0) {
+        return makeError("commit after a failed write", m_path);
     }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string why = std::strerror(errno);
-        ::unlink(tmp.c_str());
-        return makeError("rename failed: " + why, path);
+    ::fchmod(m_fd, 0644);
+    const bool synced = !durable || ::fsync(m_fd) == 0;
+    const int syncErrno = errno;
+    const int fd = m_fd;
+    m_fd = -1;
+    const bool closed = ::close(fd) == 0;
+    if (!synced || !closed) {
+        errno = synced ? errno : syncErrno;
+        return fail(synced ? "close failed" : "fsync failed");
     }
+    if (::rename(m_tmp.c_str(), m_path.c_str()) != 0) {
+        return fail("rename failed");
+    }
+    m_tmp.clear();
     // Make the rename itself durable.
+    const std::filesystem::path target(m_path);
+    const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
     const int dfd = durable ? ::open(dir.c_str(), O_RDONLY | O_DIRECTORY) : -1;
     if (dfd >= 0) {
         ::fsync(dfd);
         ::close(dfd);
     }
     return Ok{};
+}
+
+Status writeFileAtomically(const std::string& path, std::string_view content, bool durable) {
+    auto w = AtomicFileWriter::open(path);
+    if (!w) {
+        return w.error();
+    }
+    if (auto s = w->append(content); !s) {
+        return s;
+    }
+    return w->commit(durable);
 }
 
 Result<std::string> readWholeFile(const std::string& path) {

@@ -4,6 +4,8 @@
 #include "kinframe/version.h"
 
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
 
 #include <charconv>
 #include <cmath>
@@ -141,44 +143,91 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     const BodyModel& model = d.model;
     const auto& tables = a.getTables();
 
-    // curves.csv: every trial's analysed joint, MB and every method row. Millions of rows: the
-    // prefix is built once per curve and the numbers are written with to_chars.
-    std::string curves = "subject,movement,repetition,joint,system,method,axis,percent,angle_deg\n";
-    curves.reserve(d.trials.size() * 9 * 3 * 101 * 64);
-    char buf[512];
-    for (size_t ti = 0; ti < d.trials.size(); ++ti) {
-        const PreparedTrial& t = d.trials[ti];
-        const auto joint = model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
-        if (!joint) {
-            continue;
-        }
-        const std::string& jn = model.joints[static_cast<size_t>(*joint)].name;
-        auto emit = [&](const std::vector<double>& ang, const char* system,
-                        const std::string& method) {
-            for (int ax = 0; ax < 3; ++ax) {
-                const std::string prefix = t.subject + "," + t.movement + "," +
-                                           std::to_string(t.repetition) + "," + jn + "," + system +
-                                           "," + method + "," + axisName(ax) + ",";
-                for (size_t p = 0; p < 101; ++p) {
-                    const double v =
-                        ang[(static_cast<size_t>(*joint) * 3 + static_cast<size_t>(ax)) * 101 + p];
-                    curves += prefix;
-                    char* end = std::to_chars(buf, buf + 16, p).ptr;
-                    *end++ = ',';
-                    if (std::isfinite(v)) {
-                        end = std::to_chars(end, buf + sizeof buf, v, std::chars_format::fixed, 4)
-                                  .ptr;
-                    }
-                    *end++ = '\n';
-                    curves.append(buf, static_cast<size_t>(end - buf));
-                }
-            }
-        };
-        emit(a.getMbAngles(ti), "mb", "");
-        for (const auto& row : kMethodRows) {
-            emit(a.getKinectAngles(ti, row), "kinect", row);
-        }
+    // curves.csv: every trial's analysed joint, MB and every method row; millions of rows,
+    // formatted in chunks of trials on every core (the prefix built once per curve, the numbers
+    // written with to_chars) and written in order as they come, never whole in memory.
+    auto curvesFile = io::AtomicFileWriter::open((fs::path(outDir) / "curves.csv").string());
+    if (!curvesFile) {
+        return curvesFile.error();
     }
+    Status curvesWritten =
+        curvesFile->append("subject,movement,repetition,joint,system,method,axis,percent,"
+                           "angle_deg\n");
+    auto formatCurves = [&](size_t first, size_t last) {
+        std::string out;
+        out.reserve((last - first) * kMethodRows.size() * 3 * 101 * 64);
+        char line[64];
+        for (size_t ti = first; ti < last; ++ti) {
+            const PreparedTrial& t = d.trials[ti];
+            const auto joint =
+                model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
+            if (!joint) {
+                continue;
+            }
+            const std::string& jn = model.joints[static_cast<size_t>(*joint)].name;
+            auto emit = [&](const std::vector<double>& ang, const char* system,
+                            const std::string& method) {
+                for (int ax = 0; ax < 3; ++ax) {
+                    const std::string prefix = t.subject + "," + t.movement + "," +
+                                               std::to_string(t.repetition) + "," + jn + "," +
+                                               system + "," + method + "," + axisName(ax) + ",";
+                    for (size_t p = 0; p < 101; ++p) {
+                        const double v =
+                            ang[(static_cast<size_t>(*joint) * 3 + static_cast<size_t>(ax)) * 101 +
+                                p];
+                        out += prefix;
+                        char* end = std::to_chars(line, line + 16, p).ptr;
+                        *end++ = ',';
+                        if (std::isfinite(v)) {
+                            end = std::to_chars(end, line + sizeof line - 1, v,
+                                                std::chars_format::fixed, 4)
+                                      .ptr;
+                        }
+                        *end++ = '\n';
+                        out.append(line, static_cast<size_t>(end - line));
+                    }
+                }
+            };
+            emit(a.getMbAngles(ti), "mb", "");
+            for (const auto& row : kMethodRows) {
+                emit(a.getKinectAngles(ti, row), "kinect", row);
+            }
+        }
+        return out;
+    };
+    constexpr size_t kTrialsPerChunk = 16;
+    size_t nextTrial = 0;
+    tbb::parallel_pipeline(
+        static_cast<size_t>(2 * tbb::this_task_arena::max_concurrency()),
+        tbb::make_filter<void, std::pair<size_t, size_t>>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) {
+                if (nextTrial >= d.trials.size() || !curvesWritten) {
+                    fc.stop();
+                    return std::pair<size_t, size_t>{};
+                }
+                const size_t first = nextTrial;
+                nextTrial = std::min(d.trials.size(), first + kTrialsPerChunk);
+                return std::pair{first, nextTrial};
+            }) &
+            tbb::make_filter<std::pair<size_t, size_t>, std::string>(
+                tbb::filter_mode::parallel,
+                [&](std::pair<size_t, size_t> range) {
+                    return formatCurves(range.first, range.second);
+                }) &
+            tbb::make_filter<std::string, void>(tbb::filter_mode::serial_in_order,
+                                                [&](const std::string& chunk) {
+                                                    if (curvesWritten) {
+                                                        curvesWritten = curvesFile->append(chunk);
+                                                    }
+                                                }));
+    if (!curvesWritten) {
+        return curvesWritten;
+    }
+    if (auto r = curvesFile->commit(); !r) {
+        return r;
+    }
+    char buf[512];
     // cohort.csv
     std::string cohort = "movement,joint,system,method,axis,percent,mean_deg,sd_deg,n\n";
     for (const CohortCurveRow& c : tables.curves) {
@@ -307,10 +356,10 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     const std::string stats = formatStatsCsv(a), agreement = formatAgreementCsv(a),
                       spm = formatSpmCsv(a), spmClusters = formatSpmClustersCsv(a);
     const std::pair<const char*, const std::string*> files[] = {
-        {"curves.csv", &curves},   {"cohort.csv", &cohort},
-        {"ranking.csv", &ranking}, {"quality.csv", &quality},
-        {"stats.csv", &stats},     {"agreement.csv", &agreement},
-        {"spm.csv", &spm},         {"spm_clusters.csv", &spmClusters}};
+        {"cohort.csv", &cohort},           {"ranking.csv", &ranking},
+        {"quality.csv", &quality},         {"stats.csv", &stats},
+        {"agreement.csv", &agreement},     {"spm.csv", &spm},
+        {"spm_clusters.csv", &spmClusters}};
     for (const auto& [name, text] : files) {
         if (auto r = io::writeFileAtomically((fs::path(outDir) / name).string(), *text); !r) {
             return r;

@@ -9,6 +9,32 @@
 
 namespace kinframe::io {
 
+/// A file written piece by piece and put in place atomically by commit(), with the guarantees
+/// of writeFileAtomically: until then the target keeps its old content, and a writer destroyed
+/// without commit() removes its temporary file. For exports too large to build in memory.
+class AtomicFileWriter {
+  public:
+    /// Creates the temporary file beside path.
+    static Result<AtomicFileWriter> open(const std::string& path);
+    AtomicFileWriter(AtomicFileWriter&& o) noexcept;
+    AtomicFileWriter& operator=(AtomicFileWriter&&) = delete;
+    AtomicFileWriter(const AtomicFileWriter&) = delete;
+    AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+    ~AtomicFileWriter();
+
+    /// Appends bytes; after an error the writer only fails.
+    Status append(std::string_view bytes);
+    /// Flushes (and with durable, fsyncs the file and its folder), then renames over the target.
+    Status commit(bool durable = true);
+
+  private:
+    AtomicFileWriter() = default;
+    Status fail(const std::string& what);
+    std::string m_path;
+    std::string m_tmp;
+    int m_fd = -1;
+};
+
 /// Writes content to path atomically; the temporary file is removed on failure. durable
 /// fsyncs the file and its folder before and after the rename (files a user edits); without
 /// it the rename is still atomic but may not survive a power cut (caches).
