@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Benchmarks that print figures: geometry, signal and reader micro-benchmarks, then the seed's
 # cohort (28 subjects × 51 trials × 3 streams), generated once into the build folder, processed
-# by kinframe-cli (wall seconds, input MB/s, trials/s, peak RSS) and recomputed in process.
+# by kinframe-cli (wall seconds, input MB/s, trials/s, peak RSS) and recomputed in process; the
+# peak memory of a 140-subject cohort (KINFRAME_BENCH_BIG_SUBJECTS, 0 to skip); the window's
+# figures on the demo and on the cohort.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$here/scripts/build.sh" release
@@ -54,6 +56,30 @@ for f in "$build/bench/cohort_out"/*.csv "$build/bench/cohort_out/summary.json";
 done
 echo "$same"
 unset KINFRAME_CACHE_DIR
+big="${KINFRAME_BENCH_BIG_SUBJECTS:-140}"
+echo "== memory: a $big-subject cohort processed without a cache (simulated into a temporary folder, removed after)"
+# About 88 MB a subject on disk; its exports take a tenth more. Skipped, and said so, without
+# room for both and 4 GB to spare.
+tmp_root="${TMPDIR:-/tmp}"
+need_mb=$(( big * 88 * 11 / 10 + 4096 ))
+free_mb=$(df -Pm "$tmp_root" | awk 'NR == 2 {print $4}')
+if [ "$big" -gt 0 ] && [ "$free_mb" -ge "$need_mb" ]; then
+  big_dir="$(mktemp -d "$tmp_root/kinframe-bench-XXXXXX")"
+  trap 'rm -rf "$big_dir"' EXIT
+  start=$(date +%s.%N)
+  "$build/app/kinframe-cli" simulate --subjects "$big" --seed "$big" --out "$big_dir/session" --quiet
+  end=$(date +%s.%N)
+  printf 'simulated %s subjects in %.0f s: %.1f GB\n' "$big" "$(echo "$end - $start" | bc -l)" \
+    "$(du -sb "$big_dir/session" | awk '{printf "%.1f", $1 / 1e9}')"
+  "$build/app/kinframe-cli" process "$big_dir/session" --out "$big_dir/out" --quiet --no-cache \
+    --timing | tee "$build/bench/big.txt"
+  big_rss=$(sed -n 's/.*peak RSS \([0-9]*\) MB.*/\1/p' "$build/bench/big.txt")
+  printf '%s subjects: peak RSS %s MB (aim < 3000 MB)\n' "$big" "$big_rss"
+  rm -rf "$big_dir"
+  trap - EXIT
+else
+  echo "skipped: $free_mb MB free in $tmp_root, $need_mb MB needed"
+fi
 echo "== recompute after one method change"
 KINFRAME_BENCH_SESSION="$cohort" "$build/tests/bench/bench_pipeline"
 echo "== GUI on the demo session (cold open, open from the cache, method change, offscreen playback)"
