@@ -56,6 +56,20 @@ for f in "$build/bench/cohort_out"/*.csv "$build/bench/cohort_out/summary.json";
 done
 echo "$same"
 unset KINFRAME_CACHE_DIR
+echo "== recompute after one method change"
+KINFRAME_BENCH_SESSION="$cohort" "$build/tests/bench/bench_pipeline"
+echo "== GUI on the demo session (cold open, open from the cache, method change, offscreen playback)"
+demo="$build/bench/demo"
+if [ ! -f "$demo/session.json" ]; then
+  "$build/app/kinframe-cli" simulate --preset demo --out "$demo" --quiet
+fi
+rm -f "$demo/kinframe.json"
+xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --benchmark "$demo"
+echo "== GUI on the $subjects-subject cohort"
+rm -f "$cohort/kinframe.json"
+xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --benchmark "$cohort"
+# Last: writing and reading this much evicts the cohort from the page cache, which the figures
+# above assume warm.
 big="${KINFRAME_BENCH_BIG_SUBJECTS:-140}"
 echo "== memory: a $big-subject cohort processed without a cache (simulated into a temporary folder, removed after)"
 # About 88 MB a subject on disk; its exports take a tenth more. Skipped, and said so, without
@@ -80,15 +94,3 @@ if [ "$big" -gt 0 ] && [ "$free_mb" -ge "$need_mb" ]; then
 else
   echo "skipped: $free_mb MB free in $tmp_root, $need_mb MB needed"
 fi
-echo "== recompute after one method change"
-KINFRAME_BENCH_SESSION="$cohort" "$build/tests/bench/bench_pipeline"
-echo "== GUI on the demo session (cold open, open from the cache, method change, offscreen playback)"
-demo="$build/bench/demo"
-if [ ! -f "$demo/session.json" ]; then
-  "$build/app/kinframe-cli" simulate --preset demo --out "$demo" --quiet
-fi
-rm -f "$demo/kinframe.json"
-xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --benchmark "$demo"
-echo "== GUI on the $subjects-subject cohort"
-rm -f "$cohort/kinframe.json"
-xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --benchmark "$cohort"

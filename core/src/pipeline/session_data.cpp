@@ -5,6 +5,7 @@
 
 #include "kinframe/signal/correlation.h"
 
+#include "kinframe/build_id.h"
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/model/marker_match.h"
@@ -676,6 +677,7 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
         std::filesystem::create_directories(d.cacheDir, made);
         Signature g;
         g.add(kVersion)
+            .add(kBuildId)
             .add(options.filter)
             .add(options.mbWavelet.wavelet)
             .add(static_cast<int64_t>(options.mbWavelet.level))
