@@ -165,16 +165,14 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
                 continue;
             }
             const std::string& jn = model.joints[static_cast<size_t>(*joint)].name;
-            auto emit = [&](const std::vector<double>& ang, const char* system,
-                            const std::string& method) {
+            // The joint's three angles, index axis·101 + p.
+            auto emit = [&](const double* ang, const char* system, const std::string& method) {
                 for (int ax = 0; ax < 3; ++ax) {
                     const std::string prefix = t.subject + "," + t.movement + "," +
                                                std::to_string(t.repetition) + "," + jn + "," +
                                                system + "," + method + "," + axisName(ax) + ",";
                     for (size_t p = 0; p < 101; ++p) {
-                        const double v =
-                            ang[(static_cast<size_t>(*joint) * 3 + static_cast<size_t>(ax)) * 101 +
-                                p];
+                        const double v = ang[static_cast<size_t>(ax) * 101 + p];
                         out += prefix;
                         char* end = std::to_chars(line, line + 16, p).ptr;
                         *end++ = ',';
@@ -188,13 +186,16 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
                     }
                 }
             };
-            emit(a.getMbAngles(ti), "mb", "");
+            emit(a.getMbAngles(ti).data() + static_cast<size_t>(*joint) * 3 * 101, "mb", "");
             for (const auto& row : kMethodRows) {
-                emit(a.getKinectAngles(ti, row), "kinect", row);
+                emit(a.getJointSeries(ti, row, static_cast<size_t>(*joint))->data(), "kinect", row);
             }
         }
         return out;
     };
+    // Chunks are disjoint sets of trials, and each trial's series live in its own part of the
+    // analysis's cache (as when the analysis fills it, one trial per task), so the formatting
+    // tasks share nothing they write.
     constexpr size_t kTrialsPerChunk = 16;
     size_t nextTrial = 0;
     tbb::parallel_pipeline(
