@@ -81,6 +81,7 @@ TEST(ReaderBulk, NumbersAreReadExactlyAsStrtodReadsThem) {
 }
 
 struct Expected {
+    int firstFrame = 1; // Recording's default when the file has no frame column
     std::vector<double> times;
     std::vector<double> values; // frames × markers × 3, metres; NaN where missing
     std::vector<unsigned char> missing;
@@ -115,12 +116,15 @@ std::string makeTsv(const Options& o, Expected& e, unsigned seed) {
         s += nl;
     }
     char buf[64];
+    if (o.frameTime) {
+        e.firstFrame = 101; // a recording cut out of a longer capture
+    }
     for (size_t k = 0; k < o.frames; ++k) {
         if (o.blankEvery > 0 && k > 0 && k % o.blankEvery == 0) {
             s += nl;
         }
         if (o.frameTime) {
-            std::snprintf(buf, sizeof buf, "%zu\t%.5f", k + 1, static_cast<double>(k) / 100.0);
+            std::snprintf(buf, sizeof buf, "%zu\t%.5f", k + 101, static_cast<double>(k) / 100.0);
             s += buf;
             double t = 0;
             strtodWhole(std::strchr(buf, '\t') + 1, t);
@@ -170,6 +174,7 @@ std::string makeTsv(const Options& o, Expected& e, unsigned seed) {
 }
 
 void expectEqual(const Recording& r, const Expected& e, size_t markers) {
+    EXPECT_EQ(r.firstFrame, e.firstFrame);
     ASSERT_EQ(r.frameCount(), e.times.size());
     ASSERT_EQ(r.samples.size(), e.times.size() * markers);
     for (size_t k = 0; k < e.times.size(); ++k) {

@@ -186,16 +186,59 @@ struct Accepted {
     bool whole = false; // every line of the text
 };
 
-// The rows of `text` that the line-by-line fast path would accept, stored from row `row0` (the
-// frame index when the file has no time column) until the first row it would not accept or
-// `maxRows` rows (NO_OF_FRAMES). `previousTime` is the row before's, or −∞ when the caller checks
-// the first row's time itself.
+// How many more rows NO_OF_FRAMES allows after `stored` (no limit without it).
+size_t rowsLeft(long long claimedFrames, size_t stored) {
+    return claimedFrames < 0 ? std::numeric_limits<size_t>::max()
+                             : static_cast<size_t>(std::max<long long>(
+                                   0, claimedFrames - static_cast<long long>(stored)));
+}
+
+// One non-blank data row (without its line end) parsed without splitting and stored as row
+// `row` (the frame index when the file has no time column) into *time, samples[0 … markers)
+// and missing[0 … markers); values and empty are the caller's scratch of layout.cols fields
+// (values[0] is then the frame number). False, storing nothing, when the careful path must read
+// the row: fields it cannot take plainly, an empty or fractional frame number, a time not after
+// previousTime, an infinite coordinate.
+bool storeRow(std::string_view line, const RowLayout& layout, size_t row, double previousTime,
+              double* values, unsigned char* empty, double* time, Vec3* samples,
+              unsigned char* missing) {
+    if (!parseRowFast(line, layout.cols, values, empty)) {
+        return false;
+    }
+    const size_t c0 = layout.frameTime ? 2 : 0;
+    const double t = layout.frameTime ? values[1] : static_cast<double>(row) / layout.rateHz;
+    if (layout.frameTime &&
+        (empty[0] || empty[1] || !std::isfinite(t) || values[0] != std::floor(values[0]))) {
+        return false;
+    }
+    if (!(t > previousTime)) {
+        return false;
+    }
+    for (size_t c = c0; c < layout.cols; ++c) {
+        if (!empty[c] && std::isinf(values[c])) {
+            return false;
+        }
+    }
+    *time = t;
+    for (size_t j = 0; j < layout.markers; ++j) {
+        const double* v = &values[c0 + 3 * j];
+        const unsigned char* e = &empty[c0 + 3 * j];
+        const bool gone = e[0] || e[1] || e[2] || std::isnan(v[0]) || std::isnan(v[1]) ||
+                          std::isnan(v[2]) || (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
+        missing[j] = gone ? 1 : 0;
+        samples[j] = gone ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3);
+    }
+    return true;
+}
+
+// The rows of `text` that storeRow accepts, stored from row `row0` until the first it does not
+// or `maxRows` rows (NO_OF_FRAMES); blank lines are skipped. `previousTime` is the row before's,
+// or −∞ when the caller checks the first row's time itself.
 Accepted parseRows(std::string_view text, const RowLayout& layout, size_t row0, double previousTime,
                    size_t maxRows, double* times, Vec3* samples, unsigned char* missing) {
     Accepted out;
     std::vector<double> values(layout.cols);
     std::vector<unsigned char> empty(layout.cols);
-    const size_t c0 = layout.frameTime ? 2 : 0;
     double last = previousTime;
     size_t pos = 0;
     while (pos < text.size()) {
@@ -207,36 +250,12 @@ Accepted parseRows(std::string_view text, const RowLayout& layout, size_t row0, 
         }
         if (!trim(line).empty()) {
             if (out.rows == maxRows ||
-                !parseRowFast(line, layout.cols, values.data(), empty.data())) {
+                !storeRow(line, layout, row0 + out.rows, last, values.data(), empty.data(),
+                          times + out.rows, samples + out.rows * layout.markers,
+                          missing + out.rows * layout.markers)) {
                 return out;
             }
-            const size_t row = row0 + out.rows;
-            const double t =
-                layout.frameTime ? values[1] : static_cast<double>(row) / layout.rateHz;
-            if (layout.frameTime &&
-                (empty[0] || empty[1] || !std::isfinite(t) || values[0] != std::floor(values[0]))) {
-                return out;
-            }
-            if (!(t > last)) {
-                return out;
-            }
-            for (size_t c = c0; c < layout.cols; ++c) {
-                if (!empty[c] && std::isinf(values[c])) {
-                    return out;
-                }
-            }
-            times[out.rows] = t;
-            Vec3* s = samples + out.rows * layout.markers;
-            unsigned char* miss = missing + out.rows * layout.markers;
-            for (size_t j = 0; j < layout.markers; ++j) {
-                const double* v = &values[c0 + 3 * j];
-                const unsigned char* e = &empty[c0 + 3 * j];
-                const bool gone = e[0] || e[1] || e[2] || std::isnan(v[0]) || std::isnan(v[1]) ||
-                                  std::isnan(v[2]) || (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
-                miss[j] = gone ? 1 : 0;
-                s[j] = gone ? Vec3(Vec3::Constant(kNaN)) : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3);
-            }
-            last = t;
+            last = times[out.rows];
             ++out.rows;
         }
         ++out.lines;
@@ -261,10 +280,7 @@ void parseBulk(LineReader& in, Recording& r, const RowLayout& layout, long long 
     while (true) {
         const std::string_view block = in.peekLines();
         const size_t base = r.times.size();
-        const size_t maxRows = claimedFrames < 0
-                                   ? std::numeric_limits<size_t>::max()
-                                   : static_cast<size_t>(std::max<long long>(
-                                         0, claimedFrames - static_cast<long long>(base)));
+        const size_t maxRows = rowsLeft(claimedFrames, base);
         if (block.empty() || base == 0 || maxRows == 0) {
             return;
         }
@@ -441,12 +457,13 @@ Result<Recording> parseQtm(LineReader& in) {
     bool first = true;
     std::vector<double> fastValues;
     std::vector<unsigned char> fastEmpty;
+    auto layout = [&]() -> RowLayout {
+        return {m, coords + (withFrameTime == 1 ? 2U : 0U), withFrameTime == 1, r.rateHz};
+    };
     while (true) {
         if (!pendingData) {
             if (!first && withFrameTime >= 0) {
-                parseBulk(in, r,
-                          {m, coords + (withFrameTime ? 2U : 0U), withFrameTime == 1, r.rateHz},
-                          claimedFrames);
+                parseBulk(in, r, layout(), claimedFrames);
             }
             if (!in.next(line)) {
                 break;
@@ -459,44 +476,30 @@ Result<Recording> parseQtm(LineReader& in) {
         if (first && r.firstDataLine == 0) {
             r.firstDataLine = in.lineNumber();
         }
-        if (withFrameTime >= 0) {
-            const size_t cols = coords + (withFrameTime ? 2 : 0);
-            fastValues.resize(cols);
-            fastEmpty.resize(cols);
-            const size_t frameIndex = r.times.size();
-            const bool withinCount =
-                claimedFrames < 0 || static_cast<long long>(frameIndex) < claimedFrames;
-            if (withinCount && parseRowFast(line, cols, fastValues.data(), fastEmpty.data())) {
-                const size_t c0 = withFrameTime ? 2 : 0;
-                const double t =
-                    withFrameTime ? fastValues[1] : static_cast<double>(frameIndex) / r.rateHz;
-                const bool timeOk =
-                    !withFrameTime || (!fastEmpty[0] && !fastEmpty[1] && std::isfinite(t) &&
-                                       fastValues[0] == std::floor(fastValues[0]));
-                bool valuesOk = timeOk && (r.times.empty() || t > r.times.back());
-                for (size_t c = c0; c < cols && valuesOk; ++c) {
-                    valuesOk = fastEmpty[c] || !std::isinf(fastValues[c]);
+        // The row as the bulk path takes it when it can (the first row, and a row the bulk path
+        // left to this loop); otherwise the careful path below, which says what is wrong.
+        if (const size_t row = r.times.size();
+            withFrameTime >= 0 && rowsLeft(claimedFrames, row) > 0) {
+            const RowLayout l = layout();
+            fastValues.resize(l.cols);
+            fastEmpty.resize(l.cols);
+            r.times.resize(row + 1);
+            r.samples.resize((row + 1) * m);
+            r.missing.resize((row + 1) * m);
+            if (storeRow(line, l, row,
+                         row == 0 ? -std::numeric_limits<double>::infinity() : r.times[row - 1],
+                         fastValues.data(), fastEmpty.data(), &r.times[row], &r.samples[row * m],
+                         &r.missing[row * m])) {
+                if (first && l.frameTime) {
+                    r.firstFrame =
+                        static_cast<int>(std::clamp(fastValues[0], -1073741824.0, 1073741824.0));
                 }
-                if (valuesOk) {
-                    if (first && withFrameTime) {
-                        r.firstFrame = static_cast<int>(
-                            std::clamp(fastValues[0], -1073741824.0, 1073741824.0));
-                    }
-                    r.times.push_back(t);
-                    for (size_t j = 0; j < m; ++j) {
-                        const double* v = &fastValues[c0 + 3 * j];
-                        const unsigned char* e = &fastEmpty[c0 + 3 * j];
-                        const bool miss = e[0] || e[1] || e[2] || std::isnan(v[0]) ||
-                                          std::isnan(v[1]) || std::isnan(v[2]) ||
-                                          (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0);
-                        r.missing.push_back(miss ? 1 : 0);
-                        r.samples.push_back(miss ? Vec3(Vec3::Constant(kNaN))
-                                                 : Vec3(Vec3(v[0], v[1], v[2]) * 1e-3));
-                    }
-                    first = false;
-                    continue;
-                }
+                first = false;
+                continue;
             }
+            r.times.resize(row);
+            r.samples.resize(row * m);
+            r.missing.resize(row * m);
         }
         splitFields(line, '\t', f);
         size_t n = f.size();
