@@ -52,18 +52,22 @@ bool LineReader::fill() {
     return got > 0;
 }
 
+std::string_view LineReader::readAhead(size_t& nl) {
+    while (true) {
+        const std::string_view data = std::string_view(m_buffer).substr(m_pos);
+        nl = data.find('\n');
+        if (nl != std::string_view::npos || m_eof) {
+            return data;
+        }
+        fill();
+    }
+}
+
 bool LineReader::next(std::string_view& line) {
     std::string_view data;
     size_t nl = std::string_view::npos;
     if (m_file) {
-        while (true) {
-            data = std::string_view(m_buffer).substr(m_pos);
-            nl = data.find('\n');
-            if (nl != std::string_view::npos || m_eof) {
-                break;
-            }
-            fill();
-        }
+        data = readAhead(nl);
     } else {
         data = m_memory.substr(m_pos);
         nl = data.find('\n');
@@ -95,13 +99,8 @@ std::string_view LineReader::peekLines() {
     std::string_view data;
     bool atEnd = true;
     if (m_file) {
-        while (true) {
-            data = std::string_view(m_buffer).substr(m_pos);
-            if (m_eof || data.find('\n') != std::string_view::npos) {
-                break;
-            }
-            fill();
-        }
+        size_t nl = 0;
+        data = readAhead(nl);
         atEnd = m_eof;
     } else {
         data = m_memory.substr(m_pos);

@@ -43,6 +43,9 @@ class LineReader {
 
   private:
     bool fill();
+    /// File mode: the unread text, read ahead until it holds a line end (its first at nl) or the
+    /// file's end.
+    std::string_view readAhead(size_t& nl);
     std::shared_ptr<std::FILE> m_file;
     std::string m_name;
     std::string m_buffer;      // file mode: the current block plus a carried partial line
