@@ -238,3 +238,25 @@ TEST(AtomicFile, AWriterInPiecesReplacesTheTargetOnlyOnCommit) {
     ASSERT_FALSE(none.ok());
     EXPECT_NE(none.error().str().find("x.csv"), std::string::npos) << none.error().str();
 }
+
+// The cache's reader: one buffer for many files, so each file must replace what the last left.
+TEST(AtomicFile, ReadingIntoABufferReplacesItsContent) {
+    const std::string dir = tempDir("into");
+    std::string big(300000, '\0');
+    for (size_t i = 0; i < big.size(); ++i) {
+        big[i] = static_cast<char>(i * 7 + i / 256); // binary, NUL bytes included
+    }
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/big.bin", big, false).ok());
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/small.bin", "abc", false).ok());
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/empty.bin", "", false).ok());
+    std::string buffer = "left over";
+    ASSERT_TRUE(io::readWholeFileInto(dir + "/big.bin", buffer).ok());
+    EXPECT_EQ(buffer, big);
+    ASSERT_TRUE(io::readWholeFileInto(dir + "/small.bin", buffer).ok());
+    EXPECT_EQ(buffer, "abc");
+    ASSERT_TRUE(io::readWholeFileInto(dir + "/empty.bin", buffer).ok());
+    EXPECT_EQ(buffer, "");
+    const auto missing = io::readWholeFileInto(dir + "/none.bin", buffer);
+    ASSERT_FALSE(missing.ok());
+    EXPECT_NE(missing.error().str().find("none.bin"), std::string::npos) << missing.error().str();
+}

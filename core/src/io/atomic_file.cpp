@@ -130,4 +130,41 @@ Result<std::string> readWholeFile(const std::string& path) {
     return ss.str();
 }
 
+Status readWholeFileInto(const std::string& path, std::string& buffer) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+        return makeError(std::string("cannot open file: ") + std::strerror(errno), path);
+    }
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+        const int e = errno;
+        ::close(fd);
+        return makeError(std::string("cannot read file: ") + std::strerror(e), path);
+    }
+    // One byte more than the size, to see a file that grew since fstat.
+    buffer.resize(static_cast<size_t>(st.st_size) + 1);
+    size_t got = 0;
+    while (got < buffer.size()) {
+        const ssize_t n = ::read(fd, buffer.data() + got, buffer.size() - got);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n < 0) {
+            const int e = errno;
+            ::close(fd);
+            return makeError(std::string("cannot read file: ") + std::strerror(e), path);
+        }
+        if (n == 0) {
+            break;
+        }
+        got += static_cast<size_t>(n);
+        if (got == buffer.size()) {
+            buffer.resize(buffer.size() * 2); // it grew: read on to its end
+        }
+    }
+    ::close(fd);
+    buffer.resize(got);
+    return Ok{};
+}
+
 } // namespace kinframe::io

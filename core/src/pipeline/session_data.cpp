@@ -729,11 +729,12 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
         if (!std::filesystem::exists(path, ec)) {
             return out;
         }
-        auto bytes = io::readWholeFile(path);
-        if (!bytes) {
+        // One buffer per thread for every cache file it reads (no new pages per file).
+        thread_local std::string bytes;
+        if (!io::readWholeFileInto(path, bytes)) {
             return out;
         }
-        auto decoded = decode(*bytes);
+        auto decoded = decode(std::string_view(bytes));
         if (decoded) {
             out = std::move(*decoded);
         } else if (decoded.error().message != "stale") {

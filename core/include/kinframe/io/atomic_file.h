@@ -43,4 +43,9 @@ Status writeFileAtomically(const std::string& path, std::string_view content, bo
 /// Reads a whole file (for small files: manifests, edits, binary C3D).
 Result<std::string> readWholeFile(const std::string& path);
 
+/// Reads a whole file into buffer, replacing its content: one read of the file's size into
+/// memory the buffer already has when it is large enough (many files read in a row, such as
+/// a cohort's prepared-trial cache, reuse one buffer and its pages).
+Status readWholeFileInto(const std::string& path, std::string& buffer);
+
 } // namespace kinframe::io
