@@ -12,6 +12,13 @@ option(KINFRAME_BUILD_TESTS "Build the tests" ON)
 option(KINFRAME_BUILD_GUI "Build the Qt GUI and the VTK scene" ON)
 option(KINFRAME_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(KINFRAME_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+# The executables allocate with jemalloc on transparent huge pages (app/allocator.cpp): a
+# cohort's prepared trials and angle series are a gigabyte of small blocks, and on 4 KiB pages
+# their first touch costs more than reading them. Not with sanitizers, which bring their own.
+option(KINFRAME_USE_JEMALLOC "Link the executables with jemalloc" ON)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize" OR KINFRAME_BUILD_FUZZERS)
+  set(KINFRAME_USE_JEMALLOC OFF)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -30,6 +37,14 @@ set(KINFRAME_REAL_SAMPLES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/real_sample
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
+if(KINFRAME_USE_JEMALLOC)
+  find_library(KINFRAME_JEMALLOC_LIBRARY NAMES jemalloc)
+  find_path(KINFRAME_JEMALLOC_INCLUDE_DIR NAMES jemalloc/jemalloc.h)
+  if(NOT KINFRAME_JEMALLOC_LIBRARY OR NOT KINFRAME_JEMALLOC_INCLUDE_DIR)
+    message(FATAL_ERROR "jemalloc not found: run scripts/install-deps.sh (Debian package "
+                        "libjemalloc-dev), or configure with -DKINFRAME_USE_JEMALLOC=OFF")
+  endif()
+endif()
 
 add_subdirectory(core)
 

@@ -1,5 +1,17 @@
 # Executables: kinframe (GUI) and kinframe-cli (batch, headless).
+# The allocator both executables use (allocator.cpp: jemalloc's settings and a description);
+# an object library, so that its malloc_conf is linked in even where nothing calls it.
+add_library(kinframe_allocator OBJECT allocator.cpp allocator.h)
+target_include_directories(kinframe_allocator PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(kinframe_allocator PRIVATE kinframe_warnings)
+if(KINFRAME_USE_JEMALLOC)
+  target_compile_definitions(kinframe_allocator PRIVATE KINFRAME_WITH_JEMALLOC)
+  target_include_directories(kinframe_allocator PRIVATE "${KINFRAME_JEMALLOC_INCLUDE_DIR}")
+  target_link_libraries(kinframe_allocator PUBLIC "${KINFRAME_JEMALLOC_LIBRARY}")
+endif()
+
 add_executable(kinframe-cli main_cli.cpp)
+target_link_libraries(kinframe-cli PRIVATE kinframe_allocator)
 target_link_libraries(kinframe-cli PRIVATE kinframe_core CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb kinframe_warnings)
 if(KINFRAME_BUILD_GUI)
   target_link_libraries(kinframe-cli PRIVATE kinframe_scene)
@@ -14,7 +26,7 @@ if(KINFRAME_BUILD_GUI)
   target_include_directories(kinframe_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(kinframe_app PUBLIC kinframe_widgets Qt6::Widgets Qt6::Charts Qt6::Svg PRIVATE TBB::tbb kinframe_warnings)
   add_executable(kinframe main_gui.cpp)
-  target_link_libraries(kinframe PRIVATE kinframe_app kinframe_warnings)
+  target_link_libraries(kinframe PRIVATE kinframe_app kinframe_allocator kinframe_warnings)
   # `plot` draws the GUI's own panels offscreen (Qt's offscreen platform, no display needed)
   # with the widgets' panel drawing; the CLI never links the application library.
   target_sources(kinframe-cli PRIVATE cli_panels.cpp cli_panels.h)

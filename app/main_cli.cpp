@@ -14,6 +14,8 @@
 #include "kinframe/util/allocator.h"
 #include "kinframe/version.h"
 
+#include "allocator.h"
+
 #include <nlohmann/json.hpp>
 
 #ifdef KINFRAME_WITH_PANELS
@@ -682,7 +684,8 @@ int runInit(const InitArgs& a) {
 int runCli(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
-    app.set_version_flag("--version", std::string("kinframe-cli ") + kinframe::kVersion);
+    app.set_version_flag("--version", std::string("kinframe-cli ") + kinframe::kVersion +
+                                          "\nallocator: " + kinframe::app::describeAllocator());
     app.require_subcommand(1);
 
     auto* info =

@@ -2,6 +2,7 @@
 
 #include "MainWindow.h"
 #include "Render.h"
+#include "allocator.h"
 #include "kinframe/util/allocator.h"
 #include "kinframe/version.h"
 
@@ -86,6 +87,8 @@ int runGui(int argc, char** argv) {
             std::fprintf(stderr, "kinframe: --benchmark needs a SESSION\n");
             return 2;
         }
+        std::printf("allocator: %s\n", kinframe::app::describeAllocator().c_str());
+        std::fflush(stdout);
         return kinframe::app::runGuiBenchmark(parser.positionalArguments().front());
     }
     kinframe::app::MainWindow window;

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev
   libopencv-dev
   libtbb-dev
+  libjemalloc-dev
   nlohmann-json3-dev
   libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -64,6 +64,9 @@ target_compile_definitions(test_cli_commands PRIVATE
   KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}"
   KINFRAME_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions"
   KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+if(KINFRAME_USE_JEMALLOC)
+  target_compile_definitions(test_cli_commands PRIVATE KINFRAME_WITH_JEMALLOC)
+endif()
 add_dependencies(test_cli_commands kinframe-cli)
 gtest_discover_tests(test_cli_commands PROPERTIES ENVIRONMENT "${KINFRAME_TEST_ENV}" LABELS cli DISCOVERY_TIMEOUT 60 TIMEOUT 900)
 

@@ -34,6 +34,19 @@ TEST(Cli, VersionPrintsTheVersion) {
     EXPECT_NE(r.output.find(kinframe::kVersion), std::string::npos) << r.output;
 }
 
+// The executables' allocator settings (app/allocator.cpp) are read by jemalloc only if its
+// malloc_conf symbol is the executable's: this is what jemalloc itself reports.
+TEST(Cli, VersionNamesTheAllocatorAndItsHugePages) {
+    const CliRun r = runCli("--version");
+    EXPECT_EQ(r.code, 0);
+#ifdef KINFRAME_WITH_JEMALLOC
+    EXPECT_NE(r.output.find("allocator: jemalloc "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(transparent huge pages: always)"), std::string::npos) << r.output;
+#else
+    EXPECT_NE(r.output.find("allocator: glibc malloc"), std::string::npos) << r.output;
+#endif
+}
+
 TEST(Cli, HelpListsTheSubcommands) {
     const CliRun r = runCli("--help");
     EXPECT_EQ(r.code, 0);

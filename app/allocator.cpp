@@ -1,0 +1,39 @@
+#include "allocator.h"
+
+#ifdef KINFRAME_WITH_JEMALLOC
+#include <jemalloc/jemalloc.h>
+#endif
+
+#ifdef KINFRAME_WITH_JEMALLOC
+// jemalloc reads this before the first allocation; MALLOC_CONF in the environment is read
+// after it and overrides it. thp:always advises every extent to transparent huge pages (the
+// kernel's default mode here is "madvise"): a cohort's open touches about a gigabyte of fresh
+// heap, and at 4 KiB a page that is a quarter of a million page faults.
+extern "C" {
+// NOLINTNEXTLINE: the name and type jemalloc looks for.
+const char* malloc_conf = "thp:always,metadata_thp:always";
+}
+#endif
+
+namespace kinframe::app {
+
+std::string describeAllocator() {
+#ifdef KINFRAME_WITH_JEMALLOC
+    const char* version = nullptr;
+    size_t size = sizeof version;
+    if (mallctl("version", static_cast<void*>(&version), &size, nullptr, 0) != 0) {
+        return "jemalloc (version unknown)";
+    }
+    const char* thp = nullptr;
+    size = sizeof thp;
+    std::string out = std::string("jemalloc ") + version;
+    if (mallctl("opt.thp", static_cast<void*>(&thp), &size, nullptr, 0) == 0) {
+        out += std::string(" (transparent huge pages: ") + thp + ")";
+    }
+    return out;
+#else
+    return "glibc malloc";
+#endif
+}
+
+} // namespace kinframe::app
