@@ -29,19 +29,35 @@ fi
 echo "== process the cohort against cat of the same files (page cache warm: one untimed read first)"
 cat_all() { find "$cohort" -path "$cohort/.kinframe-cache" -prune -o -type f -print0 | xargs -0 cat > /dev/null; }
 cat_all
-start=$(date +%s.%N); cat_all; end=$(date +%s.%N)
-cat_s=$(echo "$end - $start" | bc -l)
+cat_runs=""
+for _ in 1 2 3; do
+  start=$(date +%s.%N); cat_all; end=$(date +%s.%N)
+  cat_runs="$cat_runs$(echo "$end - $start" | bc -l)"$'\n'
+done
+cat_s=$(printf '%s' "$cat_runs" | sort -n | sed -n 2p)
 bytes=$(find "$cohort" -path "$cohort/.kinframe-cache" -prune -o -type f -printf '%s\n' | awk '{s += $1} END {printf "%.0f", s}')
-printf 'cat of every file under the session: %.2f s (%.2f GB)\n' "$cat_s" "$(echo "$bytes / 1000000000" | bc -l)"
+printf 'cat of every file under the session: %.2f s, median of three (%.2f GB)\n' "$cat_s" "$(echo "$bytes / 1000000000" | bc -l)"
 export KINFRAME_CACHE_DIR="$build/bench/cache"
 rm -rf "$KINFRAME_CACHE_DIR"
-echo "-- cold (no cache; the cache is written)"
-"$build/app/kinframe-cli" process "$cohort" --out "$build/bench/cohort_out" --quiet --timing | tee "$build/bench/cold.txt"
-echo "-- warm (every trial from the cache)"
-"$build/app/kinframe-cli" process "$cohort" --out "$build/bench/cohort_out" --quiet --timing | tee "$build/bench/warm.txt"
-cold_s=$(sed -n 's/^wall \([0-9.]*\) s.*/\1/p' "$build/bench/cold.txt")
-warm_s=$(sed -n 's/^wall \([0-9.]*\) s.*/\1/p' "$build/bench/warm.txt")
-printf 'process cold: %.2f s = %.1f x cat (aim <= 3 x); warm: %.2f s = %.1f x cat (aim <= 1 x)\n' \
+# Three runs of each, the median reported; each run timed from the command's start to its exit
+# (what a user waits for, loading the executable's libraries included), with the command's own
+# breakdown beside it.
+run_timed() { # OUT: runs process once, appends "whole S" and the --timing line to OUT
+  local s e
+  s=$(date +%s.%N)
+  "$build/app/kinframe-cli" process "$cohort" --out "$build/bench/cohort_out" --quiet --timing > "$1.line"
+  e=$(date +%s.%N)
+  printf 'whole %.2f s; %s\n' "$(echo "$e - $s" | bc -l)" "$(cat "$1.line")" | tee -a "$1"
+}
+median_whole() { sed -n 's/^whole \([0-9.]*\) s.*/\1/p' "$1" | sort -n | sed -n 2p; }
+echo "-- cold (no cache; the cache is written), three runs"
+rm -f "$build/bench/cold.txt" "$build/bench/warm.txt"
+for _ in 1 2 3; do rm -rf "$KINFRAME_CACHE_DIR"; run_timed "$build/bench/cold.txt"; done
+echo "-- warm (every trial from the cache), three runs"
+for _ in 1 2 3; do run_timed "$build/bench/warm.txt"; done
+cold_s=$(median_whole "$build/bench/cold.txt")
+warm_s=$(median_whole "$build/bench/warm.txt")
+printf 'process cold: %.2f s = %.1f x cat (aim <= 3 x); warm: %.2f s = %.1f x cat (aim <= 1 x); medians of three, start to exit\n' \
   "$cold_s" "$(echo "$cold_s / $cat_s" | bc -l)" "$warm_s" "$(echo "$warm_s / $cat_s" | bc -l)"
 echo "-- three shards (GNU parallel, --jobs 1 each on this 2-core machine) and merge"
 rm -rf "$build/bench/parts"
