@@ -288,7 +288,26 @@ TEST(ReaderBulk, ABadRowAnywhereIsReportedAtItsLine) {
         EXPECT_EQ(b.error().line, lineOfRow(k, header)) << b.error().str();
         EXPECT_EQ(b.error().column, static_cast<int>(field - at + 1)) << b.error().str();
         EXPECT_NE(b.error().str().find("found \"12x\""), std::string::npos) << b.error().str();
+        // A frame number written as a decimal ("101.0"): not a frame number on any path.
+        std::string dec = valid;
+        dec.insert(dec.find('\t', at), ".0");
+        auto d = parseQtmTsv(dec, "d.tsv");
+        ASSERT_FALSE(d.ok()) << "row " << k;
+        EXPECT_EQ(d.error().line, lineOfRow(k, header)) << d.error().str();
+        EXPECT_EQ(d.error().column, 1) << d.error().str();
+        EXPECT_NE(d.error().str().find("a frame number"), std::string::npos) << d.error().str();
     }
+    // The first row's frame number too (read line by line, before the bulk path starts).
+    std::string dec = valid;
+    size_t at = 0;
+    for (size_t l = 0; l < header; ++l) {
+        at = dec.find('\n', at) + 1;
+    }
+    dec.insert(dec.find('\t', at), ".0");
+    auto d = parseQtmTsv(dec, "d0.tsv");
+    ASSERT_FALSE(d.ok());
+    EXPECT_EQ(d.error().line, lineOfRow(0, header)) << d.error().str();
+    EXPECT_NE(d.error().str().find("a frame number"), std::string::npos) << d.error().str();
 }
 
 TEST(ReaderBulk, RowsBeyondNoOfFramesAreAnErrorAndFewerAWarning) {

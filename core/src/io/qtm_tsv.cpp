@@ -207,8 +207,11 @@ bool storeRow(std::string_view line, const RowLayout& layout, size_t row, double
     }
     const size_t c0 = layout.frameTime ? 2 : 0;
     const double t = layout.frameTime ? values[1] : static_cast<double>(row) / layout.rateHz;
+    // The frame number as the careful path reads it (an integer: "12", not "12.0" or "1e1"),
+    // so that a row reads the same whichever path takes it.
+    long long frameNo = 0;
     if (layout.frameTime &&
-        (empty[0] || empty[1] || !std::isfinite(t) || values[0] != std::floor(values[0]))) {
+        (empty[1] || !std::isfinite(t) || !parseInt(line.substr(0, line.find('\t')), frameNo))) {
         return false;
     }
     if (!(t > previousTime)) {
