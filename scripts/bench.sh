@@ -84,6 +84,20 @@ xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --benchmark "$demo
 echo "== GUI on the $subjects-subject cohort"
 rm -f "$cohort/kinframe.json"
 xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --benchmark "$cohort"
+# The open a user starts again later: a new process on the cohort's own cache (written by the
+# first run), from the command to the window's picture. The smoke test waits a fixed 0.7 s
+# after the session has loaded before it takes the picture; that wait is included.
+echo "-- a new window process opening the cohort from its cache, start to picture (the first run writes the cache)"
+smoke_runs=""
+for i in 0 1 2 3; do
+  rm -f "$cohort/kinframe.json"
+  start=$(date +%s.%N)
+  xvfb-run -a -s "-screen 0 1920x1200x24" "$build/app/kinframe" --smoke-test "$build/bench/smoke.png" "$cohort" 2>/dev/null
+  end=$(date +%s.%N)
+  [ "$i" -gt 0 ] && smoke_runs="$smoke_runs$(echo "$end - $start" | bc -l)"$'\n'
+done
+printf 'new process, open from the cache to the picture: %.2f s (median of three; %s)\n' \
+  "$(printf '%s' "$smoke_runs" | sort -n | sed -n 2p)" "$(printf '%s' "$smoke_runs" | awk '{printf "%s%.2f", (NR > 1 ? " " : ""), $1}')"
 # Last: writing and reading this much evicts the cohort from the page cache, which the figures
 # above assume warm.
 big="${KINFRAME_BENCH_BIG_SUBJECTS:-140}"
