@@ -4,6 +4,19 @@
 #include <jemalloc/jemalloc.h>
 #endif
 
+// Address and thread sanitizers replace malloc whatever the build links (GCC and clang spell it
+// differently).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define KINFRAME_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define KINFRAME_SANITIZED 1
+#endif
+#endif
+#ifndef KINFRAME_SANITIZED
+#define KINFRAME_SANITIZED 0
+#endif
+
 #ifdef KINFRAME_WITH_JEMALLOC
 // jemalloc reads this before the first allocation; MALLOC_CONF in the environment is read
 // after it and overrides it. thp:always advises every extent to transparent huge pages (the
@@ -31,6 +44,8 @@ std::string describeAllocator() {
         out += std::string(" (transparent huge pages: ") + thp + ")";
     }
     return out;
+#elif KINFRAME_SANITIZED
+    return "the sanitizer's allocator";
 #else
     return "glibc malloc";
 #endif

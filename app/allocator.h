@@ -7,7 +7,7 @@
 namespace kinframe::app {
 
 /// What allocates the executable's memory, as the allocator itself reports it: "jemalloc 5.3.0
-/// (transparent huge pages: always)", or "glibc malloc".
+/// (transparent huge pages: always)", "the sanitizer's allocator" or "glibc malloc".
 std::string describeAllocator();
 
 } // namespace kinframe::app

@@ -42,6 +42,8 @@ TEST(Cli, VersionNamesTheAllocatorAndItsHugePages) {
 #ifdef KINFRAME_WITH_JEMALLOC
     EXPECT_NE(r.output.find("allocator: jemalloc "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("(transparent huge pages: always)"), std::string::npos) << r.output;
+#elif defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    EXPECT_NE(r.output.find("allocator: the sanitizer's allocator"), std::string::npos) << r.output;
 #else
     EXPECT_NE(r.output.find("allocator: glibc malloc"), std::string::npos) << r.output;
 #endif
