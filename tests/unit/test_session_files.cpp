@@ -260,3 +260,21 @@ TEST(AtomicFile, ReadingIntoABufferReplacesItsContent) {
     ASSERT_FALSE(missing.ok());
     EXPECT_NE(missing.error().str().find("none.bin"), std::string::npos) << missing.error().str();
 }
+
+TEST(AtomicFile, AWholeFileReadIsTheFileOrAnErrorNamingIt) {
+    const std::string dir = tempDir("whole");
+    std::string bytes(70000, '\0');
+    for (size_t i = 0; i < bytes.size(); ++i) {
+        bytes[i] = static_cast<char>(i % 251);
+    }
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/data.bin", bytes, false).ok());
+    const auto read = io::readWholeFile(dir + "/data.bin");
+    ASSERT_TRUE(read.ok());
+    EXPECT_EQ(*read, bytes);
+    // A folder opens but cannot be read: an error, not an empty file.
+    std::filesystem::create_directories(dir + "/folder.c3d");
+    const auto folder = io::readWholeFile(dir + "/folder.c3d");
+    ASSERT_FALSE(folder.ok());
+    EXPECT_NE(folder.error().str().find("folder.c3d"), std::string::npos) << folder.error().str();
+    EXPECT_FALSE(io::readWholeFile(dir + "/none.bin").ok());
+}

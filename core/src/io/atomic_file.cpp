@@ -4,8 +4,6 @@
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
@@ -120,39 +118,54 @@ Status writeFileAtomically(const std::string& path, std::string_view content, bo
     return w->commit(durable);
 }
 
-Result<std::string> readWholeFile(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-        return makeError("cannot open file", path);
+namespace {
+
+/// Closes a descriptor when it goes out of scope, whatever path leaves the scope.
+class FdGuard {
+  public:
+    explicit FdGuard(int fd) : m_fd(fd) {}
+    FdGuard(const FdGuard&) = delete;
+    FdGuard& operator=(const FdGuard&) = delete;
+    ~FdGuard() {
+        if (m_fd >= 0) {
+            ::close(m_fd);
+        }
     }
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
+    int get() const { return m_fd; }
+
+  private:
+    int m_fd;
+};
+
+} // namespace
+
+Result<std::string> readWholeFile(const std::string& path) {
+    std::string text;
+    if (auto s = readWholeFileInto(path, text); !s) {
+        return s.error();
+    }
+    return text;
 }
 
 Status readWholeFileInto(const std::string& path, std::string& buffer) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) {
+    const FdGuard fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+    if (fd.get() < 0) {
         return makeError(std::string("cannot open file: ") + std::strerror(errno), path);
     }
     struct stat st {};
-    if (::fstat(fd, &st) != 0) {
-        const int e = errno;
-        ::close(fd);
-        return makeError(std::string("cannot read file: ") + std::strerror(e), path);
+    if (::fstat(fd.get(), &st) != 0) {
+        return makeError(std::string("cannot read file: ") + std::strerror(errno), path);
     }
     // One byte more than the size, to see a file that grew since fstat.
     buffer.resize(static_cast<size_t>(st.st_size) + 1);
     size_t got = 0;
     while (got < buffer.size()) {
-        const ssize_t n = ::read(fd, buffer.data() + got, buffer.size() - got);
+        const ssize_t n = ::read(fd.get(), buffer.data() + got, buffer.size() - got);
         if (n < 0 && errno == EINTR) {
             continue;
         }
         if (n < 0) {
-            const int e = errno;
-            ::close(fd);
-            return makeError(std::string("cannot read file: ") + std::strerror(e), path);
+            return makeError(std::string("cannot read file: ") + std::strerror(errno), path);
         }
         if (n == 0) {
             break;
@@ -162,7 +175,6 @@ Status readWholeFileInto(const std::string& path, std::string& buffer) {
             buffer.resize(buffer.size() * 2); // it grew: read on to its end
         }
     }
-    ::close(fd);
     buffer.resize(got);
     return Ok{};
 }
