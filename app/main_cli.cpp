@@ -252,7 +252,22 @@ int analyseAndExport(const ProcessArgs& a, kinframe::pipeline::SessionData&& dat
     const auto t1 = std::chrono::steady_clock::now();
     auto shared = std::make_shared<const pipeline::SessionData>(std::move(data));
     pipeline::Analysis analysis(shared);
-    analysis.recompute(pipeline::makeAnalysisSettings(shared->model, edits));
+    // The tables from the analysis cache when it has them for these data and settings (the
+    // exports then compute only the per-trial series they write); else computed and saved.
+    const auto settings = pipeline::makeAnalysisSettings(shared->model, edits);
+    std::string cacheWarning;
+    const bool tablesCached = analysis.adoptTables(
+        settings, pipeline::loadCachedTables(*shared, settings, &cacheWarning));
+    if (!cacheWarning.empty()) {
+        std::cerr << "kinframe-cli " << command << ": cache: " << cacheWarning << '\n';
+    }
+    if (!tablesCached) {
+        analysis.recompute(settings);
+        if (auto st = pipeline::saveCachedTables(analysis); !st) {
+            std::cerr << "kinframe-cli " << command << ": cache: " << st.error().str()
+                      << ": not written\n";
+        }
+    }
     const double analysisS = secondsSince(t1);
     const auto t2 = std::chrono::steady_clock::now();
     if (auto st = pipeline::writeExports(analysis, a.out); !st) {
@@ -267,11 +282,12 @@ int analyseAndExport(const ProcessArgs& a, kinframe::pipeline::SessionData&& dat
     if (a.timing) {
         const double total = secondsSince(t0);
         std::printf("wall %.2f s (load+prepare %.2f, analysis %.2f, exports %.2f); input %.1f MB, "
-                    "%.1f MB/s; %.1f trials/s; cache %zu read, %zu prepared; peak RSS %.0f MB\n",
+                    "%.1f MB/s; %.1f trials/s; cache %zu read, %zu prepared, analysis tables %s; "
+                    "peak RSS %.0f MB\n",
                     total, prepareS, analysisS, exportsS, shared->inputBytes / 1e6,
                     shared->inputBytes / 1e6 / prepareS,
                     static_cast<double>(shared->trials.size()) / total, shared->cacheHits,
-                    shared->cacheMisses, peakRssMb());
+                    shared->cacheMisses, tablesCached ? "read" : "computed", peakRssMb());
     }
     return shared->failures.empty() ? 0 : 1;
 }

@@ -3,6 +3,7 @@
 
 #include "cli_run.h"
 #include "kinframe/io/atomic_file.h"
+#include "kinframe/io/session.h"
 #include "kinframe/version.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 using kinframe::test::CliRun;
@@ -259,13 +261,63 @@ TEST(CliCache, OnlyTheTrialWhoseInputChangedIsPreparedAgain) {
                         "\" --quiet --timing " + extra);
     };
     std::string r = process("fresh", "--no-cache");
-    EXPECT_NE(r.find("cache 0 read, 0 prepared"), std::string::npos) << r;
+    EXPECT_NE(r.find("cache 0 read, 0 prepared, analysis tables computed"), std::string::npos) << r;
     EXPECT_FALSE(fs::exists(cache));
     r = process("first");
-    EXPECT_NE(r.find("cache 0 read, 35 prepared"), std::string::npos) << r; // 5 statics, 30 trials
+    EXPECT_NE(r.find("cache 0 read, 35 prepared, analysis tables computed"), std::string::npos)
+        << r; // 5 statics, 30 trials
     r = process("second");
-    EXPECT_NE(r.find("cache 35 read, 0 prepared"), std::string::npos) << r;
+    // The analysis tables too come from the cache, and the exports are a fresh run's.
+    EXPECT_NE(r.find("cache 35 read, 0 prepared, analysis tables read"), std::string::npos) << r;
     expectSameExports(dir + "/fresh", dir + "/second");
+
+    // Other analysis settings: other tables, computed; the same settings again: read.
+    r = process("method", "--method R_forearm=EB");
+    EXPECT_NE(r.find("analysis tables computed"), std::string::npos) << r;
+    r = process("method_again", "--method R_forearm=EB");
+    EXPECT_NE(r.find("analysis tables read"), std::string::npos) << r;
+    expectSameExports(dir + "/method", dir + "/method_again");
+    EXPECT_NE(*kinframe::io::readWholeFile(dir + "/method/stats.csv"),
+              *kinframe::io::readWholeFile(dir + "/second/stats.csv"));
+
+    // An excluded subject (kinframe.json) changes the data the tables are of, not a trial file.
+    const std::string editsPath = session + "/kinframe.json";
+    auto edits = kinframe::io::loadEdits(editsPath);
+    ASSERT_TRUE(edits.ok()) << edits.error().str();
+    const kinframe::io::Edits before = *edits;
+    edits->excludedSubjects.push_back("S05");
+    ASSERT_TRUE(kinframe::io::saveEdits(*edits, editsPath).ok());
+    r = process("excluded");
+    EXPECT_NE(r.find("cache 35 read, 0 prepared, analysis tables computed"), std::string::npos)
+        << r;
+    r = process("excluded_fresh", "--no-cache");
+    expectSameExports(dir + "/excluded_fresh", dir + "/excluded");
+    ASSERT_TRUE(kinframe::io::saveEdits(before, editsPath).ok());
+    r = process("restored");
+    EXPECT_NE(r.find("analysis tables computed"), std::string::npos) << r;
+
+    // A damaged analysis cache: a warning that names it, the tables computed, same exports.
+    const std::string tablesFile = [&] {
+        for (const auto& e : fs::recursive_directory_iterator(cache)) {
+            if (e.path().filename().string() == "analysis.tables") {
+                return e.path().string();
+            }
+        }
+        return std::string();
+    }();
+    ASSERT_FALSE(tablesFile.empty());
+    {
+        std::fstream f(tablesFile, std::ios::in | std::ios::out | std::ios::binary);
+        const auto middle = static_cast<std::streamoff>(fs::file_size(tablesFile) / 2);
+        f.seekg(middle);
+        const int byte = f.get();
+        f.seekp(middle);
+        f.put(static_cast<char>(byte ^ 0xff)); // one byte of the payload changed, the size kept
+    }
+    r = process("tables_damaged");
+    EXPECT_NE(r.find(tablesFile + ": ignored (damaged cache file"), std::string::npos) << r;
+    EXPECT_NE(r.find("analysis tables computed"), std::string::npos) << r;
+    expectSameExports(dir + "/fresh", dir + "/tables_damaged");
 
     // One MB file edited in place (a sample moved by 1 mm, the size kept): that trial only.
     const std::string mb = session + "/S03/knee_flexion/2/mb.tsv";

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -288,18 +289,30 @@ TEST(Simulator, CommittedMiniSessionMatchesTheSimulator) {
     EXPECT_TRUE(io::loadSession(committed).ok());
 }
 
-// One subject's Kinect made an outlier (its right elbow and wrist joints swapped in every
-// elbow-flexion recording): the table, both bands and the ranking leave out the same subject.
-TEST(PipelineOutliers, OneSetOfSubjectsForTheTableTheBandsAndTheRanking) {
-    // Six subjects (seed 1), simulated once; the test works on a fresh copy each run.
+namespace {
+
+// Six subjects (seed 1) of elbow flexion, two repetitions each, simulated once; "" on failure.
+std::string makeSixSubjectElbow() {
     auto o = sim::makePreset("demo");
-    ASSERT_TRUE(o.ok());
+    if (!o) {
+        return "";
+    }
     o->subjects = 6;
     o->repetitions = 2;
     o->movements = {"elbow_flexion"};
     o->seed = 1;
-    const std::string clean = kTemp + "/outlier_clean";
-    ASSERT_TRUE(test::simulateOnce(*o, clean));
+    const std::string dir = kTemp + "/outlier_clean";
+    return test::simulateOnce(*o, dir) ? dir : "";
+}
+
+} // namespace
+
+// One subject's Kinect made an outlier (its right elbow and wrist joints swapped in every
+// elbow-flexion recording): the table, both bands and the ranking leave out the same subject.
+TEST(PipelineOutliers, OneSetOfSubjectsForTheTableTheBandsAndTheRanking) {
+    // Simulated once; the test works on a fresh copy each run.
+    const std::string clean = makeSixSubjectElbow();
+    ASSERT_FALSE(clean.empty());
     const auto elbowJoint = [](const pipeline::SessionData& d) {
         return *d.model.findJoint("R_elbow");
     };
@@ -459,4 +472,139 @@ TEST(PipelineKs, SensorOrientationsFollowTheTruthOnSimulatedSessions) {
                         ideal ? "ideal" : "noisy", name, medianZeta);
         }
     }
+}
+
+namespace {
+
+// Bit for bit (NaN equal to NaN).
+bool sameBits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), 8 * a.size()) == 0);
+}
+bool sameSummary(const Summary& a, const Summary& b) {
+    return sameBits(a.mean, b.mean) && sameBits(a.sd, b.sd) && a.n == b.n &&
+           a.excluded == b.excluded;
+}
+bool sameBa(const BlandAltman& a, const BlandAltman& b) {
+    return a.n == b.n && sameBits(a.bias, b.bias) && sameBits(a.sd, b.sd) &&
+           sameBits(a.loaLow, b.loaLow) && sameBits(a.loaHigh, b.loaHigh) &&
+           sameBits(a.biasCiLow, b.biasCiLow) && sameBits(a.biasCiHigh, b.biasCiHigh) &&
+           sameBits(a.loaLowCiLow, b.loaLowCiLow) && sameBits(a.loaLowCiHigh, b.loaLowCiHigh) &&
+           sameBits(a.loaHighCiLow, b.loaHighCiLow) && sameBits(a.loaHighCiHigh, b.loaHighCiHigh);
+}
+bool sameIcc(const Icc& a, const Icc& b) {
+    return sameBits(a.value, b.value) && sameBits(a.ciLow, b.ciLow) && sameBits(a.ciHigh, b.ciHigh);
+}
+
+} // namespace
+
+// The analysis cache gives back every field of the tables, and an analysis that takes them
+// computes per-trial series equal to those of one that computed everything.
+TEST(AnalysisCache, TablesComeBackFieldForFieldAndSeriesFollowOnFirstUse) {
+    // Six subjects: enough for SPM clusters and ICCs.
+    const std::string dir = makeSixSubjectElbow();
+    ASSERT_FALSE(dir.empty());
+    auto session = io::loadSession(dir);
+    ASSERT_TRUE(session.ok());
+    pipeline::ProcessingOptions o = pipeline::makeProcessingOptions({});
+    o.useCache = true;
+    o.cacheDir = kTemp + "/analysis_cache";
+    fs::remove_all(o.cacheDir);
+    auto prepared = pipeline::prepareSession(*session, {}, o);
+    ASSERT_TRUE(prepared.ok()) << prepared.error().str();
+    ASSERT_FALSE(prepared->signature.empty());
+    auto data = std::make_shared<const pipeline::SessionData>(std::move(*prepared));
+    const auto settings = pipeline::makeAnalysisSettings(data->model, {});
+    EXPECT_EQ(pipeline::loadCachedTables(*data, settings), nullptr); // nothing saved yet
+    pipeline::Analysis full(data);
+    full.recompute(settings);
+    ASSERT_TRUE(pipeline::saveCachedTables(full).ok());
+    const auto loaded = pipeline::loadCachedTables(*data, settings);
+    ASSERT_NE(loaded, nullptr);
+    const auto& a = full.getTables();
+    const auto& b = *loaded;
+
+    ASSERT_EQ(a.curves.size(), b.curves.size());
+    for (size_t i = 0; i < a.curves.size(); ++i) {
+        const auto& x = a.curves[i];
+        const auto& y = b.curves[i];
+        EXPECT_TRUE(x.movement == y.movement && x.joint == y.joint && x.system == y.system &&
+                    x.method == y.method && x.axis == y.axis && x.curve.n == y.curve.n &&
+                    sameBits(x.curve.mean, y.curve.mean) && sameBits(x.curve.sd, y.curve.sd))
+            << "curve " << i;
+    }
+    ASSERT_EQ(a.stats.size(), b.stats.size());
+    size_t withClusters = 0, withRom = 0;
+    for (size_t i = 0; i < a.stats.size(); ++i) {
+        const auto& x = a.stats[i];
+        const auto& y = b.stats[i];
+        EXPECT_TRUE(
+            x.movement == y.movement && x.joint == y.joint && x.method == y.method &&
+            x.axis == y.axis && sameSummary(x.r, y.r) && sameSummary(x.rmse, y.rmse) &&
+            sameSummary(x.geo, y.geo) && x.outliers == y.outliers && sameBa(x.pooled, y.pooled) &&
+            sameBa(x.rom, y.rom) && sameIcc(x.romIcc.icc21, y.romIcc.icc21) &&
+            sameIcc(x.romIcc.icc31, y.romIcc.icc31) && sameBits(x.romKinect, y.romKinect) &&
+            sameBits(x.romMb, y.romMb) && x.spm.n == y.spm.n && sameBits(x.spm.fwhm, y.spm.fwhm) &&
+            sameBits(x.spm.threshold, y.spm.threshold) && sameBits(x.spm.t, y.spm.t) &&
+            x.spm.clusters.size() == y.spm.clusters.size())
+            << "stats row " << i;
+        for (size_t k = 0; k < std::min(x.spm.clusters.size(), y.spm.clusters.size()); ++k) {
+            const auto& c = x.spm.clusters[k];
+            const auto& e = y.spm.clusters[k];
+            EXPECT_TRUE(sameBits(c.start, e.start) && sameBits(c.end, e.end) &&
+                        sameBits(c.p, e.p) && c.sign == e.sign)
+                << "stats row " << i << " cluster " << k;
+        }
+        withClusters += x.spm.clusters.empty() ? 0 : 1;
+        withRom += x.romKinect.empty() ? 0 : 1;
+    }
+    EXPECT_GT(withClusters, 0u); // the premise: the fields compared are not all empty
+    EXPECT_GT(withRom, 0u);
+    ASSERT_EQ(a.ranking.size(), b.ranking.size());
+    for (size_t i = 0; i < a.ranking.size(); ++i) {
+        const auto& x = a.ranking[i];
+        const auto& y = b.ranking[i];
+        EXPECT_TRUE(x.segment == y.segment && x.joint == y.joint && x.movement == y.movement &&
+                    x.method == y.method && x.rank == y.rank && sameBits(x.meanR, y.meanR) &&
+                    sameBits(x.meanRmse, y.meanRmse) && x.recommended == y.recommended &&
+                    x.note == y.note)
+            << "ranking row " << i;
+    }
+    EXPECT_FALSE(a.recommendation.empty());
+    EXPECT_EQ(a.recommendation, b.recommendation);
+
+    // An analysis that adopts the tables: not complete, and its series, computed on first use,
+    // are the full analysis's, bit for bit.
+    pipeline::Analysis quick(data);
+    ASSERT_TRUE(quick.adoptTables(settings, loaded));
+    EXPECT_FALSE(quick.isComplete());
+    EXPECT_TRUE(full.isComplete());
+    for (size_t t = 0; t < data->trials.size(); t += 7) {
+        EXPECT_TRUE(sameBits(quick.getMbAngles(t), full.getMbAngles(t))) << t;
+        for (const auto& row : pipeline::kMethodRows) {
+            for (size_t j = 0; j < data->model.joints.size(); ++j) {
+                const auto q = quick.getJointSeries(t, row, j);
+                const auto f = full.getJointSeries(t, row, j);
+                ASSERT_TRUE(q && f);
+                EXPECT_TRUE(sameBits(*q, *f)) << t << " " << row << " " << j;
+            }
+        }
+    }
+
+    // Other settings, or other data: not these tables.
+    auto other = settings;
+    other.selected[0].method = other.selected[0].method == Method::EB ? Method::HH : Method::EB;
+    EXPECT_EQ(pipeline::loadCachedTables(*data, other), nullptr);
+    other = settings;
+    other.band = other.band == BandMode::Thesis ? BandMode::Between : BandMode::Thesis;
+    EXPECT_EQ(pipeline::loadCachedTables(*data, other), nullptr);
+    pipeline::SessionData changed = *data;
+    changed.signature += "x";
+    EXPECT_EQ(pipeline::loadCachedTables(changed, settings), nullptr);
+    EXPECT_NE(pipeline::getAnalysisSignature(*data, settings), "");
+    changed.signature.clear(); // prepared without the cache: no analysis cache either
+    EXPECT_EQ(pipeline::getAnalysisSignature(changed, settings), "");
 }

@@ -1,9 +1,13 @@
 #include "kinframe/pipeline/analysis.h"
 
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/pipeline/trial_cache.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <set>
 #include <tuple>
@@ -134,13 +138,31 @@ std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride
 } // namespace
 
 const std::vector<double>& Analysis::getMbAngles(size_t trial) const {
-    static const std::vector<double> kNone;
-    const Series& mb = m_cache->trials[trial].mb;
-    return mb ? *mb : kNone;
+    return *findOrCalcMb(trial);
 }
 
 Analysis::Series Analysis::getMbAnglesShared(size_t trial) const {
-    return m_cache->trials[trial].mb;
+    return findOrCalcMb(trial);
+}
+
+const Analysis::Series& Analysis::findOrCalcMb(size_t trial) const {
+    auto& c = m_cache->trials[trial];
+    if (!c.mb) {
+        const PreparedTrial& t = m_data->trials[trial];
+        const BodyModel& model = m_data->model;
+        const size_t S = model.segments.size();
+        const size_t J = model.joints.size();
+        auto mb = std::make_shared<std::vector<double>>(J * 3 * kP, NAN);
+        c.mbGimbal = 0;
+        for (size_t j = 0; j < J; ++j) {
+            const JointDef& jd = model.joints[j];
+            const auto a = calcAngles(t.mbFrames, S, static_cast<size_t>(jd.parent), t.mbFrames, S,
+                                      static_cast<size_t>(jd.child), m_settings.euler, &c.mbGimbal);
+            std::copy(a.begin(), a.end(), mb->begin() + static_cast<long>(j * 3 * kP));
+        }
+        c.mb = std::move(mb);
+    }
+    return c.mb;
 }
 
 Analysis::Series Analysis::getJointSeries(size_t trial, const std::string& row,
@@ -152,6 +174,7 @@ Analysis::Series Analysis::getJointSeries(size_t trial, const std::string& row,
 }
 
 int Analysis::getMbGimbalCount(size_t trial) const {
+    findOrCalcMb(trial);
     return m_cache->trials[trial].mbGimbal;
 }
 
@@ -384,18 +407,7 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
         }
         const PreparedTrial& t = d.trials[ti];
         auto& c = m_cache->trials[ti];
-        if (!c.mb) {
-            auto mb = std::make_shared<std::vector<double>>(J * 3 * kP, NAN);
-            c.mbGimbal = 0;
-            for (size_t j = 0; j < J; ++j) {
-                const JointDef& jd = model.joints[j];
-                const auto a =
-                    calcAngles(t.mbFrames, S, static_cast<size_t>(jd.parent), t.mbFrames, S,
-                               static_cast<size_t>(jd.child), settings.euler, &c.mbGimbal);
-                std::copy(a.begin(), a.end(), mb->begin() + static_cast<long>(j * 3 * kP));
-            }
-            c.mb = std::move(mb);
-        }
+        findOrCalcMb(ti);
         auto anglesOf = [&](size_t j, const SegmentSettings& ps, const SegmentSettings& cs) {
             return findOrCalcAngles(ti, j, ps, cs).get();
         };
@@ -752,13 +764,29 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
 
 bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel) {
     const SessionData& d = *m_data;
-    const BodyModel& model = d.model;
-    const size_t S = model.segments.size();
-    const size_t J = model.joints.size();
-    if (settings.selected.size() != S) {
+    if (settings.selected.size() != d.model.segments.size()) {
         throw std::logic_error("Analysis::recompute: one SegmentSettings per segment expected");
     }
     const AnalysisSettings previous = m_settings;
+    applySettings(settings);
+    auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
+
+    Pass pass(d, m_settings, *m_cache);
+    if (!fillCaches(pass, cancelled)) {
+        m_settings = previous;
+        return false;
+    }
+    CohortTables tables;
+    buildStatistics(pass, tables);
+    buildRanking(pass, tables);
+    m_tables = std::make_shared<const CohortTables>(std::move(tables));
+    m_complete = true;
+    return true;
+}
+
+void Analysis::applySettings(const AnalysisSettings& settings) {
+    const SessionData& d = *m_data;
+    const size_t J = d.model.joints.size();
     m_settings = settings;
     if (m_cache->band != static_cast<int>(settings.band) ||
         m_cache->excludeOutliers != settings.excludeOutliers ||
@@ -778,18 +806,66 @@ bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<boo
         }
         m_cache->euler = settings.euler.name();
     }
-    auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
+}
 
-    Pass pass(d, m_settings, *m_cache);
-    if (!fillCaches(pass, cancelled)) {
-        m_settings = previous;
+bool Analysis::adoptTables(const AnalysisSettings& settings,
+                           std::shared_ptr<const CohortTables> tables) {
+    if (settings.selected.size() != m_data->model.segments.size() || tables == nullptr) {
         return false;
     }
-    CohortTables tables;
-    buildStatistics(pass, tables);
-    buildRanking(pass, tables);
-    m_tables = std::make_shared<const CohortTables>(std::move(tables));
+    applySettings(settings);
+    m_tables = std::move(tables);
+    m_complete = false;
     return true;
+}
+
+std::string getAnalysisSignature(const SessionData& d, const AnalysisSettings& s) {
+    if (d.signature.empty()) {
+        return {};
+    }
+    Signature sig;
+    sig.add(d.signature).add(s.euler.name()).add(static_cast<int64_t>(s.band));
+    sig.add(static_cast<int64_t>(s.excludeOutliers));
+    for (const SegmentSettings& seg : s.selected) {
+        sig.add(static_cast<int64_t>(seg.method)).add(static_cast<int64_t>(seg.align));
+        sig.add(static_cast<int64_t>(seg.branch));
+    }
+    return sig.getHex();
+}
+
+Status saveCachedTables(const Analysis& a) {
+    const SessionData& d = a.getData();
+    const std::string sig = getAnalysisSignature(d, a.getSettings());
+    if (sig.empty() || d.cacheDir.empty() || !a.isComplete()) {
+        return Ok{};
+    }
+    return io::writeFileAtomically(getTablesCachePath(d.cacheDir),
+                                   encodeCohortTables(a.getTables(), sig), false);
+}
+
+std::shared_ptr<const CohortTables>
+loadCachedTables(const SessionData& d, const AnalysisSettings& settings, std::string* warning) {
+    const std::string sig = getAnalysisSignature(d, settings);
+    if (sig.empty() || d.cacheDir.empty()) {
+        return nullptr;
+    }
+    const std::string path = getTablesCachePath(d.cacheDir);
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+        return nullptr;
+    }
+    std::string bytes;
+    if (!io::readWholeFileInto(path, bytes)) {
+        return nullptr;
+    }
+    auto tables = decodeCohortTables(bytes, sig);
+    if (!tables) {
+        if (warning != nullptr && tables.error().message != "stale") {
+            *warning = path + ": ignored (" + tables.error().message + "), analysed again";
+        }
+        return nullptr;
+    }
+    return std::make_shared<const CohortTables>(std::move(*tables));
 }
 
 } // namespace kinframe::pipeline

@@ -847,6 +847,7 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
         return *firstError;
     }
     std::vector<std::optional<PreparedTrial>> prepared(trialJobs.size());
+    std::vector<std::string> trialSignatures(trialJobs.size());
     arena.execute([&] {
         tbb::parallel_for(size_t(0), trialJobs.size(), [&](size_t i) {
             if (cancelled()) {
@@ -861,11 +862,13 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
                     {key, makeError("skipped: the subject's static trial failed")});
                 return;
             }
+            if (options.useCache) {
+                trialSignatures[i] = trialSignature(job.subject, *job.trial, key);
+            }
             bool fromCache = false;
             Result<PreparedTrial> pt = throughCache(
                 options.useCache ? getTrialCachePath(d.cacheDir, key) : std::string(),
-                options.useCache ? trialSignature(job.subject, *job.trial, key) : std::string(),
-                decodePreparedTrial, encodePreparedTrial,
+                trialSignatures[i], decodePreparedTrial, encodePreparedTrial,
                 [&] {
                     return prepareTrial(session, edits, d.model, d.movements,
                                         d.subjects[static_cast<size_t>(job.subject)], job.subject,
@@ -897,6 +900,20 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
     }
     if (firstError && !keepGoing) {
         return *firstError;
+    }
+    Signature whole;
+    whole.add(common);
+    for (size_t s = 0; s < session.subjects.size(); ++s) {
+        whole.add(subjectOk[s] ? subjectSignatures[s] : std::string("failed"));
+    }
+    for (size_t i = 0; i < prepared.size(); ++i) {
+        // Exclusion and the subject's index are applied after the cache: part of this key.
+        whole.add(prepared[i] ? trialSignatures[i] : std::string("failed"));
+        whole.add(static_cast<int64_t>(prepared[i] && prepared[i]->excluded));
+        whole.add(static_cast<int64_t>(prepared[i] ? prepared[i]->subjectIndex : -1));
+    }
+    if (options.useCache) {
+        d.signature = whole.getHex();
     }
     for (auto& p : prepared) {
         if (p) {

@@ -15,6 +15,7 @@ namespace {
 
 constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 2\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
+constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 1\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
 
 // Appends values in the machine's byte order (a cache is read where it was written).
@@ -190,8 +191,7 @@ class Reader {
         }
     }
 
-  private:
-    // A length prefix, refused when its elements could not fit in what is left.
+    /// A length prefix, refused when its elements could not fit in what is left.
     uint64_t count(size_t minBytesEach) {
         uint64_t n = 0;
         get(n);
@@ -201,6 +201,8 @@ class Reader {
         }
         return n;
     }
+
+  private:
     bool take(void* dst, size_t n) {
         if (!m_ok || n > m_in.size() - m_pos) {
             m_ok = false;
@@ -218,11 +220,13 @@ class Reader {
 // One list of fields for both directions, so that what is written is what is read: the archive
 // is a Writer (fields read-only) or a Reader (fields filled).
 struct Put {
+    static constexpr bool kReading = false;
     Writer& w;
     template <class T> void operator()(const T& v) { w.put(v); }
     void operator()(const size_t& v) { w.put(static_cast<uint64_t>(v)); }
 };
 struct Get {
+    static constexpr bool kReading = true;
     Reader& r;
     template <class T> void operator()(T& v) { r.get(v); }
     void operator()(size_t& v) {
@@ -277,6 +281,104 @@ template <class A, class Subject> void visitSubject(A& a, Subject& s) {
     a(s.staticKinectFirst);
     a(s.bodyAlign);
     a(s.unavailable);
+}
+
+// A list of values, its length first; each element's fields listed by each(a, element).
+template <class A, class V, class Each> void visitList(A& a, V& v, const Each& each) {
+    uint64_t n = v.size();
+    if constexpr (A::kReading) {
+        n = a.r.count(1);
+        v.clear();
+        v.resize(static_cast<size_t>(n));
+    } else {
+        a(n);
+    }
+    for (auto& x : v) {
+        each(a, x);
+    }
+}
+
+template <class A, class T> void visitSummary(A& a, T& s) {
+    a(s.mean);
+    a(s.sd);
+    a(s.n);
+    a(s.excluded);
+}
+
+template <class A, class T> void visitBlandAltman(A& a, T& b) {
+    a(b.n);
+    for (auto* v : {&b.bias, &b.sd, &b.loaLow, &b.loaHigh, &b.biasCiLow, &b.biasCiHigh,
+                    &b.loaLowCiLow, &b.loaLowCiHigh, &b.loaHighCiLow, &b.loaHighCiHigh}) {
+        a(*v);
+    }
+}
+
+template <class A, class T> void visitCurve(A& a, T& c) {
+    a(c.mean);
+    a(c.sd);
+    a(c.n);
+}
+
+template <class A, class T> void visitStatRow(A& a, T& r) {
+    a(r.movement);
+    a(r.joint);
+    a(r.method);
+    a(r.axis);
+    visitSummary(a, r.r);
+    visitSummary(a, r.rmse);
+    visitSummary(a, r.geo);
+    a(r.outliers);
+    visitBlandAltman(a, r.pooled);
+    visitBlandAltman(a, r.rom);
+    for (auto* icc : {&r.romIcc.icc21, &r.romIcc.icc31}) {
+        a(icc->value);
+        a(icc->ciLow);
+        a(icc->ciHigh);
+    }
+    a(r.romKinect);
+    a(r.romMb);
+    a(r.spm.n);
+    a(r.spm.fwhm);
+    a(r.spm.threshold);
+    a(r.spm.t);
+    visitList(a, r.spm.clusters, [](auto& b, auto& c) {
+        b(c.start);
+        b(c.end);
+        b(c.p);
+        b(c.sign);
+    });
+}
+
+template <class A, class Tables> void visitTables(A& a, Tables& t) {
+    visitList(a, t.curves, [](auto& b, auto& c) {
+        b(c.movement);
+        b(c.joint);
+        b(c.system);
+        b(c.method);
+        b(c.axis);
+        visitCurve(b, c.curve);
+    });
+    visitList(a, t.stats, [](auto& b, auto& r) { visitStatRow(b, r); });
+    visitList(a, t.ranking, [](auto& b, auto& r) {
+        b(r.segment);
+        b(r.joint);
+        b(r.movement);
+        b(r.method);
+        b(r.rank);
+        b(r.meanR);
+        b(r.meanRmse);
+        b(r.recommended);
+        b(r.note);
+    });
+    std::vector<std::pair<std::string, std::string>> pairs(t.recommendation.begin(),
+                                                           t.recommendation.end());
+    visitList(a, pairs, [](auto& b, auto& p) {
+        b(p.first);
+        b(p.second);
+    });
+    if constexpr (A::kReading) {
+        t.recommendation = {pairs.begin(), pairs.end()};
+    }
 }
 
 // magic, signature, payload, then the payload's own hash.
@@ -439,6 +541,10 @@ std::string getSubjectCachePath(const std::string& dir, const std::string& subje
     return (fs::path(dir) / (safeName(subject) + ".static")).string();
 }
 
+std::string getTablesCachePath(const std::string& dir) {
+    return (fs::path(dir) / "analysis.tables").string();
+}
+
 namespace {
 
 // A value framed under its signature, its fields listed by visit (visitTrial, visitSubject).
@@ -468,6 +574,7 @@ Result<T> decodeWith(std::string_view bytes, std::string_view magic, const std::
     return value;
 }
 
+const auto kVisitTables = [](auto& a, auto& t) { visitTables(a, t); };
 const auto kVisitTrial = [](auto& a, auto& t) { visitTrial(a, t); };
 const auto kVisitSubject = [](auto& a, auto& s) { visitSubject(a, s); };
 
@@ -488,6 +595,14 @@ Result<PreparedTrial> decodePreparedTrial(std::string_view bytes, const std::str
 Result<PreparedSubject> decodePreparedSubject(std::string_view bytes,
                                               const std::string& signature) {
     return decodeWith<PreparedSubject>(bytes, kMagicSubject, signature, kVisitSubject);
+}
+
+std::string encodeCohortTables(const CohortTables& t, const std::string& signature) {
+    return encodeWith(kMagicTables, t, signature, kVisitTables);
+}
+
+Result<CohortTables> decodeCohortTables(std::string_view bytes, const std::string& signature) {
+    return decodeWith<CohortTables>(bytes, kMagicTables, signature, kVisitTables);
 }
 
 } // namespace kinframe::pipeline

@@ -96,6 +96,14 @@ class Analysis {
     /// the change leaves valid. Returns false when cancelled (the tables are then unchanged).
     bool recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel = nullptr);
 
+    /// Takes tables computed before under the same data and settings (the analysis cache)
+    /// instead of computing them: the per-trial series are then computed on first use, and
+    /// the analysis is not complete until a recompute. False for settings of another model.
+    bool adoptTables(const AnalysisSettings& settings, std::shared_ptr<const CohortTables> tables);
+    /// True when every cache the tables came from is filled (after a recompute; not after
+    /// adoptTables).
+    [[nodiscard]] bool isComplete() const { return m_complete; }
+
     [[nodiscard]] const CohortTables& getTables() const { return *m_tables; }
     /// The same tables, shared (a later recompute makes new ones, these stay as they are).
     [[nodiscard]] std::shared_ptr<const CohortTables> getSharedTables() const { return m_tables; }
@@ -105,7 +113,8 @@ class Analysis {
     /// The analysis's per-trial series, shared with whoever keeps them (the window's snapshot):
     /// immutable once computed, so nothing is copied.
     using Series = std::shared_ptr<const std::vector<double>>;
-    /// MB angles of a trial in degrees: joints × 3 axes × 101 (index (j·3 + axis)·101 + p).
+    /// MB angles of a trial in degrees: joints × 3 axes × 101 (index (j·3 + axis)·101 + p),
+    /// computed on first use.
     [[nodiscard]] const std::vector<double>& getMbAngles(size_t trial) const;
     [[nodiscard]] Series getMbAnglesShared(size_t trial) const;
     /// One joint of a trial for a method row ("TP" … "selected"): its three angles (degrees,
@@ -136,6 +145,8 @@ class Analysis {
     /// and child settings.
     const Series& findOrCalcAngles(size_t trial, size_t joint, const SegmentSettings& ps,
                                    const SegmentSettings& cs) const;
+    /// Cached MB angles of a trial (computed on first use, with their gimbal count).
+    const Series& findOrCalcMb(size_t trial) const;
     /// Cached frames of a segment (computed on first use; a reference into the cache).
     const std::vector<Mat3>& findOrCalcFrames(size_t trial, size_t segment,
                                               const SegmentSettings& s) const;
@@ -149,10 +160,26 @@ class Analysis {
     /// Step 3: the ranking of each segment's methods and the recommendation (cached per
     /// segment and the settings it depends on).
     void buildRanking(const Pass& p, CohortTables& tables) const;
+    /// Takes settings, clearing the caches that a change of Euler sequence, band or outlier
+    /// rule makes stale.
+    void applySettings(const AnalysisSettings& settings);
     std::shared_ptr<const SessionData> m_data;
     std::unique_ptr<Cache> m_cache;
+    bool m_complete = false;
     AnalysisSettings m_settings;
     std::shared_ptr<const CohortTables> m_tables = std::make_shared<const CohortTables>();
 };
+
+/// The analysis cache's key: the prepared data's signature and the settings ("" when the
+/// data were prepared without the cache).
+std::string getAnalysisSignature(const SessionData& d, const AnalysisSettings& s);
+/// Writes a complete analysis's tables to its session's cache (atomically); nothing without a
+/// cache or before the analysis is complete.
+Status saveCachedTables(const Analysis& a);
+/// The tables saved for these data and settings, or null (none, stale, or damaged: then
+/// warning, when given, says which file was ignored and why).
+std::shared_ptr<const CohortTables> loadCachedTables(const SessionData& d,
+                                                     const AnalysisSettings& settings,
+                                                     std::string* warning = nullptr);
 
 } // namespace kinframe::pipeline

@@ -152,6 +152,10 @@ struct SessionData {
     size_t cacheHits = 0;
     size_t cacheMisses = 0;
     std::vector<std::string> cacheWarnings;
+    // The signature of everything the prepared data depend on (each static's and trial's
+    // cache signature, exclusions, failures): the key of the analysis cache. Empty without
+    // the cache.
+    std::string signature;
 };
 
 /// Loads and prepares every trial. With keepGoing, a trial that fails is reported in

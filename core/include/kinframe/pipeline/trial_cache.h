@@ -8,6 +8,7 @@
 // a file whose signature differs is rebuilt, one that is damaged is ignored with a warning.
 // The same files are what a shard (`process --shard`) hands to `merge`.
 
+#include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/session_data.h"
 
 #include <cstdint>
@@ -51,5 +52,12 @@ std::string encodePreparedSubject(const PreparedSubject& s, const std::string& s
 /// a damaged or truncated file an error naming what is wrong.
 Result<PreparedTrial> decodePreparedTrial(std::string_view bytes, const std::string& signature);
 Result<PreparedSubject> decodePreparedSubject(std::string_view bytes, const std::string& signature);
+
+/// The analysis cache: the tables of the session's last analysis (one file, replaced by each
+/// analysis saved), under the signature of the prepared data and the analysis settings.
+std::string getTablesCachePath(const std::string& dir);
+std::string encodeCohortTables(const CohortTables& t, const std::string& signature);
+/// As decodePreparedTrial: "stale" for another signature, else what is damaged.
+Result<CohortTables> decodeCohortTables(std::string_view bytes, const std::string& signature);
 
 } // namespace kinframe::pipeline
