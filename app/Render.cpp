@@ -83,11 +83,29 @@ int runGuiBenchmark(const QString& session) {
                 "streams and drawing %.2f s)\n",
                 openS, loadedS, openS - loadedS);
 
+    // From the analysis cache the window shows the tables and the selected methods' series;
+    // every other method row is computed in the background after that. The method changes
+    // below start from the whole analysis.
+    auto* c = w.getController();
+    if (c->isBusy()) {
+        QEventLoop idle;
+        QObject::connect(c, &SessionController::busyChanged, &idle, [&](bool busy) {
+            if (!busy) {
+                idle.quit();
+            }
+        });
+        idle.exec();
+    }
+    std::printf("every method row computed: %.2f s from the open's start (%s)\n",
+                clock.elapsed() / 1000.0,
+                c->getSnapshot().partial ? "not complete"
+                                         : "the window usable meanwhile; the plots of other "
+                                           "method rows are drawn when it ends");
+
     // Method change to updated plots: analysisUpdated() runs the window's refresh first. Each
     // change gives R_forearm a method it has not had in this run (the figure, the median of
     // seven); then seven changes that also move its alignment and branch mode to combinations
     // not used before, which recompute every method row of the trials.
-    auto* c = w.getController();
     const io::Edits original = c->getEdits();
     auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());

@@ -3,6 +3,8 @@
 
 #include "SessionController.h"
 
+#include "kinframe/util/log.h"
+
 #include <QMetaObject>
 #include <QUndoCommand>
 
@@ -32,9 +34,12 @@ class EditsCommand : public QUndoCommand {
 // copy of the cohort's angles). The fixed method rows (TP … KS) depend on the prepared data,
 // the Euler sequence and each segment's alignment and branch mode, not on the methods chosen:
 // when only methods changed since `previous`, its pointers are taken as they are and only
-// "selected" is looked up again.
-AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a, const AnalysisSnapshot* previous) {
+// "selected" is looked up again. With onlySelected, only "selected" is looked up at all (the
+// snapshot is partial).
+AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a, const AnalysisSnapshot* previous,
+                              bool onlySelected = false) {
     AnalysisSnapshot s;
+    s.partial = onlySelected;
     s.tables = a.getSharedTables();
     s.selected = a.getSettings().selected;
     s.euler = a.getSettings().euler.name();
@@ -42,9 +47,9 @@ AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a, const AnalysisSnapsho
     const size_t n = a.getData().trials.size();
     const size_t J = a.getData().model.joints.size();
     const size_t R = pipeline::kMethodRows.size();
-    bool reuse = previous != nullptr && previous->data == s.data && previous->euler == s.euler &&
-                 previous->selected.size() == s.selected.size() && previous->kinect.size() == n &&
-                 previous->joints == J;
+    bool reuse = previous != nullptr && !previous->partial && previous->data == s.data &&
+                 previous->euler == s.euler && previous->selected.size() == s.selected.size() &&
+                 previous->kinect.size() == n && previous->joints == J;
     for (size_t k = 0; reuse && k < s.selected.size(); ++k) {
         reuse = previous->selected[k].align == s.selected[k].align &&
                 previous->selected[k].branch == s.selected[k].branch;
@@ -62,7 +67,7 @@ AnalysisSnapshot makeSnapshot(const pipeline::Analysis& a, const AnalysisSnapsho
         } else {
             s.kinect[i].resize(R * J);
         }
-        for (size_t r = reuse ? R - 1 : 0; r < R; ++r) { // "selected" is the last row
+        for (size_t r = reuse || onlySelected ? R - 1 : 0; r < R; ++r) { // "selected" last
             for (size_t j = 0; j < J; ++j) {
                 s.kinect[i][r * J + j] = a.getJointSeries(i, pipeline::kMethodRows[r], j);
             }
@@ -99,6 +104,14 @@ std::vector<std::string> trialsToReprepare(const pipeline::SessionData& data, co
         }
     }
     return keys;
+}
+
+// The tables of a complete analysis into the session's analysis cache, for the next open; a
+// cache that cannot be written is logged (nothing of the user's is lost).
+void saveTables(const pipeline::Analysis& a) {
+    if (auto st = pipeline::saveCachedTables(a); !st) {
+        log::warning("analysis cache not written: " + st.error().str());
+    }
 }
 
 } // namespace
@@ -224,17 +237,28 @@ void SessionController::startLoad(const QString& folder, bool reload) {
             }
             auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
             auto analysis = std::make_shared<pipeline::Analysis>(shared);
-            if (!analysis->recompute(pipeline::makeAnalysisSettings(shared->model, edits),
-                                     cancelFlag.get())) {
+            const auto settings = pipeline::makeAnalysisSettings(shared->model, edits);
+            // The tables of the last analysis under the same data and settings, when the cache
+            // has them: the window shows them with the selected methods' series, and the other
+            // method rows follow in the background.
+            std::string cacheWarning;
+            const bool quick = analysis->adoptTables(
+                settings, pipeline::loadCachedTables(*shared, settings, &cacheWarning));
+            if (!quick && !analysis->recompute(settings, cancelFlag.get())) {
                 fail(tr("cancelled"));
                 return;
             }
-            auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr));
-            post([this, gen, shared, analysis, snap, edits, folder, reload] {
+            auto snap = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr, quick));
+            if (!cacheWarning.empty()) {
+                log::warning(cacheWarning);
+            }
+            post([this, gen, shared, analysis, snap, edits, folder, reload, quick] {
                 if (gen != m_generation) {
                     return; // a later open or reload superseded this one
                 }
-                m_jobRunning = false;
+                // After a quick open the job goes on with the other rows: an edit cancels it.
+                m_jobRunning = quick;
+                m_loading = false;
                 m_data = shared;
                 m_analysis = analysis;
                 m_snapshot = snap;
@@ -246,10 +270,33 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                     ++m_sessionSerial;
                     m_undo.clear();
                 }
-                setBusy(false);
+                setBusy(quick);
                 emit loaded();
                 emit analysisUpdated();
                 reconcile(); // edits made while it reloaded
+            });
+            if (!quick) {
+                saveTables(*analysis); // for the next open
+                return;
+            }
+            // Every method row, as a recompute would: the snapshot becomes whole. Cancelled
+            // by an edit, whose recompute then computes what it needs.
+            const bool whole = analysis->recompute(settings, cancelFlag.get());
+            auto full = whole ? std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr))
+                              : nullptr;
+            post([this, gen, full, edits] {
+                if (gen != m_generation) {
+                    return;
+                }
+                m_jobRunning = false;
+                if (full && m_computedEdits == edits) {
+                    m_snapshot = full;
+                }
+                setBusy(false);
+                if (full && m_edits == m_computedEdits) {
+                    emit analysisUpdated(); // else the recompute of the edits made says so
+                }
+                reconcile(); // edits made meanwhile
             });
         } catch (const std::exception& e) {
             fail(tr("unexpected error: %1").arg(QString::fromUtf8(e.what())));
@@ -345,6 +392,7 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
         auto useAnalysis = analysis;
         QString failures;
         bool ok = true;
+        bool save = false;
         try {
             if (!reprepare.empty()) {
                 // Re-prepare the changed trials (with their subject's static trial) and swap
@@ -359,6 +407,9 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
                     ok = false;
                 } else {
                     auto copy = std::make_shared<pipeline::SessionData>(*data);
+                    // Its trials are no longer those the open's signature describes: no
+                    // analysis cache for these data (the next open signs them afresh).
+                    copy->signature.clear();
                     std::vector<pipeline::TrialFailure> failed;
                     if (prepared) {
                         failed = prepared->failures;
@@ -407,6 +458,8 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
             }
             ok = ok && useAnalysis->recompute(pipeline::makeAnalysisSettings(useData->model, edits),
                                               cancelFlag.get());
+            // For the next open with these settings (after the window has them, below).
+            save = ok;
         } catch (const std::exception& e) {
             ok = false;
             failures = tr("unexpected error: %1").arg(QString::fromUtf8(e.what()));
@@ -445,6 +498,9 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
                 reconcile(); // edits made while it ran (a cancelled run is started again)
             },
             Qt::QueuedConnection);
+        if (save) {
+            saveTables(*useAnalysis);
+        }
     });
 }
 

@@ -44,6 +44,9 @@ struct AnalysisSnapshot {
     std::string euler;                           // the sequence the angles are in
     const pipeline::SessionData* data = nullptr; // the prepared data they come from
     double seconds = 0.0;
+    /// Only "selected" of the Kinect rows (an open from the analysis cache, before the other
+    /// rows are computed in the background): the fixed rows' series are null.
+    bool partial = false;
 };
 
 class SessionController : public QObject {

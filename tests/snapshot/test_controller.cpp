@@ -385,3 +385,68 @@ TEST(Controller, ASecondOpenReadsTheCacheAndTheShownTrialGetsItsStreams) {
     EXPECT_EQ(moved->trials[at].mbEvents.endS, ev.mb->endS);
     EXPECT_GT(moved->trials[at].mbFull.samples, 100U);
 }
+
+// An open that finds the analysis cache current shows its tables with the selected methods'
+// series first (a partial snapshot, the job still busy), then every method row; the tables are
+// the first open's, and an edit made while the other rows are computed is computed in turn.
+TEST(Controller, AnOpenFromTheAnalysisCacheShowsTheTablesFirstAndEveryRowAfter) {
+    const std::string dir = copyMini("analysis_cache");
+    std::shared_ptr<const pipeline::CohortTables> computed;
+    Method armBefore = Method::EB;
+    {
+        app::SessionController first; // destroyed, its job joined: the tables are saved
+        ASSERT_TRUE(openAndWait(first, dir));
+        EXPECT_FALSE(first.getSnapshot().partial); // nothing cached yet: computed whole
+        computed = first.getSnapshot().tables;
+        armBefore = first.getEdits().getSegmentSettings("R_arm").method;
+    }
+    ASSERT_NE(armBefore, Method::EB); // the edit below changes it
+    const size_t J = 10;
+    for (bool editAtOnce : {false, true}) {
+        app::SessionController c;
+        bool partialAtLoad = false, busyAtLoad = false, selectedAtLoad = true, fixedAtLoad = false;
+        std::shared_ptr<const pipeline::CohortTables> atLoad;
+        QObject::connect(&c, &app::SessionController::loaded, [&] {
+            const auto& s = c.getSnapshot();
+            partialAtLoad = s.partial;
+            busyAtLoad = c.isBusy();
+            atLoad = s.tables;
+            for (size_t t = 0; t < c.getData()->trials.size(); ++t) {
+                for (size_t j = 0; j < std::min(J, s.joints); ++j) {
+                    selectedAtLoad = selectedAtLoad && s.getJointSeries(t, "selected", j);
+                    fixedAtLoad = fixedAtLoad || s.getJointSeries(t, "TP", j);
+                }
+            }
+            if (editAtOnce) {
+                c.applyEdits(withMethod(c.getEdits(), "R_arm", Method::EB),
+                             QStringLiteral("method"));
+            }
+        });
+        QSignalSpy spy(&c, SIGNAL(loaded()));
+        c.open(QString::fromStdString(dir));
+        ASSERT_TRUE(spy.wait(120000));
+        ASSERT_TRUE(waitIdle(c));
+        EXPECT_TRUE(partialAtLoad) << editAtOnce;
+        EXPECT_TRUE(busyAtLoad) << editAtOnce;
+        EXPECT_TRUE(selectedAtLoad) << editAtOnce;
+        EXPECT_FALSE(fixedAtLoad) << editAtOnce;
+        ASSERT_NE(atLoad, nullptr);
+        ASSERT_EQ(atLoad->stats.size(), computed->stats.size());
+        for (size_t i = 0; i < atLoad->stats.size(); ++i) {
+            const double a = atLoad->stats[i].rmse.mean, b = computed->stats[i].rmse.mean;
+            EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << i;
+        }
+        // Then whole: every row of every trial, the edit (if any) in it.
+        const auto& s = c.getSnapshot();
+        EXPECT_FALSE(s.partial) << editAtOnce;
+        for (size_t t = 0; t < c.getData()->trials.size(); ++t) {
+            for (const auto& r : pipeline::kMethodRows) {
+                EXPECT_NE(s.getJointSeries(t, r, 0), nullptr) << t << " " << r;
+            }
+        }
+        const int arm = segmentIndex(c, "R_arm");
+        ASSERT_GE(arm, 0);
+        EXPECT_EQ(s.selected[static_cast<size_t>(arm)].method, editAtOnce ? Method::EB : armBefore)
+            << editAtOnce;
+    }
+}
