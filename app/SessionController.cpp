@@ -6,10 +6,12 @@
 #include "kinframe/util/log.h"
 
 #include <QMetaObject>
+#include <QTimer>
 #include <QUndoCommand>
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 
 namespace kinframe::app {
 
@@ -252,7 +254,10 @@ void SessionController::startLoad(const QString& folder, bool reload) {
             if (!cacheWarning.empty()) {
                 log::warning(cacheWarning);
             }
-            post([this, gen, shared, analysis, snap, edits, folder, reload, quick] {
+            // Opened by the window's thread once the open's handlers have run: the other rows
+            // then do not compete with them (and the first frame) for the cores.
+            auto gate = std::make_shared<std::atomic<bool>>(!quick);
+            post([this, gen, shared, analysis, snap, edits, folder, reload, quick, gate] {
                 if (gen != m_generation) {
                     return; // a later open or reload superseded this one
                 }
@@ -274,6 +279,7 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                 emit loaded();
                 emit analysisUpdated();
                 reconcile(); // edits made while it reloaded
+                QTimer::singleShot(0, this, [gate] { *gate = true; });
             });
             if (!quick) {
                 saveTables(*analysis); // for the next open
@@ -281,6 +287,9 @@ void SessionController::startLoad(const QString& folder, bool reload) {
             }
             // Every method row, as a recompute would: the snapshot becomes whole. Cancelled
             // by an edit, whose recompute then computes what it needs.
+            while (!*gate && !*cancelFlag) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            }
             const bool whole = analysis->recompute(settings, cancelFlag.get());
             auto full = whole ? std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr))
                               : nullptr;
