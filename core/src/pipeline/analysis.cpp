@@ -434,11 +434,23 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
                                              cs));
             }
         }
-        // Frames are cheap to rebuild and large to keep: only the selected ones stay cached.
+        // Frames are cheap to rebuild and large to keep: the selected ones stay cached, and
+        // every method's frames of the segments the ranking varies (the children of the
+        // movement's analysed joints), which a change of their parent's method needs again.
+        std::vector<bool> ranked(S, false);
+        for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
+            if (const auto joint = model.findJoint(name)) {
+                ranked[static_cast<size_t>(model.joints[static_cast<size_t>(*joint)].child)] = true;
+            }
+        }
         for (size_t s = 0; s < S; ++s) {
             auto& frames = c.frames[s];
+            const Key selected = makeKey(settings.selected[s]);
             for (auto it = frames.begin(); it != frames.end();) {
-                it = it->first == makeKey(settings.selected[s]) ? std::next(it) : frames.erase(it);
+                const bool keep = it->first == selected ||
+                                  (ranked[s] && std::get<1>(it->first) == std::get<1>(selected) &&
+                                   std::get<2>(it->first) == std::get<2>(selected));
+                it = keep ? std::next(it) : frames.erase(it);
             }
         }
     });
