@@ -43,7 +43,9 @@ TEST(Cli, VersionNamesTheAllocatorAndItsHugePages) {
     EXPECT_EQ(r.code, 0);
 #ifdef KINFRAME_WITH_JEMALLOC
     EXPECT_NE(r.output.find("allocator: jemalloc "), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("(transparent huge pages: always)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(transparent huge pages: always, purging in a background thread)"),
+              std::string::npos)
+        << r.output;
 #elif defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
     EXPECT_NE(r.output.find("allocator: the sanitizer's allocator"), std::string::npos) << r.output;
 #else
