@@ -278,6 +278,9 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                 setBusy(quick);
                 emit loaded();
                 emit analysisUpdated();
+                if (quick && !(m_edits == m_computedEdits) && m_cancel) {
+                    *m_cancel = true; // edits made while it reloaded: those are computed instead
+                }
                 reconcile(); // edits made while it reloaded
                 QTimer::singleShot(0, this, [gate] { *gate = true; });
             });
