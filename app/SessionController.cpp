@@ -419,9 +419,6 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
                     ok = false;
                 } else {
                     auto copy = std::make_shared<pipeline::SessionData>(*data);
-                    // Its trials are no longer those the open's signature describes: no
-                    // analysis cache for these data (the next open signs them afresh).
-                    copy->signature.clear();
                     std::vector<pipeline::TrialFailure> failed;
                     if (prepared) {
                         failed = prepared->failures;
@@ -464,6 +461,9 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
                             }
                         }
                     }
+                    // Signed again from its trials' own signatures: the tables saved for
+                    // these data are found by the next open of the same edits.
+                    copy->signature = pipeline::signPreparedData(*copy);
                     useData = copy;
                     useAnalysis = std::make_shared<pipeline::Analysis>(useData);
                 }

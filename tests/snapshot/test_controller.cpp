@@ -450,3 +450,53 @@ TEST(Controller, AnOpenFromTheAnalysisCacheShowsTheTablesFirstAndEveryRowAfter) 
             << editAtOnce;
     }
 }
+
+// Data re-prepared after an event edit are signed again from their trials' signatures: a fresh
+// preparation with the same edits signs them the same, and the next open reads the tables the
+// edit's analysis saved.
+TEST(Controller, AfterAnEventEditTheNextOpenReadsTheTablesOfTheEditedData) {
+    const std::string dir = copyMini("analysis_cache_events");
+    std::string signature;
+    std::shared_ptr<const pipeline::CohortTables> edited;
+    {
+        app::SessionController first;
+        ASSERT_TRUE(openAndWait(first, dir));
+        const std::string before = first.getData()->signature;
+        const auto& t = first.getData()->trials[2];
+        io::Edits e = first.getEdits();
+        io::TrialEvents ev;
+        ev.mb = EventPair{t.mbEvents.startS + 0.25, t.mbEvents.endS - 0.25};
+        ev.kinect1 = t.kinectEvents[0];
+        ev.kinect2 = t.kinectEvents[1];
+        e.events[t.key] = ev;
+        first.applyEdits(e, QStringLiteral("move the MB events"));
+        ASSERT_TRUE(waitIdle(first));
+        signature = first.getData()->signature;
+        EXPECT_FALSE(signature.empty());
+        EXPECT_NE(signature, before);
+        edited = first.getSnapshot().tables;
+    }
+    auto session = io::loadSession(dir);
+    ASSERT_TRUE(session.ok());
+    auto edits = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(edits.ok());
+    pipeline::ProcessingOptions o = pipeline::makeProcessingOptions(*edits);
+    o.keepFullRate = false;
+    o.useCache = true;
+    auto fresh = pipeline::prepareSession(*session, *edits, o, true);
+    ASSERT_TRUE(fresh.ok()) << fresh.error().str();
+    EXPECT_EQ(fresh->signature, signature);
+
+    app::SessionController second;
+    bool partialAtLoad = false;
+    QObject::connect(&second, &app::SessionController::loaded,
+                     [&] { partialAtLoad = second.getSnapshot().partial; });
+    ASSERT_TRUE(openAndWait(second, dir));
+    EXPECT_TRUE(partialAtLoad);
+    const auto& got = second.getSnapshot().tables->stats;
+    ASSERT_EQ(got.size(), edited->stats.size());
+    for (size_t i = 0; i < got.size(); ++i) {
+        const double a = got[i].rmse.mean, b = edited->stats[i].rmse.mean;
+        EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << i;
+    }
+}

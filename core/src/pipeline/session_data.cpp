@@ -901,25 +901,18 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
     if (firstError && !keepGoing) {
         return *firstError;
     }
-    Signature whole;
-    whole.add(common);
-    for (size_t s = 0; s < session.subjects.size(); ++s) {
-        whole.add(subjectOk[s] ? subjectSignatures[s] : std::string("failed"));
-    }
     for (size_t i = 0; i < prepared.size(); ++i) {
-        // Exclusion and the subject's index are applied after the cache: part of this key.
-        whole.add(prepared[i] ? trialSignatures[i] : std::string("failed"));
-        whole.add(static_cast<int64_t>(prepared[i] && prepared[i]->excluded));
-        whole.add(static_cast<int64_t>(prepared[i] ? prepared[i]->subjectIndex : -1));
-    }
-    if (options.useCache) {
-        d.signature = whole.getHex();
-    }
-    for (auto& p : prepared) {
-        if (p) {
-            d.trials.push_back(std::move(*p));
+        if (prepared[i]) {
+            prepared[i]->signature = trialSignatures[i];
+            d.trials.push_back(std::move(*prepared[i]));
         }
     }
+    for (size_t s = 0; s < session.subjects.size(); ++s) {
+        if (subjectOk[s]) {
+            d.subjects[s].signature = subjectSignatures[s];
+        }
+    }
+    d.commonSignature = common;
     for (double b : bytes) {
         d.inputBytes += b;
     }
@@ -928,7 +921,31 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
     std::sort(d.cacheWarnings.begin(), d.cacheWarnings.end());
     std::sort(d.failures.begin(), d.failures.end(),
               [](const TrialFailure& a, const TrialFailure& b) { return a.key < b.key; });
+    d.signature = signPreparedData(d);
     return d;
+}
+
+std::string signPreparedData(const SessionData& d) {
+    if (d.commonSignature.empty()) {
+        return {};
+    }
+    Signature whole;
+    whole.add(d.commonSignature);
+    for (const PreparedSubject& s : d.subjects) {
+        whole.add(s.signature.empty() ? std::string("failed") : s.signature);
+    }
+    for (const PreparedTrial& t : d.trials) {
+        if (t.signature.empty()) {
+            return {};
+        }
+        // Exclusion and the subject's index are applied after the cache: part of this key.
+        whole.add(t.signature);
+        whole.add(static_cast<int64_t>(t.excluded)).add(static_cast<int64_t>(t.subjectIndex));
+    }
+    for (const TrialFailure& f : d.failures) {
+        whole.add(f.key);
+    }
+    return whole.getHex();
 }
 
 Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const BodyModel& model,

@@ -111,6 +111,8 @@ struct PreparedTrial {
     std::vector<UniformStream> kinectFull;
     UniformStream bodiesFull;            // 4 points per body: origin, rotation columns
     std::vector<std::string> bodyLabels; // the bodies of bodiesFull
+    // The cache signature it was prepared under ("" without the cache; not stored in the file).
+    std::string signature;
 };
 
 struct PreparedSubject {
@@ -125,6 +127,7 @@ struct PreparedSubject {
     std::vector<Mat3> bodyAlign;
     /// Per segment, the markers its static trial lacks ("no RANKM, RANKL"), "" when it has them.
     std::vector<std::string> unavailable;
+    std::string signature; // as PreparedTrial::signature
 };
 
 /// Progress: done of total, and what was just finished.
@@ -154,9 +157,15 @@ struct SessionData {
     std::vector<std::string> cacheWarnings;
     // The signature of everything the prepared data depend on (each static's and trial's
     // cache signature, exclusions, failures): the key of the analysis cache. Empty without
-    // the cache.
+    // the cache. commonSignature: what every cache file of the session depends on.
     std::string signature;
+    std::string commonSignature;
 };
+
+/// The signature of prepared data (SessionData::signature) from its parts' signatures: "" when
+/// it was prepared without the cache or a part has no signature. Data whose trials were swapped
+/// for re-prepared ones are signed again with it.
+std::string signPreparedData(const SessionData& d);
 
 /// Loads and prepares every trial. With keepGoing, a trial that fails is reported in
 /// failures and the rest are prepared; otherwise the first failure is returned. cancel may be
