@@ -827,6 +827,7 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
                 fromCache);
             std::lock_guard lock(mutex);
             if (ps) {
+                ps->signature = subjectSignatures[static_cast<size_t>(staticJobs[i].subject)];
                 d.subjects[static_cast<size_t>(staticJobs[i].subject)] = std::move(*ps);
                 subjectOk[static_cast<size_t>(staticJobs[i].subject)] = true;
             } else {
@@ -847,7 +848,6 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
         return *firstError;
     }
     std::vector<std::optional<PreparedTrial>> prepared(trialJobs.size());
-    std::vector<std::string> trialSignatures(trialJobs.size());
     arena.execute([&] {
         tbb::parallel_for(size_t(0), trialJobs.size(), [&](size_t i) {
             if (cancelled()) {
@@ -862,13 +862,12 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
                     {key, makeError("skipped: the subject's static trial failed")});
                 return;
             }
-            if (options.useCache) {
-                trialSignatures[i] = trialSignature(job.subject, *job.trial, key);
-            }
+            const std::string signature =
+                options.useCache ? trialSignature(job.subject, *job.trial, key) : std::string();
             bool fromCache = false;
             Result<PreparedTrial> pt = throughCache(
-                options.useCache ? getTrialCachePath(d.cacheDir, key) : std::string(),
-                trialSignatures[i], decodePreparedTrial, encodePreparedTrial,
+                options.useCache ? getTrialCachePath(d.cacheDir, key) : std::string(), signature,
+                decodePreparedTrial, encodePreparedTrial,
                 [&] {
                     return prepareTrial(session, edits, d.model, d.movements,
                                         d.subjects[static_cast<size_t>(job.subject)], job.subject,
@@ -883,6 +882,7 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
             }
             std::lock_guard lock(mutex);
             if (pt) {
+                pt->signature = signature;
                 prepared[i] = std::move(*pt);
             } else {
                 d.failures.push_back({key, pt.error()});
@@ -901,15 +901,9 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
     if (firstError && !keepGoing) {
         return *firstError;
     }
-    for (size_t i = 0; i < prepared.size(); ++i) {
-        if (prepared[i]) {
-            prepared[i]->signature = trialSignatures[i];
-            d.trials.push_back(std::move(*prepared[i]));
-        }
-    }
-    for (size_t s = 0; s < session.subjects.size(); ++s) {
-        if (subjectOk[s]) {
-            d.subjects[s].signature = subjectSignatures[s];
+    for (auto& p : prepared) {
+        if (p) {
+            d.trials.push_back(std::move(*p));
         }
     }
     d.commonSignature = common;
