@@ -73,6 +73,17 @@ io::Edits withMethod(io::Edits e, const std::string& segment, Method m) {
     return e;
 }
 
+// A trial's events with its MB start and end moved by the given seconds, its Kinects' kept.
+io::TrialEvents withMovedMbEvents(const pipeline::PreparedTrial& t, double startBy, double endBy) {
+    io::TrialEvents ev;
+    ev.mb = EventPair{t.mbEvents.startS + startBy, t.mbEvents.endS + endBy};
+    ev.kinect1 = t.kinectEvents.at(0);
+    if (t.kinectEvents.size() > 1) {
+        ev.kinect2 = t.kinectEvents.at(1);
+    }
+    return ev;
+}
+
 } // namespace
 
 TEST(Controller, AnEditWhileTheSessionReloadsIsSavedAndComputed) {
@@ -244,12 +255,7 @@ TEST(Controller, AFailedRepreparationIsShownNotKeptStale) {
     // The recording is damaged on disk after the load; then the user moves its start event.
     ASSERT_TRUE(io::writeFileAtomically(mbPath, "NO_OF_FRAMES\t2\nnot a QTM file\n").ok());
     io::Edits e = c.getEdits();
-    io::TrialEvents ev;
-    ev.mb = EventPair{t.mbEvents.startS + 0.05, t.mbEvents.endS};
-    ev.kinect1 = t.kinectEvents.at(0);
-    if (t.kinectEvents.size() > 1) {
-        ev.kinect2 = t.kinectEvents.at(1);
-    }
+    const io::TrialEvents ev = withMovedMbEvents(t, 0.05, 0.0);
     e.events[key] = ev;
     QSignalSpy failedSpy(&c, SIGNAL(preparationFailed(QString)));
     c.applyEdits(e, QStringLiteral("events"));
@@ -371,10 +377,8 @@ TEST(Controller, ASecondOpenReadsTheCacheAndTheShownTrialGetsItsStreams) {
     // read above is replaced: what is compared is copied first).
     const std::string key = cached.key;
     io::Edits e = second.getEdits();
-    io::TrialEvents ev;
-    ev.mb = EventPair{cached.mbEvents.startS + 0.25, cached.mbEvents.endS - 0.25};
-    ev.kinect1 = cached.kinectEvents[0];
-    ev.kinect2 = cached.kinectEvents[1];
+    ASSERT_EQ(cached.kinectEvents.size(), 2U);
+    const io::TrialEvents ev = withMovedMbEvents(cached, 0.25, -0.25);
     e.events[key] = ev;
     second.applyEdits(e, QStringLiteral("move the MB events"));
     ASSERT_TRUE(waitIdle(second));
@@ -464,11 +468,7 @@ TEST(Controller, AfterAnEventEditTheNextOpenReadsTheTablesOfTheEditedData) {
         const std::string before = first.getData()->signature;
         const auto& t = first.getData()->trials[2];
         io::Edits e = first.getEdits();
-        io::TrialEvents ev;
-        ev.mb = EventPair{t.mbEvents.startS + 0.25, t.mbEvents.endS - 0.25};
-        ev.kinect1 = t.kinectEvents[0];
-        ev.kinect2 = t.kinectEvents[1];
-        e.events[t.key] = ev;
+        e.events[t.key] = withMovedMbEvents(t, 0.25, -0.25);
         first.applyEdits(e, QStringLiteral("move the MB events"));
         ASSERT_TRUE(waitIdle(first));
         signature = first.getData()->signature;
