@@ -294,8 +294,14 @@ void SessionController::startLoad(const QString& folder, bool reload) {
                 std::this_thread::sleep_for(std::chrono::milliseconds(5));
             }
             const bool whole = analysis->recompute(settings, cancelFlag.get());
-            auto full = whole ? std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr))
-                              : nullptr;
+            std::shared_ptr<AnalysisSnapshot> full;
+            if (whole) {
+                full = std::make_shared<AnalysisSnapshot>(makeSnapshot(*analysis, nullptr));
+                // The same tables as the partial snapshot's (read under the same signature):
+                // that object is kept, so a caller still holding a reference to the shown
+                // tables across an event loop (a report being written) is not left dangling.
+                full->tables = snap->tables;
+            }
             post([this, gen, full, edits] {
                 if (gen != m_generation) {
                     return;
