@@ -85,9 +85,12 @@ void exportReport(MainWindow* w) {
     dialog.setMinimumDuration(0);
     widgets::ReportOptions o;
     o.out = path.toStdString();
+    // Held for the whole report: its progress runs the event loop, where a recomputation that
+    // ends replaces the controller's data and tables.
+    const auto data = c->getSharedData();
+    const auto tables = c->getSnapshot().tables;
     const auto written = widgets::writeReport(
-        *c->getData(), *c->getSnapshot().tables, makeAngleSource(*c), c->getEdits(), o,
-        [&dialog](int page, int total) {
+        *data, *tables, makeAngleSource(*c), c->getEdits(), o, [&dialog](int page, int total) {
             dialog.setMaximum(total);
             dialog.setValue(page);
             dialog.setLabelText(MainWindow::tr("Writing page %1 of %2…").arg(page + 1).arg(total));
