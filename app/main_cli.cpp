@@ -8,6 +8,7 @@
 #include "kinframe/io/text.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/cohort_stream.h"
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/trial_cache.h"
 #include "kinframe/sim/simulator.h"
@@ -132,7 +133,8 @@ struct ProcessArgs {
     bool quiet = false;
     bool timing = false;
     bool noCache = false;
-    std::string shard; // "I/N"
+    bool wholeCohort = false; // analyse every movement at once (not movement by movement)
+    std::string shard;        // "I/N"
 
     // What a part records so that merge analyses as a single run would.
     [[nodiscard]] nlohmann::json toJson() const {
@@ -238,17 +240,47 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// Prepared data → analysis → exports, with the timing line when asked.
-int analyseAndExport(const ProcessArgs& a, kinframe::pipeline::SessionData&& data,
-                     const kinframe::io::Edits& edits, std::chrono::steady_clock::time_point t0,
-                     double prepareS, const char* command) {
-    using namespace kinframe;
+// The prepared data's cache warnings and failures, on stderr; for merge, what the parts lacked.
+void reportPrepared(const kinframe::pipeline::SessionData& data, const char* command) {
     for (const auto& w : data.cacheWarnings) {
         std::cerr << "kinframe-cli " << command << ": cache: " << w << '\n';
     }
     for (const auto& f : data.failures) {
         std::cerr << "kinframe-cli " << command << ": " << f.key << ": " << f.error.str() << '\n';
     }
+    if (std::string(command) == "merge" && data.cacheMisses > 0) {
+        std::cerr << "kinframe-cli merge: " << data.cacheMisses
+                  << " trials or statics were not in the parts (or their inputs changed since) "
+                     "and were prepared again\n";
+    }
+}
+
+// The closing lines: what was processed and, when asked, the timing line.
+int reportProcessed(const ProcessArgs& a, const kinframe::pipeline::SessionData& d,
+                    std::chrono::steady_clock::time_point t0, double prepareS, double analysisS,
+                    double exportsS, const char* /*command*/, const char* tables) {
+    if (!a.quiet) {
+        std::cout << "processed " << d.trials.size() << " trials of " << d.subjects.size()
+                  << " subjects into " << a.out << '\n';
+    }
+    if (a.timing) {
+        const double total = secondsSince(t0);
+        std::printf("wall %.2f s (load+prepare %.2f, analysis %.2f, exports %.2f); input %.1f MB, "
+                    "%.1f MB/s; %.1f trials/s; cache %zu read, %zu prepared, analysis tables %s; "
+                    "peak RSS %.0f MB\n",
+                    total, prepareS, analysisS, exportsS, d.inputBytes / 1e6,
+                    d.inputBytes / 1e6 / prepareS, static_cast<double>(d.trials.size()) / total,
+                    d.cacheHits, d.cacheMisses, tables, peakRssMb());
+    }
+    return d.failures.empty() ? 0 : 1;
+}
+
+// Prepared data → analysis → exports, with the timing line when asked.
+int analyseAndExport(const ProcessArgs& a, kinframe::pipeline::SessionData&& data,
+                     const kinframe::io::Edits& edits, std::chrono::steady_clock::time_point t0,
+                     double prepareS, const char* command) {
+    using namespace kinframe;
+    reportPrepared(data, command);
     const auto t1 = std::chrono::steady_clock::now();
     auto shared = std::make_shared<const pipeline::SessionData>(std::move(data));
     pipeline::Analysis analysis(shared);
@@ -274,22 +306,48 @@ int analyseAndExport(const ProcessArgs& a, kinframe::pipeline::SessionData&& dat
         std::cerr << "kinframe-cli " << command << ": " << st.error().str() << '\n';
         return 1;
     }
-    const double exportsS = secondsSince(t2);
-    if (!a.quiet) {
-        std::cout << "processed " << shared->trials.size() << " trials of "
-                  << shared->subjects.size() << " subjects into " << a.out << '\n';
+    return reportProcessed(a, *shared, t0, prepareS, analysisS, secondsSince(t2), command,
+                           tablesCached ? "read" : "computed");
+}
+
+// The session prepared, analysed and exported: movement by movement (analyseByMovement: one
+// movement's prepared trials in memory at a time), or the whole cohort at once when asked
+// (--whole-cohort) or when the analysis cache holds tables (read when they are current).
+int prepareAnalyseExport(const ProcessArgs& a, const ProcessSetup& ps,
+                         std::chrono::steady_clock::time_point t0, const char* command) {
+    using namespace kinframe;
+    const std::string cacheDir =
+        ps.options.cacheDir.empty() ? pipeline::getCacheDir(ps.session) : ps.options.cacheDir;
+    std::error_code ec;
+    if (a.wholeCohort || (ps.options.useCache &&
+                          std::filesystem::exists(pipeline::getTablesCachePath(cacheDir), ec))) {
+        auto data = pipeline::prepareSession(ps.session, ps.edits, ps.options, a.keepGoing,
+                                             makeProgress(a.quiet));
+        if (!data) {
+            std::cerr << "kinframe-cli " << command << ": " << data.error().str() << '\n';
+            return 1;
+        }
+        return analyseAndExport(a, std::move(*data), ps.edits, t0, secondsSince(t0), command);
     }
-    if (a.timing) {
-        const double total = secondsSince(t0);
-        std::printf("wall %.2f s (load+prepare %.2f, analysis %.2f, exports %.2f); input %.1f MB, "
-                    "%.1f MB/s; %.1f trials/s; cache %zu read, %zu prepared, analysis tables %s; "
-                    "peak RSS %.0f MB\n",
-                    total, prepareS, analysisS, exportsS, shared->inputBytes / 1e6,
-                    shared->inputBytes / 1e6 / prepareS,
-                    static_cast<double>(shared->trials.size()) / total, shared->cacheHits,
-                    shared->cacheMisses, tablesCached ? "read" : "computed", peakRssMb());
+    auto cohort = pipeline::analyseByMovement(ps.session, ps.edits, ps.options, a.keepGoing,
+                                              makeProgress(a.quiet));
+    if (!cohort) {
+        std::cerr << "kinframe-cli " << command << ": " << cohort.error().str() << '\n';
+        return 1;
     }
-    return shared->failures.empty() ? 0 : 1;
+    const double streamedS = secondsSince(t0);
+    reportPrepared(cohort->data, command);
+    if (auto st = pipeline::saveCachedTables(cohort->data, cohort->settings, cohort->tables); !st) {
+        std::cerr << "kinframe-cli " << command << ": cache: " << st.error().str()
+                  << ": not written\n";
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    if (auto st = pipeline::writeExports(pipeline::makeExportSource(*cohort), a.out); !st) {
+        std::cerr << "kinframe-cli " << command << ": " << st.error().str() << '\n';
+        return 1;
+    }
+    return reportProcessed(a, cohort->data, t0, streamedS - cohort->analysisS, cohort->analysisS,
+                           secondsSince(t2), command, "computed, movement by movement");
 }
 
 // `process SESSION --out DIR …`: the whole pipeline and its exports; with --shard I/N, only
@@ -325,14 +383,14 @@ int runProcess(const ProcessArgs& a) {
         ps.options.useCache = true;
         ps.options.cacheDir = (std::filesystem::path(a.out) / "prepared").string();
     }
+    if (shardN == 0) {
+        return prepareAnalyseExport(a, ps, t0, "process");
+    }
     auto data = pipeline::prepareSession(ps.session, ps.edits, ps.options, a.keepGoing,
                                          makeProgress(a.quiet));
     if (!data) {
         std::cerr << "kinframe-cli process: " << data.error().str() << '\n';
         return 1;
-    }
-    if (shardN == 0) {
-        return analyseAndExport(a, std::move(*data), ps.edits, t0, secondsSince(t0), "process");
     }
     for (const auto& f : data->failures) {
         std::cerr << "kinframe-cli process: " << f.key << ": " << f.error.str() << '\n';
@@ -423,18 +481,7 @@ int runMerge(const std::vector<std::string>& parts, ProcessArgs a) {
     for (const auto& p : parts) {
         ps.options.extraCacheDirs.push_back((std::filesystem::path(p) / "prepared").string());
     }
-    auto data = pipeline::prepareSession(ps.session, ps.edits, ps.options, a.keepGoing,
-                                         makeProgress(a.quiet));
-    if (!data) {
-        std::cerr << "kinframe-cli merge: " << data.error().str() << '\n';
-        return 1;
-    }
-    if (data->cacheMisses > 0) {
-        std::cerr << "kinframe-cli merge: " << data->cacheMisses
-                  << " trials or statics were not in the parts (or their inputs changed since) "
-                     "and were prepared again\n";
-    }
-    return analyseAndExport(a, std::move(*data), ps.edits, t0, secondsSince(t0), "merge");
+    return prepareAnalyseExport(a, ps, t0, "merge");
 }
 
 // `events auto SESSION`: propose events for every trial that has none.
@@ -745,6 +792,9 @@ int runCli(int argc, char** argv) {
     proc->add_flag("--timing", pa.timing, "Print wall time, throughput and peak memory");
     proc->add_flag("--no-cache", pa.noCache,
                    "Neither read nor write the prepared-trial cache (.kinframe-cache)");
+    proc->add_flag("--whole-cohort", pa.wholeCohort,
+                   "Prepare and analyse every movement at once (faster when the analysis is "
+                   "cached, more memory) instead of one movement after the other");
     proc->add_option("--shard", pa.shard,
                      "I/N: prepare only the subjects of shard I of N into the part folder --out "
                      "(then `merge`)");
@@ -761,6 +811,8 @@ int runCli(int argc, char** argv) {
         ->check(CLI::Range(1, 256));
     merge->add_flag("--quiet", mergeArgs.quiet, "No progress output");
     merge->add_flag("--timing", mergeArgs.timing, "Print wall time and peak memory");
+    merge->add_flag("--whole-cohort", mergeArgs.wholeCohort,
+                    "Analyse every movement at once instead of one movement after the other");
 
     auto* events = app.add_subcommand("events", "Synchronisation events");
     auto* eventsAuto = events->add_subcommand(

@@ -361,8 +361,14 @@ TEST(CliShards, ThreeShardsWithGnuParallelMergeIntoASingleRun) {
     const std::string env = "KINFRAME_CACHE_DIR=\"" + dir + "/cache\" ";
     const std::string cli = env + "\"" + std::string(KINFRAME_CLI_EXE) + "\"";
     std::string r = runShell(cli + " process \"" + session + "\" --out \"" + dir +
-                             "/single\" --quiet --no-cache");
+                             "/single\" --quiet --no-cache --timing");
     ASSERT_TRUE(fs::exists(dir + "/single/summary.json")) << r;
+    // A single run analyses one movement after the other; every movement at once, the same.
+    EXPECT_NE(r.find("analysis tables computed, movement by movement"), std::string::npos) << r;
+    r = runShell(cli + " process \"" + session + "\" --out \"" + dir +
+                 "/whole\" --quiet --no-cache --timing --whole-cohort");
+    EXPECT_NE(r.find("analysis tables computed;"), std::string::npos) << r;
+    expectSameExports(dir + "/single", dir + "/whole");
     r = runShell(env + "parallel --halt now,fail=1 \"" + std::string(KINFRAME_CLI_EXE) +
                  "\" process \"" + session + "\" --shard {}/3 --out \"" + dir +
                  "/part{}\" --quiet --no-cache ::: 1 2 3; echo exit=$?");

@@ -4,8 +4,10 @@
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
+#include "kinframe/pipeline/cohort_stream.h"
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/statistics.h"
+#include "kinframe/pipeline/trial_cache.h"
 #include "kinframe/sim/simulator.h"
 #include "pipeline_support.h"
 #include "truth.h"
@@ -607,4 +609,90 @@ TEST(AnalysisCache, TablesComeBackFieldForFieldAndSeriesFollowOnFirstUse) {
     EXPECT_NE(pipeline::getAnalysisSignature(*data, settings), "");
     changed.signature.clear(); // prepared without the cache: no analysis cache either
     EXPECT_EQ(pipeline::getAnalysisSignature(changed, settings), "");
+}
+
+// Prepared and analysed movement by movement (kinframe-cli process): the tables of the whole
+// cohort analysed at once, bit for bit, and each trial's exported series and counts.
+TEST(PipelineStreaming, MovementByMovementGivesTheWholeCohortsTablesAndSeries) {
+    auto o = sim::makePreset("demo");
+    ASSERT_TRUE(o.ok());
+    o->subjects = 4;
+    o->repetitions = 2;
+    // Two movements of the shoulder: its ranking sums over them.
+    o->movements = {"shoulder_flexion", "shoulder_abduction", "elbow_flexion"};
+    o->seed = 11;
+    const std::string dir = kTemp + "/streaming";
+    ASSERT_TRUE(test::simulateOnce(*o, dir));
+    auto session = io::loadSession(dir);
+    ASSERT_TRUE(session.ok()) << session.error().str();
+    // Settings other than the defaults, and a trial and a subject left out.
+    io::Edits edits;
+    edits.methods["forearm"] = SegmentSettings{Method::EB};
+    edits.excludedTrials.push_back(session->subjects[1].id + "~elbow_flexion~2");
+    edits.excludedSubjects.push_back(session->subjects[3].id);
+    const auto options = pipeline::makeProcessingOptions(edits);
+
+    auto prepared = pipeline::prepareSession(*session, edits, options);
+    ASSERT_TRUE(prepared.ok()) << prepared.error().str();
+    auto data = std::make_shared<const pipeline::SessionData>(std::move(*prepared));
+    pipeline::Analysis whole(data);
+    const auto settings = pipeline::makeAnalysisSettings(data->model, edits);
+    ASSERT_TRUE(whole.recompute(settings));
+
+    auto streamed = pipeline::analyseByMovement(*session, edits, options, false);
+    ASSERT_TRUE(streamed.ok()) << streamed.error().str();
+
+    // Every field of the tables (the cache's encoding writes each one).
+    const auto& a = whole.getTables();
+    const auto& b = streamed->tables;
+    EXPECT_EQ(a.stats.size(), b.stats.size());
+    EXPECT_EQ(a.curves.size(), b.curves.size());
+    EXPECT_EQ(a.ranking.size(), b.ranking.size());
+    EXPECT_EQ(a.recommendation, b.recommendation);
+    EXPECT_TRUE(pipeline::encodeCohortTables(a, "") == pipeline::encodeCohortTables(b, ""));
+    size_t ranked = 0;
+    for (size_t i = 0; i < a.ranking.size() && i < b.ranking.size(); ++i) {
+        const auto& x = a.ranking[i];
+        const auto& y = b.ranking[i];
+        EXPECT_TRUE(x.segment == y.segment && x.movement == y.movement && x.method == y.method &&
+                    x.rank == y.rank && sameBits(x.meanR, y.meanR) && x.note == y.note)
+            << "ranking row " << i << ": " << x.segment << " " << x.movement << " " << x.method;
+        ranked += x.rank > 0 && !x.movement.empty() ? 1 : 0;
+    }
+    EXPECT_GT(ranked, 0u);
+
+    // The trials: the same, in the same order, with their frames and positions dropped.
+    ASSERT_EQ(streamed->data.trials.size(), data->trials.size());
+    ASSERT_EQ(streamed->trials.size(), data->trials.size());
+    EXPECT_EQ(streamed->data.trials.size(), 4u * 3u * 2u);
+    for (size_t ti = 0; ti < data->trials.size(); ++ti) {
+        const auto& t = data->trials[ti];
+        const auto& s = streamed->data.trials[ti];
+        EXPECT_EQ(t.key, s.key);
+        EXPECT_EQ(t.excluded, s.excluded) << t.key;
+        EXPECT_TRUE(s.mbFrames.empty() && s.kinectNorm.empty()) << t.key;
+        const auto& r = streamed->trials[ti];
+        const size_t j = static_cast<size_t>(
+            *data->model.findJoint(data->movements[static_cast<size_t>(t.movementIndex)].joint));
+        const auto& mb = whole.getMbAngles(ti);
+        EXPECT_TRUE(
+            sameBits(r.mb, std::vector<double>(mb.begin() + static_cast<long>(j * 303),
+                                               mb.begin() + static_cast<long>(j * 303 + 303))))
+            << t.key;
+        ASSERT_EQ(r.rows.size(), pipeline::kMethodRows.size() * 303);
+        for (size_t row = 0; row < pipeline::kMethodRows.size(); ++row) {
+            const auto series = whole.getJointSeries(ti, pipeline::kMethodRows[row], j);
+            EXPECT_TRUE(
+                sameBits(std::vector<double>(r.rows.begin() + static_cast<long>(row * 303),
+                                             r.rows.begin() + static_cast<long>(row * 303 + 303)),
+                         std::vector<double>(series->begin(), series->begin() + 303)))
+                << t.key << " " << pipeline::kMethodRows[row];
+        }
+        const auto q = whole.getKinectQuality(ti);
+        EXPECT_TRUE(q.samples == r.kinectQuality.samples && q.invalid == r.kinectQuality.invalid &&
+                    q.illConditioned == r.kinectQuality.illConditioned &&
+                    q.branchSwitches == r.kinectQuality.branchSwitches)
+            << t.key;
+        EXPECT_EQ(whole.getMbGimbalCount(ti), r.mbGimbalCount) << t.key;
+    }
 }

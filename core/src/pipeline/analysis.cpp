@@ -32,6 +32,98 @@ SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, const std
     return s;
 }
 
+// The joint whose child the ranking varies for segment s: the last analysed joint with s as
+// its child, -1 when none.
+int findRankedJoint(const BodyModel& model, const std::set<int>& analysedJoints, size_t s) {
+    int joint = -1;
+    for (int j : analysedJoints) {
+        if (model.joints[static_cast<size_t>(j)].child == static_cast<int>(s)) {
+            joint = j;
+        }
+    }
+    return joint;
+}
+
+// The joints some movement analyses.
+std::set<int> findAnalysedJoints(const SessionData& d) {
+    std::set<int> out;
+    for (const MovementDef& m : d.movements) {
+        for (const std::string& name : m.joints) {
+            if (auto j = d.model.findJoint(name)) {
+                out.insert(*j);
+            }
+        }
+    }
+    return out;
+}
+
+// The row of a segment no movement ranks: its selected method, kept.
+RankingRow makeKeptRow(const std::string& segment, Method selected) {
+    RankingRow row;
+    row.segment = segment;
+    row.method = std::string(toString(selected));
+    row.recommended = true;
+    row.note = "no movement analyses a joint with this segment as child; the selected method is "
+               "kept";
+    return row;
+}
+
+// Why a joint may have no values: the first trial where its parent or child is unavailable.
+std::string findUnavailableNote(const SessionData& d, int parent, size_t child) {
+    for (const PreparedTrial& t : d.trials) {
+        for (int js : {parent, static_cast<int>(child)}) {
+            const auto u = static_cast<size_t>(js);
+            if (u < t.unavailable.size() && !t.unavailable[u].empty()) {
+                return "segment " + d.model.segments[u].name + " unavailable (" + t.unavailable[u] +
+                       ")";
+            }
+        }
+    }
+    return {};
+}
+
+// Per method (kAllMethods order), the sums over the joint's movements of each movement's mean r
+// and RMSE, and how many movements had a value.
+struct OverallScores {
+    std::vector<double> r = std::vector<double>(std::size(kAllMethods), 0.0);
+    std::vector<double> rmse = std::vector<double>(std::size(kAllMethods), 0.0);
+    std::vector<int> n = std::vector<int>(std::size(kAllMethods), 0);
+};
+
+// The overall rows of a segment's ranking (over all the joint's movements) after its movements'
+// rows; returns the recommended method, if any ranks.
+std::optional<std::string> appendOverallRows(const std::string& segment, const std::string& joint,
+                                             const OverallScores& o,
+                                             const std::string& unavailableNote,
+                                             std::vector<RankingRow>& rows) {
+    std::vector<MethodScore> overall;
+    for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
+        overall.push_back({std::string(toString(kAllMethods[mi])),
+                           o.n[mi] ? o.r[mi] / o.n[mi] : NAN,
+                           o.n[mi] ? o.rmse[mi] / o.n[mi] : NAN});
+    }
+    const auto ranked = rankMethods(overall);
+    for (size_t i = 0; i < ranked.size(); ++i) {
+        RankingRow row;
+        row.segment = segment;
+        row.joint = joint;
+        row.method = ranked[i].method;
+        const bool ranks = std::isfinite(ranked[i].meanR);
+        row.rank = ranks ? static_cast<int>(i + 1) : 0;
+        row.meanR = ranked[i].meanR;
+        row.meanRmse = ranked[i].meanRmse;
+        row.recommended = i == 0 && ranks;
+        row.note = ranks ? "mean r over the joint's three axes and its movements"
+                         : (unavailableNote.empty() ? "no value: not ranked"
+                                                    : unavailableNote + ": not ranked");
+        rows.push_back(row);
+    }
+    if (std::isfinite(ranked.front().meanR)) {
+        return ranked.front().method;
+    }
+    return std::nullopt;
+}
+
 } // namespace
 
 io::Edits applyRecommendation(const io::Edits& edits, const CohortTables& tables) {
@@ -317,14 +409,8 @@ struct Analysis::Pass {
         : d(data), settings(s), cache(c), S(data.model.segments.size()),
           J(data.model.joints.size()), T(data.trials.size()), M(data.movements.size()),
           NS(data.subjects.size()), R(kMethodRows.size()), rowAngles(T * R * J, nullptr),
-          rankAngles(T), bySubject(M, std::vector<std::vector<size_t>>(NS)) {
-        for (const MovementDef& m : d.movements) {
-            for (const std::string& name : m.joints) {
-                if (auto j = d.model.findJoint(name)) {
-                    analysedJoints.insert(*j);
-                }
-            }
-        }
+          analysedJoints(findAnalysedJoints(data)), rankAngles(T),
+          bySubject(M, std::vector<std::vector<size_t>>(NS)) {
         // Trials by movement and subject (excluded ones left out).
         for (size_t ti = 0; ti < T; ++ti) {
             const PreparedTrial& t = d.trials[ti];
@@ -386,8 +472,8 @@ struct Analysis::Pass {
     const AnalysisSettings& settings;
     const Cache& cache;
     const size_t S, J, T, M, NS, R;
-    std::set<int> analysedJoints;                      // the joints some movement analyses
     std::vector<const std::vector<double>*> rowAngles; // (trial, row, joint)
+    const std::set<int> analysedJoints;                // the joints some movement analyses
     // Per trial: for each joint its movement analyses, the angles of each method of the child.
     std::vector<std::map<int, std::vector<const std::vector<double>*>>> rankAngles;
     std::vector<std::vector<std::vector<size_t>>> bySubject; // movement, subject → trials
@@ -628,21 +714,10 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
     };
     for (size_t s = 0; s < S; ++s) {
         const std::string& seg = model.segments[s].name;
-        int joint = -1;
-        for (int j : analysedJoints) {
-            if (model.joints[static_cast<size_t>(j)].child == static_cast<int>(s)) {
-                joint = j;
-            }
-        }
+        const int joint = findRankedJoint(model, analysedJoints, s);
         if (joint < 0) {
-            RankingRow row;
-            row.segment = seg;
-            row.method = std::string(toString(settings.selected[s].method));
-            row.recommended = true;
-            row.note = "no movement analyses a joint with this segment as child; the selected "
-                       "method is kept";
-            tables.ranking.push_back(row);
-            tables.recommendation[seg] = row.method;
+            tables.ranking.push_back(makeKeptRow(seg, settings.selected[s].method));
+            tables.recommendation[seg] = tables.ranking.back().method;
             continue;
         }
         const std::string& jname = model.joints[static_cast<size_t>(joint)].name;
@@ -658,21 +733,8 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
             continue;
         }
         Cache::RankingEntry entry;
-        // Why the joint may have no values: a segment of it unavailable in some trial.
-        std::string unavailableNote;
-        for (const PreparedTrial& t : d.trials) {
-            for (int js : {jd.parent, static_cast<int>(s)}) {
-                const auto u = static_cast<size_t>(js);
-                if (unavailableNote.empty() && u < t.unavailable.size() &&
-                    !t.unavailable[u].empty()) {
-                    unavailableNote = "segment " + model.segments[u].name + " unavailable (" +
-                                      t.unavailable[u] + ")";
-                }
-            }
-        }
-        std::vector<double> overallR(std::size(kAllMethods), 0.0),
-            overallRmse(std::size(kAllMethods), 0.0);
-        std::vector<int> overallN(std::size(kAllMethods), 0);
+        const std::string unavailableNote = findUnavailableNote(d, jd.parent, s);
+        OverallScores overall;
         for (size_t m = 0; m < M; ++m) {
             if (!d.movements[m].analyses(jname)) {
                 continue;
@@ -725,9 +787,9 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                 const std::string name(toString(kAllMethods[mi]));
                 scores.push_back({name, n ? rSum / n : NAN, n ? eSum / n : NAN});
                 if (n > 0) {
-                    overallR[mi] += rSum / n;
-                    overallRmse[mi] += eSum / n;
-                    ++overallN[mi];
+                    overall.r[mi] += rSum / n;
+                    overall.rmse[mi] += eSum / n;
+                    ++overall.n[mi];
                 }
             }
             const auto ranked = rankMethods(scores);
@@ -745,33 +807,71 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                 entry.rows.push_back(row);
             }
         }
-        std::vector<MethodScore> overall;
-        for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
-            overall.push_back({std::string(toString(kAllMethods[mi])),
-                               overallN[mi] ? overallR[mi] / overallN[mi] : NAN,
-                               overallN[mi] ? overallRmse[mi] / overallN[mi] : NAN});
-        }
-        const auto ranked = rankMethods(overall);
-        for (size_t i = 0; i < ranked.size(); ++i) {
-            RankingRow row;
-            row.segment = seg;
-            row.joint = jname;
-            row.method = ranked[i].method;
-            const bool ranks = std::isfinite(ranked[i].meanR);
-            row.rank = ranks ? static_cast<int>(i + 1) : 0;
-            row.meanR = ranked[i].meanR;
-            row.meanRmse = ranked[i].meanRmse;
-            row.recommended = i == 0 && ranks;
-            row.note = ranks ? "mean r over the joint's three axes and its movements"
-                             : (unavailableNote.empty() ? "no value: not ranked"
-                                                        : unavailableNote + ": not ranked");
-            entry.rows.push_back(row);
-        }
-        if (std::isfinite(ranked.front().meanR)) {
-            entry.recommended = ranked.front().method;
-        }
+        entry.recommended = appendOverallRows(seg, jname, overall, unavailableNote, entry.rows);
         apply(s, m_cache->ranking.emplace(key, std::move(entry)).first->second);
     }
+}
+
+CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings& settings,
+                                std::vector<CohortTables>&& parts) {
+    const BodyModel& model = whole.model;
+    const size_t M = whole.movements.size();
+    if (parts.size() != M) {
+        throw std::logic_error("joinMovementTables: one part per movement expected");
+    }
+    CohortTables out;
+    // A part's statistics and curves are those of its movement only, sorted as the whole's.
+    for (CohortTables& p : parts) {
+        std::move(p.stats.begin(), p.stats.end(), std::back_inserter(out.stats));
+        std::move(p.curves.begin(), p.curves.end(), std::back_inserter(out.curves));
+    }
+    // The ranking: each movement's rows from its part (the other parts, without its trials,
+    // have no values for it), the overall rows from theirs, as Analysis::buildRanking sums them.
+    const std::set<int> analysedJoints = findAnalysedJoints(whole);
+    for (size_t s = 0; s < model.segments.size(); ++s) {
+        const std::string& seg = model.segments[s].name;
+        const int joint = findRankedJoint(model, analysedJoints, s);
+        if (joint < 0) {
+            out.ranking.push_back(makeKeptRow(seg, settings.selected[s].method));
+            out.recommendation[seg] = out.ranking.back().method;
+            continue;
+        }
+        const JointDef& jd = model.joints[static_cast<size_t>(joint)];
+        const std::string unavailableNote = findUnavailableNote(whole, jd.parent, s);
+        OverallScores overall;
+        for (size_t m = 0; m < M; ++m) {
+            if (!whole.movements[m].analyses(jd.name)) {
+                continue;
+            }
+            std::vector<const RankingRow*> rows;
+            for (const RankingRow& r : parts[m].ranking) {
+                if (r.segment == seg && r.movement == whole.movements[m].id) {
+                    rows.push_back(&r);
+                }
+            }
+            for (const RankingRow* r : rows) {
+                out.ranking.push_back(*r);
+                if (r->rank == 0) {
+                    out.ranking.back().note = unavailableNote; // of the whole cohort's trials
+                }
+            }
+            // A movement's mean r is finite exactly when some axis had a value (n > 0 there).
+            for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
+                for (const RankingRow* r : rows) {
+                    if (r->method == toString(kAllMethods[mi]) && std::isfinite(r->meanR)) {
+                        overall.r[mi] += r->meanR;
+                        overall.rmse[mi] += r->meanRmse;
+                        ++overall.n[mi];
+                    }
+                }
+            }
+        }
+        const auto recommended =
+            appendOverallRows(seg, jd.name, overall, unavailableNote, out.ranking);
+        out.recommendation[seg] =
+            recommended.value_or(std::string(toString(settings.selected[s].method)));
+    }
+    return out;
 }
 
 bool Analysis::recompute(const AnalysisSettings& settings, const std::atomic<bool>* cancel) {
@@ -846,13 +946,20 @@ std::string getAnalysisSignature(const SessionData& d, const AnalysisSettings& s
 }
 
 Status saveCachedTables(const Analysis& a) {
-    const SessionData& d = a.getData();
-    const std::string sig = getAnalysisSignature(d, a.getSettings());
-    if (sig.empty() || d.cacheDir.empty() || !a.isComplete()) {
+    if (!a.isComplete()) {
         return Ok{};
     }
-    return io::writeFileAtomically(getTablesCachePath(d.cacheDir),
-                                   encodeCohortTables(a.getTables(), sig), false);
+    return saveCachedTables(a.getData(), a.getSettings(), a.getTables());
+}
+
+Status saveCachedTables(const SessionData& d, const AnalysisSettings& settings,
+                        const CohortTables& tables) {
+    const std::string sig = getAnalysisSignature(d, settings);
+    if (sig.empty() || d.cacheDir.empty()) {
+        return Ok{};
+    }
+    return io::writeFileAtomically(getTablesCachePath(d.cacheDir), encodeCohortTables(tables, sig),
+                                   false);
 }
 
 std::shared_ptr<const CohortTables>

@@ -44,15 +44,15 @@ std::string formatMeanSd(const Summary& s, int decimals) {
     return buf;
 }
 
-std::string formatAgreementCsv(const Analysis& a) {
-    const SessionData& d = a.getData();
+namespace {
+std::string formatAgreementCsvOf(const SessionData& d, const CohortTables& tables) {
     auto v = [](double x) { return std::isfinite(x) ? num(x) : std::string("n/a"); };
     std::string out = "movement,joint,method,axis,n,bias,sd_diff,loa_low,loa_high,rom_bias,"
                       "rom_sd_diff,rom_loa_low,rom_loa_high,rom_bias_ci_low,rom_bias_ci_high,"
                       "rom_loa_low_ci_low,rom_loa_low_ci_high,rom_loa_high_ci_low,"
                       "rom_loa_high_ci_high,icc21,icc21_ci_low,icc21_ci_high,icc31,icc31_ci_low,"
                       "icc31_ci_high\n";
-    for (const StatRow& s : a.getTables().stats) {
+    for (const StatRow& s : tables.stats) {
         const BlandAltman& p = s.pooled;
         const BlandAltman& r = s.rom;
         const IccPair& i = s.romIcc;
@@ -72,16 +72,21 @@ std::string formatAgreementCsv(const Analysis& a) {
     }
     return out;
 }
+} // namespace
+
+std::string formatAgreementCsv(const Analysis& a) {
+    return formatAgreementCsvOf(a.getData(), a.getTables());
+}
 
 namespace {
 constexpr int kNormalisedSamples = 101; // 0…100 % of the movement
 } // namespace
 
-std::string formatSpmCsv(const Analysis& a) {
-    const SessionData& d = a.getData();
+namespace {
+std::string formatSpmCsvOf(const SessionData& d, const CohortTables& tables) {
     auto v = [](double x) { return std::isfinite(x) ? num(x) : std::string("n/a"); };
     std::string out = "movement,joint,method,axis,n,fwhm,threshold,percent,t\n";
-    for (const StatRow& s : a.getTables().stats) {
+    for (const StatRow& s : tables.stats) {
         const std::string prefix = d.movements[static_cast<size_t>(s.movement)].id + "," +
                                    d.model.joints[static_cast<size_t>(s.joint)].name + "," +
                                    s.method + "," + axisName(s.axis) + "," +
@@ -96,13 +101,18 @@ std::string formatSpmCsv(const Analysis& a) {
     }
     return out;
 }
+} // namespace
 
-std::string formatSpmClustersCsv(const Analysis& a) {
-    const SessionData& d = a.getData();
+std::string formatSpmCsv(const Analysis& a) {
+    return formatSpmCsvOf(a.getData(), a.getTables());
+}
+
+namespace {
+std::string formatSpmClustersCsvOf(const SessionData& d, const CohortTables& tables) {
     // Nodes are percent: the curves are normalised to 101 samples, 0…100 %.
     const double step = 100.0 / (kNormalisedSamples - 1);
     std::string out = "movement,joint,method,axis,start_percent,end_percent,p\n";
-    for (const StatRow& s : a.getTables().stats) {
+    for (const StatRow& s : tables.stats) {
         for (const SpmCluster& c : s.spm.clusters) {
             out += d.movements[static_cast<size_t>(s.movement)].id + "," +
                    d.model.joints[static_cast<size_t>(s.joint)].name + "," + s.method + "," +
@@ -112,12 +122,17 @@ std::string formatSpmClustersCsv(const Analysis& a) {
     }
     return out;
 }
+} // namespace
 
-std::string formatStatsCsv(const Analysis& a) {
-    const SessionData& d = a.getData();
+std::string formatSpmClustersCsv(const Analysis& a) {
+    return formatSpmClustersCsvOf(a.getData(), a.getTables());
+}
+
+namespace {
+std::string formatStatsCsvOf(const SessionData& d, const CohortTables& tables) {
     std::string out = "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers,"
                       "geo_mean,geo_sd\n";
-    for (const StatRow& s : a.getTables().stats) {
+    for (const StatRow& s : tables.stats) {
         std::string outl;
         for (const auto& o : s.outliers) {
             outl += (outl.empty() ? "" : " ") + o;
@@ -131,17 +146,37 @@ std::string formatStatsCsv(const Analysis& a) {
     }
     return out;
 }
+} // namespace
+
+std::string formatStatsCsv(const Analysis& a) {
+    return formatStatsCsvOf(a.getData(), a.getTables());
+}
 
 Status writeExports(const Analysis& a, const std::string& outDir) {
+    const ExportSource source{
+        a.getData(),
+        a.getTables(),
+        a.getSettings(),
+        [&a](size_t trial, int row, size_t joint) {
+            return row < 0 ? a.getMbAngles(trial).data() + joint * 3 * 101
+                           : a.getJointSeries(trial, kMethodRows[static_cast<size_t>(row)], joint)
+                                 ->data(); // kept by the analysis's cache
+        },
+        [&a](size_t trial) { return a.getKinectQuality(trial); },
+        [&a](size_t trial) { return a.getMbGimbalCount(trial); }};
+    return writeExports(source, outDir);
+}
+
+Status writeExports(const ExportSource& src, const std::string& outDir) {
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(outDir, ec);
     if (ec) {
         return makeError("cannot create the folder: " + ec.message(), outDir);
     }
-    const SessionData& d = a.getData();
+    const SessionData& d = src.data;
     const BodyModel& model = d.model;
-    const auto& tables = a.getTables();
+    const auto& tables = src.tables;
 
     // curves.csv: every trial's analysed joint, MB and every method row; millions of rows,
     // formatted in chunks of trials on every core (the prefix built once per curve, the numbers
@@ -186,9 +221,10 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
                     }
                 }
             };
-            emit(a.getMbAngles(ti).data() + static_cast<size_t>(*joint) * 3 * 101, "mb", "");
-            for (const auto& row : kMethodRows) {
-                emit(a.getJointSeries(ti, row, static_cast<size_t>(*joint))->data(), "kinect", row);
+            emit(src.jointAngles(ti, -1, static_cast<size_t>(*joint)), "mb", "");
+            for (size_t r = 0; r < kMethodRows.size(); ++r) {
+                emit(src.jointAngles(ti, static_cast<int>(r), static_cast<size_t>(*joint)),
+                     "kinect", kMethodRows[r]);
             }
         }
         return out;
@@ -258,7 +294,7 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     nlohmann::json trialsJson = nlohmann::json::array();
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
-        const FrameQuality fq = a.getKinectQuality(ti);
+        const FrameQuality fq = src.kinectQuality(ti);
         int mbIll = 0;
         for (unsigned f : t.mbFlags) {
             mbIll += (f & kFlagIllConditioned) ? 1 : 0;
@@ -274,7 +310,7 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
             buf, sizeof buf, "%s,%s,%d,%zu,%zu,%zu,%zu,%d,%d,%d,%d,kinect%d,%s,%s,%s,%s,%s,%s,\"",
             t.subject.c_str(), t.movement.c_str(), t.repetition, t.quality.mbSamplesFilled,
             t.quality.kinectSamplesFilled, t.quality.kinectInferred, t.quality.longGaps.size(),
-            fq.illConditioned + mbIll, fq.invalid, fq.branchSwitches, a.getMbGimbalCount(ti),
+            fq.illConditioned + mbIll, fq.invalid, fq.branchSwitches, src.mbGimbalCount(ti),
             t.chosenKinect + 1, num(corr, 4).c_str(), t.choiceOverridden ? "yes" : "no",
             t.eventsAuto ? "auto" : "manual", t.excluded ? "yes" : "no",
             num(t.kinectLagS, 4).c_str(), t.reference.c_str());
@@ -309,7 +345,7 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     s["kinframe_version"] = kVersion;
     s["session"] = d.session.name;
     s["model"] = model.name;
-    const AnalysisSettings& st = a.getSettings();
+    const AnalysisSettings& st = src.settings;
     nlohmann::json methods = nlohmann::json::object();
     for (size_t i = 0; i < model.segments.size(); ++i) {
         methods[model.segments[i].name] = {
@@ -354,8 +390,9 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
     }
     s["failures"] = failures;
 
-    const std::string stats = formatStatsCsv(a), agreement = formatAgreementCsv(a),
-                      spm = formatSpmCsv(a), spmClusters = formatSpmClustersCsv(a);
+    const std::string stats = formatStatsCsvOf(d, tables),
+                      agreement = formatAgreementCsvOf(d, tables), spm = formatSpmCsvOf(d, tables),
+                      spmClusters = formatSpmClustersCsvOf(d, tables);
     const std::pair<const char*, const std::string*> files[] = {
         {"cohort.csv", &cohort},           {"ranking.csv", &ranking},
         {"quality.csv", &quality},         {"stats.csv", &stats},

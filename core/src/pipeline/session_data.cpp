@@ -651,9 +651,13 @@ ProcessingOptions makeProcessingOptions(const io::Edits& edits) {
     return o;
 }
 
-Result<SessionData> prepareSession(const io::Session& session, const io::Edits& edits,
-                                   const ProcessingOptions& options, bool keepGoing,
-                                   const ProgressFn& progress, const std::atomic<bool>* cancel) {
+namespace {
+
+// prepareSession, and prepareSessionByMovement when consume is set.
+Result<SessionData> prepareParts(const io::Session& session, const io::Edits& edits,
+                                 const ProcessingOptions& options, bool keepGoing,
+                                 const MovementConsumer& consume, const ProgressFn& progress,
+                                 const std::atomic<bool>* cancel) {
     SessionData d;
     d.session = session;
     d.options = options;
@@ -847,59 +851,106 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
     if (firstError && !keepGoing) {
         return *firstError;
     }
-    std::vector<std::optional<PreparedTrial>> prepared(trialJobs.size());
-    arena.execute([&] {
-        tbb::parallel_for(size_t(0), trialJobs.size(), [&](size_t i) {
-            if (cancelled()) {
-                return;
-            }
-            const Job& job = trialJobs[i];
-            const auto& sref = session.subjects[static_cast<size_t>(job.subject)];
-            const std::string key = io::Session::makeTrialKey(sref.id, *job.trial);
-            if (!subjectOk[static_cast<size_t>(job.subject)]) {
-                std::lock_guard lock(mutex);
-                d.failures.push_back(
-                    {key, makeError("skipped: the subject's static trial failed")});
-                return;
-            }
-            const std::string signature =
-                options.useCache ? trialSignature(job.subject, *job.trial, key) : std::string();
-            bool fromCache = false;
-            Result<PreparedTrial> pt = throughCache(
-                options.useCache ? getTrialCachePath(d.cacheDir, key) : std::string(), signature,
-                decodePreparedTrial, encodePreparedTrial,
-                [&] {
-                    return prepareTrial(session, edits, d.model, d.movements,
-                                        d.subjects[static_cast<size_t>(job.subject)], job.subject,
-                                        *job.trial, options, bytes[staticJobs.size() + i]);
-                },
-                fromCache);
-            if (pt && fromCache) {
-                // Exclusion and the subject's place in the session are not part of the
-                // signature: they are applied here.
-                pt->excluded = isExcluded(edits, pt->subject, pt->key);
-                pt->subjectIndex = job.subject;
-            }
-            std::lock_guard lock(mutex);
-            if (pt) {
-                pt->signature = signature;
-                prepared[i] = std::move(*pt);
-            } else {
-                d.failures.push_back({key, pt.error()});
-                if (!firstError) {
-                    firstError = pt.error();
+    // The trials in groups prepared one after the other: all at once, or (consume) each
+    // movement's in the movements' order, then those of an unknown movement (which fail).
+    std::vector<std::vector<size_t>> groups(consume ? d.movements.size() + 1 : 1);
+    for (size_t i = 0; i < trialJobs.size(); ++i) {
+        size_t g = 0;
+        if (consume) {
+            g = d.movements.size();
+            for (size_t m = 0; m < d.movements.size(); ++m) {
+                if (d.movements[m].id == trialJobs[i].trial->movement) {
+                    g = m;
                 }
             }
-            if (progress) {
-                progress(++done, total, key);
-            }
-        });
-    });
-    if (cancelled()) {
-        return makeError("cancelled");
+        }
+        groups[g].push_back(i);
     }
-    if (firstError && !keepGoing) {
-        return *firstError;
+    std::vector<std::optional<PreparedTrial>> prepared(trialJobs.size());
+    for (size_t g = 0; g < groups.size(); ++g) {
+        const std::vector<size_t>& group = groups[g];
+        arena.execute([&] {
+            tbb::parallel_for(size_t(0), group.size(), [&](size_t gi) {
+                if (cancelled()) {
+                    return;
+                }
+                const size_t i = group[gi];
+                const Job& job = trialJobs[i];
+                const auto& sref = session.subjects[static_cast<size_t>(job.subject)];
+                const std::string key = io::Session::makeTrialKey(sref.id, *job.trial);
+                if (!subjectOk[static_cast<size_t>(job.subject)]) {
+                    std::lock_guard lock(mutex);
+                    d.failures.push_back(
+                        {key, makeError("skipped: the subject's static trial failed")});
+                    return;
+                }
+                const std::string signature =
+                    options.useCache ? trialSignature(job.subject, *job.trial, key) : std::string();
+                bool fromCache = false;
+                Result<PreparedTrial> pt = throughCache(
+                    options.useCache ? getTrialCachePath(d.cacheDir, key) : std::string(),
+                    signature, decodePreparedTrial, encodePreparedTrial,
+                    [&] {
+                        return prepareTrial(session, edits, d.model, d.movements,
+                                            d.subjects[static_cast<size_t>(job.subject)],
+                                            job.subject, *job.trial, options,
+                                            bytes[staticJobs.size() + i]);
+                    },
+                    fromCache);
+                if (pt && fromCache) {
+                    // Exclusion and the subject's place in the session are not part of the
+                    // signature: they are applied here.
+                    pt->excluded = isExcluded(edits, pt->subject, pt->key);
+                    pt->subjectIndex = job.subject;
+                }
+                std::lock_guard lock(mutex);
+                if (pt) {
+                    pt->signature = signature;
+                    prepared[i] = std::move(*pt);
+                } else {
+                    d.failures.push_back({key, pt.error()});
+                    if (!firstError) {
+                        firstError = pt.error();
+                    }
+                }
+                if (progress) {
+                    progress(++done, total, key);
+                }
+            });
+        });
+        if (cancelled()) {
+            return makeError("cancelled");
+        }
+        if (firstError && !keepGoing) {
+            return *firstError;
+        }
+        if (!consume || g == d.movements.size()) {
+            continue;
+        }
+        // The movement's data: every subject, this movement's trials in the session's order; given
+        // back to their places after consume.
+        SessionData part;
+        part.session = session;
+        part.model = d.model;
+        part.movements = d.movements;
+        part.options = options;
+        part.subjects = d.subjects;
+        std::vector<size_t> slots;
+        for (size_t i : group) {
+            if (prepared[i]) {
+                slots.push_back(i);
+                part.trials.push_back(std::move(*prepared[i]));
+            }
+        }
+        if (auto st = consume(g, part); !st) {
+            return st.error();
+        }
+        if (part.trials.size() != slots.size()) {
+            throw std::logic_error("prepareSessionByMovement: consume removed trials");
+        }
+        for (size_t k = 0; k < slots.size(); ++k) {
+            prepared[slots[k]] = std::move(part.trials[k]);
+        }
     }
     for (auto& p : prepared) {
         if (p) {
@@ -917,6 +968,25 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
               [](const TrialFailure& a, const TrialFailure& b) { return a.key < b.key; });
     d.signature = signPreparedData(d);
     return d;
+}
+
+} // namespace
+
+Result<SessionData> prepareSession(const io::Session& session, const io::Edits& edits,
+                                   const ProcessingOptions& options, bool keepGoing,
+                                   const ProgressFn& progress, const std::atomic<bool>* cancel) {
+    return prepareParts(session, edits, options, keepGoing, {}, progress, cancel);
+}
+
+Result<SessionData> prepareSessionByMovement(const io::Session& session, const io::Edits& edits,
+                                             const ProcessingOptions& options, bool keepGoing,
+                                             const MovementConsumer& consume,
+                                             const ProgressFn& progress,
+                                             const std::atomic<bool>* cancel) {
+    if (!consume) {
+        throw std::logic_error("prepareSessionByMovement: no consumer");
+    }
+    return prepareParts(session, edits, options, keepGoing, consume, progress, cancel);
 }
 
 std::string signPreparedData(const SessionData& d) {

@@ -170,12 +170,22 @@ class Analysis {
     std::shared_ptr<const CohortTables> m_tables = std::make_shared<const CohortTables>();
 };
 
+/// The tables of a whole cohort from one part per movement (index as in whole.movements): the
+/// tables of an analysis of that movement's trials alone, every subject and these settings.
+/// Equal, field for field, to the tables of the whole cohort analysed at once; whole gives the
+/// model, the movements and every trial's unavailable segments (its frames are not read).
+CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings& settings,
+                                std::vector<CohortTables>&& parts);
+
 /// The analysis cache's key: the prepared data's signature and the settings ("" when the
 /// data were prepared without the cache).
 std::string getAnalysisSignature(const SessionData& d, const AnalysisSettings& s);
 /// Writes a complete analysis's tables to its session's cache (atomically); nothing without a
 /// cache or before the analysis is complete.
 Status saveCachedTables(const Analysis& a);
+/// The same for tables computed otherwise (joinMovementTables) from these data and settings.
+Status saveCachedTables(const SessionData& d, const AnalysisSettings& settings,
+                        const CohortTables& tables);
 /// The tables saved for these data and settings, or null (none, stale, or damaged: then
 /// warning, when given, says which file was ignored and why).
 std::shared_ptr<const CohortTables> loadCachedTables(const SessionData& d,

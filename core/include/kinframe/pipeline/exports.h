@@ -4,12 +4,28 @@
 
 #include "kinframe/pipeline/analysis.h"
 
+#include <functional>
 #include <string>
 
 namespace kinframe::pipeline {
 
+/// What the exports are written from: the data (only the trials' metadata is read, not their
+/// frames or positions), the tables and settings, and per trial the series and counts an
+/// analysis gives.
+struct ExportSource {
+    const SessionData& data;
+    const CohortTables& tables;
+    const AnalysisSettings& settings;
+    /// The three angles (index axis·101 + p, degrees) of joint in trial: MB when row < 0, else
+    /// method row kMethodRows[row]; valid while the source is.
+    std::function<const double*(size_t trial, int row, size_t joint)> jointAngles;
+    std::function<FrameQuality(size_t trial)> kinectQuality;
+    std::function<int(size_t trial)> mbGimbalCount;
+};
+
 /// Writes every export into outDir (created if needed).
 Status writeExports(const Analysis& analysis, const std::string& outDir);
+Status writeExports(const ExportSource& source, const std::string& outDir);
 
 /// The statistics table as CSV text (also the GUI's "export table").
 std::string formatStatsCsv(const Analysis& analysis);

@@ -175,6 +175,23 @@ Result<SessionData> prepareSession(const io::Session& session, const io::Edits& 
                                    const ProgressFn& progress = {},
                                    const std::atomic<bool>* cancel = nullptr);
 
+/// Given one movement's data by prepareSessionByMovement: its index in d.movements, and every
+/// subject with the prepared trials of that movement in the session's order. It may empty a
+/// trial's fields (its frames and positions, once analysed) but not remove or reorder trials;
+/// an error stops the preparation and is returned.
+using MovementConsumer = std::function<Status(size_t movement, SessionData& part)>;
+
+/// prepareSession movement by movement: each movement's trials are prepared and given to
+/// consume before the next movement's are, so that only one movement's prepared trials need be
+/// in memory. Returns the whole session's data, each trial as consume left it (the same trials,
+/// order, failures and signature as prepareSession's). Trials of an unknown movement fail to
+/// prepare and are never given to consume.
+Result<SessionData> prepareSessionByMovement(const io::Session& session, const io::Edits& edits,
+                                             const ProcessingOptions& options, bool keepGoing,
+                                             const MovementConsumer& consume,
+                                             const ProgressFn& progress = {},
+                                             const std::atomic<bool>* cancel = nullptr);
+
 /// A trial's unavailable segments with the markers each lacks: "R_leg: no RANKM; L_leg: no
 /// LANKM" ("" when every segment is available).
 std::string describeUnavailableSegments(const BodyModel& model, const PreparedTrial& t);
