@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 using namespace kinframe;
 
@@ -73,6 +75,58 @@ TEST(SplineTheory, PassesThroughKnotsAndReproducesCubics) {
     EXPECT_NEAR(CubicSpline::make(x2, y2)->eval(2.5), 5.0, 1e-15);
     std::vector<double> x3 = {0.0, 1.0, 3.0}, y3 = {1.0, 2.0, 10.0}; // y = 1 + x²
     EXPECT_NEAR(CubicSpline::make(x3, y3)->eval(2.0), 5.0, 1e-14);
+}
+
+// Several series solved together and evaluated through shared weights: the bits of each
+// series solved and evaluated alone (the resampling, gap filling and normalisation use them).
+TEST(SplineTheory, SeriesSolvedTogetherGiveTheBitsOfEachAlone) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> value(-2.0, 2.0), step(0.002, 0.03);
+    for (SplineEnd end : {SplineEnd::NotAKnot, SplineEnd::Natural}) {
+        for (size_t n : {2u, 3u, 4u, 5u, 57u}) {
+            std::vector<double> x(n);
+            for (size_t i = 1; i < n; ++i) {
+                x[i] = x[i - 1] + step(rng);
+            }
+            const auto f = SplineFactor::make(x, end);
+            ASSERT_TRUE(f.ok());
+            for (size_t count = 1; count <= 9; ++count) {
+                std::vector<std::vector<double>> y(count, std::vector<double>(n));
+                std::vector<std::vector<double>> s(count, std::vector<double>(n, NAN));
+                std::vector<const double*> ys;
+                std::vector<double*> ss;
+                for (size_t c = 0; c < count; ++c) {
+                    for (double& v : y[c]) {
+                        v = value(rng);
+                    }
+                    ys.push_back(y[c].data());
+                    ss.push_back(s[c].data());
+                }
+                f->solveSlopes(ys, ss);
+                for (size_t c = 0; c < count; ++c) {
+                    std::vector<double> alone(n);
+                    f->solveSlopes(y[c], alone);
+                    EXPECT_EQ(std::memcmp(alone.data(), s[c].data(), n * sizeof(double)), 0)
+                        << "n " << n << " series " << c << " of " << count;
+                    // The weights' form of the Hermite cubic against CubicSpline's own.
+                    const CubicSpline whole = CubicSpline::make(*f, y[c]);
+                    for (size_t i = 0; i + 1 < n; ++i) {
+                        const double mid = x[i] + 0.37 * (x[i + 1] - x[i]);
+                        const double e = whole.eval(mid);
+                        const double w = f->evalPiece(i, mid, y[c], alone);
+                        EXPECT_EQ(std::memcmp(&e, &w, sizeof e), 0) << "piece " << i;
+                        for (double u : {0.0, 0.37, 1.0, 1.4}) { // 1.4: the piece extended
+                            const double t = x[i] + u * (x[i + 1] - x[i]);
+                            const double a = f->evalPiece(i, t, y[c], alone);
+                            const double b = SplineFactor::evalWeights(f->weightsAt(i, t),
+                                                                       y[c].data(), s[c].data());
+                            EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "piece " << i;
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 TEST(SplineErrors, BadKnotsAreClearErrors) {

@@ -391,20 +391,30 @@ Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev,
         return e;
     }
     std::vector<Vec3> out(101 * count, Vec3::Constant(NAN));
-    std::vector<double> y(s.samples), normalised(101);
+    // A point's three coordinates normalised together.
+    std::vector<double> y(3 * s.samples), normalised(3 * 101);
     for (size_t j = 0; j < count; ++j) {
+        const double* ys[3];
+        double* outs[3];
+        size_t dims[3];
+        size_t n = 0;
         for (size_t d = 0; d < 3; ++d) {
+            double* yd = y.data() + n * s.samples;
             bool finite = true;
             for (size_t k = 0; k < s.samples; ++k) {
-                y[k] = s.data[k * s.points + firstPoint + j][static_cast<long>(d)];
-                finite = finite && std::isfinite(y[k]);
+                yd[k] = s.data[k * s.points + firstPoint + j][static_cast<long>(d)];
+                finite = finite && std::isfinite(yd[k]);
             }
-            if (!finite) {
-                continue; // an absent optional marker stays NaN
+            if (finite) { // an absent optional marker stays NaN
+                ys[n] = yd;
+                outs[n] = normalised.data() + n * 101;
+                dims[n++] = d;
             }
-            plan->evaluate(y, normalised);
+        }
+        plan->evaluate(std::span<const double* const>(ys, n), std::span<double* const>(outs, n));
+        for (size_t b = 0; b < n; ++b) {
             for (size_t p = 0; p < 101; ++p) {
-                out[p * count + j][static_cast<long>(d)] = normalised[p];
+                out[p * count + j][static_cast<long>(dims[b])] = outs[b][p];
             }
         }
     }

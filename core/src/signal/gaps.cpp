@@ -84,33 +84,38 @@ Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double>
         e.message = "point " + pointName + ": " + e.message;
         return e;
     }
-    std::vector<double> yv(valid.size());
-    std::vector<double> slopes(valid.size());
+    // The three coordinates' slope systems solved together.
+    const size_t nv = valid.size();
+    std::vector<double> yv(3 * nv);
+    std::vector<double> slopes(3 * nv);
     for (size_t c = 0; c < 3; ++c) {
-        for (size_t i = 0; i < valid.size(); ++i) {
-            yv[i] = xyz[3 * valid[i] + c];
-            if (!std::isfinite(yv[i])) {
+        for (size_t i = 0; i < nv; ++i) {
+            yv[c * nv + i] = xyz[3 * valid[i] + c];
+            if (!std::isfinite(yv[c * nv + i])) {
                 return makeError("point " + pointName + ": sample " + std::to_string(valid[i]) +
                                  " is not finite");
             }
         }
-        factor->solveSlopes(yv, slopes);
-        // Each gap lies inside one piece: between the valid samples around it.
-        size_t piece = 0;
-        for (const Gap& g : report.gaps) {
-            while (piece + 1 < valid.size() && valid[piece + 1] < g.first) {
-                ++piece;
-            }
-            for (size_t k = g.first; k <= g.last; ++k) {
-                double v = 0.0;
-                if (k < valid.front()) {
-                    v = yv.front(); // leading gap: hold
-                } else if (k > valid.back()) {
-                    v = yv.back(); // trailing gap: hold
-                } else {
-                    v = factor->evalPiece(piece, times[k], yv, slopes);
+    }
+    const double* ys[3] = {yv.data(), yv.data() + nv, yv.data() + 2 * nv};
+    double* ss[3] = {slopes.data(), slopes.data() + nv, slopes.data() + 2 * nv};
+    factor->solveSlopes(ys, ss);
+    // Each gap lies inside one piece: between the valid samples around it.
+    size_t piece = 0;
+    for (const Gap& g : report.gaps) {
+        while (piece + 1 < nv && valid[piece + 1] < g.first) {
+            ++piece;
+        }
+        for (size_t k = g.first; k <= g.last; ++k) {
+            if (k < valid.front() || k > valid.back()) {
+                for (size_t c = 0; c < 3; ++c) { // leading or trailing gap: hold
+                    xyz[3 * k + c] = k < valid.front() ? ys[c][0] : ys[c][nv - 1];
                 }
-                xyz[3 * k + c] = v;
+                continue;
+            }
+            const SplineFactor::Weights w = factor->weightsAt(piece, times[k]);
+            for (size_t c = 0; c < 3; ++c) {
+                xyz[3 * k + c] = SplineFactor::evalWeights(w, ys[c], ss[c]);
             }
         }
     }
@@ -195,25 +200,56 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
         }
         piece[k] = i;
     }
+    // The Hermite weights of every grid time, shared by all channels too.
+    std::vector<SplineFactor::Weights> weights(out.samples);
+    for (size_t k = 0; k < out.samples; ++k) {
+        weights[k] = factor->weightsAt(piece[k], grid[k]);
+    }
     out.values.assign(out.samples * channels, 0.0);
     const bool byChannel = layout == ChannelLayout::ChannelMajor;
+    // Four channels at a time: their slope systems solved together.
+    constexpr size_t kBatch = 4;
+    yk.resize(keep.size() * kBatch);
+    slopes.resize(keep.size() * kBatch);
+    std::vector<size_t> batch;
+    auto flush = [&]() {
+        const double* ys[kBatch];
+        double* ss[kBatch];
+        for (size_t b = 0; b < batch.size(); ++b) {
+            ys[b] = yk.data() + b * keep.size();
+            ss[b] = slopes.data() + b * keep.size();
+        }
+        factor->solveSlopes(std::span<const double* const>(ys, batch.size()),
+                            std::span<double* const>(ss, batch.size()));
+        for (size_t b = 0; b < batch.size(); ++b) {
+            const size_t c = batch[b];
+            for (size_t k = 0; k < out.samples; ++k) {
+                out.values[byChannel ? c * out.samples + k : k * channels + c] =
+                    SplineFactor::evalWeights(weights[k], ys[b], ss[b]);
+            }
+        }
+        batch.clear();
+    };
     for (size_t c = 0; c < channels; ++c) {
         if (c < skip.size() && skip[c] != 0) {
             continue;
         }
+        double* y = yk.data() + batch.size() * keep.size();
         for (size_t i = 0; i < keep.size(); ++i) {
-            yk[i] = byChannel ? values[c * n + keep[i]] : values[keep[i] * channels + c];
-            if (!std::isfinite(yk[i])) {
+            y[i] = byChannel ? values[c * n + keep[i]] : values[keep[i] * channels + c];
+            if (!std::isfinite(y[i])) {
                 return makeError("resample: channel " + std::to_string(c) + " sample " +
                                      std::to_string(keep[i]) + " is not finite",
                                  file);
             }
         }
-        factor->solveSlopes(yk, slopes);
-        for (size_t k = 0; k < out.samples; ++k) {
-            out.values[byChannel ? c * out.samples + k : k * channels + c] =
-                factor->evalPiece(piece[k], grid[k], yk, slopes);
+        batch.push_back(c);
+        if (batch.size() == kBatch) {
+            flush();
         }
+    }
+    if (!batch.empty()) {
+        flush();
     }
     return out;
 }

@@ -121,9 +121,95 @@ void SplineFactor::solveSlopes(std::span<const double> y, std::span<double> s) c
     }
 }
 
+// solveSlopes's general case (n ≥ 4, or n = 3 with natural ends) for N series, each with
+// exactly its operations.
+template <size_t N>
+void SplineFactor::solveSlopesN(const double* const* ys, double* const* ss) const {
+    const size_t n = m_x.size();
+    const auto& dx = m_dx;
+    double mPrev[N];
+    for (size_t c = 0; c < N; ++c) {
+        mPrev[c] = (ys[c][1] - ys[c][0]) * m_invDx[0];
+    }
+    if (m_end == SplineEnd::NotAKnot) {
+        const double d0 = m_x[2] - m_x[0];
+        for (size_t c = 0; c < N; ++c) {
+            const double m1 = (ys[c][2] - ys[c][1]) * m_invDx[1];
+            ss[c][0] = ((dx[0] + 2.0 * d0) * dx[1] * mPrev[c] + dx[0] * dx[0] * m1) / d0;
+        }
+    } else {
+        for (size_t c = 0; c < N; ++c) {
+            ss[c][0] = 3.0 * mPrev[c];
+        }
+    }
+    for (size_t i = 1; i + 1 < n; ++i) {
+        for (size_t c = 0; c < N; ++c) {
+            const double m = (ys[c][i + 1] - ys[c][i]) * m_invDx[i];
+            const double rhs = 3.0 * (dx[i] * mPrev[c] + dx[i - 1] * m);
+            ss[c][i] = rhs - m_w[i] * ss[c][i - 1];
+            mPrev[c] = m;
+        }
+    }
+    for (size_t c = 0; c < N; ++c) {
+        const double* y = ys[c];
+        double last = 0.0;
+        if (m_end == SplineEnd::NotAKnot) {
+            const double d1 = m_x[n - 1] - m_x[n - 3];
+            const double ma = (y[n - 2] - y[n - 3]) * m_invDx[n - 3];
+            const double mb = (y[n - 1] - y[n - 2]) * m_invDx[n - 2];
+            last = (dx[n - 2] * dx[n - 2] * ma + (2.0 * d1 + dx[n - 2]) * dx[n - 3] * mb) / d1;
+        } else {
+            last = 3.0 * ((y[n - 1] - y[n - 2]) * m_invDx[n - 2]);
+        }
+        ss[c][n - 1] = (last - m_w[n - 1] * ss[c][n - 2]) * m_invDiag[n - 1];
+    }
+    for (size_t i = n - 1; i-- > 0;) {
+        for (size_t c = 0; c < N; ++c) {
+            ss[c][i] = (ss[c][i] - m_sup[i] * ss[c][i + 1]) * m_invDiag[i];
+        }
+    }
+}
+
+void SplineFactor::solveSlopes(std::span<const double* const> ys,
+                               std::span<double* const> slopes) const {
+    const size_t n = m_x.size();
+    if (n == 2 || (n == 3 && m_end == SplineEnd::NotAKnot)) {
+        for (size_t c = 0; c < ys.size(); ++c) {
+            solveSlopes(std::span<const double>(ys[c], n), std::span<double>(slopes[c], n));
+        }
+        return;
+    }
+    size_t c = 0;
+    for (; c + 4 <= ys.size(); c += 4) {
+        solveSlopesN<4>(ys.data() + c, slopes.data() + c);
+    }
+    switch (ys.size() - c) {
+    case 3:
+        solveSlopesN<3>(ys.data() + c, slopes.data() + c);
+        break;
+    case 2:
+        solveSlopesN<2>(ys.data() + c, slopes.data() + c);
+        break;
+    case 1:
+        solveSlopesN<1>(ys.data() + c, slopes.data() + c);
+        break;
+    default:
+        break;
+    }
+}
+
 double SplineFactor::evalPiece(size_t i, double t, std::span<const double> y,
                                std::span<const double> s) const {
-    return hermite(m_x[i], m_dx[i], y[i], y[i + 1], s[i], s[i + 1], t);
+    return evalWeights(weightsAt(i, t), y.data(), s.data());
+}
+
+SplineFactor::Weights SplineFactor::weightsAt(size_t i, double t) const {
+    // hermite()'s terms, each factor formed as it forms them.
+    const double h = m_dx[i];
+    const double u = (t - m_x[i]) / h;
+    const double u2 = u * u;
+    const double u3 = u2 * u;
+    return Weights{i, 2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * h, -2 * u3 + 3 * u2, (u3 - u2) * h};
 }
 
 Result<CubicSpline> CubicSpline::make(std::span<const double> x, std::span<const double> y,

@@ -150,21 +150,35 @@ Result<TimeNormalisation> TimeNormalisation::make(std::span<const double> times,
     }
     TimeNormalisation n(std::move(*factor));
     n.m_times = makeNormalisedTimes(events);
-    n.m_piece.resize(n.m_times.size());
+    n.m_weights.resize(n.m_times.size());
     for (size_t p = 0, i = 0; p < n.m_times.size(); ++p) {
         while (i + 2 < times.size() && n.m_times[p] >= times[i + 1]) {
             ++i;
         }
-        n.m_piece[p] = i;
+        n.m_weights[p] = n.m_factor.weightsAt(i, n.m_times[p]);
     }
     return n;
 }
 
 void TimeNormalisation::evaluate(std::span<const double> values, std::span<double> out101) const {
-    m_slopes.resize(values.size());
-    m_factor.solveSlopes(values, m_slopes);
-    for (size_t p = 0; p < m_times.size(); ++p) {
-        out101[p] = m_factor.evalPiece(m_piece[p], m_times[p], values, m_slopes);
+    const double* v = values.data();
+    double* o = out101.data();
+    evaluate(std::span<const double* const>(&v, 1), std::span<double* const>(&o, 1));
+}
+
+void TimeNormalisation::evaluate(std::span<const double* const> values,
+                                 std::span<double* const> out101) const {
+    const size_t n = m_factor.knots().size();
+    m_slopes.resize(n * values.size());
+    std::vector<double*> slopes(values.size());
+    for (size_t c = 0; c < values.size(); ++c) {
+        slopes[c] = m_slopes.data() + c * n;
+    }
+    m_factor.solveSlopes(values, slopes);
+    for (size_t c = 0; c < values.size(); ++c) {
+        for (size_t p = 0; p < m_weights.size(); ++p) {
+            out101[c][p] = SplineFactor::evalWeights(m_weights[p], values[c], slopes[c]);
+        }
     }
 }
 

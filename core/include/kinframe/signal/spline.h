@@ -20,12 +20,28 @@ class SplineFactor {
                                      SplineEnd end = SplineEnd::NotAKnot);
     /// Knot slopes of the spline through y (y.size() == knot count; finite).
     void solveSlopes(std::span<const double> y, std::span<double> slopes) const;
+    /// The knot slopes of several series at once (ys[c] and slopes[c] each as long as the knots):
+    /// for each series the same arithmetic as solveSlopes, so the same bits; the series are
+    /// interleaved so that their recurrences overlap.
+    void solveSlopes(std::span<const double* const> ys, std::span<double* const> slopes) const;
     /// Value at t in piece i (x[i] ≤ t ≤ x[i+1]; outside, the piece is extended).
     [[nodiscard]] double evalPiece(size_t i, double t, std::span<const double> y,
                                    std::span<const double> slopes) const;
+    /// The Hermite weights of t in piece i, shared by every series over these knots:
+    /// evalPiece(i, t, y, s) == evalWeights(weightsAt(i, t), y, s), bit for bit.
+    struct Weights {
+        size_t piece = 0;
+        double y0 = 0, s0 = 0, y1 = 0, s1 = 0;
+    };
+    [[nodiscard]] Weights weightsAt(size_t i, double t) const;
+    [[nodiscard]] static double evalWeights(const Weights& w, const double* y, const double* s) {
+        return w.y0 * y[w.piece] + w.s0 * s[w.piece] + w.y1 * y[w.piece + 1] +
+               w.s1 * s[w.piece + 1];
+    }
     [[nodiscard]] std::span<const double> knots() const { return m_x; }
 
   private:
+    template <size_t N> void solveSlopesN(const double* const* ys, double* const* ss) const;
     std::vector<double> m_x, m_dx, m_invDx;
     std::vector<double> m_w, m_invDiag, m_sup; // forward-eliminated tridiagonal system
     SplineEnd m_end = SplineEnd::NotAKnot;

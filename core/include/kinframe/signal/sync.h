@@ -62,12 +62,14 @@ class TimeNormalisation {
     static Result<TimeNormalisation> make(std::span<const double> times, const EventPair& events);
     /// The 101 normalised values of one channel (values at the times given to make()).
     void evaluate(std::span<const double> values, std::span<double> out101) const;
+    /// The same for several channels at once (the same bits as one at a time).
+    void evaluate(std::span<const double* const> values, std::span<double* const> out101) const;
 
   private:
     TimeNormalisation(SplineFactor f) : m_factor(std::move(f)) {}
     SplineFactor m_factor;
-    std::vector<double> m_times; // the 101 normalised times
-    std::vector<size_t> m_piece; // the spline piece of each
+    std::vector<double> m_times;                  // the 101 normalised times
+    std::vector<SplineFactor::Weights> m_weights; // the spline piece and weights of each
     mutable std::vector<double> m_slopes;
 };
 
