@@ -176,6 +176,39 @@ TEST(WaveletGoldens, WavedecWaverecAndLowPassMatchPywt) {
     EXPECT_GT(cases, 50);
 }
 
+// The low-pass filter computes no details: the bits of wavedec, the details set to zero, and
+// waverec (which pywt checks above).
+TEST(WaveletFilter, TheLowPassIsWaverecOfTheApproximationAlone) {
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    for (int order : {1, 2, 4, 7}) {
+        for (size_t n : {15u, 64u, 101u, 731u}) {
+            std::vector<double> x(n);
+            for (size_t i = 0; i < n; ++i) {
+                x[i] = std::sin(0.05 * static_cast<double>(i)) + 0.1 * noise(rng);
+            }
+            for (int level = 1; level <= 6; ++level) {
+                const std::string name = "db" + std::to_string(order);
+                const int used = std::min(level, calcMaxLevel(n, order));
+                if (used < 1) {
+                    continue;
+                }
+                auto coeffs = wavedec(x, getDaubechies(order), used);
+                for (size_t i = 1; i < coeffs.size(); ++i) {
+                    std::fill(coeffs[i].begin(), coeffs[i].end(), 0.0);
+                }
+                std::vector<double> expected = waverec(coeffs, getDaubechies(order));
+                expected.resize(n);
+                const auto low = applyWaveletFilter(x, {name, level});
+                ASSERT_TRUE(low.ok());
+                ASSERT_EQ(low->size(), n);
+                EXPECT_EQ(std::memcmp(low->data(), expected.data(), n * sizeof(double)), 0)
+                    << name << " n " << n << " level " << level;
+            }
+        }
+    }
+}
+
 TEST(WaveletFilter, ClampsTheLevelAndRejectsBadNames) {
     std::vector<double> x(40, 1.0);
     int clamped = 0;

@@ -251,13 +251,58 @@ Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const 
         *clampedTo = level < f.level ? level : 0;
     }
     const WaveletFilters& w = getDaubechies(*order);
-    auto coeffs = wavedec(x, w, level);
-    for (size_t i = 1; i < coeffs.size(); ++i) {
-        std::fill(coeffs[i].begin(), coeffs[i].end(), 0.0);
+    // wavedec, every detail set to zero, waverec — without computing the details: the
+    // approximations as dwt sums them, and each reconstruction as idwt sums it with d = 0.
+    const long F = static_cast<long>(w.decLo.size());
+    std::vector<std::vector<double>> approx{std::vector<double>(x.begin(), x.end())};
+    std::vector<size_t> detailSizes;
+    for (int l = 0; l < level; ++l) {
+        const std::vector<double>& in = approx.back();
+        const long N = static_cast<long>(in.size());
+        const size_t n = static_cast<size_t>((N + F - 1) / 2);
+        std::vector<double> cA(n, 0.0);
+        for (size_t o = 0; o < n; ++o) {
+            const long i = 2 * static_cast<long>(o) + 1;
+            double a = 0.0;
+            if (i - F + 1 >= 0 && i < N) {
+                for (long j = 0; j < F; ++j) {
+                    a += w.decLo[static_cast<size_t>(j)] * in[static_cast<size_t>(i - j)];
+                }
+            } else {
+                for (long j = 0; j < F; ++j) {
+                    a += w.decLo[static_cast<size_t>(j)] * in[reflect(i - j, N)];
+                }
+            }
+            cA[o] = a;
+        }
+        detailSizes.push_back(n);
+        approx.push_back(std::move(cA));
     }
-    std::vector<double> y = waverec(coeffs, w);
-    y.resize(x.size());
-    return y;
+    // d · recHi[j] with d = 0 is a signed zero: added as idwt adds it.
+    std::vector<double> zero(w.recHi.size());
+    for (size_t j = 0; j < zero.size(); ++j) {
+        zero[j] = 0.0 * w.recHi[j];
+    }
+    std::vector<double> a = std::move(approx.back());
+    for (size_t l = detailSizes.size(); l-- > 0;) {
+        if (a.size() == detailSizes[l] + 1) {
+            a.pop_back();
+        }
+        const size_t L = a.size();
+        const size_t Fs = w.recLo.size();
+        std::vector<double> full(2 * L + Fs - 2, 0.0);
+        for (size_t k = 0; k < L; ++k) {
+            const double ak = a[k];
+            for (size_t j = 0; j < Fs; ++j) {
+                full[2 * k + j] += ak * w.recLo[j] + zero[j];
+            }
+        }
+        const size_t outLen = 2 * L + 2 - Fs;
+        a.assign(full.begin() + static_cast<long>(Fs - 2),
+                 full.begin() + static_cast<long>(Fs - 2 + outLen));
+    }
+    a.resize(x.size());
+    return a;
 }
 
 } // namespace kinframe
