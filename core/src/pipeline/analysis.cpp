@@ -19,9 +19,39 @@ namespace {
 constexpr size_t kP = 101;
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-using Key = std::tuple<int, int, int>;
+// A segment's settings as one integer, ordered as the tuple (method, alignment, branch mode)
+// (each below 16): the caches' keys, compared as integers.
+using Key = uint32_t;
 Key makeKey(const SegmentSettings& s) {
-    return {static_cast<int>(s.method), static_cast<int>(s.align), static_cast<int>(s.branch)};
+    return (static_cast<Key>(s.method) << 8) | (static_cast<Key>(s.align) << 4) |
+           static_cast<Key>(s.branch);
+}
+Key getAlignAndBranch(Key k) {
+    return k & 0xffu;
+}
+// An angle series' key: its parent's and child's settings (ordered as the pair).
+uint64_t makePairKey(Key parent, Key child) {
+    return (static_cast<uint64_t>(parent) << 32) | child;
+}
+
+// Each method row's method ("selected": none, the segment's own).
+const std::vector<std::optional<Method>>& getRowMethods() {
+    static const std::vector<std::optional<Method>> rows = [] {
+        std::vector<std::optional<Method>> out;
+        for (const std::string& row : kMethodRows) {
+            out.push_back(row == "selected" ? std::nullopt : findMethod(row));
+        }
+        return out;
+    }();
+    return rows;
+}
+
+SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, size_t row) {
+    SegmentSettings s = a.selected[segment];
+    if (const auto& m = getRowMethods()[row]) {
+        s.method = *m;
+    }
+    return s;
 }
 
 SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, const std::string& row) {
@@ -148,8 +178,8 @@ AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& e
 
 struct Analysis::Cache {
     struct Trial {
-        std::vector<std::map<Key, FrameSeries>> frames;            // per segment
-        std::vector<std::map<std::pair<Key, Key>, Series>> angles; // per joint
+        std::vector<std::map<Key, FrameSeries>> frames; // per segment
+        std::vector<std::map<uint64_t, Series>> angles; // per joint (makePairKey)
         Series mb;
         int mbGimbal = 0;
     };
@@ -162,8 +192,7 @@ struct Analysis::Cache {
         std::optional<CohortCurveRow> curve;   // the Kinect band of the cell
         std::optional<CohortCurveRow> mbCurve; // the MB band over the same subjects
     };
-    std::vector<std::map<std::tuple<int, Key, Key>, StatEntry>>
-        stats; // M × J, key (axis, parent, child)
+    std::vector<std::map<uint64_t, StatEntry>> stats; // M × J, key (axis, parent, child)
     std::vector<std::map<int, std::pair<std::vector<bool>, std::optional<CohortCurveRow>>>>
         mbStats; // per axis
     // Ranking rows per (segment, parent's settings, own alignment, own branch mode); no
@@ -339,7 +368,7 @@ const Analysis::Series& Analysis::findOrCalcAngles(size_t trial, size_t joint,
                                                    const SegmentSettings& cs) const {
     const JointDef& jd = m_data->model.joints[joint];
     auto& cache = m_cache->trials[trial].angles[joint];
-    const auto key = std::make_pair(makeKey(ps), makeKey(cs));
+    const auto key = makePairKey(makeKey(ps), makeKey(cs));
     auto it = cache.find(key);
     if (it == cache.end()) {
         const auto& Rp = findOrCalcFrames(trial, static_cast<size_t>(jd.parent), ps);
@@ -500,9 +529,9 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
         for (size_t r = 0; r < R; ++r) {
             for (size_t j = 0; j < J; ++j) {
                 const JointDef& jd = model.joints[j];
-                rowAngles[(ti * R + r) * J + j] = anglesOf(
-                    j, rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r]),
-                    rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r]));
+                rowAngles[(ti * R + r) * J + j] =
+                    anglesOf(j, rowSettings(settings, static_cast<size_t>(jd.parent), r),
+                             rowSettings(settings, static_cast<size_t>(jd.child), r));
             }
         }
         for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
@@ -533,9 +562,9 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
             auto& frames = c.frames[s];
             const Key selected = makeKey(settings.selected[s]);
             for (auto it = frames.begin(); it != frames.end();) {
-                const bool keep = it->first == selected ||
-                                  (ranked[s] && std::get<1>(it->first) == std::get<1>(selected) &&
-                                   std::get<2>(it->first) == std::get<2>(selected));
+                const bool keep =
+                    it->first == selected ||
+                    (ranked[s] && getAlignAndBranch(it->first) == getAlignAndBranch(selected));
                 it = keep ? std::next(it) : frames.erase(it);
             }
         }
@@ -549,7 +578,10 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
     const AnalysisSettings& settings = p.settings;
     const size_t J = p.J, M = p.M;
     using SubjectCurves = Pass::SubjectCurves;
-    std::mutex mutex;
+    // Each (movement, joint) cell's rows, in axis and method row order: the cells in order are
+    // the tables' order (movement, joint, axis, method row).
+    std::vector<std::vector<StatRow>> statBlocks(M * J);
+    std::vector<std::vector<CohortCurveRow>> curveBlocks(M * J);
     tbb::parallel_for(size_t(0), M * J, [&](size_t mj) {
         const size_t m = mj / J;
         const size_t j = mj % J;
@@ -600,10 +632,10 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                 continue;
             }
             for (size_t r = 0; r < kMethodRows.size(); ++r) {
-                const auto key = std::make_tuple(
-                    a,
-                    makeKey(rowSettings(settings, static_cast<size_t>(jd.parent), kMethodRows[r])),
-                    makeKey(rowSettings(settings, static_cast<size_t>(jd.child), kMethodRows[r])));
+                const uint64_t key =
+                    (static_cast<uint64_t>(a) << 60) |
+                    makePairKey(makeKey(rowSettings(settings, static_cast<size_t>(jd.parent), r)),
+                                makeKey(rowSettings(settings, static_cast<size_t>(jd.child), r)));
                 auto it = cache.find(key);
                 if (it == cache.end()) {
                     const SubjectCurves& mbc = mbCurves();
@@ -677,22 +709,14 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                 }
             }
         }
-        std::lock_guard lock(mutex);
-        tables.curves.insert(tables.curves.end(), curves.begin(), curves.end());
-        tables.stats.insert(tables.stats.end(), stats.begin(), stats.end());
+        statBlocks[mj] = std::move(stats);
+        curveBlocks[mj] = std::move(curves);
     });
-    auto order = [](const auto& a, const auto& b) {
-        return std::tie(a.movement, a.joint, a.axis) < std::tie(b.movement, b.joint, b.axis);
-    };
-    std::stable_sort(tables.stats.begin(), tables.stats.end(),
-                     [&](const StatRow& a, const StatRow& b) {
-                         if (order(a, b) != order(b, a)) {
-                             return order(a, b);
-                         }
-                         return std::find(kMethodRows.begin(), kMethodRows.end(), a.method) <
-                                std::find(kMethodRows.begin(), kMethodRows.end(), b.method);
-                     });
-    std::stable_sort(tables.curves.begin(), tables.curves.end(), order);
+    for (size_t mj = 0; mj < M * J; ++mj) {
+        std::move(statBlocks[mj].begin(), statBlocks[mj].end(), std::back_inserter(tables.stats));
+        std::move(curveBlocks[mj].begin(), curveBlocks[mj].end(),
+                  std::back_inserter(tables.curves));
+    }
 }
 
 // Ranking and recommendation (METHODS.md §8): per segment that is the child of an analysed
