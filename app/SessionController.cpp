@@ -335,11 +335,13 @@ void SessionController::setEditsNow(const io::Edits& edits, uint64_t serial) {
     }
     m_edits = edits;
     m_hold = false;
-    save();
     if (m_jobRunning && !m_loading && m_cancel) {
         *m_cancel = true; // a recomputation with older edits: stop it, reconcile follows
     }
+    // The recomputation starts first (it takes the edits by value; a reload too): the file's
+    // atomic save, fsync included, then runs beside it instead of before it.
     reconcile();
+    save();
 }
 
 void SessionController::reconcile() {
