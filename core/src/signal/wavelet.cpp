@@ -253,53 +253,78 @@ Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const 
     const WaveletFilters& w = getDaubechies(*order);
     // wavedec, every detail set to zero, waverec — without computing the details: the
     // approximations as dwt sums them, and each reconstruction as idwt sums it with d = 0.
+    // Each output's sum keeps its order (filter tap after tap, or coefficient after
+    // coefficient); outputs are computed four at a time where no edge is near, so that their
+    // sums overlap.
     const long F = static_cast<long>(w.decLo.size());
-    std::vector<std::vector<double>> approx{std::vector<double>(x.begin(), x.end())};
+    const double* lo = w.decLo.data();
+    std::vector<double> a(x.begin(), x.end()), next;
     std::vector<size_t> detailSizes;
     for (int l = 0; l < level; ++l) {
-        const std::vector<double>& in = approx.back();
-        const long N = static_cast<long>(in.size());
+        const long N = static_cast<long>(a.size());
         const size_t n = static_cast<size_t>((N + F - 1) / 2);
-        std::vector<double> cA(n, 0.0);
-        for (size_t o = 0; o < n; ++o) {
+        next.assign(n, 0.0);
+        for (size_t o = 0; o < n;) {
             const long i = 2 * static_cast<long>(o) + 1;
-            double a = 0.0;
+            if (i - F + 1 >= 0 && i + 6 < N && o + 4 <= n) {
+                const double* p = a.data() + i;
+                double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+                for (long j = 0; j < F; ++j) {
+                    s0 += lo[j] * p[-j];
+                    s1 += lo[j] * p[2 - j];
+                    s2 += lo[j] * p[4 - j];
+                    s3 += lo[j] * p[6 - j];
+                }
+                next[o] = s0;
+                next[o + 1] = s1;
+                next[o + 2] = s2;
+                next[o + 3] = s3;
+                o += 4;
+                continue;
+            }
+            double s0 = 0.0;
             if (i - F + 1 >= 0 && i < N) {
                 for (long j = 0; j < F; ++j) {
-                    a += w.decLo[static_cast<size_t>(j)] * in[static_cast<size_t>(i - j)];
+                    s0 += lo[j] * a[static_cast<size_t>(i - j)];
                 }
             } else {
                 for (long j = 0; j < F; ++j) {
-                    a += w.decLo[static_cast<size_t>(j)] * in[reflect(i - j, N)];
+                    s0 += lo[j] * a[reflect(i - j, N)];
                 }
             }
-            cA[o] = a;
+            next[o] = s0;
+            ++o;
         }
         detailSizes.push_back(n);
-        approx.push_back(std::move(cA));
+        std::swap(a, next);
     }
-    // d · recHi[j] with d = 0 is a signed zero: added as idwt adds it.
-    std::vector<double> zero(w.recHi.size());
-    for (size_t j = 0; j < zero.size(); ++j) {
+    // idwt's full convolution, of which only [F−2, F−2 + outLen) is kept, as a gather: output t
+    // sums, coefficient k ascending from 0.0, a[k]·recLo[t−2k] plus d·recHi[t−2k] with d = 0 —
+    // a signed zero, added as idwt adds it.
+    const size_t Fs = w.recLo.size();
+    std::vector<double> zero(Fs);
+    for (size_t j = 0; j < Fs; ++j) {
         zero[j] = 0.0 * w.recHi[j];
     }
-    std::vector<double> a = std::move(approx.back());
+    const double* rec = w.recLo.data();
     for (size_t l = detailSizes.size(); l-- > 0;) {
         if (a.size() == detailSizes[l] + 1) {
             a.pop_back();
         }
         const size_t L = a.size();
-        const size_t Fs = w.recLo.size();
-        std::vector<double> full(2 * L + Fs - 2, 0.0);
-        for (size_t k = 0; k < L; ++k) {
-            const double ak = a[k];
-            for (size_t j = 0; j < Fs; ++j) {
-                full[2 * k + j] += ak * w.recLo[j] + zero[j];
-            }
-        }
         const size_t outLen = 2 * L + 2 - Fs;
-        a.assign(full.begin() + static_cast<long>(Fs - 2),
-                 full.begin() + static_cast<long>(Fs - 2 + outLen));
+        next.assign(outLen, 0.0);
+        for (size_t o = 0; o < outLen; ++o) {
+            const size_t t = o + Fs - 2;
+            const size_t kFirst = t + 1 >= Fs ? (t + 2 - Fs) / 2 : 0;
+            const size_t kLast = std::min(L - 1, t / 2);
+            double sum = 0.0;
+            for (size_t k = kFirst; k <= kLast; ++k) {
+                sum += a[k] * rec[t - 2 * k] + zero[t - 2 * k];
+            }
+            next[o] = sum;
+        }
+        std::swap(a, next);
     }
     a.resize(x.size());
     return a;
