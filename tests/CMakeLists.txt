@@ -47,6 +47,8 @@ gtest_discover_tests(test_core PROPERTIES ENVIRONMENT "${KINFRAME_TEST_ENV}" LAB
 add_executable(test_pipeline integration/test_pipeline.cpp integration/test_pipeline_paths.cpp
                integration/test_real_recording.cpp)
 target_link_libraries(test_pipeline PRIVATE kinframe_core GTest::gtest_main kinframe_warnings)
+# The preparation steps' own header (streams.h), for the test of preparing one Kinect joint.
+target_include_directories(test_pipeline PRIVATE "${CMAKE_SOURCE_DIR}/core/src/pipeline")
 target_compile_definitions(test_pipeline PRIVATE
   KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}"
   KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}"

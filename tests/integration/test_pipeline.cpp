@@ -8,8 +8,10 @@
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/statistics.h"
 #include "kinframe/pipeline/trial_cache.h"
+#include "kinframe/signal/gaps.h"
 #include "kinframe/sim/simulator.h"
 #include "pipeline_support.h"
+#include "streams.h"
 #include "truth.h"
 
 #include <gtest/gtest.h>
@@ -695,4 +697,97 @@ TEST(PipelineStreaming, MovementByMovementGivesTheWholeCohortsTablesAndSeries) {
             << t.key;
         EXPECT_EQ(whole.getMbGimbalCount(ti), r.mbGimbalCount) << t.key;
     }
+}
+
+namespace {
+
+// A committed Kinect recording (positions, states and SDK orientations) with gaps added: joint 5
+// (the left elbow) untracked for a run, joint 9 (the right elbow) twice.
+io::Recording kinectWithGaps() {
+    auto rec = io::readRecording(std::string(KINFRAME_SAMPLE_SESSIONS_DIR) +
+                                 "/mini/S01/elbow_flexion/1/kinect1.csv");
+    EXPECT_TRUE(rec) << (rec ? "" : rec.error().str());
+    EXPECT_TRUE(rec->hasOrientations());
+    const size_t n = rec->frameCount();
+    for (size_t k = 20; k < 31; ++k) {
+        rec->states[k * 25 + 5] = kNotTracked;
+    }
+    for (size_t k : {std::size_t{5}, std::size_t{6}, n / 2, n / 2 + 1, n / 2 + 2}) {
+        rec->states[k * 25 + 9] = kNotTracked;
+    }
+    return std::move(*rec);
+}
+
+std::string describe(const Result<pipeline::UniformStream>& r) {
+    return r ? std::string("prepared") : r.error().str();
+}
+
+} // namespace
+
+// Of two Kinects only the representative joint is prepared before the choice: that joint's
+// values must be the bits of preparing every joint, with the same quality counts and warnings.
+TEST(KinectPreparation, OneJointHasTheBitsOfEveryJointAndTheSameCounts) {
+    const io::Recording rec = kinectWithGaps();
+    const pipeline::ProcessingOptions o;
+    pipeline::TrialQuality qAll;
+    auto all = pipeline::detail::prepareKinect(rec, o, qAll);
+    ASSERT_TRUE(all) << describe(all);
+    EXPECT_GT(qAll.kinectSamplesFilled, 0u);
+    for (int only : {5, 9, 1}) {
+        pipeline::TrialQuality q;
+        auto one = pipeline::detail::prepareKinect(rec, o, q, only);
+        ASSERT_TRUE(one) << describe(one);
+        EXPECT_EQ(q.kinectSamplesFilled, qAll.kinectSamplesFilled);
+        EXPECT_EQ(q.kinectInferred, qAll.kinectInferred);
+        EXPECT_EQ(q.kinectDuplicates, qAll.kinectDuplicates);
+        EXPECT_EQ(q.warnings, qAll.warnings);
+        ASSERT_EQ(one->samples, all->samples);
+        ASSERT_EQ(one->points, all->points);
+        EXPECT_EQ(one->t0, all->t0);
+        size_t same = 0, nan = 0, finite = 0;
+        for (size_t k = 0; k < one->samples; ++k) {
+            for (size_t p = 0; p < one->points; ++p) {
+                const size_t joint = p < 25 ? p : (p - 25) / 3;
+                const Vec3& a = one->data[k * one->points + p];
+                const Vec3& b = all->data[k * all->points + p];
+                if (joint == static_cast<size_t>(only)) {
+                    same += std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0 ? 1 : 0;
+                    finite += a.allFinite() ? 1 : 0;
+                } else {
+                    nan += a.array().isNaN().all() ? 1 : 0;
+                }
+            }
+        }
+        // The joint's position and its orientation's three columns.
+        const size_t wantedPoints = 4;
+        EXPECT_EQ(same, one->samples * wantedPoints) << "joint " << only;
+        EXPECT_EQ(finite, one->samples * wantedPoints) << "joint " << only;
+        EXPECT_EQ(nan, one->samples * (one->points - wantedPoints)) << "joint " << only;
+    }
+}
+
+// A joint that is only checked fails as it would fail when prepared: too few valid samples, a
+// sample that is not finite inside a gap-filled point, and one in a point without gaps (the
+// resampling's check).
+TEST(KinectPreparation, AJointOnlyCheckedFailsAsItWouldWhenPrepared) {
+    const pipeline::ProcessingOptions o;
+    auto expectSameFailure = [&](const io::Recording& rec, const std::string& what) {
+        pipeline::TrialQuality qa, qb;
+        auto all = pipeline::detail::prepareKinect(rec, o, qa);
+        auto one = pipeline::detail::prepareKinect(rec, o, qb, 0);
+        ASSERT_FALSE(all) << what;
+        EXPECT_EQ(describe(one), describe(all)) << what;
+        EXPECT_NE(describe(all).find(what), std::string::npos) << describe(all);
+    };
+    io::Recording fewValid = kinectWithGaps();
+    for (size_t k = 1; k < fewValid.frameCount(); ++k) {
+        fewValid.states[k * 25 + 13] = kNotTracked;
+    }
+    expectSameFailure(fewValid, "valid samples");
+    io::Recording infGap = kinectWithGaps();
+    infGap.samples[40 * 25 + 5].y() = std::numeric_limits<double>::infinity();
+    expectSameFailure(infGap, "not finite");
+    io::Recording infNoGap = kinectWithGaps();
+    infNoGap.samples[40 * 25 + 12].z() = std::numeric_limits<double>::infinity();
+    expectSameFailure(infNoGap, "resample: channel 38");
 }

@@ -2,10 +2,15 @@
 
 #include "fixtures.h"
 #include "kinframe/pipeline/statistics.h"
+#include "kinframe/signal/correlation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <span>
+#include <vector>
 
 using namespace kinframe;
 
@@ -90,4 +95,48 @@ TEST(Statistics, RankingAndLabels) {
     EXPECT_EQ(labelCorrelation(-0.3), "poor");
     EXPECT_EQ(labelCorrelation(0.5), "moderate to good");
     EXPECT_EQ(labelCorrelation(0.75), "very good to excellent");
+}
+
+// The cross-correlation's lag search computes four lags' r at once: each must be the bits of
+// calcPearson alone (pairs of different and mismatched lengths, too short, flat).
+TEST(Statistics, PearsonOfPairsTogetherGivesTheBitsOfEachAlone) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> value(-3.0, 5.0);
+    std::uniform_int_distribution<size_t> length(0, 90);
+    auto series = [&](size_t n) {
+        std::vector<double> v(n);
+        for (double& x : v) {
+            x = value(rng);
+        }
+        return v;
+    };
+    size_t compared = 0, finite = 0;
+    for (int round = 0; round < 200; ++round) {
+        const size_t pairs = 1 + static_cast<size_t>(round % 4);
+        std::vector<std::vector<double>> a, b;
+        for (size_t k = 0; k < pairs; ++k) {
+            const size_t n = round % 7 == 0 && k == 0 ? 1 : length(rng);
+            a.push_back(series(n));
+            b.push_back(series(round % 5 == 0 ? n + 3 : n));
+            if (round % 9 == 0 && k == pairs - 1) {
+                std::fill(a.back().begin(), a.back().end(), 2.5); // flat
+            }
+        }
+        std::vector<std::span<const double>> as(a.begin(), a.end()), bs(b.begin(), b.end());
+        std::vector<double> r(pairs, -7.0);
+        calcPearsonBatch(as, bs, r);
+        for (size_t k = 0; k < pairs; ++k) {
+            const double alone = calcPearson(a[k], b[k]);
+            if (std::isnan(alone)) {
+                EXPECT_TRUE(std::isnan(r[k])) << "round " << round << " pair " << k;
+            } else {
+                EXPECT_EQ(std::memcmp(&alone, &r[k], sizeof alone), 0)
+                    << "round " << round << " pair " << k << ": " << alone << " vs " << r[k];
+                ++finite;
+            }
+            ++compared;
+        }
+    }
+    EXPECT_EQ(compared, 500u);
+    EXPECT_GT(finite, 400u);
 }

@@ -132,11 +132,17 @@ struct LoadedStreams {
     UniformStream bodies; // 6-DoF input: 4 points per body
     std::vector<std::string> bodyLabels;
     std::vector<bool> markersPresent; // the model's measured markers the MB file has
+    /// With onlyKinectJoint ≥ 0, the Kinect streams hold only that joint (the others checked,
+    /// counted in the quality, NaN) and their recordings are kept for completeKinect.
+    int onlyKinectJoint = -1;
+    std::vector<io::Recording> kinectRecordings;
 };
 
+// Reads and prepares a trial's streams; with onlyKinectJoint ≥ 0, of the Kinect streams only
+// that joint (see LoadedStreams).
 Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyModel& model,
                                        const io::TrialRef& t, const ProcessingOptions& o,
-                                       TrialQuality& q, double& bytes) {
+                                       TrialQuality& q, double& bytes, int onlyKinectJoint = -1) {
     LoadedStreams out;
     auto rec = io::readRecording(t.mb);
     if (!rec) {
@@ -161,14 +167,34 @@ Result<LoadedStreams> loadTrialStreams(const io::Session& session, const BodyMod
         out.bodies = std::move(*b);
         out.bodyLabels = rec->labels;
     }
+    out.onlyKinectJoint = onlyKinectJoint;
     for (const auto& kpath : t.kinect) {
-        auto ks = loadKinect(kpath, session, o, q, bytes);
+        io::Recording* keep = nullptr;
+        if (onlyKinectJoint >= 0) {
+            keep = &out.kinectRecordings.emplace_back();
+        }
+        auto ks = loadKinect(kpath, session, o, q, bytes, onlyKinectJoint, keep);
         if (!ks) {
             return ks.error();
         }
         out.kinect.push_back(std::move(*ks));
     }
     return out;
+}
+
+// Every joint of Kinect stream k, where only one was prepared: the stream prepared again from
+// its recording (its checks and quality counts were made the first time), the same bits.
+Status completeKinect(LoadedStreams& s, size_t k, const ProcessingOptions& o) {
+    if (s.onlyKinectJoint < 0) {
+        return Ok{};
+    }
+    TrialQuality counted; // already in the trial's quality
+    auto full = prepareKinect(s.kinectRecordings[k], o, counted);
+    if (!full) {
+        return full.error();
+    }
+    s.kinect[k] = std::move(*full);
+    return Ok{};
 }
 
 // The movement's representative MB point: its cluster's centroid, or, where the cluster's
@@ -484,7 +510,12 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     }
     const MovementDef& mv = movements[static_cast<size_t>(pt.movementIndex)];
     pt.excluded = isExcluded(edits, subject.id, pt.key);
-    auto streams = loadTrialStreams(session, model, t, o, pt.quality, bytes);
+    // Of two Kinects, only the representative joint until one is chosen: the other's other
+    // joints are checked but never needed (unless full-rate streams are kept for display).
+    const auto repJoint = model.findKinectIndex(mv.kinectJoint);
+    const int onlyKinectJoint =
+        !o.keepFullRate && t.kinect.size() > 1 && repJoint ? static_cast<int>(*repJoint) : -1;
+    auto streams = loadTrialStreams(session, model, t, o, pt.quality, bytes, onlyKinectJoint);
     if (!streams) {
         return streams.error();
     }
@@ -555,6 +586,9 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
             pt.choiceOverridden = wanted != pt.chosenKinect;
             pt.chosenKinect = wanted;
         }
+    }
+    if (auto st = completeKinect(*streams, static_cast<size_t>(pt.chosenKinect), o); !st) {
+        return withContext(st.error(), t.kinect[static_cast<size_t>(pt.chosenKinect)], pt.key);
     }
     // The Kinect–MB lag (t_kinect − t_mb): from the events, or, for streams started together,
     // refined by cross-correlating the speeds of the representative points; auto Kinect events
@@ -1022,7 +1056,10 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
     }
     TrialQuality q;
     double bytes = 0;
-    auto streams = loadTrialStreams(session, model, trial, options, q, bytes);
+    // The events need only the representative Kinect joint.
+    const auto repJoint = model.findKinectIndex(mv->kinectJoint);
+    auto streams = loadTrialStreams(session, model, trial, options, q, bytes,
+                                    repJoint ? static_cast<int>(*repJoint) : -1);
     if (!streams) {
         return streams.error();
     }

@@ -230,7 +230,7 @@ Result<UniformStream> prepareBodies(const io::Recording& rec, const ProcessingOp
 
 // A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
 Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
-                                    TrialQuality& q) {
+                                    TrialQuality& q, int onlyJoint) {
     const size_t n = rec.frameCount();
     if (rec.labelCount() != 25) {
         return makeError("expected the 25 Kinect joints", rec.file);
@@ -247,6 +247,24 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
     std::vector<double> values(n * C, NAN);
     std::vector<double> xyz(3 * n);
     std::vector<int> states(n);
+    // A joint not wanted is checked and counted but not filled: its gaps hold 0 (finite, so
+    // that the resampling's check sees what it would see after filling), then it stays NaN.
+    auto wanted = [&](size_t j) { return onlyJoint < 0 || static_cast<size_t>(onlyJoint) == j; };
+    auto fillOrScan = [&](size_t j, std::span<const unsigned char> miss,
+                          const std::string& name) -> Result<GapReport> {
+        if (wanted(j)) {
+            return fillPointGaps(rec.times, xyz, miss, name);
+        }
+        auto rep = scanPointGaps(rec.times, xyz, miss, name);
+        if (rep) {
+            for (size_t k = 0; k < n; ++k) {
+                if (miss[k]) {
+                    xyz[3 * k] = xyz[3 * k + 1] = xyz[3 * k + 2] = 0.0;
+                }
+            }
+        }
+        return rep;
+    };
     for (size_t j = 0; j < 25; ++j) {
         for (size_t k = 0; k < n; ++k) {
             const Vec3& p = rec.at(k, j);
@@ -258,7 +276,7 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
         size_t inferred = 0;
         const auto mask = makeKinectMissingMask(xyz, states, &inferred);
         q.kinectInferred += inferred;
-        auto rep = fillPointGaps(rec.times, xyz, mask, rec.labels[j]);
+        auto rep = fillOrScan(j, mask, rec.labels[j]);
         if (!rep) {
             return withContext(rep.error(), rec.file, "gap filling");
         }
@@ -296,7 +314,7 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
                     xyz[3 * k + d] = cols[9 * k + 3 * c + d];
                 }
             }
-            auto orep = fillPointGaps(rec.times, xyz, qMissing, rec.labels[j] + " orientation");
+            auto orep = fillOrScan(j, qMissing, rec.labels[j] + " orientation");
             if (!orep) {
                 return withContext(orep.error(), rec.file, "gap filling");
             }
@@ -308,9 +326,15 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
         }
     }
     // Orientations a joint does not have (leaf joints) are absent columns: not resampled, NaN.
-    std::vector<unsigned char> absent(C, 0);
+    // Channels of joints not wanted are checked only.
+    std::vector<unsigned char> absent(C, kResampleChannel);
+    auto jointOf = [](size_t c) {
+        return c < 3 * kKinectJoints ? c / 3 : (c / 3 - kKinectJoints) / 3;
+    };
     for (size_t c = 0; c < C; ++c) {
-        absent[c] = std::isfinite(values[c * n]) ? 0 : 1;
+        absent[c] = !std::isfinite(values[c * n]) ? kSkipChannel
+                    : wanted(jointOf(c))          ? kResampleChannel
+                                                  : kCheckChannel;
     }
     auto rs = resampleUniform(rec.times, values, C, kRate, rec.firstDataLine, rec.file,
                               ChannelLayout::ChannelMajor, absent);
@@ -325,8 +349,8 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
     out.data.assign(out.samples * P, Vec3::Constant(NAN));
     std::vector<double> col(out.samples);
     for (size_t c = 0; c < C; ++c) {
-        if (absent[c]) {
-            continue; // an orientation the joint does not have: stays NaN
+        if (absent[c] != kResampleChannel) {
+            continue; // an orientation the joint does not have, or a joint not wanted: NaN
         }
         std::copy_n(rs->values.begin() + static_cast<std::ptrdiff_t>(c * out.samples), out.samples,
                     col.begin());
@@ -363,14 +387,19 @@ void applySessionRate(io::Recording& rec, const io::Session& session, const std:
 }
 
 Result<UniformStream> loadKinect(const std::string& path, const io::Session& session,
-                                 const ProcessingOptions& o, TrialQuality& q, double& bytes) {
+                                 const ProcessingOptions& o, TrialQuality& q, double& bytes,
+                                 int onlyJoint, io::Recording* keep) {
     auto rec = io::readRecording(path);
     if (!rec) {
         return rec.error();
     }
     bytes += static_cast<double>(std::filesystem::file_size(path));
     applySessionRate(*rec, session, "kinect", q);
-    return prepareKinect(*rec, o, q);
+    auto out = prepareKinect(*rec, o, q, onlyJoint);
+    if (out && keep != nullptr) {
+        *keep = std::move(*rec);
+    }
+    return out;
 }
 
 std::vector<double> times(const UniformStream& s) {

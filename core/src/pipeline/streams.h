@@ -32,17 +32,22 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
 /// filtered.
 Result<UniformStream> prepareBodies(const io::Recording& rec, const ProcessingOptions& o,
                                     TrialQuality& q);
-/// A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered.
+/// A Kinect recording: untracked joints as gaps, resampled to 100 Hz, filtered. With onlyJoint
+/// (0…24), only that joint is prepared: every other joint is checked as preparing it would
+/// check it (the same errors) and counted in q as it would be, but stays NaN; its prepared
+/// values, when wanted, are bit for bit those of preparing every joint.
 Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOptions& o,
-                                    TrialQuality& q);
+                                    TrialQuality& q, int onlyJoint = -1);
 /// A recording without time columns takes the session's nominal rate for its device ("mb",
 /// "kinect") when the session gives one (`rates_hz`), noted in the quality record.
 void applySessionRate(io::Recording& rec, const io::Session& session, const std::string& device,
                       TrialQuality& q);
 /// Reads and prepares one Kinect recording (at the session's nominal rate where it has no time
 /// column); bytes counts the input read.
+/// rec, when given, keeps the recording read (for a later prepareKinect of every joint).
 Result<UniformStream> loadKinect(const std::string& path, const io::Session& session,
-                                 const ProcessingOptions& o, TrialQuality& q, double& bytes);
+                                 const ProcessingOptions& o, TrialQuality& q, double& bytes,
+                                 int onlyJoint = -1, io::Recording* rec = nullptr);
 /// The sample times of a stream.
 std::vector<double> times(const UniformStream& s);
 /// Points [firstPoint, firstPoint + count) at the 101 normalised times of the events.

@@ -3,6 +3,7 @@
 #include "kinframe/signal/spline.h"
 
 #include <cmath>
+#include <optional>
 
 namespace kinframe {
 
@@ -38,26 +39,37 @@ std::vector<Gap> GapReport::longerThan(double seconds) const {
     return out;
 }
 
-Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double> xyz,
-                                std::span<const unsigned char> missing,
-                                const std::string& pointName) {
-    const size_t n = times.size();
+namespace {
+
+// What filling one point needs, and every check it makes, in its order: the valid samples, the
+// report of the gaps, the spline's knots (checked; factored when factor is given) and the valid
+// samples' finiteness (where there are gaps to fill).
+struct GapPlan {
     GapReport report;
-    std::vector<double> tv;
     std::vector<size_t> valid;
-    tv.reserve(n);
-    valid.reserve(n);
+    std::vector<double> tv;
+    bool complete = false; // no gap: nothing to fill or check further
+};
+
+Result<GapPlan> planPointGaps(std::span<const double> times, std::span<const double> xyz,
+                              std::span<const unsigned char> missing, const std::string& pointName,
+                              std::optional<SplineFactor>* factor) {
+    const size_t n = times.size();
+    GapPlan plan;
+    plan.tv.reserve(n);
+    plan.valid.reserve(n);
     for (size_t k = 0; k < n; ++k) {
         if (!missing[k]) {
-            valid.push_back(k);
-            tv.push_back(times[k]);
+            plan.valid.push_back(k);
+            plan.tv.push_back(times[k]);
         }
     }
-    if (valid.size() == n) {
-        return report;
+    if (plan.valid.size() == n) {
+        plan.complete = true;
+        return plan;
     }
-    if (valid.size() < 2) {
-        return makeError("point " + pointName + " has " + std::to_string(valid.size()) +
+    if (plan.valid.size() < 2) {
+        return makeError("point " + pointName + " has " + std::to_string(plan.valid.size()) +
                          " valid samples of " + std::to_string(n) + "; at least 2 are needed");
     }
     // Runs of missing samples, for the quality report.
@@ -75,15 +87,61 @@ Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double>
         const double before = g.first > 0 ? times[g.first - 1] : times[g.first];
         const double after = k < n ? times[k] : times[g.last];
         g.durationS = after - before;
-        report.missing += g.last - g.first + 1;
-        report.gaps.push_back(g);
+        plan.report.missing += g.last - g.first + 1;
+        plan.report.gaps.push_back(g);
     }
-    auto factor = SplineFactor::make(tv, SplineEnd::NotAKnot);
-    if (!factor) {
-        Error e = factor.error();
+    Status knots = Ok{};
+    if (factor != nullptr) {
+        auto f = SplineFactor::make(plan.tv, SplineEnd::NotAKnot);
+        if (f) {
+            *factor = std::move(*f);
+        } else {
+            knots = f.error();
+        }
+    } else {
+        knots = SplineFactor::checkKnots(plan.tv);
+    }
+    if (!knots) {
+        Error e = knots.error();
         e.message = "point " + pointName + ": " + e.message;
         return e;
     }
+    for (size_t c = 0; c < 3; ++c) {
+        for (size_t k : plan.valid) {
+            if (!std::isfinite(xyz[3 * k + c])) {
+                return makeError("point " + pointName + ": sample " + std::to_string(k) +
+                                 " is not finite");
+            }
+        }
+    }
+    return plan;
+}
+
+} // namespace
+
+Result<GapReport> scanPointGaps(std::span<const double> times, std::span<const double> xyz,
+                                std::span<const unsigned char> missing,
+                                const std::string& pointName) {
+    auto plan = planPointGaps(times, xyz, missing, pointName, nullptr);
+    if (!plan) {
+        return plan.error();
+    }
+    return std::move(plan->report);
+}
+
+Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double> xyz,
+                                std::span<const unsigned char> missing,
+                                const std::string& pointName) {
+    std::optional<SplineFactor> factor;
+    auto plan = planPointGaps(times, xyz, missing, pointName, &factor);
+    if (!plan) {
+        return plan.error();
+    }
+    if (plan->complete) {
+        return std::move(plan->report);
+    }
+    const std::vector<size_t>& valid = plan->valid;
+    const GapReport& report = plan->report;
     // The three coordinates' slope systems solved together.
     const size_t nv = valid.size();
     std::vector<double> yv(3 * nv);
@@ -91,10 +149,6 @@ Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double>
     for (size_t c = 0; c < 3; ++c) {
         for (size_t i = 0; i < nv; ++i) {
             yv[c * nv + i] = xyz[3 * valid[i] + c];
-            if (!std::isfinite(yv[c * nv + i])) {
-                return makeError("point " + pointName + ": sample " + std::to_string(valid[i]) +
-                                 " is not finite");
-            }
         }
     }
     const double* ys[3] = {yv.data(), yv.data() + nv, yv.data() + 2 * nv};
@@ -119,7 +173,7 @@ Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double>
             }
         }
     }
-    return report;
+    return std::move(plan->report);
 }
 
 Result<Resampled> resampleUniform(std::span<const double> times, std::span<const double> values,
@@ -231,7 +285,8 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
         batch.clear();
     };
     for (size_t c = 0; c < channels; ++c) {
-        if (c < skip.size() && skip[c] != 0) {
+        const unsigned char mode = c < skip.size() ? skip[c] : kResampleChannel;
+        if (mode == kSkipChannel) {
             continue;
         }
         double* y = yk.data() + batch.size() * keep.size();
@@ -242,6 +297,9 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
                                      std::to_string(keep[i]) + " is not finite",
                                  file);
             }
+        }
+        if (mode == kCheckChannel) {
+            continue;
         }
         batch.push_back(c);
         if (batch.size() == kBatch) {

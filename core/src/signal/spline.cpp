@@ -15,7 +15,7 @@ double hermite(double x0, double h, double y0, double y1, double s0, double s1, 
 }
 } // namespace
 
-Result<SplineFactor> SplineFactor::make(std::span<const double> x, SplineEnd end) {
+Status SplineFactor::checkKnots(std::span<const double> x) {
     const size_t n = x.size();
     if (n < 2) {
         return makeError("spline: needs at least 2 points, found " + std::to_string(n));
@@ -27,6 +27,14 @@ Result<SplineFactor> SplineFactor::make(std::span<const double> x, SplineEnd end
         if (i > 0 && !(x[i] > x[i - 1])) {
             return makeError("spline: x must be strictly increasing at point " + std::to_string(i));
         }
+    }
+    return Ok{};
+}
+
+Result<SplineFactor> SplineFactor::make(std::span<const double> x, SplineEnd end) {
+    const size_t n = x.size();
+    if (auto st = checkKnots(x); !st) {
+        return st.error();
     }
     SplineFactor f;
     f.m_end = end;

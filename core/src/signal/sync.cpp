@@ -17,6 +17,24 @@ CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<co
     best.correlation = std::numeric_limits<double>::quiet_NaN();
     const long nx = static_cast<long>(x.size());
     const long ny = static_cast<long>(y.size());
+    // The lags four at a time (each r the bits of calcPearson of its overlap), then taken in
+    // order: the first of equal maxima wins.
+    constexpr size_t kBatch = 4;
+    std::span<const double> xs[kBatch], ys[kBatch];
+    long lags[kBatch];
+    double rs[kBatch];
+    size_t m = 0;
+    auto flush = [&] {
+        calcPearsonBatch(std::span(xs, m), std::span(ys, m), std::span(rs, m));
+        for (size_t k = 0; k < m; ++k) {
+            if (std::isfinite(rs[k]) &&
+                (!std::isfinite(best.correlation) || rs[k] > best.correlation)) {
+                best.correlation = rs[k];
+                best.lag = static_cast<int>(lags[k]);
+            }
+        }
+        m = 0;
+    };
     for (long lag = -maxLag; lag <= maxLag; ++lag) {
         // x[i] with y[i + lag]
         const long i0 = std::max(0L, -lag);
@@ -24,13 +42,15 @@ CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<co
         if (i1 - i0 < 3) {
             continue;
         }
-        const double r =
-            calcPearson(x.subspan(static_cast<size_t>(i0), static_cast<size_t>(i1 - i0)),
-                        y.subspan(static_cast<size_t>(i0 + lag), static_cast<size_t>(i1 - i0)));
-        if (std::isfinite(r) && (!std::isfinite(best.correlation) || r > best.correlation)) {
-            best.correlation = r;
-            best.lag = static_cast<int>(lag);
+        xs[m] = x.subspan(static_cast<size_t>(i0), static_cast<size_t>(i1 - i0));
+        ys[m] = y.subspan(static_cast<size_t>(i0 + lag), static_cast<size_t>(i1 - i0));
+        lags[m++] = lag;
+        if (m == kBatch) {
+            flush();
         }
+    }
+    if (m > 0) {
+        flush();
     }
     return best;
 }

@@ -43,6 +43,12 @@ Result<GapReport> fillPointGaps(std::span<const double> times, std::span<double>
                                 std::span<const unsigned char> missing,
                                 const std::string& pointName);
 
+/// Every check fillPointGaps makes and the report it gives, without filling (xyz untouched):
+/// the same errors in the same order, for a point whose filled values are not needed.
+Result<GapReport> scanPointGaps(std::span<const double> times, std::span<const double> xyz,
+                                std::span<const unsigned char> missing,
+                                const std::string& pointName);
+
 /// A stream resampled onto a uniform grid.
 struct Resampled {
     double t0 = 0.0;
@@ -56,13 +62,18 @@ struct Resampled {
 /// channel-major (every sample of channel 0, then of channel 1 …; far faster for hundreds of
 /// channels, each of which is resampled on its own).
 enum class ChannelLayout { SampleMajor, ChannelMajor };
+inline constexpr unsigned char kResampleChannel = 0;
+inline constexpr unsigned char kSkipChannel = 1;
+inline constexpr unsigned char kCheckChannel = 2;
 
 /// Resamples channels (sample-major, channels per sample) given at increasing timestamps onto
 /// t0 + k/rateHz up to the last timestamp, by not-a-knot splines. Equal timestamps: the later
 /// sample is dropped. A decreasing timestamp is an error naming its sample index (0-based)
 /// plus firstLine, so a reader can pass the line of its first data row.
-/// values and the result share one layout; channels marked in skip are not resampled (their
-/// values are neither read nor checked, and come out 0).
+/// values and the result share one layout; channels marked kSkipChannel in skip are not
+/// resampled (their values are neither read nor checked, and come out 0), those marked
+/// kCheckChannel are checked as a resampled channel is (the same error) but not resampled
+/// (they come out 0).
 Result<Resampled> resampleUniform(std::span<const double> times, std::span<const double> values,
                                   size_t channels, double rateHz, int firstLine = 0,
                                   const std::string& file = {},

@@ -18,6 +18,8 @@ class SplineFactor {
     /// x strictly increasing, at least 2 knots, all finite. Errors say which.
     static Result<SplineFactor> make(std::span<const double> x,
                                      SplineEnd end = SplineEnd::NotAKnot);
+    /// The checks of make alone (the same errors, in the same order), without the factoring.
+    static Status checkKnots(std::span<const double> x);
     /// Knot slopes of the spline through y (y.size() == knot count; finite).
     void solveSlopes(std::span<const double> y, std::span<double> slopes) const;
     /// The knot slopes of several series at once (ys[c] and slopes[c] each as long as the knots):
