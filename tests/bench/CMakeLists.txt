@@ -9,6 +9,8 @@ endforeach()
 target_include_directories(bench_signal PRIVATE "${CMAKE_SOURCE_DIR}/core/src/pipeline")
 target_compile_definitions(bench_signal PRIVATE
   KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+target_compile_definitions(bench_io PRIVATE
+  KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
 
 # kill -9 during autosave (a program that prints a count, run by scripts/bench.sh).
 add_executable(autosave_kill autosave_kill.cpp)

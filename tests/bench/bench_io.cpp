@@ -1,4 +1,4 @@
-// Reader throughput (QTM TSV and C3D) and the peak memory of reading a large TSV.
+// Reader throughput (QTM TSV, Kinect CSV and C3D) and the peak memory of reading a large TSV.
 // The TSV is generated into the working folder (the build tree) on first use.
 
 #include "bench_main.h"
@@ -77,6 +77,39 @@ void BM_QtmTsvThroughputOneCore(benchmark::State& state) {
     qtmTsvThroughput(state, 1, "MB/s = bytes_per_second, one core (aim >= 500 MB/s per core)");
 }
 
+// The KinFrame Kinect CSV reader (one thread per file): the committed mini session's Kinect
+// recordings (25 joints with states and SDK orientations, about 0.3 MB each), read in turn.
+void BM_KinectCsvThroughput(benchmark::State& state) {
+    std::vector<std::string> paths;
+    int64_t bytes = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(
+             std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini")) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("kinect", 0) == 0 && e.path().extension() == ".csv" &&
+            e.path().parent_path().filename() != "static") {
+            paths.push_back(e.path().string());
+            bytes += static_cast<int64_t>(e.file_size());
+        }
+    }
+    if (paths.empty()) {
+        state.SkipWithError("the committed mini session is needed");
+        return;
+    }
+    for (auto _ : state) {
+        for (const std::string& p : paths) {
+            auto r = io::readKinectCsv(p);
+            if (!r) {
+                state.SkipWithError(r.error().str().c_str());
+                return;
+            }
+            benchmark::DoNotOptimize(r);
+        }
+    }
+    state.SetBytesProcessed(state.iterations() * bytes);
+    state.counters["files"] = static_cast<double>(paths.size());
+    state.SetLabel("MB/s = bytes_per_second, one core");
+}
+
 void BM_C3dThroughput(benchmark::State& state) {
     const char* dir = std::getenv("KINFRAME_REAL_SAMPLES_DIR");
     const std::string path =
@@ -124,5 +157,6 @@ void BM_LargeTsvPeakMemory(benchmark::State& state) {
 
 BENCHMARK(BM_QtmTsvThroughput)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_QtmTsvThroughputOneCore)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_KinectCsvThroughput)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_C3dThroughput)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LargeTsvPeakMemory)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -331,3 +331,148 @@ TEST(ReaderBulk, RowsBeyondNoOfFramesAreAnErrorAndFewerAWarning) {
 }
 
 } // namespace
+
+// The KinFrame Kinect CSV reader takes plain rows without splitting them (numbers by the direct
+// conversion) and every other row by the careful path: both must give every value as strtod
+// reads its field, and a bad field the careful path's error, whichever path the row first met.
+TEST(ReaderKinectCsv, RowsAreReadAsStrtodReadsThemOnEitherPath) {
+    std::mt19937_64 rng(20261220);
+    const std::vector<std::string> names = getKinectJointNames();
+    const std::vector<size_t> withQ = {1, 5, 9, 20};
+    std::string text = "# kinframe-kinect 1\n# sensor: kinect1\ntime_s";
+    for (size_t j = 0; j < 25; ++j) {
+        for (const char* c : {".x", ".y", ".z", ".state"}) {
+            text += ',';
+            text += names[j] + c;
+        }
+        if (std::find(withQ.begin(), withQ.end(), j) != withQ.end()) {
+            for (const char* c : {".qw", ".qx", ".qy", ".qz"}) {
+                text += ',';
+                text += names[j] + c;
+            }
+        }
+    }
+    text += "\n";
+    struct Row {
+        std::string time;
+        std::vector<std::string> xyz; // 25 × 3
+        std::vector<int> state;
+        std::vector<std::string> q; // withQ × 4
+    };
+    std::vector<Row> rows;
+    for (int k = 0; k < 400; ++k) {
+        Row row;
+        char t[32];
+        std::snprintf(t, sizeof t, "%.6f", 0.0333 * k + 1e-4 * static_cast<double>(rng() % 10));
+        row.time = t;
+        for (size_t i = 0; i < 75; ++i) {
+            row.xyz.push_back(rng() % 23 == 0 ? "nan" : randomNumber(rng));
+        }
+        for (size_t j = 0; j < 25; ++j) {
+            row.state.push_back(static_cast<int>(rng() % 3));
+        }
+        for (size_t i = 0; i < 4 * withQ.size(); ++i) {
+            row.q.push_back(rng() % 19 == 0 ? "nan" : randomNumber(rng));
+        }
+        // A fifth of the rows take the careful path: spaces round a field, a '+' sign, a
+        // trailing comma with a space after it.
+        std::string line = row.time;
+        size_t qi = 0;
+        for (size_t j = 0; j < 25; ++j) {
+            for (size_t c = 0; c < 3; ++c) {
+                std::string v = row.xyz[3 * j + c];
+                if (k % 5 == 1 && j == 7 && c == 1) {
+                    v.insert(0, "  ");
+                    v += ' ';
+                }
+                if (k % 5 == 2 && j == 3 && c == 0 && v[0] != '-' && v != "nan") {
+                    v.insert(0, 1, '+');
+                }
+                line += ',';
+                line += v;
+            }
+            line += ',';
+            line += static_cast<char>('0' + row.state[j]);
+            if (std::find(withQ.begin(), withQ.end(), j) != withQ.end()) {
+                for (size_t c = 0; c < 4; ++c) {
+                    line += ',';
+                    line += row.q[qi++];
+                }
+            }
+        }
+        if (k % 5 == 3) {
+            line += ", ";
+        }
+        text += line + (k % 7 == 0 ? "\r\n" : "\n");
+        rows.push_back(row);
+    }
+    auto rec = parseKinectCsv(text, "rows.csv");
+    ASSERT_TRUE(rec) << rec.error().str();
+    ASSERT_EQ(rec->times.size(), rows.size());
+    auto same = [](double a, double b) {
+        return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b));
+    };
+    size_t checked = 0;
+    for (size_t k = 0; k < rows.size(); ++k) {
+        double t = 0;
+        ASSERT_TRUE(strtodWhole(rows[k].time, t));
+        EXPECT_TRUE(same(rec->times[k], t)) << "row " << k;
+        size_t qi = 0;
+        for (size_t j = 0; j < 25; ++j) {
+            double v[3];
+            for (size_t c = 0; c < 3; ++c) {
+                ASSERT_TRUE(strtodWhole(rows[k].xyz[3 * j + c], v[c])) << rows[k].xyz[3 * j + c];
+            }
+            const bool gone = rows[k].state[j] == 0 || std::isnan(v[0]) || std::isnan(v[1]) ||
+                              std::isnan(v[2]) || (v[0] == 0 && v[1] == 0 && v[2] == 0);
+            EXPECT_EQ(rec->states[k * 25 + j], rows[k].state[j]) << "row " << k;
+            EXPECT_EQ(rec->missing[k * 25 + j], gone ? 1 : 0) << "row " << k << " joint " << j;
+            for (size_t c = 0; c < 3; ++c) {
+                const double want = gone ? std::numeric_limits<double>::quiet_NaN() : v[c];
+                EXPECT_TRUE(same(rec->samples[k * 25 + j][static_cast<long>(c)], want))
+                    << "row " << k << " joint " << j << ": " << rows[k].xyz[3 * j + c];
+                ++checked;
+            }
+            if (std::find(withQ.begin(), withQ.end(), j) == withQ.end()) {
+                EXPECT_TRUE(rec->orientations[k * 25 + j].array().isNaN().all());
+                continue;
+            }
+            double q[4];
+            for (double& x : q) {
+                ASSERT_TRUE(strtodWhole(rows[k].q[qi++], x));
+            }
+            const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+            const Eigen::Vector4d& got = rec->orientations[k * 25 + j];
+            if (!(norm > 0.5) || !std::isfinite(norm)) {
+                EXPECT_TRUE(got.array().isNaN().all()) << "row " << k << " joint " << j;
+                continue;
+            }
+            for (size_t c = 0; c < 4; ++c) {
+                EXPECT_NEAR(got[static_cast<long>(c)], q[c] / norm,
+                            1e-15 * std::abs(q[c] / norm) + 1e-300)
+                    << "row " << k << " joint " << j;
+            }
+        }
+    }
+    EXPECT_EQ(checked, rows.size() * 75);
+    // A bad field is the careful path's error at its line and column, on a plain row or not.
+    for (const std::string bad : {"1.0", "3", "x"}) {
+        std::string broken = text;
+        size_t at = 0;
+        for (int line = 0; line < 3 + 10; ++line) {
+            at = broken.find('\n', at) + 1; // the start of data row 10 (line 14)
+        }
+        // SpineBase.state is the row's fifth field.
+        size_t field = at;
+        for (int i = 0; i < 4; ++i) {
+            field = broken.find(',', field) + 1;
+        }
+        const size_t fieldEnd = broken.find(',', field);
+        broken.replace(field, fieldEnd - field, bad);
+        auto r = parseKinectCsv(broken, "rows.csv");
+        ASSERT_FALSE(r) << bad;
+        EXPECT_EQ(r.error().line, 14) << bad;
+        EXPECT_EQ(r.error().column, static_cast<int>(field - at) + 1) << bad;
+        EXPECT_EQ(r.error().expected, "a tracking state 0, 1 or 2") << bad;
+    }
+}

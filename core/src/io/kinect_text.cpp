@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 namespace kinframe::io {
@@ -128,6 +129,77 @@ Result<Recording> parseKinframe(LineReader& in) {
         }
         anyQ = anyQ || present == 4;
     }
+    // Every field of a row as a number (a state as 0, 1 or 2), from the plain path or the
+    // careful one, then stored from there.
+    std::vector<double> values(columns, kNaN);
+    std::vector<unsigned char> isState(columns, 0);
+    for (size_t j = 0; j < kJoints; ++j) {
+        isState[static_cast<size_t>(colState[j])] = 1;
+    }
+    // The plain row's numbers as the careful path would take them: a finite time, no infinite
+    // coordinate or orientation number, states 0, 1 or 2.
+    auto plainRowIsValid = [&] {
+        if (!std::isfinite(values[static_cast<size_t>(colTime)])) {
+            return false;
+        }
+        for (size_t j = 0; j < kJoints; ++j) {
+            for (int c :
+                 {colX[j], colY[j], colZ[j], colQ[j][0], colQ[j][1], colQ[j][2], colQ[j][3]}) {
+                if (c >= 0 && std::isinf(values[static_cast<size_t>(c)])) {
+                    return false;
+                }
+            }
+            const double st = values[static_cast<size_t>(colState[j])];
+            if (!(st == 0.0 || st == 1.0 || st == 2.0)) {
+                return false;
+            }
+        }
+        return true;
+    };
+    // The careful path: every field split out, checked in the row's order with its error.
+    auto parseCarefully = [&]() -> Status {
+        splitFields(line, ',', f);
+        size_t n = f.size();
+        if (n == columns + 1 && trim(f[n - 1]).empty()) {
+            --n;
+        }
+        if (n != columns) {
+            return in.makeErrorAt(columnOf(line, f, std::min(n, columns)),
+                                  std::to_string(columns) + " fields", std::to_string(n));
+        }
+        const auto ct = static_cast<size_t>(colTime);
+        if (!parseDouble(f[ct], values[ct]) || !std::isfinite(values[ct])) {
+            return in.makeErrorAt(columnOf(line, f, ct), "a time in seconds", quote(f[ct]));
+        }
+        for (size_t j = 0; j < kJoints; ++j) {
+            for (int c : {colX[j], colY[j], colZ[j]}) {
+                const auto cc = static_cast<size_t>(c);
+                if (!parseDouble(f[cc], values[cc]) || std::isinf(values[cc])) {
+                    return in.makeErrorAt(columnOf(line, f, cc), "a coordinate in metres",
+                                          quote(f[cc]));
+                }
+            }
+            long long st = 0;
+            const size_t cs = static_cast<size_t>(colState[j]);
+            if (!parseInt(f[cs], st) || st < 0 || st > 2) {
+                return in.makeErrorAt(columnOf(line, f, cs), "a tracking state 0, 1 or 2",
+                                      quote(f[cs]));
+            }
+            values[cs] = static_cast<double>(st);
+            if (!anyQ || colQ[j][0] < 0) {
+                continue;
+            }
+            for (int c : colQ[j]) {
+                const auto cq = static_cast<size_t>(c);
+                // nan: the sensor gave no orientation there; infinity and text are errors.
+                if (!parseDouble(f[cq], values[cq]) || std::isinf(values[cq])) {
+                    return in.makeErrorAt(columnOf(line, f, cq), "an orientation number",
+                                          quote(f[cq]));
+                }
+            }
+        }
+        return Ok{};
+    };
     std::vector<int> lines;
     bool first = true;
     while (in.next(line)) {
@@ -138,52 +210,25 @@ Result<Recording> parseKinframe(LineReader& in) {
             r.firstDataLine = in.lineNumber();
             first = false;
         }
-        splitFields(line, ',', f);
-        size_t n = f.size();
-        if (n == columns + 1 && trim(f[n - 1]).empty()) {
-            --n;
+        if (!parsePlainRow(line, ',', columns, values.data(), nullptr, isState.data()) ||
+            !plainRowIsValid()) {
+            if (auto st = parseCarefully(); !st) {
+                return st.error();
+            }
         }
-        if (n != columns) {
-            return in.makeErrorAt(columnOf(line, f, std::min(n, columns)),
-                                  std::to_string(columns) + " fields", std::to_string(n));
-        }
-        double t = 0;
-        if (!parseDouble(f[static_cast<size_t>(colTime)], t) || !std::isfinite(t)) {
-            return in.makeErrorAt(columnOf(line, f, static_cast<size_t>(colTime)),
-                                  "a time in seconds", quote(f[static_cast<size_t>(colTime)]));
-        }
-        r.times.push_back(t);
+        r.times.push_back(values[static_cast<size_t>(colTime)]);
         lines.push_back(in.lineNumber());
         for (size_t j = 0; j < kJoints; ++j) {
-            double v[3];
-            const size_t cc[3] = {static_cast<size_t>(colX[j]), static_cast<size_t>(colY[j]),
-                                  static_cast<size_t>(colZ[j])};
-            for (size_t c = 0; c < 3; ++c) {
-                if (!parseDouble(f[cc[c]], v[c]) || std::isinf(v[c])) {
-                    return in.makeErrorAt(columnOf(line, f, cc[c]), "a coordinate in metres",
-                                          quote(f[cc[c]]));
-                }
-            }
-            long long st = 0;
-            const size_t cs = static_cast<size_t>(colState[j]);
-            if (!parseInt(f[cs], st) || st < 0 || st > 2) {
-                return in.makeErrorAt(columnOf(line, f, cs), "a tracking state 0, 1 or 2",
-                                      quote(f[cs]));
-            }
-            pushJoint(r, v[0], v[1], v[2], static_cast<int>(st));
+            pushJoint(r, values[static_cast<size_t>(colX[j])], values[static_cast<size_t>(colY[j])],
+                      values[static_cast<size_t>(colZ[j])],
+                      static_cast<int>(values[static_cast<size_t>(colState[j])]));
             if (!anyQ) {
                 continue;
             }
             Eigen::Vector4d q = Eigen::Vector4d::Constant(kNaN);
             if (colQ[j][0] >= 0) {
                 for (size_t c = 0; c < 4; ++c) {
-                    const size_t cq = static_cast<size_t>(colQ[j][c]);
-                    // nan: the sensor gave no orientation there; infinity and text are errors.
-                    if (!parseDouble(f[cq], q[static_cast<long>(c)]) ||
-                        std::isinf(q[static_cast<long>(c)])) {
-                        return in.makeErrorAt(columnOf(line, f, cq), "an orientation number",
-                                              quote(f[cq]));
-                    }
+                    q[static_cast<long>(c)] = values[static_cast<size_t>(colQ[j][c])];
                 }
                 if (!(q.norm() > 0.5)) {
                     q = Eigen::Vector4d::Constant(kNaN); // zeros: no orientation (leaf joints)

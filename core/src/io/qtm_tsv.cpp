@@ -23,37 +23,6 @@ bool looksNumeric(std::string_view s) {
                           s[0] == '+' || s[0] == '.');
 }
 
-// The common row, parsed without splitting: exactly `count` plain tab-separated numbers or
-// empty fields (an optional trailing tab). Anything else returns false and the careful path
-// below parses the row again and reports what is wrong.
-bool parseRowFast(std::string_view line, size_t count, double* values, unsigned char* empty) {
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
-    for (size_t i = 0; i < count; ++i) {
-        const char* tab =
-            static_cast<const char*>(std::memchr(p, '\t', static_cast<size_t>(end - p)));
-        const char* fieldEnd = tab != nullptr ? tab : end;
-        if (fieldEnd == p) {
-            empty[i] = 1;
-            values[i] = kNaN;
-        } else {
-            empty[i] = 0;
-            if (!parseNumber(p, fieldEnd, values[i])) {
-                return false;
-            }
-        }
-        if (i + 1 < count) {
-            if (tab == nullptr) {
-                return false;
-            }
-            p = tab + 1;
-        } else if (tab != nullptr && tab + 1 != end) {
-            return false; // more fields than expected
-        }
-    }
-    return true;
-}
-
 // A 6D file's rows: per body X Y Z (mm), three angles, Residual and Rot[0]..Rot[8], an empty
 // column between bodies (2010 layout), optionally after Frame and Time columns. Rot[0..8] hold
 // the body → lab rotation column by column: with that reading the matrix is R_z(yaw) R_y(pitch)
@@ -202,7 +171,7 @@ size_t rowsLeft(long long claimedFrames, size_t stored) {
 bool storeRow(std::string_view line, const RowLayout& layout, size_t row, double previousTime,
               double* values, unsigned char* empty, double* time, Vec3* samples,
               unsigned char* missing) {
-    if (!parseRowFast(line, layout.cols, values, empty)) {
+    if (!parsePlainRow(line, '\t', layout.cols, values, empty)) {
         return false;
     }
     const size_t c0 = layout.frameTime ? 2 : 0;

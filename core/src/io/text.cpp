@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 
 namespace kinframe::io {
 
@@ -185,6 +187,47 @@ std::string_view trim(std::string_view s) {
         s.remove_suffix(1);
     }
     return s;
+}
+
+bool parsePlainRow(std::string_view line, char sep, size_t count, double* values,
+                   unsigned char* empty, const unsigned char* isInteger) {
+    const char* p = line.data();
+    const char* end = line.data() + line.size();
+    for (size_t i = 0; i < count; ++i) {
+        const char* next =
+            static_cast<const char*>(std::memchr(p, sep, static_cast<size_t>(end - p)));
+        const char* fieldEnd = next != nullptr ? next : end;
+        if (fieldEnd == p) {
+            if (empty == nullptr) {
+                return false;
+            }
+            empty[i] = 1;
+            values[i] = std::numeric_limits<double>::quiet_NaN();
+        } else {
+            if (empty != nullptr) {
+                empty[i] = 0;
+            }
+            if (isInteger != nullptr && isInteger[i] != 0) {
+                for (const char* c = *p == '-' ? p + 1 : p; c != fieldEnd; ++c) {
+                    if (static_cast<unsigned>(*c - '0') >= 10U) {
+                        return false;
+                    }
+                }
+            }
+            if (!parseNumber(p, fieldEnd, values[i])) {
+                return false;
+            }
+        }
+        if (i + 1 < count) {
+            if (next == nullptr) {
+                return false;
+            }
+            p = next + 1;
+        } else if (next != nullptr && next + 1 != end) {
+            return false; // more fields than expected
+        }
+    }
+    return true;
 }
 
 bool parseDouble(std::string_view field, double& out) {

@@ -124,6 +124,15 @@ inline bool parseNumber(const char* first, const char* last, double& out) {
     return ec == std::errc() && q == last;
 }
 
+/// A data row of plain numbers parsed without splitting it: exactly `count` fields separated by
+/// sep (an optional trailing sep), each a number parseNumber takes. An empty field is taken only
+/// where `empty` is given (marked there, NaN in values); a field marked in `isInteger` (when
+/// given) must be an integer's digits (an optional '-'). Anything else (spaces, a '+', text,
+/// another count) returns false: the reader's careful path then reads the row and reports what
+/// is wrong.
+bool parsePlainRow(std::string_view line, char sep, size_t count, double* values,
+                   unsigned char* empty, const unsigned char* isInteger = nullptr);
+
 /// Trims spaces and tabs.
 std::string_view trim(std::string_view s);
 
