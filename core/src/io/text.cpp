@@ -194,36 +194,50 @@ bool parsePlainRow(std::string_view line, char sep, size_t count, double* values
     const char* p = line.data();
     const char* end = line.data() + line.size();
     for (size_t i = 0; i < count; ++i) {
-        const char* next =
-            static_cast<const char*>(std::memchr(p, sep, static_cast<size_t>(end - p)));
-        const char* fieldEnd = next != nullptr ? next : end;
-        if (fieldEnd == p) {
-            if (empty == nullptr) {
-                return false;
-            }
-            empty[i] = 1;
-            values[i] = std::numeric_limits<double>::quiet_NaN();
-        } else {
+        const bool integer = isInteger != nullptr && isInteger[i] != 0;
+        // The common field, a plain decimal right up to the separator, in one pass; any other
+        // field found by its separator first.
+        const char* q = p;
+        const char* fieldEnd = nullptr;
+        if (parsePlainDecimal(q, end, values[i]) && (q == end || *q == sep)) {
+            fieldEnd = q;
             if (empty != nullptr) {
                 empty[i] = 0;
             }
-            if (isInteger != nullptr && isInteger[i] != 0) {
-                for (const char* c = *p == '-' ? p + 1 : p; c != fieldEnd; ++c) {
-                    if (static_cast<unsigned>(*c - '0') >= 10U) {
-                        return false;
+            if (integer && std::memchr(p, '.', static_cast<size_t>(q - p)) != nullptr) {
+                return false;
+            }
+        } else {
+            const void* at = std::memchr(p, sep, static_cast<size_t>(end - p));
+            fieldEnd = at != nullptr ? static_cast<const char*>(at) : end;
+            if (fieldEnd == p) {
+                if (empty == nullptr) {
+                    return false;
+                }
+                empty[i] = 1;
+                values[i] = std::numeric_limits<double>::quiet_NaN();
+            } else {
+                if (empty != nullptr) {
+                    empty[i] = 0;
+                }
+                if (integer) {
+                    for (const char* c = *p == '-' ? p + 1 : p; c != fieldEnd; ++c) {
+                        if (static_cast<unsigned>(*c - '0') >= 10U) {
+                            return false;
+                        }
                     }
                 }
-            }
-            if (!parseNumber(p, fieldEnd, values[i])) {
-                return false;
+                if (!parseNumber(p, fieldEnd, values[i])) {
+                    return false;
+                }
             }
         }
         if (i + 1 < count) {
-            if (next == nullptr) {
+            if (fieldEnd == end) {
                 return false;
             }
-            p = next + 1;
-        } else if (next != nullptr && next + 1 != end) {
+            p = fieldEnd + 1;
+        } else if (fieldEnd != end && fieldEnd + 1 != end) {
             return false; // more fields than expected
         }
     }

@@ -420,31 +420,33 @@ Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev,
         return e;
     }
     std::vector<Vec3> out(101 * count, Vec3::Constant(NAN));
-    // A point's three coordinates normalised together.
-    std::vector<double> y(3 * s.samples), normalised(3 * 101);
-    for (size_t j = 0; j < count; ++j) {
-        const double* ys[3];
-        double* outs[3];
-        size_t dims[3];
-        size_t n = 0;
-        for (size_t d = 0; d < 3; ++d) {
-            double* yd = y.data() + n * s.samples;
-            bool finite = true;
-            for (size_t k = 0; k < s.samples; ++k) {
-                yd[k] = s.data[k * s.points + firstPoint + j][static_cast<long>(d)];
-                finite = finite && std::isfinite(yd[k]);
-            }
-            if (finite) { // an absent optional marker stays NaN
-                ys[n] = yd;
-                outs[n] = normalised.data() + n * 101;
-                dims[n++] = d;
+    // Every coordinate series of the points, read from the stream in one pass over its samples
+    // (series j·3 + d), then all the finite ones normalised together.
+    const size_t S = s.samples;
+    std::vector<double> y(3 * count * S), normalised(3 * count * 101);
+    for (size_t k = 0; k < S; ++k) {
+        const Vec3* row = s.data.data() + k * s.points + firstPoint;
+        for (size_t j = 0; j < count; ++j) {
+            for (size_t d = 0; d < 3; ++d) {
+                y[(3 * j + d) * S + k] = row[j][static_cast<long>(d)];
             }
         }
-        plan->evaluate(std::span<const double* const>(ys, n), std::span<double* const>(outs, n));
-        for (size_t b = 0; b < n; ++b) {
-            for (size_t p = 0; p < 101; ++p) {
-                out[p * count + j][static_cast<long>(dims[b])] = outs[b][p];
-            }
+    }
+    std::vector<const double*> ys;
+    std::vector<double*> outs;
+    std::vector<size_t> series;
+    for (size_t c = 0; c < 3 * count; ++c) {
+        const double* yc = y.data() + c * S;
+        if (std::all_of(yc, yc + S, [](double v) { return std::isfinite(v); })) {
+            ys.push_back(yc); // an absent optional marker stays NaN
+            outs.push_back(normalised.data() + c * 101);
+            series.push_back(c);
+        }
+    }
+    plan->evaluate(ys, outs);
+    for (size_t c : series) {
+        for (size_t p = 0; p < 101; ++p) {
+            out[p * count + c / 3][static_cast<long>(c % 3)] = normalised[c * 101 + p];
         }
     }
     return out;

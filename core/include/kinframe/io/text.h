@@ -86,15 +86,14 @@ std::string toUtf8(std::string_view s);
 /// each (at least 1 byte per item): no allocation is ever sized by a header field alone.
 size_t clampCount(long long claimed, size_t available, size_t bytesPerItem);
 
-/// [first, last) as a double exactly as std::from_chars reads it, the whole range and in range.
-/// A plain decimal of at most 15 digits ("-812.345") is converted directly: its digits as an
-/// integer below 2^53 divided by a power of ten up to 1e22, both exact doubles, so the one
-/// rounding of the division gives the correctly rounded value (Clinger's fast path). Anything
-/// else (exponents, longer mantissas, "nan", a leading '+') is left to std::from_chars.
-inline bool parseNumber(const char* first, const char* last, double& out) {
+/// The plain decimal at p ("-812.345": an optional '-', digits, optionally '.' and digits; at
+/// most 15 digits in all) converted directly, p then just past it: its digits as an integer
+/// below 2^53 divided by a power of ten up to 1e15, both exact doubles, so the one rounding of
+/// the division gives the correctly rounded value (Clinger's fast path). False (p anywhere)
+/// when there is no such decimal there; what follows it is the caller's to check.
+inline bool parsePlainDecimal(const char*& p, const char* last, double& out) {
     static constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                         1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-    const char* p = first;
     const bool negative = p != last && *p == '-';
     p += negative ? 1 : 0;
     uint64_t mantissa = 0;
@@ -115,9 +114,20 @@ inline bool parseNumber(const char* first, const char* last, double& out) {
         fraction = p - f;
         count += fraction;
     }
-    if (p == last && count > 0 && count <= 15) {
-        const double v = static_cast<double>(mantissa) / kPow10[fraction];
-        out = negative ? -v : v;
+    if (count <= 0 || count > 15) {
+        return false;
+    }
+    const double v = static_cast<double>(mantissa) / kPow10[fraction];
+    out = negative ? -v : v;
+    return true;
+}
+
+/// [first, last) as a double exactly as std::from_chars reads it, the whole range and in range:
+/// a plain decimal (parsePlainDecimal) directly, anything else (exponents, longer mantissas,
+/// "nan", a leading '+') by std::from_chars.
+inline bool parseNumber(const char* first, const char* last, double& out) {
+    const char* p = first;
+    if (parsePlainDecimal(p, last, out) && p == last) {
         return true;
     }
     const auto [q, ec] = std::from_chars(first, last, out);
