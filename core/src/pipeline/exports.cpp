@@ -261,7 +261,10 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
     if (!curvesWritten) {
         return curvesWritten;
     }
-    if (auto r = curvesFile->commit(); !r) {
+    // Exports are written whole or not at all (a temporary file renamed over the old one), but
+    // not fsynced: they are derived files that `process` writes again, and the sync of a 235 MB
+    // curves.csv was a third of the cohort's export time.
+    if (auto r = curvesFile->commit(false); !r) {
         return r;
     }
     char buf[512];
@@ -399,11 +402,13 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         {"agreement.csv", &agreement},     {"spm.csv", &spm},
         {"spm_clusters.csv", &spmClusters}};
     for (const auto& [name, text] : files) {
-        if (auto r = io::writeFileAtomically((fs::path(outDir) / name).string(), *text); !r) {
+        if (auto r = io::writeFileAtomically((fs::path(outDir) / name).string(), *text, false);
+            !r) {
             return r;
         }
     }
-    return io::writeFileAtomically((fs::path(outDir) / "summary.json").string(), s.dump(1) + "\n");
+    return io::writeFileAtomically((fs::path(outDir) / "summary.json").string(), s.dump(1) + "\n",
+                                   false);
 }
 
 } // namespace kinframe::pipeline

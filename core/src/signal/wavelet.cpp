@@ -314,8 +314,28 @@ Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const 
         const size_t L = a.size();
         const size_t outLen = 2 * L + 2 - Fs;
         next.assign(outLen, 0.0);
-        for (size_t o = 0; o < outLen; ++o) {
+        const size_t half = Fs / 2; // the terms of an output away from the edges
+        for (size_t o = 0; o < outLen;) {
             const size_t t = o + Fs - 2;
+            if (t + 1 >= Fs && (t + 3) / 2 <= L - 1 && o + 4 <= outLen) {
+                // Outputs t … t+3, each with its half of the taps, side by side.
+                double s[4] = {0.0, 0.0, 0.0, 0.0};
+                size_t k0[4];
+                for (size_t q = 0; q < 4; ++q) {
+                    k0[q] = (t + q + 2 - Fs) / 2;
+                }
+                for (size_t j = 0; j < half; ++j) {
+                    for (size_t q = 0; q < 4; ++q) {
+                        const size_t k = k0[q] + j;
+                        s[q] += a[k] * rec[t + q - 2 * k] + zero[t + q - 2 * k];
+                    }
+                }
+                for (size_t q = 0; q < 4; ++q) {
+                    next[o + q] = s[q];
+                }
+                o += 4;
+                continue;
+            }
             const size_t kFirst = t + 1 >= Fs ? (t + 2 - Fs) / 2 : 0;
             const size_t kLast = std::min(L - 1, t / 2);
             double sum = 0.0;
@@ -323,6 +343,7 @@ Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const 
                 sum += a[k] * rec[t - 2 * k] + zero[t - 2 * k];
             }
             next[o] = sum;
+            ++o;
         }
         std::swap(a, next);
     }
