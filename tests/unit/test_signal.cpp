@@ -178,6 +178,53 @@ TEST(WaveletGoldens, WavedecWaverecAndLowPassMatchPywt) {
 
 // The low-pass filter computes no details: the bits of wavedec, the details set to zero, and
 // waverec (which pywt checks above).
+// Preparation filters a point's coordinates together, interleaved: each must be the bits of
+// filtering it alone, with the same level clamping.
+TEST(WaveletFilter, InterleavedSeriesGiveTheBitsOfEachAlone) {
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    size_t compared = 0;
+    for (int order : {1, 2, 4, 7, 10}) {
+        for (size_t n : {15u, 64u, 101u, 731u, 1003u}) {
+            for (size_t lanes = 1; lanes <= 4; ++lanes) {
+                std::vector<std::vector<double>> series(lanes, std::vector<double>(n));
+                std::vector<double> x(lanes * n);
+                for (size_t g = 0; g < lanes; ++g) {
+                    for (size_t i = 0; i < n; ++i) {
+                        series[g][i] =
+                            std::sin(0.03 * static_cast<double>(i * (g + 1))) + 0.1 * noise(rng);
+                        x[i * lanes + g] = series[g][i];
+                    }
+                }
+                for (int level = 1; level <= 6; ++level) {
+                    const WaveletFilter f{"db" + std::to_string(order), level};
+                    int clampedAll = -1;
+                    const auto all = applyWaveletFilterInterleaved(x, lanes, f, &clampedAll);
+                    for (size_t g = 0; g < lanes; ++g) {
+                        int clamped = -1;
+                        const auto alone = applyWaveletFilter(series[g], f, &clamped);
+                        ASSERT_EQ(all.ok(), alone.ok());
+                        if (!alone.ok()) {
+                            continue;
+                        }
+                        EXPECT_EQ(clampedAll, clamped);
+                        ASSERT_EQ(all->size(), lanes * n);
+                        size_t same = 0;
+                        for (size_t i = 0; i < n; ++i) {
+                            const double a = (*all)[i * lanes + g];
+                            same += std::memcmp(&a, &(*alone)[i], sizeof a) == 0 ? 1 : 0;
+                        }
+                        EXPECT_EQ(same, n) << f.wavelet << " n " << n << " level " << level
+                                           << " lane " << g << " of " << lanes;
+                        ++compared;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(compared, 500u);
+}
+
 TEST(WaveletFilter, TheLowPassIsWaverecOfTheApproximationAlone) {
     std::mt19937_64 rng(3);
     std::normal_distribution<double> noise(0.0, 1.0);

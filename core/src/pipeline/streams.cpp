@@ -29,19 +29,36 @@ Error withContext(Error e, const std::string& file, const std::string& context) 
     return e;
 }
 
-// Low-pass of one coordinate series per the options (METHODS.md §7).
-Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilter& wavelet,
-                                    const ProcessingOptions& o, TrialQuality& q,
-                                    const std::string& what) {
+// The low-pass of `lanes` series of one length stored interleaved (sample i of series g at
+// x[i · lanes + g]), in that layout, per the options (METHODS.md §7): the wavelet's computes the
+// series side by side, each the bits it has alone; Butterworth's (residual analysis per series)
+// takes them one by one. A lowered wavelet level is noted once.
+Result<std::vector<double>> lowPassLanes(std::span<const double> x, size_t lanes,
+                                         const WaveletFilter& wavelet, const ProcessingOptions& o,
+                                         TrialQuality& q, const std::string& what) {
     if (o.filter == "butterworth") {
-        auto ra = calcResidualAnalysis(x, kRate);
-        if (!ra) {
-            return ra.error();
+        const size_t n = x.size() / lanes;
+        std::vector<double> out(x.size()), one(n);
+        for (size_t g = 0; g < lanes; ++g) {
+            for (size_t k = 0; k < n; ++k) {
+                one[k] = x[k * lanes + g];
+            }
+            auto ra = calcResidualAnalysis(one, kRate);
+            if (!ra) {
+                return ra.error();
+            }
+            auto f = filtfilt(makeButterworthLowPass(ra->chosenHz, kRate), one);
+            if (!f) {
+                return f.error();
+            }
+            for (size_t k = 0; k < n; ++k) {
+                out[k * lanes + g] = (*f)[k];
+            }
         }
-        return filtfilt(makeButterworthLowPass(ra->chosenHz, kRate), x);
+        return out;
     }
     int clamped = 0;
-    auto y = applyWaveletFilter(x, wavelet, &clamped);
+    auto y = applyWaveletFilterInterleaved(x, lanes, wavelet, &clamped);
     if (y && clamped > 0) {
         const std::string w =
             "wavelet level lowered to " + std::to_string(clamped) + " (" + what + " is short)";
@@ -50,6 +67,13 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
         }
     }
     return y;
+}
+
+// Low-pass of one coordinate series per the options.
+Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilter& wavelet,
+                                    const ProcessingOptions& o, TrialQuality& q,
+                                    const std::string& what) {
+    return lowPassLanes(x, 1, wavelet, o, q, what);
 }
 
 // A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
@@ -97,7 +121,7 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
     out.samples = static_cast<size_t>(std::floor(span * kRate + 1e-6)) + 1;
     out.data.assign(out.samples * labels, Vec3::Constant(NAN));
     const bool onGrid = std::abs(rec.rateHz - kRate) < 1e-9 && out.samples == n;
-    std::vector<double> xyz(3 * n), col(n), colOut(out.samples);
+    std::vector<double> xyz(3 * n), col(n), colOut(out.samples), onGridXyz;
     std::vector<unsigned char> miss(n);
     std::vector<double> grid(out.samples);
     for (size_t k = 0; k < out.samples; ++k) {
@@ -127,26 +151,31 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
                           rec.times[g.first]);
             q.longGaps.emplace_back(buf);
         }
-        for (size_t d = 0; d < 3; ++d) {
-            for (size_t k = 0; k < n; ++k) {
-                col[k] = xyz[3 * k + d];
-            }
-            if (!onGrid) {
+        // The point's three coordinates on the grid, interleaved as xyz is, filtered together.
+        if (!onGrid) {
+            onGridXyz.resize(3 * out.samples);
+            for (size_t d = 0; d < 3; ++d) {
+                for (size_t k = 0; k < n; ++k) {
+                    col[k] = xyz[3 * k + d];
+                }
                 auto s = CubicSpline::make(rec.times, col);
                 if (!s) {
                     return withContext(s.error(), rec.file, name);
                 }
                 s->evalSorted(grid, colOut);
-            } else {
-                colOut = col;
+                for (size_t k = 0; k < out.samples; ++k) {
+                    onGridXyz[3 * k + d] = colOut[k];
+                }
             }
-            auto f = lowPass(colOut, o.mbWavelet, o, q, "the marker recording");
-            if (!f) {
-                return withContext(f.error(), rec.file, "filtering " + name);
-            }
-            for (size_t k = 0; k < out.samples; ++k) {
-                out.data[k * labels + static_cast<size_t>(i)][static_cast<long>(d)] = (*f)[k];
-            }
+        }
+        auto f = lowPassLanes(onGrid ? std::span<const double>(xyz) : onGridXyz, 3, o.mbWavelet, o,
+                              q, "the marker recording");
+        if (!f) {
+            return withContext(f.error(), rec.file, "filtering " + name);
+        }
+        for (size_t k = 0; k < out.samples; ++k) {
+            Vec3& p = out.data[k * labels + static_cast<size_t>(i)];
+            p = Vec3((*f)[3 * k], (*f)[3 * k + 1], (*f)[3 * k + 2]);
         }
     }
     for (size_t k = 0; k < out.samples; ++k) {
@@ -347,28 +376,48 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
     out.samples = rs->samples;
     out.points = P;
     out.data.assign(out.samples * P, Vec3::Constant(NAN));
-    std::vector<double> col(out.samples);
-    for (size_t c = 0; c < C; ++c) {
-        if (absent[c] != kResampleChannel) {
-            continue; // an orientation the joint does not have, or a joint not wanted: NaN
-        }
-        std::copy_n(rs->values.begin() + static_cast<std::ptrdiff_t>(c * out.samples), out.samples,
-                    col.begin());
-        if (c >= 3 * kKinectJoints) {
-            // Orientations are not low-passed: the SDK smooths them itself, and its arm and
-            // wrist frames flip their twist between frames (README "A real recording"), which a
-            // low-pass would blend into matrices that are no rotation.
-            for (size_t k = 0; k < out.samples; ++k) {
-                out.data[k * P + c / 3][static_cast<long>(c % 3)] = col[k];
+    // Positions: a joint's three coordinates interleaved and low-passed together.
+    std::vector<double> xyzOut(3 * out.samples);
+    for (size_t j = 0; j < kKinectJoints; ++j) {
+        // The coordinates to filter (all three of a joint, or none: gap filling treats them
+        // together), in their order.
+        std::vector<size_t> dims;
+        for (size_t d = 0; d < 3; ++d) {
+            if (absent[3 * j + d] == kResampleChannel) {
+                dims.push_back(d);
             }
-            continue;
         }
-        auto f = lowPass(col, o.kinectWavelet, o, q, "the Kinect recording");
+        if (dims.empty()) {
+            continue; // a joint not wanted: NaN
+        }
+        const size_t lanes = dims.size();
+        for (size_t g = 0; g < lanes; ++g) {
+            const double* v = rs->values.data() + (3 * j + dims[g]) * out.samples;
+            for (size_t k = 0; k < out.samples; ++k) {
+                xyzOut[lanes * k + g] = v[k];
+            }
+        }
+        auto f = lowPassLanes(std::span<const double>(xyzOut).first(lanes * out.samples), lanes,
+                              o.kinectWavelet, o, q, "the Kinect recording");
         if (!f) {
             return withContext(f.error(), rec.file, "filtering");
         }
         for (size_t k = 0; k < out.samples; ++k) {
-            out.data[k * P + c / 3][static_cast<long>(c % 3)] = (*f)[k];
+            for (size_t g = 0; g < lanes; ++g) {
+                out.data[k * P + j][static_cast<long>(dims[g])] = (*f)[lanes * k + g];
+            }
+        }
+    }
+    // Orientations are not low-passed: the SDK smooths them itself, and its arm and wrist frames
+    // flip their twist between frames (README "A real recording"), which a low-pass would blend
+    // into matrices that are no rotation.
+    for (size_t c = 3 * kKinectJoints; c < C; ++c) {
+        if (absent[c] != kResampleChannel) {
+            continue; // an orientation the joint does not have, or a joint not wanted: NaN
+        }
+        const double* v = rs->values.data() + c * out.samples;
+        for (size_t k = 0; k < out.samples; ++k) {
+            out.data[k * P + c / 3][static_cast<long>(c % 3)] = v[k];
         }
     }
     return out;

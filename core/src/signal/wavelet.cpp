@@ -229,70 +229,57 @@ std::vector<double> waverec(const std::vector<std::vector<double>>& coeffs,
     return a;
 }
 
-Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const WaveletFilter& f,
-                                               int* clampedTo) {
-    auto order = parseWaveletName(f.wavelet);
-    if (!order) {
-        return order.error();
-    }
-    if (f.level < 1) {
-        Error e;
-        e.expected = "a decomposition level of at least 1";
-        e.found = std::to_string(f.level);
-        return e;
-    }
-    const int maxLevel = calcMaxLevel(x.size(), *order);
-    if (maxLevel < 1) {
-        return makeError("signal of " + std::to_string(x.size()) + " samples is too short for " +
-                         f.wavelet);
-    }
-    const int level = std::min(f.level, maxLevel);
-    if (clampedTo != nullptr) {
-        *clampedTo = level < f.level ? level : 0;
-    }
-    const WaveletFilters& w = getDaubechies(*order);
-    // wavedec, every detail set to zero, waverec — without computing the details: the
-    // approximations as dwt sums them, and each reconstruction as idwt sums it with d = 0.
-    // Each output's sum keeps its order (filter tap after tap, or coefficient after
-    // coefficient); outputs are computed four at a time where no edge is near, so that their
-    // sums overlap.
+namespace {
+
+// The low-pass of G series stored interleaved (sample i of series g at x[i·G + g]): wavedec,
+// every detail set to zero, waverec — without computing the details: the approximations as dwt
+// sums them, and each reconstruction as idwt sums it with d = 0. Each output's sum keeps its
+// order (filter tap after tap, or coefficient after coefficient) in every lane; outputs are
+// computed four at a time where no edge is near, so that their sums overlap, and the lanes side
+// by side.
+template <size_t G>
+std::vector<double> lowPassLanes(std::span<const double> x, const WaveletFilters& w, int level) {
+    const size_t samples = x.size() / G;
     const long F = static_cast<long>(w.decLo.size());
     const double* lo = w.decLo.data();
     std::vector<double> a(x.begin(), x.end()), next;
     std::vector<size_t> detailSizes;
     for (int l = 0; l < level; ++l) {
-        const long N = static_cast<long>(a.size());
+        const long N = static_cast<long>(a.size() / G);
         const size_t n = static_cast<size_t>((N + F - 1) / 2);
-        next.assign(n, 0.0);
+        next.assign(n * G, 0.0);
         for (size_t o = 0; o < n;) {
             const long i = 2 * static_cast<long>(o) + 1;
             if (i - F + 1 >= 0 && i + 6 < N && o + 4 <= n) {
-                const double* p = a.data() + i;
-                double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+                double s[4][G] = {};
                 for (long j = 0; j < F; ++j) {
-                    s0 += lo[j] * p[-j];
-                    s1 += lo[j] * p[2 - j];
-                    s2 += lo[j] * p[4 - j];
-                    s3 += lo[j] * p[6 - j];
+                    const double c = lo[j];
+                    const double* p = a.data() + static_cast<size_t>(i - j) * G;
+                    for (size_t q = 0; q < 4; ++q) {
+                        for (size_t g = 0; g < G; ++g) {
+                            s[q][g] += c * p[2 * q * G + g];
+                        }
+                    }
                 }
-                next[o] = s0;
-                next[o + 1] = s1;
-                next[o + 2] = s2;
-                next[o + 3] = s3;
+                for (size_t q = 0; q < 4; ++q) {
+                    for (size_t g = 0; g < G; ++g) {
+                        next[(o + q) * G + g] = s[q][g];
+                    }
+                }
                 o += 4;
                 continue;
             }
-            double s0 = 0.0;
-            if (i - F + 1 >= 0 && i < N) {
-                for (long j = 0; j < F; ++j) {
-                    s0 += lo[j] * a[static_cast<size_t>(i - j)];
-                }
-            } else {
-                for (long j = 0; j < F; ++j) {
-                    s0 += lo[j] * a[reflect(i - j, N)];
+            double s[G] = {};
+            const bool inside = i - F + 1 >= 0 && i < N;
+            for (long j = 0; j < F; ++j) {
+                const size_t k = inside ? static_cast<size_t>(i - j) : reflect(i - j, N);
+                for (size_t g = 0; g < G; ++g) {
+                    s[g] += lo[j] * a[k * G + g];
                 }
             }
-            next[o] = s0;
+            for (size_t g = 0; g < G; ++g) {
+                next[o * G + g] = s[g];
+            }
             ++o;
         }
         detailSizes.push_back(n);
@@ -307,19 +294,20 @@ Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const 
         zero[j] = 0.0 * w.recHi[j];
     }
     const double* rec = w.recLo.data();
+    const size_t half = Fs / 2; // the terms of an output away from the edges
     for (size_t l = detailSizes.size(); l-- > 0;) {
-        if (a.size() == detailSizes[l] + 1) {
-            a.pop_back();
+        size_t L = a.size() / G;
+        if (L == detailSizes[l] + 1) {
+            --L;
+            a.resize(L * G);
         }
-        const size_t L = a.size();
         const size_t outLen = 2 * L + 2 - Fs;
-        next.assign(outLen, 0.0);
-        const size_t half = Fs / 2; // the terms of an output away from the edges
+        next.assign(outLen * G, 0.0);
         for (size_t o = 0; o < outLen;) {
             const size_t t = o + Fs - 2;
             if (t + 1 >= Fs && (t + 3) / 2 <= L - 1 && o + 4 <= outLen) {
-                // Outputs t … t+3, each with its half of the taps, side by side.
-                double s[4] = {0.0, 0.0, 0.0, 0.0};
+                // Outputs t … t+3, each with its half of the taps.
+                double s[4][G] = {};
                 size_t k0[4];
                 for (size_t q = 0; q < 4; ++q) {
                     k0[q] = (t + q + 2 - Fs) / 2;
@@ -327,28 +315,83 @@ Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const 
                 for (size_t j = 0; j < half; ++j) {
                     for (size_t q = 0; q < 4; ++q) {
                         const size_t k = k0[q] + j;
-                        s[q] += a[k] * rec[t + q - 2 * k] + zero[t + q - 2 * k];
+                        const double c = rec[t + q - 2 * k];
+                        const double z = zero[t + q - 2 * k];
+                        for (size_t g = 0; g < G; ++g) {
+                            s[q][g] += a[k * G + g] * c + z;
+                        }
                     }
                 }
                 for (size_t q = 0; q < 4; ++q) {
-                    next[o + q] = s[q];
+                    for (size_t g = 0; g < G; ++g) {
+                        next[(o + q) * G + g] = s[q][g];
+                    }
                 }
                 o += 4;
                 continue;
             }
             const size_t kFirst = t + 1 >= Fs ? (t + 2 - Fs) / 2 : 0;
             const size_t kLast = std::min(L - 1, t / 2);
-            double sum = 0.0;
+            double s[G] = {};
             for (size_t k = kFirst; k <= kLast; ++k) {
-                sum += a[k] * rec[t - 2 * k] + zero[t - 2 * k];
+                for (size_t g = 0; g < G; ++g) {
+                    s[g] += a[k * G + g] * rec[t - 2 * k] + zero[t - 2 * k];
+                }
             }
-            next[o] = sum;
+            for (size_t g = 0; g < G; ++g) {
+                next[o * G + g] = s[g];
+            }
             ++o;
         }
         std::swap(a, next);
     }
-    a.resize(x.size());
+    a.resize(samples * G);
     return a;
+}
+
+} // namespace
+
+Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const WaveletFilter& f,
+                                               int* clampedTo) {
+    return applyWaveletFilterInterleaved(x, 1, f, clampedTo);
+}
+
+Result<std::vector<double>> applyWaveletFilterInterleaved(std::span<const double> x, size_t lanes,
+                                                          const WaveletFilter& f, int* clampedTo) {
+    if (lanes < 1 || lanes > 4 || x.size() % lanes != 0) {
+        throw std::invalid_argument("applyWaveletFilterInterleaved: 1 to 4 series of one length");
+    }
+    auto order = parseWaveletName(f.wavelet);
+    if (!order) {
+        return order.error();
+    }
+    if (f.level < 1) {
+        Error e;
+        e.expected = "a decomposition level of at least 1";
+        e.found = std::to_string(f.level);
+        return e;
+    }
+    const size_t samples = x.size() / lanes;
+    const int maxLevel = calcMaxLevel(samples, *order);
+    if (maxLevel < 1) {
+        return makeError("signal of " + std::to_string(samples) + " samples is too short for " +
+                         f.wavelet);
+    }
+    const int level = std::min(f.level, maxLevel);
+    if (clampedTo != nullptr) {
+        *clampedTo = level < f.level ? level : 0;
+    }
+    const WaveletFilters& w = getDaubechies(*order);
+    switch (lanes) {
+    case 1:
+        return lowPassLanes<1>(x, w, level);
+    case 2:
+        return lowPassLanes<2>(x, w, level);
+    case 3:
+        return lowPassLanes<3>(x, w, level);
+    default:
+        return lowPassLanes<4>(x, w, level);
+    }
 }
 
 } // namespace kinframe

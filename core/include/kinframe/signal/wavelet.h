@@ -52,4 +52,11 @@ struct WaveletFilter {
 Result<std::vector<double>> applyWaveletFilter(std::span<const double> x, const WaveletFilter& f,
                                                int* clampedTo = nullptr);
 
+/// The low-pass of 1 to 4 series of one length stored interleaved (sample i of series g at
+/// x[i · lanes + g]), in the same layout: each series the bits applyWaveletFilter gives it
+/// alone, the series computed side by side.
+Result<std::vector<double>> applyWaveletFilterInterleaved(std::span<const double> x, size_t lanes,
+                                                          const WaveletFilter& f,
+                                                          int* clampedTo = nullptr);
+
 } // namespace kinframe
