@@ -321,11 +321,30 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
         // The orientation's columns, missing where the quaternion is (leaf joints: always).
         std::vector<unsigned char> qMissing(n, 0);
         size_t present = 0;
-        std::vector<double> cols(9 * n);
         for (size_t k = 0; k < n; ++k) {
             const Eigen::Vector4d& o = rec.orientations[k * 25 + j];
             qMissing[k] = o.allFinite() && states[k] != 0 ? 0 : 1;
             present += qMissing[k] ? 0 : 1;
+        }
+        if (present < 2) {
+            continue; // a leaf joint, or never tracked: stays NaN
+        }
+        if (!wanted(j)) {
+            // The matrix of a finite quaternion is finite (a Recording's orientations are unit
+            // quaternions or NaN), so the columns are checked as zeros: the gaps' checks once
+            // (the three columns share them), the resampling's on zeros.
+            std::fill(xyz.begin(), xyz.end(), 0.0);
+            auto orep = fillOrScan(j, qMissing, rec.labels[j] + " orientation");
+            if (!orep) {
+                return withContext(orep.error(), rec.file, "gap filling");
+            }
+            std::fill_n(values.begin() + static_cast<long>(3 * (kKinectJoints + 3 * j) * n), 9 * n,
+                        0.0);
+            continue;
+        }
+        std::vector<double> cols(9 * n);
+        for (size_t k = 0; k < n; ++k) {
+            const Eigen::Vector4d& o = rec.orientations[k * 25 + j];
             const Mat3 R = qMissing[k] ? makeNanMatrix()
                                        : Mat3(Eigen::Quaterniond(o[0], o[1], o[2], o[3])
                                                   .normalized()
@@ -333,9 +352,6 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
             for (size_t c = 0; c < 9; ++c) {
                 cols[9 * k + c] = R(static_cast<long>(c % 3), static_cast<long>(c / 3));
             }
-        }
-        if (present < 2) {
-            continue; // a leaf joint, or never tracked: stays NaN
         }
         for (size_t c = 0; c < 3; ++c) {
             for (size_t k = 0; k < n; ++k) {
