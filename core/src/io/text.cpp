@@ -42,7 +42,7 @@ bool LineReader::fill() {
     if (m_eof || !m_file) {
         return false;
     }
-    m_buffer.erase(0, m_pos);
+    m_buffer.erase(m_buffer.begin(), m_buffer.begin() + static_cast<std::ptrdiff_t>(m_pos));
     m_pos = 0;
     const size_t old = m_buffer.size();
     m_buffer.resize(old + kBlock);
@@ -56,7 +56,8 @@ bool LineReader::fill() {
 
 std::string_view LineReader::readAhead(size_t& nl) {
     while (true) {
-        const std::string_view data = std::string_view(m_buffer).substr(m_pos);
+        const std::string_view data =
+            std::string_view(m_buffer.data(), m_buffer.size()).substr(m_pos);
         nl = data.find('\n');
         if (nl != std::string_view::npos || m_eof) {
             return data;

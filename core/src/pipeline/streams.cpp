@@ -8,6 +8,7 @@
 #include "kinframe/signal/butterworth.h"
 #include "kinframe/signal/gaps.h"
 #include "kinframe/signal/spline.h"
+#include "kinframe/util/uninit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -488,7 +489,7 @@ Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev,
     // Every coordinate series of the points, read from the stream in one pass over its samples
     // (series j·3 + d), then all the finite ones normalised together.
     const size_t S = s.samples;
-    std::vector<double> y(3 * count * S), normalised(3 * count * 101);
+    UninitVector<double> y(3 * count * S), normalised(3 * count * 101); // written whole
     for (size_t k = 0; k < S; ++k) {
         const Vec3* row = s.data.data() + k * s.points + firstPoint;
         for (size_t j = 0; j < count; ++j) {

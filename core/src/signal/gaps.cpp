@@ -259,8 +259,16 @@ Result<Resampled> resampleUniform(std::span<const double> times, std::span<const
     for (size_t k = 0; k < out.samples; ++k) {
         weights[k] = factor->weightsAt(piece[k], grid[k]);
     }
-    out.values.assign(out.samples * channels, 0.0);
+    // Every value is written: by its channel's resampling, or 0 for a channel not resampled.
+    out.values.resize(out.samples * channels);
     const bool byChannel = layout == ChannelLayout::ChannelMajor;
+    for (size_t c = 0; c < channels; ++c) {
+        if (c < skip.size() && skip[c] != kResampleChannel) {
+            for (size_t k = 0; k < out.samples; ++k) {
+                out.values[byChannel ? c * out.samples + k : k * channels + c] = 0.0;
+            }
+        }
+    }
     // Four channels at a time: their slope systems solved together.
     constexpr size_t kBatch = 4;
     yk.resize(keep.size() * kBatch);

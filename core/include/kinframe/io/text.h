@@ -3,6 +3,7 @@
 // line numbers for errors; LF or CRLF, a UTF-8 BOM, locale-free number parsing.
 
 #include "kinframe/util/result.h"
+#include "kinframe/util/uninit.h"
 
 #include <charconv>
 #include <cstdint>
@@ -48,7 +49,8 @@ class LineReader {
     std::string_view readAhead(size_t& nl);
     std::shared_ptr<std::FILE> m_file;
     std::string m_name;
-    std::string m_buffer;      // file mode: the current block plus a carried partial line
+    // File mode: the current block plus a carried partial line (read into, never zeroed).
+    UninitVector<char> m_buffer;
     std::string_view m_memory; // memory mode
     size_t m_pos = 0;
     bool m_eof = false;

@@ -2,6 +2,7 @@
 // Missing samples, gap filling and resampling (METHODS.md §7).
 
 #include "kinframe/util/result.h"
+#include "kinframe/util/uninit.h"
 
 #include <span>
 #include <string>
@@ -54,7 +55,7 @@ struct Resampled {
     double t0 = 0.0;
     double rateHz = 100.0;
     size_t samples = 0;
-    std::vector<double> values; // samples × channels, in the layout asked for
+    UninitVector<double> values; // samples × channels, in the layout asked for
     size_t duplicatesDropped = 0;
 };
 
