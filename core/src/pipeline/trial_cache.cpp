@@ -86,6 +86,14 @@ class Writer {
         }
     }
     [[nodiscard]] std::string take() { return std::move(m_out); }
+    void reserve(size_t bytes) { m_out.reserve(bytes); }
+    void append(std::string_view bytes) { m_out.append(bytes); }
+    [[nodiscard]] size_t size() const { return m_out.size(); }
+    [[nodiscard]] std::string_view view(size_t at, size_t bytes) const {
+        return std::string_view(m_out).substr(at, bytes);
+    }
+    /// Overwrites the number put at `at` (a placeholder put before what it counts).
+    void patch(size_t at, uint64_t v) { std::memcpy(m_out.data() + at, &v, sizeof v); }
 
   private:
     void raw(const double* p, size_t n) {
@@ -381,22 +389,25 @@ template <class A, class Tables> void visitTables(A& a, Tables& t) {
     }
 }
 
+constexpr size_t kFrameReserve = size_t{1} << 19; // a trial's file, with room
+
 // magic, signature, payload, then the payload's own hash.
 template <class Fill>
 std::string frame(std::string_view magic, const std::string& signature, const Fill& fill) {
+    // Written in place: the payload's size is patched in once it is known (a trial's file is a
+    // third of a megabyte, which copying twice more cost a tenth of the cache's writing).
     Writer w;
+    w.reserve(kFrameReserve);
+    w.append(magic);
+    w.put(signature);
+    const size_t sizeAt = w.size();
+    w.put(uint64_t{0});
+    const size_t payloadAt = w.size();
     fill(w);
-    const std::string payload = w.take();
-    Writer head;
-    head.put(signature);
-    head.put(static_cast<uint64_t>(payload.size()));
-    std::string out(magic);
-    out += head.take();
-    out += payload;
-    Writer tail;
-    tail.put(Signature().add(payload).getValue());
-    out += tail.take();
-    return out;
+    const uint64_t payloadSize = w.size() - payloadAt;
+    w.patch(sizeAt, payloadSize);
+    w.put(Signature().add(w.view(payloadAt, payloadSize)).getValue());
+    return w.take();
 }
 
 // The payload of a framed file, or why it cannot be used.
