@@ -335,7 +335,7 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
             // quaternions or NaN), so the columns are checked as zeros: the gaps' checks once
             // (the three columns share them), the resampling's on zeros.
             std::fill(xyz.begin(), xyz.end(), 0.0);
-            auto orep = fillOrScan(j, qMissing, rec.labels[j] + " orientation");
+            auto orep = scanPointGaps(rec.times, xyz, qMissing, rec.labels[j] + " orientation");
             if (!orep) {
                 return withContext(orep.error(), rec.file, "gap filling");
             }
@@ -396,8 +396,8 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
     // Positions: a joint's three coordinates interleaved and low-passed together.
     std::vector<double> xyzOut(3 * out.samples);
     for (size_t j = 0; j < kKinectJoints; ++j) {
-        // The coordinates to filter (all three of a joint, or none: gap filling treats them
-        // together), in their order.
+        // The coordinates to filter, in their order: all three of a wanted joint, except one
+        // whose first value is not finite (left unfiltered and NaN, as before).
         std::vector<size_t> dims;
         for (size_t d = 0; d < 3; ++d) {
             if (absent[3 * j + d] == kResampleChannel) {

@@ -68,14 +68,8 @@ void pearsonN(const double* const* a, const double* const* b, const size_t* n, d
 } // namespace
 
 double calcPearson(std::span<const double> a, std::span<const double> b) {
-    const size_t n = std::min(a.size(), b.size());
-    if (n < 2) {
-        return std::numeric_limits<double>::quiet_NaN();
-    }
     double r = 0.0;
-    const double* pa = a.data();
-    const double* pb = b.data();
-    pearsonN<1>(&pa, &pb, &n, &r);
+    calcPearsonBatch(std::span(&a, 1), std::span(&b, 1), std::span(&r, 1));
     return r;
 }
 
