@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -123,6 +124,93 @@ TEST(SplineTheory, SeriesSolvedTogetherGiveTheBitsOfEachAlone) {
                             EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "piece " << i;
                         }
                     }
+                }
+            }
+        }
+    }
+}
+
+TEST(SplineTheory, InterleavedSeriesGiveTheBitsOfEachAlone) {
+    // Series side by side in rows wider than them (a stream's rows: stride > lanes), each the
+    // bits of its own solve; with `from`, the slopes from that knot on.
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> value(-2.0, 2.0), step(0.002, 0.03);
+    for (SplineEnd end : {SplineEnd::NotAKnot, SplineEnd::Natural}) {
+        for (size_t n : {2u, 3u, 4u, 5u, 57u, 301u}) {
+            std::vector<double> x(n);
+            for (size_t i = 1; i < n; ++i) {
+                x[i] = x[i - 1] + step(rng);
+            }
+            const auto f = SplineFactor::make(x, end);
+            ASSERT_TRUE(f.ok());
+            for (size_t lanes : {1u, 2u, 3u, 7u, 12u}) {
+                const size_t stride = lanes + 5;
+                std::vector<double> rows(n * stride);
+                for (double& v : rows) {
+                    v = value(rng);
+                }
+                for (size_t from : {size_t(0), n / 2}) {
+                    std::vector<double> s(n * lanes, NAN);
+                    f->solveSlopesInterleaved(rows.data() + 2, stride, lanes, s.data(), from);
+                    for (size_t c = 0; c < lanes; ++c) {
+                        std::vector<double> y(n), alone(n);
+                        for (size_t i = 0; i < n; ++i) {
+                            y[i] = rows[i * stride + 2 + c];
+                        }
+                        f->solveSlopes(y, alone);
+                        // The closed forms (2 knots, 3 not-a-knot) give every slope.
+                        const bool closed = n == 2 || (n == 3 && end == SplineEnd::NotAKnot);
+                        for (size_t i = closed ? 0 : from; i < n; ++i) {
+                            EXPECT_EQ(std::memcmp(&alone[i], &s[i * lanes + c], sizeof(double)), 0)
+                                << "n " << n << " lane " << c << " of " << lanes << " knot " << i;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST(Sync, TimeNormalisationOfInterleavedChannelsGivesEachChannelsBits) {
+    // The pipeline normalises a stream's rows in place: every channel the bits of evaluate()
+    // alone, and a channel with a NaN or an infinity anywhere all NaN.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> value(-3.0, 3.0);
+    for (size_t n : {2u, 3u, 4u, 250u}) {
+        std::vector<double> t(n);
+        for (size_t k = 0; k < n; ++k) {
+            t[k] = 0.5 + static_cast<double>(k) / 100.0;
+        }
+        const EventPair ev{t.front() + 0.3 * (t.back() - t.front()),
+                           t.front() + 0.9 * (t.back() - t.front())};
+        auto plan = TimeNormalisation::make(t, ev);
+        ASSERT_TRUE(plan.ok());
+        const size_t lanes = 9, stride = 13, offset = 3;
+        std::vector<double> rows(n * stride);
+        for (double& v : rows) {
+            v = value(rng);
+        }
+        rows[(n / 2) * stride + offset + 4] = NAN;
+        rows[(n - 1) * stride + offset + 6] = INFINITY;
+        rows[offset + 7] = -INFINITY;
+        std::vector<double> out(101 * lanes, 123.0);
+        plan->evaluateInterleaved(rows.data() + offset, stride, lanes, out.data());
+        for (size_t c = 0; c < lanes; ++c) {
+            std::vector<double> y(n), alone(101);
+            for (size_t k = 0; k < n; ++k) {
+                y[k] = rows[k * stride + offset + c];
+            }
+            const bool finite =
+                std::all_of(y.begin(), y.end(), [](double v) { return std::isfinite(v); });
+            EXPECT_EQ(finite, c != 4 && c != 6 && c != 7);
+            plan->evaluate(y, alone);
+            for (size_t p = 0; p < 101; ++p) {
+                const double got = out[p * lanes + c];
+                if (finite) {
+                    EXPECT_EQ(std::memcmp(&alone[p], &got, sizeof got), 0)
+                        << "n " << n << " channel " << c << " sample " << p;
+                } else {
+                    EXPECT_TRUE(std::isnan(got)) << "n " << n << " channel " << c;
                 }
             }
         }

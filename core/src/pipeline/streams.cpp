@@ -8,7 +8,6 @@
 #include "kinframe/signal/butterworth.h"
 #include "kinframe/signal/gaps.h"
 #include "kinframe/signal/spline.h"
-#include "kinframe/util/uninit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -485,35 +484,13 @@ Result<std::vector<Vec3>> normalise(const UniformStream& s, const EventPair& ev,
         e.file = file;
         return e;
     }
-    std::vector<Vec3> out(101 * count, Vec3::Constant(NAN));
-    // Every coordinate series of the points, read from the stream in one pass over its samples
-    // (series j·3 + d), then all the finite ones normalised together.
-    const size_t S = s.samples;
-    UninitVector<double> y(3 * count * S), normalised(3 * count * 101); // written whole
-    for (size_t k = 0; k < S; ++k) {
-        const Vec3* row = s.data.data() + k * s.points + firstPoint;
-        for (size_t j = 0; j < count; ++j) {
-            for (size_t d = 0; d < 3; ++d) {
-                y[(3 * j + d) * S + k] = row[j][static_cast<long>(d)];
-            }
-        }
-    }
-    std::vector<const double*> ys;
-    std::vector<double*> outs;
-    std::vector<size_t> series;
-    for (size_t c = 0; c < 3 * count; ++c) {
-        const double* yc = y.data() + c * S;
-        if (std::all_of(yc, yc + S, [](double v) { return std::isfinite(v); })) {
-            ys.push_back(yc); // an absent optional marker stays NaN
-            outs.push_back(normalised.data() + c * 101);
-            series.push_back(c);
-        }
-    }
-    plan->evaluate(ys, outs);
-    for (size_t c : series) {
-        for (size_t p = 0; p < 101; ++p) {
-            out[p * count + c / 3][static_cast<long>(c % 3)] = normalised[c * 101 + p];
-        }
+    // The points' coordinates are the stream's rows side by side (series 3j + d of sample k at
+    // row k), read where they are and written straight into the points' 101 rows.
+    static_assert(sizeof(Vec3) == 3 * sizeof(double), "a Vec3 is three packed doubles");
+    std::vector<Vec3> out(101 * count);
+    if (count > 0) {
+        plan->evaluateInterleaved(s.data.data()->data() + 3 * firstPoint, 3 * s.points, 3 * count,
+                                  out.data()->data());
     }
     return out;
 }

@@ -178,6 +178,100 @@ void SplineFactor::solveSlopesN(const double* const* ys, double* const* ss) cons
     }
 }
 
+void SplineFactor::solveSlopesInterleaved(const double* y, size_t stride, size_t lanes, double* s,
+                                          size_t from) const {
+    const size_t n = m_x.size();
+    if (lanes == 0) {
+        return;
+    }
+    if (n == 2 || (n == 3 && m_end == SplineEnd::NotAKnot)) {
+        // The closed forms, one series at a time.
+        std::vector<double> yc(n), sc(n);
+        for (size_t c = 0; c < lanes; ++c) {
+            for (size_t i = 0; i < n; ++i) {
+                yc[i] = y[i * stride + c];
+            }
+            solveSlopes(yc, sc);
+            for (size_t i = 0; i < n; ++i) {
+                s[i * lanes + c] = sc[i];
+            }
+        }
+        return;
+    }
+    const auto& dx = m_dx;
+    thread_local std::vector<double> mPrevBuffer;
+    mPrevBuffer.resize(lanes);
+    double* __restrict mPrev = mPrevBuffer.data();
+    {
+        const double* __restrict y0 = y;
+        const double* __restrict y1 = y + stride;
+        const double* __restrict y2 = y + 2 * stride;
+        double* __restrict s0 = s;
+        const double inv0 = m_invDx[0];
+        for (size_t c = 0; c < lanes; ++c) {
+            mPrev[c] = (y1[c] - y0[c]) * inv0;
+        }
+        if (m_end == SplineEnd::NotAKnot) {
+            const double d0 = m_x[2] - m_x[0];
+            const double inv1 = m_invDx[1];
+            for (size_t c = 0; c < lanes; ++c) {
+                const double m1 = (y2[c] - y1[c]) * inv1;
+                s0[c] = ((dx[0] + 2.0 * d0) * dx[1] * mPrev[c] + dx[0] * dx[0] * m1) / d0;
+            }
+        } else {
+            for (size_t c = 0; c < lanes; ++c) {
+                s0[c] = 3.0 * mPrev[c];
+            }
+        }
+    }
+    for (size_t i = 1; i + 1 < n; ++i) {
+        const double* __restrict yi = y + i * stride;
+        const double* __restrict yn = yi + stride;
+        const double* __restrict sp = s + (i - 1) * lanes;
+        double* __restrict si = s + i * lanes;
+        const double inv = m_invDx[i], dxi = dx[i], dxp = dx[i - 1], w = m_w[i];
+        for (size_t c = 0; c < lanes; ++c) {
+            const double m = (yn[c] - yi[c]) * inv;
+            const double rhs = 3.0 * (dxi * mPrev[c] + dxp * m);
+            si[c] = rhs - w * sp[c];
+            mPrev[c] = m;
+        }
+    }
+    {
+        const double* __restrict ya = y + (n - 3) * stride;
+        const double* __restrict yb = y + (n - 2) * stride;
+        const double* __restrict yc = y + (n - 1) * stride;
+        const double* __restrict sp = s + (n - 2) * lanes;
+        double* __restrict sl = s + (n - 1) * lanes;
+        const double w = m_w[n - 1], inv = m_invDiag[n - 1];
+        if (m_end == SplineEnd::NotAKnot) {
+            const double d1 = m_x[n - 1] - m_x[n - 3];
+            const double invA = m_invDx[n - 3], invB = m_invDx[n - 2];
+            for (size_t c = 0; c < lanes; ++c) {
+                const double ma = (yb[c] - ya[c]) * invA;
+                const double mb = (yc[c] - yb[c]) * invB;
+                const double last =
+                    (dx[n - 2] * dx[n - 2] * ma + (2.0 * d1 + dx[n - 2]) * dx[n - 3] * mb) / d1;
+                sl[c] = (last - w * sp[c]) * inv;
+            }
+        } else {
+            const double invB = m_invDx[n - 2];
+            for (size_t c = 0; c < lanes; ++c) {
+                const double last = 3.0 * ((yc[c] - yb[c]) * invB);
+                sl[c] = (last - w * sp[c]) * inv;
+            }
+        }
+    }
+    for (size_t i = n - 1; i-- > from;) {
+        double* __restrict si = s + i * lanes;
+        const double* __restrict sn = si + lanes;
+        const double sup = m_sup[i], inv = m_invDiag[i];
+        for (size_t c = 0; c < lanes; ++c) {
+            si[c] = (si[c] - sup * sn[c]) * inv;
+        }
+    }
+}
+
 void SplineFactor::solveSlopes(std::span<const double* const> ys,
                                std::span<double* const> slopes) const {
     const size_t n = m_x.size();

@@ -202,6 +202,45 @@ void TimeNormalisation::evaluate(std::span<const double* const> values,
     }
 }
 
+void TimeNormalisation::evaluateInterleaved(const double* values, size_t stride, size_t lanes,
+                                            double* out) const {
+    const size_t n = m_factor.knots().size();
+    if (lanes == 0 || n == 0) {
+        return;
+    }
+    // Which channels are finite throughout: v − v is +0 for a finite v, NaN otherwise.
+    thread_local std::vector<double> badBuffer;
+    badBuffer.assign(lanes, 0.0);
+    double* __restrict bad = badBuffer.data();
+    for (size_t i = 0; i < n; ++i) {
+        const double* __restrict v = values + i * stride;
+        for (size_t c = 0; c < lanes; ++c) {
+            bad[c] += v[c] - v[c];
+        }
+    }
+    m_slopes.resize(n * lanes);
+    const size_t from = m_weights.empty() ? n : m_weights.front().piece;
+    m_factor.solveSlopesInterleaved(values, stride, lanes, m_slopes.data(), from);
+    for (size_t p = 0; p < m_weights.size(); ++p) {
+        const SplineFactor::Weights& w = m_weights[p];
+        const double* __restrict y0 = values + w.piece * stride;
+        const double* __restrict y1 = y0 + stride;
+        const double* __restrict s0 = m_slopes.data() + w.piece * lanes;
+        const double* __restrict s1 = s0 + lanes;
+        double* __restrict o = out + p * lanes;
+        for (size_t c = 0; c < lanes; ++c) {
+            o[c] = w.y0 * y0[c] + w.s0 * s0[c] + w.y1 * y1[c] + w.s1 * s1[c];
+        }
+    }
+    for (size_t c = 0; c < lanes; ++c) {
+        if (bad[c] != 0.0) {
+            for (size_t p = 0; p < m_weights.size(); ++p) {
+                out[p * lanes + c] = std::numeric_limits<double>::quiet_NaN();
+            }
+        }
+    }
+}
+
 Result<std::vector<double>> normaliseTime(std::span<const double> times,
                                           std::span<const double> values, const EventPair& events) {
     auto n = TimeNormalisation::make(times, events);

@@ -26,6 +26,14 @@ class SplineFactor {
     /// for each series the same arithmetic as solveSlopes, so the same bits; the series are
     /// interleaved so that their recurrences overlap.
     void solveSlopes(std::span<const double* const> ys, std::span<double* const> slopes) const;
+    /// The knot slopes of `lanes` series stored interleaved: series c's value at knot i at
+    /// y[i·stride + c], its slope written to s[i·lanes + c]. For each series the arithmetic of
+    /// solveSlopes, so the same bits, with the series side by side in memory (no gathering, and
+    /// the compiler's vector registers hold several). Slopes below knot `from` are not final
+    /// (evaluations that read none of them skip that part of the back substitution). A series
+    /// that is not finite gives slopes that are not to be used.
+    void solveSlopesInterleaved(const double* y, size_t stride, size_t lanes, double* s,
+                                size_t from = 0) const;
     /// Value at t in piece i (x[i] ≤ t ≤ x[i+1]; outside, the piece is extended).
     [[nodiscard]] double evalPiece(size_t i, double t, std::span<const double> y,
                                    std::span<const double> slopes) const;

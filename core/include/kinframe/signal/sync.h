@@ -64,6 +64,11 @@ class TimeNormalisation {
     void evaluate(std::span<const double> values, std::span<double> out101) const;
     /// The same for several channels at once (the same bits as one at a time).
     void evaluate(std::span<const double* const> values, std::span<double* const> out101) const;
+    /// The same for `lanes` channels stored interleaved (channel c at time i at
+    /// values[i·stride + c]), written interleaved (normalised sample p of channel c at
+    /// out[p·lanes + c]): each channel the bits evaluate() gives it alone, a channel with a value
+    /// that is not finite all NaN (as the pipeline leaves an absent point).
+    void evaluateInterleaved(const double* values, size_t stride, size_t lanes, double* out) const;
 
   private:
     TimeNormalisation(SplineFactor f) : m_factor(std::move(f)) {}
