@@ -214,6 +214,68 @@ void expectBothReads(const std::string& text, const Expected& e, size_t markers,
     EXPECT_TRUE(fromFile->warnings.empty());
 }
 
+TEST(ReaderBulk, PlainRowsAreReadAsStrtodReadsEachField) {
+    // parsePlainRow on its own: rows of many fields of every shape (0 to 18 digits before and
+    // after the point, exponents, "nan", "-inf", empty) and of broken ones, against strtod field
+    // by field, with the next line's bytes after the row as in a file's block.
+    std::mt19937_64 rng(20261221);
+    const std::vector<std::string> broken = {"-",   ".",  "-.",  "1.2.3", "--1",  "1-2",
+                                             "12a", "a",  "+5",  " 5",    "5 ",   "0x1p3",
+                                             ".-5", "1e", "-e5", "12..5", "7.7.", "1,5"};
+    size_t rowsRead = 0, rowsRefused = 0;
+    for (int line = 0; line < 3000; ++line) {
+        const size_t count = 1 + rng() % 30;
+        std::vector<std::string> fields;
+        bool expectOk = true;
+        for (size_t i = 0; i < count; ++i) {
+            const unsigned pick = static_cast<unsigned>(rng() % 100);
+            if (pick < 2) {
+                fields.emplace_back(); // empty: taken, marked
+            } else if (pick < 2 + (line % 4 == 0 ? 6 : 0)) {
+                fields.push_back(broken[rng() % broken.size()]);
+                expectOk = false;
+            } else if (pick < 12) {
+                fields.emplace_back(rng() % 2 == 0 ? "nan" : "-inf");
+            } else {
+                fields.push_back(randomNumber(rng));
+            }
+        }
+        std::string text;
+        for (size_t i = 0; i < count; ++i) {
+            text += (i > 0 ? "\t" : "") + fields[i];
+        }
+        text += "\n2\t3\t4\n"; // the next line's bytes after this one, as in a file's block
+        const std::string_view row(text.data(), text.find('\n'));
+        std::vector<double> values(count, -1.0);
+        std::vector<unsigned char> empty(count, 9);
+        const bool ok = parsePlainRow(row, '\t', count, values.data(), empty.data(), nullptr);
+        ASSERT_EQ(ok, expectOk) << "row \"" << row << "\"";
+        if (!ok) {
+            ++rowsRefused;
+            continue;
+        }
+        ++rowsRead;
+        for (size_t i = 0; i < count; ++i) {
+            if (fields[i].empty()) {
+                EXPECT_EQ(empty[i], 1) << i;
+                EXPECT_TRUE(std::isnan(values[i]));
+                continue;
+            }
+            double want = 0;
+            ASSERT_TRUE(strtodWhole(fields[i], want)) << fields[i];
+            EXPECT_EQ(empty[i], 0) << i;
+            if (std::isnan(want)) {
+                EXPECT_TRUE(std::isnan(values[i])) << fields[i];
+            } else {
+                EXPECT_EQ(std::memcmp(&want, &values[i], sizeof want), 0)
+                    << "\"" << fields[i] << "\" read as " << values[i];
+            }
+        }
+    }
+    EXPECT_GT(rowsRead, 2000u);
+    EXPECT_GT(rowsRefused, 300u);
+}
+
 TEST(ReaderBulk, ALargeFileReadsAsEveryFieldSays) {
     Options o; // about 4 MB: several blocks, each cut in two
     Expected e;
