@@ -179,4 +179,13 @@ Status readWholeFileInto(const std::string& path, std::string& buffer) {
     return Ok{};
 }
 
+void adviseWillNeed(const std::vector<std::string>& paths) {
+    for (const std::string& path : paths) {
+        const FdGuard fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+        if (fd.get() >= 0) {
+            (void)::posix_fadvise(fd.get(), 0, 0, POSIX_FADV_WILLNEED);
+        }
+    }
+}
+
 } // namespace kinframe::io

@@ -846,6 +846,37 @@ Result<SessionData> prepareParts(const io::Session& session, const io::Edits& ed
     std::vector<bool> subjectOk(session.subjects.size(), false);
     std::vector<double> bytes(total, 0.0);
     auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
+    // Read-ahead: a trial's files (its cache file when there is one, else its recordings) are
+    // advised to the system a few trials before they are read, so that what is not in memory
+    // comes from the disk while the trials before it are prepared.
+    constexpr size_t kReadAhead = 16;
+    auto adviseTrial = [&](size_t i) {
+        const Job& job = trialJobs[i];
+        std::vector<std::string> paths;
+        if (options.useCache) {
+            std::string cached = getTrialCachePath(
+                d.cacheDir, io::Session::makeTrialKey(
+                                session.subjects[static_cast<size_t>(job.subject)].id, *job.trial));
+            std::error_code ec;
+            if (std::filesystem::exists(cached, ec)) {
+                paths.push_back(std::move(cached));
+            }
+        }
+        if (paths.empty()) {
+            paths.push_back(job.trial->mb);
+            paths.insert(paths.end(), job.trial->kinect.begin(), job.trial->kinect.end());
+        }
+        io::adviseWillNeed(paths);
+    };
+    // A group's first trials, and those where the second of two halves starts (a parallel
+    // loop's threads begin at both).
+    auto adviseGroupStart = [&](const std::vector<size_t>& group) {
+        for (size_t from : {size_t(0), group.size() / 2}) {
+            for (size_t gi = from; gi < std::min(group.size(), from + kReadAhead); ++gi) {
+                adviseTrial(group[gi]);
+            }
+        }
+    };
     arena.execute([&] {
         tbb::parallel_for(size_t(0), staticJobs.size(), [&](size_t i) {
             if (cancelled()) {
@@ -903,10 +934,14 @@ Result<SessionData> prepareParts(const io::Session& session, const io::Edits& ed
     std::vector<std::optional<PreparedTrial>> prepared(trialJobs.size());
     for (size_t g = 0; g < groups.size(); ++g) {
         const std::vector<size_t>& group = groups[g];
+        adviseGroupStart(group);
         arena.execute([&] {
             tbb::parallel_for(size_t(0), group.size(), [&](size_t gi) {
                 if (cancelled()) {
                     return;
+                }
+                if (gi + kReadAhead < group.size()) {
+                    adviseTrial(group[gi + kReadAhead]);
                 }
                 const size_t i = group[gi];
                 const Job& job = trialJobs[i];

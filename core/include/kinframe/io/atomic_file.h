@@ -6,6 +6,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace kinframe::io {
 
@@ -47,5 +48,10 @@ Result<std::string> readWholeFile(const std::string& path);
 /// memory the buffer already has when it is large enough (many files read in a row, such as
 /// a cohort's prepared-trial cache, reuse one buffer and its pages).
 Status readWholeFileInto(const std::string& path, std::string& buffer);
+
+/// Tells the system that the files will be read soon (POSIX_FADV_WILLNEED): those not in
+/// memory are read ahead in the background while other work goes on. Files that cannot be
+/// opened are passed over (their reader reports them).
+void adviseWillNeed(const std::vector<std::string>& paths);
 
 } // namespace kinframe::io
