@@ -10,12 +10,21 @@ if(KINFRAME_USE_JEMALLOC)
   target_link_libraries(kinframe_allocator PUBLIC "${KINFRAME_JEMALLOC_LIBRARY}")
 endif()
 
+# kinframe-cli links core alone: its processing commands start without loading Qt, VTK and
+# what they load (about 300 libraries, a quarter of a second). Its drawing commands (plot,
+# report, video, snapshot) run kinframe-cli-render beside it: the same source with the scene
+# and the widgets.
 add_executable(kinframe-cli main_cli.cpp)
 target_link_libraries(kinframe-cli PRIVATE kinframe_allocator)
 target_link_libraries(kinframe-cli PRIVATE kinframe_core CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb kinframe_warnings)
 if(KINFRAME_BUILD_GUI)
-  target_link_libraries(kinframe-cli PRIVATE kinframe_scene)
-  target_compile_definitions(kinframe-cli PRIVATE KINFRAME_WITH_SCENE)
+  target_compile_definitions(kinframe-cli PRIVATE KINFRAME_RENDER_HELPER="kinframe-cli-render")
+  add_executable(kinframe-cli-render main_cli.cpp)
+  target_link_libraries(kinframe-cli-render PRIVATE kinframe_allocator)
+  target_link_libraries(kinframe-cli-render PRIVATE kinframe_core CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb kinframe_warnings)
+  add_dependencies(kinframe-cli kinframe-cli-render)
+  target_link_libraries(kinframe-cli-render PRIVATE kinframe_scene)
+  target_compile_definitions(kinframe-cli-render PRIVATE KINFRAME_WITH_SCENE)
 
   set(CMAKE_AUTOMOC ON)
   # The application's controllers and window, shared by the executable and the GUI tests.
@@ -29,12 +38,21 @@ if(KINFRAME_BUILD_GUI)
   target_link_libraries(kinframe PRIVATE kinframe_app kinframe_allocator kinframe_warnings)
   # `plot` draws the GUI's own panels offscreen (Qt's offscreen platform, no display needed)
   # with the widgets' panel drawing; the CLI never links the application library.
-  target_sources(kinframe-cli PRIVATE cli_panels.cpp cli_panels.h)
-  target_link_libraries(kinframe-cli PRIVATE kinframe_widgets)
-  target_compile_definitions(kinframe-cli PRIVATE KINFRAME_WITH_PANELS)
+  target_sources(kinframe-cli-render PRIVATE cli_panels.cpp cli_panels.h)
+  target_link_libraries(kinframe-cli-render PRIVATE kinframe_widgets)
+  target_compile_definitions(kinframe-cli-render PRIVATE KINFRAME_WITH_PANELS)
 endif()
-# The CLI draws with the widgets alone (DESIGN.md): linking the application library is a mistake.
+# The CLI draws with the widgets alone (DESIGN.md): linking the application library is a mistake,
+# and the processing executable links neither Qt nor VTK.
 get_target_property(KINFRAME_CLI_LIBS kinframe-cli LINK_LIBRARIES)
-if("kinframe_app" IN_LIST KINFRAME_CLI_LIBS)
-  message(FATAL_ERROR "kinframe-cli must not link kinframe_app")
+foreach(lib kinframe_app kinframe_scene kinframe_widgets)
+  if(lib IN_LIST KINFRAME_CLI_LIBS)
+    message(FATAL_ERROR "kinframe-cli must not link ${lib}")
+  endif()
+endforeach()
+if(TARGET kinframe-cli-render)
+  get_target_property(KINFRAME_CLI_RENDER_LIBS kinframe-cli-render LINK_LIBRARIES)
+  if("kinframe_app" IN_LIST KINFRAME_CLI_RENDER_LIBS)
+    message(FATAL_ERROR "kinframe-cli-render must not link kinframe_app")
+  endif()
 endif()

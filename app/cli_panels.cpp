@@ -88,7 +88,11 @@ int drawPanel(const io::Session& session, const io::Edits& edits, const PanelReq
 }
 
 int writeReportFile(const io::Session& session, const io::Edits& edits,
-                    const widgets::ReportOptions& options, bool quiet) {
+                    const ReportRequest& request, bool quiet) {
+    widgets::ReportOptions options;
+    options.subject = request.subject;
+    options.movement = request.movement;
+    options.out = request.out;
     const auto analysed = analyse(session, edits, pipeline::makeProcessingOptions(edits), "report");
     if (!analysed) {
         return 1;

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_requests.h"
 #ifdef KINFRAME_WITH_PANELS
 #include "cli_panels.h"
 
@@ -31,8 +32,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -744,6 +747,24 @@ int runInit(const InitArgs& a) {
     return 0;
 }
 
+#ifdef KINFRAME_RENDER_HELPER
+// plot, report, video and snapshot draw with Qt and VTK, which this executable does not load
+// (loading their libraries would add a quarter of a second to every command): once their
+// options are parsed, the command line is handed whole to kinframe-cli-render beside it, which
+// draws. Returns only when it cannot be started.
+int runRenderHelper(char** argv) {
+    std::error_code ec;
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::string helper =
+        ((ec ? std::filesystem::path(argv[0]) : self).parent_path() / KINFRAME_RENDER_HELPER)
+            .string();
+    std::cout.flush();
+    ::execv(helper.c_str(), argv);
+    std::cerr << "kinframe-cli: cannot start " << helper << ": " << std::strerror(errno) << '\n';
+    return 1;
+}
+#endif
+
 int runCli(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
@@ -865,7 +886,7 @@ int runCli(int argc, char** argv) {
     bool simQuiet = false;
     sim->add_flag("--quiet", simQuiet, "Print nothing but errors");
 
-#ifdef KINFRAME_WITH_PANELS
+#if defined(KINFRAME_WITH_PANELS) || defined(KINFRAME_RENDER_HELPER)
     auto* plot = app.add_subcommand("plot", "Draw a GUI panel of one trial offscreen (PNG or SVG)");
     kinframe::cli::PanelRequest pr;
     std::string plotSession;
@@ -887,7 +908,7 @@ int runCli(int argc, char** argv) {
 
     auto* report = app.add_subcommand(
         "report", "Write a PDF report: session, settings, recommendation, a page per movement");
-    kinframe::widgets::ReportOptions ro;
+    kinframe::cli::ReportRequest ro;
     std::string reportSession;
     bool reportQuiet = false;
     report->add_option("SESSION", reportSession, "Session folder")->required();
@@ -896,7 +917,7 @@ int runCli(int argc, char** argv) {
     report->add_option("--movement", ro.movement, "Only this movement's page");
     report->add_flag("--quiet", reportQuiet, "Print nothing but errors");
 #endif
-#ifdef KINFRAME_WITH_SCENE
+#if defined(KINFRAME_WITH_SCENE) || defined(KINFRAME_RENDER_HELPER)
     auto* video = app.add_subcommand("video", "Render a trial's playback offscreen into an MP4");
     std::string vidSession, vidSubject, vidMovement, vidOut, vidSize = "1280x720",
                                                              vidCamera = "oblique";
@@ -912,7 +933,7 @@ int runCli(int argc, char** argv) {
         ->check(CLI::IsMember({"front", "side", "top", "oblique"}));
     video->add_flag("--timing", vidTiming, "Print the rendering rate");
 #endif
-#ifdef KINFRAME_WITH_SCENE
+#if defined(KINFRAME_WITH_SCENE) || defined(KINFRAME_RENDER_HELPER)
     auto* snap = app.add_subcommand("snapshot", "Render a picture of the 3D view offscreen (PNG)");
     bool demoScene = false;
     std::string out;
@@ -1001,6 +1022,11 @@ int runCli(int argc, char** argv) {
         }
         return 0;
     }
+#ifdef KINFRAME_RENDER_HELPER
+    if (plot->parsed() || report->parsed() || video->parsed() || snap->parsed()) {
+        return runRenderHelper(argv);
+    }
+#endif
 #ifdef KINFRAME_WITH_PANELS
     if (plot->parsed()) {
         int pw = 0;

@@ -1,5 +1,6 @@
 #pragma once
-// Runs kinframe-cli as a user types it and collects its exit code and output.
+// Runs kinframe-cli (or another command) as a user types it and collects its exit code and
+// output.
 
 #include <array>
 #include <cstdio>
@@ -14,8 +15,9 @@ struct CliRun {
     std::string output; // stdout and stderr
 };
 
-inline CliRun runCli(const std::string& args) {
-    const std::string cmd = std::string("\"") + KINFRAME_CLI_EXE + "\" " + args + " 2>&1";
+/// A command line run by the shell (stdout and stderr collected).
+inline CliRun runCommand(const std::string& commandLine) {
+    const std::string cmd = commandLine + " 2>&1";
     CliRun r;
     FILE* p = popen(cmd.c_str(), "r");
     if (p == nullptr) {
@@ -38,6 +40,11 @@ inline CliRun runCli(const std::string& args) {
         r.signal = WTERMSIG(status);
     }
     return r;
+}
+
+/// kinframe-cli with these arguments.
+inline CliRun runCli(const std::string& args) {
+    return runCommand(std::string("\"") + KINFRAME_CLI_EXE + "\" " + args);
 }
 
 } // namespace kinframe::test

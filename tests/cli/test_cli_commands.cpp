@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 
 using kinframe::test::CliRun;
 using kinframe::test::runCli;
+using kinframe::test::runCommand;
 namespace fs = std::filesystem;
 
 namespace {
@@ -59,6 +61,35 @@ TEST(Cli, HelpListsTheSubcommands) {
     for (const char* sub : {"info", "process", "simulate", "events"}) {
         EXPECT_NE(r.output.find(sub), std::string::npos) << sub << "\n" << r.output;
     }
+}
+
+TEST(Cli, TheProcessingExecutableLoadsNeitherQtNorVtk) {
+    // Its start is part of every command's time: the libraries it needs, as the loader lists
+    // them, are core's (TBB) and the system's, never the GUI's.
+    const CliRun r = runCommand(std::string("ldd \"") + KINFRAME_CLI_EXE + "\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("libtbb"), std::string::npos) << r.output;
+    for (const char* gui : {"libQt6", "libvtk", "libopencv"}) {
+        EXPECT_EQ(r.output.find(gui), std::string::npos) << gui << "\n" << r.output;
+    }
+}
+
+TEST(Cli, ADrawingCommandWithoutItsRendererSaysWhy) {
+    // plot, report, video and snapshot run kinframe-cli-render beside kinframe-cli; alone, the
+    // command fails with the path it looked for, and writes nothing.
+    const fs::path cli(KINFRAME_CLI_EXE);
+    if (!fs::exists(cli.parent_path() / "kinframe-cli-render")) {
+        GTEST_SKIP() << "built without the GUI: no drawing commands";
+    }
+    const std::string dir = tempDir("alone");
+    fs::copy_file(cli, fs::path(dir) / "kinframe-cli");
+    const std::string png = dir + "/demo.png";
+    const CliRun r =
+        runCommand("\"" + dir + "/kinframe-cli\" snapshot --demo-scene --out \"" + png + "\"");
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot start " + dir + "/kinframe-cli-render"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(png));
 }
 
 TEST(Cli, UnknownSubcommandIsAUsageError) {
