@@ -218,26 +218,36 @@ void TimeNormalisation::evaluateInterleaved(const double* values, size_t stride,
             bad[c] += v[c] - v[c];
         }
     }
-    m_slopes.resize(n * lanes);
+    // Each run of finite channels solved and evaluated side by side (a stream's absent points,
+    // such as the orientations a leaf joint does not have, cost nothing); the others NaN.
     const size_t from = m_weights.empty() ? n : m_weights.front().piece;
-    m_factor.solveSlopesInterleaved(values, stride, lanes, m_slopes.data(), from);
-    for (size_t p = 0; p < m_weights.size(); ++p) {
-        const SplineFactor::Weights& w = m_weights[p];
-        const double* __restrict y0 = values + w.piece * stride;
-        const double* __restrict y1 = y0 + stride;
-        const double* __restrict s0 = m_slopes.data() + w.piece * lanes;
-        const double* __restrict s1 = s0 + lanes;
-        double* __restrict o = out + p * lanes;
-        for (size_t c = 0; c < lanes; ++c) {
-            o[c] = w.y0 * y0[c] + w.s0 * s0[c] + w.y1 * y1[c] + w.s1 * s1[c];
+    for (size_t c0 = 0; c0 < lanes;) {
+        size_t c1 = c0;
+        while (c1 < lanes && (bad[c1] == 0.0) == (bad[c0] == 0.0)) {
+            ++c1;
         }
-    }
-    for (size_t c = 0; c < lanes; ++c) {
-        if (bad[c] != 0.0) {
+        const size_t run = c1 - c0;
+        if (bad[c0] != 0.0) {
             for (size_t p = 0; p < m_weights.size(); ++p) {
-                out[p * lanes + c] = std::numeric_limits<double>::quiet_NaN();
+                std::fill_n(out + p * lanes + c0, run, std::numeric_limits<double>::quiet_NaN());
+            }
+            c0 = c1;
+            continue;
+        }
+        m_slopes.resize(n * run);
+        m_factor.solveSlopesInterleaved(values + c0, stride, run, m_slopes.data(), from);
+        for (size_t p = 0; p < m_weights.size(); ++p) {
+            const SplineFactor::Weights& w = m_weights[p];
+            const double* __restrict y0 = values + w.piece * stride + c0;
+            const double* __restrict y1 = y0 + stride;
+            const double* __restrict s0 = m_slopes.data() + w.piece * run;
+            const double* __restrict s1 = s0 + run;
+            double* __restrict o = out + p * lanes + c0;
+            for (size_t c = 0; c < run; ++c) {
+                o[c] = w.y0 * y0[c] + w.s0 * s0[c] + w.y1 * y1[c] + w.s1 * s1[c];
             }
         }
+        c0 = c1;
     }
 }
 
