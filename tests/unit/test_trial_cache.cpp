@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 using namespace kinframe;
 using namespace kinframe::pipeline;
@@ -136,4 +137,33 @@ TEST(TrialCache, SignaturesSeeContentAndBoundaries) {
     EXPECT_NE(Signature().add("ab").add("c").getValue(), Signature().add("a").add("bc").getValue());
     EXPECT_EQ(Signature().add("x").getHex().size(), 16u);
     EXPECT_NE(Signature().add(1.0).getValue(), Signature().add(-1.0).getValue());
+    // Long inputs (hashed 32 bytes at a time): every flipped bit, every two words swapped
+    // (within a 32-byte block and across blocks) and every length gives another value.
+    std::string block(1000, '\0');
+    for (size_t i = 0; i < block.size(); ++i) {
+        block[i] = static_cast<char>((i * 131 + 7) % 251);
+    }
+    const uint64_t whole = Signature().add(block).getValue();
+    std::set<uint64_t> seen{whole};
+    for (size_t bit = 0; bit < 8 * block.size(); bit += 3) {
+        std::string b = block;
+        b[bit / 8] = static_cast<char>(b[bit / 8] ^ (1 << (bit % 8)));
+        EXPECT_TRUE(seen.insert(Signature().add(b).getValue()).second) << "bit " << bit;
+    }
+    for (size_t a : {0u, 8u, 16u, 24u, 32u, 200u}) {
+        for (size_t c : {8u, 16u, 24u, 40u, 512u}) {
+            if (c <= a) {
+                continue;
+            }
+            std::string b = block;
+            std::swap_ranges(b.begin() + static_cast<long>(a), b.begin() + static_cast<long>(a + 8),
+                             b.begin() + static_cast<long>(c));
+            EXPECT_NE(Signature().add(b).getValue(), whole) << "words at " << a << " and " << c;
+        }
+    }
+    for (size_t n = 60; n < 140; ++n) {
+        EXPECT_TRUE(
+            seen.insert(Signature().add(std::string_view(block).substr(0, n)).getValue()).second)
+            << "length " << n;
+    }
 }
