@@ -1,7 +1,7 @@
 #pragma once
 // What `kinframe-cli plot` and `report` are asked for: plain options, no Qt, so that the
 // processing executable parses them (and shows them in --help) and hands the command to
-// kinframe-cli-render, which draws it (README "Command line").
+// kinframe-cli-render, which draws it (README, "The command line").
 
 #include <string>
 #include <vector>

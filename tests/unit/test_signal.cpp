@@ -172,7 +172,7 @@ TEST(SplineTheory, InterleavedSeriesGiveTheBitsOfEachAlone) {
 }
 
 TEST(Sync, TimeNormalisationOfInterleavedChannelsGivesEachChannelsBits) {
-    // The pipeline normalises a stream's rows in place: every channel the bits of evaluate()
+    // The pipeline normalises a stream's rows where they lie: every channel the bits of evaluate()
     // alone, and a channel with a NaN or an infinity anywhere all NaN.
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> value(-3.0, 3.0);

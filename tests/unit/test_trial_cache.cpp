@@ -137,8 +137,9 @@ TEST(TrialCache, SignaturesSeeContentAndBoundaries) {
     EXPECT_NE(Signature().add("ab").add("c").getValue(), Signature().add("a").add("bc").getValue());
     EXPECT_EQ(Signature().add("x").getHex().size(), 16u);
     EXPECT_NE(Signature().add(1.0).getValue(), Signature().add(-1.0).getValue());
-    // Long inputs (hashed 32 bytes at a time): every flipped bit, every two words swapped
-    // (within a 32-byte block and across blocks) and every length gives another value.
+    // Long inputs (hashed 32 bytes at a time): every third bit flipped, two words swapped
+    // (within a 32-byte block and across blocks) and every length from 60 to 139 give another
+    // value.
     std::string block(1000, '\0');
     for (size_t i = 0; i < block.size(); ++i) {
         block[i] = static_cast<char>((i * 131 + 7) % 251);
