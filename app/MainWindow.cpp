@@ -268,6 +268,10 @@ void MainWindow::fillTree() {
         return;
     }
     std::map<std::string, QTreeWidgetItem*> subjects, movements;
+    // A trial whose synchronisation does not hold (sync_r below the threshold, or undefined).
+    const auto syncBroken = [](const pipeline::PreparedTrial& t) {
+        return !(t.syncR >= kSyncThreshold);
+    };
     for (size_t i = 0; i < d->trials.size(); ++i) {
         const auto& t = d->trials[i];
         QTreeWidgetItem*& s = subjects[t.subject];
@@ -286,8 +290,20 @@ void MainWindow::fillTree() {
                 tr("K%1%2")
                     .arg(t.chosenKinect + 1)
                     .arg(t.choiceOverridden ? QStringLiteral("*") : QString()),
-                t.excluded ? tr("excluded") : (warn ? tr("⚠ check") : tr("ok"))});
+                t.excluded      ? tr("excluded")
+                : syncBroken(t) ? tr("⚠ sync?")
+                                : (warn ? tr("⚠ check") : tr("ok"))});
         item->setData(0, Qt::UserRole, static_cast<int>(i));
+        if (syncBroken(t)) {
+            item->setToolTip(3,
+                             (std::isfinite(t.syncR)
+                                  ? tr("sync_r %1 below %2")
+                                        .arg(t.syncR, 0, 'f', 3)
+                                        .arg(kSyncThreshold, 0, 'f', 2)
+                                  : tr("sync_r n/a (a representative point does not move)")) +
+                                 tr(": the events may not put both systems' movements on the same "
+                                    "instants; check them on the Sync tab"));
+        }
         if (static_cast<int>(i) == m_trial) {
             m_tree->setCurrentItem(item);
         }

@@ -371,6 +371,22 @@ void QualityTab::refresh() {
                                         tr("inferred"), tr("long gaps"), tr("ill-conditioned"),
                                         tr("branch switches"), tr("gimbal"),
                                         tr("unavailable segments"), tr("warnings")});
+    // Units (quality.csv's, README "Numbers a reviewer accepts").
+    const QString units[] = {
+        tr("subject/movement/repetition"),
+        tr("marker samples filled: one marker in one frame of the recording, summed over markers"),
+        tr("joint samples filled: one joint in one frame of the recording, summed over joints"),
+        tr("joint samples the SDK marked inferred, treated as missing"),
+        tr("gaps longer than 0.5 s (filled; named in the warnings)"),
+        tr("segment frames (of 101 per segment) with an ill-conditioned definition, MB and "
+           "Kinect"),
+        tr("Kinect segment frames (of 101 per segment) where a method changed branch"),
+        tr("normalised MB samples near gimbal lock"),
+        tr("segments without their markers: their joints are n/a"),
+        tr("the trial's warnings and long gaps")};
+    for (int c = 0; c < 10; ++c) {
+        m_table->horizontalHeaderItem(c)->setToolTip(units[c]);
+    }
     for (size_t i = 0; i < d->trials.size(); ++i) {
         const auto& t = d->trials[i];
         const int r = static_cast<int>(i);

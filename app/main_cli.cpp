@@ -136,6 +136,7 @@ struct ProcessArgs {
     bool quiet = false;
     bool timing = false;
     bool noCache = false;
+    bool noTwistRepair = false;
     bool wholeCohort = false; // analyse every movement at once (not movement by movement)
     std::string shard;        // "I/N"
 
@@ -149,7 +150,8 @@ struct ProcessArgs {
                 {"mb_level", mbLevel},
                 {"kinect_level", kinectLevel},
                 {"cluster_fit", clusterFit},
-                {"keep_going", keepGoing}};
+                {"keep_going", keepGoing},
+                {"no_twist_repair", noTwistRepair}};
     }
     void fromJson(const nlohmann::json& j) {
         methods = j.at("methods").get<std::vector<std::string>>();
@@ -161,6 +163,7 @@ struct ProcessArgs {
         kinectLevel = j.at("kinect_level");
         clusterFit = j.at("cluster_fit");
         keepGoing = j.at("keep_going");
+        noTwistRepair = j.value("no_twist_repair", false);
     }
 };
 
@@ -225,6 +228,9 @@ std::variant<ProcessSetup, int> setupProcess(const ProcessArgs& a, const char* c
             return 2;
         }
         edits->settings.euler = a.euler;
+    }
+    if (a.noTwistRepair) {
+        edits->settings.ksTwistRepair = false;
     }
     pipeline::ProcessingOptions& options = setup.options;
     options = pipeline::makeProcessingOptions(*edits);
@@ -507,6 +513,7 @@ int runEventsAuto(const std::string& folder) {
     }
     int proposed = 0;
     int failed = 0;
+    std::vector<std::string> proposedKeys;
     for (const auto& s : session->subjects) {
         for (const auto& t : s.trials) {
             const std::string key = io::Session::makeTrialKey(s.id, t);
@@ -521,8 +528,29 @@ int runEventsAuto(const std::string& folder) {
                 continue;
             }
             edits->events[key] = *ev;
-            ++proposed;
+            proposedKeys.push_back(key);
         }
+    }
+    // Each proposal checked as `process` will use it: a trial that cannot be prepared with its
+    // proposed events is reported and its events are not written.
+    if (!proposedKeys.empty()) {
+        auto checked = pipeline::prepareSession(*session, *edits,
+                                                pipeline::makeProcessingOptions(*edits), true);
+        if (!checked) {
+            std::cerr << "kinframe-cli events auto: " << checked.error().str() << '\n';
+            return 1;
+        }
+        for (const auto& f : checked->failures) {
+            if (std::find(proposedKeys.begin(), proposedKeys.end(), f.key) != proposedKeys.end()) {
+                std::cerr << "kinframe-cli events auto: " << f.key
+                          << ": cannot place the events (not written): " << f.error.str() << '\n';
+                edits->events.erase(f.key);
+                ++failed;
+            }
+        }
+    }
+    for (const auto& key : proposedKeys) {
+        proposed += edits->events.count(key) != 0 ? 1 : 0;
     }
     if (auto st = io::saveEdits(*edits, session->getEditsPath()); !st) {
         std::cerr << "kinframe-cli events auto: " << st.error().str() << '\n';
@@ -811,6 +839,9 @@ int runCli(int argc, char** argv) {
                    "Process the other trials when one fails (exit 1 still)");
     proc->add_flag("--quiet", pa.quiet, "No progress output");
     proc->add_flag("--timing", pa.timing, "Print wall time, throughput and peak memory");
+    proc->add_flag("--no-twist-repair", pa.noTwistRepair,
+                   "KS as the SDK gives it: leave its twist flips (kinframe.json "
+                   "settings.ks_twist_repair)");
     proc->add_flag("--no-cache", pa.noCache,
                    "Neither read nor write the prepared-trial cache (.kinframe-cache)");
     proc->add_flag("--whole-cohort", pa.wholeCohort,

@@ -108,8 +108,10 @@ if(KINFRAME_BUILD_GUI)
   target_link_libraries(test_report PRIVATE kinframe_app kinframe_snapshot Qt6::Test GTest::gtest
                         kinframe_warnings)
   target_compile_definitions(test_report PRIVATE ${KINFRAME_SNAPSHOT_DEFS}
-    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
-  target_include_directories(test_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/integration")
+    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions"
+    KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}")
+  target_include_directories(test_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/integration"
+                             "${CMAKE_CURRENT_SOURCE_DIR}/unit")
   add_dependencies(test_report kinframe-cli)
   gtest_discover_tests(test_report PROPERTIES ENVIRONMENT "${KINFRAME_TEST_ENV}" LABELS widgets DISCOVERY_TIMEOUT 60 TIMEOUT 600)
 

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 using kinframe::test::CliRun;
 using kinframe::test::runCli;
@@ -197,8 +198,32 @@ TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
                   .rfind("movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n", 0),
               0u)
         << firstLine(out + "/stats.csv");
-    EXPECT_EQ(firstLine(out + "/ranking.csv").rfind("segment,joint,movement,method,rank", 0), 0u);
+    EXPECT_EQ(firstLine(out + "/stats.csv"),
+              "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers,geo_mean,"
+              "geo_sd,jump_trials");
+    EXPECT_EQ(firstLine(out + "/ranking.csv"),
+              "segment,joint,movement,method,r_mean,rmse_mean,geo_mean,rank_r,rank_rmse,rank_geo,"
+              "rank,recommended,note");
     EXPECT_EQ(firstLine(out + "/quality.csv").rfind("subject,movement,repetition", 0), 0u);
+    const std::string qualityHead = firstLine(out + "/quality.csv");
+    const std::string tail = ",unavailable_segments,angle_jumps,sync_r,twist_repairs";
+    ASSERT_GT(qualityHead.size(), tail.size());
+    EXPECT_EQ(qualityHead.substr(qualityHead.size() - tail.size()), tail);
+    // Only what was computed: no zeros for segments no movement ranks (empty fields, no
+    // recommendation), no statistics rows for joints no movement analyses.
+    const auto ranking = kinframe::io::readWholeFile(out + "/ranking.csv");
+    ASSERT_TRUE(ranking.ok());
+    EXPECT_EQ(ranking->find("0.000000"), std::string::npos) << *ranking;
+    for (const char* kept : {"\nhead,,,", "\nchest,,,"}) {
+        const size_t at = ranking->find(kept);
+        ASSERT_NE(at, std::string::npos) << kept;
+        const std::string row = ranking->substr(at + 1, ranking->find('\n', at + 1) - at - 1);
+        EXPECT_NE(row.find(",,,,,,,,,\"no movement analyses"), std::string::npos) << row;
+    }
+    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    ASSERT_TRUE(stats.ok());
+    EXPECT_EQ(stats->find(",neck,"), std::string::npos);
+    EXPECT_EQ(stats->find(",R_hip,"), std::string::npos) << "the mini session has no hip movement";
     const auto summary = kinframe::io::readWholeFile(out + "/summary.json");
     ASSERT_TRUE(summary.ok());
     const auto j = nlohmann::json::parse(*summary);
@@ -552,4 +577,79 @@ TEST(CliImport, KeraalThenEventsThenProcessWritesEveryExport) {
     ASSERT_EQ(summary.at("trials").size(), 1u);
     EXPECT_TRUE(summary.at("trials")[0].at("lag_refined").get<bool>());
     EXPECT_LT(std::abs(summary.at("trials")[0].at("kinect_lag_s").get<double>()), 0.2);
+}
+
+// Events that always process: the KERAAL pair as shipped and with either recording trimmed at
+// either end (so that the two no longer start or end together) goes through import keraal,
+// events auto and process; where the lag would put the Kinect events outside the Kinect
+// recording, they are clamped and the trial's warnings say so. Every exported RMSE is at most
+// 180° (differences on one branch).
+TEST(CliImport, KeraalEventsAutoThenProcessSucceedWithEitherStreamTrimmed) {
+    const std::string keraal = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/keraal";
+    if (!std::filesystem::exists(keraal)) {
+        GTEST_SKIP() << "real sample not found: " << keraal;
+    }
+    struct Case {
+        std::string name;
+        std::string file; // "Kinect" or "Vicon"; "" for the pair as shipped
+        int dropStart = 0, dropEnd = 0;
+        bool clamped = false; // where the lag must have been clamped
+    };
+    const std::vector<Case> cases = {{"as_shipped", "", 0, 0, false},
+                                     {"kinect_end", "Kinect", 0, 40, true},
+                                     {"kinect_start", "Kinect", 40, 0, true},
+                                     {"vicon_end", "Vicon", 0, 80, false},
+                                     {"vicon_start", "Vicon", 80, 0, true}};
+    int clampedSeen = 0;
+    for (const Case& c : cases) {
+        const std::string dir = tempDir("keraal_trim_" + c.name);
+        fs::create_directories(dir + "/in");
+        for (const auto& e : fs::directory_iterator(keraal)) {
+            const std::string name = e.path().filename().string();
+            std::ifstream in(e.path());
+            std::vector<std::string> lines;
+            for (std::string l; std::getline(in, l);) {
+                lines.push_back(l);
+            }
+            size_t from = 0, to = lines.size();
+            if (!c.file.empty() && name.find("-" + c.file + "-") != std::string::npos) {
+                from = static_cast<size_t>(c.dropStart);
+                to -= static_cast<size_t>(c.dropEnd);
+            }
+            std::ofstream out(dir + "/in/" + name);
+            for (size_t i = from; i < to; ++i) {
+                out << lines[i] << '\n';
+            }
+        }
+        const std::string session = dir + "/session", out = dir + "/out";
+        ASSERT_EQ(runCli("import keraal \"" + dir + "/in\" --out \"" + session + "\"").code, 0);
+        const CliRun ev = runCli("events auto \"" + session + "\"");
+        ASSERT_EQ(ev.code, 0) << c.name << ": " << ev.output;
+        const CliRun pr = runCli("process \"" + session + "\" --out \"" + out + "\" --quiet");
+        ASSERT_EQ(pr.code, 0) << c.name << ": " << pr.output;
+        const auto quality = kinframe::io::readWholeFile(out + "/quality.csv");
+        ASSERT_TRUE(quality.ok());
+        const bool clamped = quality->find("events clamped to the recordings") != std::string::npos;
+        if (c.clamped) {
+            EXPECT_TRUE(clamped) << c.name;
+        }
+        clampedSeen += clamped ? 1 : 0;
+        const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+        ASSERT_TRUE(stats.ok());
+        std::stringstream rows(*stats);
+        std::string row;
+        std::getline(rows, row);
+        while (std::getline(rows, row)) {
+            std::vector<std::string> f;
+            std::stringstream ss(row);
+            for (std::string x; std::getline(ss, x, ',');) {
+                f.push_back(x);
+            }
+            ASSERT_GT(f.size(), 6u);
+            if (!f[6].empty()) {
+                EXPECT_LE(std::stod(f[6]), 180.0) << c.name << ": " << row;
+            }
+        }
+    }
+    EXPECT_GE(clampedSeen, 3);
 }

@@ -150,7 +150,31 @@ TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShou
         EXPECT_TRUE(fs::exists(kTemp + "/demo_out/" + std::string(f))) << f;
     }
     const auto& tables = base.analysis->getTables();
-    EXPECT_EQ(tables.stats.size(), 10u * 10u * pipeline::kMethodRows.size() * 3u);
+    // Rows only for what was computed: each of the 10 movements analyses one joint.
+    EXPECT_EQ(tables.stats.size(), 10u * 1u * pipeline::kMethodRows.size() * 3u);
+    for (const auto& row : tables.stats) {
+        const auto& mv = base.data->movements[static_cast<size_t>(row.movement)];
+        EXPECT_TRUE(mv.analyses(base.data->model.joints[static_cast<size_t>(row.joint)].name))
+            << mv.id;
+        EXPECT_TRUE(!std::isfinite(row.rmse.mean) || row.rmse.mean <= 180.0)
+            << mv.id << " " << row.method;
+    }
+    // Recommendations are never dominated: no other method of the segment's overall rows has a
+    // higher r, a lower RMSE and a lower geodesic error at once.
+    for (const auto& rec : tables.ranking) {
+        if (!rec.recommended) {
+            continue;
+        }
+        EXPECT_TRUE(rec.movement.empty());
+        EXPECT_EQ(rec.rank, 1);
+        for (const auto& o : tables.ranking) {
+            if (o.segment == rec.segment && o.movement.empty()) {
+                EXPECT_FALSE(o.meanR > rec.meanR && o.meanRmse < rec.meanRmse &&
+                             o.meanGeo < rec.meanGeo)
+                    << rec.segment << ": " << o.method << " dominates " << rec.method;
+            }
+        }
+    }
     // Change the right thigh's method: only the "selected" rows of the joints with R_thigh change.
     io::Edits edits;
     edits.methods["R_thigh"] = {Method::EB, AlignMode::Off, BranchMode::Exact};
@@ -365,7 +389,9 @@ TEST(PipelineOutliers, OneSetOfSubjectsForTheTableTheBandsAndTheRanking) {
     ASSERT_GE(movement, 0);
     ASSERT_TRUE(joint);
     double tpR = 0;
+    double tpPrimaryR = NAN;
     int tpAxes = 0;
+    const int primary = p.data->movements[static_cast<size_t>(movement)].primaryAxis;
     for (const auto& row : tables.stats) {
         if (row.movement != movement || row.joint != *joint || row.method != "TP") {
             continue;
@@ -386,15 +412,19 @@ TEST(PipelineOutliers, OneSetOfSubjectsForTheTableTheBandsAndTheRanking) {
         if (row.r.n > 0) {
             tpR += row.r.mean;
             ++tpAxes;
+            if (row.axis == primary) {
+                tpPrimaryR = row.r.mean;
+            }
         }
     }
     ASSERT_EQ(tpAxes, 3);
+    ASSERT_TRUE(std::isfinite(tpPrimaryR));
     // The ranking: with every segment at TP, the forearm's TP score for elbow flexion is the
-    // table's TP cells' mean r, over the same subjects.
+    // table's TP cell's r on the movement's primary axis, over the same subjects.
     bool ranked = false;
     for (const auto& r : tables.ranking) {
         if (r.segment == "R_forearm" && r.movement == "elbow_flexion" && r.method == "TP") {
-            EXPECT_NEAR(r.meanR, tpR / 3.0, 1e-12);
+            EXPECT_NEAR(r.meanR, tpPrimaryR, 1e-12);
             ranked = true;
         }
     }
@@ -790,4 +820,34 @@ TEST(KinectPreparation, AJointOnlyCheckedFailsAsItWouldWhenPrepared) {
     io::Recording infNoGap = kinectWithGaps();
     infNoGap.samples[40 * 25 + 12].z() = std::numeric_limits<double>::infinity();
     expectSameFailure(infNoGap, "resample: channel 38");
+}
+
+// Sync that says when it fails: on the demo's first trial, sync_r (the zero-lag r of the two
+// representative points over their events) is above the threshold; with the MB start event
+// dragged by 0.3 s (the user's events, kept as given) it falls below it, the trial is not
+// excluded, and the other trials keep theirs.
+TEST(PipelineSync, AnEventMovedByHandIsFlaggedBySyncR) {
+    const std::string dir = makeSession("sync_demo", "demo", false, 1);
+    const Processed before = process(dir);
+    const auto& t0 = before.data->trials.front();
+    ASSERT_GE(t0.syncR, kSyncThreshold) << t0.key;
+    io::Edits edits;
+    io::TrialEvents ev;
+    ev.mb = EventPair{t0.mbEvents.startS + 0.3, t0.mbEvents.endS};
+    ev.kinect1 = t0.kinectEvents[0];
+    if (t0.kinectEvents.size() > 1) {
+        ev.kinect2 = t0.kinectEvents[1];
+    }
+    edits.events[t0.key] = ev;
+    const Processed after = process(dir, edits);
+    const auto& moved = after.data->trials.front();
+    ASSERT_EQ(moved.key, t0.key);
+    std::printf("%s: sync_r %.3f, with the MB start moved by 0.3 s %.3f\n", t0.key.c_str(),
+                t0.syncR, moved.syncR);
+    EXPECT_LT(moved.syncR, kSyncThreshold);
+    EXPECT_FALSE(moved.excluded);
+    for (size_t i = 1; i < after.data->trials.size(); ++i) {
+        EXPECT_EQ(after.data->trials[i].syncR, before.data->trials[i].syncR)
+            << after.data->trials[i].key;
+    }
 }

@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <algorithm>
 #include <filesystem>
 #include <functional>
@@ -228,30 +230,23 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     // trial's TP frame it starts from, and KS (the sensor's orientations) through the TP frame it
     // is aligned to; the abdomen (SM − SB, RH − SB) never does. Shaking LH in every Kinect file
     // must therefore leave the five other methods' scores for the right thigh exactly as they
-    // were, drop TP's and PT's, move KS's, and make the recommendation the best of the five in
-    // the clean ranking. Segments that never read LH (arm, forearm) keep theirs.
+    // were, worsen TP's and PT's (their geodesic error grows), move KS's, and move the
+    // recommendation away from TP and PT to an undominated method. Segments that never read LH
+    // (arm, forearm) keep theirs.
     const std::string clean = makeSession("ideal_demo", "demo", true, 1);
     io::Edits edits; // every segment TP: what the recommendation must move away from
     const Processed before = process(clean, edits);
     const auto scores = [](const pipeline::CohortTables& t, const std::string& seg) {
-        std::map<std::string, std::pair<double, double>> out;
+        std::map<std::string, std::array<double, 3>> out;
         for (const auto& row : t.ranking) {
             if (row.segment == seg && row.movement.empty()) {
-                out[row.method] = {row.meanR, row.meanRmse};
+                out[row.method] = {row.meanR, row.meanRmse, row.meanGeo};
             }
         }
         return out;
     };
     const auto thighBefore = scores(before.analysis->getTables(), "R_thigh");
     ASSERT_EQ(thighBefore.size(), std::size(kAllMethods));
-    std::string bestOther;
-    for (const auto& row : before.analysis->getTables().ranking) {
-        if (row.segment == "R_thigh" && row.movement.empty() && row.method != "TP" &&
-            row.method != "PT" && row.method != "KS" && bestOther.empty()) {
-            bestOther = row.method; // rows are in rank order
-        }
-    }
-
     const std::string shaken =
         copySession(clean, "shaken_left_hip",
                     [](const io::Recording&, const std::string& path) { return path; });
@@ -283,20 +278,30 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
     const auto& t = after.analysis->getTables();
     const auto thighAfter = scores(t, "R_thigh");
     for (const auto& [method, score] : thighBefore) {
+        const auto& got = thighAfter.at(method);
+        std::printf("R_thigh %s: r %.4f -> %.4f, RMSE %.2f -> %.2f, geodesic %.2f -> %.2f\n",
+                    method.c_str(), score[0], got[0], score[1], got[1], score[2], got[2]);
         if (method == "KS") {
-            EXPECT_TRUE(std::isfinite(score.first)); // the simulator writes orientations
-            EXPECT_GT(std::abs(thighAfter.at(method).first - score.first), 1e-6)
-                << "KS is aligned to the shaken TP frame";
+            EXPECT_TRUE(std::isfinite(score[0])); // the simulator writes orientations
+            EXPECT_GT(std::abs(got[2] - score[2]), 1e-6) << "KS is aligned to the shaken TP frame";
             continue;
         }
         if (method == "TP" || method == "PT") {
-            EXPECT_LT(thighAfter.at(method).first, score.first - 0.05) << method << " must lose";
+            EXPECT_GT(got[2], score[2] + 1.0) << method << " must lose";
         } else {
-            EXPECT_NEAR(thighAfter.at(method).first, score.first, 1e-9) << method;
-            EXPECT_NEAR(thighAfter.at(method).second, score.second, 1e-9) << method;
+            for (size_t k = 0; k < 3; ++k) {
+                EXPECT_NEAR(got[k], score[k], 1e-9) << method << " score " << k;
+            }
         }
     }
-    EXPECT_EQ(t.recommendation.at("R_thigh"), bestOther);
+    const std::string recommendedThigh = t.recommendation.at("R_thigh");
+    EXPECT_NE(recommendedThigh, "TP");
+    EXPECT_NE(recommendedThigh, "PT");
+    const auto& best = thighAfter.at(recommendedThigh);
+    for (const auto& [method, score] : thighAfter) {
+        EXPECT_FALSE(score[0] > best[0] && score[1] < best[1] && score[2] < best[2])
+            << method << " dominates the recommended " << recommendedThigh;
+    }
     for (const char* seg : {"R_arm", "R_forearm"}) {
         // Exactly, but KS: the rewritten files' quaternions are the read ones (normalised) at 4
         // decimals again, a change of ~1e-6 in its scores.
@@ -305,36 +310,36 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
         ASSERT_EQ(a.size(), b.size());
         for (const auto& [method, score] : b) {
             const double tol = method == "KS" ? 1e-4 : 0.0;
-            EXPECT_NEAR(a.at(method).first, score.first, tol) << seg << " " << method;
-            EXPECT_NEAR(a.at(method).second, score.second, tol) << seg << " " << method;
+            for (size_t k = 0; k < 3; ++k) {
+                EXPECT_NEAR(a.at(method)[k], score[k], tol) << seg << " " << method << " " << k;
+            }
         }
     }
 
-    // Recommend applies it: the hip's "selected" rows, averaged over the axes as the ranking
-    // does, are the recommended method's ranking scores of each hip movement.
+    // Recommend applies it: the hip's "selected" rows on each hip movement's primary axis are
+    // the recommended method's ranking scores of that movement.
     const io::Edits recommended = pipeline::applyRecommendation(edits, t);
-    EXPECT_EQ(std::string(toString(recommended.getSegmentSettings("R_thigh").method)), bestOther);
+    EXPECT_EQ(std::string(toString(recommended.getSegmentSettings("R_thigh").method)),
+              recommendedThigh);
     pipeline::Analysis applied(after.data);
     applied.recompute(pipeline::makeAnalysisSettings(after.data->model, recommended));
     const auto& d = *after.data;
     const int hip = *d.model.findJoint("R_hip");
     int compared = 0;
     for (const auto& row : t.ranking) {
-        if (row.segment != "R_thigh" || row.movement.empty() || row.method != bestOther) {
+        if (row.segment != "R_thigh" || row.movement.empty() || row.method != recommendedThigh) {
             continue;
         }
-        double sum = 0;
-        int n = 0;
         for (const auto& sel : applied.getTables().stats) {
-            if (sel.joint == hip && sel.method == "selected" &&
-                d.movements[static_cast<size_t>(sel.movement)].id == row.movement && sel.r.n > 0) {
-                sum += sel.r.mean;
-                ++n;
+            const auto& mv = d.movements[static_cast<size_t>(sel.movement)];
+            if (sel.joint == hip && sel.method == "selected" && mv.id == row.movement &&
+                sel.axis == mv.primaryAxis) {
+                EXPECT_NEAR(sel.r.mean, row.meanR, 1e-12) << row.movement;
+                EXPECT_NEAR(sel.rmse.mean, row.meanRmse, 1e-12) << row.movement;
+                EXPECT_NEAR(sel.geo.mean, row.meanGeo, 1e-12) << row.movement;
+                ++compared;
             }
         }
-        ASSERT_GT(n, 0) << row.movement;
-        EXPECT_NEAR(sum / n, row.meanR, 1e-12) << row.movement;
-        ++compared;
     }
     EXPECT_EQ(compared, 3); // hip flexion, abduction and rotation
 }

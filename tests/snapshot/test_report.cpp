@@ -10,6 +10,7 @@
 #include "kinframe/pipeline/session_data.h"
 #include "kinframe/sim/simulator.h"
 #include "kinframe/widgets/Report.h"
+#include "real_samples.h"
 #include "simulated.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -20,7 +21,10 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <optional>
+#include <sstream>
 
 using namespace kinframe;
 namespace fs = std::filesystem;
@@ -210,4 +214,122 @@ TEST(Report, FromTheWindowsControllerAndCancelled) {
 
 int main(int argc, char** argv) {
     return kinframe::test::runGuiTests(argc, argv);
+}
+
+namespace {
+
+struct Recommended {
+    std::string segment, joint, method, r, rmse, geo; // as printed: r to 3 decimals, ° to 1
+};
+
+std::string fixedText(const std::string& csvValue, int decimals) {
+    return QString::number(std::stod(csvValue), 'f', decimals).toStdString();
+}
+
+// The recommended rows of a ranking.csv (their r, RMSE, geodesic at the report's precision).
+std::vector<Recommended> readRecommended(const std::string& path) {
+    std::vector<Recommended> out;
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "segment,joint,movement,method,r_mean,rmse_mean,geo_mean,rank_r,rank_rmse,"
+                    "rank_geo,rank,recommended,note");
+    while (std::getline(in, line)) {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        for (std::string x; f.size() < 12 && std::getline(ss, x, ',');) {
+            f.push_back(x);
+        }
+        if (f.size() == 12 && f[11] == "yes") {
+            out.push_back(
+                {f[0], f[1], f[3], fixedText(f[4], 3), fixedText(f[5], 1), fixedText(f[6], 1)});
+        }
+    }
+    return out;
+}
+
+// One session through `kinframe-cli process` (ranking.csv), `kinframe-cli report` (page 1, read
+// back with pdftotext) and the Statistics tab of an analysis of the same session and edits:
+// every recommendation must read the same in all three.
+void expectTheSameRecommendation(const std::string& session, const std::string& work) {
+    const std::string cli = KINFRAME_CLI_EXE;
+    const std::string out = work + "/out", pdf = work + "/report.pdf";
+    fs::remove_all(out);
+    fs::remove(pdf);
+    const std::string ok = " > /dev/null 2>&1; echo $?";
+    EXPECT_EQ(run("'" + cli + "' process '" + session + "' --out '" + out + "' --quiet" + ok),
+              "0\n");
+    EXPECT_EQ(run("'" + cli + "' report '" + session + "' --out '" + pdf + "' --quiet" + ok),
+              "0\n");
+    const auto recommended = readRecommended(out + "/ranking.csv");
+    ASSERT_FALSE(recommended.empty()) << session;
+    const std::string page1 = run("pdftotext -l 1 -layout '" + pdf + "' -");
+    auto loaded = io::loadSession(session);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().str();
+    auto edits = io::loadEdits(loaded->getEditsPath());
+    ASSERT_TRUE(edits.ok()) << edits.error().str();
+    auto prepared =
+        pipeline::prepareSession(*loaded, *edits, pipeline::makeProcessingOptions(*edits));
+    ASSERT_TRUE(prepared.ok()) << prepared.error().str();
+    const auto data = std::make_shared<const pipeline::SessionData>(std::move(*prepared));
+    pipeline::Analysis analysis(data);
+    analysis.recompute(pipeline::makeAnalysisSettings(data->model, *edits));
+    widgets::StatsPanel panel;
+    for (const Recommended& r : recommended) {
+        // The report: one table row with the segment, joint, method and the three scores.
+        bool inReport = false;
+        std::stringstream lines(page1);
+        for (std::string l; std::getline(lines, l);) {
+            const size_t a = l.find(r.segment + " ");
+            const size_t b = l.find(" " + r.joint + " ", a == std::string::npos ? 0 : a);
+            const size_t c = l.find(" " + r.method + " ", b == std::string::npos ? 0 : b);
+            const size_t d = l.find(" " + r.r + " ", c == std::string::npos ? 0 : c);
+            const size_t e = l.find(" " + r.rmse + " ", d == std::string::npos ? 0 : d);
+            const size_t g = l.find(" " + r.geo, e == std::string::npos ? 0 : e);
+            inReport = inReport || (a != std::string::npos && b != std::string::npos &&
+                                    c != std::string::npos && d != std::string::npos &&
+                                    e != std::string::npos && g != std::string::npos);
+        }
+        EXPECT_TRUE(inReport) << r.segment << " " << r.method << " " << r.r << " " << r.rmse << " "
+                              << r.geo << " not on page 1:\n"
+                              << page1;
+        // The Statistics tab of a trial whose movement analyses the joint.
+        const auto joint = data->model.findJoint(r.joint);
+        ASSERT_TRUE(joint);
+        std::optional<size_t> trial;
+        for (size_t i = 0; i < data->trials.size() && !trial; ++i) {
+            const auto& mv = data->movements[static_cast<size_t>(data->trials[i].movementIndex)];
+            if (mv.analyses(r.joint)) {
+                trial = i;
+            }
+        }
+        ASSERT_TRUE(trial) << r.joint;
+        panel.show(*data, analysis.getTables(), *trial, *joint);
+        const std::string tab = panel.getRecommendation().toStdString();
+        for (const std::string& want :
+             {r.segment + ": " + r.method, "r " + r.r, "RMSE " + r.rmse, "geodesic " + r.geo}) {
+            EXPECT_NE(tab.find(want), std::string::npos) << want << " not in: " << tab;
+        }
+    }
+}
+
+} // namespace
+
+TEST(Report, TheRecommendationReadsTheSameInRankingCsvTheReportAndTheStatisticsTab) {
+    std::string dir;
+    (void)processSession(dir); // the simulated session of the report tests
+    expectTheSameRecommendation(dir, kTemp + "/same_numbers_sim");
+    // A real one: the KERAAL ELK pair as `import keraal` makes it.
+    const std::string keraal = test::sample("keraal");
+    REQUIRE_SAMPLE(keraal);
+    const std::string work = kTemp + "/same_numbers_elk";
+    fs::remove_all(work);
+    fs::create_directories(work + "/in");
+    for (const auto& e : fs::directory_iterator(keraal)) {
+        fs::copy_file(e.path(), work + "/in/" + e.path().filename().string());
+    }
+    EXPECT_EQ(run("'" + std::string(KINFRAME_CLI_EXE) + "' import keraal '" + work +
+                  "/in' --out '" + work + "/session' > /dev/null"),
+              "");
+    expectTheSameRecommendation(work + "/session", work);
 }

@@ -112,3 +112,53 @@ TEST(KinectSeries, MissingJointsGiveInvalidSamplesNotCrashes) {
         EXPECT_EQ(summariseFlags(s.flags).invalid, 1);
     }
 }
+
+// KS twist repair: a limb frame whose bone axis (ζ) swings smoothly while its twist about ζ
+// turns by 2° a sample; the SDK's flips are added as twists of 60°-175° (either sign) about ζ on
+// some samples. The repair must give back the smooth frames there (the twist nearest to the
+// previous frame) and leave every other sample, and a smooth series, untouched.
+TEST(KsTwistRepair, UndoesInjectedFlipsAndLeavesSmoothFramesAlone) {
+    const int n = 101;
+    std::vector<Mat3> truth;
+    for (int k = 0; k < n; ++k) {
+        const double swing = 0.8 * std::sin(k * 0.05);
+        const Mat3 S = Eigen::AngleAxisd(swing, Vec3(1, 0, 0.3).normalized()).toRotationMatrix();
+        const Mat3 T = Eigen::AngleAxisd(k * 2.0 * M_PI / 180.0, Vec3::UnitY()).toRotationMatrix();
+        truth.push_back(S * T);
+    }
+    std::vector<Mat3> smooth = truth;
+    std::vector<unsigned> flags(n, 0u);
+    repairTwist(smooth, flags);
+    for (int k = 0; k < n; ++k) {
+        EXPECT_EQ(flags[static_cast<size_t>(k)], 0u) << k;
+        EXPECT_LT((smooth[static_cast<size_t>(k)] - truth[static_cast<size_t>(k)]).norm(), 1e-12);
+    }
+    std::vector<Mat3> flipped = truth;
+    const std::vector<std::pair<int, double>> flips = {{10, 175}, {11, 175},  {40, -90},
+                                                       {41, 60},  {70, -150}, {100, 120}};
+    for (const auto& [k, deg] : flips) {
+        flipped[static_cast<size_t>(k)] =
+            flipped[static_cast<size_t>(k)] *
+            Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitY()).toRotationMatrix();
+    }
+    flipped[55] = makeNanMatrix(); // an invalid sample is skipped
+    flags.assign(n, 0u);
+    repairTwist(flipped, flags);
+    int repaired = 0;
+    for (int k = 0; k < n; ++k) {
+        const auto u = static_cast<size_t>(k);
+        repaired += (flags[u] & kFlagTwistRepaired) ? 1 : 0;
+        if (k == 55) {
+            EXPECT_FALSE(flipped[u].allFinite());
+            continue;
+        }
+        // A repaired frame keeps the previous frame's twist: 2° behind the truth a repaired
+        // sample in a row (4° for the second of two flips in a row), never a flip.
+        const double err = Eigen::AngleAxisd(truth[u].transpose() * flipped[u]).angle();
+        EXPECT_LT(err * 180.0 / M_PI, 4.5) << k;
+        if (flags[u] == 0u) {
+            EXPECT_LT(err, 1e-9) << k; // untouched where nothing flipped
+        }
+    }
+    EXPECT_EQ(repaired, static_cast<int>(flips.size()));
+}

@@ -5,7 +5,9 @@
 #include "kinframe/signal/correlation.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -83,14 +85,81 @@ TEST(Statistics, OutliersAboveQ3PlusThreeIqr) {
     EXPECT_TRUE(flags[8]);
 }
 
-TEST(Statistics, RankingAndLabels) {
-    const auto ranked =
-        rankMethods({{"HH", 0.8, 5}, {"TP", 0.9, 7}, {"SF", NAN, 1}, {"EB", 0.9, 6}});
-    ASSERT_EQ(ranked.size(), 4u);
-    EXPECT_EQ(ranked[0].method, "EB"); // tie on r broken by the smaller RMSE
-    EXPECT_EQ(ranked[1].method, "TP");
-    EXPECT_EQ(ranked[2].method, "HH");
-    EXPECT_EQ(ranked[3].method, "SF");
+TEST(Statistics, AngleDifferencesAreWrappedAsNumpyWrapsThem) {
+    const auto g = test::loadFixture("ranking_goldens.json").at("angles");
+    for (const auto& row : g) {
+        const auto a = row.at("a").get<std::vector<double>>();
+        const auto b = row.at("b").get<std::vector<double>>();
+        const auto wrapped = row.at("wrapped").get<std::vector<double>>();
+        for (size_t i = 0; i < a.size(); ++i) {
+            EXPECT_NEAR(wrapDegrees(a[i] - b[i]), wrapped[i], 1e-9) << i;
+            EXPECT_GT(wrapDegrees(a[i] - b[i]), -180.0);
+            EXPECT_LE(wrapDegrees(a[i] - b[i]), 180.0);
+        }
+        const double rmse = calcAngleRmse(a, b);
+        EXPECT_NEAR(rmse, row.at("rmse").get<double>(), 1e-9);
+        EXPECT_LE(rmse, 180.0);
+        // On b's branch: the differences are the wrapped ones.
+        const auto on = alignBranch(a, b);
+        for (size_t i = 0; i < a.size(); ++i) {
+            EXPECT_NEAR(on[i] - b[i], wrapped[i], 1e-9);
+        }
+        EXPECT_EQ(hasAngleJump(a), row.at("jump_a").get<bool>());
+        EXPECT_EQ(hasAngleJump(row.at("jumpy").get<std::vector<double>>()),
+                  row.at("jump_jumpy").get<bool>());
+    }
+    EXPECT_EQ(wrapDegrees(180.0), 180.0);
+    EXPECT_EQ(wrapDegrees(-180.0), 180.0);
+    EXPECT_EQ(wrapDegrees(540.0), 180.0);
+    EXPECT_TRUE(std::isnan(wrapDegrees(NAN)));
+    EXPECT_FALSE(hasAngleJump(std::vector<double>{0.0, NAN, 170.0}));
+}
+
+TEST(Statistics, RankingMatchesRankSumsOfScipyAndIsNeverDominated) {
+    const auto g = test::loadFixture("ranking_goldens.json").at("ranking");
+    auto value = [](const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); };
+    for (const auto& set : g) {
+        std::vector<MethodScore> scores;
+        const auto names = set.at("methods").get<std::vector<std::string>>();
+        for (size_t i = 0; i < names.size(); ++i) {
+            MethodScore m;
+            m.method = names[i];
+            m.meanR = value(set.at("r")[i]);
+            m.meanRmse = value(set.at("rmse")[i]);
+            m.meanGeo = value(set.at("geo")[i]);
+            scores.push_back(m);
+        }
+        const auto ranked = rankMethods(scores);
+        const auto order = set.at("order").get<std::vector<std::string>>();
+        ASSERT_EQ(ranked.size(), order.size());
+        for (size_t i = 0; i < ranked.size(); ++i) {
+            EXPECT_EQ(ranked[i].method, order[i]) << "position " << i;
+            const size_t in = static_cast<size_t>(
+                std::find(names.begin(), names.end(), ranked[i].method) - names.begin());
+            EXPECT_EQ(ranked[i].rankR, set.at("rank_r")[in].get<int>());
+            EXPECT_EQ(ranked[i].rankRmse, set.at("rank_rmse")[in].get<int>());
+            EXPECT_EQ(ranked[i].rankGeo, set.at("rank_geo")[in].get<int>());
+            EXPECT_EQ(ranked[i].rank > 0, set.at("rank_r")[in].get<int>() > 0);
+        }
+        if (ranked.front().rank == 1) {
+            for (const auto& other : ranked) {
+                EXPECT_FALSE(isDominated(ranked.front(), other)) << other.method;
+            }
+        }
+    }
+    // The seed's rule picked the highest r: here SP (r 0.46, RMSE 100.7°) over TP (r 0.32,
+    // RMSE 8.7°); the rank sum does not.
+    const auto demo = rankMethods({{"SP", 0.46, 100.7, 60.0},
+                                   {"KS", 0.40, 15.0, 12.0},
+                                   {"TP", 0.32, 8.7, 9.0},
+                                   {"SF", NAN, 5.0, 5.0}});
+    EXPECT_EQ(demo[0].method, "TP");
+    EXPECT_EQ(demo[0].rank, 1);
+    EXPECT_EQ(demo[3].method, "SF");
+    EXPECT_EQ(demo[3].rank, 0);
+}
+
+TEST(Statistics, Labels) {
     EXPECT_EQ(labelCorrelation(0.2), "none");
     EXPECT_EQ(labelCorrelation(-0.3), "poor");
     EXPECT_EQ(labelCorrelation(0.5), "moderate to good");

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 
 namespace kinframe::widgets {
 
@@ -54,6 +55,14 @@ int getAnalysedJoint(const pipeline::SessionData& d, size_t trial) {
     return d.model.findJoint(mv.joint).value_or(0);
 }
 
+namespace {
+// A curve's legend note when some of its trials have an angle jump (> 90° between two
+// consecutive samples: a change of Euler branch or a flip, not a movement).
+QString jumpNote(int trials) {
+    return trials > 0 ? QObject::tr(" ⚠ angle jump (%n trial(s))", nullptr, trials) : QString();
+}
+} // namespace
+
 std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
                                        const pipeline::CohortTables& tables,
                                        const AngleSource& source, BandMode band, size_t trial,
@@ -85,10 +94,18 @@ std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
             }
         }
         for (size_t r = 0; r < rows.size(); ++r) {
+            int jumps = 0; // the row's trials with an angle jump on this axis (stats.csv)
+            for (const auto& s : tables.stats) {
+                if (s.movement == t.movementIndex && s.joint == joint && s.axis == axis &&
+                    s.method == rows[r]) {
+                    jumps = s.jumpTrials;
+                }
+            }
             for (const auto& row : tables.curves) {
                 if (row.movement == t.movementIndex && row.joint == joint && row.axis == axis &&
                     row.system == "kinect" && row.method == rows[r]) {
-                    add(QString::fromStdString(rows[r]), rowColor(r), row.curve, r > 0);
+                    add(QString::fromStdString(rows[r]) + jumpNote(jumps), rowColor(r), row.curve,
+                        r > 0);
                 }
             }
         }
@@ -103,10 +120,16 @@ std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
         pipeline::calcScopeCurve(mb, joint, axis), false);
     for (size_t r = 0; r < rows.size(); ++r) {
         std::vector<const std::vector<double>*> k;
+        int jumps = 0;
         for (size_t i : trials) {
             k.push_back(source.kinect(i, rows[r], joint));
+            jumps +=
+                k.back() != nullptr && hasAngleJump(std::span<const double>(
+                                           k.back()->data() + static_cast<size_t>(axis) * 101, 101))
+                    ? 1
+                    : 0;
         }
-        add(QString::fromStdString(rows[r]), rowColor(r),
+        add(QString::fromStdString(rows[r]) + jumpNote(jumps), rowColor(r),
             pipeline::calcScopeCurveAt(k, static_cast<size_t>(axis) * 101), r > 0);
     }
     return out;
@@ -211,10 +234,17 @@ StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
     m_table = new QTableWidget;
     m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
     layout->addWidget(m_table, 1);
+    m_recommendation = new QLabel;
+    m_recommendation->setWordWrap(true);
+    layout->addWidget(m_recommendation);
 }
 
 QString StatsPanel::getTitle() const {
     return m_title->text();
+}
+
+QString StatsPanel::getRecommendation() const {
+    return m_recommendation->text();
 }
 
 void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
@@ -256,8 +286,13 @@ void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTabl
     m_table->setColumnCount(8);
     m_table->setHorizontalHeaderLabels({tr("r ξ"), tr("r ζ"), tr("r η"), tr("RMSE ξ"), tr("RMSE ζ"),
                                         tr("RMSE η"), tr("n"), tr("geodesic")});
-    std::array<double, 3> bestR{-2, -2, -2};
-    std::array<int, 3> bestRow{-1, -1, -1};
+    // The "best" highlight: the ranking's rule (rankMethods) over the method rows on the
+    // movement's primary axis: r, RMSE and the geodesic error together.
+    const int primary =
+        std::clamp(d.movements[static_cast<size_t>(t.movementIndex)].primaryAxis, 0, 2);
+    static const char* const kSymbols[3] = {"ξ", "ζ", "η"};
+    std::vector<MethodScore> scores;
+    std::map<std::string, int> rowOf;
     for (const auto& s : tables.stats) {
         if (s.movement != t.movementIndex || s.joint != joint) {
             continue;
@@ -271,30 +306,59 @@ void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTabl
                             ? tr("; %1 subject(s) with r n/a left out").arg(s.r.excluded)
                             : QString()));
         m_table->setItem(r, s.axis, ri);
-        m_table->setItem(
-            r, 3 + s.axis,
-            new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.rmse, 1))));
+        auto* ei = new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.rmse, 1)) +
+                                        (s.jumpTrials > 0 ? QStringLiteral(" ⚠") : QString()));
+        if (s.jumpTrials > 0) {
+            ei->setToolTip(tr("%1 trial(s) with an angle jump (> 90° between consecutive "
+                              "samples): a change of Euler branch or a flip, not agreement")
+                               .arg(s.jumpTrials));
+        }
+        m_table->setItem(r, 3 + s.axis, ei);
         m_table->setItem(r, 6, new QTableWidgetItem(QString::number(s.r.n)));
         auto* gi = new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.geo, 1)));
         gi->setToolTip(tr("geodesic error (°): the angle between the MB and Kinect relative "
                           "rotations of the joint, mean ± SD over subjects"));
         m_table->setItem(r, 7, gi);
-        if (s.method != "selected" && std::isfinite(s.r.mean) &&
-            s.r.mean > bestR[static_cast<size_t>(s.axis)]) {
-            bestR[static_cast<size_t>(s.axis)] = s.r.mean;
-            bestRow[static_cast<size_t>(s.axis)] = r;
+        if (s.method != "selected" && s.axis == primary) {
+            MethodScore m;
+            m.method = s.method;
+            m.meanR = s.r.n > 0 ? s.r.mean : NAN;
+            m.meanRmse = s.rmse.n > 0 ? s.rmse.mean : NAN;
+            m.meanGeo = s.geo.n > 0 ? s.geo.mean : NAN;
+            scores.push_back(m);
+            rowOf[s.method] = r;
         }
     }
-    for (int a = 0; a < 3; ++a) {
-        if (auto* item = bestRow[static_cast<size_t>(a)] >= 0
-                             ? m_table->item(bestRow[static_cast<size_t>(a)], a)
-                             : nullptr) {
-            item->setBackground(getAxisColor(a).lighter(170));
-            QFont f = item->font();
-            f.setBold(true);
-            item->setFont(f);
+    const auto ranked = rankMethods(scores);
+    if (!ranked.empty() && ranked.front().rank == 1) {
+        const int r = rowOf.at(ranked.front().method);
+        for (int c : {primary, 3 + primary, 7}) {
+            if (auto* item = m_table->item(r, c)) {
+                item->setBackground(getAxisColor(primary).lighter(170));
+                QFont f = item->font();
+                f.setBold(true);
+                item->setFont(f);
+                item->setToolTip(item->toolTip() +
+                                 tr("\nbest here: the lowest sum of ranks on r and RMSE (%1) "
+                                    "and the geodesic error")
+                                     .arg(QString::fromUtf8(kSymbols[primary])));
+            }
         }
     }
+    // The ranking's recommendation for the joint's child segment (ranking.csv, the report).
+    QString recommendation;
+    for (const auto& rr : tables.ranking) {
+        if (rr.joint == jd.name && rr.movement.empty() && rr.recommended) {
+            recommendation =
+                tr("Recommended for %1: %2 (over the joint's movements: r %3, RMSE %4°, "
+                   "geodesic %5°)")
+                    .arg(QString::fromStdString(rr.segment), QString::fromStdString(rr.method))
+                    .arg(rr.meanR, 0, 'f', 3)
+                    .arg(rr.meanRmse, 0, 'f', 1)
+                    .arg(rr.meanGeo, 0, 'f', 1);
+        }
+    }
+    m_recommendation->setText(recommendation);
     m_table->resizeColumnsToContents();
 }
 

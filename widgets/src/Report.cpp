@@ -125,13 +125,14 @@ QString settingsHtml(const pipeline::SessionData& d, const io::Edits& edits,
 
 QString recommendationHtml(const pipeline::SessionData& d, const pipeline::CohortTables& t) {
     QString html = QObject::tr(
-        "<h3>Recommendation per segment</h3><p>The method with the best mean Pearson r "
-        "(then the lower RMSE) over the movements that analyse the segment's joint; the "
-        "runner-up and the gap to it are the evidence.</p>");
+        "<h3>Recommendation per segment</h3><p>The method with the lowest sum of its ranks on "
+        "Pearson r and RMSE (each movement's primary axis) and on the geodesic error, averaged "
+        "over the movements that analyse the segment's joint (ties: the higher r); no other "
+        "method is better on all three. The runner-up and the gap to it are the evidence.</p>");
     html +=
         QStringLiteral("<table border=1 cellspacing=0 cellpadding=3 width=100%><tr><th>segment</th>"
                        "<th>joint</th><th>recommended</th><th>mean r</th><th>mean RMSE (°)</th>"
-                       "<th>runner-up (r, RMSE)</th><th>note</th></tr>");
+                       "<th>mean geodesic (°)</th><th>runner-up (r, RMSE, geodesic)</th></tr>");
     std::map<std::string, std::vector<const pipeline::RankingRow*>> bySegment;
     for (const auto& r : t.ranking) {
         if (r.movement.empty()) {
@@ -158,12 +159,12 @@ QString recommendationHtml(const pipeline::SessionData& d, const pipeline::Cohor
         html += QStringLiteral("<tr><td>%1</td><td>%2</td><td><b>%3</b></td><td>%4</td><td>%5</td>"
                                "<td>%6</td><td>%7</td></tr>")
                     .arg(esc(s.name), esc(best->joint), esc(best->method), fixed(best->meanR, 3),
-                         fixed(best->meanRmse, 1),
-                         second == nullptr ? QStringLiteral("—")
-                                           : QStringLiteral("%1 (%2, %3)")
-                                                 .arg(esc(second->method), fixed(second->meanR, 3),
-                                                      fixed(second->meanRmse, 1)),
-                         esc(best->note));
+                         fixed(best->meanRmse, 1), fixed(best->meanGeo, 1),
+                         second == nullptr
+                             ? QStringLiteral("—")
+                             : QStringLiteral("%1 (%2, %3, %4)")
+                                   .arg(esc(second->method), fixed(second->meanR, 3),
+                                        fixed(second->meanRmse, 1), fixed(second->meanGeo, 1)));
     }
     html += QStringLiteral("</table>");
     return html;

@@ -437,6 +437,10 @@ Result<Edits> loadEdits(const std::string& path) {
             }
             e.settings.band = band == "thesis" ? BandMode::Thesis : BandMode::Between;
             e.settings.euler = s.value("euler", "ZYX");
+            if (s.contains("ks_twist_repair") && !s.at("ks_twist_repair").is_boolean()) {
+                return manifestError(path, "settings.ks_twist_repair", "expected true or false");
+            }
+            e.settings.ksTwistRepair = s.value("ks_twist_repair", true);
             if (!findEulerSequence(e.settings.euler)) {
                 return manifestError(path, "settings.euler",
                                      "expected one of the 12 Euler sequences, e.g. ZYX");
@@ -497,6 +501,7 @@ Status saveEdits(const Edits& e, const std::string& path) {
     settings["filter"] = e.settings.filter;
     settings["band"] = e.settings.band == BandMode::Thesis ? "thesis" : "between";
     settings["euler"] = e.settings.euler;
+    settings["ks_twist_repair"] = e.settings.ksTwistRepair;
     j["settings"] = settings;
     return writeFileAtomically(path, j.dump(2) + "\n");
 }

@@ -44,9 +44,30 @@ std::span<const Vec3> sampleAt(std::span<const Vec3> joints, size_t k, size_t pe
 
 } // namespace
 
+void repairTwist(std::vector<Mat3>& R, std::vector<unsigned>& flags) {
+    const Mat3* prev = nullptr;
+    for (size_t k = 0; k < R.size(); ++k) {
+        if (!R[k].allFinite()) {
+            continue;
+        }
+        if (prev != nullptr) {
+            // tr(Dᵀ… ): the twist φ about ζ (y) that brings R_k closest to the previous frame
+            // maximises tr(R_prevᵀ R_k R_y(φ)) = c (D00 + D22) + s (D20 − D02) + D11.
+            const Mat3 D = prev->transpose() * R[k];
+            const double phi = std::atan2(D(2, 0) - D(0, 2), D(0, 0) + D(2, 2));
+            if (std::abs(phi) * 180.0 / M_PI > kTwistFlipDeg) {
+                const Mat3 twist = Eigen::AngleAxisd(phi, Vec3::UnitY()).toRotationMatrix();
+                R[k] = R[k] * twist;
+                flags[k] |= kFlagTwistRepaired;
+            }
+        }
+        prev = &R[k];
+    }
+}
+
 FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3> joints,
                                     size_t samples, const SegmentSettings& settings,
-                                    const StaticReference& staticRef) {
+                                    const StaticReference& staticRef, bool ksTwistRepair) {
     const size_t perSample = samples == 0 ? 0 : joints.size() / samples;
     FrameSeries out;
     if (settings.method == Method::KS) {
@@ -67,6 +88,9 @@ FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3>
                 out.R[k] = R * alignment;
                 out.flags[k] = 0u;
             }
+        }
+        if (ksTwistRepair) {
+            repairTwist(out.R, out.flags); // alignment is about ζ: it commutes with the twist
         }
         return out;
     }
@@ -143,6 +167,7 @@ FrameQuality summariseFlags(std::span<const unsigned> flags) {
         q.branchSwitches += (f & kFlagBranchSwitch) ? 1 : 0;
         q.held += (f & kFlagHeld) ? 1 : 0;
         q.gimbal += (f & kFlagGimbal) ? 1 : 0;
+        q.twistRepairs += (f & kFlagTwistRepaired) ? 1 : 0;
     }
     return q;
 }

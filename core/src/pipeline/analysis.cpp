@@ -92,10 +92,22 @@ RankingRow makeKeptRow(const std::string& segment, Method selected) {
     RankingRow row;
     row.segment = segment;
     row.method = std::string(toString(selected));
-    row.recommended = true;
     row.note = "no movement analyses a joint with this segment as child; the selected method is "
                "kept";
     return row;
+}
+
+// The mean of a curve's finite samples, NaN when none is.
+double meanOfFinite(const std::vector<double>& c) {
+    double sum = 0;
+    int n = 0;
+    for (double v : c) {
+        if (std::isfinite(v)) {
+            sum += v;
+            ++n;
+        }
+    }
+    return n > 0 ? sum / n : NAN;
 }
 
 // Why a joint may have no values: the first trial where its parent or child is unavailable.
@@ -112,13 +124,40 @@ std::string findUnavailableNote(const SessionData& d, int parent, size_t child) 
     return {};
 }
 
-// Per method (kAllMethods order), the sums over the joint's movements of each movement's mean r
-// and RMSE, and how many movements had a value.
+// Per method (kAllMethods order), the sums over the joint's movements of each movement's mean r,
+// RMSE and geodesic error, and how many movements had all three.
 struct OverallScores {
     std::vector<double> r = std::vector<double>(std::size(kAllMethods), 0.0);
     std::vector<double> rmse = std::vector<double>(std::size(kAllMethods), 0.0);
+    std::vector<double> geo = std::vector<double>(std::size(kAllMethods), 0.0);
     std::vector<int> n = std::vector<int>(std::size(kAllMethods), 0);
+    void add(size_t mi, double r_, double rmse_, double geo_) {
+        if (std::isfinite(r_) && std::isfinite(rmse_) && std::isfinite(geo_)) {
+            r[mi] += r_;
+            rmse[mi] += rmse_;
+            geo[mi] += geo_;
+            ++n[mi];
+        }
+    }
 };
+
+// A ranking row of one method's ranked score.
+RankingRow makeRankingRow(const std::string& segment, const std::string& joint,
+                          const std::string& movement, const MethodScore& m) {
+    RankingRow row;
+    row.segment = segment;
+    row.joint = joint;
+    row.movement = movement;
+    row.method = m.method;
+    row.rank = m.rank;
+    row.rankR = m.rankR;
+    row.rankRmse = m.rankRmse;
+    row.rankGeo = m.rankGeo;
+    row.meanR = m.meanR;
+    row.meanRmse = m.meanRmse;
+    row.meanGeo = m.meanGeo;
+    return row;
+}
 
 // The overall rows of a segment's ranking (over all the joint's movements) after its movements'
 // rows; returns the recommended method, if any ranks.
@@ -128,27 +167,27 @@ std::optional<std::string> appendOverallRows(const std::string& segment, const s
                                              std::vector<RankingRow>& rows) {
     std::vector<MethodScore> overall;
     for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
-        overall.push_back({std::string(toString(kAllMethods[mi])),
-                           o.n[mi] ? o.r[mi] / o.n[mi] : NAN,
-                           o.n[mi] ? o.rmse[mi] / o.n[mi] : NAN});
+        MethodScore m;
+        m.method = std::string(toString(kAllMethods[mi]));
+        if (o.n[mi] > 0) {
+            m.meanR = o.r[mi] / o.n[mi];
+            m.meanRmse = o.rmse[mi] / o.n[mi];
+            m.meanGeo = o.geo[mi] / o.n[mi];
+        }
+        overall.push_back(m);
     }
     const auto ranked = rankMethods(overall);
-    for (size_t i = 0; i < ranked.size(); ++i) {
-        RankingRow row;
-        row.segment = segment;
-        row.joint = joint;
-        row.method = ranked[i].method;
-        const bool ranks = std::isfinite(ranked[i].meanR);
-        row.rank = ranks ? static_cast<int>(i + 1) : 0;
-        row.meanR = ranked[i].meanR;
-        row.meanRmse = ranked[i].meanRmse;
-        row.recommended = i == 0 && ranks;
-        row.note = ranks ? "mean r over the joint's three axes and its movements"
-                         : (unavailableNote.empty() ? "no value: not ranked"
-                                                    : unavailableNote + ": not ranked");
+    for (const MethodScore& m : ranked) {
+        RankingRow row = makeRankingRow(segment, joint, "", m);
+        row.recommended = m.rank == 1;
+        row.note = m.rank == 1  ? "best sum of ranks on r, RMSE (primary axis) and geodesic "
+                                  "error over the joint's movements"
+                   : m.rank > 0 ? ""
+                                : (unavailableNote.empty() ? "no value: not ranked"
+                                                           : unavailableNote + ": not ranked");
         rows.push_back(row);
     }
-    if (std::isfinite(ranked.front().meanR)) {
+    if (ranked.front().rank == 1) {
         return ranked.front().method;
     }
     return std::nullopt;
@@ -173,6 +212,7 @@ AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& e
     }
     a.euler = findEulerSequence(edits.settings.euler).value_or(EulerSequence{});
     a.band = edits.settings.band;
+    a.ksTwistRepair = edits.settings.ksTwistRepair;
     return a;
 }
 
@@ -204,6 +244,7 @@ struct Analysis::Cache {
     std::map<std::tuple<size_t, Key, int, int>, RankingEntry> ranking;
     int band = -1;
     bool excludeOutliers = true;
+    int ksTwistRepair = -1;
 };
 
 Analysis::Analysis(std::shared_ptr<const SessionData> data)
@@ -319,9 +360,23 @@ const std::vector<Mat3>& Analysis::findOrCalcFrames(size_t trial, size_t segment
     } else if (segment < t.restRef.size()) {
         ref = t.restRef[segment]; // no Kinect static: the trial's rest windows
     }
-    FrameSeries fs =
-        calcKinectSegmentSeries(m_data->model.segments[segment], t.kinectNorm, kP, s, ref);
+    FrameSeries fs = calcKinectSegmentSeries(m_data->model.segments[segment], t.kinectNorm, kP, s,
+                                             ref, m_settings.ksTwistRepair);
     return cache.emplace(makeKey(s), std::move(fs)).first->second.R;
+}
+
+int Analysis::getTwistRepairCount(size_t trial) const {
+    int n = 0;
+    for (size_t s = 0; s < m_data->model.segments.size(); ++s) {
+        if (m_data->model.segments[s].ksJoint < 0) {
+            continue;
+        }
+        SegmentSettings ks = m_settings.selected[s];
+        ks.method = Method::KS;
+        (void)findOrCalcFrames(trial, s, ks);
+        n += summariseFlags(m_cache->trials[trial].frames[s].at(makeKey(ks)).flags).twistRepairs;
+    }
+    return n;
 }
 
 FrameQuality Analysis::getKinectQuality(size_t trial) const {
@@ -336,6 +391,7 @@ FrameQuality Analysis::getKinectQuality(size_t trial) const {
         total.branchSwitches += q.branchSwitches;
         total.held += q.held;
     }
+    total.twistRepairs = getTwistRepairCount(trial);
     return total;
 }
 
@@ -411,9 +467,14 @@ void calcAgreement(const std::vector<std::vector<double>>& kinect,
         }
         return hi >= lo ? hi - lo : NAN;
     };
+    // The Kinect curves on the MB curves' branch, sample by sample: their differences are
+    // wrapped to (−180°, 180°] for the pooled Bland–Altman and SPM{t}; range of motion reads each
+    // curve as it is.
+    std::vector<std::vector<double>> onBranch;
     for (size_t s = 0; s < n; ++s) {
-        for (size_t p = 0; p < kinect[s].size() && p < mb[s].size(); ++p) {
-            pooled.push_back(kinect[s][p] - mb[s][p]);
+        onBranch.push_back(alignBranch(kinect[s], mb[s]));
+        for (size_t p = 0; p < onBranch[s].size(); ++p) {
+            pooled.push_back(onBranch[s][p] - mb[s][p]);
         }
         const double rk = range(kinect[s]), rm = range(mb[s]);
         romDiff.push_back(rk - rm);
@@ -425,7 +486,7 @@ void calcAgreement(const std::vector<std::vector<double>>& kinect,
     row.pooled.n = static_cast<int>(n);
     row.rom = calcBlandAltman(romDiff);
     row.romIcc = calcIcc(romPairs);
-    row.spm = calcSpmPairedT(kinect, mb);
+    row.spm = calcSpmPairedT(onBranch, mb);
 }
 
 } // namespace
@@ -586,7 +647,10 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
         const size_t m = mj / J;
         const size_t j = mj % J;
         const JointDef& jd = model.joints[j];
-        const bool analysed = d.movements[m].analyses(jd.name);
+        // Only what a movement analyses has statistics: its joints (METHODS.md §9).
+        if (!d.movements[m].analyses(jd.name)) {
+            return;
+        }
         auto& cache = m_cache->stats[mj];
         auto& mbCache = m_cache->mbStats[mj];
         std::vector<CohortCurveRow> curves;
@@ -607,7 +671,7 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                 // The MB band on its own (method empty) leaves out the MB outliers; each method's
                 // cell has its own MB band below, over that cell's subjects.
                 std::optional<CohortCurveRow> curve;
-                if (!c.ids.empty() && analysed) {
+                if (!c.ids.empty()) {
                     std::vector<std::vector<double>> keptMean, keptSd;
                     for (size_t s = 0; s < c.ids.size(); ++s) {
                         if (!(settings.excludeOutliers && out[s])) {
@@ -660,26 +724,24 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                             continue;
                         }
                         rs.push_back(calcPearson(k.mean[s], mbc.mean[s]));
-                        rmses.push_back(calcRmse(k.mean[s], mbc.mean[s]));
-                        double sum = 0;
-                        int n = 0;
-                        for (double g : geo.mean[s]) {
-                            if (std::isfinite(g)) {
-                                sum += g;
-                                ++n;
-                            }
-                        }
-                        geos.push_back(n > 0 ? sum / n : NAN);
+                        rmses.push_back(calcAngleRmse(k.mean[s], mbc.mean[s]));
+                        geos.push_back(meanOfFinite(geo.mean[s]));
                         keptK.push_back(k.mean[s]);
                         keptKSd.push_back(k.sd[s]);
                         keptMb.push_back(mbc.mean[s]);
                         keptMbSd.push_back(mbc.sd[s]);
                     }
+                    for (const auto& trials : p.bySubject[m]) {
+                        for (size_t ti : trials) {
+                            row.jumpTrials +=
+                                hasAngleJump(p.curveOf(ti, static_cast<int>(r), j, a)) ? 1 : 0;
+                        }
+                    }
                     row.r = summarise(rs);
                     row.rmse = summarise(rmses);
                     row.geo = summarise(geos);
                     calcAgreement(keptK, keptMb, row);
-                    if (analysed && !keptK.empty()) {
+                    if (!keptK.empty()) {
                         entry.curve =
                             CohortCurveRow{static_cast<int>(m),
                                            static_cast<int>(j),
@@ -763,71 +825,55 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
             if (!d.movements[m].analyses(jname)) {
                 continue;
             }
-            // The MB side of every method's comparison, per axis: its subject curves and
-            // outliers.
-            std::vector<SubjectCurves> mbAxes;
-            std::vector<std::vector<bool>> mbOutAxes;
-            for (int a = 0; a < 3; ++a) {
-                mbAxes.push_back(p.subjectCurves(m, [&](size_t ti) {
-                    return p.curveOf(ti, -1, static_cast<size_t>(joint), a);
-                }));
-                mbOutAxes.push_back(mbAxes.back().ids.empty()
-                                        ? std::vector<bool>{}
-                                        : findOutlierCurves(mbAxes.back().mean));
-            }
+            // The MB side of every method's comparison on the movement's primary axis: its
+            // subject curves and outliers.
+            const int a = std::clamp(d.movements[m].primaryAxis, 0, 2);
+            const SubjectCurves mb = p.subjectCurves(
+                m, [&](size_t ti) { return p.curveOf(ti, -1, static_cast<size_t>(joint), a); });
+            const std::vector<bool> mbOutAll =
+                mb.ids.empty() ? std::vector<bool>{} : findOutlierCurves(mb.mean);
             std::vector<MethodScore> scores;
             for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
-                double rSum = 0, eSum = 0;
-                int n = 0;
-                for (int a = 0; a < 3; ++a) {
-                    const SubjectCurves& mb = mbAxes[static_cast<size_t>(a)];
-                    const SubjectCurves k = p.subjectCurves(m, [&](size_t ti) {
-                        const auto& src = *rankAngles[ti].at(joint)[mi];
-                        return std::vector<double>(src.begin() + a * static_cast<long>(kP),
-                                                   src.begin() + (a + 1) * static_cast<long>(kP));
-                    });
-                    // The same rule as the table's: MB and Kinect outliers left out.
-                    std::vector<bool> mbOut, kOut;
-                    if (settings.excludeOutliers && !k.ids.empty()) {
-                        mbOut = mbOutAxes[static_cast<size_t>(a)];
-                        kOut = findOutlierCurves(k.mean);
-                    }
-                    std::vector<double> rs, es;
-                    for (size_t si = 0; si < k.ids.size(); ++si) {
-                        if (!mbOut.empty() && (mbOut[si] || kOut[si])) {
-                            continue;
-                        }
-                        rs.push_back(calcPearson(k.mean[si], mb.mean[si]));
-                        es.push_back(calcRmse(k.mean[si], mb.mean[si]));
-                    }
-                    const Summary r = summarise(rs);
-                    const Summary e = summarise(es);
-                    if (r.n > 0) {
-                        rSum += r.mean;
-                        eSum += e.mean;
-                        ++n;
-                    }
+                const auto series = [&](size_t ti, long block) {
+                    const auto& src = *rankAngles[ti].at(joint)[mi];
+                    return std::vector<double>(src.begin() + block * static_cast<long>(kP),
+                                               src.begin() + (block + 1) * static_cast<long>(kP));
+                };
+                const SubjectCurves k =
+                    p.subjectCurves(m, [&](size_t ti) { return series(ti, a); });
+                const SubjectCurves geo =
+                    p.subjectCurves(m, [&](size_t ti) { return series(ti, 3); });
+                // The same rule as the table's: MB and Kinect outliers left out.
+                std::vector<bool> mbOut, kOut;
+                if (settings.excludeOutliers && !k.ids.empty()) {
+                    mbOut = mbOutAll;
+                    kOut = findOutlierCurves(k.mean);
                 }
-                const std::string name(toString(kAllMethods[mi]));
-                scores.push_back({name, n ? rSum / n : NAN, n ? eSum / n : NAN});
-                if (n > 0) {
-                    overall.r[mi] += rSum / n;
-                    overall.rmse[mi] += eSum / n;
-                    ++overall.n[mi];
+                std::vector<double> rs, es, gs;
+                for (size_t si = 0; si < k.ids.size(); ++si) {
+                    if (!mbOut.empty() && (mbOut[si] || kOut[si])) {
+                        continue;
+                    }
+                    rs.push_back(calcPearson(k.mean[si], mb.mean[si]));
+                    es.push_back(calcAngleRmse(k.mean[si], mb.mean[si]));
+                    gs.push_back(meanOfFinite(geo.mean[si]));
                 }
+                MethodScore score;
+                score.method = std::string(toString(kAllMethods[mi]));
+                const Summary r = summarise(rs);
+                if (r.n > 0) {
+                    score.meanR = r.mean;
+                    score.meanRmse = summarise(es).mean;
+                    const Summary g = summarise(gs);
+                    score.meanGeo = g.n > 0 ? g.mean : NAN;
+                }
+                overall.add(mi, score.meanR, score.meanRmse, score.meanGeo);
+                scores.push_back(score);
             }
-            const auto ranked = rankMethods(scores);
-            for (size_t i = 0; i < ranked.size(); ++i) {
-                RankingRow row;
-                row.segment = seg;
-                row.joint = jname;
-                row.movement = d.movements[m].id;
-                row.method = ranked[i].method;
+            for (const MethodScore& ms : rankMethods(scores)) {
+                RankingRow row = makeRankingRow(seg, jname, d.movements[m].id, ms);
                 // A method without a value (an unavailable segment, no subject) is not ranked.
-                row.rank = std::isfinite(ranked[i].meanR) ? static_cast<int>(i + 1) : 0;
                 row.note = row.rank == 0 ? unavailableNote : "";
-                row.meanR = ranked[i].meanR;
-                row.meanRmse = ranked[i].meanRmse;
                 entry.rows.push_back(row);
             }
         }
@@ -879,13 +925,10 @@ CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings
                     out.ranking.back().note = unavailableNote; // of the whole cohort's trials
                 }
             }
-            // A movement's mean r is finite exactly when some axis had a value (n > 0 there).
             for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
                 for (const RankingRow* r : rows) {
-                    if (r->method == toString(kAllMethods[mi]) && std::isfinite(r->meanR)) {
-                        overall.r[mi] += r->meanR;
-                        overall.rmse[mi] += r->meanRmse;
-                        ++overall.n[mi];
+                    if (r->method == toString(kAllMethods[mi])) {
+                        overall.add(mi, r->meanR, r->meanRmse, r->meanGeo);
                     }
                 }
             }
@@ -933,6 +976,20 @@ void Analysis::applySettings(const AnalysisSettings& settings) {
         m_cache->band = static_cast<int>(settings.band);
         m_cache->excludeOutliers = settings.excludeOutliers;
     }
+    const bool twistChanged = m_cache->ksTwistRepair != static_cast<int>(settings.ksTwistRepair);
+    if (twistChanged) { // every KS frame and what was computed from it
+        m_cache->stats.assign(d.movements.size() * J, {});
+        m_cache->ranking.clear();
+        for (auto& t : m_cache->trials) {
+            for (auto& f : t.frames) {
+                f.clear();
+            }
+            for (auto& a : t.angles) {
+                a.clear();
+            }
+        }
+        m_cache->ksTwistRepair = static_cast<int>(settings.ksTwistRepair);
+    }
     if (m_cache->euler != settings.euler.name()) {
         for (auto& t : m_cache->trials) {
             for (auto& a : t.angles) {
@@ -961,7 +1018,7 @@ std::string getAnalysisSignature(const SessionData& d, const AnalysisSettings& s
     }
     Signature sig;
     sig.add(d.signature).add(s.euler.name()).add(static_cast<int64_t>(s.band));
-    sig.add(static_cast<int64_t>(s.excludeOutliers));
+    sig.add(static_cast<int64_t>(s.excludeOutliers)).add(static_cast<int64_t>(s.ksTwistRepair));
     for (const SegmentSettings& seg : s.selected) {
         sig.add(static_cast<int64_t>(seg.method)).add(static_cast<int64_t>(seg.align));
         sig.add(static_cast<int64_t>(seg.branch));

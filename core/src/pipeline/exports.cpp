@@ -46,7 +46,7 @@ std::string formatMeanSd(const Summary& s, int decimals) {
 
 namespace {
 std::string formatAgreementCsvOf(const SessionData& d, const CohortTables& tables) {
-    auto v = [](double x) { return std::isfinite(x) ? num(x) : std::string("n/a"); };
+    auto v = [](double x) { return num(x); }; // a value not computed is an empty field
     std::string out = "movement,joint,method,axis,n,bias,sd_diff,loa_low,loa_high,rom_bias,"
                       "rom_sd_diff,rom_loa_low,rom_loa_high,rom_bias_ci_low,rom_bias_ci_high,"
                       "rom_loa_low_ci_low,rom_loa_low_ci_high,rom_loa_high_ci_low,"
@@ -84,7 +84,7 @@ constexpr int kNormalisedSamples = 101; // 0…100 % of the movement
 
 namespace {
 std::string formatSpmCsvOf(const SessionData& d, const CohortTables& tables) {
-    auto v = [](double x) { return std::isfinite(x) ? num(x) : std::string("n/a"); };
+    auto v = [](double x) { return num(x); }; // a value not computed is an empty field
     std::string out = "movement,joint,method,axis,n,fwhm,threshold,percent,t\n";
     for (const StatRow& s : tables.stats) {
         const std::string prefix = d.movements[static_cast<size_t>(s.movement)].id + "," +
@@ -131,7 +131,7 @@ std::string formatSpmClustersCsv(const Analysis& a) {
 namespace {
 std::string formatStatsCsvOf(const SessionData& d, const CohortTables& tables) {
     std::string out = "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers,"
-                      "geo_mean,geo_sd\n";
+                      "geo_mean,geo_sd,jump_trials\n";
     for (const StatRow& s : tables.stats) {
         std::string outl;
         for (const auto& o : s.outliers) {
@@ -142,7 +142,7 @@ std::string formatStatsCsvOf(const SessionData& d, const CohortTables& tables) {
                axisName(s.axis) + "," + num(s.r.mean) + "," + num(s.r.sd) + "," + num(s.rmse.mean) +
                "," + num(s.rmse.sd) + "," + std::to_string(s.r.n) + "," +
                std::to_string(s.r.excluded) + "," + outl + "," + num(s.geo.mean) + "," +
-               num(s.geo.sd) + "\n";
+               num(s.geo.sd) + "," + std::to_string(s.jumpTrials) + "\n";
     }
     return out;
 }
@@ -281,11 +281,14 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         }
     }
     // ranking.csv
-    std::string ranking = "segment,joint,movement,method,rank,r_mean,rmse_mean,recommended,note\n";
+    std::string ranking = "segment,joint,movement,method,r_mean,rmse_mean,geo_mean,rank_r,"
+                          "rank_rmse,rank_geo,rank,recommended,note\n";
+    auto rank = [](int r) { return r > 0 ? std::to_string(r) : std::string(); };
     for (const RankingRow& r : tables.ranking) {
         ranking += r.segment + "," + r.joint + "," + r.movement + "," + r.method + "," +
-                   (r.rank > 0 ? std::to_string(r.rank) : "") + "," + num(r.meanR) + "," +
-                   num(r.meanRmse) + "," + (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
+                   num(r.meanR) + "," + num(r.meanRmse) + "," + num(r.meanGeo) + "," +
+                   rank(r.rankR) + "," + rank(r.rankRmse) + "," + rank(r.rankGeo) + "," +
+                   rank(r.rank) + "," + (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
     }
     // quality.csv
     std::string quality =
@@ -293,7 +296,7 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         "long_gaps,ill_conditioned_frames,invalid_frames,branch_switches,gimbal_samples,kinect_"
         "chosen,"
         "kinect_correlation,choice_overridden,events,excluded,kinect_lag_s,reference,warnings,"
-        "unavailable_segments\n";
+        "unavailable_segments,angle_jumps,sync_r,twist_repairs\n";
     nlohmann::json trialsJson = nlohmann::json::array();
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
@@ -324,7 +327,20 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
                 unavailableJson[d.model.segments[s].name] = t.unavailable[s];
             }
         }
-        quality += buf + warnings + "\",\"" + describeUnavailableSegments(d.model, t) + "\"\n";
+        // Curves (method row × analysed joint × axis) of the trial with an angle jump.
+        int jumps = 0;
+        for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
+            const auto joint = model.findJoint(name);
+            for (size_t r = 0; joint && r < kMethodRows.size(); ++r) {
+                const double* a = src.jointAngles(ti, static_cast<int>(r), *joint);
+                for (size_t k = 0; k < 3; ++k) {
+                    jumps += hasAngleJump(std::span<const double>(a + k * 101, 101)) ? 1 : 0;
+                }
+            }
+        }
+        quality += buf + warnings + "\",\"" + describeUnavailableSegments(d.model, t) + "\"," +
+                   std::to_string(jumps) + "," + num(t.syncR, 4) + "," +
+                   std::to_string(fq.twistRepairs) + "\n";
         nlohmann::json tj;
         tj["key"] = t.key;
         tj["events"] = {{"mb", {t.mbEvents.startS, t.mbEvents.endS}},
@@ -336,10 +352,14 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         tj["kinect_chosen"] = "kinect" + std::to_string(t.chosenKinect + 1);
         tj["kinect_lag_s"] = t.kinectLagS;
         tj["lag_refined"] = t.lagRefined;
+        tj["sync_r"] = std::isfinite(t.syncR) ? nlohmann::json(t.syncR) : nlohmann::json(nullptr);
+        tj["sync_ok"] = std::isfinite(t.syncR) && t.syncR >= kSyncThreshold;
         tj["reference"] = t.reference;
         tj["kinect_correlation"] = t.kinectCorrelation;
         tj["long_gaps"] = t.quality.longGaps;
         tj["warnings"] = t.quality.warnings;
+        tj["angle_jumps"] = jumps;
+        tj["twist_repairs"] = fq.twistRepairs;
         tj["unavailable_segments"] = unavailableJson;
         trialsJson.push_back(tj);
     }
@@ -364,6 +384,7 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         {"euler", st.euler.name()},
         {"band", st.band == BandMode::Thesis ? "thesis" : "between"},
         {"exclude_outliers", st.excludeOutliers},
+        {"ks_twist_repair", st.ksTwistRepair},
         {"methods", methods}};
     s["recommendation"] = tables.recommendation;
     s["trials"] = trialsJson;
@@ -383,6 +404,7 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
                              {"n", r.r.n},
                              {"n_na", r.r.excluded},
                              {"outliers", r.outliers},
+                             {"jump_trials", r.jumpTrials},
                              {"geo_mean", val(r.geo.mean)},
                              {"geo_sd", val(r.geo.sd)}});
     }

@@ -253,6 +253,42 @@ Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const io::Session& se
     return ev;
 }
 
+// The Kinect events that follow the MB events by lag (t_kinect − t_mb), clamped to both
+// recordings: where the lag would put a Kinect event outside its recording, the MB event and the
+// Kinect event move in together, so that both windows still span the same instants. Returns the
+// warning that names the clamp ("" when none was needed), or an error when no window is left.
+Result<std::string> followByLag(EventPair& mb, double lag, const UniformStream& mbStream,
+                                const UniformStream& kinect, EventPair& out) {
+    const double start = std::max({mb.startS, kinect.t0 - lag, mbStream.t0});
+    const double end = std::min({mb.endS, kinect.endTime() - lag, mbStream.endTime()});
+    if (!(end > start)) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "the MB events %.3f … %.3f s moved by the lag of %.3f s to lie within the "
+                      "Kinect recording (%.3f … %.3f s)",
+                      mb.startS, mb.endS, lag, kinect.t0, kinect.endTime());
+        Error e;
+        e.expected = buf;
+        e.found = "no common window";
+        return e;
+    }
+    std::string warning;
+    if (start != mb.startS || end != mb.endS) {
+        char buf[260];
+        std::snprintf(buf, sizeof buf,
+                      "events clamped to the recordings: the lag of %.3f s put the Kinect events "
+                      "at %.3f … %.3f s, outside its recording (%.3f … %.3f s); MB events %.3f … "
+                      "%.3f s became %.3f … %.3f s",
+                      lag, mb.startS + lag, mb.endS + lag, kinect.t0, kinect.endTime(), mb.startS,
+                      mb.endS, start, end);
+        warning = buf;
+    }
+    mb = {start, end};
+    out = {std::clamp(start + lag, kinect.t0, kinect.endTime()),
+           std::clamp(end + lag, kinect.t0, kinect.endTime())};
+    return warning;
+}
+
 // The lag (s) that best aligns the speed of the MB representative point with that of the
 // Kinect joint (both on 100 Hz grids starting at mbT0 and kT0), searched within ±2 s, refined by
 // a parabola through the peak; nullopt without a clear peak (r < 0.5).
@@ -606,13 +642,27 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
                 pt.kinectLagS = *lag;
                 pt.lagRefined = true;
                 if (pt.eventsAuto) {
-                    pt.kinectEvents[kc] = {pt.mbEvents.startS + *lag, pt.mbEvents.endS + *lag};
+                    if (auto w = followByLag(pt.mbEvents, *lag, streams->mb, streams->kinect[kc],
+                                             pt.kinectEvents[kc]);
+                        !w) {
+                        return withContext(w.error(), t.kinect[kc], pt.key + " (Kinect events)");
+                    } else if (!w->empty()) {
+                        pt.quality.warnings.push_back(*w);
+                    }
                 }
             } else {
                 pt.quality.warnings.push_back("lag refinement: no clear cross-correlation peak; "
                                               "the events' lag is kept");
             }
         }
+    }
+    // Does the synchronisation hold? The representative points at zero lag over the events.
+    {
+        const size_t kc = static_cast<size_t>(pt.chosenKinect);
+        pt.syncR = calcSyncCorrelation(
+            crop(getRepresentativeMb(*streams, session, model, *cluster), streams->mb, pt.mbEvents),
+            crop(getPointTrajectory(streams->kinect[kc], static_cast<size_t>(*joint)),
+                 streams->kinect[kc], pt.kinectEvents[kc]));
     }
     // Time normalisation of the metric positions.
     auto mbN =
@@ -836,7 +886,16 @@ Result<SessionData> prepareParts(const io::Session& session, const io::Edits& ed
             trialJobs.push_back({static_cast<int>(s), &t});
         }
     }
-    const size_t total = staticJobs.size() + trialJobs.size();
+    // Progress counts the static trials that exist and the trials (a subject without a static
+    // trial is prepared too, but not reported as one).
+    const auto hasStatic = [&](const io::SubjectRef& ref) {
+        return !ref.staticMb.empty() || !ref.staticKinect.empty();
+    };
+    size_t staticCount = 0;
+    for (const auto& ref : session.subjects) {
+        staticCount += hasStatic(ref) ? 1 : 0;
+    }
+    const size_t total = staticCount + trialJobs.size();
     std::atomic<size_t> done{0};
     std::mutex mutex;
     std::optional<Error> firstError;
@@ -844,7 +903,7 @@ Result<SessionData> prepareParts(const io::Session& session, const io::Edits& ed
     tbb::task_arena arena(threads);
     d.subjects.resize(session.subjects.size());
     std::vector<bool> subjectOk(session.subjects.size(), false);
-    std::vector<double> bytes(total, 0.0);
+    std::vector<double> bytes(staticJobs.size() + trialJobs.size(), 0.0);
     auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
     // Read-ahead: a trial's files (its cache file when there is one, else its recordings) are
     // advised to the system a few trials before they are read, so that what is not in memory
@@ -905,7 +964,7 @@ Result<SessionData> prepareParts(const io::Session& session, const io::Edits& ed
                     firstError = ps.error();
                 }
             }
-            if (progress) {
+            if (progress && hasStatic(ref)) {
                 progress(++done, total, ref.id + "/static");
             }
         });

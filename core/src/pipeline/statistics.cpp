@@ -50,17 +50,23 @@ MeanSdCurve calcCohortCurve(std::span<const std::vector<double>> subjectMeans,
     return out;
 }
 
-double calcRmse(std::span<const double> a, std::span<const double> b) {
-    const size_t n = std::min(a.size(), b.size());
+namespace {
+// The root mean square of diff(i) over i < n (NaN for n = 0).
+template <class Diff> double calcRms(size_t n, const Diff& diff) {
     if (n == 0) {
         return kNaN;
     }
     double ss = 0.0;
     for (size_t i = 0; i < n; ++i) {
-        const double d = a[i] - b[i];
+        const double d = diff(i);
         ss += d * d;
     }
     return std::sqrt(ss / static_cast<double>(n));
+}
+} // namespace
+
+double calcRmse(std::span<const double> a, std::span<const double> b) {
+    return calcRms(std::min(a.size(), b.size()), [&](size_t i) { return a[i] - b[i]; });
 }
 
 Summary summarise(std::span<const double> values) {
@@ -154,18 +160,94 @@ std::vector<bool> findOutlierCurves(std::span<const std::vector<double>> curves)
 }
 
 std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores) {
-    std::stable_sort(scores.begin(), scores.end(), [](const MethodScore& a, const MethodScore& b) {
-        const bool fa = std::isfinite(a.meanR);
-        const bool fb = std::isfinite(b.meanR);
+    auto ranked = [](const MethodScore& m) {
+        return std::isfinite(m.meanR) && std::isfinite(m.meanRmse) && std::isfinite(m.meanGeo);
+    };
+    // Competition rank of each ranked method on one score: 1 + how many are strictly better.
+    auto rankOn = [&](auto better, auto set) {
+        for (MethodScore& a : scores) {
+            if (!ranked(a)) {
+                continue;
+            }
+            int r = 1;
+            for (const MethodScore& b : scores) {
+                r += ranked(b) && better(b, a) ? 1 : 0;
+            }
+            set(a, r);
+        }
+    };
+    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanR > a.meanR; },
+           [](MethodScore& a, int r) { a.rankR = r; });
+    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanRmse < a.meanRmse; },
+           [](MethodScore& a, int r) { a.rankRmse = r; });
+    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanGeo < a.meanGeo; },
+           [](MethodScore& a, int r) { a.rankGeo = r; });
+    std::stable_sort(scores.begin(), scores.end(), [&](const MethodScore& a, const MethodScore& b) {
+        const bool fa = ranked(a);
+        const bool fb = ranked(b);
         if (fa != fb) {
             return fa;
         }
-        if (fa && a.meanR != b.meanR) {
+        if (!fa) {
+            return false;
+        }
+        const int sa = a.rankR + a.rankRmse + a.rankGeo;
+        const int sb = b.rankR + b.rankRmse + b.rankGeo;
+        if (sa != sb) {
+            return sa < sb;
+        }
+        if (a.meanR != b.meanR) {
             return a.meanR > b.meanR;
         }
-        return a.meanRmse < b.meanRmse;
+        if (a.meanRmse != b.meanRmse) {
+            return a.meanRmse < b.meanRmse;
+        }
+        return a.meanGeo < b.meanGeo;
     });
+    for (size_t i = 0; i < scores.size(); ++i) {
+        scores[i].rank = ranked(scores[i]) ? static_cast<int>(i + 1) : 0;
+    }
     return scores;
+}
+
+bool isDominated(const MethodScore& a, const MethodScore& b) {
+    return b.meanR > a.meanR && b.meanRmse < a.meanRmse && b.meanGeo < a.meanGeo;
+}
+
+double wrapDegrees(double d) {
+    if (!std::isfinite(d)) {
+        return d;
+    }
+    double w = std::fmod(d, 360.0); // (−360, 360), the sign of d
+    if (w > 180.0) {
+        w -= 360.0;
+    } else if (w <= -180.0) {
+        w += 360.0;
+    }
+    return w;
+}
+
+double calcAngleRmse(std::span<const double> a, std::span<const double> b) {
+    return calcRms(std::min(a.size(), b.size()),
+                   [&](size_t i) { return wrapDegrees(a[i] - b[i]); });
+}
+
+std::vector<double> alignBranch(std::span<const double> a, std::span<const double> b) {
+    const size_t n = std::min(a.size(), b.size());
+    std::vector<double> out(n);
+    for (size_t i = 0; i < n; ++i) {
+        out[i] = b[i] + wrapDegrees(a[i] - b[i]);
+    }
+    return out;
+}
+
+bool hasAngleJump(std::span<const double> curve) {
+    for (size_t i = 1; i < curve.size(); ++i) {
+        if (std::abs(curve[i] - curve[i - 1]) > 90.0) { // false when either is NaN
+            return true;
+        }
+    }
+    return false;
 }
 
 std::string labelCorrelation(double r) {

@@ -13,9 +13,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 2\n";
+constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 3\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
-constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 1\n";
+constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 2\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
 
 // Appends values in the machine's byte order (a cache is read where it was written).
@@ -271,6 +271,7 @@ template <class A, class Trial> void visitTrial(A& a, Trial& t) {
     a(t.reference);
     a(t.kinectLagS);
     a(t.lagRefined);
+    a(t.syncR);
     a(t.unavailable);
     a(t.restRef);
     a(t.kinectToMb);
@@ -336,6 +337,7 @@ template <class A, class T> void visitStatRow(A& a, T& r) {
     visitSummary(a, r.rmse);
     visitSummary(a, r.geo);
     a(r.outliers);
+    a(r.jumpTrials);
     visitBlandAltman(a, r.pooled);
     visitBlandAltman(a, r.rom);
     for (auto* icc : {&r.romIcc.icc21, &r.romIcc.icc31}) {
@@ -373,8 +375,12 @@ template <class A, class Tables> void visitTables(A& a, Tables& t) {
         b(r.movement);
         b(r.method);
         b(r.rank);
+        b(r.rankR);
+        b(r.rankRmse);
+        b(r.rankGeo);
         b(r.meanR);
         b(r.meanRmse);
+        b(r.meanGeo);
         b(r.recommended);
         b(r.note);
     });

@@ -63,6 +63,30 @@ std::vector<double> calcDisplacementMagnitude(std::span<const Vec3> p) {
     return d;
 }
 
+namespace {
+// A series resampled linearly to n samples over its whole span.
+std::vector<double> resampleLinear(const std::vector<double>& x, size_t n) {
+    std::vector<double> out(n, std::numeric_limits<double>::quiet_NaN());
+    if (x.size() < 2) {
+        return out;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        const double u =
+            static_cast<double>(i) * static_cast<double>(x.size() - 1) / static_cast<double>(n - 1);
+        const size_t k = std::min(static_cast<size_t>(u), x.size() - 2);
+        const double f = u - static_cast<double>(k);
+        out[i] = x[k] + f * (x[k + 1] - x[k]);
+    }
+    return out;
+}
+} // namespace
+
+double calcSyncCorrelation(std::span<const Vec3> mbPoint, std::span<const Vec3> kinectPoint) {
+    const auto a = resampleLinear(calcDisplacementMagnitude(mbPoint), 101);
+    const auto b = resampleLinear(calcDisplacementMagnitude(kinectPoint), 101);
+    return calcPearson(a, b);
+}
+
 KinectChoice chooseKinect(std::span<const std::vector<Vec3>> clusterMarkers,
                           std::span<const std::vector<Vec3>> kinectJoints) {
     KinectChoice choice;

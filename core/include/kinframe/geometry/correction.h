@@ -26,6 +26,7 @@ enum FrameFlag : unsigned {
     kFlagBranchSwitch = 1u << 2,   // the method changed branch at this sample
     kFlagHeld = 1u << 3,           // singular (SF pole): previous frame held
     kFlagGimbal = 1u << 4,         // Euler decomposition near gimbal lock
+    kFlagTwistRepaired = 1u << 5,  // KS: the SDK's twist flip undone (closest to the previous)
 };
 
 /// Rotations of a series with a flag per sample.

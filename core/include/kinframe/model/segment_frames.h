@@ -46,7 +46,16 @@ StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3>
 /// first valid sample serves.
 FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3> joints,
                                     size_t samples, const SegmentSettings& settings,
-                                    const StaticReference& ref);
+                                    const StaticReference& ref, bool ksTwistRepair = true);
+
+/// Above this change of twist about the bone (ζ) between consecutive samples a KS frame is a flip
+/// of the SDK's, not a movement (45° between samples of a normalised movement is several hundred
+/// degrees per second).
+constexpr double kTwistFlipDeg = 45.0;
+/// KS twist repair: each frame whose twist about ζ differs from the previous (repaired) frame's by
+/// more than kTwistFlipDeg is replaced by the rotation with its own ζ closest to the previous frame
+/// (R·R_y(φ*)), and flagged kFlagTwistRepaired. Invalid frames are skipped.
+void repairTwist(std::vector<Mat3>& R, std::vector<unsigned>& flags);
 
 /// Counts of the flags of a series (the quality report).
 struct FrameQuality {
@@ -55,6 +64,7 @@ struct FrameQuality {
     int illConditioned = 0;
     int branchSwitches = 0;
     int held = 0;
+    int twistRepairs = 0;
     int gimbal = 0;
 };
 

@@ -30,6 +30,7 @@ struct AnalysisSettings {
     EulerSequence euler;                   // default ZYX
     BandMode band = BandMode::Thesis;
     bool excludeOutliers = true;
+    bool ksTwistRepair = true; // KS frames: twist flips undone (repairTwist)
 };
 
 /// Settings from the session's edits (per-segment choices, Euler sequence, band).
@@ -53,6 +54,7 @@ struct StatRow {
     Summary rmse;
     Summary geo; // geodesic error of the joint (degrees), the same on its three axis rows
     std::vector<std::string> outliers; // subjects left out
+    int jumpTrials = 0; // the movement's trials whose curve of this row has an angle jump
     // Agreement over the same subjects (METHODS.md §10, agreement.csv): Bland–Altman on the
     // pooled samples of the subject-mean curves and on per-subject range of motion, and the
     // ICCs of range of motion; NaN below 3 subjects.
@@ -69,9 +71,13 @@ struct RankingRow {
     std::string joint;
     std::string movement; // "" for the recommendation over all the joint's movements
     std::string method;
-    int rank = 0;
-    double meanR = 0.0;
-    double meanRmse = 0.0;
+    int rank = 0; // 0: not ranked (a score is missing)
+    int rankR = 0, rankRmse = 0, rankGeo = 0;
+    // r and RMSE on the movement's primary axis, the geodesic error; for a row with an empty
+    // movement, each averaged over the joint's movements. NaN where not computed.
+    double meanR = NAN;
+    double meanRmse = NAN;
+    double meanGeo = NAN;
     bool recommended = false;
     std::string note;
 };
@@ -133,6 +139,8 @@ class Analysis {
                                                     const SegmentSettings& s) const;
     /// Per-trial flag counts of the Kinect frames of the selected settings (quality report).
     [[nodiscard]] FrameQuality getKinectQuality(size_t trial) const;
+    /// KS frames of a trial whose twist flip was repaired, over every segment KS can compute.
+    [[nodiscard]] int getTwistRepairCount(size_t trial) const;
     /// Gimbal-locked samples of the MB angles of a trial.
     [[nodiscard]] int getMbGimbalCount(size_t trial) const;
 

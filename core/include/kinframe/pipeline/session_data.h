@@ -96,6 +96,9 @@ struct PreparedTrial {
     /// the mean of the start and end event differences, or the refined lag.
     double kinectLagS = 0.0;
     bool lagRefined = false;
+    /// The zero-lag correlation of the two systems' representative points over their events
+    /// (calcSyncCorrelation, quality.csv `sync_r`); below kSyncThreshold the trial is "sync?".
+    double syncR = NAN;
     /// Per segment, why its marker-based frame cannot be computed ("no RANKM" in the static
     /// trial or in this one), "" when it can: its frames are NaN and its joints n/a.
     std::vector<std::string> unavailable;

@@ -5,6 +5,7 @@
 #include "kinframe/signal/correlation.h"
 #include "kinframe/util/settings.h"
 
+#include <cmath>
 #include <optional>
 #include <span>
 #include <string>
@@ -27,6 +28,18 @@ MeanSdCurve calcCohortCurve(std::span<const std::vector<double>> subjectMeans,
 /// Root mean square difference of two equally long curves.
 double calcRmse(std::span<const double> a, std::span<const double> b);
 
+/// An angle difference in degrees on one branch: wrapped to (−180°, 180°].
+double wrapDegrees(double d);
+/// RMSE of two angle curves (degrees) with every per-sample difference wrapped to (−180°, 180°]
+/// first (METHODS.md §8 as KinFrame amends it): never above 180°.
+double calcAngleRmse(std::span<const double> a, std::span<const double> b);
+/// a moved onto b's branch sample by sample: b + wrap(a − b) (NaN where either is NaN). Its
+/// differences to b are the wrapped ones, for Bland–Altman and SPM{t}.
+std::vector<double> alignBranch(std::span<const double> a, std::span<const double> b);
+/// Whether a curve jumps by more than 90° between two consecutive samples (an angle jump: a
+/// change of Euler branch or a flip, not a movement at 101 samples).
+bool hasAngleJump(std::span<const double> curve);
+
 /// Mean and sample SD over the finite values; n counts them (NaN values are left out).
 struct Summary {
     double mean = 0.0;
@@ -44,15 +57,29 @@ double calcPercentile(std::vector<double> values, double q);
 /// Q3 + 3·IQR of those distances.
 std::vector<bool> findOutlierCurves(std::span<const std::vector<double>> curves);
 
-/// A method's score for one movement, joint and axis.
+/// A method's score for one movement and joint: mean r and RMSE on the movement's primary axis,
+/// mean geodesic error (NaN where not computed).
 struct MethodScore {
     std::string method;
-    double meanR = 0.0;
-    double meanRmse = 0.0;
+    double meanR = NAN;
+    double meanRmse = NAN;
+    double meanGeo = NAN;
+    // Set by rankMethods: the competition rank (1 = best, ties share the lowest) on each of the
+    // three, and the final rank; 0 when the method is not ranked.
+    int rankR = 0;
+    int rankRmse = 0;
+    int rankGeo = 0;
+    int rank = 0;
 };
 
-/// Sorted by mean r (descending), ties by mean RMSE (ascending); undefined r last.
+/// The ranking rule (KinFrame's replacement of METHODS.md §8's "highest mean r"): a method with
+/// all three scores is ranked by the sum of its ranks on r (descending), RMSE and geodesic error
+/// (ascending), ties broken by r, then RMSE, then geodesic error. Methods missing a score come
+/// last, unranked. The first is never dominated: no other method has a higher r, a lower RMSE and
+/// a lower geodesic error at once (each would give it a strictly better rank on all three).
 std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores);
+/// Whether a is dominated by b: b strictly better on r, RMSE and geodesic error.
+bool isDominated(const MethodScore& a, const MethodScore& b);
 
 /// Dawson & Trapp label of |r|: none, poor, moderate to good, very good to excellent; "n/a" for
 /// NaN.

@@ -37,6 +37,16 @@ KinectChoice chooseKinect(std::span<const std::vector<Vec3>> clusterMarkers,
 /// |p(k) − p(0)| for a point trajectory (invariant to each device's global frame).
 std::vector<double> calcDisplacementMagnitude(std::span<const Vec3> p);
 
+/// Below this sync_r a trial is marked "sync?" (quality.csv, the session tree): its events or lag
+/// likely do not put the two systems' movements on the same instants.
+constexpr double kSyncThreshold = 0.8;
+
+/// sync_r (METHODS.md §7 as KinFrame amends it): the zero-lag Pearson r of the displacement
+/// magnitudes |p(k) − p(0)| of the two systems' representative points, each over its own event
+/// window and resampled linearly to 101 samples (so both span the same instants when the events
+/// are synchronised). NaN when either is flat or has fewer than 2 samples or a NaN.
+double calcSyncCorrelation(std::span<const Vec3> mbPoint, std::span<const Vec3> kinectPoint);
+
 /// A start and end time in one stream's clock (seconds).
 struct EventPair {
     double startS = 0.0;

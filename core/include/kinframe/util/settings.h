@@ -16,6 +16,9 @@ struct Settings {
     std::string filter = "wavelet"; // or "butterworth"
     BandMode band = BandMode::Thesis;
     std::string euler = "ZYX";
+    /// KS: keep the twist about the bone continuous where the SDK flips it (settings.
+    /// ks_twist_repair, `--no-twist-repair`).
+    bool ksTwistRepair = true;
     bool operator==(const Settings&) const = default;
 };
 

@@ -88,9 +88,13 @@ class StatsPanel : public QWidget {
     [[nodiscard]] QString getTitle() const;
     /// The table as CSV text.
     [[nodiscard]] QString toCsv() const;
+    /// The ranking's recommendation for the joint's child segment, with its scores ("" when
+    /// nothing is recommended).
+    [[nodiscard]] QString getRecommendation() const;
 
   private:
     QLabel* m_title = nullptr;
+    QLabel* m_recommendation = nullptr;
     QTableWidget* m_table = nullptr;
 };
 
