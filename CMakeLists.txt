@@ -37,6 +37,7 @@ set(KINFRAME_REAL_SAMPLES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/real_sample
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)
 if(KINFRAME_USE_JEMALLOC)
   find_library(KINFRAME_JEMALLOC_LIBRARY NAMES jemalloc)
   find_path(KINFRAME_JEMALLOC_INCLUDE_DIR NAMES jemalloc/jemalloc.h)

@@ -25,7 +25,7 @@ target_include_directories(kinframe_core PUBLIC
   "${CMAKE_CURRENT_BINARY_DIR}/include")
 target_link_libraries(kinframe_core
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb kinframe_warnings)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb ZLIB::ZLIB kinframe_warnings)
 target_compile_definitions(kinframe_core PUBLIC
   KINFRAME_RESOURCES_DIR="${KINFRAME_RESOURCES_DIR}")
 set_target_properties(kinframe_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -32,6 +32,8 @@ declare -A seeds=(
   [keraal_kinect]="$samples/keraal"
   [keraal_vicon]="$samples/keraal"
   [kinect_sdk_text]="$samples/kinect"
+  [uiprmd_kinect]="$here/tests/fuzz/regressions/uiprmd_kinect"
+  [uiprmd_vicon]="$here/tests/fuzz/regressions/uiprmd_vicon"
 )
 run_one() {
   local reader="$1"
@@ -67,7 +69,7 @@ echo "fuzz: each target for ${seconds} s or ${runs} runs (-1: no run limit), ${j
   | tee -a "$out/report.txt"
 status=0
 pids=()
-for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d keraal_kinect keraal_vicon kinect_sdk_text}; do
+for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d keraal_kinect keraal_vicon kinect_sdk_text uiprmd_kinect uiprmd_vicon}; do
   run_one "$reader" &
   pids+=($!)
   if [ "${#pids[@]}" -ge "$jobs" ]; then

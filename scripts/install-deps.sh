@@ -9,6 +9,7 @@ packages=(
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev qt6-svg-dev libgl-dev
   libvtk9-dev
   libeigen3-dev
+  zlib1g-dev
   libopencv-dev
   libtbb-dev
   libjemalloc-dev

@@ -34,7 +34,7 @@ endif()
 file(GLOB KINFRAME_UNIT_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
 add_executable(test_core ${KINFRAME_UNIT_SOURCES})
 target_link_libraries(test_core PRIVATE kinframe_core GTest::gtest_main kinframe_warnings
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json ZLIB::ZLIB)
 target_compile_definitions(test_core PRIVATE
   KINFRAME_FIXTURES_DIR="${KINFRAME_FIXTURES}"
   KINFRAME_TEST_TEMP="${KINFRAME_TEST_TEMP}"

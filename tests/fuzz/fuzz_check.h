@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
+#include <utility>
 
 namespace kinframe::fuzz {
 
@@ -59,6 +61,17 @@ inline std::string problem(const Result<io::Recording>& r, const std::string& na
         }
     }
     return "";
+}
+
+/// A UI-PRMD Kinect pair in one input: the positions, a line "#ANGLES#", the angles; without
+/// that line, the two halves.
+inline std::pair<std::string_view, std::string_view> splitPair(std::string_view bytes) {
+    const std::string_view mark = "#ANGLES#\n";
+    const size_t at = bytes.find(mark);
+    if (at != std::string_view::npos) {
+        return {bytes.substr(0, at), bytes.substr(at + mark.size())};
+    }
+    return {bytes.substr(0, bytes.size() / 2), bytes.substr(bytes.size() / 2)};
 }
 
 inline void check(const Result<io::Recording>& r) {

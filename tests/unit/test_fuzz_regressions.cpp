@@ -28,6 +28,12 @@ TEST(FuzzRegressions, EveryKeptInputIsHandled) {
         {"keraal_kinect", io::parseKeraalKinect},
         {"keraal_vicon", io::parseKeraalVicon},
         {"kinect_sdk_text", io::parseKinectSdkText},
+        {"uiprmd_kinect",
+         [](std::string_view t, const std::string& n) {
+             const auto [positions, angles] = fuzz::splitPair(t);
+             return io::parseUiPrmdKinect(positions, angles, n);
+         }},
+        {"uiprmd_vicon", io::parseUiPrmdVicon},
     };
     const fs::path root = fs::path(KINFRAME_FUZZ_REGRESSIONS_DIR);
     ASSERT_TRUE(fs::is_directory(root)) << root;

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 
 using namespace kinframe;
 using namespace kinframe::io;
@@ -437,4 +438,99 @@ TEST(ReaderFaults, C3dTruncatedAndCorrupted) {
         }
     }
     EXPECT_FALSE(parseC3d("", "e.c3d").ok());
+}
+
+namespace {
+// UI-PRMD rows: n comma-separated decimals a row, no header.
+std::string uiPrmdRows(size_t n, int rows, double scale) {
+    std::string s;
+    for (int k = 0; k < rows; ++k) {
+        for (size_t i = 0; i < n; ++i) {
+            s += (i ? "," : "") + num(scale * (0.5 + 0.01 * static_cast<double>(i) + 0.001 * k));
+        }
+        s += "\n";
+    }
+    return s;
+}
+} // namespace
+
+TEST(ReaderFaults, UiPrmdVicon) {
+    // Frame 1 (line 2), marker 4, y: field 13 of 117.
+    checkMutations(uiPrmdRows(117, 3, 1000.0), parseUiPrmdVicon, "txt",
+                   {2, 13, ',', 1, 4, false, false});
+}
+
+// The Kinect pair: the positions mutated as every reader's input is (cut anywhere, garbage
+// bytes, line ends), each value replaced by what is not a finite number (an error at its line
+// and column, in the positions or in the angles), and rows that do not pair up.
+TEST(ReaderFaults, UiPrmdKinectPair) {
+    // SpineMid's offset along y, as the files have it: the positions' first-row check.
+    std::string positions = uiPrmdRows(66, 3, 10.0);
+    std::string angles = uiPrmdRows(66, 3, 20.0);
+    auto spineMidAlongY = [](std::string& text) {
+        std::string out;
+        std::stringstream lines(text);
+        for (std::string l; std::getline(lines, l);) {
+            std::vector<std::string> f;
+            std::stringstream fields(l);
+            for (std::string x; std::getline(fields, x, ',');) {
+                f.push_back(x);
+            }
+            f[3] = "0.000000";
+            f[5] = "0.000000";
+            for (size_t i = 0; i < f.size(); ++i) {
+                out += (i ? "," : "") + f[i];
+            }
+            out += "\n";
+        }
+        text = out;
+    };
+    spineMidAlongY(positions);
+    const std::string name = "pair.txt";
+    auto ok = parseUiPrmdKinect(positions, angles, name);
+    ASSERT_TRUE(ok.ok()) << ok.error().str();
+    EXPECT_EQ(ok->frameCount(), 3u);
+    auto expectSane = [&](const std::string& p, const std::string& a, const std::string& what) {
+        auto r = parseUiPrmdKinect(p, a, name);
+        if (!r.ok()) {
+            EXPECT_NE(r.error().str().find(name), std::string::npos)
+                << what << ": " << r.error().str();
+        } else {
+            EXPECT_EQ(r->samples.size(), r->frameCount() * r->labelCount()) << what;
+            EXPECT_EQ(r->orientations.size(), r->samples.size()) << what;
+        }
+    };
+    expectSane("", angles, "empty positions");
+    expectSane(positions, "", "empty angles");
+    for (size_t cut = 1; cut < positions.size(); cut += 37) {
+        expectSane(positions.substr(0, cut), angles, "positions cut at " + std::to_string(cut));
+        expectSane(positions, angles.substr(0, cut), "angles cut at " + std::to_string(cut));
+    }
+    std::string garbage = positions;
+    for (size_t i = 7; i < garbage.size(); i += 53) {
+        garbage[i] = static_cast<char>(0x80 + (i % 90));
+    }
+    expectSane(garbage, angles, "garbage bytes");
+    for (const bool inAngles : {false, true}) {
+        for (const char* bad : {"nan", "1e999", "abc", ""}) {
+            Spot spot{2, 20, ',', 1, 0, false, false};
+            int column = 0;
+            const std::string p = inAngles ? positions : replaceField(positions, spot, bad, column);
+            const std::string a = inAngles ? replaceField(angles, spot, bad, column) : angles;
+            auto r = parseUiPrmdKinect(p, a, name);
+            ASSERT_FALSE(r.ok()) << bad << " accepted";
+            EXPECT_EQ(r.error().line, 2) << r.error().str();
+            EXPECT_EQ(r.error().column, column) << r.error().str();
+            EXPECT_NE(r.error().str().find(inAngles ? "angle" : "coordinate"), std::string::npos)
+                << r.error().str();
+        }
+    }
+    // Rows that do not pair up, and an angles file given as the positions.
+    auto fewer = parseUiPrmdKinect(positions, uiPrmdRows(66, 2, 20.0), name);
+    ASSERT_FALSE(fewer.ok());
+    EXPECT_NE(fewer.error().str().find("as many rows"), std::string::npos) << fewer.error().str();
+    auto swapped = parseUiPrmdKinect(angles, angles, name);
+    ASSERT_FALSE(swapped.ok());
+    EXPECT_NE(swapped.error().str().find("positions row"), std::string::npos)
+        << swapped.error().str();
 }

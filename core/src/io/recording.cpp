@@ -145,13 +145,7 @@ Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
 }
 
 std::string sniffFormat(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-        return "";
-    }
-    std::string head(16384, '\0');
-    f.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<size_t>(f.gcount()));
+    const std::string head = readHead(path, 16384); // through gzip when it is compressed
     if (head.size() >= 512 && static_cast<unsigned char>(head[1]) == 0x50) {
         return "c3d";
     }
@@ -172,9 +166,14 @@ std::string sniffFormat(const std::string& path) {
             return h.find("\nBODY_NAMES") != std::string_view::npos ? "qtm-6d" : "qtm-tsv";
         }
     }
-    // Comma-separated rows of 101 fields starting with a tick count: KinectReader.
     const auto eol = h.find('\n');
     const std::string_view first = h.substr(0, eol);
+    // UI-PRMD: comma-separated decimals, no header: 66 (Kinect positions or angles, 22 joints)
+    // or 117 (Vicon, 39 markers) a row.
+    if (const std::string ui = sniffUiPrmd(first); !ui.empty()) {
+        return ui;
+    }
+    // Comma-separated rows of 101 fields starting with a tick count: KinectReader.
     size_t commas = 0;
     for (char c : first) {
         commas += c == ',' ? 1 : 0;
@@ -252,6 +251,17 @@ Result<Recording> readRecording(const std::string& path) {
     if (format == "kinect-sdk-text") {
         return readKinectSdkText(path);
     }
+    if (format == "uiprmd-kinect") {
+        return readUiPrmdKinect(path);
+    }
+    if (format == "uiprmd-vicon") {
+        return readUiPrmdVicon(path);
+    }
+    if (format == "uiprmd-vicon-angles") {
+        return makeError("a UI-PRMD Vicon angles file (model outputs, not markers): KinFrame reads "
+                         "the Vicon positions file beside it",
+                         path);
+    }
     std::ifstream probe(path);
     if (!probe) {
         return makeError("cannot open file", path);
@@ -260,7 +270,8 @@ Result<Recording> readRecording(const std::string& path) {
     e.file = path;
     e.line = 1;
     e.expected = "a QTM TSV (3D or 6D), C3D, TRC, KinFrame Kinect CSV, NTU .skeleton, KinectReader "
-                 "CSV, KERAAL Kinect or Vicon text, or Kinect SDK text file";
+                 "CSV, KERAAL Kinect or Vicon text, Kinect SDK text, or UI-PRMD Kinect or Vicon "
+                 "file (each may be gzip-compressed)";
     e.found = "content of none of these";
     return e;
 }

@@ -7,13 +7,80 @@
 #include <cstring>
 #include <limits>
 
+#include <zlib.h>
+
 namespace kinframe::io {
 
 namespace {
 constexpr size_t kBlock = 1 << 20;
 }
 
+bool isGzipFile(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (f == nullptr) {
+        return false;
+    }
+    unsigned char magic[2] = {0, 0};
+    const size_t got = std::fread(magic, 1, 2, f);
+    std::fclose(f);
+    return got == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+}
+
+namespace {
+// Reads up to limit bytes of a file's content through zlib (which reads a plain file as it is).
+Result<std::string> readThroughZlib(const std::string& path, size_t limit) {
+    gzFile g = gzopen(path.c_str(), "rb");
+    if (g == nullptr) {
+        return makeError("cannot open file", path);
+    }
+    std::string out;
+    char buf[1 << 16];
+    while (out.size() < limit) {
+        const int got =
+            gzread(g, buf, static_cast<unsigned>(std::min(sizeof buf, limit - out.size())));
+        if (got < 0) {
+            int code = 0;
+            const char* msg = gzerror(g, &code);
+            Error e = makeError(std::string("damaged gzip data (") + (msg ? msg : "?") + ")", path);
+            gzclose(g);
+            return e;
+        }
+        if (got == 0) {
+            break;
+        }
+        out.append(buf, static_cast<size_t>(got));
+    }
+    // A gzip stream cut short reads as its end: zlib says so only through gzerror.
+    int code = 0;
+    gzerror(g, &code);
+    gzclose(g);
+    if (code != Z_OK && code != Z_STREAM_END) {
+        return makeError("damaged or truncated gzip data", path);
+    }
+    return out;
+}
+} // namespace
+
+Result<std::string> readMaybeGzip(const std::string& path) {
+    return readThroughZlib(path, std::numeric_limits<size_t>::max());
+}
+
+std::string readHead(const std::string& path, size_t n) {
+    auto r = readThroughZlib(path, n);
+    return r ? std::move(*r) : std::string();
+}
+
 Result<LineReader> LineReader::open(const std::string& path) {
+    if (isGzipFile(path)) {
+        auto text = readMaybeGzip(path);
+        if (!text) {
+            return text.error();
+        }
+        auto owned = std::make_shared<const std::string>(std::move(*text));
+        LineReader r = fromMemory(*owned, path);
+        r.m_owned = std::move(owned);
+        return r;
+    }
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (f == nullptr) {
         return makeError("cannot open file", path);

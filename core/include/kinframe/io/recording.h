@@ -103,6 +103,25 @@ Result<Recording> parseKeraalVicon(std::string_view text, const std::string& nam
 Result<Recording> readKinectSdkText(const std::string& path);
 Result<Recording> parseKinectSdkText(std::string_view text, const std::string& name);
 
+// UI-PRMD (README "A real cohort"): comma-separated, no header, no times (nominal 30 / 100 Hz).
+// The Kinect positions file holds the SpineBase (cm) and each other joint's offset in its
+// parent's frame; its angles partner (found by name: …/Angles/…_angles.txt[.gz] or beside it)
+// the joints' local rotations (degrees, R = Rz·Rx·Ry). Forward kinematics gives the 25 SDK
+// joints in camera space, metres (the dataset's three extra points dropped, the hands, hand
+// tips and thumbs absent), each SDK joint's orientation the rotation of its parent (the frame
+// its offset is given in) in camera space. Either file of the pair may be given.
+Result<Recording> readUiPrmdKinect(const std::string& path);
+Result<Recording> parseUiPrmdKinect(std::string_view positions, std::string_view angles,
+                                    const std::string& name);
+/// The partner of a UI-PRMD Kinect positions or angles file, "" when none exists.
+std::string findUiPrmdPartner(const std::string& path);
+/// UI-PRMD Vicon positions: the 39 Plug-in Gait markers, mm.
+Result<Recording> readUiPrmdVicon(const std::string& path);
+Result<Recording> parseUiPrmdVicon(std::string_view text, const std::string& name);
+/// "uiprmd-kinect", "uiprmd-vicon", "uiprmd-vicon-angles" for a first row that looks like
+/// one, else "".
+std::string sniffUiPrmd(std::string_view firstRow);
+
 /// Writers (atomic: temporary file in the same folder, fsync, rename).
 Status writeTrc(const Recording& r, const std::string& path);
 Status writeKinectCsv(const Recording& r, const std::string& path);

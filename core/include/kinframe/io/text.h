@@ -15,10 +15,19 @@
 
 namespace kinframe::io {
 
+/// Whether a file starts with the gzip magic bytes (1f 8b).
+bool isGzipFile(const std::string& path);
+/// The whole content of a file, decompressed when it is gzip; an error names the file and what
+/// is wrong (cannot open, damaged or truncated gzip data).
+Result<std::string> readMaybeGzip(const std::string& path);
+/// Up to n bytes from the start of a file's content (decompressed when gzip): "" on failure.
+std::string readHead(const std::string& path, size_t n);
+
 /// Reads lines from a file (in blocks) or from memory.
 class LineReader {
   public:
-    /// Opens path; an error when it cannot be opened.
+    /// Opens path; an error when it cannot be opened. A gzip file (its magic bytes, whatever
+    /// its name) is decompressed whole into memory first (zlib): every text reader reads `.gz`.
     static Result<LineReader> open(const std::string& path);
     /// Reads from text in memory (must outlive the reader); name is used in errors.
     static LineReader fromMemory(std::string_view text, std::string name);
@@ -51,7 +60,8 @@ class LineReader {
     std::string m_name;
     // File mode: the current block plus a carried partial line (read into, never zeroed).
     UninitVector<char> m_buffer;
-    std::string_view m_memory; // memory mode
+    std::string_view m_memory;                  // memory mode
+    std::shared_ptr<const std::string> m_owned; // memory mode: decompressed gzip text
     size_t m_pos = 0;
     bool m_eof = false;
     bool m_first = true;
