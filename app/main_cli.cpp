@@ -991,6 +991,20 @@ int runCli(int argc, char** argv) {
         ->check(CLI::IsMember({"front", "side", "top", "oblique"}));
 #endif
 
+    // A first word that is neither an option nor a command: say which, and the commands.
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string names;
+        bool known = false;
+        for (const CLI::App* sub : app.get_subcommands({})) {
+            known = known || sub->get_name() == argv[1];
+            names += (names.empty() ? "" : ", ") + sub->get_name();
+        }
+        if (!known) {
+            std::cerr << "kinframe-cli: unknown command \"" << argv[1]
+                      << "\" (the commands: " << names << "; kinframe-cli --help)\n";
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

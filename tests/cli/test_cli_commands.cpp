@@ -4,6 +4,7 @@
 #include "cli_run.h"
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/session.h"
+#include "kinframe/model/movements.h"
 #include "kinframe/version.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -652,4 +654,62 @@ TEST(CliImport, KeraalEventsAutoThenProcessSucceedWithEitherStreamTrimmed) {
         }
     }
     EXPECT_GE(clampedSeen, 3);
+}
+
+// Rough edges of the command line and of session.json mistakes: each says what is wrong and
+// what would be right, never a raw library message.
+TEST(CliRoughEdges, UnknownCommandLowercaseMethodAndSessionMistakesSayWhat) {
+    const CliRun unknown = runCli("frobnicate");
+    EXPECT_EQ(unknown.code, 2) << unknown.output;
+    EXPECT_NE(unknown.output.find("unknown command \"frobnicate\""), std::string::npos)
+        << unknown.output;
+    EXPECT_NE(unknown.output.find("process"), std::string::npos) << unknown.output;
+
+    // Method names in any case.
+    const std::string out = tempDir("lowercase_method");
+    const CliRun lower = runCli("process \"" + kMini + "\" --out \"" + out +
+                                "\" --quiet --no-cache --method arm=tp --method R_forearm=eb");
+    EXPECT_EQ(lower.code, 0) << lower.output;
+
+    // A copy of the mini session whose session.json is edited.
+    auto edited = [&](const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+        const std::string dir = tempDir(name);
+        fs::copy(kMini, dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+        auto j = nlohmann::json::parse(*kinframe::io::readWholeFile(dir + "/session.json"));
+        edit(j);
+        std::ofstream(dir + "/session.json") << j.dump(2);
+        return dir;
+    };
+    const std::string misspelt = edited("misspelt_subjects", [](nlohmann::json& j) {
+        j["subjets"] = j["subjects"];
+        j.erase("subjects");
+    });
+    const CliRun a = runCli("process \"" + misspelt + "\" --out \"" + misspelt + "/out\" --quiet");
+    EXPECT_EQ(a.code, 1);
+    EXPECT_NE(a.output.find("\"subjects\""), std::string::npos) << a.output;
+    EXPECT_NE(a.output.find("subjets"), std::string::npos) << a.output;
+    EXPECT_EQ(a.output.find("json.exception"), std::string::npos) << a.output;
+
+    const std::string model =
+        edited("unknown_model", [](nlohmann::json& j) { j["model"] = "thesys"; });
+    const CliRun b = runCli("process \"" + model + "\" --out \"" + model + "/out\" --quiet");
+    EXPECT_EQ(b.code, 1);
+    EXPECT_NE(b.output.find("thesys"), std::string::npos) << b.output;
+    EXPECT_NE(b.output.find("isb, thesis"), std::string::npos) << b.output;
+
+    const std::string cluster = edited("unknown_cluster", [](nlohmann::json& j) {
+        auto movements = nlohmann::json::parse(
+            *kinframe::io::readWholeFile(kinframe::getDefaultMovementsPath()))["movements"];
+        for (auto& m : movements) {
+            if (m["id"] == "knee_flexion") {
+                m["mb_cluster"] = "RFX";
+            }
+        }
+        j["movements"] = movements;
+    });
+    const CliRun c = runCli("events auto \"" + cluster + "\"");
+    EXPECT_EQ(c.code, 1);
+    EXPECT_NE(c.output.find("\"RFX\""), std::string::npos) << c.output;
+    EXPECT_NE(c.output.find("session.json"), std::string::npos) << c.output;
+    EXPECT_NE(c.output.find("RSK"), std::string::npos) << c.output; // a cluster it could be
 }

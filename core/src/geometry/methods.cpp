@@ -1,5 +1,7 @@
 #include "kinframe/geometry/methods.h"
 
+#include <cctype>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -31,8 +33,14 @@ std::string_view toString(Method m) {
 }
 
 std::optional<Method> findMethod(std::string_view s) {
+    // Case-insensitive: "tp" is TP (the names are two capital letters).
     for (Method m : kAllMethods) {
-        if (toString(m) == s) {
+        const std::string_view name = toString(m);
+        bool same = name.size() == s.size();
+        for (size_t i = 0; same && i < s.size(); ++i) {
+            same = std::toupper(static_cast<unsigned char>(s[i])) == name[i];
+        }
+        if (same) {
             return m;
         }
     }

@@ -149,6 +149,23 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
             }
             s.movements = std::move(*mv);
         }
+        if (!j.contains("subjects") || !j.at("subjects").is_array()) {
+            // Name a key that looks like a misspelling of it.
+            std::string near;
+            for (const auto& [key, value] : j.items()) {
+                size_t same = 0;
+                for (char c : std::string("subjects")) {
+                    same += key.find(c) != std::string::npos ? 1 : 0;
+                }
+                if (key != "subjects" && same >= 6 && key.size() <= 10) {
+                    near = key;
+                }
+            }
+            return manifestError(
+                file, "subjects",
+                "expected a \"subjects\" list" +
+                    (near.empty() ? std::string() : " (found \"" + near + "\": misspelt?)"));
+        }
         for (const auto& sj : j.at("subjects")) {
             SubjectRef sub;
             sub.id = sj.at("id").get<std::string>();

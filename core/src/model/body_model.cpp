@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -129,6 +131,27 @@ Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string&
     auto body = readJson(bodyPath);
     if (!body) {
         return body.error();
+    }
+    if (!std::filesystem::is_regular_file(presetPath)) {
+        // Name the presets there are (every .json of the folder but body.json).
+        std::vector<std::string> names;
+        std::error_code ec;
+        for (const auto& e : std::filesystem::directory_iterator(modelsDir, ec)) {
+            const auto p = e.path();
+            if (p.extension() == ".json" && p.stem() != "body" && p.stem() != "marker_synonyms") {
+                names.push_back(p.stem().string());
+            }
+        }
+        std::sort(names.begin(), names.end());
+        std::string list;
+        for (const auto& n : names) {
+            list += (list.empty() ? "" : ", ") + n;
+        }
+        Error e;
+        e.file = presetPath;
+        e.expected = "a model preset: one of " + list;
+        e.found = "\"" + preset + "\"";
+        return e;
     }
     auto pre = readJson(presetPath);
     if (!pre) {

@@ -235,7 +235,27 @@ Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const io::Session& se
     const auto cluster = model.findCluster(m.mbCluster);
     const auto joint = model.findKinectIndex(m.kinectJoint);
     if (!cluster || !joint) {
-        return makeError("movement " + m.id + ": unknown representative cluster or joint");
+        // Name the entry, what the model has instead, and the file the movement comes from.
+        Error e;
+        e.file = session.movements.empty() ? getDefaultMovementsPath()
+                                           : session.folder + "/session.json";
+        std::string names;
+        if (!cluster) {
+            for (const auto& c : model.clusters) {
+                names += (names.empty() ? "" : ", ") + c.name;
+            }
+            e.expected = "movement " + m.id + ": an mb_cluster of the " + model.name + " model (" +
+                         names + ")";
+            e.found = "\"" + m.mbCluster + "\"";
+        } else {
+            for (const auto& n : model.kinectLabels) {
+                names += (names.empty() ? "" : ", ") + n;
+            }
+            e.expected = "movement " + m.id + ": a kinect_joint of the " + model.name + " model (" +
+                         names + ")";
+            e.found = "\"" + m.kinectJoint + "\"";
+        }
+        return e;
     }
     auto mbEv = proposeEvents(times(s.mb), getRepresentativeMb(s, session, model, *cluster));
     if (!mbEv) {
