@@ -713,3 +713,31 @@ TEST(CliRoughEdges, UnknownCommandLowercaseMethodAndSessionMistakesSayWhat) {
     EXPECT_NE(c.output.find("session.json"), std::string::npos) << c.output;
     EXPECT_NE(c.output.find("RSK"), std::string::npos) << c.output; // a cluster it could be
 }
+
+// A movement that analyses several joints (KERAAL ELK: both shoulders and elbows): the exports
+// are the same whether the session is analysed movement by movement (the default), from the
+// caches a first run wrote, or as a whole cohort; quality.csv's angle_jumps counts every
+// analysed joint in each.
+TEST(CliProcess, StreamedCachedAndWholeCohortExportsAgreeOnAMultiJointMovement) {
+    const std::string keraal = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/keraal";
+    if (!std::filesystem::exists(keraal)) {
+        GTEST_SKIP() << "real sample not found: " << keraal;
+    }
+    const std::string dir = tempDir("keraal_paths");
+    const std::string session = dir + "/elk";
+    ASSERT_EQ(runCli("import keraal \"" + keraal + "\" --out \"" + session + "\"").code, 0);
+    ASSERT_EQ(runCli("events auto \"" + session + "\"").code, 0);
+    std::vector<std::string> quality, stats;
+    for (const char* flags : {"", "", " --whole-cohort", " --no-cache"}) {
+        const std::string out = dir + "/out" + std::to_string(quality.size());
+        const CliRun r =
+            runCli("process \"" + session + "\" --out \"" + out + "\" --quiet" + flags);
+        ASSERT_EQ(r.code, 0) << flags << ": " << r.output;
+        quality.push_back(*kinframe::io::readWholeFile(out + "/quality.csv"));
+        stats.push_back(*kinframe::io::readWholeFile(out + "/stats.csv"));
+    }
+    for (size_t i = 1; i < quality.size(); ++i) {
+        EXPECT_EQ(quality[i], quality[0]) << "run " << i;
+        EXPECT_EQ(stats[i], stats[0]) << "run " << i;
+    }
+}

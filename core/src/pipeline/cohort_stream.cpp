@@ -1,5 +1,6 @@
 #include "kinframe/pipeline/cohort_stream.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <unordered_map>
@@ -30,13 +31,19 @@ Result<StreamedCohort> analyseByMovement(const io::Session& session, const io::E
                 return makeError("cancelled");
             }
             parts[movement] = analysis.getTables();
-            const auto joint = part.model.findJoint(part.movements[movement].joint);
+            // Every joint the movement analyses (its curves and its quality counts read them).
+            std::vector<size_t> joints;
+            for (const std::string& name : part.movements[movement].joints) {
+                if (const auto j = part.model.findJoint(name)) {
+                    joints.push_back(static_cast<size_t>(*j));
+                }
+            }
             for (size_t ti = 0; ti < part.trials.size(); ++ti) {
                 StreamedCohort::Trial r;
-                if (joint) {
-                    const auto j = static_cast<size_t>(*joint);
+                r.joints = joints;
+                for (const size_t j : joints) {
                     const double* mb = analysis.getMbAngles(ti).data() + j * kCurve;
-                    r.mb.assign(mb, mb + kCurve);
+                    r.mb.insert(r.mb.end(), mb, mb + kCurve);
                     for (const std::string& row : kMethodRows) {
                         const auto series = analysis.getJointSeries(ti, row, j);
                         r.rows.insert(r.rows.end(), series->begin(), series->begin() + kCurve);
@@ -79,16 +86,24 @@ Result<StreamedCohort> analyseByMovement(const io::Session& session, const io::E
 }
 
 ExportSource makeExportSource(const StreamedCohort& c) {
-    return ExportSource{c.data,
-                        c.tables,
-                        c.settings,
-                        [&c](size_t trial, int row, size_t) {
-                            const StreamedCohort::Trial& t = c.trials.at(trial);
-                            return row < 0 ? t.mb.data()
-                                           : t.rows.data() + static_cast<size_t>(row) * kCurve;
-                        },
-                        [&c](size_t trial) { return c.trials.at(trial).kinectQuality; },
-                        [&c](size_t trial) { return c.trials.at(trial).mbGimbalCount; }};
+    return ExportSource{
+        c.data,
+        c.tables,
+        c.settings,
+        [&c](size_t trial, int row, size_t joint) {
+            const StreamedCohort::Trial& t = c.trials.at(trial);
+            const auto at = std::find(t.joints.begin(), t.joints.end(), joint);
+            if (at == t.joints.end()) {
+                throw std::logic_error("makeExportSource: joint " + std::to_string(joint) +
+                                       " is not one the trial's movement analyses");
+            }
+            const auto q = static_cast<size_t>(at - t.joints.begin());
+            return row < 0 ? t.mb.data() + q * kCurve
+                           : t.rows.data() +
+                                 (q * kMethodRows.size() + static_cast<size_t>(row)) * kCurve;
+        },
+        [&c](size_t trial) { return c.trials.at(trial).kinectQuality; },
+        [&c](size_t trial) { return c.trials.at(trial).mbGimbalCount; }};
 }
 
 } // namespace kinframe::pipeline

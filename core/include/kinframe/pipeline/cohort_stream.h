@@ -20,8 +20,9 @@ struct StreamedCohort {
     CohortTables tables;
     /// What the exports read of each trial's analysis (as data.trials).
     struct Trial {
-        std::vector<double> mb;   // the movement's joint: 3 × 101 (empty when it has none)
-        std::vector<double> rows; // the same for each method row, in kMethodRows order
+        std::vector<size_t> joints; // the joints the trial's movement analyses
+        std::vector<double> mb;     // per joint of joints: 3 × 101
+        std::vector<double> rows;   // per joint, each method row in kMethodRows order: 3 × 101
         FrameQuality kinectQuality;
         int mbGimbalCount = 0;
     };
