@@ -69,7 +69,7 @@ echo "fuzz: each target for ${seconds} s or ${runs} runs (-1: no run limit), ${j
   | tee -a "$out/report.txt"
 status=0
 pids=()
-for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d keraal_kinect keraal_vicon kinect_sdk_text uiprmd_vicon}; do
+for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d keraal_kinect keraal_vicon kinect_sdk_text uiprmd_kinect uiprmd_vicon}; do
   run_one "$reader" &
   pids+=($!)
   if [ "${#pids[@]}" -ge "$jobs" ]; then

@@ -523,6 +523,13 @@ TEST(ReaderFaults, UiPrmdKinectPair) {
             EXPECT_EQ(r.error().column, column) << r.error().str();
             EXPECT_NE(r.error().str().find(inAngles ? "angle" : "coordinate"), std::string::npos)
                 << r.error().str();
+            // The error names the file it is in: the angles partner's own name when given,
+            // else the one name of the input (never a name made up from it).
+            EXPECT_EQ(r.error().file, name) << r.error().str();
+            auto named = parseUiPrmdKinect(p, a, name, "pair_angles.txt");
+            ASSERT_FALSE(named.ok());
+            EXPECT_EQ(named.error().file, inAngles ? "pair_angles.txt" : name)
+                << named.error().str();
         }
     }
     // Rows that do not pair up, and an angles file given as the positions.

@@ -214,7 +214,7 @@ std::string findUiPrmdPartner(const std::string& path) {
 
 namespace {
 Result<Recording> parseKinectPair(std::string_view positions, std::string_view angles,
-                                  const std::string& name) {
+                                  const std::string& name, const std::string& anglesName) {
     LineReader pin = LineReader::fromMemory(positions, name);
     int firstLine = 0;
     // A Kinect offset or angle cannot be missing: a NaN would cut every joint after it.
@@ -223,7 +223,7 @@ Result<Recording> parseKinectPair(std::string_view positions, std::string_view a
     if (!pos) {
         return pos.error();
     }
-    LineReader ain = LineReader::fromMemory(angles, name + " (angles partner)");
+    LineReader ain = LineReader::fromMemory(angles, anglesName.empty() ? name : anglesName);
     auto ang =
         readRows(ain, kKinectFields, "22 joints × 3 angles", "an angle in degrees", false, nullptr);
     if (!ang) {
@@ -297,8 +297,8 @@ Result<Recording> parseKinectPair(std::string_view positions, std::string_view a
 } // namespace
 
 Result<Recording> parseUiPrmdKinect(std::string_view positions, std::string_view angles,
-                                    const std::string& name) {
-    return finishRead(parseKinectPair(positions, angles, name));
+                                    const std::string& name, const std::string& anglesName) {
+    return finishRead(parseKinectPair(positions, angles, name, anglesName));
 }
 
 Result<Recording> readUiPrmdKinect(const std::string& path) {
@@ -328,7 +328,7 @@ Result<Recording> readUiPrmdKinect(const std::string& path) {
     if (!angles) {
         return angles.error();
     }
-    return parseUiPrmdKinect(*positions, *angles, positionsPath);
+    return parseUiPrmdKinect(*positions, *angles, positionsPath, anglesPath);
 }
 
 Result<Recording> parseUiPrmdVicon(std::string_view text, const std::string& name) {

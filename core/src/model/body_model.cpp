@@ -161,24 +161,38 @@ Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string&
     std::string file = bodyPath;
     try {
         const json& b = *body;
-        for (const auto& l : b.at("anatomical_markers")) {
+        // The marker set: the preset's own when it lists "markers", else body.json's.
+        const bool own = pre->contains("markers");
+        const json& ms = own ? *pre : b;
+        const std::string msPath = own ? presetPath : bodyPath;
+        file = msPath;
+        for (const auto& l : ms.at(own ? "markers" : "anatomical_markers")) {
             m.mbLabels.push_back(l.get<std::string>());
         }
         m.anatomicalCount = static_cast<int>(m.mbLabels.size());
-        for (const auto& [name, markers] : b.at("clusters").items()) {
+        const json clusters = ms.value("clusters", json::object());
+        for (const auto& [name, markers] : clusters.items()) {
             ClusterDef c;
             c.name = name;
             if (markers.size() != 4) {
-                return makeError("cluster " + name + ": expected 4 markers", bodyPath);
+                return makeError("cluster " + name + ": expected 4 markers", msPath);
             }
             for (size_t i = 0; i < 4; ++i) {
+                // A cluster may group markers of the set (a representative point) or bring its
+                // own labels.
+                const std::string label = markers.at(i).get<std::string>();
+                if (auto at = m.findMbIndex(label); at && *at < m.anatomicalCount) {
+                    c.markers[i] = *at;
+                    continue;
+                }
                 c.markers[i] = static_cast<int>(m.mbLabels.size());
-                m.mbLabels.push_back(markers.at(i).get<std::string>());
+                m.mbLabels.push_back(label);
             }
             m.clusters.push_back(c);
         }
         m.measuredCount = static_cast<int>(m.mbLabels.size());
-        for (const auto& d : b.at("derived")) {
+        const json derived = ms.value("derived", json::array());
+        for (const auto& d : derived) {
             m.mbLabels.push_back(d.at("name").get<std::string>());
         }
         for (const auto& kj : b.at("kinect_joints")) {
@@ -189,40 +203,100 @@ Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string&
             return makeError("expected 25 Kinect joints", bodyPath);
         }
         Resolver res{m, file, {}};
-        const char* pelvisLabels[4] = {"RASI", "LASI", "RPSI", "LPSI"};
-        for (size_t i = 0; i < 4; ++i) {
-            m.pelvis[i] = res.mb(pelvisLabels[i], "pelvis");
-        }
+        bool bell = false;
         size_t derivedIndex = static_cast<size_t>(m.measuredCount);
-        for (const auto& d : b.at("derived")) {
+        for (const auto& d : derived) {
             DerivedPoint dp;
             dp.index = static_cast<int>(derivedIndex++);
             const std::string name = d.at("name").get<std::string>();
-            if (d.contains("mean")) {
-                dp.kind = DerivedPoint::Kind::Mean;
-                for (const auto& in : d.at("mean")) {
-                    const int idx = res.mb(in.get<std::string>(), "derived " + name);
+            const std::string where = "derived " + name;
+            // Inputs by label, each defined before this point.
+            auto inputs = [&](const json& list, size_t count) -> Status {
+                if (!list.is_array() || (count > 0 && list.size() != count)) {
+                    return makeError(where + ": expected " +
+                                         (count > 0 ? std::to_string(count) + " labels"
+                                                    : std::string("a list of labels")),
+                                     msPath);
+                }
+                for (const auto& in : list) {
+                    const int idx = res.mb(in.get<std::string>(), where);
                     if (idx >= dp.index) {
-                        return makeError("derived " + name + " uses a point defined after it",
-                                         bodyPath);
+                        return makeError(where + " uses a point defined after it", msPath);
                     }
                     dp.inputs.push_back(idx);
                 }
+                return Ok{};
+            };
+            auto distance = [&]() -> Status {
+                if (!d.contains("distance_m") || !d.at("distance_m").is_number()) {
+                    return makeError(where + ": expected \"distance_m\" (metres)", msPath);
+                }
+                dp.distance = d.at("distance_m").get<double>();
+                return Ok{};
+            };
+            Status st = Ok{};
+            if (d.contains("mean")) {
+                dp.kind = DerivedPoint::Kind::Mean;
+                st = inputs(d.at("mean"), 0);
             } else if (d.contains("bell")) {
                 const std::string side = d.at("bell").get<std::string>();
                 if (side != "right" && side != "left") {
-                    return makeError("derived " + name + ": bell must be \"right\" or \"left\"",
-                                     bodyPath);
+                    return makeError(where + ": bell must be \"right\" or \"left\"", msPath);
                 }
                 dp.kind =
                     side == "right" ? DerivedPoint::Kind::BellRight : DerivedPoint::Kind::BellLeft;
+                bell = true;
+            } else if (d.contains("chord")) {
+                dp.kind = DerivedPoint::Kind::Chord;
+                st = inputs(d.at("chord"), 3);
+                const std::string side = d.value("side", "");
+                if (side != "toward" && side != "away") {
+                    return makeError(where + ": expected \"side\": \"toward\" or \"away\"", msPath);
+                }
+                dp.side = side == "toward" ? 1.0 : -1.0;
+                if (st) {
+                    st = distance();
+                }
+            } else if (d.contains("offset")) {
+                dp.kind = DerivedPoint::Kind::Offset;
+                st = inputs(d.at("offset"), 3);
+                if (st) {
+                    st = distance();
+                }
+            } else if (d.contains("normal")) {
+                dp.kind = DerivedPoint::Kind::Normal;
+                st = inputs(d.at("normal"), 5);
+                if (st) {
+                    st = distance();
+                }
             } else {
-                return makeError("derived " + name + ": expected \"mean\" or \"bell\"", bodyPath);
+                return makeError(where + ": expected \"mean\", \"bell\", \"chord\", "
+                                         "\"offset\" or \"normal\"",
+                                 msPath);
+            }
+            if (!st) {
+                return st.error();
             }
             m.derived.push_back(dp);
         }
+        if (bell) {
+            const char* pelvisLabels[4] = {"RASI", "LASI", "RPSI", "LPSI"};
+            for (size_t i = 0; i < 4; ++i) {
+                m.pelvis[i] = res.mb(pelvisLabels[i], "pelvis (Bell's hip joint centres)");
+            }
+        }
+        const json registration = ms.value("registration", json::array());
+        const json sticks = ms.value("sticks", json::array());
+        for (const auto& pr : registration) {
+            m.registration.push_back({res.kinect(pr.at(0).get<std::string>(), "registration"),
+                                      res.mb(pr.at(1).get<std::string>(), "registration")});
+        }
+        for (const auto& st : sticks) {
+            m.mbSticks.push_back({res.mb(st.at(0).get<std::string>(), "sticks"),
+                                  res.mb(st.at(1).get<std::string>(), "sticks")});
+        }
         if (!res.error.empty()) {
-            return makeError(res.error, bodyPath);
+            return makeError(res.error, msPath);
         }
 
         file = presetPath;
@@ -326,9 +400,32 @@ std::array<Vec3, 2> calcBellHipJointCentres(const Vec3& rasi, const Vec3& lasi, 
             Rp * Vec3(-0.19 * pw, -0.30 * pw, -0.36 * pw) + origin};
 }
 
+Vec3 calcChordPoint(const Vec3& a, const Vec3& b, const Vec3& c, double d, double side) {
+    const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    const Vec3 ab = a - b;
+    const double len = ab.norm();
+    if (!(len > d) || !(d > 0.0)) {
+        return nan;
+    }
+    const Vec3 u = ab / len;
+    // The in-plane direction perpendicular to ab, toward c.
+    const auto v = findUnit((c - b) - (c - b).dot(u) * u);
+    if (!v) {
+        return nan;
+    }
+    // J = b + d (cos φ u + sin φ v) with cos φ = d / |ab| (Thales: the angle at J is right).
+    const double cosPhi = d / len;
+    const double sinPhi = std::sqrt(1.0 - cosPhi * cosPhi);
+    return b + d * (cosPhi * u + side * sinPhi * *v);
+}
+
 void calcDerivedPoints(const BodyModel& model, std::span<Vec3> p) {
+    const Vec3 nan = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
     bool bellDone = false;
     std::array<Vec3, 2> hjc{};
+    auto in = [&](const DerivedPoint& d, size_t i) -> const Vec3& {
+        return p[static_cast<size_t>(d.inputs[i])];
+    };
     for (const DerivedPoint& d : model.derived) {
         Vec3& out = p[static_cast<size_t>(d.index)];
         if (d.kind == DerivedPoint::Kind::Mean) {
@@ -337,6 +434,14 @@ void calcDerivedPoints(const BodyModel& model, std::span<Vec3> p) {
                 sum += p[static_cast<size_t>(i)];
             }
             out = sum / static_cast<double>(d.inputs.size());
+        } else if (d.kind == DerivedPoint::Kind::Chord) {
+            out = calcChordPoint(in(d, 0), in(d, 1), in(d, 2), d.distance, d.side);
+        } else if (d.kind == DerivedPoint::Kind::Offset) {
+            const auto dir = findUnit(in(d, 1) - in(d, 2));
+            out = dir ? Vec3(in(d, 0) + d.distance * *dir) : nan;
+        } else if (d.kind == DerivedPoint::Kind::Normal) {
+            const auto dir = findUnit((in(d, 1) - in(d, 2)).cross(in(d, 3) - in(d, 4)));
+            out = dir ? Vec3(in(d, 0) + d.distance * *dir) : nan;
         } else {
             if (!bellDone) {
                 const auto& pv = model.pelvis;

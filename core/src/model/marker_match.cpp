@@ -250,14 +250,11 @@ std::vector<int> getSegmentMarkers(const BodyModel& model, const SegmentDef& seg
             if (d.index != point) {
                 continue;
             }
-            if (d.kind == DerivedPoint::Kind::Mean) {
-                for (int i : d.inputs) {
-                    need(i);
-                }
-            } else {
-                for (int i : model.pelvis) {
-                    need(i);
-                }
+            const bool bell =
+                d.kind == DerivedPoint::Kind::BellRight || d.kind == DerivedPoint::Kind::BellLeft;
+            for (int i :
+                 bell ? std::vector<int>(model.pelvis.begin(), model.pelvis.end()) : d.inputs) {
+                need(i);
             }
         }
     };

@@ -17,18 +17,6 @@ namespace {
 
 const Color kKinectColor{0.95, 0.55, 0.15};
 
-// Kinect joint (thesis label) ↔ MB joint centre pairs used to register the two skeletons.
-const std::pair<const char*, const char*> kRegistrationPairs[] = {
-    {"RH", "RHJC"}, {"LH", "LHJC"}, {"RK", "RKNE"}, {"LK", "LKNE"}, {"RA", "RANK"}, {"LA", "LANK"},
-    {"RS", "RSHO"}, {"LS", "LSHO"}, {"RE", "RELB"}, {"LE", "LELB"}, {"RW", "RWR"},  {"LW", "LWR"}};
-
-// Sticks of the marker-based skeleton between derived points.
-const std::pair<const char*, const char*> kMbSticks[] = {
-    {"HEAD", "MIDCLAVC7"}, {"MIDCLAVC7", "MIDSTRNT8"}, {"MIDSTRNT8", "PELVIS"}, {"PELVIS", "RHJC"},
-    {"PELVIS", "LHJC"},    {"RHJC", "RKNE"},           {"RKNE", "RANK"},        {"LHJC", "LKNE"},
-    {"LKNE", "LANK"},      {"MIDCLAVC7", "RSHO"},      {"RSHO", "RELB"},        {"RELB", "RWR"},
-    {"MIDCLAVC7", "LSHO"}, {"LSHO", "LELB"},           {"LELB", "LWR"}};
-
 // The Kinect SDK's bones (thesis labels).
 const std::pair<const char*, const char*> kKinectBones[] = {
     {"H", "N"},   {"N", "SS"},   {"SS", "SM"},   {"SM", "SB"}, {"SS", "RS"}, {"RS", "RE"},
@@ -61,12 +49,8 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
     const BodyModel& model = data.model;
     const size_t k = static_cast<size_t>(t.chosenKinect);
     // Label lookups once per trial, not per drawn frame.
-    for (const auto& [a, b] : kMbSticks) {
-        const auto ia = model.findMbIndex(a);
-        const auto ib = model.findMbIndex(b);
-        if (ia && ib) {
-            v.mbSticks.push_back({*ia, *ib});
-        }
+    for (const auto& [a, b] : model.mbSticks) {
+        v.mbSticks.emplace_back(a, b);
     }
     for (const auto& [a, b] : kKinectBones) {
         v.kinectBones.push_back({*model.findKinectIndex(a), *model.findKinectIndex(b)});
@@ -75,13 +59,9 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
     // the first static sample.
     if (k < subj.staticKinectFirst.size() && !subj.staticMbFirst.empty()) {
         std::vector<Vec3> src, dst;
-        for (const auto& [kj, mj] : kRegistrationPairs) {
-            const auto ki = model.findKinectIndex(kj);
-            const auto mi = model.findMbIndex(mj);
-            if (ki && mi) {
-                src.push_back(subj.staticKinectFirst[k][static_cast<size_t>(*ki)]);
-                dst.push_back(subj.staticMbFirst[static_cast<size_t>(*mi)]);
-            }
+        for (const RegistrationPair& pr : model.registration) {
+            src.push_back(subj.staticKinectFirst[k][static_cast<size_t>(pr.kinect)]);
+            dst.push_back(subj.staticMbFirst[static_cast<size_t>(pr.mb)]);
         }
         v.registration = calcRigidFit(src, dst);
     } else if (t.kinectToMb.valid) {

@@ -109,10 +109,11 @@ Result<Recording> parseKinectSdkText(std::string_view text, const std::string& n
 // the joints' local rotations (degrees, R = Rz·Rx·Ry). Forward kinematics gives the 25 SDK
 // joints in camera space, metres (the dataset's three extra points dropped, the hands, hand
 // tips and thumbs absent), each SDK joint's orientation the rotation of its parent (the frame
-// its offset is given in) in camera space. Either file of the pair may be given.
+// its offset is given in) in camera space. Either file of the pair may be given. An error in
+// the angles names anglesName (name when empty), the file it is in.
 Result<Recording> readUiPrmdKinect(const std::string& path);
 Result<Recording> parseUiPrmdKinect(std::string_view positions, std::string_view angles,
-                                    const std::string& name);
+                                    const std::string& name, const std::string& anglesName = {});
 /// The partner of a UI-PRMD Kinect positions or angles file, "" when none exists.
 std::string findUiPrmdPartner(const std::string& path);
 /// UI-PRMD Vicon positions: the 39 Plug-in Gait markers, mm.

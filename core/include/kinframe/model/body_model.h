@@ -54,12 +54,29 @@ struct ClusterDef {
     std::array<int, 4> markers{}; // indices into mbLabels
 };
 
-/// How a derived MB point is computed from others (§3).
+/// How a derived MB point is computed from others (§3, and the Plug-in Gait section).
 struct DerivedPoint {
-    enum class Kind { Mean, BellRight, BellLeft };
+    enum class Kind {
+        Mean,      // the mean of inputs
+        BellRight, // Bell's hip joint centres from the model's pelvis markers
+        BellLeft,
+        Chord,  // inputs A, B, C: the point J of plane ABC at distance from B with AJ ⟂ BJ,
+                // on C's side (side +1) or the other (side −1)
+        Offset, // inputs P, A, B: P + distance · u(A − B)
+        Normal  // inputs O, A, B, C, D: O + distance · u((A − B) × (C − D))
+    };
     int index = -1;
     Kind kind = Kind::Mean;
-    std::vector<int> inputs; // for Mean
+    std::vector<int> inputs; // indices into mbLabels, each defined before this point
+    double distance = 0.0;   // metres (Chord, Offset, Normal)
+    double side = 1.0;       // Chord: +1 toward C, −1 away from it
+};
+
+/// A Kinect joint and the MB point at the same place, for the rigid registration of the two
+/// skeletons (display, registration RMS).
+struct RegistrationPair {
+    int kinect = -1; // index into kinectLabels
+    int mb = -1;     // index into mbLabels
 };
 
 struct BodyModel {
@@ -73,7 +90,9 @@ struct BodyModel {
     std::vector<std::string> kinectSdkNames; // SDK names, same order
     std::vector<SegmentDef> segments;
     std::vector<JointDef> joints;
-    std::array<int, 4> pelvis{}; // RASI, LASI, RPSI, LPSI for Bell's HJC
+    std::array<int, 4> pelvis{};                // RASI, LASI, RPSI, LPSI for Bell's HJC
+    std::vector<RegistrationPair> registration; // body.json's, or the preset's own
+    std::vector<std::array<int, 2>> mbSticks;   // MB points joined in the 3D view
 
     /// Index of an MB label, or nullopt.
     [[nodiscard]] std::optional<int> findMbIndex(const std::string& label) const;
@@ -88,6 +107,9 @@ struct BodyModel {
 };
 
 /// Loads body.json and <preset>.json from modelsDir; errors name the file and the key at fault.
+/// A preset may bring its own marker set ("markers", "clusters" over them or new labels,
+/// "derived", "registration", "sticks"), replacing body.json's; the Kinect joints and the
+/// joints are always body.json's.
 Result<BodyModel> loadBodyModel(const std::string& modelsDir, const std::string& preset);
 
 /// The models folder of the source tree's resources (set at build time).
@@ -96,6 +118,11 @@ std::string getDefaultModelsDir();
 /// Fills the derived entries of points (size mbLabels.size()) from the measured ones; a derived
 /// point with a non-finite input is NaN.
 void calcDerivedPoints(const BodyModel& model, std::span<Vec3> points);
+
+/// Plug-in Gait's chord: the point J of the plane through a, b and c at distance d from b such
+/// that a − J ⟂ b − J (J on the circle of diameter ab), on c's side of the line ab (side +1)
+/// or the other (side −1). NaN when the points are degenerate or d ≥ |a − b|.
+Vec3 calcChordPoint(const Vec3& a, const Vec3& b, const Vec3& c, double d, double side);
 
 /// Bell et al. (1990) hip joint centres from RASI, LASI, RPSI, LPSI (§3): {right, left}.
 std::array<Vec3, 2> calcBellHipJointCentres(const Vec3& rasi, const Vec3& lasi, const Vec3& rpsi,
