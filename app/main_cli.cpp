@@ -6,6 +6,7 @@
 #include "kinframe/io/session.h"
 #include "kinframe/io/session_init.h"
 #include "kinframe/io/text.h"
+#include "kinframe/io/uiprmd.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/cohort_stream.h"
@@ -674,23 +675,19 @@ std::optional<OneTrial> prepareOneTrial(const std::string& folder, const std::st
 }
 #endif
 
-int runImportKeraal(const std::string& dir, const std::string& out, bool force) {
+// Writes the session a dataset importer made; its notes and a summary line on stdout.
+int writeImportedSession(const char* command, const kinframe::Result<kinframe::io::Session>& s,
+                         const std::vector<std::string>& notes, const std::string& out,
+                         const std::string& what) {
     namespace fs = std::filesystem;
-    if (fs::exists(fs::path(out) / "session.json") && !force) {
-        std::cerr << "kinframe-cli import keraal: " << out
-                  << "/session.json exists; --force replaces it\n";
-        return 1;
-    }
-    std::vector<std::string> notes;
-    auto s = kinframe::io::makeKeraalSession(dir, out, &notes);
     if (!s) {
-        std::cerr << "kinframe-cli import keraal: " << s.error().str() << '\n';
+        std::cerr << "kinframe-cli " << command << ": " << s.error().str() << '\n';
         return 1;
     }
     std::error_code ec;
     fs::create_directories(out, ec);
     if (auto st = kinframe::io::saveSession(*s); !st) {
-        std::cerr << "kinframe-cli import keraal: " << st.error().str() << '\n';
+        std::cerr << "kinframe-cli " << command << ": " << st.error().str() << '\n';
         return 1;
     }
     size_t trials = 0;
@@ -701,8 +698,59 @@ int runImportKeraal(const std::string& dir, const std::string& out, bool force) 
         std::cout << "note: " << n << '\n';
     }
     std::cout << "wrote " << s->folder << "/session.json: " << s->subjects.size() << " subject(s), "
-              << trials << " trial(s), " << s->movements.size()
-              << " exercise(s); rates 60/30 Hz, bodies anchored at rest (no static trial)\n";
+              << trials << " trial(s), " << s->movements.size() << " " << what << '\n';
+    return 0;
+}
+
+bool refuseExistingSession(const char* command, const std::string& out, bool force) {
+    if (std::filesystem::exists(std::filesystem::path(out) / "session.json") && !force) {
+        std::cerr << "kinframe-cli " << command << ": " << out
+                  << "/session.json exists; --force replaces it\n";
+        return true;
+    }
+    return false;
+}
+
+int runImportKeraal(const std::string& dir, const std::string& out, bool force) {
+    if (refuseExistingSession("import keraal", out, force)) {
+        return 1;
+    }
+    std::vector<std::string> notes;
+    auto s = kinframe::io::makeKeraalSession(dir, out, &notes);
+    return writeImportedSession(
+        "import keraal", s, notes, out,
+        "exercise(s); rates 60/30 Hz, bodies anchored at rest (no static trial)");
+}
+
+int runImportUiPrmd(const std::string& dir, const std::string& out, bool force) {
+    if (refuseExistingSession("import uiprmd", out, force)) {
+        return 1;
+    }
+    std::vector<std::string> notes;
+    auto s = kinframe::io::makeUiPrmdSession(dir, out, &notes);
+    const int rc = writeImportedSession("import uiprmd", s, notes, out,
+                                        "movement(s); model plugin_gait, rates 100/30 Hz, "
+                                        "segmented (the lag found per repetition), no static "
+                                        "trial");
+    if (rc != 0) {
+        return rc;
+    }
+    // Plug-in Gait's angles (the reference UI-PRMD ships) are flexion, then abduction, then
+    // rotation: the session's Euler sequence is ZXY in KinFrame's axes (the Settings menu and
+    // --euler change it). A kinframe.json that exists is the user's: left as it is.
+    const std::string editsPath = s->getEditsPath();
+    if (std::filesystem::exists(editsPath)) {
+        std::cout << "note: " << editsPath << " exists and is kept (its Euler sequence too)\n";
+        return 0;
+    }
+    kinframe::io::Edits edits;
+    edits.settings.euler = "ZXY";
+    if (auto st = kinframe::io::saveEdits(edits, editsPath); !st) {
+        std::cerr << "kinframe-cli import uiprmd: " << st.error().str() << '\n';
+        return 1;
+    }
+    std::cout << "wrote " << editsPath << ": Euler sequence ZXY (flexion, abduction, rotation, "
+              << "as Plug-in Gait)\n";
     return 0;
 }
 
@@ -883,7 +931,7 @@ int runCli(int argc, char** argv) {
                      "Path layout, e.g. {subject}/{movement}/{repetition}/{device} (placeholders "
                      "{subject} {movement} {repetition} {device}; * any text); default: the "
                      "common layouts");
-    init->add_option("--model", ia.model, "Segment preset: thesis or isb");
+    init->add_option("--model", ia.model, "Segment preset: thesis, isb or plugin_gait");
     init->add_option("--out", ia.out, "Session folder or its session.json (default: FOLDER)");
     init->add_flag("--strict", ia.strict, "Any file not placed is an error");
     init->add_flag("--dry-run", ia.dryRun, "Print what would be written; write nothing");
@@ -899,6 +947,17 @@ int runCli(int argc, char** argv) {
     importKeraal->add_option("--out", keraalOut, "Session folder to write session.json into")
         ->required();
     importKeraal->add_flag("--force", keraalForce, "Replace an existing session.json");
+    auto* importUiPrmd = import->add_subcommand(
+        "uiprmd", "Make a session of the UI-PRMD Kinect and Vicon files of a folder");
+    std::string uiprmdDir, uiprmdOut;
+    bool uiprmdForce = false;
+    importUiPrmd
+        ->add_option("DIR", uiprmdDir,
+                     "Folder with Kinect/Positions, Kinect/Angles and Vicon/Positions")
+        ->required();
+    importUiPrmd->add_option("--out", uiprmdOut, "Session folder to write session.json into")
+        ->required();
+    importUiPrmd->add_flag("--force", uiprmdForce, "Replace an existing session.json");
     import->require_subcommand(1);
 
     auto* sim = app.add_subcommand("simulate", "Write a synthetic session with ground truth");
@@ -1026,6 +1085,9 @@ int runCli(int argc, char** argv) {
     }
     if (importKeraal->parsed()) {
         return runImportKeraal(keraalDir, keraalOut, keraalForce);
+    }
+    if (importUiPrmd->parsed()) {
+        return runImportUiPrmd(uiprmdDir, uiprmdOut, uiprmdForce);
     }
     if (eventsAuto->parsed()) {
         return runEventsAuto(eventsSession);

@@ -56,7 +56,8 @@ target_compile_definitions(test_pipeline PRIVATE
 gtest_discover_tests(test_pipeline PROPERTIES ENVIRONMENT "${KINFRAME_TEST_ENV}" LABELS "core;integration" DISCOVERY_TIMEOUT 60 TIMEOUT 900)
 
 # kinframe-cli's commands without a display (also built by the asan preset, without the GUI).
-add_executable(test_cli_commands cli/test_cli_commands.cpp cli/test_cli_init.cpp)
+add_executable(test_cli_commands cli/test_cli_commands.cpp cli/test_cli_init.cpp
+                                 cli/test_cli_uiprmd.cpp)
 target_link_libraries(test_cli_commands PRIVATE kinframe_core GTest::gtest_main kinframe_warnings
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_commands PRIVATE

@@ -695,7 +695,7 @@ TEST(CliRoughEdges, UnknownCommandLowercaseMethodAndSessionMistakesSayWhat) {
     const CliRun b = runCli("process \"" + model + "\" --out \"" + model + "/out\" --quiet");
     EXPECT_EQ(b.code, 1);
     EXPECT_NE(b.output.find("thesys"), std::string::npos) << b.output;
-    EXPECT_NE(b.output.find("isb, thesis"), std::string::npos) << b.output;
+    EXPECT_NE(b.output.find("isb, plugin_gait, thesis"), std::string::npos) << b.output;
 
     const std::string cluster = edited("unknown_cluster", [](nlohmann::json& j) {
         auto movements = nlohmann::json::parse(

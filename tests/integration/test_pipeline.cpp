@@ -813,7 +813,26 @@ TEST(KinectPreparation, AJointOnlyCheckedFailsAsItWouldWhenPrepared) {
     for (size_t k = 1; k < fewValid.frameCount(); ++k) {
         fewValid.states[k * 25 + 13] = kNotTracked;
     }
-    expectSameFailure(fewValid, "valid samples");
+    // A joint tracked in one frame only is absent (NaN, named in the warnings), whether it is
+    // prepared or only checked (UI-PRMD's skeleton has no hands: README "A real cohort").
+    {
+        pipeline::TrialQuality qa, qb;
+        auto all = pipeline::detail::prepareKinect(fewValid, o, qa);
+        auto one = pipeline::detail::prepareKinect(fewValid, o, qb, 0);
+        ASSERT_TRUE(all) << describe(all);
+        ASSERT_TRUE(one) << describe(one);
+        for (size_t k = 0; k < all->samples; ++k) {
+            EXPECT_FALSE(all->data[k * all->points + 13].allFinite()) << k;
+        }
+        const std::string joint = fewValid.labels[13];
+        auto names = [&](const pipeline::TrialQuality& q) {
+            return std::any_of(q.warnings.begin(), q.warnings.end(), [&](const std::string& w) {
+                return w.find("absent: " + joint) != std::string::npos;
+            });
+        };
+        EXPECT_TRUE(names(qa));
+        EXPECT_TRUE(names(qb));
+    }
     io::Recording infGap = kinectWithGaps();
     infGap.samples[40 * 25 + 5].y() = std::numeric_limits<double>::infinity();
     expectSameFailure(infGap, "not finite");

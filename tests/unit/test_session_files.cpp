@@ -194,6 +194,37 @@ TEST(SessionFiles, RatesHzAreReadCheckedAndWrittenBack) {
     auto bad = io::loadSession(dir);
     ASSERT_FALSE(bad.ok());
     EXPECT_NE(bad.error().str().find("rates_hz"), std::string::npos) << bad.error().str();
+    // A segmented session anchors at each repetition's start unless it says otherwise.
+    write(R"("segmented": true, )");
+    auto seg = io::loadSession(dir);
+    ASSERT_TRUE(seg.ok()) << seg.error().str();
+    EXPECT_TRUE(seg->segmented);
+    EXPECT_EQ(seg->referenceAnchor, "repetition_start");
+    ASSERT_TRUE(io::saveSession(*seg).ok());
+    auto segAgain = io::loadSession(dir);
+    ASSERT_TRUE(segAgain.ok());
+    EXPECT_TRUE(segAgain->segmented);
+    EXPECT_EQ(segAgain->referenceAnchor, "repetition_start");
+    write(R"("segmented": true, "reference_anchor": "rest", )");
+    EXPECT_EQ(io::loadSession(dir)->referenceAnchor, "rest");
+    for (const char* wrong : {R"("segmented": "yes", )", R"("reference_anchor": "first", )",
+                              R"("reference_anchor": 3, )"}) {
+        write(wrong);
+        auto r = io::loadSession(dir);
+        ASSERT_FALSE(r.ok()) << wrong;
+        EXPECT_NE(r.error().str().find(std::string(wrong).substr(1, 9)), std::string::npos)
+            << r.error().str();
+    }
+    // Paths are shown as the folder names them, without "…/../".
+    std::filesystem::create_directories(dir + "/sub");
+    std::ofstream(dir + "/session.json")
+        << R"({"format": "kinframe-session", "version": 1, "subjects": [{"id": "S01", )"
+        << R"("trials": [{"movement": "knee_flexion", "repetition": 1, )"
+        << R"("mb": "sub/../a.tsv", "kinect": ["k.txt"]}]}]})";
+    auto norm = io::loadSession(dir);
+    ASSERT_TRUE(norm.ok()) << norm.error().str();
+    EXPECT_EQ(norm->subjects[0].trials[0].mb,
+              (std::filesystem::path(norm->folder) / "a.tsv").string());
 }
 
 TEST(AtomicFile, AWriterInPiecesReplacesTheTargetOnlyOnCommit) {

@@ -87,7 +87,7 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
         if (!fs::exists(p)) {
             return manifestError(file, where, "file not found: " + p.string());
         }
-        return p.string();
+        return p.lexically_normal().string(); // no "…/../" in what is shown and named
     };
     try {
         if (j.value("format", "") != "kinframe-session") {
@@ -137,10 +137,23 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
                 s.bodies[k] = v.is_string() ? v.get<std::string>() : std::to_string(v.get<int>());
             }
         }
-        s.referenceAnchor = j.value("reference_anchor", "static");
-        if (s.referenceAnchor != "static" && s.referenceAnchor != "rest") {
+        if (j.contains("segmented") && !j.at("segmented").is_boolean()) {
+            return manifestError(file, "segmented",
+                                 "expected true or false, found " + j.at("segmented").dump());
+        }
+        s.segmented = j.value("segmented", false);
+        if (j.contains("reference_anchor") && !j.at("reference_anchor").is_string()) {
             return manifestError(file, "reference_anchor",
-                                 "expected static or rest, found \"" + s.referenceAnchor + "\"");
+                                 "expected static, rest or repetition_start, found " +
+                                     j.at("reference_anchor").dump());
+        }
+        s.referenceAnchor =
+            j.value("reference_anchor", s.segmented ? "repetition_start" : "static");
+        if (s.referenceAnchor != "static" && s.referenceAnchor != "rest" &&
+            s.referenceAnchor != "repetition_start") {
+            return manifestError(file, "reference_anchor",
+                                 "expected static, rest or repetition_start, found \"" +
+                                     s.referenceAnchor + "\"");
         }
         if (j.contains("movements")) {
             auto mv = parseMovements(j.at("movements").dump(), file);
@@ -313,7 +326,12 @@ Status saveSession(const Session& s) {
     } else {
         j.erase("bodies");
     }
-    if (s.referenceAnchor != "static") {
+    if (s.segmented) {
+        j["segmented"] = true;
+    } else {
+        j.erase("segmented");
+    }
+    if (s.referenceAnchor != (s.segmented ? "repetition_start" : "static")) {
         j["reference_anchor"] = s.referenceAnchor;
     } else {
         j.erase("reference_anchor");

@@ -178,9 +178,9 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
     const BodyModel& model = d.model;
     const auto& tables = src.tables;
 
-    // curves.csv: every trial's analysed joint, MB and every method row; millions of rows,
-    // formatted in chunks of trials on every core (the prefix built once per curve, the numbers
-    // written with to_chars) and written in order as they come, never whole in memory.
+    // curves.csv: every joint each trial's movement analyses, MB and every method row; millions of
+    // rows, formatted in chunks of trials on every core (the prefix built once per curve, the
+    // numbers written with to_chars) and written in order as they come, never whole in memory.
     auto curvesFile = io::AtomicFileWriter::open((fs::path(outDir) / "curves.csv").string());
     if (!curvesFile) {
         return curvesFile.error();
@@ -194,37 +194,40 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         char line[64];
         for (size_t ti = first; ti < last; ++ti) {
             const PreparedTrial& t = d.trials[ti];
-            const auto joint =
-                model.findJoint(d.movements[static_cast<size_t>(t.movementIndex)].joint);
-            if (!joint) {
-                continue;
-            }
-            const std::string& jn = model.joints[static_cast<size_t>(*joint)].name;
-            // The joint's three angles, index axis·101 + p.
-            auto emit = [&](const double* ang, const char* system, const std::string& method) {
-                for (int ax = 0; ax < 3; ++ax) {
-                    const std::string prefix = t.subject + "," + t.movement + "," +
-                                               std::to_string(t.repetition) + "," + jn + "," +
-                                               system + "," + method + "," + axisName(ax) + ",";
-                    for (size_t p = 0; p < 101; ++p) {
-                        const double v = ang[static_cast<size_t>(ax) * 101 + p];
-                        out += prefix;
-                        char* end = std::to_chars(line, line + 16, p).ptr;
-                        *end++ = ',';
-                        if (std::isfinite(v)) {
-                            end = std::to_chars(end, line + sizeof line - 1, v,
-                                                std::chars_format::fixed, 4)
-                                      .ptr;
-                        }
-                        *end++ = '\n';
-                        out.append(line, static_cast<size_t>(end - line));
-                    }
+            // Every joint the trial's movement analyses, in the movement's order.
+            for (const std::string& name :
+                 d.movements[static_cast<size_t>(t.movementIndex)].joints) {
+                const auto joint = model.findJoint(name);
+                if (!joint) {
+                    continue;
                 }
-            };
-            emit(src.jointAngles(ti, -1, static_cast<size_t>(*joint)), "mb", "");
-            for (size_t r = 0; r < kMethodRows.size(); ++r) {
-                emit(src.jointAngles(ti, static_cast<int>(r), static_cast<size_t>(*joint)),
-                     "kinect", kMethodRows[r]);
+                const std::string& jn = model.joints[static_cast<size_t>(*joint)].name;
+                // The joint's three angles, index axis·101 + p.
+                auto emit = [&](const double* ang, const char* system, const std::string& method) {
+                    for (int ax = 0; ax < 3; ++ax) {
+                        const std::string prefix = t.subject + "," + t.movement + "," +
+                                                   std::to_string(t.repetition) + "," + jn + "," +
+                                                   system + "," + method + "," + axisName(ax) + ",";
+                        for (size_t p = 0; p < 101; ++p) {
+                            const double v = ang[static_cast<size_t>(ax) * 101 + p];
+                            out += prefix;
+                            char* end = std::to_chars(line, line + 16, p).ptr;
+                            *end++ = ',';
+                            if (std::isfinite(v)) {
+                                end = std::to_chars(end, line + sizeof line - 1, v,
+                                                    std::chars_format::fixed, 4)
+                                          .ptr;
+                            }
+                            *end++ = '\n';
+                            out.append(line, static_cast<size_t>(end - line));
+                        }
+                    }
+                };
+                emit(src.jointAngles(ti, -1, static_cast<size_t>(*joint)), "mb", "");
+                for (size_t r = 0; r < kMethodRows.size(); ++r) {
+                    emit(src.jointAngles(ti, static_cast<int>(r), static_cast<size_t>(*joint)),
+                         "kinect", kMethodRows[r]);
+                }
             }
         }
         return out;

@@ -34,12 +34,22 @@ Result<PreparedSubject> prepareSubject(const io::SubjectRef& ref, const io::Sess
     ps.calibration.resize(model.segments.size());
     ps.calibrated.assign(model.segments.size(), false);
     if (ref.staticMb.empty()) {
-        if (session.bodies.empty()) {
+        // Only a segment tracked by a cluster needs the static trial (its calibration); one
+        // computed from markers in every frame (the Plug-in Gait preset) or by a body (aligned
+        // at rest) does not.
+        std::string needs;
+        for (const SegmentDef& seg : model.segments) {
+            if (seg.cluster >= 0 && session.bodies.count(seg.name) == 0) {
+                needs += (needs.empty() ? "" : ", ") + seg.name;
+            }
+        }
+        if (!needs.empty()) {
             return makeError("subject " + ref.id +
-                                 " has no static trial; cluster calibration needs one",
+                                 " has no static trial; cluster calibration needs one (" +
+                                 model.name + " model: " + needs + ")",
                              session.folder + "/session.json");
         }
-        return ps; // bodies aligned at rest (FORMATS.md Additions: `static` may be absent)
+        return ps; // FORMATS.md Additions: `static` may be absent
     }
     auto rec = io::readRecording(ref.staticMb);
     if (!rec) {
@@ -227,9 +237,70 @@ Status checkRepresentativeCluster(const LoadedStreams& s, const io::Session& ses
     return Ok{};
 }
 
+// A segmented session's events (README "A real cohort"): each system's repetition was cut
+// separately, so the lag is found from the motion itself — the distances between the joints
+// both systems see (the model's registration pairs: a Kinect joint and the MB joint centre at
+// the same place), which need no calibration between the systems — pooled over every pair of
+// joints and searched within ±1.5 s; the events are the two recordings' overlap at that lag.
+Result<io::TrialEvents> segmentedEvents(const LoadedStreams& s, const BodyModel& model,
+                                        const io::TrialRef& t) {
+    io::TrialEvents ev;
+    ev.source = "auto";
+    const auto& R = model.registration;
+    for (size_t k = 0; k < s.kinect.size(); ++k) {
+        const UniformStream& ks = s.kinect[k];
+        std::vector<std::vector<double>> a, b;
+        for (size_t i = 0; i < R.size(); ++i) {
+            for (size_t j = i + 1; j < R.size(); ++j) {
+                std::vector<double> da(s.mb.samples), db(ks.samples);
+                for (size_t n = 0; n < s.mb.samples; ++n) {
+                    const Vec3* p = s.mb.data.data() + n * s.mb.points;
+                    da[n] = (p[R[i].mb] - p[R[j].mb]).norm();
+                }
+                for (size_t n = 0; n < ks.samples; ++n) {
+                    const Vec3* p = ks.data.data() + n * ks.points;
+                    db[n] = (p[R[i].kinect] - p[R[j].kinect]).norm();
+                }
+                a.push_back(std::move(da));
+                b.push_back(std::move(db));
+            }
+        }
+        const size_t shorter = std::min(s.mb.samples, ks.samples);
+        // Both systems cut the same repetition: at the true lag most of the shorter recording
+        // lies within the longer (UI-PRMD's durations differ by a median 0.06 s), so a lag
+        // must pair at least 80 % of it (and 0.5 s), not a short edge of each that happens to
+        // correlate.
+        const PooledLag pl = findPooledLag(a, b, 150, std::max<size_t>(50, (shorter * 4 + 4) / 5));
+        if (!std::isfinite(pl.correlation)) {
+            Error e;
+            e.file = t.kinect[k];
+            e.expected = "a lag (within ±1.5 s) at which the distances between the joints both "
+                         "systems see move together, over at least 80 % of the shorter recording";
+            e.found = "none (no joint pair of the model's registration moves in both)";
+            return e;
+        }
+        const double lag = ks.t0 - s.mb.t0 + pl.lag / 100.0; // t_kinect − t_mb
+        EventPair mb{std::max(s.mb.t0, ks.t0 - lag), std::min(s.mb.endTime(), ks.endTime() - lag)};
+        if (ev.mb) { // two Kinects: the window both overlap
+            mb = {std::max(mb.startS, ev.mb->startS), std::min(mb.endS, ev.mb->endS)};
+        }
+        ev.mb = mb;
+        (k == 0 ? ev.kinect1 : ev.kinect2) =
+            EventPair{std::clamp(mb.startS + lag, ks.t0, ks.endTime()),
+                      std::clamp(mb.endS + lag, ks.t0, ks.endTime())};
+    }
+    if (!ev.mb || !(ev.mb->endS > ev.mb->startS)) {
+        return makeError("the recordings do not overlap at the lag found", t.mb);
+    }
+    return ev;
+}
+
 Result<io::TrialEvents> autoEvents(const LoadedStreams& s, const io::Session& session,
                                    const BodyModel& model, const MovementDef& m,
                                    const io::TrialRef& t) {
+    if (session.segmented) {
+        return segmentedEvents(s, model, t);
+    }
     io::TrialEvents ev;
     ev.source = "auto";
     const auto cluster = model.findCluster(m.mbCluster);
@@ -569,8 +640,11 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
     // Of two Kinects, only the representative joint until one is chosen: the other's other
     // joints are checked but never needed (unless full-rate streams are kept for display).
     const auto repJoint = model.findKinectIndex(mv.kinectJoint);
+    // (A segmented session's lag needs every joint of each.)
     const int onlyKinectJoint =
-        !o.keepFullRate && t.kinect.size() > 1 && repJoint ? static_cast<int>(*repJoint) : -1;
+        !o.keepFullRate && !session.segmented && t.kinect.size() > 1 && repJoint
+            ? static_cast<int>(*repJoint)
+            : -1;
     auto streams = loadTrialStreams(session, model, t, o, pt.quality, bytes, onlyKinectJoint);
     if (!streams) {
         return streams.error();
@@ -1170,10 +1244,11 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
     }
     TrialQuality q;
     double bytes = 0;
-    // The events need only the representative Kinect joint.
+    // The events need only the representative Kinect joint (a segmented session's lag: all).
     const auto repJoint = model.findKinectIndex(mv->kinectJoint);
-    auto streams = loadTrialStreams(session, model, trial, options, q, bytes,
-                                    repJoint ? static_cast<int>(*repJoint) : -1);
+    auto streams =
+        loadTrialStreams(session, model, trial, options, q, bytes,
+                         repJoint && !session.segmented ? static_cast<int>(*repJoint) : -1);
     if (!streams) {
         return streams.error();
     }

@@ -140,6 +140,15 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
             miss[k] = rec.isMissing(k, static_cast<size_t>(c));
         }
         const std::string& name = model.mbLabels[static_cast<size_t>(i)];
+        // A label with fewer than two samples has no trajectory to fill: the marker is absent
+        // (the segments that need it are n/a), as if the file did not have it.
+        if (std::count(miss.begin(), miss.end(), 0) < 2) {
+            present[static_cast<size_t>(i)] = false;
+            q.warnings.push_back(rec.file + ": marker " + name + " has " +
+                                 std::to_string(std::count(miss.begin(), miss.end(), 0)) +
+                                 " valid samples of " + std::to_string(n) + ": absent");
+            continue;
+        }
         auto rep = fillPointGaps(rec.times, xyz, miss, name);
         if (!rep) {
             return withContext(rep.error(), rec.file, "gap filling");
@@ -294,6 +303,7 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
         }
         return rep;
     };
+    std::string absentJoints;
     for (size_t j = 0; j < 25; ++j) {
         for (size_t k = 0; k < n; ++k) {
             const Vec3& p = rec.at(k, j);
@@ -305,6 +315,12 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
         size_t inferred = 0;
         const auto mask = makeKinectMissingMask(xyz, states, &inferred);
         q.kinectInferred += inferred;
+        // A joint with fewer than two tracked samples (never tracked, or not in the file's
+        // skeleton: UI-PRMD has no hands) is absent: NaN, and so are the segments that use it.
+        if (std::count(mask.begin(), mask.end(), 0) < 2) {
+            absentJoints += (absentJoints.empty() ? "" : ", ") + rec.labels[j];
+            continue;
+        }
         auto rep = fillOrScan(j, mask, rec.labels[j]);
         if (!rep) {
             return withContext(rep.error(), rec.file, "gap filling");
@@ -369,6 +385,10 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
                 }
             }
         }
+    }
+    if (!absentJoints.empty()) {
+        q.warnings.push_back(rec.file +
+                             ": tracked in fewer than 2 frames, absent: " + absentJoints);
     }
     // Orientations a joint does not have (leaf joints) are absent columns: not resampled, NaN.
     // Channels of joints not wanted are checked only.

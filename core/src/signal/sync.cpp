@@ -115,6 +115,63 @@ KinectChoice chooseKinect(std::span<const std::vector<Vec3>> clusterMarkers,
     return choice;
 }
 
+PooledLag findPooledLag(std::span<const std::vector<double>> a,
+                        std::span<const std::vector<double>> b, int maxLag, size_t minOverlap) {
+    PooledLag best;
+    best.correlation = std::numeric_limits<double>::quiet_NaN();
+    const size_t C = std::min(a.size(), b.size());
+    for (int lag = -maxLag; lag <= maxLag; ++lag) {
+        double cov = 0.0, va = 0.0, vb = 0.0;
+        size_t pairs = 0; // samples with at least one channel paired
+        size_t span = 0;
+        for (size_t c = 0; c < C; ++c) {
+            const auto& x = a[c];
+            const auto& y = b[c];
+            const long i0 = std::max(0L, -static_cast<long>(lag));
+            const long i1 = std::min(static_cast<long>(x.size()),
+                                     static_cast<long>(y.size()) - static_cast<long>(lag));
+            // Two passes: the channel's means over its finite pairs, then the sums.
+            double sx = 0.0, sy = 0.0;
+            size_t n = 0;
+            for (long i = i0; i < i1; ++i) {
+                const double u = x[static_cast<size_t>(i)];
+                const double v = y[static_cast<size_t>(i + lag)];
+                if (std::isfinite(u) && std::isfinite(v)) {
+                    sx += u;
+                    sy += v;
+                    ++n;
+                }
+            }
+            span = std::max(span, i1 > i0 ? static_cast<size_t>(i1 - i0) : size_t{0});
+            if (n < 3) {
+                continue;
+            }
+            pairs = std::max(pairs, n);
+            const double mx = sx / static_cast<double>(n);
+            const double my = sy / static_cast<double>(n);
+            for (long i = i0; i < i1; ++i) {
+                const double u = x[static_cast<size_t>(i)];
+                const double v = y[static_cast<size_t>(i + lag)];
+                if (std::isfinite(u) && std::isfinite(v)) {
+                    cov += (u - mx) * (v - my);
+                    va += (u - mx) * (u - mx);
+                    vb += (v - my) * (v - my);
+                }
+            }
+        }
+        if (span < minOverlap || pairs < minOverlap || !(va > 0.0) || !(vb > 0.0)) {
+            continue;
+        }
+        const double r = cov / std::sqrt(va * vb);
+        if (std::isfinite(r) && (!std::isfinite(best.correlation) || r > best.correlation)) {
+            best.correlation = r;
+            best.lag = lag;
+            best.overlap = span;
+        }
+    }
+    return best;
+}
+
 Result<EventPair> proposeEvents(std::span<const double> times, std::span<const Vec3> p) {
     if (times.size() != p.size() || times.size() < 3) {
         return makeError("event proposal needs at least 3 samples");

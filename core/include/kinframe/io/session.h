@@ -42,8 +42,14 @@ struct Session {
     bool streamsStartedTogether = false;
     /// Segments tracked by 6-DoF bodies instead of markers (`bodies`): segment → body name.
     std::map<std::string, std::string> bodies;
+    /// Each system's repetitions were cut into their own files, not started together
+    /// (`segmented`): the lag between the two is found per repetition from the motion itself and
+    /// the comparison cropped to their overlap (events auto writes the overlap's ends).
+    bool segmented = false;
     /// Where a body's alignment to its segment comes from (`reference_anchor`): "static" (the
-    /// static trial, where there is one) or "rest" (the start and end windows of each trial).
+    /// static trial, where there is one), "rest" (the start and end windows of each trial) or
+    /// "repetition_start" (the first 0.5 s of each repetition's overlap; the default of a
+    /// segmented session).
     std::string referenceAnchor = "static";
     /// The session's own movement definitions (`movements`), used instead of the built-in ones
     /// of resources/movements.json when present.

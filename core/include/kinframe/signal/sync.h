@@ -21,6 +21,22 @@ struct CrossCorrelation {
 CrossCorrelation calcMaxCrossCorrelation(std::span<const double> x, std::span<const double> y,
                                          int maxLag);
 
+/// The lag between two recordings of one repetition cut separately (a segmented session), from
+/// signals that need no calibration between the systems: channel c of a (one system's
+/// inter-joint distances, say) and of b (the other's, the same pairs of joints) on a common
+/// grid. At lag L, a[c][i] is paired with b[c][i + L]; the pooled Pearson r is
+/// Σ_c Σ_i (a − ā_c)(b − b̄_c) / √(Σ_c Σ_i (a − ā_c)² · Σ_c Σ_i (b − b̄_c)²) over the pairs where
+/// both are finite, the means per channel over those pairs, so that the channels that move
+/// most weigh most. The best lag within ±maxLag whose overlap has at least minOverlap samples;
+/// correlation NaN when none has a defined r.
+struct PooledLag {
+    double correlation = 0.0;
+    int lag = 0;
+    size_t overlap = 0; // samples paired at that lag
+};
+PooledLag findPooledLag(std::span<const std::vector<double>> a,
+                        std::span<const std::vector<double>> b, int maxLag, size_t minOverlap);
+
 /// Which Kinect follows the reference best (METHODS.md §7, Kinect choice).
 struct KinectChoice {
     int chosen = -1;                  // index into the Kinect streams, −1 when none correlates

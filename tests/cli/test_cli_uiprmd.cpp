@@ -1,0 +1,166 @@
+// README "A real cohort": `import uiprmd`, `events auto` and `process` on UI-PRMD files as a
+// user types them, on a folder of the dataset's layout made from the shared subjects (a few
+// repetitions each, to stay quick): every movement's moving joints get a finite primary-axis
+// row, a repetition without its Vicon file is named and left out, and the lag found per
+// repetition follows a shift this test puts into one Vicon file.
+
+#include "cli_run.h"
+#include "kinframe/io/atomic_file.h"
+#include "kinframe/io/text.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+using kinframe::test::CliRun;
+using kinframe::test::runCli;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kUiPrmd = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/ui_prmd";
+
+std::string name(int m, const std::string& s, int e, const char* kind) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "m%02d_%s_e%02d_%s.txt.gz", m, s.c_str(), e, kind);
+    return buf;
+}
+
+// Links one repetition's files of subject `from` into dir's layout as subject `as`; the Vicon
+// file only when withVicon.
+void linkRepetition(const std::string& dir, int m, const std::string& from, const std::string& as,
+                    int e, bool withVicon) {
+    const std::pair<const char*, const char*> files[] = {{"Kinect/Positions", "positions"},
+                                                         {"Kinect/Angles", "angles"},
+                                                         {"Vicon/Positions", "positions"}};
+    for (const auto& [sub, kind] : files) {
+        if (!withVicon && std::string(sub) == "Vicon/Positions") {
+            continue;
+        }
+        fs::create_directories(dir + "/" + sub);
+        fs::create_symlink(kUiPrmd + "/" + sub + "/" + name(m, from, e, kind),
+                           dir + "/" + sub + "/" + name(m, as, e, kind));
+    }
+}
+
+// Per trial key, summary.json's trial record.
+std::map<std::string, nlohmann::json> readTrials(const std::string& out) {
+    const auto text = kinframe::io::readWholeFile(out + "/summary.json");
+    std::map<std::string, nlohmann::json> trials;
+    if (text.ok()) {
+        const nlohmann::json summary = nlohmann::json::parse(*text); // outlives the loop
+        for (const auto& t : summary.at("trials")) {
+            trials[t.at("key").get<std::string>()] = t;
+        }
+    }
+    return trials;
+}
+
+} // namespace
+
+TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
+    if (!fs::exists(kUiPrmd + "/Kinect/Positions/" + name(1, "s01", 1, "positions"))) {
+        GTEST_SKIP() << "real sample not found: " << kUiPrmd;
+    }
+    const std::string dir = (fs::temp_directory_path() / "kinframe_cli_uiprmd").string();
+    fs::remove_all(dir);
+    const std::string in = dir + "/UI-PRMD";
+    for (const char* s : {"s01", "s02"}) {
+        for (const int m : {1, 7}) {
+            for (int e = 1; e <= 3; ++e) {
+                linkRepetition(in, m, s, s, e, true);
+            }
+        }
+    }
+    linkRepetition(in, 3, "s03", "s03", 1, false); // the dataset has no Vicon file for it
+    // Subject s09: s01's first squat with the first 30 Vicon rows (0.30 s) cut off.
+    linkRepetition(in, 1, "s01", "s09", 1, false);
+    {
+        auto text = kinframe::io::readMaybeGzip(kUiPrmd + "/Vicon/Positions/" +
+                                                name(1, "s01", 1, "positions"));
+        ASSERT_TRUE(text.ok());
+        std::stringstream lines(*text);
+        std::ofstream cut(in + "/Vicon/Positions/m01_s09_e01_positions.txt");
+        int row = 0;
+        for (std::string l; std::getline(lines, l); ++row) {
+            if (row >= 30) {
+                cut << l << '\n';
+            }
+        }
+    }
+    const std::string session = dir + "/session";
+    const CliRun imp = runCli("import uiprmd \"" + in + "\" --out \"" + session + "\"");
+    ASSERT_EQ(imp.code, 0) << imp.output;
+    EXPECT_NE(imp.output.find("3 subject(s), 13 trial(s), 2 movement(s)"), std::string::npos)
+        << imp.output;
+    EXPECT_NE(imp.output.find("m03_s03_e01: no Vicon positions; left out"), std::string::npos)
+        << imp.output;
+    const auto manifest =
+        nlohmann::json::parse(*kinframe::io::readWholeFile(session + "/session.json"));
+    EXPECT_EQ(manifest.at("model"), "plugin_gait");
+    EXPECT_TRUE(manifest.at("segmented").get<bool>());
+    EXPECT_EQ(manifest.at("rates_hz").at("kinect").get<double>(), 30.0);
+    EXPECT_EQ(runCli("import uiprmd \"" + in + "\" --out \"" + session + "\"").code, 1)
+        << "a second import replaces the session only with --force";
+
+    const CliRun ev = runCli("events auto \"" + session + "\"");
+    ASSERT_EQ(ev.code, 0) << ev.output;
+    EXPECT_NE(ev.output.find("proposed events for 13 trials"), std::string::npos) << ev.output;
+    const auto edits =
+        nlohmann::json::parse(*kinframe::io::readWholeFile(session + "/kinframe.json"));
+    EXPECT_EQ(edits.at("settings").at("euler"), "ZXY");
+    // The events are the overlap: the same length in both clocks.
+    for (const auto& [key, e] : edits.at("events").items()) {
+        const double mb = e.at("mb")[1].get<double>() - e.at("mb")[0].get<double>();
+        const double k = e.at("kinect1")[1].get<double>() - e.at("kinect1")[0].get<double>();
+        EXPECT_NEAR(mb, k, 0.011) << key;
+        EXPECT_GT(mb, 0.5) << key;
+    }
+
+    const std::string out = dir + "/out";
+    const CliRun pr = runCli("process \"" + session + "\" --out \"" + out + "\" --quiet");
+    ASSERT_EQ(pr.code, 0) << pr.output;
+    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    ASSERT_TRUE(stats.ok());
+    // A finite primary-axis row of every method for each moving joint.
+    std::stringstream rows(*stats);
+    std::map<std::string, int> finite;
+    for (std::string l; std::getline(rows, l);) {
+        std::vector<std::string> f;
+        std::stringstream fields(l);
+        for (std::string x; std::getline(fields, x, ',');) {
+            f.push_back(x);
+        }
+        auto number = [](const std::string& x) {
+            char* end = nullptr;
+            const double v = std::strtod(x.c_str(), &end);
+            return !x.empty() && end == x.c_str() + x.size() && std::isfinite(v);
+        };
+        if (f.size() > 6 && number(f[4]) && number(f[6])) {
+            ++finite[f[0] + "," + f[1] + "," + f[3]];
+        }
+    }
+    for (const char* j : {"R_hip", "L_hip", "R_knee", "L_knee"}) {
+        EXPECT_GE(finite["m01," + std::string(j) + ",xi"], 8) << j;
+    }
+    EXPECT_GE(finite["m07,R_shoulder,eta"], 8);
+    // The right knee in the deep squat: r of the Kinect TP knee against Plug-in Gait.
+    EXPECT_NE(stats->find("m01,R_knee,TP,xi,0.9"), std::string::npos) << *stats;
+
+    const auto trials = readTrials(out);
+    ASSERT_EQ(trials.size(), 13u);
+    const double lag = trials.at("s01/m01/1").at("kinect_lag_s").get<double>();
+    const double shifted = trials.at("s09/m01/1").at("kinect_lag_s").get<double>();
+    EXPECT_NEAR(shifted - lag, 0.30, 0.02) << "lag " << lag << ", with 0.30 s cut: " << shifted;
+    for (const auto& [key, t] : trials) {
+        EXPECT_FALSE(t.at("lag_refined").get<bool>()) << key;
+        EXPECT_TRUE(t.at("sync_r").is_number()) << key;
+    }
+    fs::remove_all(dir);
+}
