@@ -397,6 +397,9 @@ void QualityTab::refresh() {
         for (const auto& g : t.quality.longGaps) {
             warnings += QString::fromStdString(g) + QStringLiteral("; ");
         }
+        for (const auto& n : t.quality.notes) {
+            warnings += tr("note: ") + QString::fromStdString(n) + QStringLiteral("; ");
+        }
         const QString unavailable =
             QString::fromStdString(pipeline::describeUnavailableSegments(d->model, t));
         const auto fromAnalysis = analysed(i);

@@ -208,7 +208,8 @@ TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
               "rank,recommended,note");
     EXPECT_EQ(firstLine(out + "/quality.csv").rfind("subject,movement,repetition", 0), 0u);
     const std::string qualityHead = firstLine(out + "/quality.csv");
-    const std::string tail = ",unavailable_segments,angle_jumps,sync_r,twist_repairs";
+    const std::string tail = ",unavailable_segments,angle_jumps,sync_r,twist_repairs,"
+                             "registration_rms_mm,align_samples_skipped,notes";
     ASSERT_GT(qualityHead.size(), tail.size());
     EXPECT_EQ(qualityHead.substr(qualityHead.size() - tail.size()), tail);
     // Only what was computed: no zeros for segments no movement ranks (empty fields, no

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -158,9 +159,29 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
     const double lag = trials.at("s01/m01/1").at("kinect_lag_s").get<double>();
     const double shifted = trials.at("s09/m01/1").at("kinect_lag_s").get<double>();
     EXPECT_NEAR(shifted - lag, 0.30, 0.02) << "lag " << lag << ", with 0.30 s cut: " << shifted;
+    const auto summary = nlohmann::json::parse(*kinframe::io::readWholeFile(out + "/summary.json"));
+    EXPECT_EQ(summary.at("reference_anchor"), "repetition_start");
+    EXPECT_TRUE(summary.at("segmented").get<bool>());
+    int skipped = 0;
+    std::vector<double> rms;
     for (const auto& [key, t] : trials) {
         EXPECT_FALSE(t.at("lag_refined").get<bool>()) << key;
         EXPECT_TRUE(t.at("sync_r").is_number()) << key;
+        EXPECT_EQ(t.at("anchor"), "repetition_start") << key;
+        skipped += t.at("align_samples_skipped").get<int>();
+        // The reconstructed Kinect skeleton registered onto the Plug-in Gait joint centres:
+        // a few centimetres (the two systems put a joint centre in different places).
+        ASSERT_TRUE(t.at("registration_rms_mm").is_number()) << key;
+        rms.push_back(t.at("registration_rms_mm").get<double>());
     }
+    // The UI-PRMD Kinect places the hips closer together and the ankles farther from the
+    // markers' joint centres than Plug-in Gait (README "A real cohort"): centimetres, not
+    // millimetres, but a registered skeleton, not two unrelated point sets.
+    std::sort(rms.begin(), rms.end());
+    EXPECT_GT(rms[rms.size() / 2], 20.0);
+    EXPECT_LT(rms[rms.size() / 2], 100.0);
+    // Standing with straight knees at the start: TP's leg is ill-conditioned there and those
+    // samples do not anchor the alignment.
+    EXPECT_GT(skipped, 0);
     fs::remove_all(dir);
 }

@@ -825,8 +825,9 @@ TEST(KinectPreparation, AJointOnlyCheckedFailsAsItWouldWhenPrepared) {
             EXPECT_FALSE(all->data[k * all->points + 13].allFinite()) << k;
         }
         const std::string joint = fewValid.labels[13];
+        // A note (absent by the file's design), not a warning to check.
         auto names = [&](const pipeline::TrialQuality& q) {
-            return std::any_of(q.warnings.begin(), q.warnings.end(), [&](const std::string& w) {
+            return std::any_of(q.notes.begin(), q.notes.end(), [&](const std::string& w) {
                 return w.find("absent: " + joint) != std::string::npos;
             });
         };

@@ -299,7 +299,8 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         "long_gaps,ill_conditioned_frames,invalid_frames,branch_switches,gimbal_samples,kinect_"
         "chosen,"
         "kinect_correlation,choice_overridden,events,excluded,kinect_lag_s,reference,warnings,"
-        "unavailable_segments,angle_jumps,sync_r,twist_repairs\n";
+        "unavailable_segments,angle_jumps,sync_r,twist_repairs,registration_rms_mm,"
+        "align_samples_skipped,notes\n";
     nlohmann::json trialsJson = nlohmann::json::array();
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
@@ -311,9 +312,12 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         const double corr = t.kinectCorrelation.empty()
                                 ? NAN
                                 : t.kinectCorrelation[static_cast<size_t>(t.chosenKinect)];
-        std::string warnings;
+        std::string warnings, notes;
         for (const auto& w : t.quality.warnings) {
             warnings += (warnings.empty() ? "" : "; ") + w;
+        }
+        for (const auto& n : t.quality.notes) {
+            notes += (notes.empty() ? "" : "; ") + n;
         }
         std::snprintf(
             buf, sizeof buf, "%s,%s,%d,%zu,%zu,%zu,%zu,%d,%d,%d,%d,kinect%d,%s,%s,%s,%s,%s,%s,\"",
@@ -343,7 +347,8 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         }
         quality += buf + warnings + "\",\"" + describeUnavailableSegments(d.model, t) + "\"," +
                    std::to_string(jumps) + "," + num(t.syncR, 4) + "," +
-                   std::to_string(fq.twistRepairs) + "\n";
+                   std::to_string(fq.twistRepairs) + "," + num(t.registrationRmsMm, 1) + "," +
+                   std::to_string(t.alignSamplesSkipped) + ",\"" + notes + "\"\n";
         nlohmann::json tj;
         tj["key"] = t.key;
         tj["events"] = {{"mb", {t.mbEvents.startS, t.mbEvents.endS}},
@@ -361,8 +366,14 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         tj["kinect_correlation"] = t.kinectCorrelation;
         tj["long_gaps"] = t.quality.longGaps;
         tj["warnings"] = t.quality.warnings;
+        tj["notes"] = t.quality.notes;
         tj["angle_jumps"] = jumps;
         tj["twist_repairs"] = fq.twistRepairs;
+        tj["registration_rms_mm"] = std::isfinite(t.registrationRmsMm)
+                                        ? nlohmann::json(t.registrationRmsMm)
+                                        : nlohmann::json(nullptr);
+        tj["anchor"] = t.anchor;
+        tj["align_samples_skipped"] = t.alignSamplesSkipped;
         tj["unavailable_segments"] = unavailableJson;
         trialsJson.push_back(tj);
     }
@@ -370,6 +381,8 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
     nlohmann::json s;
     s["kinframe_version"] = kVersion;
     s["session"] = d.session.name;
+    s["reference_anchor"] = d.session.referenceAnchor;
+    s["segmented"] = d.session.segmented;
     s["model"] = model.name;
     const AnalysisSettings& st = src.settings;
     nlohmann::json methods = nlohmann::json::object();

@@ -429,6 +429,34 @@ std::optional<double> refineLag(const std::vector<Vec3>& mb, double mbT0,
     return (static_cast<double>(lags[best]) + offset) / 100.0;
 }
 
+// Kinect references of several samples pooled into one (METHODS.md §4.4): the mean TP and KS
+// rotations (projected back onto SO(3)) and the mean two-point direction.
+struct ReferencePool {
+    std::vector<Mat3> tp, ks;
+    Vec3 n = Vec3::Zero();
+    void add(const StaticReference& r) {
+        tp.push_back(r.R_tp);
+        n += r.n;
+        if (r.R_ks.allFinite()) {
+            ks.push_back(r.R_ks);
+        }
+    }
+    /// The pooled reference; invalid when nothing was added.
+    [[nodiscard]] StaticReference mean() const {
+        StaticReference r;
+        if (tp.empty() || !(n.norm() > 1e-9)) {
+            return r;
+        }
+        r.valid = true;
+        r.n = n.normalized();
+        r.R_tp = calcMeanRotation(tp);
+        if (!ks.empty()) {
+            r.R_ks = calcMeanRotation(ks);
+        }
+        return r;
+    }
+};
+
 // 6-DoF body references: each mapped segment's MB frames are its body's rotations times a
 // constant alignment (static trial, else rest windows against markers or the Kinect TP frame),
 // after the check that the body rides on the segment.
@@ -470,7 +498,9 @@ Status applyBodies(const io::Session& session, const BodyModel& model,
     }
     const size_t kPoints = pt.kinectNorm.size() / 101;
     const BodyReport report = checkBodies(model, bodyOf, *bN, bs.points, pt.kinectNorm, kPoints);
-    pt.kinectToMb = report.kinectToMb;
+    if (report.kinectToMb.valid) {
+        pt.kinectToMb = report.kinectToMb;
+    }
     for (const BodyCheck& c : report.checks) {
         if (c.rides) {
             continue;
@@ -532,28 +562,18 @@ Status applyBodies(const io::Session& session, const BodyModel& model,
     };
     // Kinect references at rest, for the methods' alignment where there is no Kinect static.
     pt.restRef.assign(S, StaticReference{});
+    if (!restK.empty() && pt.anchor != "static") {
+        pt.anchor = "rest";
+    }
     for (size_t s = 0; s < S && !restK.empty(); ++s) {
-        std::vector<Mat3> tp, ksR;
-        Vec3 n = Vec3::Zero();
+        ReferencePool pool;
         for (size_t j : restK) {
             const StaticReference r = makeStaticReference(model.segments[s], kinectSample(j));
             if (r.valid) {
-                tp.push_back(r.R_tp);
-                n += r.n;
-                if (r.R_ks.allFinite()) {
-                    ksR.push_back(r.R_ks);
-                }
+                pool.add(r);
             }
         }
-        if (!tp.empty() && n.norm() > 1e-9) {
-            StaticReference& r = pt.restRef[s];
-            r.valid = true;
-            r.n = n.normalized();
-            r.R_tp = calcMeanRotation(tp);
-            if (!ksR.empty()) {
-                r.R_ks = calcMeanRotation(ksR);
-            }
-        }
+        pt.restRef[s] = pool.mean();
     }
     const size_t L = model.mbLabels.size();
     bool anchoredToKinect = false;
@@ -613,6 +633,52 @@ bool isExcluded(const io::Edits& edits, const std::string& subject, const std::s
                edits.excludedSubjects.end() ||
            std::find(edits.excludedTrials.begin(), edits.excludedTrials.end(), key) !=
                edits.excludedTrials.end();
+}
+
+// reference_anchor "repetition_start" (a segmented session without a Kinect static trial):
+// each segment's Kinect reference (METHODS.md §4.4, and KS's alignment) is pooled over the
+// first 0.5 s (50 samples) of well-conditioned TP frames from the start of the repetition's
+// overlap; an ill-conditioned one (TP's leg with a straight knee) is skipped and counted, never
+// used. A segment without any is named in the warnings: its frames anchor on their first
+// sample, as without a reference.
+void anchorAtRepetitionStart(const BodyModel& model, const UniformStream& ks,
+                             const EventPair& kinectEvents, PreparedTrial& pt) {
+    constexpr size_t kAnchorSamples = 50;
+    const size_t S = model.segments.size();
+    pt.anchor = "repetition_start";
+    pt.restRef.assign(S, StaticReference{});
+    std::string none;
+    for (size_t s = 0; s < S; ++s) {
+        const SegmentDef& seg = model.segments[s];
+        ReferencePool pool;
+        for (size_t i = 0; i < ks.samples && pool.tp.size() < kAnchorSamples; ++i) {
+            const double t = ks.timeAt(i);
+            if (t < kinectEvents.startS - 1e-9 || t > kinectEvents.endS + 1e-9) {
+                continue;
+            }
+            const std::span<const Vec3> joints(ks.data.data() + i * ks.points, ks.points);
+            unsigned flags = 0;
+            calcThreePointFrame(seg.kinect, joints, flags);
+            const StaticReference r = makeStaticReference(seg, joints);
+            if (!r.valid) {
+                continue;
+            }
+            if ((flags & kFlagIllConditioned) != 0) {
+                ++pt.alignSamplesSkipped;
+                continue;
+            }
+            pool.add(r);
+        }
+        pt.restRef[s] = pool.mean();
+        if (!pt.restRef[s].valid) {
+            none += (none.empty() ? "" : ", ") + seg.name;
+        }
+    }
+    if (!none.empty()) {
+        pt.quality.warnings.push_back(
+            "no well-conditioned Kinect TP frame in the repetition to anchor " + none +
+            " (repetition_start): their alignment anchors on their first sample");
+    }
 }
 
 Result<PreparedTrial>
@@ -805,6 +871,28 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
                 pt.mbFrames[p * S + s] = calcThreePointFrame(model.segments[s].mb, pts, flags).R;
             }
         }
+    }
+    // The two skeletons registered over the trial: the Kinect joints of the model's
+    // registration pairs fitted rigidly onto the MB joint centres at every normalised sample.
+    {
+        const size_t kP = pt.kinectNorm.size() / 101;
+        std::vector<Vec3> src, dst;
+        for (size_t p = 0; p < 101; ++p) {
+            for (const RegistrationPair& pr : model.registration) {
+                src.push_back(pt.kinectNorm[p * kP + static_cast<size_t>(pr.kinect)]);
+                dst.push_back(mbNorm[p * L + static_cast<size_t>(pr.mb)]);
+            }
+        }
+        const RigidFit fit = calcRigidFit(src, dst);
+        if (fit.valid) {
+            pt.registrationRmsMm = fit.rms * 1000.0;
+            pt.kinectToMb = fit; // the body check's replaces it (applyBodies)
+        }
+    }
+    if (k < subject.staticRef.size()) {
+        pt.anchor = "static";
+    } else if (session.referenceAnchor == "repetition_start" && session.bodies.empty()) {
+        anchorAtRepetitionStart(model, streams->kinect[k], pt.kinectEvents[k], pt);
     }
     if (!session.bodies.empty()) {
         auto st = applyBodies(session, model, subject, *streams, t, pt);

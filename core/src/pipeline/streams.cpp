@@ -62,8 +62,8 @@ Result<std::vector<double>> lowPassLanes(std::span<const double> x, size_t lanes
     if (y && clamped > 0) {
         const std::string w =
             "wavelet level lowered to " + std::to_string(clamped) + " (" + what + " is short)";
-        if (q.warnings.empty() || q.warnings.back() != w) {
-            q.warnings.push_back(w);
+        if (q.notes.empty() || q.notes.back() != w) {
+            q.notes.push_back(w);
         }
     }
     return y;
@@ -387,8 +387,7 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
         }
     }
     if (!absentJoints.empty()) {
-        q.warnings.push_back(rec.file +
-                             ": tracked in fewer than 2 frames, absent: " + absentJoints);
+        q.notes.push_back(rec.file + ": tracked in fewer than 2 frames, absent: " + absentJoints);
     }
     // Orientations a joint does not have (leaf joints) are absent columns: not resampled, NaN.
     // Channels of joints not wanted are checked only.
@@ -463,7 +462,14 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
 void applySessionRate(io::Recording& rec, const io::Session& session, const std::string& device,
                       TrialQuality& q) {
     const auto it = session.ratesHz.find(device);
-    if (!rec.nominalTimes || it == session.ratesHz.end() || it->second == rec.rateHz) {
+    if (!rec.nominalTimes || it == session.ratesHz.end()) {
+        return;
+    }
+    // The reader's "no time column: nominal … Hz (a session's rates_hz sets the rate)": the
+    // session has set it, nothing is left to check.
+    std::erase_if(rec.warnings,
+                  [](const std::string& w) { return w.rfind("no time column", 0) == 0; });
+    if (it->second == rec.rateHz) {
         return;
     }
     rec.setNominalRate(it->second);

@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 3\n";
+constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 5\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
 constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 2\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
@@ -267,6 +267,7 @@ template <class A, class Trial> void visitTrial(A& a, Trial& t) {
     a(t.quality.kinectDuplicates);
     a(t.quality.longGaps);
     a(t.quality.warnings);
+    a(t.quality.notes);
     a(t.truthPath);
     a(t.reference);
     a(t.kinectLagS);
@@ -275,6 +276,9 @@ template <class A, class Trial> void visitTrial(A& a, Trial& t) {
     a(t.unavailable);
     a(t.restRef);
     a(t.kinectToMb);
+    a(t.registrationRmsMm);
+    a(t.anchor);
+    a(t.alignSamplesSkipped);
     a(t.mbFull);
     a(t.kinectFull);
     a(t.bodiesFull);

@@ -48,7 +48,10 @@ struct TrialQuality {
     size_t kinectInferred = 0;
     size_t kinectDuplicates = 0;
     std::vector<std::string> longGaps; // "RTH2: 0.62 s at 3.10 s"
-    std::vector<std::string> warnings;
+    std::vector<std::string> warnings; // what to check (the session tree's "⚠ check")
+    /// What was adapted or is absent by the file's design, nothing to check (quality.csv
+    /// `notes`): a wavelet level lowered for a short recording, joints a skeleton never has.
+    std::vector<std::string> notes;
 };
 
 /// A stream on a uniform 100 Hz grid in its own clock.
@@ -105,9 +108,21 @@ struct PreparedTrial {
     /// Kinect references from the trial's rest windows (per segment), used where the subject
     /// has no Kinect static trial.
     std::vector<StaticReference> restRef;
-    /// Registration of the Kinect camera onto the MB world from the body check (display where
-    /// there is no static trial); invalid otherwise.
+    /// Registration of the Kinect camera onto the MB world (display where there is no static
+    /// trial): the body check's, else the rigid fit of the model's registration pairs over the
+    /// trial's normalised samples; invalid when neither exists.
     RigidFit kinectToMb;
+    /// RMS distance (mm) between the Kinect joints and the MB joint centres of the model's
+    /// registration pairs after that rigid fit over the trial (quality.csv
+    /// `registration_rms_mm`); NaN without three usable pairs.
+    double registrationRmsMm = NAN;
+    /// Where the Kinect frames' alignment is anchored (summary.json `anchor`): "static" (the
+    /// subject's Kinect static trial), "rest" (the rest windows of the body check),
+    /// "repetition_start" (the first 0.5 s of the repetition's overlap) or "first sample".
+    std::string anchor = "first sample";
+    /// Segment samples of the anchor window left out because their TP frame is ill-conditioned
+    /// there (quality.csv `align_samples_skipped`).
+    int alignSamplesSkipped = 0;
 
     // Full-rate streams for display (ProcessingOptions::keepFullRate).
     UniformStream mbFull; // all MB labels incl. derived
