@@ -563,6 +563,47 @@ int runEventsAuto(const std::string& folder) {
 }
 
 // `info FILE [--json]`: what a recording holds.
+// `convert`: any recording KinFrame reads, written in one of its formats.
+int runConvert(const std::string& file, const std::string& to, const std::string& out) {
+    namespace io = kinframe::io;
+    auto rec = io::readRecording(file);
+    if (!rec) {
+        std::cerr << "kinframe-cli convert: " << rec.error().str() << '\n';
+        return 1;
+    }
+    const bool kinectLike = rec->labels == io::getKinectJointNames();
+    if (to == "kinect-csv" && !kinectLike) {
+        std::cerr << "kinframe-cli convert: " << file << " is a " << rec->format << " recording of "
+                  << rec->labelCount()
+                  << " markers or bodies, not the 25 Kinect SDK joints: --to kinect-csv needs a "
+                     "Kinect-like skeleton (use trc, c3d or qtm-tsv)\n";
+        return 2;
+    }
+    if (rec->hasBodies() || rec->samples.empty()) {
+        std::cerr << "kinframe-cli convert: " << file
+                  << " holds 6-DoF bodies, not points: no point format can carry them\n";
+        return 1;
+    }
+    kinframe::Status st = kinframe::Ok{};
+    if (to == "kinect-csv") {
+        st = io::writeKinectCsv(*rec, out);
+    } else if (to == "trc") {
+        st = io::writeTrc(*rec, out);
+    } else if (to == "c3d") {
+        st = io::writeC3d(*rec, out);
+    } else {
+        st = io::writeQtmTsv(*rec, out);
+    }
+    if (!st) {
+        std::cerr << "kinframe-cli convert: " << st.error().str() << '\n';
+        return 1;
+    }
+    std::cout << "wrote " << out << ": " << rec->frameCount() << " frames of " << rec->labelCount()
+              << (kinectLike ? " Kinect joints" : " points") << " (" << rec->format << " → " << to
+              << ")\n";
+    return 0;
+}
+
 int runInfo(const std::string& file, bool asJson) {
     auto rec = kinframe::io::readRecording(file);
     if (!rec) {
@@ -937,6 +978,18 @@ int runCli(int argc, char** argv) {
     init->add_flag("--dry-run", ia.dryRun, "Print what would be written; write nothing");
     init->add_flag("--force", ia.force, "Replace an existing session.json");
 
+    auto* convert = app.add_subcommand(
+        "convert", "Write any recording KinFrame reads in one of its formats (Kinect CSV, TRC, "
+                   "C3D, QTM TSV)");
+    std::string convertFile, convertTo, convertOut;
+    convert->add_option("FILE", convertFile, "A recording (read by content, as info does)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    convert->add_option("--to", convertTo, "kinect-csv, trc, c3d or qtm-tsv")
+        ->required()
+        ->check(CLI::IsMember({"kinect-csv", "trc", "c3d", "qtm-tsv"}));
+    convert->add_option("--out", convertOut, "The file to write")->required();
+
     auto* import = app.add_subcommand("import", "Make a session from a dataset's own files");
     auto* importKeraal = import->add_subcommand(
         "keraal", "Pair the KERAAL Kinect and Vicon files of a folder into a session");
@@ -1082,6 +1135,9 @@ int runCli(int argc, char** argv) {
     }
     if (init->parsed()) {
         return runInit(ia);
+    }
+    if (convert->parsed()) {
+        return runConvert(convertFile, convertTo, convertOut);
     }
     if (importKeraal->parsed()) {
         return runImportKeraal(keraalDir, keraalOut, keraalForce);

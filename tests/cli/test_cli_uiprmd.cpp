@@ -6,8 +6,10 @@
 
 #include "cli_run.h"
 #include "kinframe/io/atomic_file.h"
+#include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -183,5 +185,82 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
     // Standing with straight knees at the start: TP's leg is ill-conditioned there and those
     // samples do not anchor the alignment.
     EXPECT_GT(skipped, 0);
+    fs::remove_all(dir);
+}
+
+// `convert`: a recording KinFrame reads written in one of its formats and read back as the same
+// points; the UI-PRMD skeleton as a Kinect CSV has the 25 SDK joints, those it does not have
+// (the hands) state 0 with empty coordinates; markers cannot become a Kinect CSV (exit 2).
+TEST(CliConvert, UiPrmdRecordingsToEveryFormatAndBack) {
+    const std::string kinect = kUiPrmd + "/Kinect/Positions/" + name(1, "s01", 1, "positions");
+    const std::string vicon = kUiPrmd + "/Vicon/Positions/" + name(1, "s01", 1, "positions");
+    if (!fs::exists(kinect) || !fs::exists(vicon)) {
+        GTEST_SKIP() << "real sample not found: " << kUiPrmd;
+    }
+    const std::string dir = (fs::temp_directory_path() / "kinframe_cli_convert").string();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    auto samePoints = [](const kinframe::io::Recording& a, const kinframe::io::Recording& b,
+                         double tol, const std::string& what) {
+        ASSERT_EQ(a.labels, b.labels) << what;
+        ASSERT_EQ(a.frameCount(), b.frameCount()) << what;
+        size_t compared = 0;
+        for (size_t i = 0; i < a.samples.size(); ++i) {
+            ASSERT_EQ(a.missing[i], b.missing[i]) << what << " sample " << i;
+            if (!a.missing[i]) {
+                EXPECT_LT((a.samples[i] - b.samples[i]).cwiseAbs().maxCoeff(), tol)
+                    << what << " sample " << i;
+                ++compared;
+            }
+        }
+        EXPECT_GT(compared, a.samples.size() / 2) << what;
+    };
+    // The Kinect skeleton.
+    const std::string csv = dir + "/kinect.csv";
+    const CliRun k = runCli("convert \"" + kinect + "\" --to kinect-csv --out \"" + csv + "\"");
+    ASSERT_EQ(k.code, 0) << k.output;
+    auto original = kinframe::io::readRecording(kinect);
+    auto back = kinframe::io::readRecording(csv);
+    ASSERT_TRUE(original.ok() && back.ok()) << (back.ok() ? "" : back.error().str());
+    EXPECT_EQ(back->format, "kinframe-kinect");
+    EXPECT_EQ(back->labels.size(), 25u);
+    samePoints(*original, *back, 6e-5, "kinect-csv");
+    ASSERT_TRUE(back->hasOrientations());
+    for (size_t i = 0; i < original->orientations.size(); ++i) {
+        const auto& q = original->orientations[i];
+        if (!q.allFinite()) {
+            continue;
+        }
+        const Eigen::Quaterniond a(q[0], q[1], q[2], q[3]);
+        const auto& p = back->orientations[i];
+        const Eigen::Quaterniond b(p[0], p[1], p[2], p[3]);
+        EXPECT_LT(a.angularDistance(b), 1e-3) << "orientation " << i;
+    }
+    {
+        std::ifstream in(csv);
+        std::string header, row;
+        std::getline(in, header); // # kinframe-kinect 1
+        std::getline(in, header);
+        std::getline(in, row);
+        EXPECT_NE(header.find(",HandLeft.x,HandLeft.y,HandLeft.z,HandLeft.state"),
+                  std::string::npos);
+        EXPECT_NE(row.find(",,,,0"), std::string::npos) << "an absent joint: state 0, empty x y z";
+    }
+    // The markers, into every point format.
+    auto markers = kinframe::io::readRecording(vicon);
+    ASSERT_TRUE(markers.ok());
+    for (const char* to : {"trc", "c3d", "qtm-tsv"}) {
+        const std::string out = dir + "/markers." + (std::string(to) == "qtm-tsv" ? "tsv" : to);
+        const CliRun c = runCli("convert \"" + vicon + "\" --to " + to + " --out \"" + out + "\"");
+        ASSERT_EQ(c.code, 0) << to << ": " << c.output;
+        auto again = kinframe::io::readRecording(out);
+        ASSERT_TRUE(again.ok()) << to << ": " << again.error().str();
+        samePoints(*markers, *again, 1e-4, to);
+    }
+    const CliRun bad =
+        runCli("convert \"" + vicon + "\" --to kinect-csv --out \"" + dir + "/no.csv\"");
+    EXPECT_EQ(bad.code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("25 Kinect SDK joints"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir + "/no.csv"));
     fs::remove_all(dir);
 }

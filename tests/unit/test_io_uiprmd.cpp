@@ -286,3 +286,41 @@ TEST(Gzip, EveryTextReaderReadsGzipAndRefusesDamagedData) {
     std::ofstream(bad, std::ios::binary) << flipped;
     EXPECT_FALSE(readRecording(bad).ok());
 }
+
+// A Kinect CSV of a skeleton without hands (as `convert` writes UI-PRMD): state 0 with empty
+// coordinates is an absent joint; empty coordinates with a tracked state are an error that
+// names the field.
+TEST(UiPrmd, KinectCsvEmptyCoordinatesOnlyWithStateZero) {
+    const std::string file = sample("ui_prmd/Kinect/Positions/m01_s01_e01_positions.txt.gz");
+    REQUIRE_SAMPLE(file);
+    auto rec = readRecording(file);
+    ASSERT_TRUE(rec.ok()) << rec.error().str();
+    const std::string path = (fs::temp_directory_path() / "kinframe_uiprmd_hands.csv").string();
+    ASSERT_TRUE(writeKinectCsv(*rec, path).ok());
+    std::string text;
+    {
+        std::ifstream in(path);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        text = ss.str();
+    }
+    auto back = parseKinectCsv(text, "hands.csv");
+    ASSERT_TRUE(back.ok()) << back.error().str();
+    const size_t hand = 7; // HandLeft
+    ASSERT_EQ(back->labels[hand], "HandLeft");
+    for (size_t k = 0; k < back->frameCount(); ++k) {
+        EXPECT_TRUE(back->isMissing(k, hand));
+    }
+    // The first data row's HandLeft written as tracked: refused at that field.
+    const size_t row = text.find('\n', text.find('\n') + 1) + 1;
+    const size_t at = text.find(",,,,0", row);
+    ASSERT_NE(at, std::string::npos);
+    std::string bad = text;
+    bad.replace(at, 5, ",,,,2");
+    auto refused = parseKinectCsv(bad, "hands.csv");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.error().line, 3) << refused.error().str();
+    EXPECT_NE(refused.error().str().find("a coordinate in metres"), std::string::npos)
+        << refused.error().str();
+    fs::remove(path);
+}

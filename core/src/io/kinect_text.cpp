@@ -172,13 +172,6 @@ Result<Recording> parseKinframe(LineReader& in) {
             return in.makeErrorAt(columnOf(line, f, ct), "a time in seconds", quote(f[ct]));
         }
         for (size_t j = 0; j < kJoints; ++j) {
-            for (int c : {colX[j], colY[j], colZ[j]}) {
-                const auto cc = static_cast<size_t>(c);
-                if (!parseDouble(f[cc], values[cc]) || std::isinf(values[cc])) {
-                    return in.makeErrorAt(columnOf(line, f, cc), "a coordinate in metres",
-                                          quote(f[cc]));
-                }
-            }
             long long st = 0;
             const size_t cs = static_cast<size_t>(colState[j]);
             if (!parseInt(f[cs], st) || st < 0 || st > 2) {
@@ -186,6 +179,20 @@ Result<Recording> parseKinframe(LineReader& in) {
                                       quote(f[cs]));
             }
             values[cs] = static_cast<double>(st);
+            for (int c : {colX[j], colY[j], colZ[j]}) {
+                const auto cc = static_cast<size_t>(c);
+                // Empty coordinates: a joint the skeleton does not have (state 0 only).
+                if (st == 0 && trim(f[cc]).empty()) {
+                    values[cc] = std::numeric_limits<double>::quiet_NaN();
+                    continue;
+                }
+                if (!parseDouble(f[cc], values[cc]) || std::isinf(values[cc])) {
+                    return in.makeErrorAt(columnOf(line, f, cc),
+                                          st == 0 ? "a coordinate in metres, or empty"
+                                                  : "a coordinate in metres",
+                                          quote(f[cc]));
+                }
+            }
             if (!anyQ || colQ[j][0] < 0) {
                 continue;
             }
@@ -527,6 +534,14 @@ Status writeKinectCsv(const Recording& r, const std::string& path) {
         }
     }
     out += "\n";
+    // A joint missing in every frame is one the skeleton does not have (UI-PRMD's hands): state
+    // 0 and empty coordinates; a joint untracked in some frames gets the SDK's zeros there.
+    std::vector<bool> absent(kJoints, true);
+    for (size_t k = 0; k < r.frameCount(); ++k) {
+        for (size_t j = 0; j < kJoints; ++j) {
+            absent[j] = absent[j] && (r.isMissing(k, j) || !r.at(k, j).allFinite());
+        }
+    }
     char buf[96];
     for (size_t k = 0; k < r.frameCount(); ++k) {
         std::snprintf(buf, sizeof buf, "%.6f", r.times[k]);
@@ -535,7 +550,9 @@ Status writeKinectCsv(const Recording& r, const std::string& path) {
             const Vec3& p = r.at(k, j);
             const int state =
                 r.states.empty() ? (r.isMissing(k, j) ? 0 : 2) : r.states[k * kJoints + j];
-            if (r.isMissing(k, j) || !p.allFinite()) {
+            if (absent[j]) {
+                std::snprintf(buf, sizeof buf, ",,,,0");
+            } else if (r.isMissing(k, j) || !p.allFinite()) {
                 std::snprintf(buf, sizeof buf, ",0.0000,0.0000,0.0000,%d", state);
             } else {
                 std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f,%d", p.x(), p.y(), p.z(), state);
