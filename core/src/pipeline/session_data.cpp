@@ -1,6 +1,7 @@
 #include "kinframe/pipeline/session_data.h"
 
 #include "bodies.h"
+#include "preparation_cache.h"
 #include "streams.h"
 
 #include "kinframe/signal/correlation.h"
@@ -919,7 +920,253 @@ ProcessingOptions makeProcessingOptions(const io::Edits& edits) {
 
 namespace {
 
-// prepareSession, and prepareSessionByMovement when consume is set.
+// One preparation of a session: its static trials, then its trials group by group, the
+// failures and the progress shared by the worker threads.
+class SessionPreparation {
+  public:
+    SessionPreparation(const io::Session& session, const io::Edits& edits,
+                       const ProcessingOptions& options, const ProgressFn& progress,
+                       const std::atomic<bool>* cancel, SessionData& d, PreparationCache& cache)
+        : m_session(session), m_edits(edits), m_options(options), m_progress(progress),
+          m_cancel(cancel), m_d(d), m_cache(cache),
+          m_arena(options.jobs > 0 ? options.jobs : tbb::this_task_arena::max_concurrency()),
+          m_readAhead([this](size_t i) { return getTrialFiles(i); }) {
+        for (size_t s = 0; s < session.subjects.size(); ++s) {
+            for (const auto& t : session.subjects[s].trials) {
+                m_trials.push_back({static_cast<int>(s), &t});
+            }
+        }
+        // Progress counts the static trials that exist and the trials (a subject without a
+        // static trial is prepared too, but not reported as one).
+        for (const auto& ref : session.subjects) {
+            m_total += hasStatic(ref) ? 1 : 0;
+        }
+        m_total += m_trials.size();
+        m_subjectSignatures.resize(session.subjects.size());
+        m_subjectOk.assign(session.subjects.size(), false);
+        m_bytes.assign(session.subjects.size() + m_trials.size(), 0.0);
+        m_prepared.resize(m_trials.size());
+        d.subjects.resize(session.subjects.size());
+    }
+
+    [[nodiscard]] bool isCancelled() const { return m_cancel != nullptr && m_cancel->load(); }
+    [[nodiscard]] const std::optional<Error>& getFirstError() const { return m_firstError; }
+
+    /// Every subject's static trial (its calibration and Kinect references), in parallel.
+    void prepareStatics() {
+        m_arena.execute([&] {
+            tbb::parallel_for(size_t(0), m_session.subjects.size(),
+                              [&](size_t s) { prepareStatic(s); });
+        });
+    }
+
+    /// The trials in groups prepared one after the other: all at once, or (byMovement) each
+    /// movement's in the movements' order, then those of an unknown movement (which fail).
+    [[nodiscard]] std::vector<std::vector<size_t>> groupTrials(bool byMovement) const {
+        std::vector<std::vector<size_t>> groups(byMovement ? m_d.movements.size() + 1 : 1);
+        for (size_t i = 0; i < m_trials.size(); ++i) {
+            size_t g = 0;
+            if (byMovement) {
+                g = m_d.movements.size();
+                for (size_t m = 0; m < m_d.movements.size(); ++m) {
+                    if (m_d.movements[m].id == m_trials[i].trial->movement) {
+                        g = m;
+                    }
+                }
+            }
+            groups[g].push_back(i);
+        }
+        return groups;
+    }
+
+    /// A group's trials, in parallel, their files read ahead.
+    void prepareGroup(const std::vector<size_t>& group) {
+        m_readAhead.start(group);
+        m_arena.execute([&] {
+            tbb::parallel_for(size_t(0), group.size(), [&](size_t gi) {
+                if (!isCancelled()) {
+                    m_readAhead.advance(group, gi);
+                    prepareOne(group[gi]);
+                }
+            });
+        });
+    }
+
+    /// The movement's data (every subject, the group's prepared trials in the session's order)
+    /// handed to consume, then given back to their places.
+    Status handOver(size_t g, const std::vector<size_t>& group, const MovementConsumer& consume) {
+        SessionData part;
+        part.session = m_session;
+        part.model = m_d.model;
+        part.movements = m_d.movements;
+        part.options = m_options;
+        part.subjects = m_d.subjects;
+        std::vector<size_t> slots;
+        for (size_t i : group) {
+            if (m_prepared[i]) {
+                slots.push_back(i);
+                part.trials.push_back(std::move(*m_prepared[i]));
+            }
+        }
+        if (auto st = consume(g, part); !st) {
+            return st.error();
+        }
+        if (part.trials.size() != slots.size()) {
+            throw std::logic_error("prepareSessionByMovement: consume removed trials");
+        }
+        for (size_t k = 0; k < slots.size(); ++k) {
+            m_prepared[slots[k]] = std::move(part.trials[k]);
+        }
+        return Ok{};
+    }
+
+    /// The trials in the session's order, the counts and the signatures.
+    void finish() {
+        for (auto& p : m_prepared) {
+            if (p) {
+                m_d.trials.push_back(std::move(*p));
+            }
+        }
+        m_d.commonSignature = m_cache.getCommonSignature();
+        for (double b : m_bytes) {
+            m_d.inputBytes += b;
+        }
+        m_d.cacheHits = m_cache.getHits();
+        m_d.cacheMisses = m_cache.getMisses();
+        std::sort(m_d.cacheWarnings.begin(), m_d.cacheWarnings.end());
+        std::sort(m_d.failures.begin(), m_d.failures.end(),
+                  [](const TrialFailure& a, const TrialFailure& b) { return a.key < b.key; });
+        m_d.signature = signPreparedData(m_d);
+    }
+
+  private:
+    struct TrialJob {
+        int subject;
+        const io::TrialRef* trial;
+    };
+
+    static bool hasStatic(const io::SubjectRef& ref) {
+        return !ref.staticMb.empty() || !ref.staticKinect.empty();
+    }
+
+    void fail(const std::string& key, const Error& e) {
+        m_d.failures.push_back({key, e});
+        if (!m_firstError) {
+            m_firstError = e;
+        }
+    }
+
+    void prepareStatic(size_t s) {
+        if (isCancelled()) {
+            return;
+        }
+        const io::SubjectRef& ref = m_session.subjects[s];
+        if (m_cache.enabled()) {
+            m_subjectSignatures[s] = m_cache.signSubject(ref); // its files hashed once
+        }
+        bool fromCache = false;
+        Result<PreparedSubject> ps = m_cache.through(
+            m_cache.enabled() ? getSubjectCachePath(m_cache.getDir(), ref.id) : std::string(),
+            m_subjectSignatures[s], decodePreparedSubject, encodePreparedSubject,
+            [&] { return prepareSubject(ref, m_session, m_d.model, m_options, m_bytes[s]); },
+            fromCache);
+        std::lock_guard lock(m_mutex);
+        if (ps) {
+            ps->signature = m_subjectSignatures[s];
+            m_d.subjects[s] = std::move(*ps);
+            m_subjectOk[s] = true;
+        } else {
+            fail(ref.id + "/static", ps.error());
+        }
+        if (m_progress && hasStatic(ref)) {
+            m_progress(++m_done, m_total, ref.id + "/static");
+        }
+    }
+
+    void prepareOne(size_t i) {
+        const TrialJob& job = m_trials[i];
+        const auto subject = static_cast<size_t>(job.subject);
+        const std::string key =
+            io::Session::makeTrialKey(m_session.subjects[subject].id, *job.trial);
+        if (!m_subjectOk[subject]) {
+            std::lock_guard lock(m_mutex);
+            m_d.failures.push_back({key, makeError("skipped: the subject's static trial failed")});
+            return;
+        }
+        const std::string signature =
+            m_cache.enabled()
+                ? m_cache.signTrial(m_subjectSignatures[subject], *job.trial, key, m_edits)
+                : std::string();
+        bool fromCache = false;
+        Result<PreparedTrial> pt = m_cache.through(
+            m_cache.enabled() ? getTrialCachePath(m_cache.getDir(), key) : std::string(), signature,
+            decodePreparedTrial, encodePreparedTrial,
+            [&] {
+                return prepareTrial(m_session, m_edits, m_d.model, m_d.movements,
+                                    m_d.subjects[subject], job.subject, *job.trial, m_options,
+                                    m_bytes[m_session.subjects.size() + i]);
+            },
+            fromCache);
+        if (pt && fromCache) {
+            // Exclusion and the subject's place in the session are not part of the signature:
+            // they are applied here.
+            pt->excluded = isExcluded(m_edits, pt->subject, pt->key);
+            pt->subjectIndex = job.subject;
+        }
+        std::lock_guard lock(m_mutex);
+        if (pt) {
+            pt->signature = signature;
+            m_prepared[i] = std::move(*pt);
+        } else {
+            fail(key, pt.error());
+        }
+        if (m_progress) {
+            m_progress(++m_done, m_total, key);
+        }
+    }
+
+    // A trial's files for the read-ahead: its cache file when there is one, else its
+    // recordings.
+    [[nodiscard]] std::vector<std::string> getTrialFiles(size_t i) const {
+        const TrialJob& job = m_trials[i];
+        if (m_cache.enabled()) {
+            std::string cached = getTrialCachePath(
+                m_cache.getDir(),
+                io::Session::makeTrialKey(m_session.subjects[static_cast<size_t>(job.subject)].id,
+                                          *job.trial));
+            std::error_code ec;
+            if (std::filesystem::exists(cached, ec)) {
+                return {cached};
+            }
+        }
+        std::vector<std::string> paths{job.trial->mb};
+        paths.insert(paths.end(), job.trial->kinect.begin(), job.trial->kinect.end());
+        return paths;
+    }
+
+    const io::Session& m_session;
+    const io::Edits& m_edits;
+    const ProcessingOptions& m_options;
+    const ProgressFn& m_progress;
+    const std::atomic<bool>* m_cancel;
+    SessionData& m_d;
+    PreparationCache& m_cache;
+    tbb::task_arena m_arena;
+    ReadAhead m_readAhead;
+    std::vector<TrialJob> m_trials;
+    size_t m_total = 0;
+    std::atomic<size_t> m_done{0};
+    std::mutex m_mutex;
+    std::optional<Error> m_firstError;
+    std::vector<std::string> m_subjectSignatures;
+    std::vector<bool> m_subjectOk;
+    std::vector<double> m_bytes; // subjects' static trials, then the trials
+    std::vector<std::optional<PreparedTrial>> m_prepared;
+};
+
+// prepareSession, and prepareSessionByMovement when consume is set: the model and movements,
+// the cache, every subject's static trial, then the trials (all at once, or movement by
+// movement, each handed to consume), then the session's signature.
 Result<SessionData> prepareParts(const io::Session& session, const io::Edits& edits,
                                  const ProcessingOptions& options, bool keepGoing,
                                  const MovementConsumer& consume, const ProgressFn& progress,
@@ -937,346 +1184,33 @@ Result<SessionData> prepareParts(const io::Session& session, const io::Edits& ed
         return movements.error();
     }
     d.movements = session.movements.empty() ? std::move(*movements) : session.movements;
+    PreparationCache cache(session, options, d.cacheWarnings);
+    d.cacheDir = cache.getDir();
+    SessionPreparation run(session, edits, options, progress, cancel, d, cache);
 
-    // The cache: what every file depends on, then each static's and trial's own inputs.
-    std::mutex cacheMutex;
-    std::string common;
-    if (options.useCache) {
-        d.cacheDir = options.cacheDir.empty() ? getCacheDir(session) : options.cacheDir;
-        std::error_code made;
-        std::filesystem::create_directories(d.cacheDir, made);
-        Signature g;
-        g.add(kVersion)
-            .add(kBuildId)
-            .add(options.filter)
-            .add(options.mbWavelet.wavelet)
-            .add(static_cast<int64_t>(options.mbWavelet.level))
-            .add(options.kinectWavelet.wavelet)
-            .add(static_cast<int64_t>(options.kinectWavelet.level))
-            .add(static_cast<int64_t>(options.clusterFit))
-            .add(static_cast<int64_t>(options.keepFullRate))
-            .add(getFileSignature(session.folder + "/session.json"))
-            .add(getFileSignature(getDefaultModelsDir() + "/body.json"))
-            .add(getFileSignature(getDefaultModelsDir() + "/" + session.model + ".json"))
-            .add(getFileSignature(getDefaultMovementsPath()));
-        common = g.getHex();
-    }
-    auto subjectSignature = [&](const io::SubjectRef& ref) {
-        Signature s;
-        s.add(common).add(ref.id).add(getFileSignature(ref.staticMb));
-        for (const auto& k : ref.staticKinect) {
-            s.add(getFileSignature(k));
-        }
-        return s.getHex();
-    };
-    // Each subject's signature, computed once by its static job (its files are hashed once).
-    std::vector<std::string> subjectSignatures(session.subjects.size());
-    auto trialSignature = [&](int subject, const io::TrialRef& t, const std::string& key) {
-        Signature s;
-        s.add(subjectSignatures[static_cast<size_t>(subject)]).add(key).add(t.movement);
-        s.add(static_cast<int64_t>(t.repetition)).add(getFileSignature(t.mb)).add(t.truth);
-        for (const auto& k : t.kinect) {
-            s.add(getFileSignature(k));
-        }
-        // The trial's own edits that preparation reads: its events and its Kinect choice.
-        if (const auto e = edits.events.find(key); e != edits.events.end()) {
-            for (const auto& p : {e->second.mb, e->second.kinect1, e->second.kinect2}) {
-                s.add(p ? p->startS : -1e300).add(p ? p->endS : -1e300);
-            }
-            s.add(e->second.source);
-        }
-        if (const auto c = edits.kinectChoice.find(key); c != edits.kinectChoice.end()) {
-            s.add(c->second);
-        }
-        return s.getHex();
-    };
-    // A cached file's content when it is there and current (in cacheDir, else in one of the
-    // extra folders: then copied into cacheDir); a damaged one is reported.
-    auto readOne = [&](const std::string& path, const auto& decode) {
-        using T = std::decay_t<decltype(*decode(std::string_view{}))>;
-        std::optional<T> out;
-        std::error_code ec;
-        if (!std::filesystem::exists(path, ec)) {
-            return out;
-        }
-        // One buffer per thread for every cache file it reads (no new pages per file).
-        thread_local std::string bytes;
-        if (!io::readWholeFileInto(path, bytes)) {
-            return out;
-        }
-        auto decoded = decode(std::string_view(bytes));
-        if (decoded) {
-            out = std::move(*decoded);
-        } else if (decoded.error().message != "stale") {
-            std::lock_guard lock(cacheMutex);
-            d.cacheWarnings.push_back(path + ": ignored (" + decoded.error().message +
-                                      "), prepared again");
-        }
-        return out;
-    };
-    auto readCache = [&](const std::string& path, const auto& decode) {
-        auto out = readOne(path, decode);
-        const std::string name = std::filesystem::path(path).filename().string();
-        for (size_t i = 0; !out && i < options.extraCacheDirs.size(); ++i) {
-            const std::string other = options.extraCacheDirs[i] + "/" + name;
-            out = readOne(other, decode);
-            if (out) {
-                std::error_code ec;
-                std::filesystem::copy_file(other, path,
-                                           std::filesystem::copy_options::overwrite_existing, ec);
-            }
-        }
-        return out;
-    };
-    auto writeCache = [&](const std::string& path, const std::string& bytes) {
-        if (auto st = io::writeFileAtomically(path, bytes, false); !st) {
-            std::lock_guard lock(cacheMutex);
-            d.cacheWarnings.push_back(path + ": not written (" + st.error().message + ")");
-        }
-    };
-    std::atomic<size_t> hits{0}, misses{0};
-    // The value from the cache file when it is current (fromCache set), else prepared and
-    // written there; without the cache, simply prepared.
-    auto throughCache = [&](const std::string& path, const std::string& sig, const auto& decode,
-                            const auto& encode, const auto& prepare, bool& fromCache) {
-        fromCache = false;
-        if (!options.useCache) {
-            return prepare();
-        }
-        auto cached = readCache(path, [&](std::string_view b) { return decode(b, sig); });
-        if (cached) {
-            fromCache = true;
-            ++hits;
-            return decltype(prepare())(std::move(*cached));
-        }
-        auto r = prepare();
-        if (r) {
-            writeCache(path, encode(*r, sig));
-            ++misses;
-        }
-        return r;
-    };
-
-    struct Job {
-        int subject;
-        const io::TrialRef* trial; // null: the subject's static trial
-    };
-    std::vector<Job> staticJobs, trialJobs;
-    for (size_t s = 0; s < session.subjects.size(); ++s) {
-        staticJobs.push_back({static_cast<int>(s), nullptr});
-        for (const auto& t : session.subjects[s].trials) {
-            trialJobs.push_back({static_cast<int>(s), &t});
-        }
-    }
-    // Progress counts the static trials that exist and the trials (a subject without a static
-    // trial is prepared too, but not reported as one).
-    const auto hasStatic = [&](const io::SubjectRef& ref) {
-        return !ref.staticMb.empty() || !ref.staticKinect.empty();
-    };
-    size_t staticCount = 0;
-    for (const auto& ref : session.subjects) {
-        staticCount += hasStatic(ref) ? 1 : 0;
-    }
-    const size_t total = staticCount + trialJobs.size();
-    std::atomic<size_t> done{0};
-    std::mutex mutex;
-    std::optional<Error> firstError;
-    const int threads = options.jobs > 0 ? options.jobs : tbb::this_task_arena::max_concurrency();
-    tbb::task_arena arena(threads);
-    d.subjects.resize(session.subjects.size());
-    std::vector<bool> subjectOk(session.subjects.size(), false);
-    std::vector<double> bytes(staticJobs.size() + trialJobs.size(), 0.0);
-    auto cancelled = [&] { return cancel != nullptr && cancel->load(); };
-    // Read-ahead: a trial's files (its cache file when there is one, else its recordings) are
-    // advised to the system a few trials before they are read, so that what is not in memory
-    // comes from the disk while the trials before it are prepared.
-    constexpr size_t kReadAhead = 16;
-    auto adviseTrial = [&](size_t i) {
-        const Job& job = trialJobs[i];
-        std::vector<std::string> paths;
-        if (options.useCache) {
-            std::string cached = getTrialCachePath(
-                d.cacheDir, io::Session::makeTrialKey(
-                                session.subjects[static_cast<size_t>(job.subject)].id, *job.trial));
-            std::error_code ec;
-            if (std::filesystem::exists(cached, ec)) {
-                paths.push_back(std::move(cached));
-            }
-        }
-        if (paths.empty()) {
-            paths.push_back(job.trial->mb);
-            paths.insert(paths.end(), job.trial->kinect.begin(), job.trial->kinect.end());
-        }
-        io::adviseWillNeed(paths);
-    };
-    // A group's first trials, and those where the second of two halves starts (a parallel
-    // loop's threads begin at both).
-    auto adviseGroupStart = [&](const std::vector<size_t>& group) {
-        for (size_t from : {size_t(0), group.size() / 2}) {
-            for (size_t gi = from; gi < std::min(group.size(), from + kReadAhead); ++gi) {
-                adviseTrial(group[gi]);
-            }
-        }
-    };
-    arena.execute([&] {
-        tbb::parallel_for(size_t(0), staticJobs.size(), [&](size_t i) {
-            if (cancelled()) {
-                return;
-            }
-            const auto& ref = session.subjects[static_cast<size_t>(staticJobs[i].subject)];
-            if (options.useCache) {
-                subjectSignatures[static_cast<size_t>(staticJobs[i].subject)] =
-                    subjectSignature(ref);
-            }
-            bool fromCache = false;
-            Result<PreparedSubject> ps = throughCache(
-                options.useCache ? getSubjectCachePath(d.cacheDir, ref.id) : std::string(),
-                subjectSignatures[static_cast<size_t>(staticJobs[i].subject)],
-                decodePreparedSubject, encodePreparedSubject,
-                [&] { return prepareSubject(ref, session, d.model, options, bytes[i]); },
-                fromCache);
-            std::lock_guard lock(mutex);
-            if (ps) {
-                ps->signature = subjectSignatures[static_cast<size_t>(staticJobs[i].subject)];
-                d.subjects[static_cast<size_t>(staticJobs[i].subject)] = std::move(*ps);
-                subjectOk[static_cast<size_t>(staticJobs[i].subject)] = true;
-            } else {
-                d.failures.push_back({ref.id + "/static", ps.error()});
-                if (!firstError) {
-                    firstError = ps.error();
-                }
-            }
-            if (progress && hasStatic(ref)) {
-                progress(++done, total, ref.id + "/static");
-            }
-        });
-    });
-    if (cancelled()) {
+    run.prepareStatics();
+    if (run.isCancelled()) {
         return makeError("cancelled");
     }
-    if (firstError && !keepGoing) {
-        return *firstError;
+    if (run.getFirstError() && !keepGoing) {
+        return *run.getFirstError();
     }
-    // The trials in groups prepared one after the other: all at once, or (consume) each
-    // movement's in the movements' order, then those of an unknown movement (which fail).
-    std::vector<std::vector<size_t>> groups(consume ? d.movements.size() + 1 : 1);
-    for (size_t i = 0; i < trialJobs.size(); ++i) {
-        size_t g = 0;
-        if (consume) {
-            g = d.movements.size();
-            for (size_t m = 0; m < d.movements.size(); ++m) {
-                if (d.movements[m].id == trialJobs[i].trial->movement) {
-                    g = m;
-                }
-            }
-        }
-        groups[g].push_back(i);
-    }
-    std::vector<std::optional<PreparedTrial>> prepared(trialJobs.size());
+    const auto groups = run.groupTrials(static_cast<bool>(consume));
     for (size_t g = 0; g < groups.size(); ++g) {
-        const std::vector<size_t>& group = groups[g];
-        adviseGroupStart(group);
-        arena.execute([&] {
-            tbb::parallel_for(size_t(0), group.size(), [&](size_t gi) {
-                if (cancelled()) {
-                    return;
-                }
-                if (gi + kReadAhead < group.size()) {
-                    adviseTrial(group[gi + kReadAhead]);
-                }
-                const size_t i = group[gi];
-                const Job& job = trialJobs[i];
-                const auto& sref = session.subjects[static_cast<size_t>(job.subject)];
-                const std::string key = io::Session::makeTrialKey(sref.id, *job.trial);
-                if (!subjectOk[static_cast<size_t>(job.subject)]) {
-                    std::lock_guard lock(mutex);
-                    d.failures.push_back(
-                        {key, makeError("skipped: the subject's static trial failed")});
-                    return;
-                }
-                const std::string signature =
-                    options.useCache ? trialSignature(job.subject, *job.trial, key) : std::string();
-                bool fromCache = false;
-                Result<PreparedTrial> pt = throughCache(
-                    options.useCache ? getTrialCachePath(d.cacheDir, key) : std::string(),
-                    signature, decodePreparedTrial, encodePreparedTrial,
-                    [&] {
-                        return prepareTrial(session, edits, d.model, d.movements,
-                                            d.subjects[static_cast<size_t>(job.subject)],
-                                            job.subject, *job.trial, options,
-                                            bytes[staticJobs.size() + i]);
-                    },
-                    fromCache);
-                if (pt && fromCache) {
-                    // Exclusion and the subject's place in the session are not part of the
-                    // signature: they are applied here.
-                    pt->excluded = isExcluded(edits, pt->subject, pt->key);
-                    pt->subjectIndex = job.subject;
-                }
-                std::lock_guard lock(mutex);
-                if (pt) {
-                    pt->signature = signature;
-                    prepared[i] = std::move(*pt);
-                } else {
-                    d.failures.push_back({key, pt.error()});
-                    if (!firstError) {
-                        firstError = pt.error();
-                    }
-                }
-                if (progress) {
-                    progress(++done, total, key);
-                }
-            });
-        });
-        if (cancelled()) {
+        run.prepareGroup(groups[g]);
+        if (run.isCancelled()) {
             return makeError("cancelled");
         }
-        if (firstError && !keepGoing) {
-            return *firstError;
+        if (run.getFirstError() && !keepGoing) {
+            return *run.getFirstError();
         }
-        if (!consume || g == d.movements.size()) {
-            continue;
-        }
-        // The movement's data: every subject, this movement's trials in the session's order; given
-        // back to their places after consume.
-        SessionData part;
-        part.session = session;
-        part.model = d.model;
-        part.movements = d.movements;
-        part.options = options;
-        part.subjects = d.subjects;
-        std::vector<size_t> slots;
-        for (size_t i : group) {
-            if (prepared[i]) {
-                slots.push_back(i);
-                part.trials.push_back(std::move(*prepared[i]));
+        if (consume && g < d.movements.size()) {
+            if (auto st = run.handOver(g, groups[g], consume); !st) {
+                return st.error();
             }
         }
-        if (auto st = consume(g, part); !st) {
-            return st.error();
-        }
-        if (part.trials.size() != slots.size()) {
-            throw std::logic_error("prepareSessionByMovement: consume removed trials");
-        }
-        for (size_t k = 0; k < slots.size(); ++k) {
-            prepared[slots[k]] = std::move(part.trials[k]);
-        }
     }
-    for (auto& p : prepared) {
-        if (p) {
-            d.trials.push_back(std::move(*p));
-        }
-    }
-    d.commonSignature = common;
-    for (double b : bytes) {
-        d.inputBytes += b;
-    }
-    d.cacheHits = hits;
-    d.cacheMisses = misses;
-    std::sort(d.cacheWarnings.begin(), d.cacheWarnings.end());
-    std::sort(d.failures.begin(), d.failures.end(),
-              [](const TrialFailure& a, const TrialFailure& b) { return a.key < b.key; });
-    d.signature = signPreparedData(d);
+    run.finish();
     return d;
 }
 

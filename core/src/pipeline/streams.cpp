@@ -76,6 +76,46 @@ Result<std::vector<double>> lowPass(std::span<const double> x, const WaveletFilt
     return lowPassLanes(x, 1, wavelet, o, q, what);
 }
 
+namespace {
+
+// The uniform 100 Hz grid of a recording, from its first time to its last (QTM: exactly its
+// frames), points per sample, every value NaN until filled.
+UniformStream makeUniformStream(const io::Recording& rec, size_t points) {
+    UniformStream out;
+    out.t0 = rec.times.front();
+    out.points = points;
+    const double span = rec.times.back() - rec.times.front();
+    out.samples = static_cast<size_t>(std::floor(span * kRate + 1e-6)) + 1;
+    out.data.assign(out.samples * out.points, Vec3::Constant(NAN));
+    return out;
+}
+
+// A point's three coordinates (interleaved x y z at the recording's times, gaps filled) on the
+// grid, interleaved likewise: a not-a-knot spline through each coordinate.
+Status resamplePoint(const io::Recording& rec, std::span<const double> xyz,
+                     std::span<const double> grid, std::vector<double>& out,
+                     const std::string& name) {
+    const size_t n = rec.times.size();
+    std::vector<double> col(n), colOut(grid.size());
+    out.resize(3 * grid.size());
+    for (size_t d = 0; d < 3; ++d) {
+        for (size_t k = 0; k < n; ++k) {
+            col[k] = xyz[3 * k + d];
+        }
+        auto s = CubicSpline::make(rec.times, col);
+        if (!s) {
+            return withContext(s.error(), rec.file, name);
+        }
+        s->evalSorted(grid, colOut);
+        for (size_t k = 0; k < grid.size(); ++k) {
+            out[3 * k + d] = colOut[k];
+        }
+    }
+    return Ok{};
+}
+
+} // namespace
+
 // A marker-based recording on the model's labels: gap-filled, filtered, derived points added.
 Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model,
                                 const std::map<std::string, std::string>& markerMap,
@@ -113,20 +153,11 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
     if (n < 10) {
         return makeError("only " + std::to_string(n) + " frames", rec.file);
     }
-    UniformStream out;
-    out.t0 = rec.times.front();
-    out.points = labels;
-    // The uniform grid of the recording (QTM: exactly 100 Hz from the first frame).
-    const double span = rec.times.back() - rec.times.front();
-    out.samples = static_cast<size_t>(std::floor(span * kRate + 1e-6)) + 1;
-    out.data.assign(out.samples * labels, Vec3::Constant(NAN));
+    UniformStream out = makeUniformStream(rec, labels);
     const bool onGrid = std::abs(rec.rateHz - kRate) < 1e-9 && out.samples == n;
-    std::vector<double> xyz(3 * n), col(n), colOut(out.samples), onGridXyz;
+    std::vector<double> xyz(3 * n), onGridXyz;
     std::vector<unsigned char> miss(n);
-    std::vector<double> grid(out.samples);
-    for (size_t k = 0; k < out.samples; ++k) {
-        grid[k] = out.timeAt(k);
-    }
+    const std::vector<double> grid = times(out);
     for (int i = 0; i < model.measuredCount; ++i) {
         const int c = column[static_cast<size_t>(i)];
         if (c < 0) {
@@ -162,19 +193,8 @@ Result<UniformStream> prepareMb(const io::Recording& rec, const BodyModel& model
         }
         // The point's three coordinates on the grid, interleaved as xyz is, filtered together.
         if (!onGrid) {
-            onGridXyz.resize(3 * out.samples);
-            for (size_t d = 0; d < 3; ++d) {
-                for (size_t k = 0; k < n; ++k) {
-                    col[k] = xyz[3 * k + d];
-                }
-                auto s = CubicSpline::make(rec.times, col);
-                if (!s) {
-                    return withContext(s.error(), rec.file, name);
-                }
-                s->evalSorted(grid, colOut);
-                for (size_t k = 0; k < out.samples; ++k) {
-                    onGridXyz[3 * k + d] = colOut[k];
-                }
+            if (auto st = resamplePoint(rec, xyz, grid, onGridXyz, name); !st) {
+                return st.error();
             }
         }
         auto f = lowPassLanes(onGrid ? std::span<const double>(xyz) : onGridXyz, 3, o.mbWavelet, o,
@@ -206,16 +226,9 @@ Result<UniformStream> prepareBodies(const io::Recording& rec, const ProcessingOp
     if (n < 10) {
         return makeError("only " + std::to_string(n) + " frames", rec.file);
     }
-    UniformStream out;
-    out.t0 = rec.times.front();
-    out.points = 4 * B;
-    const double span = rec.times.back() - rec.times.front();
-    out.samples = static_cast<size_t>(std::floor(span * kRate + 1e-6)) + 1;
-    out.data.assign(out.samples * out.points, Vec3::Constant(NAN));
-    std::vector<double> grid(out.samples), col(n), colOut(out.samples), xyz(3 * n);
-    for (size_t k = 0; k < out.samples; ++k) {
-        grid[k] = out.timeAt(k);
-    }
+    UniformStream out = makeUniformStream(rec, 4 * B);
+    const std::vector<double> grid = times(out);
+    std::vector<double> xyz(3 * n), onGridXyz, colOut(out.samples);
     std::vector<unsigned char> miss(n);
     for (size_t b = 0; b < B; ++b) {
         size_t present = 0;
@@ -244,15 +257,13 @@ Result<UniformStream> prepareBodies(const io::Recording& rec, const ProcessingOp
             if (v == 0) {
                 q.mbSamplesFilled += rep->missing;
             }
+            if (auto st = resamplePoint(rec, xyz, grid, onGridXyz, name); !st) {
+                return st.error();
+            }
             for (size_t d = 0; d < 3; ++d) {
-                for (size_t k = 0; k < n; ++k) {
-                    col[k] = xyz[3 * k + d];
+                for (size_t k = 0; k < out.samples; ++k) {
+                    colOut[k] = onGridXyz[3 * k + d];
                 }
-                auto s = CubicSpline::make(rec.times, col);
-                if (!s) {
-                    return withContext(s.error(), rec.file, name);
-                }
-                s->evalSorted(grid, colOut);
                 auto f = lowPass(colOut, o.mbWavelet, o, q, "the body recording");
                 if (!f) {
                     return withContext(f.error(), rec.file, "filtering " + name);
