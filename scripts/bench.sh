@@ -3,7 +3,7 @@
 # cohort (28 subjects × 51 trials × 3 streams), generated once into the build folder, processed
 # by kinframe-cli (wall seconds, input MB/s, trials/s, peak RSS) and recomputed in process; the
 # peak memory of a 140-subject cohort (KINFRAME_BENCH_BIG_SUBJECTS, 0 to skip); the window's
-# figures on the demo and on the cohort.
+# figures on the demo and on the cohort; the real cohort (UI-PRMD, scripts/real_cohort.sh).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$here/scripts/build.sh" release
@@ -123,4 +123,12 @@ if [ "$big" -gt 0 ] && [ "$free_mb" -ge "$need_mb" ]; then
   trap - EXIT
 else
   echo "skipped: $free_mb MB free in $tmp_root, $need_mb MB needed"
+fi
+
+echo "== the real cohort: UI-PRMD (import uiprmd + events auto + process, no cache)"
+uiprmd="${KINFRAME_UIPRMD_DIR:-$here/../shared/real_samples/ui_prmd}"
+if [ -d "$uiprmd/Kinect/Positions" ]; then
+  bash "$here/scripts/real_cohort.sh" "$uiprmd" "$build/bench/real_cohort" | grep -v '^|'
+else
+  echo "skipped: no UI-PRMD folder at $uiprmd (KINFRAME_UIPRMD_DIR)"
 fi

@@ -125,15 +125,25 @@ TEST(CliInfo, EveryCraftedFileEndsWithExitOneAndItsNameNeverASignal) {
     const fs::path real = KINFRAME_REAL_SAMPLES_DIR;
     if (fs::exists(real)) {
         const std::string dir = tempDir("truncated");
+        // The first eight files of each folder, in name order: every file of every format
+        // folder, not the hundreds of one format a cohort's folders hold (UI-PRMD).
+        std::vector<fs::path> realFiles;
         for (const auto& f : fs::recursive_directory_iterator(real)) {
-            if (!f.is_regular_file() || f.path().extension() == ".md") {
+            if (f.is_regular_file() && f.path().extension() != ".md") {
+                realFiles.push_back(f.path());
+            }
+        }
+        std::sort(realFiles.begin(), realFiles.end());
+        std::map<fs::path, int> perFolder;
+        for (const fs::path& f : realFiles) {
+            if (++perFolder[f.parent_path()] > 8) {
                 continue;
             }
-            const auto bytes = kinframe::io::readWholeFile(f.path().string());
+            const auto bytes = kinframe::io::readWholeFile(f.string());
             ASSERT_TRUE(bytes.ok());
             for (size_t cut : {size_t{100}, size_t{700}, bytes->size() / 2}) {
                 const fs::path out =
-                    fs::path(dir) / (std::to_string(cut) + "_" + f.path().filename().string());
+                    fs::path(dir) / (std::to_string(cut) + "_" + f.filename().string());
                 ASSERT_TRUE(
                     kinframe::io::writeFileAtomically(out.string(), bytes->substr(0, cut)).ok());
                 files.push_back(out);
