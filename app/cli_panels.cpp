@@ -53,7 +53,25 @@ int drawPanel(const io::Session& session, const io::Edits& edits, const PanelReq
                      session.folder.c_str());
         return 1;
     }
-    const int joint = widgets::getAnalysedJoint(*data, trial);
+    int joint = widgets::getAnalysedJoint(*data, trial);
+    if (!r.joint.empty()) {
+        // --joint: one of the joints the trial's movement analyses.
+        const MovementDef& mv =
+            data->movements[static_cast<size_t>(data->trials[trial].movementIndex)];
+        const auto j = data->model.findJoint(r.joint);
+        if (!j || !mv.analyses(r.joint)) {
+            std::string list;
+            for (const auto& name : mv.joints) {
+                list += (list.empty() ? "" : ", ") + name;
+            }
+            std::fprintf(stderr,
+                         "kinframe-cli plot: --joint %s: movement %s analyses %s, not this "
+                         "joint\n",
+                         r.joint.c_str(), mv.id.c_str(), list.c_str());
+            return 2;
+        }
+        joint = *j;
+    }
     std::unique_ptr<QWidget> panel;
     if (r.panel == "angles") {
         // The window's default view: cohort scope, the analysed joint, the "selected" row.

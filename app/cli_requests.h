@@ -15,6 +15,7 @@ struct PanelRequest {
     std::string panel = "angles";  // angles, sync, statistics, agreement
     std::string axis = "xi";       // agreement: the axis shown
     std::vector<std::string> rows; // agreement: the method rows (empty: "selected")
+    std::string joint;             // angles, statistics, agreement: empty = the analysed joint
     int width = 1200;
     int height = 400;
     std::string out; // .png or .svg

@@ -33,6 +33,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -882,6 +884,48 @@ int runRenderHelper(char** argv) {
 }
 #endif
 
+#ifdef KINFRAME_WITH_PANELS
+// The offscreen platform's two warnings that say nothing to a user of plot and report
+// ("QStandardPaths: XDG_RUNTIME_DIR not set, defaulting to …" and "This plugin does not
+// support propagateSizeHints()"); every other message goes where it went.
+QtMessageHandler gQtHandler = nullptr;
+void dropOffscreenNoise(QtMsgType type, const QMessageLogContext& context, const QString& msg) {
+    if (type == QtWarningMsg &&
+        (msg.startsWith(QStringLiteral("QStandardPaths: XDG_RUNTIME_DIR not set")) ||
+         msg == QStringLiteral("This plugin does not support propagateSizeHints()"))) {
+        return;
+    }
+    if (gQtHandler != nullptr) {
+        gQtHandler(type, context, msg);
+    } else {
+        std::fprintf(stderr, "%s\n", msg.toLocal8Bit().constData());
+    }
+}
+#endif
+
+// For a picture's or a document's --out: the name must say what the file will hold (a .jpg
+// given PNG bytes is a lie a user finds later), in any case.
+CLI::Validator makeExtensionCheck(std::vector<std::string> extensions) {
+    std::string list;
+    for (const auto& e : extensions) {
+        list += (list.empty() ? "" : " or ") + e;
+    }
+    return CLI::Validator(
+        [extensions, list](std::string& value) -> std::string {
+            std::string lower = value;
+            std::transform(lower.begin(), lower.end(), lower.begin(),
+                           [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+            for (const auto& e : extensions) {
+                if (lower.size() > e.size() &&
+                    lower.compare(lower.size() - e.size(), e.size(), e) == 0) {
+                    return "";
+                }
+            }
+            return "expected a " + list + " file name, found \"" + value + "\"";
+        },
+        list);
+}
+
 int runCli(int argc, char** argv) {
     CLI::App app{"kinframe-cli: Kinect segment frames against a marker-based reference, "
                  "batch processing and offscreen pictures."};
@@ -1046,8 +1090,13 @@ int runCli(int argc, char** argv) {
         ->capture_default_str();
     plot->add_option("--rows", pr.rows,
                      "Agreement panel: method rows side by side (default: selected)");
+    plot->add_option("--joint", pr.joint,
+                     "Angles, statistics and agreement panels: one of the joints the movement "
+                     "analyses (default: its first)");
     plot->add_option("--size", plotSize, "Picture size WxH")->capture_default_str();
-    plot->add_option("--out", pr.out, "Output .png or .svg")->required();
+    plot->add_option("--out", pr.out, "Output .png or .svg")
+        ->required()
+        ->check(makeExtensionCheck({".png", ".svg"}));
 
     auto* report = app.add_subcommand(
         "report", "Write a PDF report: session, settings, recommendation, a page per movement");
@@ -1055,7 +1104,9 @@ int runCli(int argc, char** argv) {
     std::string reportSession;
     bool reportQuiet = false;
     report->add_option("SESSION", reportSession, "Session folder")->required();
-    report->add_option("--out", ro.out, "Output .pdf")->required();
+    report->add_option("--out", ro.out, "Output .pdf")
+        ->required()
+        ->check(makeExtensionCheck({".pdf"}));
     report->add_option("--subject", ro.subject, "One subject's curves (default: the cohort)");
     report->add_option("--movement", ro.movement, "Only this movement's page");
     report->add_flag("--quiet", reportQuiet, "Print nothing but errors");
@@ -1070,7 +1121,9 @@ int runCli(int argc, char** argv) {
     video->add_option("--subject", vidSubject, "Subject id")->required();
     video->add_option("--movement", vidMovement, "Movement id")->required();
     video->add_option("--trial", vidTrial, "Repetition number")->check(CLI::PositiveNumber);
-    video->add_option("--out", vidOut, "Output .mp4")->required();
+    video->add_option("--out", vidOut, "Output .mp4")
+        ->required()
+        ->check(makeExtensionCheck({".mp4"}));
     video->add_option("--size", vidSize, "Frame size WxH")->capture_default_str();
     video->add_option("--camera", vidCamera, "front, side, top, oblique")
         ->check(CLI::IsMember({"front", "side", "top", "oblique"}));
@@ -1096,7 +1149,9 @@ int runCli(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     snap->add_flag("--side-by-side", snapSideBySide,
                    "Draw the Kinect skeleton beside the marker-based one");
-    snap->add_option("--out", out, "Output PNG file")->required();
+    snap->add_option("--out", out, "Output PNG file")
+        ->required()
+        ->check(makeExtensionCheck({".png"}));
     snap->add_option("--size", size, "Image size WxH")->capture_default_str();
     snap->add_option("--camera", camera, "Camera preset: front, side, top, oblique")
         ->capture_default_str()
@@ -1201,15 +1256,21 @@ int runCli(int argc, char** argv) {
         }
         pr.width = pw;
         pr.height = ph;
+        if (!pr.joint.empty() && pr.panel == "sync") {
+            std::cerr << "kinframe-cli plot: --joint applies to the angles, statistics and "
+                         "agreement panels; the sync panel shows the representative points\n";
+            return 2;
+        }
     }
     // plot and report: the session and its edits, then the widgets under an offscreen
-    // QApplication.
+    // QApplication (without the two lines of Qt's that every offscreen drawing printed).
     auto withPanels = [&](const std::string& folder, const char* command, const auto& draw) {
         auto loaded = loadSessionAndEdits(folder, command);
         if (!loaded) {
             return 1;
         }
         qputenv("QT_QPA_PLATFORM", "offscreen");
+        gQtHandler = qInstallMessageHandler(dropOffscreenNoise);
         int qargc = 1;
         QApplication qapp(qargc, argv);
         return draw(loaded->first, loaded->second);

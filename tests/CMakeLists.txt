@@ -137,7 +137,8 @@ if(KINFRAME_BUILD_GUI)
   add_executable(test_cli cli/test_cli.cpp)
   target_link_libraries(test_cli PRIVATE kinframe_core kinframe_snapshot GTest::gtest_main kinframe_warnings)
   target_compile_definitions(test_cli PRIVATE ${KINFRAME_SNAPSHOT_DEFS}
-    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions"
+    KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}")
   add_dependencies(test_cli kinframe-cli)
   gtest_discover_tests(test_cli PROPERTIES ENVIRONMENT "${KINFRAME_TEST_ENV}" LABELS cli DISCOVERY_TIMEOUT 60)
 endif()

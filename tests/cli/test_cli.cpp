@@ -8,6 +8,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -23,6 +25,89 @@ TEST(Cli, BadSizeIsAUsageError) {
     const CliRun r = runCli("snapshot --demo-scene --out " + kTemp + "/bad.png --size 12by5");
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("WxH"), std::string::npos) << r.output;
+}
+
+// A picture's name says what it holds: plot --out x.jpg used to write PNG bytes into x.jpg and
+// exit 0. Every drawing command refuses a name its format does not have (exit 2, nothing
+// written); the extension may be in any case.
+TEST(Cli, AnOutputNameItsFormatDoesNotHaveIsAUsageError) {
+    std::filesystem::create_directories(kTemp);
+    const std::string session = std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini";
+    const std::string trial = " --subject S01 --movement elbow_flexion --trial 1";
+    struct Case {
+        std::string args, out, expected;
+    };
+    const Case cases[] = {
+        {"plot \"" + session + "\"" + trial, kTemp + "/panel.jpg", ".png or .svg"},
+        {"snapshot --demo-scene", kTemp + "/scene.jpeg", ".png"},
+        {"report \"" + session + "\"", kTemp + "/report.png", ".pdf"},
+        {"video \"" + session + "\"" + trial, kTemp + "/trial.avi", ".mp4"},
+    };
+    for (const Case& c : cases) {
+        std::filesystem::remove(c.out);
+        const CliRun r = runCli(c.args + " --out \"" + c.out + "\"");
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+        EXPECT_NE(r.output.find("expected a " + c.expected + " file name"), std::string::npos)
+            << r.output;
+        EXPECT_FALSE(std::filesystem::exists(c.out)) << c.out;
+    }
+    const CliRun upper = runCli("snapshot --demo-scene --out \"" + kTemp + "/SCENE.PNG\"");
+    EXPECT_EQ(upper.code, 0) << upper.output;
+}
+
+// plot printed Qt's offscreen noise on stderr ("QStandardPaths: XDG_RUNTIME_DIR not set", "This
+// plugin does not support propagateSizeHints()"): none of it now.
+TEST(Cli, PlotPrintsNoQtNoise) {
+    std::filesystem::create_directories(kTemp);
+    const std::string session = std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini";
+    const CliRun r = kinframe::test::runCommand(
+        std::string("env -u XDG_RUNTIME_DIR \"") + KINFRAME_CLI_EXE + "\" plot \"" + session +
+        "\" --subject S01 --movement elbow_flexion --trial 1 --out \"" + kTemp + "/quiet.png\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("XDG_RUNTIME_DIR"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("propagateSizeHints"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(kTemp + "/quiet.png"));
+}
+
+// plot --joint: any joint the movement analyses (the KERAAL ELK trial analyses four), not one it
+// does not (exit 2, naming the ones it does), and not on the sync panel.
+TEST(Cli, PlotJointChoosesAnAnalysedJoint) {
+    const std::string keraal = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/keraal";
+    if (!std::filesystem::exists(keraal)) {
+        GTEST_SKIP() << "real sample not found: " << keraal;
+    }
+    const std::string dir = kTemp + "/plot_joint";
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(runCli("import keraal \"" + keraal + "\" --out \"" + dir + "\"").code, 0);
+    ASSERT_EQ(runCli("events auto \"" + dir + "\"").code, 0);
+    const std::string trial = "\"" + dir + "\" --subject P1 --movement ELK --trial 1";
+    auto bytes = [](const std::string& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    for (const char* panel : {"angles", "statistics", "agreement"}) {
+        const std::string first = dir + "/" + panel + "_first.png";
+        const std::string other = dir + "/" + panel + "_L_shoulder.png";
+        const std::string named = dir + "/" + panel + "_R_elbow.png";
+        ASSERT_EQ(runCli("plot " + trial + " --panel " + panel + " --out \"" + first + "\"").code,
+                  0);
+        const CliRun r = runCli("plot " + trial + " --panel " + panel +
+                                " --joint L_shoulder --out \"" + other + "\"");
+        ASSERT_EQ(r.code, 0) << r.output;
+        ASSERT_EQ(runCli("plot " + trial + " --panel " + panel + " --joint R_elbow --out \"" +
+                         named + "\"")
+                      .code,
+                  0);
+        EXPECT_NE(bytes(first), bytes(other)) << panel << ": --joint L_shoulder drew the same";
+        EXPECT_EQ(bytes(first), bytes(named)) << panel << ": the default is the first joint";
+    }
+    const CliRun no = runCli("plot " + trial + " --joint R_knee --out \"" + dir + "/no.png\"");
+    EXPECT_EQ(no.code, 2) << no.output;
+    EXPECT_NE(no.output.find("R_elbow, L_elbow, R_shoulder, L_shoulder"), std::string::npos)
+        << no.output;
+    const CliRun sync =
+        runCli("plot " + trial + " --panel sync --joint R_elbow --out \"" + dir + "/s.png\"");
+    EXPECT_EQ(sync.code, 2) << sync.output;
 }
 
 TEST(Cli, SnapshotDemoSceneMatchesTheRenderBaseline) {
