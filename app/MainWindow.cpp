@@ -62,8 +62,25 @@ MainWindow::MainWindow(QWidget* parent)
     m_progress->setVisible(false);
     m_cancel = new QPushButton(tr("Cancel"));
     m_cancel->setVisible(false);
+    m_settingsLabel = new QLabel;
+    m_settingsLabel->setObjectName(QStringLiteral("settingsLabel"));
+    statusBar()->addPermanentWidget(m_settingsLabel);
     statusBar()->addPermanentWidget(m_progress);
     statusBar()->addPermanentWidget(m_cancel);
+    // The settings stay in view: a change's message in the status bar is replaced by the
+    // next one, this label only by the next change.
+    connect(m_controller, &SessionController::analysisUpdated, this, [this] {
+        const io::Settings& s = m_controller->getEdits().settings;
+        m_settingsLabel->setText(
+            tr("Euler %1 · %2 %3 (marker level %4, Kinect level %5) · cluster fit %6 · band %7")
+                .arg(qs(s.euler))
+                .arg(qs(s.filter))
+                .arg(qs(s.wavelet))
+                .arg(s.mbLevel)
+                .arg(s.kinectLevel)
+                .arg(qs(s.clusterFit))
+                .arg(s.band == BandMode::Thesis ? tr("thesis") : tr("between")));
+    });
     statusBar()->showMessage(tr("No session open. File ▸ Open session… to start."));
     connect(m_cancel, &QPushButton::clicked, m_controller, &SessionController::cancel);
     connect(m_controller, &SessionController::progress, this,

@@ -90,6 +90,9 @@ class MainWindow : public QMainWindow {
     QualityTab* m_quality = nullptr;
     PlaybackBar* m_playback = nullptr;
     QProgressBar* m_progress = nullptr;
+    /// The session's settings, always shown (status bar, right): the Euler sequence, filter,
+    /// wavelet and levels, cluster fit and band the curves and tables are computed with.
+    QLabel* m_settingsLabel = nullptr;
     QPushButton* m_cancel = nullptr;
     QMenu* m_recentMenu = nullptr;
     int m_trial = -1;

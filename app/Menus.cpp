@@ -15,6 +15,7 @@
 #include "kinframe/widgets/VtkView.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QFile>
 #include <QFileDialog>
@@ -232,6 +233,10 @@ void buildMainMenus(MainWindow& w) {
     QMenu* band = settingsMenu->addMenu(MainWindow::tr("SD band"));
     QMenu* euler = settingsMenu->addMenu(MainWindow::tr("Euler/Cardan sequence"));
     QMenu* filter = settingsMenu->addMenu(MainWindow::tr("Low-pass filter"));
+    QMenu* wavelet = settingsMenu->addMenu(MainWindow::tr("Wavelet"));
+    QMenu* mbLevel = settingsMenu->addMenu(MainWindow::tr("Marker wavelet level"));
+    QMenu* kinectLevel = settingsMenu->addMenu(MainWindow::tr("Kinect wavelet level"));
+    QMenu* clusterFit = settingsMenu->addMenu(MainWindow::tr("Cluster fit"));
     auto editSettings = [self](const std::function<void(io::Settings&)>& change,
                                const QString& text) {
         if (self->m_controller->getData() == nullptr) {
@@ -265,6 +270,77 @@ void buildMainMenus(MainWindow& w) {
                              editSettings([name](io::Settings& s) { s.filter = name; },
                                           QObject::tr("Filter %1").arg(qs(name)));
                          });
+    }
+    for (int n = 1; n <= 10; ++n) {
+        const std::string name = "db" + std::to_string(n);
+        QObject::connect(wavelet->addAction(qs(name)), &QAction::triggered, self,
+                         [editSettings, name] {
+                             editSettings([name](io::Settings& s) { s.wavelet = name; },
+                                          QObject::tr("Wavelet %1").arg(qs(name)));
+                         });
+    }
+    for (int level = 1; level <= 8; ++level) {
+        QObject::connect(mbLevel->addAction(QString::number(level)), &QAction::triggered, self,
+                         [editSettings, level] {
+                             editSettings([level](io::Settings& s) { s.mbLevel = level; },
+                                          QObject::tr("Marker wavelet level %1").arg(level));
+                         });
+        QObject::connect(kinectLevel->addAction(QString::number(level)), &QAction::triggered, self,
+                         [editSettings, level] {
+                             editSettings([level](io::Settings& s) { s.kinectLevel = level; },
+                                          QObject::tr("Kinect wavelet level %1").arg(level));
+                         });
+    }
+    const std::pair<QString, const char*> fits[] = {
+        {MainWindow::tr("basis3 (the seed's three-marker basis)"), "basis3"},
+        {MainWindow::tr("svd (every visible marker)"), "svd"}};
+    for (const auto& [label, id] : fits) {
+        const std::string name = id;
+        QObject::connect(clusterFit->addAction(label), &QAction::triggered, self,
+                         [editSettings, name] {
+                             editSettings([name](io::Settings& s) { s.clusterFit = name; },
+                                          QObject::tr("Cluster fit %1").arg(qs(name)));
+                         });
+    }
+    // Every submenu shows its current choice checked, from the edits of the moment it opens.
+    const auto current = [self](QMenu* menu) -> QString {
+        const io::Settings& s = self->m_controller->getEdits().settings;
+        if (menu->title() == MainWindow::tr("SD band")) {
+            return s.band == BandMode::Thesis
+                       ? MainWindow::tr("Mean of the subjects' SD curves (thesis)")
+                       : MainWindow::tr("SD of the subject means (between)");
+        }
+        if (menu->title() == MainWindow::tr("Euler/Cardan sequence")) {
+            return qs(s.euler);
+        }
+        if (menu->title() == MainWindow::tr("Low-pass filter")) {
+            return qs(s.filter);
+        }
+        if (menu->title() == MainWindow::tr("Wavelet")) {
+            return qs(s.wavelet);
+        }
+        if (menu->title() == MainWindow::tr("Marker wavelet level")) {
+            return QString::number(s.mbLevel);
+        }
+        if (menu->title() == MainWindow::tr("Kinect wavelet level")) {
+            return QString::number(s.kinectLevel);
+        }
+        return s.clusterFit == "svd" ? MainWindow::tr("svd (every visible marker)")
+                                     : MainWindow::tr("basis3 (the seed's three-marker basis)");
+    };
+    for (QMenu* menu : {band, euler, filter, wavelet, mbLevel, kinectLevel, clusterFit}) {
+        auto* group = new QActionGroup(menu);
+        group->setExclusive(true);
+        for (QAction* a : menu->actions()) {
+            a->setCheckable(true);
+            group->addAction(a);
+        }
+        QObject::connect(menu, &QMenu::aboutToShow, menu, [menu, current] {
+            const QString now = current(menu);
+            for (QAction* a : menu->actions()) {
+                a->setChecked(a->text() == now);
+            }
+        });
     }
 
     QMenu* view = self->menuBar()->addMenu(MainWindow::tr("&View"));

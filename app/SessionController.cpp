@@ -348,8 +348,12 @@ void SessionController::reconcile() {
     if (m_jobRunning || m_hold || !m_data || m_edits == m_computedEdits) {
         return;
     }
-    if (m_edits.settings.filter != m_computedEdits.settings.filter) {
-        // Every stream, static trials included, is filtered again.
+    const io::Settings& now = m_edits.settings;
+    const io::Settings& before = m_computedEdits.settings;
+    if (now.filter != before.filter || now.wavelet != before.wavelet ||
+        now.mbLevel != before.mbLevel || now.kinectLevel != before.kinectLevel ||
+        now.clusterFit != before.clusterFit) {
+        // Every stream, static trials included, is filtered (or fitted) again.
         startLoad(m_folder, true);
         return;
     }

@@ -131,10 +131,11 @@ struct ProcessArgs {
     std::string band;
     std::string euler;
     int jobs = 0;
-    std::string wavelet = "db4";
-    int mbLevel = 3;
-    int kinectLevel = 5;
-    std::string clusterFit = "basis3";
+    // Empty or 0: the session's settings (kinframe.json), else this run's override.
+    std::string wavelet;
+    int mbLevel = 0;
+    int kinectLevel = 0;
+    std::string clusterFit;
     bool keepGoing = false;
     bool quiet = false;
     bool timing = false;
@@ -241,9 +242,20 @@ std::variant<ProcessSetup, int> setupProcess(const ProcessArgs& a, const char* c
         options.filter = a.filter;
     }
     options.jobs = a.jobs;
-    options.mbWavelet = {a.wavelet, a.mbLevel};
-    options.kinectWavelet = {a.wavelet, a.kinectLevel};
-    options.clusterFit = a.clusterFit == "svd" ? ClusterFit::Svd : ClusterFit::Basis3;
+    // The wavelet, levels and cluster fit of the session's settings, unless given here.
+    if (!a.wavelet.empty()) {
+        options.mbWavelet.wavelet = a.wavelet;
+        options.kinectWavelet.wavelet = a.wavelet;
+    }
+    if (a.mbLevel > 0) {
+        options.mbWavelet.level = a.mbLevel;
+    }
+    if (a.kinectLevel > 0) {
+        options.kinectWavelet.level = a.kinectLevel;
+    }
+    if (!a.clusterFit.empty()) {
+        options.clusterFit = a.clusterFit == "svd" ? ClusterFit::Svd : ClusterFit::Basis3;
+    }
     options.useCache = !a.noCache;
     return setup;
 }
@@ -957,14 +969,18 @@ int runCli(int argc, char** argv) {
                      "thesis (mean of subject SDs) or between (SD of subject means)")
         ->check(CLI::IsMember({"thesis", "between"}));
     proc->add_option("--euler", pa.euler, "Euler/Cardan sequence, default ZYX");
-    proc->add_option("--wavelet", pa.wavelet, "Daubechies wavelet db1 … db10 (default db4)");
-    proc->add_option("--mb-level", pa.mbLevel, "Wavelet level for the marker data (default 3)")
+    proc->add_option(
+        "--wavelet", pa.wavelet,
+        "Daubechies wavelet db1 … db10 (default: kinframe.json settings.wavelet, db4)");
+    proc->add_option("--mb-level", pa.mbLevel,
+                     "Wavelet level for the marker data (default: settings.mb_level, 3)")
         ->check(CLI::Range(1, 12));
     proc->add_option("--kinect-level", pa.kinectLevel,
-                     "Wavelet level for the Kinect data (default 5)")
+                     "Wavelet level for the Kinect data (default: settings.kinect_level, 5)")
         ->check(CLI::Range(1, 12));
     proc->add_option("--cluster-fit", pa.clusterFit,
-                     "basis3 (the seed's 3-marker basis) or svd (all visible markers)")
+                     "basis3 (the seed's 3-marker basis) or svd (all visible markers); default: "
+                     "settings.cluster_fit")
         ->check(CLI::IsMember({"basis3", "svd"}));
     proc->add_option("--jobs", pa.jobs, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 256));

@@ -462,6 +462,38 @@ TEST(CliShards, ThreeShardsWithGnuParallelMergeIntoASingleRun) {
     EXPECT_NE(r.find("exit=2"), std::string::npos) << r;
 }
 
+// The filter settings reproduce a run: process uses kinframe.json's wavelet, levels and cluster
+// fit (summary.json says which), and a flag overrides them for that run only.
+TEST(CliProcess, TheFilterSettingsOfKinframeJsonApplyAndAFlagOverridesThem) {
+    const std::string dir = tempDir("filter_settings_session");
+    fs::remove_all(dir);
+    fs::copy(kMini, dir, fs::copy_options::recursive);
+    fs::remove_all(dir + "/.kinframe-cache");
+    auto edits = kinframe::io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(edits.ok());
+    edits->settings.kinectLevel = 6;
+    edits->settings.clusterFit = "svd";
+    ASSERT_TRUE(kinframe::io::saveEdits(*edits, dir + "/kinframe.json").ok());
+    auto settingsOf = [&](const std::string& flags) {
+        const std::string out = dir + "/out";
+        const CliRun r =
+            runCli("process \"" + dir + "\" --out \"" + out + "\" --quiet --no-cache " + flags);
+        EXPECT_EQ(r.code, 0) << r.output;
+        return nlohmann::json::parse(*kinframe::io::readWholeFile(out + "/summary.json"))
+            .at("settings");
+    };
+    const nlohmann::json fromFile = settingsOf("");
+    EXPECT_EQ(fromFile.at("kinect_wavelet")[1], 6);
+    EXPECT_EQ(fromFile.at("mb_wavelet")[1], 3);
+    EXPECT_EQ(fromFile.at("cluster_fit"), "svd");
+    const nlohmann::json overridden = settingsOf("--kinect-level 4 --cluster-fit basis3");
+    EXPECT_EQ(overridden.at("kinect_wavelet")[1], 4);
+    EXPECT_EQ(overridden.at("cluster_fit"), "basis3");
+    auto after = kinframe::io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(after.ok());
+    EXPECT_EQ(after->settings.kinectLevel, 6) << "a flag is for that run, not saved";
+}
+
 TEST(CliProcess, MethodSetsTheSelectedRowsAndBadNamesAreUsageErrors) {
     const std::string out = tempDir("process_method");
     const CliRun r = runCli("process \"" + kMini + "\" --out \"" + out +

@@ -13,6 +13,8 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QSignalSpy>
 #include <QTest>
@@ -331,6 +333,71 @@ TEST(Controller, ASessionWithNoTrialLeavesNoDanglingView) {
     }
     QTest::qWait(100);
     EXPECT_EQ(w.getTrialView().data, nullptr);
+}
+
+// Settings that reproduce a run (issue "A lab's folders as they are"): the wavelet, its levels and
+// the cluster fit are kinframe.json settings the window sets; each Settings submenu shows its
+// current choice checked; a change reprocesses the session with it and stays named in the status
+// bar.
+TEST(Controller, SettingsMenusShowTheChoiceAndAKinectLevelChangeIsSavedAndApplied) {
+    const std::string dir = copyMini("settings_menus");
+    app::MainWindow w;
+    w.resize(1000, 700);
+    w.show();
+    auto* c = w.getController();
+    w.openSession(QString::fromStdString(dir));
+    ASSERT_TRUE(waitIdle(*c));
+    QMenu* settings = nullptr;
+    for (QAction* menu : w.menuBar()->actions()) {
+        if (menu->menu() != nullptr && menu->text().contains(QStringLiteral("Settings"))) {
+            settings = menu->menu();
+        }
+    }
+    ASSERT_NE(settings, nullptr);
+    auto submenu = [&](const QString& title) -> QMenu* {
+        for (QAction* a : settings->actions()) {
+            if (a->menu() != nullptr && a->menu()->title() == title) {
+                return a->menu();
+            }
+        }
+        return nullptr;
+    };
+    auto checked = [](QMenu* m) {
+        emit m->aboutToShow();
+        QStringList on;
+        for (QAction* a : m->actions()) {
+            if (a->isChecked()) {
+                on << a->text();
+            }
+        }
+        return on;
+    };
+    QMenu* level = submenu(QStringLiteral("Kinect wavelet level"));
+    QMenu* euler = submenu(QStringLiteral("Euler/Cardan sequence"));
+    ASSERT_NE(level, nullptr);
+    ASSERT_NE(euler, nullptr);
+    ASSERT_NE(submenu(QStringLiteral("Wavelet")), nullptr);
+    ASSERT_NE(submenu(QStringLiteral("Cluster fit")), nullptr);
+    EXPECT_EQ(checked(level), QStringList{QStringLiteral("5")});
+    EXPECT_EQ(checked(euler), QStringList{QStringLiteral("ZYX")});
+    const double before = c->getData()->trials.front().kinectNorm[3].x();
+    for (QAction* a : level->actions()) {
+        if (a->text() == QStringLiteral("6")) {
+            a->trigger();
+        }
+    }
+    ASSERT_TRUE(waitIdle(*c));
+    EXPECT_EQ(checked(level), QStringList{QStringLiteral("6")});
+    EXPECT_EQ(c->getData()->options.kinectWavelet.level, 6);
+    EXPECT_NE(c->getData()->trials.front().kinectNorm[3].x(), before) << "not filtered again";
+    auto edits = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(edits.ok());
+    EXPECT_EQ(edits->settings.kinectLevel, 6);
+    const auto* label = w.findChild<QLabel*>(QStringLiteral("settingsLabel"));
+    ASSERT_NE(label, nullptr);
+    EXPECT_TRUE(label->text().contains(QStringLiteral("Kinect level 6")))
+        << label->text().toStdString();
+    EXPECT_TRUE(label->text().contains(QStringLiteral("Euler ZYX"))) << label->text().toStdString();
 }
 
 int main(int argc, char** argv) {

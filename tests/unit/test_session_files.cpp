@@ -2,6 +2,7 @@
 
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/session.h"
+#include "kinframe/pipeline/session_data.h"
 
 #include <gtest/gtest.h>
 
@@ -75,6 +76,55 @@ TEST(Edits, MissingFileIsTheDefaultsAndBadValuesAreNamed) {
     ASSERT_FALSE(reversed.ok());
     EXPECT_NE(reversed.error().str().find("after the start"), std::string::npos)
         << reversed.error().str();
+}
+
+// The wavelet, its levels and the cluster fit are settings of kinframe.json (a run the command
+// line made with --kinect-level 6 is reproduced in the window by the setting): read, checked,
+// written back, and applied by makeProcessingOptions.
+TEST(Edits, FilterSettingsAreReadCheckedWrittenBackAndApplied) {
+    const std::string dir = tempDir("filter_settings");
+    const std::string path = dir + "/kinframe.json";
+    auto write = [&](const std::string& settings) {
+        EXPECT_TRUE(io::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
+                                               "settings": {)" +
+                                                      settings + "}}")
+                        .ok());
+        return io::loadEdits(path);
+    };
+    auto e = write(R"("wavelet": "db6", "mb_level": 2, "kinect_level": 6, "cluster_fit": "svd")");
+    ASSERT_TRUE(e.ok()) << e.error().str();
+    EXPECT_EQ(e->settings.wavelet, "db6");
+    EXPECT_EQ(e->settings.mbLevel, 2);
+    EXPECT_EQ(e->settings.kinectLevel, 6);
+    EXPECT_EQ(e->settings.clusterFit, "svd");
+    const pipeline::ProcessingOptions o = pipeline::makeProcessingOptions(*e);
+    EXPECT_EQ(o.mbWavelet.wavelet, "db6");
+    EXPECT_EQ(o.mbWavelet.level, 2);
+    EXPECT_EQ(o.kinectWavelet.level, 6);
+    EXPECT_EQ(o.clusterFit, ClusterFit::Svd);
+    ASSERT_TRUE(io::saveEdits(*e, path).ok());
+    auto again = io::loadEdits(path);
+    ASSERT_TRUE(again.ok());
+    EXPECT_EQ(again->settings, e->settings);
+    // The defaults: db4, levels 3 and 5, basis3 (what process used before it read them).
+    auto none = write("");
+    ASSERT_TRUE(none.ok());
+    const pipeline::ProcessingOptions d = pipeline::makeProcessingOptions(*none);
+    EXPECT_EQ(d.mbWavelet.wavelet, "db4");
+    EXPECT_EQ(d.mbWavelet.level, 3);
+    EXPECT_EQ(d.kinectWavelet.level, 5);
+    EXPECT_EQ(d.clusterFit, ClusterFit::Basis3);
+    for (const auto& [bad, key] :
+         {std::pair{R"("wavelet": "sym4")", "settings.wavelet"},
+          std::pair{R"("wavelet": "db11")", "settings.wavelet"},
+          std::pair{R"("wavelet": "db99999999999999999999")", "settings.wavelet"},
+          std::pair{R"("mb_level": 0)", "settings.mb_level"},
+          std::pair{R"("kinect_level": "6")", "settings.kinect_level"},
+          std::pair{R"("cluster_fit": "icp")", "settings.cluster_fit"}}) {
+        auto r = write(bad);
+        ASSERT_FALSE(r.ok()) << bad;
+        EXPECT_NE(r.error().str().find(key), std::string::npos) << r.error().str();
+    }
 }
 
 TEST(Edits, ANewerVersionIsReadButNeverOverwritten) {

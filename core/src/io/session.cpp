@@ -480,6 +480,32 @@ Result<Edits> loadEdits(const std::string& path) {
                 return manifestError(path, "settings.euler",
                                      "expected one of the 12 Euler sequences, e.g. ZYX");
             }
+            e.settings.wavelet = s.value("wavelet", "db4");
+            const auto& w = e.settings.wavelet;
+            if (w.size() < 3 || w.size() > 4 || w.rfind("db", 0) != 0 ||
+                w.find_first_not_of("0123456789", 2) != std::string::npos ||
+                std::stoi(w.substr(2)) < 1 || std::stoi(w.substr(2)) > 10) {
+                return manifestError(path, "settings.wavelet",
+                                     "expected a Daubechies wavelet db1 … db10, found \"" + w +
+                                         "\"");
+            }
+            for (const auto& [key, slot] : {std::pair{"mb_level", &e.settings.mbLevel},
+                                            std::pair{"kinect_level", &e.settings.kinectLevel}}) {
+                if (!s.contains(key)) {
+                    continue;
+                }
+                const json& v = s.at(key);
+                if (!v.is_number_integer() || v.get<int>() < 1 || v.get<int>() > 12) {
+                    return manifestError(path, std::string("settings.") + key,
+                                         "expected a wavelet level 1 … 12, found " + v.dump());
+                }
+                *slot = v.get<int>();
+            }
+            e.settings.clusterFit = s.value("cluster_fit", "basis3");
+            if (e.settings.clusterFit != "basis3" && e.settings.clusterFit != "svd") {
+                return manifestError(path, "settings.cluster_fit",
+                                     "expected \"basis3\" or \"svd\"");
+            }
         }
     } catch (const json::exception& err) {
         return manifestError(path, "kinframe.json", std::string("malformed: ") + err.what());
@@ -537,6 +563,10 @@ Status saveEdits(const Edits& e, const std::string& path) {
     settings["band"] = e.settings.band == BandMode::Thesis ? "thesis" : "between";
     settings["euler"] = e.settings.euler;
     settings["ks_twist_repair"] = e.settings.ksTwistRepair;
+    settings["wavelet"] = e.settings.wavelet;
+    settings["mb_level"] = e.settings.mbLevel;
+    settings["kinect_level"] = e.settings.kinectLevel;
+    settings["cluster_fit"] = e.settings.clusterFit;
     j["settings"] = settings;
     return writeFileAtomically(path, j.dump(2) + "\n");
 }

@@ -113,8 +113,9 @@ Result<Session> makeUiPrmdSession(const std::string& dir, const std::string& out
                 missing += (missing.empty() ? "" : ", ") + std::string(what);
             }
         }
+        const std::string& id = movement; // (a structured binding cannot be captured)
         const bool known = std::any_of(movements.begin(), movements.end(),
-                                       [&](const MovementDef& m) { return m.id == movement; });
+                                       [&id](const MovementDef& m) { return m.id == id; });
         if (!missing.empty() || !known) {
             if (notes != nullptr) {
                 notes->push_back(std::string(label) + ": " +

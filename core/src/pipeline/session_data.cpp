@@ -915,6 +915,9 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
 ProcessingOptions makeProcessingOptions(const io::Edits& edits) {
     ProcessingOptions o;
     o.filter = edits.settings.filter;
+    o.mbWavelet = {edits.settings.wavelet, edits.settings.mbLevel};
+    o.kinectWavelet = {edits.settings.wavelet, edits.settings.kinectLevel};
+    o.clusterFit = edits.settings.clusterFit == "svd" ? ClusterFit::Svd : ClusterFit::Basis3;
     return o;
 }
 

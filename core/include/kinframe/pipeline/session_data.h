@@ -38,7 +38,8 @@ struct ProcessingOptions {
     std::vector<std::string> extraCacheDirs;
 };
 
-/// The default options with what the user's edits choose (the filter of the settings).
+/// The default options with what the user's edits choose (the settings' filter, wavelet, levels
+/// and cluster fit).
 ProcessingOptions makeProcessingOptions(const io::Edits& edits);
 
 /// What processing did to a trial (the quality report).

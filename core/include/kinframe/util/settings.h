@@ -19,6 +19,13 @@ struct Settings {
     /// KS: keep the twist about the bone continuous where the SDK flips it (settings.
     /// ks_twist_repair, `--no-twist-repair`).
     bool ksTwistRepair = true;
+    /// The wavelet filter (METHODS.md §7): Daubechies db1 … db10 and the MB and Kinect levels;
+    /// the cluster fit (basis3 or svd). `process --wavelet/--mb-level/--kinect-level/
+    /// --cluster-fit` override them for one run; the window's Settings menu sets them.
+    std::string wavelet = "db4";
+    int mbLevel = 3;
+    int kinectLevel = 5;
+    std::string clusterFit = "basis3";
     bool operator==(const Settings&) const = default;
 };
 
