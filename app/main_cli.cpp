@@ -42,6 +42,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -266,8 +267,21 @@ double secondsSince(std::chrono::steady_clock::time_point t) {
 
 // The prepared data's cache warnings and failures, on stderr; for merge, what the parts lacked.
 void reportPrepared(const kinframe::pipeline::SessionData& data, const char* command) {
+    // Cache warnings ("PATH: ignored (REASON), prepared again"): three of one reason by name,
+    // then how many more (a KinFrame of another version ignores every file of the session).
+    std::map<std::string, size_t> perReason;
     for (const auto& w : data.cacheWarnings) {
-        std::cerr << "kinframe-cli " << command << ": cache: " << w << '\n';
+        const size_t at = w.find(": ");
+        const std::string reason = at == std::string::npos ? w : w.substr(at + 2);
+        if (++perReason[reason] <= 3) {
+            std::cerr << "kinframe-cli " << command << ": cache: " << w << '\n';
+        }
+    }
+    for (const auto& [reason, n] : perReason) {
+        if (n > 3) {
+            std::cerr << "kinframe-cli " << command << ": cache: … and " << n - 3
+                      << " more files: " << reason << '\n';
+        }
     }
     for (const auto& f : data.failures) {
         std::cerr << "kinframe-cli " << command << ": " << f.key << ": " << f.error.str() << '\n';

@@ -420,6 +420,32 @@ TEST(CliCache, OnlyTheTrialWhoseInputChangedIsPreparedAgain) {
     EXPECT_NE(r.find(victim + ": ignored (damaged cache file"), std::string::npos) << r;
     EXPECT_NE(r.find("cache 34 read, 1 prepared"), std::string::npos) << r;
     expectSameExports(dir + "/edited", dir + "/repaired");
+
+    // Every trial file of another version (its first byte changed): three named, then how many
+    // more, not one line per file.
+    size_t changed = 0;
+    for (const auto& e : fs::recursive_directory_iterator(cache)) {
+        if (e.path().extension() == ".trial") {
+            auto bytes = kinframe::io::readWholeFile(e.path().string());
+            ASSERT_TRUE(bytes.ok());
+            std::string other = *bytes;
+            other[0] = other[0] == 'X' ? 'Y' : 'X';
+            ASSERT_TRUE(kinframe::io::writeFileAtomically(e.path().string(), other).ok());
+            ++changed;
+        }
+    }
+    ASSERT_GT(changed, 4u);
+    r = process("other_version");
+    size_t named = 0;
+    for (size_t at = r.find(".trial: ignored ("); at != std::string::npos;
+         at = r.find(".trial: ignored (", at + 1)) {
+        ++named;
+    }
+    EXPECT_EQ(named, 3u) << r;
+    EXPECT_NE(r.find("… and " + std::to_string(changed - 3) + " more files: ignored ("),
+              std::string::npos)
+        << r;
+    expectSameExports(dir + "/edited", dir + "/other_version");
 }
 
 // Three shards run by GNU parallel, merged: the exports of a single run, byte for byte.
