@@ -644,6 +644,10 @@ int runInfo(const std::string& file, bool asJson) {
     const char* content = r.hasBodies()         ? "6-DoF bodies (position and rotation)"
                           : r.hasOrientations() ? "positions and joint orientations"
                                                 : "positions";
+    std::vector<std::string> warnings = r.warnings;
+    if (const std::string nominal = kinframe::io::describeNominalTimes(r); !nominal.empty()) {
+        warnings.insert(warnings.begin(), nominal);
+    }
     if (asJson) {
         nlohmann::json j;
         j["file"] = kinframe::io::toUtf8(file);
@@ -664,7 +668,7 @@ int runInfo(const std::string& file, bool asJson) {
         for (const auto& e : r.events) {
             j["events"].push_back({{"name", e.name}, {"time_s", e.timeS}});
         }
-        j["warnings"] = r.warnings;
+        j["warnings"] = warnings;
         if (!r.sensor.empty()) {
             j["sensor"] = r.sensor;
         }
@@ -691,7 +695,7 @@ int runInfo(const std::string& file, bool asJson) {
     for (const auto& e : r.events) {
         std::cout << "  event     " << e.name << " at " << e.timeS << " s\n";
     }
-    for (const auto& w : r.warnings) {
+    for (const auto& w : warnings) {
         std::cout << "  warning   " << w << '\n';
     }
     return 0;

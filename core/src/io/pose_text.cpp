@@ -91,8 +91,6 @@ Result<Recording> parseFixedRows(LineReader& in, const std::string& format, size
         return makeError("no data rows", in.name());
     }
     r.nominalTimes = true;
-    r.warnings.push_back("no time column: nominal " + std::to_string(static_cast<int>(nominalHz)) +
-                         " Hz (a session's rates_hz sets the rate)");
     return r;
 }
 

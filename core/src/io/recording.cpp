@@ -11,6 +11,16 @@
 
 namespace kinframe::io {
 
+std::string describeNominalTimes(const Recording& r) {
+    if (!r.nominalTimes) {
+        return "";
+    }
+    char buf[96];
+    std::snprintf(buf, sizeof buf,
+                  "no time column: nominal %g Hz (a session's rates_hz sets the rate)", r.rateHz);
+    return buf;
+}
+
 void decodeText(Recording& r) {
     for (auto& l : r.labels) {
         l = toUtf8(l);

@@ -290,7 +290,6 @@ Result<Recording> parseKinectPair(std::string_view positions, std::string_view a
         }
     }
     r.nominalTimes = true;
-    r.warnings.push_back("no time column: nominal 30 Hz (a session's rates_hz sets the rate)");
     r.warnings.push_back("the hands, hand tips and thumbs are not in UI-PRMD files: absent");
     return r;
 }
@@ -354,7 +353,6 @@ Result<Recording> parseUiPrmdVicon(std::string_view text, const std::string& nam
         }
     }
     r.nominalTimes = true;
-    r.warnings.push_back("no time column: nominal 100 Hz (a session's rates_hz sets the rate)");
     return finishRead(std::move(r));
 }
 

@@ -473,13 +473,14 @@ Result<UniformStream> prepareKinect(const io::Recording& rec, const ProcessingOp
 void applySessionRate(io::Recording& rec, const io::Session& session, const std::string& device,
                       TrialQuality& q) {
     const auto it = session.ratesHz.find(device);
-    if (!rec.nominalTimes || it == session.ratesHz.end()) {
+    if (!rec.nominalTimes) {
         return;
     }
-    // The reader's "no time column: nominal … Hz (a session's rates_hz sets the rate)": the
-    // session has set it, nothing is left to check.
-    std::erase_if(rec.warnings,
-                  [](const std::string& w) { return w.rfind("no time column", 0) == 0; });
+    if (it == session.ratesHz.end()) {
+        // Nothing sets the rate but the format's nominal one: worth checking.
+        rec.warnings.insert(rec.warnings.begin(), io::describeNominalTimes(rec));
+        return;
+    }
     if (it->second == rec.rateHz) {
         return;
     }

@@ -59,6 +59,11 @@ struct Recording {
     [[nodiscard]] size_t countMissing(size_t label) const;
 };
 
+/// "no time column: nominal N Hz (a session's rates_hz sets the rate)" for a recording whose
+/// times are frame / rateHz (nominalTimes), else "": what `info` and a session without rates_hz
+/// say of it, from the flag rather than a reader's own line.
+std::string describeNominalTimes(const Recording& r);
+
 /// Makes every text of r valid UTF-8 (labels, event names, sensor, warnings): what is not is
 /// decoded as Windows-1252. Every reader calls it before returning.
 void decodeText(Recording& r);
