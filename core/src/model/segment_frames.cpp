@@ -22,10 +22,14 @@ Mat3 calcKsFrame(const SegmentDef& seg, std::span<const Vec3> sample) {
     return projectToRotation(R) * seg.ksAxes;
 }
 
-StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3> joints) {
+StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3> joints,
+                                    unsigned* tpFlags) {
     StaticReference ref;
     unsigned flags = 0;
     const Frame tp = calcThreePointFrame(seg.kinect, joints, flags);
+    if (tpFlags != nullptr) {
+        *tpFlags = flags;
+    }
     const Vec3 n = calcTwoPointDirection(seg, joints);
     ref.valid = tp.isValid() && n.allFinite();
     if (ref.valid) {

@@ -659,8 +659,7 @@ void anchorAtRepetitionStart(const BodyModel& model, const UniformStream& ks,
             }
             const std::span<const Vec3> joints(ks.data.data() + i * ks.points, ks.points);
             unsigned flags = 0;
-            calcThreePointFrame(seg.kinect, joints, flags);
-            const StaticReference r = makeStaticReference(seg, joints);
+            const StaticReference r = makeStaticReference(seg, joints, &flags);
             if (!r.valid) {
                 continue;
             }

@@ -39,7 +39,9 @@ inline constexpr size_t kKinectWithOrientations = 100;
 Mat3 calcKsFrame(const SegmentDef& seg, std::span<const Vec3> sample);
 
 /// Reference of segment seg from one Kinect sample (25 joints, or 100 with orientations).
-StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3> joints);
+/// tpFlags, when given, gets the TP frame's kFlagInvalid / kFlagIllConditioned.
+StaticReference makeStaticReference(const SegmentDef& seg, std::span<const Vec3> joints,
+                                    unsigned* tpFlags = nullptr);
 
 /// Rotations of one segment over a Kinect series (sample-major, 25 joints per sample) with the
 /// given settings. ref (may be invalid) is used by alignment and PT; without it the trial's
