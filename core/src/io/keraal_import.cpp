@@ -64,10 +64,7 @@ Result<Session> makeKeraalSession(const std::string& dir, const std::string& out
         pair.trial = std::stoi(m[5].str());
     }
     Session s;
-    s.folder = fs::absolute(outDir).lexically_normal().string();
-    if (!s.folder.empty() && s.folder.back() == '/') {
-        s.folder.pop_back();
-    }
+    s.folder = normaliseSessionFolder(outDir);
     s.name = fs::path(s.folder).filename().string();
     s.model = "thesis";
     s.ratesHz = {{"mb", 60.0}, {"kinect", 30.0}};

@@ -57,6 +57,14 @@ Error manifestError(const std::string& file, const std::string& where, const std
 
 } // namespace
 
+std::string normaliseSessionFolder(const std::string& folder) {
+    std::string out = fs::absolute(folder).lexically_normal().string();
+    if (!out.empty() && out.back() == '/') {
+        out.pop_back();
+    }
+    return out;
+}
+
 Result<Session> loadSession(const std::string& folderOrManifest) {
     fs::path manifest(folderOrManifest);
     if (fs::is_directory(manifest)) {
@@ -78,10 +86,7 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
     }
     Session s;
     s.sourceJson = j.dump();
-    s.folder = fs::absolute(manifest.parent_path()).lexically_normal().string();
-    if (!s.folder.empty() && s.folder.back() == '/') {
-        s.folder.pop_back();
-    }
+    s.folder = normaliseSessionFolder(manifest.parent_path().string());
     auto resolve = [&](const std::string& rel, const std::string& where) -> Result<std::string> {
         const fs::path p = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(s.folder) / rel;
         if (!fs::exists(p)) {

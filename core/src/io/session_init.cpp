@@ -292,10 +292,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         return makeError("not a folder", folder);
     }
     InitResult out;
-    out.folder = fs::absolute(folder).lexically_normal().generic_string();
-    if (!out.folder.empty() && out.folder.back() == '/') {
-        out.folder.pop_back();
-    }
+    out.folder = normaliseSessionFolder(folder);
     out.model = options.model;
     std::vector<MovementDef> movements = options.movements;
     if (movements.empty()) {

@@ -88,10 +88,7 @@ Result<Session> makeUiPrmdSession(const std::string& dir, const std::string& out
     scan("Kinect/Angles", "angles", &Files::kinectAngles);
     scan("Vicon/Positions", "positions", &Files::vicon);
     Session s;
-    s.folder = fs::absolute(outDir).lexically_normal().string();
-    if (!s.folder.empty() && s.folder.back() == '/') {
-        s.folder.pop_back();
-    }
+    s.folder = normaliseSessionFolder(outDir);
     s.name = fs::path(s.folder).filename().string();
     s.model = "plugin_gait";
     s.ratesHz = {{"mb", 100.0}, {"kinect", 30.0}};

@@ -68,6 +68,9 @@ struct Session {
     [[nodiscard]] std::string getEditsPath() const { return folder + "/kinframe.json"; }
 };
 
+/// A folder as a session names it: absolute, normalised, without a trailing '/'.
+std::string normaliseSessionFolder(const std::string& folder);
+
 /// Loads a session folder or its session.json; paths are resolved against the folder and
 /// checked to exist. Errors name the manifest and the entry at fault.
 Result<Session> loadSession(const std::string& folderOrManifest);
