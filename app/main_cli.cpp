@@ -2,6 +2,7 @@
 
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
+#include "kinframe/io/motion.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/io/session_init.h"
@@ -632,7 +633,46 @@ int runConvert(const std::string& file, const std::string& to, const std::string
     return 0;
 }
 
+// `info` of an OpenSim storage: its coordinates, rows and times.
+int runMotionInfo(const std::string& file, bool asJson) {
+    auto t = kinframe::io::readOpenSimStorage(file);
+    if (!t) {
+        std::cerr << "kinframe-cli info: " << t.error().str() << '\n';
+        return 1;
+    }
+    const double duration = t->times.back() - t->times.front();
+    const double rate = t->rowCount() > 1 ? static_cast<double>(t->rowCount() - 1) / duration : 0.0;
+    if (asJson) {
+        nlohmann::json j;
+        j["file"] = kinframe::io::toUtf8(file);
+        j["format"] = "opensim-storage";
+        j["content"] = "joint angles";
+        j["name"] = t->name;
+        j["rate_hz"] = rate;
+        j["frames"] = t->rowCount();
+        j["duration_s"] = duration;
+        j["in_degrees"] = t->inDegrees;
+        j["columns"] = t->columns;
+        std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+        return 0;
+    }
+    std::cout << file << '\n'
+              << "  format    opensim-storage (" << t->name << ")\n"
+              << "  rate      " << rate << " Hz\n"
+              << "  frames    " << t->rowCount() << " (" << duration << " s)\n"
+              << "  content   joint angles (" << (t->inDegrees ? "degrees" : "radians")
+              << "; translations in m)\n"
+              << "  columns   " << t->columns.size() << '\n';
+    for (const auto& c : t->columns) {
+        std::cout << "    " << c << '\n';
+    }
+    return 0;
+}
+
 int runInfo(const std::string& file, bool asJson) {
+    if (kinframe::io::sniffFormat(file) == "opensim-storage") {
+        return runMotionInfo(file, asJson);
+    }
     auto rec = kinframe::io::readRecording(file);
     if (!rec) {
         std::cerr << "kinframe-cli info: " << rec.error().str() << '\n';
@@ -672,6 +712,12 @@ int runInfo(const std::string& file, bool asJson) {
         if (!r.sensor.empty()) {
             j["sensor"] = r.sensor;
         }
+        if (!r.tracker.empty()) {
+            j["tracker"] = r.tracker;
+            if (!r.trackerMatch.empty()) {
+                j["tracker_match"] = r.trackerMatch;
+            }
+        }
         // Every text is UTF-8 by now (the readers decode); replace keeps a stray byte from ever
         // throwing.
         std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
@@ -682,8 +728,12 @@ int runInfo(const std::string& file, bool asJson) {
               << "  rate      " << r.rateHz << " Hz\n"
               << "  frames    " << r.frameCount() << " (first " << r.firstFrame << ", " << duration
               << " s)\n"
-              << "  content   " << content << '\n'
-              << "  labels    " << r.labelCount() << '\n';
+              << "  content   " << content << '\n';
+    if (!r.tracker.empty()) {
+        std::cout << "  tracker   " << (r.trackerMatch.empty() ? r.tracker : r.trackerMatch)
+                  << '\n';
+    }
+    std::cout << "  labels    " << r.labelCount() << '\n';
     for (size_t i = 0; i < r.labelCount(); ++i) {
         const size_t miss = r.countMissing(i);
         std::cout << "    " << r.labels[i];
@@ -1104,6 +1154,9 @@ int runCli(int argc, char** argv) {
     sim->add_option("--movements", simOptions.movements, "Movement ids (default: all ten)");
     sim->add_flag("--ideal", simOptions.ideal,
                   "No noise, artefacts, misplacement, gaps or Kinect errors");
+    sim->add_option("--tracker", simOptions.tracker,
+                    "Markerless side: kinect_v2 (default), azure_kinect, body25b, halpe26, "
+                    "coco17, opencap or blazepose33");
     bool simQuiet = false;
     sim->add_flag("--quiet", simQuiet, "Print nothing but errors");
 
@@ -1248,6 +1301,7 @@ int runCli(int argc, char** argv) {
             auto o = *preset;
             o.outDir = simOptions.outDir;
             o.ideal = simOptions.ideal;
+            o.tracker = simOptions.tracker;
             if (sim->count("--subjects") > 0) {
                 o.subjects = simOptions.subjects;
             }

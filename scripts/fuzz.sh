@@ -8,6 +8,8 @@
 #
 #   scripts/fuzz.sh [SECONDS] [RUNS] [JOBS]    JOBS targets at a time (default 1)
 #   FUZZ_TARGETS="c3d trc" scripts/fuzz.sh …     only these readers
+#
+# The readers are those of the table of readers (io::getReaders), listed by the target itself.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
@@ -34,13 +36,16 @@ declare -A seeds=(
   [kinect_sdk_text]="$samples/kinect"
   [uiprmd_kinect]="$here/tests/fuzz/regressions/uiprmd_kinect"
   [uiprmd_vicon]="$here/tests/fuzz/regressions/uiprmd_vicon"
+  [joint_csv]="$samples/azure_kinect"
+  [pose_json]="$here/tests/fixtures/trackers"
+  [opensim_storage]="$samples/opencap"
 )
 run_one() {
   local reader="$1"
-  local target="fuzz_$reader"
+  local target="fuzz_readers ($reader)"
   local corpus="$out/corpus/$reader"
   mkdir -p "$corpus"
-  for d in ${seeds[$reader]} "$regressions/$reader"; do
+  for d in ${seeds[$reader]:-} "$regressions/$reader"; do
     if [ -d "$d" ]; then
       # Large seeds are cut to their first 256 kB (libFuzzer's -max_len).
       find "$d" -maxdepth 1 -type f | while read -r f; do
@@ -50,7 +55,7 @@ run_one() {
   done
   local log="$out/logs/$reader.log"
   local rc=0
-  "$out/tests/fuzz/$target" -max_total_time="$seconds" -runs="$runs" -max_len=262144 \
+  KINFRAME_FUZZ_READER="$reader" "$out/tests/fuzz/fuzz_readers" -max_total_time="$seconds" -runs="$runs" -max_len=262144 \
     -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 \
     -artifact_prefix="$out/crashes/$reader-" "$corpus" > "$log" 2>&1 || rc=$?
   local execs features cov
@@ -59,7 +64,7 @@ run_one() {
   cov="$(grep -oE 'cov: [0-9]+' "$log" | tail -1 | grep -oE '[0-9]+' || echo 0)"
   local crashes
   crashes="$(find "$out/crashes" -name "$reader-*" -type f | wc -l)"
-  printf '%-18s executions %10s  coverage %6s  features %7s  crashes %s  (exit %s)\n' \
+  printf '%-34s executions %10s  coverage %6s  features %7s  crashes %s  (exit %s)\n' \
     "$target" "$execs" "$cov" "$features" "$crashes" "$rc" | tee -a "$out/report.txt"
   return "$rc"
 }
@@ -69,7 +74,8 @@ echo "fuzz: each target for ${seconds} s or ${runs} runs (-1: no run limit), ${j
   | tee -a "$out/report.txt"
 status=0
 pids=()
-for reader in ${FUZZ_TARGETS:-qtm_tsv trc kinect_csv kinectreader_csv ntu_skeleton c3d keraal_kinect keraal_vicon kinect_sdk_text uiprmd_kinect uiprmd_vicon}; do
+all_readers="$(KINFRAME_FUZZ_READER=list "$out/tests/fuzz/fuzz_readers")"
+for reader in ${FUZZ_TARGETS:-$all_readers}; do
   run_one "$reader" &
   pids+=($!)
   if [ "${#pids[@]}" -ge "$jobs" ]; then

@@ -27,7 +27,7 @@ foreach(l IN LISTS lines)
     set(member "${CMAKE_MATCH_1}")
     continue()
   endif()
-  if(NOT member MATCHES "^(body|truth|simulator)$")
+  if(NOT member MATCHES "^(body|truth|simulator|trackers)$")
     continue()
   endif()
   list(APPEND seen "${member}")
@@ -49,7 +49,7 @@ foreach(l IN LISTS lines)
     continue() # a std:: or Eigen function instantiated on a KinFrame type
   endif()
   if(name MATCHES "^kinframe::sim::"
-     OR name MATCHES "^kinframe::io::(write[A-Za-z]+|saveSession|getKinectJointNames|Recording|Session|SubjectRef|TrialRef)"
+     OR name MATCHES "^kinframe::io::(write[A-Za-z]+|saveSession|getKinectJointNames|Recording|Session|SubjectRef|TrialRef|findSkeleton|getSkeletons|Skeleton)"
      OR name MATCHES "^kinframe::(loadBodyModel|loadMovements|findMovement|getDefault[A-Za-z]+|makeError|Error|Result|BodyModel::find[A-Za-z]+|BodyModel|MovementDef|JointDef|ClusterDef|SegmentDef)"
      OR name MATCHES "^(std|Eigen|nlohmann|__gnu_cxx)::")
     continue()
@@ -58,8 +58,8 @@ foreach(l IN LISTS lines)
 endforeach()
 list(REMOVE_DUPLICATES seen)
 list(LENGTH seen n)
-if(NOT n EQUAL 3)
-  message(FATAL_ERROR "expected the objects body, truth and simulator in ${CORE_LIB}, found: ${seen}")
+if(NOT n EQUAL 4)
+  message(FATAL_ERROR "expected the objects body, truth, simulator and trackers in ${CORE_LIB}, found: ${seen}")
 endif()
 if(bad)
   list(REMOVE_DUPLICATES bad)

@@ -4,6 +4,7 @@
 // are UTF-8. Used by the libFuzzer targets (a violation traps) and by the ctest replay of
 // tests/fuzz/regressions/.
 
+#include "kinframe/io/readers.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 
@@ -63,19 +64,37 @@ inline std::string problem(const Result<io::Recording>& r, const std::string& na
     return "";
 }
 
-/// A UI-PRMD Kinect pair in one input: the positions, a line "#ANGLES#", the angles; without
-/// that line, the two halves.
-inline std::pair<std::string_view, std::string_view> splitPair(std::string_view bytes) {
-    const std::string_view mark = "#ANGLES#\n";
-    const size_t at = bytes.find(mark);
-    if (at != std::string_view::npos) {
-        return {bytes.substr(0, at), bytes.substr(at + mark.size())};
+/// "" when a table of joint angles is acceptable for an input called name, else what is wrong.
+inline std::string problem(const Result<io::MotionTable>& r, const std::string& name) {
+    if (!r.ok()) {
+        if (r.error().file != name) {
+            return "an error that does not name the input: " + r.error().str();
+        }
+        return io::isValidUtf8(r.error().str()) ? "" : "an error message that is not UTF-8";
     }
-    return {bytes.substr(0, bytes.size() / 2), bytes.substr(bytes.size() / 2)};
+    const io::MotionTable& t = *r;
+    if (t.values.size() != t.times.size() * t.columns.size()) {
+        return "values that do not match rows × columns";
+    }
+    for (size_t k = 0; k < t.times.size(); ++k) {
+        if (!std::isfinite(t.times[k]) || (k > 0 && !(t.times[k] > t.times[k - 1]))) {
+            return "times that are not finite and increasing at row " + std::to_string(k);
+        }
+    }
+    return "";
 }
 
-inline void check(const Result<io::Recording>& r) {
-    if (!problem(r, "fuzz").empty()) {
+/// What a registry reader (io::getReaders) gives for bytes: "" when acceptable.
+inline std::string problemOf(const io::ReaderEntry& e, std::string_view bytes,
+                             const std::string& name) {
+    if (e.parseMotion) {
+        return problem(e.parseMotion(bytes, name), name);
+    }
+    return problem(e.parse(bytes, name), name);
+}
+
+inline void check(const io::ReaderEntry& e, std::string_view bytes) {
+    if (!problemOf(e, bytes, "fuzz").empty()) {
         __builtin_trap();
     }
 }

@@ -4,37 +4,16 @@
 
 #include "fuzz_check.h"
 #include "kinframe/io/atomic_file.h"
-#include "kinframe/io/recording.h"
+#include "kinframe/io/readers.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
-#include <map>
 
 namespace fs = std::filesystem;
 using namespace kinframe;
 
 TEST(FuzzRegressions, EveryKeptInputIsHandled) {
-    using Parser = std::function<Result<io::Recording>(std::string_view, const std::string&)>;
-    const std::map<std::string, Parser> readers = {
-        {"qtm_tsv", io::parseQtmTsv},
-        {"trc", io::parseTrc},
-        {"kinect_csv", io::parseKinectCsv},
-        {"kinectreader_csv", io::parseKinectReaderCsv},
-        {"ntu_skeleton",
-         [](std::string_view t, const std::string& n) { return io::parseNtuSkeleton(t, n); }},
-        {"c3d", io::parseC3d},
-        {"keraal_kinect", io::parseKeraalKinect},
-        {"keraal_vicon", io::parseKeraalVicon},
-        {"kinect_sdk_text", io::parseKinectSdkText},
-        {"uiprmd_kinect",
-         [](std::string_view t, const std::string& n) {
-             const auto [positions, angles] = fuzz::splitPair(t);
-             return io::parseUiPrmdKinect(positions, angles, n);
-         }},
-        {"uiprmd_vicon", io::parseUiPrmdVicon},
-    };
     const fs::path root = fs::path(KINFRAME_FUZZ_REGRESSIONS_DIR);
     ASSERT_TRUE(fs::is_directory(root)) << root;
     size_t replayed = 0;
@@ -43,8 +22,8 @@ TEST(FuzzRegressions, EveryKeptInputIsHandled) {
             continue;
         }
         const std::string reader = dir.path().filename().string();
-        const auto parser = readers.find(reader);
-        ASSERT_NE(parser, readers.end()) << "no reader called " << reader;
+        const io::ReaderEntry* entry = io::findFuzzReader(reader);
+        ASSERT_NE(entry, nullptr) << "no reader called " << reader;
         for (const auto& f : fs::directory_iterator(dir.path())) {
             if (!f.is_regular_file() || f.path().filename().string().front() == '.') {
                 continue;
@@ -52,8 +31,7 @@ TEST(FuzzRegressions, EveryKeptInputIsHandled) {
             const auto bytes = io::readWholeFile(f.path().string());
             ASSERT_TRUE(bytes.ok()) << f.path();
             const std::string name = f.path().filename().string();
-            const auto r = parser->second(*bytes, name);
-            EXPECT_EQ(fuzz::problem(r, name), "") << reader << "/" << name;
+            EXPECT_EQ(fuzz::problemOf(*entry, *bytes, name), "") << reader << "/" << name;
             ++replayed;
         }
     }

@@ -1,7 +1,10 @@
 // Choosing the reader by content, and the QTM TSV writer (the simulator's MB output).
 
 #include "kinframe/io/recording.h"
+
 #include "kinframe/io/atomic_file.h"
+#include "kinframe/io/readers.h"
+#include "kinframe/io/skeleton.h"
 
 #include "kinframe/io/text.h"
 
@@ -155,68 +158,37 @@ Status dropWildTimestamps(Recording& r, const std::vector<int>& lines) {
 }
 
 std::string sniffFormat(const std::string& path) {
-    const std::string head = readHead(path, 16384); // through gzip when it is compressed
-    if (head.size() >= 512 && static_cast<unsigned char>(head[1]) == 0x50) {
-        return "c3d";
+    const std::string bytes = readHead(path, 16384); // through gzip when it is compressed
+    SniffInput in;
+    in.raw = bytes;
+    in.head = bytes;
+    if (in.head.substr(0, 3) == "\xEF\xBB\xBF") {
+        in.head.remove_prefix(3);
     }
-    std::string_view h = head;
-    if (h.substr(0, 3) == "\xEF\xBB\xBF") {
-        h.remove_prefix(3);
+    in.first = in.head.substr(0, in.head.find('\n'));
+    if (!in.first.empty() && in.first.back() == '\r') {
+        in.first.remove_suffix(1);
     }
-    if (h.substr(0, 12) == "PathFileType") {
-        return "trc";
-    }
-    if (h.find("# kinframe-kinect") != std::string_view::npos || h.substr(0, 7) == "time_s,") {
-        return "kinframe-kinect";
-    }
-    const std::string_view keys[] = {"NO_OF_FRAMES", "NO_OF_MARKERS", "FILE_VERSION",
-                                     "NO_OF_CAMERAS"};
-    for (auto k : keys) {
-        if (h.substr(0, k.size()) == k) {
-            return h.find("\nBODY_NAMES") != std::string_view::npos ? "qtm-6d" : "qtm-tsv";
-        }
-    }
-    const auto eol = h.find('\n');
-    const std::string_view first = h.substr(0, eol);
-    // UI-PRMD: comma-separated decimals, no header: 66 (Kinect positions or angles, 22 joints)
-    // or 117 (Vicon, 39 markers) a row.
-    if (const std::string ui = sniffUiPrmd(first); !ui.empty()) {
-        return ui;
-    }
-    // Comma-separated rows of 101 fields starting with a tick count: KinectReader.
-    size_t commas = 0;
-    for (char c : first) {
-        commas += c == ',' ? 1 : 0;
-    }
-    if (commas >= 100 && !first.empty() && std::isdigit(static_cast<unsigned char>(first[0]))) {
-        return "kinectreader-csv";
-    }
-    // A lone frame count, then a body count: NTU RGB+D.
-    if (!first.empty() && first.find_first_not_of("0123456789\r") == std::string_view::npos) {
-        return "ntu-skeleton";
-    }
-    // Whitespace-separated numbers, recognised by how many a line holds: 25 × 7 (KERAAL
-    // Kinect), 17 × 7 (KERAAL Vicon), 2 + 25 × 8 or 2 + 25 × 7 (a Kinect SDK text dump).
-    if (eol != std::string_view::npos &&
-        first.find_first_not_of("0123456789+-.eE \t\r") == std::string_view::npos) {
-        std::string_view row = first;
-        if (!row.empty() && row.back() == '\r') {
-            row.remove_suffix(1);
-        }
-        std::vector<std::string_view> f;
-        splitWhitespace(row, f);
-        const size_t fields = f.size();
-        if (fields == 175) {
-            return "keraal-kinect";
-        }
-        if (fields == 119) {
-            return "keraal-vicon";
-        }
-        if (fields == 202 || fields == 177) {
-            return "kinect-sdk-text";
+    for (const ReaderEntry& e : getReaders()) {
+        if (e.sniff && e.sniff(in)) {
+            return e.format;
         }
     }
     return "";
+}
+
+static void recogniseTrackerOf(Recording& r) {
+    if (!r.tracker.empty()) {
+        return;
+    }
+    if (r.labels == getKinectJointNames()) {
+        r.tracker = "kinect_v2";
+        return;
+    }
+    if (const auto m = recogniseTracker(r.labels)) {
+        r.tracker = m->id;
+        r.trackerMatch = m->describe();
+    }
 }
 
 Result<Recording> readRecording(const std::string& path) {
@@ -224,53 +196,24 @@ Result<Recording> readRecording(const std::string& path) {
     if (format.empty()) {
         const auto dot = path.find_last_of('.');
         const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-        if (ext == "tsv") {
-            format = "qtm-tsv";
-        } else if (ext == "trc") {
-            format = "trc";
-        } else if (ext == "c3d") {
-            format = "c3d";
-        } else if (ext == "skeleton") {
-            format = "ntu-skeleton";
+        for (const ReaderEntry& e : getReaders()) {
+            if (std::find(e.extensions.begin(), e.extensions.end(), ext) != e.extensions.end()) {
+                format = e.format;
+                break;
+            }
         }
     }
-    if (format == "qtm-tsv" || format == "qtm-6d") {
-        return readQtmTsv(path);
-    }
-    if (format == "trc") {
-        return readTrc(path);
-    }
-    if (format == "c3d") {
-        return readC3d(path);
-    }
-    if (format == "kinframe-kinect") {
-        return readKinectCsv(path);
-    }
-    if (format == "ntu-skeleton") {
-        return readNtuSkeleton(path);
-    }
-    if (format == "kinectreader-csv") {
-        return readKinectReaderCsv(path);
-    }
-    if (format == "keraal-kinect") {
-        return readKeraalKinect(path);
-    }
-    if (format == "keraal-vicon") {
-        return readKeraalVicon(path);
-    }
-    if (format == "kinect-sdk-text") {
-        return readKinectSdkText(path);
-    }
-    if (format == "uiprmd-kinect") {
-        return readUiPrmdKinect(path);
-    }
-    if (format == "uiprmd-vicon") {
-        return readUiPrmdVicon(path);
-    }
-    if (format == "uiprmd-vicon-angles") {
-        return makeError("a UI-PRMD Vicon angles file (model outputs, not markers): KinFrame reads "
-                         "the Vicon positions file beside it",
-                         path);
+    if (const ReaderEntry* e = findReader(format); e != nullptr) {
+        if (!e->read) {
+            return makeError("an OpenSim storage of joint angles, not points: a trial names it "
+                             "as its \"angles\" file (FORMATS, \"External angles\")",
+                             path);
+        }
+        auto rec = e->read(path);
+        if (rec) {
+            recogniseTrackerOf(*rec);
+        }
+        return rec;
     }
     std::ifstream probe(path);
     if (!probe) {
@@ -279,9 +222,13 @@ Result<Recording> readRecording(const std::string& path) {
     Error e;
     e.file = path;
     e.line = 1;
-    e.expected = "a QTM TSV (3D or 6D), C3D, TRC, KinFrame Kinect CSV, NTU .skeleton, KinectReader "
-                 "CSV, KERAAL Kinect or Vicon text, Kinect SDK text, or UI-PRMD Kinect or Vicon "
-                 "file (each may be gzip-compressed)";
+    e.expected.clear();
+    for (const ReaderEntry& r : getReaders()) {
+        if (r.format != "uiprmd-vicon-angles") {
+            e.expected += (e.expected.empty() ? "" : ", ") + r.description;
+        }
+    }
+    e.expected = "one of: " + e.expected + " (each may be gzip-compressed)";
     e.found = "content of none of these";
     return e;
 }

@@ -1,5 +1,7 @@
 #include "kinframe/io/session.h"
 
+#include "kinframe/io/skeleton.h"
+
 #include "kinframe/geometry/euler.h"
 #include "kinframe/io/atomic_file.h"
 
@@ -104,6 +106,18 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
         }
         s.name = j.value("name", fs::path(s.folder).filename().string());
         s.model = j.value("model", "thesis");
+        if (j.contains("tracker")) {
+            if (!j.at("tracker").is_string()) {
+                return manifestError(file, "tracker",
+                                     "expected a tracker id such as \"azure_kinect\", found " +
+                                         j.at("tracker").dump());
+            }
+            s.tracker = j.at("tracker").get<std::string>();
+            if (auto sk = findSkeleton(s.tracker); !sk) {
+                return manifestError(file, "tracker",
+                                     sk.error().expected + ", found " + sk.error().found);
+            }
+        }
         if (j.contains("marker_map")) {
             for (const auto& [k, v] : j.at("marker_map").items()) {
                 s.markerMap[k] = v.get<std::string>();
@@ -265,6 +279,11 @@ Status saveSession(const Session& s) {
     j["version"] = 1;
     j["name"] = s.name;
     j["model"] = s.model;
+    if (s.tracker != "kinect_v2") {
+        j["tracker"] = s.tracker;
+    } else {
+        j.erase("tracker");
+    }
     json subjects = json::array();
     for (const auto& sub : s.subjects) {
         json sj = findSubject(sub.id);

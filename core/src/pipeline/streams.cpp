@@ -3,6 +3,8 @@
 
 #include "streams.h"
 
+#include "kinframe/io/skeleton.h"
+
 #include "kinframe/io/recording.h"
 #include "kinframe/model/marker_match.h"
 #include "kinframe/signal/butterworth.h"
@@ -497,6 +499,12 @@ Result<UniformStream> loadKinect(const std::string& path, const io::Session& ses
         return rec.error();
     }
     bytes += static_cast<double>(std::filesystem::file_size(path));
+    if (auto st = io::convertToKinectV2(*rec, session.tracker); !st) {
+        return st.error();
+    }
+    for (const std::string& note : rec->trackerNotes) {
+        q.notes.push_back(rec->file + ": " + note);
+    }
     applySessionRate(*rec, session, "kinect", q);
     auto out = prepareKinect(*rec, o, q, onlyJoint);
     if (out && keep != nullptr) {

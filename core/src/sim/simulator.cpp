@@ -4,6 +4,8 @@
 #include "kinframe/sim/simulator.h"
 
 #include "body.h"
+#include "kinframe/io/skeleton.h"
+#include "trackers.h"
 #include "truth.h"
 
 #include "kinframe/io/atomic_file.h"
@@ -36,8 +38,90 @@ constexpr double kKinectRate = 30.0;
 struct TrialOutput {
     io::Recording mb;
     std::array<io::Recording, 2> kinect;
+    std::array<double, 2> clockOffset{}; // each Kinect-side stream's clock minus the MB's
     std::string truthCsv;
 };
+
+// A markerless tracker's stream as the simulator writes it (README "Other trackers").
+struct TrackerSpec {
+    const char* id;
+    bool depth;         // a depth tracker (joint centres, orientations) or video keypoints
+    double rateHz;      // its frame rate
+    double noiseM;      // white noise per coordinate (m), not in an ideal session
+    bool hipCentred;    // MediaPipe's world landmarks: origin between the hips, every frame
+    const char* format; // "azure-csv", "trc", "mediapipe-csv"
+};
+
+const TrackerSpec* findTrackerSpec(const std::string& id) {
+    static const TrackerSpec specs[] = {
+        {"azure_kinect", true, 30.0, 0.006, false, "azure-csv"},
+        {"body25b", false, 60.0, 0.012, false, "trc"},
+        {"halpe26", false, 60.0, 0.012, false, "trc"},
+        {"coco17", false, 60.0, 0.014, false, "trc"},
+        {"opencap", false, 60.0, 0.010, false, "trc"},
+        {"blazepose33", false, 30.0, 0.020, true, "mediapipe-csv"},
+    };
+    for (const TrackerSpec& t : specs) {
+        if (id == t.id) {
+            return &t;
+        }
+    }
+    return nullptr;
+}
+
+// The tracker's stream over the span of Kinect stream k (same body, same sensor, same clock).
+io::Recording makeTrackerStream(const Subject& s, const TrialPlan& plan, const TrackerSpec& spec,
+                                const std::vector<std::string>& names, const io::Recording& kr,
+                                double clockOffset, size_t k, Rng rng, bool ideal) {
+    io::Recording r;
+    r.format = spec.format;
+    r.rateHz = spec.rateHz;
+    r.labels = names;
+    r.sensor = kr.sensor;
+    const SensorPose& sp = s.sensors[k];
+    const double first = kr.times.front() - clockOffset;
+    const double last = kr.times.back() - clockOffset;
+    const size_t J = names.size();
+    for (double tau = first; tau <= last + 1e-9; tau += 1.0 / spec.rateHz) {
+        const Pose pose = makePose(s, plan, tau);
+        const Segments g = placeSegments(s, pose);
+        const std::array<Vec3, 25> kin = placeKinectJoints(s, g);
+        const TrackerFrame f = placeTrackerJoints(names, spec.depth, s, g, kin);
+        Vec3 centre = Vec3::Zero();
+        if (spec.hipCentred) {
+            centre = 0.5 * (g.hjc[0] + g.hjc[1]);
+        }
+        r.times.push_back(tau + clockOffset);
+        for (size_t j = 0; j < J; ++j) {
+            Vec3 p = f.points[j];
+            if (!ideal && p.allFinite()) {
+                p += Vec3(rng.normal(), rng.normal(), rng.normal()) * spec.noiseM;
+            }
+            Vec3 cam = Vec3::Constant(NAN);
+            if (p.allFinite()) {
+                cam = spec.hipCentred
+                          ? Vec3(sp.R_lab_camera.transpose() * bodyToLab(p - centre))
+                          : Vec3(sp.R_lab_camera.transpose() * (bodyToLab(p) - sp.positionLab));
+            }
+            r.samples.push_back(cam);
+            r.missing.push_back(cam.allFinite() ? 0 : 1);
+            r.states.push_back(cam.allFinite() ? 2 : 0);
+            if (spec.depth) {
+                Mat3 S;
+                for (int c = 0; c < 3; ++c) {
+                    S.col(c) = sp.R_lab_camera.transpose() * bodyToLab(Vec3(f.rotations[j].col(c)));
+                }
+                if (!ideal) {
+                    const Vec3 axis = Vec3(rng.normal(), rng.normal(), rng.normal()).normalized();
+                    S = Eigen::AngleAxisd(rng.normal() * 3.0 * kDeg, axis).toRotationMatrix() * S;
+                }
+                const Eigen::Quaterniond e(S);
+                r.orientations.push_back(Eigen::Vector4d(e.w(), e.x(), e.y(), e.z()));
+            }
+        }
+    }
+    return r;
+}
 
 bool isLowerBody(size_t joint) {
     return (joint >= 12 && joint <= 19) || joint == 0;
@@ -242,6 +326,7 @@ TrialOutput simulateTrial(const Subject& s, const BodyModel& model,
             }
         }
     }
+    out.clockOffset = clockOffset;
 
     // Ground truth: the rotations applied along the chain, and the simulator's own events.
     if (movement) {
@@ -387,6 +472,32 @@ Status simulateSession(const SimulationOptions& o) {
     }
     session.name = o.name;
     session.model = o.model;
+    const TrackerSpec* tracker = nullptr;
+    std::vector<std::string> trackerJoints;
+    if (o.tracker != "kinect_v2") {
+        tracker = findTrackerSpec(o.tracker);
+        auto sk = io::findSkeleton(o.tracker);
+        if (tracker == nullptr || !sk) {
+            Error e;
+            e.expected = "a tracker the simulator writes (kinect_v2, azure_kinect, body25b, "
+                         "halpe26, coco17, opencap, blazepose33)";
+            e.found = "\"" + o.tracker + "\"";
+            return e;
+        }
+        trackerJoints = (*sk)->joints;
+        session.tracker = o.tracker;
+    }
+    // The Kinect-side file of stream k in a trial's folder.
+    auto kinectFile = [&](size_t k) {
+        const std::string base = "kinect" + std::to_string(k + 1);
+        if (tracker == nullptr) {
+            return base + ".csv";
+        }
+        const std::string f = tracker->format;
+        return f == "trc"         ? base + ".trc"
+               : f == "azure-csv" ? base + "_positions.csv"
+                                  : base + ".csv";
+    };
     Rng root(o.seed);
     for (int si = 0; si < o.subjects; ++si) {
         Rng srng = root.fork(static_cast<uint64_t>(1000 + si));
@@ -408,9 +519,29 @@ Status simulateSession(const SimulationOptions& o) {
                 return st.error();
             }
             for (size_t k = 0; k < 2; ++k) {
-                if (auto st = io::writeKinectCsv(
-                        t.kinect[k], (dir / ("kinect" + std::to_string(k + 1) + ".csv")).string());
-                    !st) {
+                const std::string path = (dir / kinectFile(k)).string();
+                Status st = Ok{};
+                if (tracker == nullptr) {
+                    st = io::writeKinectCsv(t.kinect[k], path);
+                } else {
+                    // The tracker's noise draws from a stream of its own: the MB side and the
+                    // truth are those of the Kinect v2 session of the same seed.
+                    Rng copy = trng;
+                    const io::Recording r =
+                        makeTrackerStream(subject, plan, *tracker, trackerJoints, t.kinect[k],
+                                          t.clockOffset[k], k, copy.fork(0x7EA + k), o.ideal);
+                    const std::string f = tracker->format;
+                    if (f == "trc") {
+                        st = io::writeTrc(r, path);
+                    } else if (f == "azure-csv") {
+                        std::string orient = path;
+                        orient.replace(orient.find("_positions"), 10, "_orientations");
+                        st = io::writeAzureKinectCsv(r, path, orient);
+                    } else {
+                        st = io::writeMediaPipeCsv(r, path);
+                    }
+                }
+                if (!st) {
                     return st.error();
                 }
             }
@@ -435,8 +566,8 @@ Status simulateSession(const SimulationOptions& o) {
             return r.error();
         }
         ref.staticMb = (sdir / "static" / "mb.tsv").string();
-        ref.staticKinect = {(sdir / "static" / "kinect1.csv").string(),
-                            (sdir / "static" / "kinect2.csv").string()};
+        ref.staticKinect = {(sdir / "static" / kinectFile(0)).string(),
+                            (sdir / "static" / kinectFile(1)).string()};
         for (const auto& id : ids) {
             for (int rep = 1; rep <= o.repetitions; ++rep) {
                 TrialPlan plan;
@@ -459,7 +590,7 @@ Status simulateSession(const SimulationOptions& o) {
                 t.movement = id;
                 t.repetition = rep;
                 t.mb = (dir / "mb.tsv").string();
-                t.kinect = {(dir / "kinect1.csv").string(), (dir / "kinect2.csv").string()};
+                t.kinect = {(dir / kinectFile(0)).string(), (dir / kinectFile(1)).string()};
                 t.truth = (dir / "truth.csv").string();
                 ref.trials.push_back(t);
             }

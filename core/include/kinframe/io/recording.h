@@ -37,6 +37,13 @@ struct Recording {
     std::string sensor;        // Kinect sensor name where the file says it
     bool nominalTimes = false; // the file has no time column: times are frame / rateHz
     int firstDataLine = 0;     // text formats: line of the first data row
+    /// The markerless tracker whose skeleton the labels are (resources/skeletons: "kinect_v2",
+    /// "azure_kinect", "body25b" …), "" for markers; set by readRecording from the labels or
+    /// by a reader whose format fixes it.
+    std::string tracker;
+    bool imagePlane = false;               // 2D image keypoints in pixels (OpenPose JSON)
+    std::string trackerMatch;              // how it was recognised, and any ambiguity
+    std::vector<std::string> trackerNotes; // what the skeleton lacks (mapToKinectV2)
 
     [[nodiscard]] size_t frameCount() const { return times.size(); }
     [[nodiscard]] size_t labelCount() const { return labels.size(); }
@@ -128,10 +135,31 @@ Result<Recording> parseUiPrmdVicon(std::string_view text, const std::string& nam
 /// one, else "".
 std::string sniffUiPrmd(std::string_view firstRow);
 
+/// A CSV of named joint columns from any recorder (FORMATS "Joint CSV": Azure Kinect CSV,
+/// MediaPipe CSV, `SpineBase.x` / `SpineBase_X` / `PELVIS (x)` columns, optional state or
+/// confidence per joint, `,` or `;`, time in s, ms, µs or clock time). Given a positions file
+/// whose name holds "positions" and an orientations partner beside it ("…orientations…", w x y
+/// z columns), both are read. Labels stay the file's joint names (readRecording names the
+/// tracker).
+Result<Recording> readJointCsv(const std::string& path);
+Result<Recording> parseJointCsv(std::string_view text, const std::string& name,
+                                std::string_view orientations = {},
+                                const std::string& orientationsName = {});
+/// The Azure Kinect offline_processor JSON and the MediaPipe Pose JSON (FORMATS).
+Result<Recording> readPoseJson(const std::string& path);
+Result<Recording> parsePoseJson(std::string_view text, const std::string& name);
+
 /// Writers (atomic: temporary file in the same folder, fsync, rename).
 Status writeTrc(const Recording& r, const std::string& path);
 Status writeKinectCsv(const Recording& r, const std::string& path);
 Status writeQtmTsv(const Recording& r, const std::string& path);
+/// The Azure Kinect CSV pair as PyMoCapViewer writes it (FORMATS): `;`, a µs timestamp,
+/// body_idx, per joint a confidence level (2 where tracked, 0 where missing) and x y z in mm;
+/// the orientations file w x y z per joint.
+Status writeAzureKinectCsv(const Recording& r, const std::string& positionsPath,
+                           const std::string& orientationsPath);
+/// The MediaPipe Pose CSV of FORMATS: frame,time_s, then NAME_x,NAME_y,NAME_z,NAME_visibility.
+Status writeMediaPipeCsv(const Recording& r, const std::string& path);
 
 /// C3D processor types (the parameter section's fourth byte: 84, 85, 86).
 enum class C3dProcessor { Intel, Dec, Mips };

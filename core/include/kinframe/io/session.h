@@ -34,6 +34,9 @@ struct Session {
     std::string folder; // absolute
     std::string name;
     std::string model = "thesis";
+    /// The markerless tracker of the Kinect-side files (`tracker`, resources/skeletons):
+    /// "kinect_v2" unless set; it decides where a file's labels match several trackers.
+    std::string tracker = "kinect_v2";
     std::vector<SubjectRef> subjects;
     std::map<std::string, std::string> markerMap; // KinFrame label → the lab's label
     /// Nominal rates ("mb", "kinect") for recordings without time columns (`rates_hz`).

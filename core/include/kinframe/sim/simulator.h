@@ -20,6 +20,10 @@ struct SimulationOptions {
     bool ideal = false;                 // no noise, artefacts, misplacement, gaps or Kinect errors
     std::string name = "simulated";
     std::string model = "thesis";
+    /// The markerless side's tracker (resources/skeletons): "kinect_v2" (the Kinect CSV), or
+    /// azure_kinect (Azure Kinect CSV pair), body25b, halpe26, coco17, opencap (TRC) or
+    /// blazepose33 (MediaPipe CSV), written in its own joints with its weaknesses.
+    std::string tracker = "kinect_v2";
     std::function<void(const std::string&)> progress; // one line per trial written
 };
 
