@@ -37,7 +37,7 @@ declare -A seeds=(
   [uiprmd_kinect]="$here/tests/fuzz/regressions/uiprmd_kinect"
   [uiprmd_vicon]="$here/tests/fuzz/regressions/uiprmd_vicon"
   [joint_csv]="$samples/azure_kinect"
-  [pose_json]="$here/tests/fixtures/trackers"
+  [pose_json]="$samples/pose2sim"
   [opensim_storage]="$samples/opencap"
 )
 run_one() {

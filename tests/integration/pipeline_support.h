@@ -21,11 +21,12 @@ inline const std::string kTemp = std::string(KINFRAME_TEST_TEMP) + "/pipeline";
 
 // Generates a session once per test run.
 inline std::string makeSession(const std::string& name, const std::string& preset, bool ideal,
-                               int subjects = 0) {
+                               int subjects = 0, const std::string& tracker = "kinect_v2") {
     const std::string dir = kTemp + "/" + name;
     auto o = sim::makePreset(preset);
     EXPECT_TRUE(o.ok());
     o->ideal = ideal;
+    o->tracker = tracker;
     if (subjects > 0) {
         o->subjects = subjects;
     }

@@ -70,6 +70,8 @@ Result<json> parseJson(std::string_view text, const std::string& name) {
     } catch (const json::parse_error& e) {
         return errorAt(text, e.byte > 0 ? e.byte - 1 : 0, name, "valid JSON",
                        std::string(e.what()).substr(0, 160));
+    } catch (const json::exception& e) { // a number out of range
+        return errorAt(text, 0, name, "valid JSON numbers", std::string(e.what()).substr(0, 160));
     }
 }
 
