@@ -355,3 +355,34 @@ TEST(CliInit, AStaticTrialNamedOtherwiseIsTheRecordingWithLeastMotion) {
         EXPECT_EQ(got->subjects[i].trials.size(), sim.subjects[i].trials.size() - 2);
     }
 }
+
+// Folders of markerless trackers' files: the tracker is recognised from each file's content
+// (TRC keypoint labels, the Azure Kinect CSV pair with its orientations partner beside it, the
+// MediaPipe CSV), written into session.json, and the session processes.
+TEST(CliInit, FoldersOfOtherTrackersMakeSessionsWithTheirTracker) {
+    for (const char* tracker : {"azure_kinect", "opencap", "blazepose33"}) {
+        const std::string src = tempDir(std::string("tracker_sim_") + tracker);
+        const CliRun sim = runCli("simulate --preset mini --seed 3 --quiet --ideal --tracker " +
+                                  std::string(tracker) + " --out \"" + src + "\"");
+        ASSERT_EQ(sim.code, 0) << sim.output;
+        const std::string dir = tempDir(std::string("tracker_") + tracker);
+        for (const auto& e : fs::recursive_directory_iterator(src)) {
+            const std::string name = e.path().filename().string();
+            if (e.is_regular_file() && name != "session.json" && name != "truth.csv" &&
+                name != "subject.json") {
+                linkInto(e.path().string(), dir + "/" + fs::relative(e.path(), src).string());
+            }
+        }
+        const CliRun r = runCli("init \"" + dir + "\"");
+        ASSERT_EQ(r.code, 0) << r.output;
+        EXPECT_NE(r.output.find(std::string("tracker ") + tracker), std::string::npos) << r.output;
+        EXPECT_NE(r.output.find("6 trial(s) and 1 static trial(s) placed"), std::string::npos)
+            << r.output;
+        auto s = io::loadSession(dir);
+        ASSERT_TRUE(s.ok()) << s.error().str();
+        EXPECT_EQ(s->tracker, tracker);
+        const CliRun p = runCli("process \"" + dir + "\" --out \"" + dir + "/out\"");
+        EXPECT_EQ(p.code, 0) << p.output;
+        EXPECT_NE(p.output.find("processed 6 trials"), std::string::npos) << p.output;
+    }
+}

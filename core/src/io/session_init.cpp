@@ -80,7 +80,10 @@ struct Device {
 
 Device parseDevice(const std::string& raw) {
     const std::string d = joinWords(splitNameWords(raw));
-    static const std::regex kinect("^(kinect|kin|k|kv2|kinectv2|kinect2v)([12]?)$");
+    static const std::regex kinect("^(kinect|kin|k|kv2|kinectv2|kinect2v|azure|azurekinect|femto|"
+                                   "orbbec|opencap|pose2sim|openpose|mediapipe|markerless|video|"
+                                   "cam|camera)([12]?)(positions|pos|joints|keypoints|landmarks|"
+                                   "skeleton)?$");
     static const std::regex mb("^(mb|qtm|mocap|marker|markers|vicon|optical|optitrack|c3d|trc)$");
     std::smatch m;
     if (std::regex_match(d, m, kinect)) {
@@ -92,14 +95,32 @@ Device parseDevice(const std::string& raw) {
     return {};
 }
 
-std::string getContentDevice(const std::string& format) {
-    static const std::set<std::string> mb = {"qtm-tsv", "qtm-6d", "c3d", "trc", "keraal-vicon"};
+// The device a file's content says, and its tracker: a TRC or a joint CSV is the markerless
+// side when its labels are a tracker's joints (Pose2Sim, OpenCap, Azure Kinect), else markers.
+std::pair<std::string, std::string> getContentDevice(const std::string& format,
+                                                     const std::string& path) {
+    static const std::set<std::string> mb = {"qtm-tsv", "qtm-6d", "c3d", "keraal-vicon"};
     static const std::set<std::string> kinect = {
-        "kinframe-kinect", "ntu-skeleton", "kinectreader-csv", "keraal-kinect", "kinect-sdk-text"};
-    if (mb.count(format) != 0) {
-        return "mb";
+        "kinframe-kinect", "ntu-skeleton",      "kinectreader-csv", "keraal-kinect",
+        "kinect-sdk-text", "azure-kinect-json", "mediapipe-json"};
+    if (format == "trc" || format == "joint-csv") {
+        auto rec = readRecording(path);
+        if (!rec) {
+            return {"", ""};
+        }
+        return rec->tracker.empty() ? std::make_pair(std::string("mb"), std::string())
+                                    : std::make_pair(std::string("kinect"), rec->tracker);
     }
-    return kinect.count(format) != 0 ? "kinect" : "";
+    if (mb.count(format) != 0) {
+        return {"mb", ""};
+    }
+    if (kinect.count(format) != 0) {
+        const std::string t = format == "azure-kinect-json" ? "azure_kinect"
+                              : format == "mediapipe-json"  ? "blazepose33"
+                                                            : "kinect_v2";
+        return {"kinect", t};
+    }
+    return {"", ""};
 }
 
 struct CompiledPattern {
@@ -353,9 +374,24 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         FoundFile f;
         f.path = rel;
         f.format = sniffFormat(out.folder + "/" + rel);
-        f.device = getContentDevice(f.format);
+        // The orientations half of an Azure Kinect CSV pair is read with its positions file.
+        if (f.format == "joint-csv" && rel.find("orientations") != std::string::npos) {
+            std::string partner = rel;
+            partner.replace(partner.rfind("orientations"), 12, "positions");
+            if (std::find(paths.begin(), paths.end(), partner) != paths.end()) {
+                f.reason = "the orientations partner of " + partner + " (read with it)";
+                out.files.push_back(f);
+                unknownMovement.push_back(false);
+                continue;
+            }
+        }
+        std::tie(f.device, f.tracker) = getContentDevice(f.format, out.folder + "/" + rel);
         if (f.device.empty()) {
-            f.reason = "not a recording KinFrame reads";
+            f.reason = f.format == "openpose-json"
+                           ? "2D image keypoints (triangulate them first, e.g. with Pose2Sim)"
+                       : f.format == "opensim-storage"
+                           ? "joint angles (OpenSim): not a recording of points"
+                           : "not a recording KinFrame reads";
             out.files.push_back(f);
             unknownMovement.push_back(false);
             continue;
@@ -577,6 +613,24 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         }
     }
     out.staticPositions.resize(out.staticLabels.size(), Vec3::Constant(NAN));
+    // The session's tracker: that of the Kinect-side files, the most common where they differ.
+    std::map<std::string, size_t> trackers;
+    for (const FoundFile& f : out.files) {
+        if (f.device == "kinect" && f.placed && !f.tracker.empty()) {
+            ++trackers[f.tracker];
+        }
+    }
+    size_t most = 0;
+    for (const auto& [id, count] : trackers) {
+        if (count > most) {
+            out.tracker = id;
+            most = count;
+        }
+    }
+    if (trackers.size() > 1) {
+        out.notes.push_back("Kinect-side files of " + std::to_string(trackers.size()) +
+                            " trackers: the session's tracker is " + out.tracker);
+    }
     proposeInitMarkers(out, options.model, *model, *synonyms);
     return out;
 }
@@ -630,6 +684,7 @@ Session makeInitSession(const InitResult& r, const std::string& sessionFolder,
     s.folder = sessionFolder;
     s.name = fs::path(r.folder).filename().string();
     s.model = r.model;
+    s.tracker = r.tracker;
     s.markerMap = markerMap;
     for (const FoundTrial& t : r.trials) {
         if (t.excluded) {
@@ -674,7 +729,9 @@ std::string formatInitReport(const InitResult& r) {
         other += f.device.empty() ? 1 : 0;
     }
     o << "Found in " << r.folder << ": " << recordings << " recording(s) (" << mb << " MB, "
-      << recordings - mb << " Kinect), " << other << " other file(s) ignored\n\n";
+      << recordings - mb << " Kinect"
+      << (r.tracker != "kinect_v2" ? " side, tracker " + r.tracker : std::string()) << "), "
+      << other << " other file(s) ignored\n\n";
     auto pad = [](std::string s, size_t w) {
         if (s.size() < w) {
             s.resize(w, ' ');

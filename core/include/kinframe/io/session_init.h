@@ -25,9 +25,10 @@ struct InitOptions {
 
 /// One file of the folder and where it went.
 struct FoundFile {
-    std::string path;   // relative to the folder
-    std::string format; // sniffFormat's name, "" when not a recording
-    std::string device; // "mb" or "kinect" (from content), "" when not a recording
+    std::string path;    // relative to the folder
+    std::string format;  // sniffFormat's name, "" when not a recording
+    std::string device;  // "mb" or "kinect" (from content), "" when not a recording
+    std::string tracker; // the markerless tracker of a Kinect-side file ("kinect_v2" …)
     std::string subject;
     std::string movement; // a movement id, "static", or the name as the path gives it
     int repetition = 0;   // 0: not given
@@ -54,6 +55,9 @@ struct InitResult {
     std::vector<FoundFile> files;
     std::vector<FoundTrial> trials; // statics and trials, by subject
     std::string model;
+    /// The tracker of the Kinect-side files ("kinect_v2" unless they are another's; the most
+    /// common one when they differ, with a note).
+    std::string tracker = "kinect_v2";
     /// Marker map proposed from the first static trial's labels (every static's labels when
     /// they differ: the union is matched).
     MarkerMapProposal markers;
