@@ -1,5 +1,7 @@
 #include "Panels.h"
 
+#include "kinframe/io/skeleton.h"
+
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/session_data.h"
 #include "kinframe/widgets/CurvePlot.h"
@@ -108,11 +110,17 @@ void SyncTab::showTrial(int trial) {
         m_plottedTrial = shown;
     }
     const auto& t = d->trials[static_cast<size_t>(trial)];
+    // The device by its tracker ("Azure Kinect 1") wherever the session is not a Kinect v2 one.
+    const QString device = QString::fromStdString(io::getTrackerDeviceName(d->session.tracker));
+    m_override->setItemText(0, tr("%1: automatic choice").arg(device));
+    m_override->setItemText(1, tr("%1 1").arg(device));
+    m_override->setItemText(2, tr("%1 2").arg(device));
     QString corr;
     for (size_t k = 0; k < t.kinectCorrelation.size(); ++k) {
-        corr += tr("  Kinect %1: r = %2").arg(k + 1).arg(t.kinectCorrelation[k], 0, 'f', 3);
+        corr += tr("  %1 %2: r = %3").arg(device).arg(k + 1).arg(t.kinectCorrelation[k], 0, 'f', 3);
     }
-    m_choice->setText(tr("Chosen: Kinect %1%2 · events %3%4")
+    m_choice->setText(tr("Chosen: %1 %2%3 · events %4%5")
+                          .arg(device)
                           .arg(t.chosenKinect + 1)
                           .arg(t.choiceOverridden ? tr(" (override)") : QString())
                           .arg(t.eventsAuto ? tr("proposed automatically") : tr("marked"))

@@ -216,8 +216,11 @@ void SyncPlots::show(const std::vector<pipeline::SyncTrace>& traces) {
                 ? (t.point.size() > 5 && t.point.ends_with(" body")
                        ? tr("MB %1").arg(QString::fromStdString(t.point))
                        : tr("MB %1 (centroid)").arg(QString::fromStdString(t.point)))
-                : tr("Kinect %1 %2")
-                      .arg(QString::fromStdString(t.stream.substr(std::string("kinect").size())))
+                : tr("%1 %2")
+                      .arg(t.device.empty() ? tr("Kinect %1")
+                                                  .arg(QString::fromStdString(t.stream.substr(
+                                                      std::string("kinect").size())))
+                                            : QString::fromStdString(t.device))
                       .arg(QString::fromStdString(t.point));
         m_plots[i]->setTitle(name);
         m_plots[i]->setCurves(

@@ -1,5 +1,7 @@
 #include "kinframe/widgets/Report.h"
 
+#include "kinframe/io/skeleton.h"
+
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/version.h"
@@ -94,6 +96,11 @@ QString settingsHtml(const pipeline::SessionData& d, const io::Edits& edits,
     auto row = [&html](const QString& k, const QString& v) {
         html += QStringLiteral("<tr><td><b>%1</b></td><td>%2</td></tr>").arg(k, v);
     };
+    if (d.session.tracker != "kinect_v2") {
+        row(QObject::tr("Markerless device"),
+            QObject::tr("%1 (tracker %2; the files' kinect1, kinect2 are its two streams)")
+                .arg(esc(io::getTrackerDeviceName(d.session.tracker)), esc(d.session.tracker)));
+    }
     row(QObject::tr("Subjects"), QString::number(d.subjects.size()));
     row(QObject::tr("Trials"), QObject::tr("%1 (%2 excluded)").arg(d.trials.size()).arg(excluded));
     row(QObject::tr("Movements"), movements);

@@ -456,3 +456,12 @@ Status convertToKinectV2(Recording& r, const std::string& sessionTracker) {
 }
 
 } // namespace kinframe::io
+
+namespace kinframe::io {
+
+std::string getTrackerDeviceName(const std::string& trackerId) {
+    auto s = findSkeleton(trackerId);
+    return s ? (*s)->name : std::string("Kinect");
+}
+
+} // namespace kinframe::io

@@ -2,6 +2,8 @@
 
 #include "kinframe/pipeline/views.h"
 
+#include "kinframe/io/skeleton.h"
+
 #include "bodies.h"
 
 #include "kinframe/signal/sync.h"
@@ -90,12 +92,17 @@ std::vector<SyncTrace> makeSyncTraces(const SessionData& d, size_t trial) {
             calcCentroidTrajectory(t.mbFull, d.model.clusters[static_cast<size_t>(*cluster)]),
             t.mbEvents));
     }
+    for (auto& trace : out) {
+        trace.device = "MB";
+    }
     if (const auto joint = d.model.findKinectIndex(mv.kinectJoint)) {
+        const std::string device = io::getTrackerDeviceName(d.session.tracker);
         for (size_t k = 0; k < t.kinectFull.size() && k < t.kinectEvents.size(); ++k) {
             out.push_back(
                 makeTrace("kinect" + std::to_string(k + 1), mv.kinectJoint, t.kinectFull[k],
                           getPointTrajectory(t.kinectFull[k], static_cast<size_t>(*joint)),
                           t.kinectEvents[k]));
+            out.back().device = device + " " + std::to_string(k + 1);
         }
     }
     return out;

@@ -93,3 +93,11 @@ namespace kinframe::io {
 Status convertToKinectV2(Recording& r, const std::string& sessionTracker);
 
 } // namespace kinframe::io
+
+namespace kinframe::io {
+
+/// What the GUI and the report call the markerless device of a tracker: "Kinect" for the
+/// Kinect v2 (and an unknown id), else the skeleton's name ("Azure Kinect", "OpenCap" …).
+std::string getTrackerDeviceName(const std::string& trackerId);
+
+} // namespace kinframe::io

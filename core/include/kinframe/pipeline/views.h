@@ -31,6 +31,7 @@ MeanSdCurve calcScopeCurveAt(std::span<const std::vector<double>* const> perTria
 struct SyncTrace {
     std::string stream; // "mb", "kinect1", "kinect2"
     std::string point;  // the MB cluster (its centroid) or the Kinect joint
+    std::string device; // what to call the stream: "MB", "Kinect 1", "Azure Kinect 2" …
     std::vector<double> t;
     std::vector<double> v;
     double startS = 0;
