@@ -386,3 +386,66 @@ TEST(CliInit, FoldersOfOtherTrackersMakeSessionsWithTheirTracker) {
         EXPECT_NE(p.output.find("processed 6 trials"), std::string::npos) << p.output;
     }
 }
+
+// The three layouts a lab tried (README "Your own lab's recordings"): a session folder between
+// the subject's and the files, a subject named both by its folder and in the file names, and a
+// repetition after a space; and a pattern with an optional part.
+TEST(CliInit, SessionFoldersSubjectsNamedTwiceAndSpacesBeforeTheRepetition) {
+    const io::Session& sim = simulated();
+    auto kinectTag = [](const std::string& d) {
+        return d == "mb" ? std::string() : "_K" + d.substr(std::string("kinect").size());
+    };
+    // 1. lab/P01/Session1/ElbowFlex_01.tsv + ElbowFlex_01_K1.csv: P01 and P02, not Session1.
+    const std::string one = tempDir("layout_session_folders");
+    layOut(sim, one,
+           [&](const std::string& s, const std::string& m, int rep, const std::string& d) {
+               return "P" + s.substr(1) + "/Session1/" +
+                      (rep > 0 ? camel(m) + "_" + twoDigits(rep) : "static") + kinectTag(d);
+           });
+    const io::Session a = initAndLoad(one);
+    expectSameTrials(a, sim);
+    ASSERT_EQ(a.subjects.size(), 2u);
+    EXPECT_EQ(a.subjects[0].id, "P01");
+    EXPECT_EQ(a.subjects[1].id, "P02");
+    // 2. subject01/S01_KneeFlex_01_mb.tsv beside subject01/static.tsv: one subject, S01.
+    const std::string two = tempDir("layout_subject_twice");
+    layOut(sim, two,
+           [&](const std::string& s, const std::string& m, int rep, const std::string& d) {
+               const std::string folder = "subject" + s.substr(1) + "/";
+               if (rep == 0) {
+                   return folder + "static" + kinectTag(d);
+               }
+               return folder + s + "_" + camel(m) + "_" + twoDigits(rep) +
+                      (d == "mb" ? "_mb" : kinectTag(d));
+           });
+    const CliRun r2 = runCli("init \"" + two + "\"");
+    ASSERT_EQ(r2.code, 0) << r2.output;
+    EXPECT_NE(r2.output.find("subject01 (folder) and S01 (its files' names) are one subject"),
+              std::string::npos)
+        << r2.output;
+    EXPECT_EQ(r2.output.find("has no static trial"), std::string::npos) << r2.output;
+    auto b = io::loadSession(two);
+    ASSERT_TRUE(b.ok());
+    expectSameTrials(*b, sim);
+    EXPECT_EQ(b->subjects[0].id, "S01");
+    // 3. S01/knee flexion 1.tsv + knee flexion 1_K1.csv: the repetition after a space.
+    const std::string three = tempDir("layout_spaces");
+    auto spaced = [&](const std::string& s, const std::string& m, int rep, const std::string& d) {
+        std::string words = m;
+        std::replace(words.begin(), words.end(), '_', ' ');
+        return s + "/" + (rep > 0 ? words + " " + std::to_string(rep) : "static") + kinectTag(d);
+    };
+    layOut(sim, three, spaced);
+    expectSameTrials(initAndLoad(three), sim);
+    // The same layout through a pattern whose device part is optional.
+    const CliRun p = runCli("init \"" + three +
+                            "\" --dry-run --pattern \"{subject}/{movement} "
+                            "{repetition}[_{device}]\"");
+    EXPECT_EQ(p.code, 0) << p.output;
+    EXPECT_NE(p.output.find("S01/knee flexion 1_K1.csv"), std::string::npos) << p.output;
+    EXPECT_NE(p.output.find("S01/knee flexion 1.tsv"), std::string::npos) << p.output;
+    const CliRun bad =
+        runCli("init \"" + three + "\" --dry-run --pattern \"{subject}/{movement}[_{device}\"");
+    EXPECT_NE(bad.code, 0);
+    EXPECT_NE(bad.output.find("'[' without ']'"), std::string::npos) << bad.output;
+}

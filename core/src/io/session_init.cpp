@@ -25,6 +25,11 @@ const std::vector<std::string>& getDefaultInitPatterns() {
         "{subject}_{movement}_{repetition}_{device}", // S01_knee_flexion_03_mb.tsv
         "{subject}_{movement}_{device}",              // S01_static_mb.tsv
         "{subject}_{movement}_{repetition}",          // S01_knee_flexion_03.tsv
+        // A session (visit, day) folder between the subject's and the files.
+        "{subject}/{session}/{movement}_{repetition}_{device}", // P01/Session1/ElbowFlex_01_K1.csv
+        "{subject}/{session}/{movement}_{repetition}",          // P01/Session1/ElbowFlex_01.tsv
+        "{subject}/{session}/{movement}_{device}",              // P01/Session1/static_K1.csv
+        "{subject}/{session}/{movement}",                       // P01/Session1/static.tsv
     };
     return patterns;
 }
@@ -131,6 +136,7 @@ struct CompiledPattern {
 Result<CompiledPattern> compilePattern(const std::string& pattern, bool anyLeadingFolders) {
     CompiledPattern c;
     std::string re = anyLeadingFolders ? "(?:.*/)?" : "";
+    int optional = 0; // open '[' parts
     for (size_t i = 0; i < pattern.size(); ++i) {
         const char ch = pattern[i];
         if (ch == '{') {
@@ -140,9 +146,10 @@ Result<CompiledPattern> compilePattern(const std::string& pattern, bool anyLeadi
             }
             const std::string name = pattern.substr(i + 1, close - i - 1);
             if (name != "subject" && name != "movement" && name != "repetition" &&
-                name != "device") {
+                name != "device" && name != "session") {
                 return makeError("pattern " + pattern + ": unknown placeholder {" + name +
-                                 "} (expected {subject}, {movement}, {repetition} or {device})");
+                                 "} (expected {subject}, {session}, {movement}, {repetition} or "
+                                 "{device})");
             }
             if (std::find(c.groups.begin(), c.groups.end(), name) != c.groups.end()) {
                 return makeError("pattern " + pattern + ": {" + name + "} appears twice");
@@ -152,12 +159,26 @@ Result<CompiledPattern> compilePattern(const std::string& pattern, bool anyLeadi
             i = close;
         } else if (ch == '*') {
             re += "[^/]*";
+        } else if (ch == '[') {
+            re += "(?:"; // an optional part: "{movement} {repetition}[_{device}]"
+            ++optional;
+        } else if (ch == ']') {
+            if (optional == 0) {
+                return makeError("pattern " + pattern + ": ']' without '['");
+            }
+            re += ")?";
+            --optional;
+        } else if (ch == '_' || ch == ' ') {
+            re += "[_ \\-]"; // any separator: "knee flexion 1", "KneeFlex_01", "knee-flexion-1"
         } else if (std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '/') {
             re += ch;
         } else {
             re += '\\';
             re += ch;
         }
+    }
+    if (optional != 0) {
+        return makeError("pattern " + pattern + ": '[' without ']'");
     }
     for (const char* needed : {"subject", "movement"}) {
         if (std::find(c.groups.begin(), c.groups.end(), needed) == c.groups.end()) {
@@ -173,29 +194,56 @@ struct Reading {
     int repetition = 0;
     Device named;
     int score = -1;
-    std::string problem; // why this reading cannot place the file
+    std::string problem;              // why this reading cannot place the file
+    bool subjectFromFileName = false; // the subject is named in the file's name, not a folder
 };
+
+// How much a folder or file name looks like a subject's ("P01", "S01", "subject01", "sub-01":
+// +3) or a session's ("Session1", "ses-01", "visit2", "day1": −3), else 0.
+int scoreSubjectName(const std::string& raw) {
+    const std::string d = joinWords(splitNameWords(raw));
+    static const std::regex subject("^(s|p|sub|subj|subject|participant|patient|pt|id)\\d+$");
+    static const std::regex session("^(session|ses|sess|visit|day|v|t|time|trial)\\d+$");
+    if (std::regex_match(d, subject)) {
+        return 3;
+    }
+    return std::regex_match(d, session) ? -3 : 0;
+}
 
 Reading readPath(const std::string& stem, const std::vector<CompiledPattern>& patterns,
                  const std::string& contentDevice, const std::vector<MovementDef>& movements) {
     Reading best;
+    const auto lastSlash = stem.rfind('/');
     for (const CompiledPattern& p : patterns) {
         std::smatch m;
         if (!std::regex_match(stem, m, p.re)) {
             continue;
         }
         Reading r;
+        bool badSession = false;
         for (size_t g = 0; g < p.groups.size(); ++g) {
-            const std::string v = m[static_cast<int>(g) + 1].str();
+            const auto& sub = m[static_cast<int>(g) + 1];
+            if (!sub.matched) {
+                continue; // an optional part the name leaves out
+            }
+            const std::string v = sub.str();
             if (p.groups[g] == "subject") {
                 r.subject = v;
+                r.subjectFromFileName =
+                    lastSlash == std::string::npos ||
+                    static_cast<size_t>(m.position(static_cast<int>(g) + 1)) > lastSlash;
             } else if (p.groups[g] == "movement") {
                 r.movementRaw = v;
             } else if (p.groups[g] == "repetition") {
                 r.repetition = std::stoi(v);
+            } else if (p.groups[g] == "session") {
+                badSession = scoreSubjectName(v) > 0; // a subject's folder is no session
             } else {
                 r.device = v;
             }
+        }
+        if (badSession) {
+            continue;
         }
         r.score = 0;
         if (!r.device.empty()) {
@@ -213,6 +261,7 @@ Reading readPath(const std::string& stem, const std::vector<CompiledPattern>& pa
         r.movement = matchMovementName(r.movementRaw, movements);
         r.score += r.movement.empty() ? 0 : 4;
         r.score += r.repetition > 0 ? 2 : 0;
+        r.score += scoreSubjectName(r.subject);
         if (r.score > best.score) {
             best = r;
         }
@@ -370,6 +419,39 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
     };
     std::map<std::tuple<std::string, std::string, int>, Group> groups;
     std::vector<bool> unknownMovement; // per file
+    // Subjects named in file names, by folder: a folder read as a subject ("subject01") whose
+    // files name one subject of the same number ("S01_…") is that subject, by the files' name.
+    auto stemOf = [](const std::string& rel) {
+        const auto dot = rel.find_last_of('.');
+        const auto slash = rel.find_last_of('/');
+        return dot != std::string::npos && (slash == std::string::npos || dot > slash)
+                   ? rel.substr(0, dot)
+                   : rel;
+    };
+    auto folderOf = [](const std::string& rel) {
+        const auto slash = rel.find_last_of('/');
+        return slash == std::string::npos ? std::string() : rel.substr(0, slash);
+    };
+    auto numberOf = [](const std::string& name) -> long {
+        std::string digits;
+        for (char c : name) {
+            if (std::isdigit(static_cast<unsigned char>(c)) != 0) {
+                digits += c;
+            }
+        }
+        return digits.empty() || digits.size() > 9 ? -1 : std::stol(digits);
+    };
+    std::map<std::string, std::set<std::string>> fileNamedSubjects; // folder → subjects
+    for (const auto& rel : paths) {
+        // Either device (the content is read once, below): the better reading.
+        const Reading asMb = readPath(stemOf(rel), patterns, "mb", movements);
+        const Reading asKinect = readPath(stemOf(rel), patterns, "kinect", movements);
+        const Reading& r = asKinect.score > asMb.score ? asKinect : asMb;
+        if (r.score >= 0 && r.subjectFromFileName && !r.subject.empty()) {
+            fileNamedSubjects[folderOf(rel)].insert(r.subject);
+        }
+    }
+    std::set<std::string> reconciled;
     for (const auto& rel : paths) {
         FoundFile f;
         f.path = rel;
@@ -402,7 +484,29 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
             dot != std::string::npos && (slash == std::string::npos || dot > slash)
                 ? rel.substr(0, dot)
                 : rel;
-        const Reading r = readPath(stem, patterns, f.device, movements);
+        Reading r = readPath(stem, patterns, f.device, movements);
+        if (!r.subjectFromFileName && !r.subject.empty()) {
+            const auto named = fileNamedSubjects.find(folderOf(rel));
+            if (named != fileNamedSubjects.end() && named->second.count(r.subject) == 0) {
+                const std::string& other = *named->second.begin();
+                if (named->second.size() == 1 && numberOf(other) >= 0 &&
+                    numberOf(other) == numberOf(r.subject)) {
+                    if (reconciled.insert(r.subject + "→" + other).second) {
+                        out.notes.push_back("subject " + r.subject + " (folder) and " + other +
+                                            " (its files' names) are one subject: " + other);
+                    }
+                    r.subject = other;
+                } else if (reconciled.insert(r.subject + "≠").second) {
+                    std::string list;
+                    for (const auto& n : named->second) {
+                        list += (list.empty() ? "" : ", ") + n;
+                    }
+                    out.notes.push_back("folder " + folderOf(rel) + " is read as subject " +
+                                        r.subject + " but its files name " + list +
+                                        ": check the layout (--pattern)");
+                }
+            }
+        }
         f.subject = r.subject;
         f.repetition = r.repetition;
         f.kinectIndex = f.device == "kinect" ? std::max(1, r.named.index) : 0;
