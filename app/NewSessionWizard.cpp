@@ -17,6 +17,7 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QRadioButton>
+#include <QSpinBox>
 #include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -149,7 +150,8 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
     Page* trialsPage =
         addPage(TrialsPage, tr("Trials found"),
                 tr("Subject, movement and repetition can be edited; tick Static for a "
-                   "subject's static trial, Excluded to leave a trial out."));
+                   "subject's static trial, Excluded to leave a trial out. A file not placed "
+                   "can be assigned to a trial by hand."));
     {
         auto* lay = new QVBoxLayout(trialsPage);
         m_trials = makeTable({tr("Subject"), tr("Movement"), tr("Rep."), tr("Static"),
@@ -161,6 +163,29 @@ NewSessionWizard::NewSessionWizard(QWidget* parent, const QString& folder) : QWi
         lay->addWidget(new QLabel(tr("Not placed:")));
         m_unplaced = new QListWidget;
         lay->addWidget(m_unplaced, 1);
+        // A file not placed, placed by hand: the trial it belongs to.
+        auto* assign = new QHBoxLayout;
+        assign->addWidget(new QLabel(tr("Place the selected file in:")));
+        m_assignSubject = new QLineEdit;
+        m_assignSubject->setPlaceholderText(tr("subject"));
+        assign->addWidget(m_assignSubject);
+        m_assignMovement = new QComboBox;
+        m_assignMovement->addItem(QStringLiteral("static"));
+        if (auto m = loadMovements(getDefaultMovementsPath()); m) {
+            for (const auto& mv : *m) {
+                m_assignMovement->addItem(qs(mv.id));
+            }
+        }
+        assign->addWidget(m_assignMovement);
+        m_assignRepetition = new QSpinBox;
+        m_assignRepetition->setRange(1, 999);
+        m_assignRepetition->setPrefix(tr("rep. "));
+        assign->addWidget(m_assignRepetition);
+        m_assignButton = new QPushButton(tr("Assign"));
+        assign->addWidget(m_assignButton);
+        assign->addStretch(1);
+        lay->addLayout(assign);
+        connect(m_assignButton, &QPushButton::clicked, this, [this] { assignSelected(); });
         trialsPage->onInit = [this] { fillTrials(); };
         trialsPage->onValidate = [this] { return readTrials(); };
     }
@@ -301,9 +326,12 @@ void NewSessionWizard::fillTrials() {
     }
     m_trials->resizeColumnsToContents();
     m_unplaced->clear();
-    for (const io::FoundFile& f : m_result.files) {
+    for (size_t i = 0; i < m_result.files.size(); ++i) {
+        const io::FoundFile& f = m_result.files[i];
         if (!f.device.empty() && !f.placed) {
-            m_unplaced->addItem(qs(f.path + " — " + f.reason));
+            auto* item = new QListWidgetItem(qs(f.path + " — " + f.reason));
+            item->setData(Qt::UserRole, static_cast<qulonglong>(i));
+            m_unplaced->addItem(item);
         }
     }
     if (m_unplaced->count() == 0) {
@@ -343,6 +371,8 @@ bool NewSessionWizard::readTrials() {
             problem = tr("the repetition must be a number from 1");
         } else if (!isStatic && t.kinect.empty()) {
             problem = tr("a movement trial needs a Kinect file");
+        } else if (t.mb.empty()) {
+            problem = tr("a trial needs an MB file");
         }
         if (!problem.isEmpty()) {
             m_trials->setCurrentCell(r, ColMovement);
@@ -377,6 +407,34 @@ bool NewSessionWizard::readTrials() {
         }
     }
     return true;
+}
+
+void NewSessionWizard::assignSelected() {
+    QListWidgetItem* item = m_unplaced->currentItem();
+    if (item == nullptr || !item->data(Qt::UserRole).isValid()) {
+        QMessageBox::information(this, windowTitle(), tr("Select a file that was not placed."));
+        return;
+    }
+    // The table's edits first, so that rebuilding it keeps them.
+    for (int r = 0; r < m_trials->rowCount(); ++r) {
+        io::FoundTrial& t = m_result.trials[static_cast<size_t>(r)];
+        t.subject = m_trials->item(r, ColSubject)->text().trimmed().toStdString();
+        t.excluded = m_trials->item(r, ColExcluded)->checkState() == Qt::Checked;
+    }
+    std::vector<MovementDef> movements;
+    if (auto m = loadMovements(getDefaultMovementsPath()); m) {
+        movements = *m;
+    }
+    const auto index = static_cast<size_t>(item->data(Qt::UserRole).toULongLong());
+    const auto st = io::assignInitFile(
+        m_result, index, m_assignSubject->text().trimmed().toStdString(),
+        m_assignMovement->currentText().toStdString(), m_assignRepetition->value(), movements);
+    if (!st) {
+        QMessageBox::warning(this, windowTitle(), qs(st.error().str()));
+        return;
+    }
+    m_trials->setRowCount(0);
+    fillTrials();
 }
 
 void NewSessionWizard::fillMarkers() {

@@ -13,6 +13,9 @@ class QCheckBox;
 class QLabel;
 class QLineEdit;
 class QListWidget;
+class QComboBox;
+class QSpinBox;
+class QPushButton;
 class QTableWidget;
 
 namespace kinframe::widgets {
@@ -41,6 +44,10 @@ class NewSessionWizard : public QWizard {
     [[nodiscard]] QListWidget* getUnplacedList() const { return m_unplaced; }
     [[nodiscard]] QTableWidget* getMarkersTable() const { return m_markers; }
     [[nodiscard]] QCheckBox* getReplaceBox() const { return m_replace; }
+    [[nodiscard]] QLineEdit* getAssignSubject() const { return m_assignSubject; }
+    [[nodiscard]] QComboBox* getAssignMovement() const { return m_assignMovement; }
+    [[nodiscard]] QSpinBox* getAssignRepetition() const { return m_assignRepetition; }
+    [[nodiscard]] QPushButton* getAssignButton() const { return m_assignButton; }
 
   private:
     class Page;
@@ -49,6 +56,7 @@ class NewSessionWizard : public QWizard {
     bool scanFolder();
     void fillTrials();
     bool readTrials();
+    void assignSelected(); // places the selected file not placed by hand
     void fillMarkers();
     void updateMarkerStatus();
     void updatePreview();
@@ -62,6 +70,10 @@ class NewSessionWizard : public QWizard {
     QLineEdit* m_pattern = nullptr;
     QTableWidget* m_trials = nullptr;
     QListWidget* m_unplaced = nullptr;
+    QLineEdit* m_assignSubject = nullptr;
+    QComboBox* m_assignMovement = nullptr;
+    QSpinBox* m_assignRepetition = nullptr;
+    QPushButton* m_assignButton = nullptr;
     QLabel* m_trialsNote = nullptr;
     QButtonGroup* m_model = nullptr;
     QTableWidget* m_markers = nullptr;

@@ -3,8 +3,8 @@
 // onto the Kinect v2 joints and processed with every method its joints allow.
 
 #include "kinframe/io/session.h"
-#include "kinframe/pipeline/analysis.h"
 #include "kinframe/io/skeleton.h"
+#include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/statistics.h"
 #include "pipeline_support.h"
 #include "truth.h"

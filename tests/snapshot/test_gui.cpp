@@ -17,10 +17,13 @@
 #include "kinframe/widgets/Panels.h"
 #include <QApplication>
 #include <QComboBox>
+#include <QLineEdit>
 #include <QListWidget>
+#include <QMessageBox>
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
@@ -483,4 +486,67 @@ TEST(Gui, PlaybackVideoReportsProgressAndACancelLeavesNoFile) {
     EXPECT_EQ(calls, frames);
     EXPECT_GT(fs::file_size(out), 1000U);
     EXPECT_FALSE(fs::exists(out + ".partial.mp4"));
+}
+
+// A file init could not place (an unknown movement name) is placed by hand on the trials page:
+// select it, name the trial, Assign; the MB file and its Kinect partner make a new trial that
+// the page accepts, and a second MB file for that trial is refused with the reason.
+TEST(Gui, NewSessionWizardPlacesAFileByHand) {
+    sim::SimulationOptions o;
+    o.subjects = 1;
+    o.repetitions = 1;
+    o.seed = 4;
+    o.movements = {"knee_flexion"};
+    const std::string src = kTemp + "/gui/wizard_by_hand_src";
+    ASSERT_TRUE(test::simulateOnce(o, src));
+    const std::string dir = kTemp + "/gui/wizard_by_hand";
+    fs::remove_all(dir);
+    fs::copy(src, dir, fs::copy_options::recursive);
+    fs::remove(dir + "/session.json");
+    fs::create_directories(dir + "/extra");
+    fs::copy_file(dir + "/S01/knee_flexion/1/mb.tsv", dir + "/extra/mystery_01.tsv");
+    fs::copy_file(dir + "/S01/knee_flexion/1/kinect1.csv", dir + "/extra/mystery_01_K1.csv");
+    fs::copy_file(dir + "/S01/knee_flexion/1/mb.tsv", dir + "/extra/mystery_02.tsv");
+    app::NewSessionWizard wiz(nullptr, QString::fromStdString(dir));
+    wiz.show();
+    wiz.next();
+    ASSERT_EQ(wiz.currentId(), app::NewSessionWizard::TrialsPage);
+    QTableWidget* trials = wiz.getTrialsTable();
+    QListWidget* unplaced = wiz.getUnplacedList();
+    const int before = trials->rowCount();
+    ASSERT_EQ(unplaced->count(), 3) << unplaced->item(0)->text().toStdString();
+    auto assign = [&](const QString& file, int rep) {
+        for (int i = 0; i < unplaced->count(); ++i) {
+            if (unplaced->item(i)->text().startsWith(file)) {
+                unplaced->setCurrentRow(i);
+            }
+        }
+        ASSERT_TRUE(unplaced->currentItem()->text().startsWith(file));
+        wiz.getAssignSubject()->setText(QStringLiteral("S01"));
+        wiz.getAssignMovement()->setCurrentText(QStringLiteral("knee_flexion"));
+        wiz.getAssignRepetition()->setValue(rep);
+        wiz.getAssignButton()->click();
+    };
+    assign(QStringLiteral("extra/mystery_01.tsv"), 2);
+    EXPECT_EQ(trials->rowCount(), before + 1);
+    assign(QStringLiteral("extra/mystery_01_K1.csv"), 2);
+    EXPECT_EQ(trials->rowCount(), before + 1);
+    const int row = trials->rowCount() - 1;
+    EXPECT_EQ(trials->item(row, 0)->text(), QStringLiteral("S01"));
+    EXPECT_EQ(trials->item(row, 2)->text(), QStringLiteral("2"));
+    EXPECT_EQ(trials->item(row, 5)->text(), QStringLiteral("extra/mystery_01.tsv"));
+    EXPECT_EQ(trials->item(row, 6)->text(), QStringLiteral("extra/mystery_01_K1.csv"));
+    EXPECT_EQ(unplaced->count(), 1);
+    // The trial has its MB file: a second is refused (a message box, closed here), nothing moves.
+    QTimer::singleShot(200, [] {
+        if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+            box->accept();
+        }
+    });
+    assign(QStringLiteral("extra/mystery_02.tsv"), 2);
+    EXPECT_EQ(trials->rowCount(), before + 1);
+    EXPECT_EQ(unplaced->count(), 1);
+    wiz.next();
+    EXPECT_EQ(wiz.currentId(), app::NewSessionWizard::ModelPage);
+    wiz.reject();
 }

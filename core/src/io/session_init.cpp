@@ -824,6 +824,63 @@ Session makeInitSession(const InitResult& r, const std::string& sessionFolder,
     return s;
 }
 
+Status assignInitFile(InitResult& r, size_t fileIndex, const std::string& subject,
+                      const std::string& movement, int repetition,
+                      const std::vector<MovementDef>& movements) {
+    if (fileIndex >= r.files.size()) {
+        return makeError("no such file");
+    }
+    FoundFile& f = r.files[fileIndex];
+    if (f.device.empty()) {
+        return makeError("not a recording KinFrame reads: " + f.reason, f.path);
+    }
+    if (f.placed) {
+        return makeError("already placed", f.path);
+    }
+    if (subject.empty()) {
+        return makeError("a trial needs a subject", f.path);
+    }
+    const bool isStatic = movement == "static";
+    if (!isStatic && !findMovement(movements, movement)) {
+        return makeError("\"" + movement + "\" is not a movement id", f.path);
+    }
+    if (!isStatic && repetition < 1) {
+        return makeError("the repetition must be a number from 1", f.path);
+    }
+    auto it = std::find_if(r.trials.begin(), r.trials.end(), [&](const FoundTrial& t) {
+        return t.subject == subject && t.movement == movement &&
+               (isStatic || t.repetition == repetition);
+    });
+    FoundTrial fresh;
+    FoundTrial& t = it != r.trials.end() ? *it : fresh;
+    if (f.device == "mb" && !t.mb.empty()) {
+        return makeError("the trial already has the MB file " + t.mb, f.path);
+    }
+    if (f.device == "kinect" && t.kinect.size() >= 2) {
+        return makeError("the trial already has two Kinect files", f.path);
+    }
+    if (f.device == "mb") {
+        t.mb = f.path;
+    } else {
+        t.kinect.push_back(f.path);
+    }
+    t.note += (t.note.empty() ? "" : "; ") + f.path + " placed by hand";
+    if (it == r.trials.end()) {
+        t.subject = subject;
+        t.movement = movement;
+        t.isStatic = isStatic;
+        t.repetition = isStatic ? 1 : repetition;
+        r.trials.push_back(std::move(t));
+    }
+    f.placed = true;
+    f.subject = subject;
+    f.movement = movement;
+    f.repetition = isStatic ? 0 : repetition;
+    f.isStatic = isStatic;
+    f.reason = "placed by hand";
+    return Ok{};
+}
+
 std::string formatInitReport(const InitResult& r) {
     std::ostringstream o;
     size_t recordings = 0, mb = 0, other = 0;

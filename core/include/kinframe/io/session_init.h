@@ -107,6 +107,15 @@ makeInitMarkerMap(const InitResult& r, const std::map<std::string, std::string>&
 Session makeInitSession(const InitResult& r, const std::string& sessionFolder,
                         const std::map<std::string, std::string>& markerMap);
 
+/// Places a file that was not placed (files[fileIndex]) by hand, into the trial of subject,
+/// movement ("static" for the static trial) and repetition, made when there is none: as its MB
+/// file or as its next Kinect file, as the file's content says. An error (nothing changed) when
+/// the file is not a recording, is already placed, the movement is unknown, or the trial has
+/// that file already (an MB file, or two Kinect files).
+Status assignInitFile(InitResult& r, size_t fileIndex, const std::string& subject,
+                      const std::string& movement, int repetition,
+                      const std::vector<MovementDef>& movements);
+
 /// The table `init` prints: the trials per subject, the unplaced files with their reasons,
 /// the marker map and the model markers left unmatched.
 std::string formatInitReport(const InitResult& r);
