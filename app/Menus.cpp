@@ -237,6 +237,7 @@ void buildMainMenus(MainWindow& w) {
     QMenu* mbLevel = settingsMenu->addMenu(MainWindow::tr("Marker wavelet level"));
     QMenu* kinectLevel = settingsMenu->addMenu(MainWindow::tr("Kinect wavelet level"));
     QMenu* clusterFit = settingsMenu->addMenu(MainWindow::tr("Cluster fit"));
+    QMenu* cutoff = settingsMenu->addMenu(MainWindow::tr("Butterworth cut-off"));
     auto editSettings = [self](const std::function<void(io::Settings&)>& change,
                                const QString& text) {
         if (self->m_controller->getData() == nullptr) {
@@ -302,6 +303,20 @@ void buildMainMenus(MainWindow& w) {
                                           QObject::tr("Cluster fit %1").arg(qs(name)));
                          });
     }
+    // "auto": Winter's residual analysis per series; else a fixed cut-off (with the Butterworth
+    // filter; settings.butterworth_cutoff_hz).
+    const auto cutoffLabel = [](double hz) {
+        return hz > 0 ? MainWindow::tr("%1 Hz").arg(hz)
+                      : MainWindow::tr("auto (residual analysis)");
+    };
+    for (double hz : {0.0, 3.0, 4.0, 6.0, 8.0, 10.0, 12.0}) {
+        QObject::connect(cutoff->addAction(cutoffLabel(hz)), &QAction::triggered, self,
+                         [editSettings, hz, cutoffLabel] {
+                             editSettings(
+                                 [hz](io::Settings& s) { s.butterworthCutoffHz = hz; },
+                                 QObject::tr("Butterworth cut-off %1").arg(cutoffLabel(hz)));
+                         });
+    }
     // Every submenu shows its current choice checked, from the edits of the moment it opens.
     const auto current = [self](QMenu* menu) -> QString {
         const io::Settings& s = self->m_controller->getEdits().settings;
@@ -325,10 +340,14 @@ void buildMainMenus(MainWindow& w) {
         if (menu->title() == MainWindow::tr("Kinect wavelet level")) {
             return QString::number(s.kinectLevel);
         }
+        if (menu->title() == MainWindow::tr("Butterworth cut-off")) {
+            return s.butterworthCutoffHz > 0 ? MainWindow::tr("%1 Hz").arg(s.butterworthCutoffHz)
+                                             : MainWindow::tr("auto (residual analysis)");
+        }
         return s.clusterFit == "svd" ? MainWindow::tr("svd (every visible marker)")
                                      : MainWindow::tr("basis3 (the seed's three-marker basis)");
     };
-    for (QMenu* menu : {band, euler, filter, wavelet, mbLevel, kinectLevel, clusterFit}) {
+    for (QMenu* menu : {band, euler, filter, wavelet, mbLevel, kinectLevel, clusterFit, cutoff}) {
         auto* group = new QActionGroup(menu);
         group->setExclusive(true);
         for (QAction* a : menu->actions()) {

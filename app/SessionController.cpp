@@ -352,7 +352,8 @@ void SessionController::reconcile() {
     const io::Settings& before = m_computedEdits.settings;
     if (now.filter != before.filter || now.wavelet != before.wavelet ||
         now.mbLevel != before.mbLevel || now.kinectLevel != before.kinectLevel ||
-        now.clusterFit != before.clusterFit) {
+        now.clusterFit != before.clusterFit ||
+        (now.filter == "butterworth" && now.butterworthCutoffHz != before.butterworthCutoffHz)) {
         // Every stream, static trials included, is filtered (or fitted) again.
         startLoad(m_folder, true);
         return;

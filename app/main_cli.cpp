@@ -138,6 +138,8 @@ struct ProcessArgs {
     int mbLevel = 0;
     int kinectLevel = 0;
     std::string clusterFit;
+    std::string butterworthCutoff; // "auto" or Hz; empty: the session's
+    bool saveSettings = false;     // write this run's settings into kinframe.json
     bool keepGoing = false;
     bool quiet = false;
     bool timing = false;
@@ -156,6 +158,7 @@ struct ProcessArgs {
                 {"mb_level", mbLevel},
                 {"kinect_level", kinectLevel},
                 {"cluster_fit", clusterFit},
+                {"butterworth_cutoff", butterworthCutoff},
                 {"keep_going", keepGoing},
                 {"no_twist_repair", noTwistRepair}};
     }
@@ -168,6 +171,7 @@ struct ProcessArgs {
         mbLevel = j.at("mb_level");
         kinectLevel = j.at("kinect_level");
         clusterFit = j.at("cluster_fit");
+        butterworthCutoff = j.value("butterworth_cutoff", "");
         keepGoing = j.at("keep_going");
         noTwistRepair = j.value("no_twist_repair", false);
     }
@@ -258,7 +262,46 @@ std::variant<ProcessSetup, int> setupProcess(const ProcessArgs& a, const char* c
     if (!a.clusterFit.empty()) {
         options.clusterFit = a.clusterFit == "svd" ? ClusterFit::Svd : ClusterFit::Basis3;
     }
+    if (!a.butterworthCutoff.empty()) {
+        double hz = 0;
+        if (a.butterworthCutoff != "auto") {
+            char* end = nullptr;
+            hz = std::strtod(a.butterworthCutoff.c_str(), &end);
+            if (end == a.butterworthCutoff.c_str() || *end != '\0' || !(hz > 0 && hz < 50)) {
+                std::cerr << "kinframe-cli " << command
+                          << ": --butterworth-cutoff expects auto or a cut-off in Hz below 50, "
+                             "found "
+                          << a.butterworthCutoff << '\n';
+                return 2;
+            }
+        }
+        options.butterworthCutoffHz = hz;
+    }
     options.useCache = !a.noCache;
+    if (a.saveSettings) {
+        // This run's settings become the session's (kinframe.json, atomically); the rest of the
+        // file (events, methods, exclusions, keys KinFrame does not know) stays as it is.
+        auto onFile = io::loadEdits(session->getEditsPath());
+        if (!onFile) {
+            std::cerr << "kinframe-cli " << command << ": " << onFile.error().str() << '\n';
+            return 1;
+        }
+        io::Settings& s = onFile->settings;
+        s.filter = options.filter;
+        s.wavelet = options.kinectWavelet.wavelet;
+        s.mbLevel = options.mbWavelet.level;
+        s.kinectLevel = options.kinectWavelet.level;
+        s.clusterFit = options.clusterFit == ClusterFit::Svd ? "svd" : "basis3";
+        s.butterworthCutoffHz = options.butterworthCutoffHz;
+        s.euler = edits->settings.euler;
+        s.band = edits->settings.band;
+        s.ksTwistRepair = edits->settings.ksTwistRepair;
+        if (auto st = io::saveEdits(*onFile, session->getEditsPath()); !st) {
+            std::cerr << "kinframe-cli " << command << ": " << st.error().str() << '\n';
+            return 1;
+        }
+        edits->settings = s;
+    }
     return setup;
 }
 
@@ -1050,6 +1093,12 @@ int runCli(int argc, char** argv) {
                      "basis3 (the seed's 3-marker basis) or svd (all visible markers); default: "
                      "settings.cluster_fit")
         ->check(CLI::IsMember({"basis3", "svd"}));
+    proc->add_option("--butterworth-cutoff", pa.butterworthCutoff,
+                     "auto (residual analysis per series) or the cut-off in Hz, with --filter "
+                     "butterworth (default: settings.butterworth_cutoff_hz)");
+    proc->add_flag("--save-settings", pa.saveSettings,
+                   "Write this run's settings (filter, wavelet, levels, cut-off, cluster fit, "
+                   "Euler, band, twist repair) into the session's kinframe.json");
     proc->add_option("--jobs", pa.jobs, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 256));
     proc->add_flag("--keep-going", pa.keepGoing,

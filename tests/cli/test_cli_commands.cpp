@@ -509,15 +509,78 @@ TEST(CliProcess, TheFilterSettingsOfKinframeJsonApplyAndAFlagOverridesThem) {
             .at("settings");
     };
     const nlohmann::json fromFile = settingsOf("");
-    EXPECT_EQ(fromFile.at("kinect_wavelet")[1], 6);
-    EXPECT_EQ(fromFile.at("mb_wavelet")[1], 3);
+    EXPECT_EQ(fromFile.at("kinect_level"), 6);
+    EXPECT_EQ(fromFile.at("mb_level"), 3);
+    EXPECT_EQ(fromFile.at("wavelet"), "db4");
+    EXPECT_EQ(fromFile.at("butterworth_cutoff_hz"), "auto");
     EXPECT_EQ(fromFile.at("cluster_fit"), "svd");
     const nlohmann::json overridden = settingsOf("--kinect-level 4 --cluster-fit basis3");
-    EXPECT_EQ(overridden.at("kinect_wavelet")[1], 4);
+    EXPECT_EQ(overridden.at("kinect_level"), 4);
     EXPECT_EQ(overridden.at("cluster_fit"), "basis3");
     auto after = kinframe::io::loadEdits(dir + "/kinframe.json");
     ASSERT_TRUE(after.ok());
     EXPECT_EQ(after->settings.kinectLevel, 6) << "a flag is for that run, not saved";
+}
+
+// `process --kinect-level 6 --save-settings` writes the run's settings into kinframe.json, so a
+// plain `process` afterwards gives the same stats.csv; the Butterworth cut-off is a setting too
+// (auto or Hz), and a bad value is a usage error.
+TEST(CliProcess, SaveSettingsReproducesTheRunAndTheButterworthCutOffIsASetting) {
+    const std::string dir = tempDir("save_settings_session");
+    fs::remove_all(dir);
+    fs::copy(kMini, dir, fs::copy_options::recursive);
+    fs::remove_all(dir + "/.kinframe-cache");
+    {
+        kinframe::io::Edits chosen; // a method choice that --save-settings must leave alone
+        kinframe::SegmentSettings arm;
+        arm.method = kinframe::Method::EB;
+        chosen.methods["R_arm"] = arm;
+        ASSERT_TRUE(kinframe::io::saveEdits(chosen, dir + "/kinframe.json").ok());
+    }
+    const std::string a = dir + "/out_a", b = dir + "/out_b", plain = dir + "/out_plain";
+    const CliRun before =
+        runCli("process \"" + dir + "\" --out \"" + plain + "\" --quiet --no-cache");
+    ASSERT_EQ(before.code, 0) << before.output;
+    const CliRun saved = runCli("process \"" + dir + "\" --out \"" + a +
+                                "\" --quiet --no-cache --kinect-level 6 --save-settings");
+    ASSERT_EQ(saved.code, 0) << saved.output;
+    auto edits = kinframe::io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(edits.ok());
+    EXPECT_EQ(edits->settings.kinectLevel, 6);
+    ASSERT_EQ(edits->methods.count("R_arm"), 1u) << "the method choices stay";
+    EXPECT_EQ(edits->methods.at("R_arm").method, kinframe::Method::EB);
+    const CliRun again = runCli("process \"" + dir + "\" --out \"" + b + "\" --quiet --no-cache");
+    ASSERT_EQ(again.code, 0) << again.output;
+    EXPECT_EQ(*kinframe::io::readWholeFile(a + "/stats.csv"),
+              *kinframe::io::readWholeFile(b + "/stats.csv"));
+    EXPECT_NE(*kinframe::io::readWholeFile(plain + "/stats.csv"),
+              *kinframe::io::readWholeFile(b + "/stats.csv"))
+        << "level 6 must change the numbers, or the test proves nothing";
+    // A fixed Butterworth cut-off, saved, differs from residual analysis and is in summary.json.
+    const std::string c = dir + "/out_c", d = dir + "/out_d";
+    ASSERT_EQ(runCli("process \"" + dir + "\" --out \"" + c +
+                     "\" --quiet --no-cache --filter butterworth")
+                  .code,
+              0);
+    ASSERT_EQ(runCli("process \"" + dir + "\" --out \"" + d +
+                     "\" --quiet --no-cache --filter butterworth --butterworth-cutoff 3 "
+                     "--save-settings")
+                  .code,
+              0);
+    EXPECT_NE(*kinframe::io::readWholeFile(c + "/stats.csv"),
+              *kinframe::io::readWholeFile(d + "/stats.csv"));
+    const auto summary =
+        nlohmann::json::parse(*kinframe::io::readWholeFile(d + "/summary.json")).at("settings");
+    EXPECT_EQ(summary.at("butterworth_cutoff_hz"), 3.0);
+    EXPECT_EQ(summary.at("filter"), "butterworth");
+    auto reloaded = kinframe::io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(reloaded.ok());
+    EXPECT_DOUBLE_EQ(reloaded->settings.butterworthCutoffHz, 3.0);
+    EXPECT_EQ(reloaded->settings.filter, "butterworth");
+    const CliRun bad =
+        runCli("process \"" + dir + "\" --out \"" + c + "\" --quiet --butterworth-cutoff 70");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.output.find("below 50"), std::string::npos) << bad.output;
 }
 
 TEST(CliProcess, MethodSetsTheSelectedRowsAndBadNamesAreUsageErrors) {

@@ -398,6 +398,20 @@ TEST(Controller, SettingsMenusShowTheChoiceAndAKinectLevelChangeIsSavedAndApplie
     EXPECT_TRUE(label->text().contains(QStringLiteral("Kinect level 6")))
         << label->text().toStdString();
     EXPECT_TRUE(label->text().contains(QStringLiteral("Euler ZYX"))) << label->text().toStdString();
+    // The Butterworth cut-off is a setting of its own: auto checked, then 6 Hz saved and shown.
+    QMenu* cutoff = submenu(QStringLiteral("Butterworth cut-off"));
+    ASSERT_NE(cutoff, nullptr);
+    EXPECT_EQ(checked(cutoff), QStringList{QStringLiteral("auto (residual analysis)")});
+    for (QAction* a : cutoff->actions()) {
+        if (a->text() == QStringLiteral("6 Hz")) {
+            a->trigger();
+        }
+    }
+    ASSERT_TRUE(waitIdle(*c));
+    EXPECT_EQ(checked(cutoff), QStringList{QStringLiteral("6 Hz")});
+    auto saved = io::loadEdits(dir + "/kinframe.json");
+    ASSERT_TRUE(saved.ok());
+    EXPECT_DOUBLE_EQ(saved->settings.butterworthCutoffHz, 6.0);
 }
 
 int main(int argc, char** argv) {

@@ -111,7 +111,23 @@ QString settingsHtml(const pipeline::SessionData& d, const io::Edits& edits,
                                          .arg(esc(o.subject)));
     html += QStringLiteral("</table><h3>Settings</h3><table cellspacing=0 cellpadding=2>");
     row(QObject::tr("Euler sequence"), esc(edits.settings.euler));
-    row(QObject::tr("Filter"), esc(edits.settings.filter));
+    {
+        // The data's processing as run: the filter and its parameters, the cluster fit.
+        const io::Settings& st = edits.settings;
+        row(QObject::tr("Filter"),
+            st.filter == "butterworth"
+                ? QObject::tr("Butterworth, cut-off %1")
+                      .arg(st.butterworthCutoffHz > 0
+                               ? QObject::tr("%1 Hz").arg(st.butterworthCutoffHz)
+                               : QObject::tr("by residual analysis (auto)"))
+                : QObject::tr("wavelet %1, marker level %2, Kinect level %3")
+                      .arg(esc(st.wavelet))
+                      .arg(st.mbLevel)
+                      .arg(st.kinectLevel));
+        row(QObject::tr("Cluster fit"), esc(st.clusterFit));
+        row(QObject::tr("KS twist repair"),
+            st.ksTwistRepair ? QObject::tr("on") : QObject::tr("off"));
+    }
     row(QObject::tr("SD band"), edits.settings.band == BandMode::Thesis
                                     ? QObject::tr("mean of the subjects' SD curves (thesis)")
                                     : QObject::tr("SD of the subject means"));

@@ -525,6 +525,18 @@ Result<Edits> loadEdits(const std::string& path) {
                 }
                 *slot = v.get<int>();
             }
+            if (s.contains("butterworth_cutoff_hz")) {
+                const json& c = s.at("butterworth_cutoff_hz");
+                if (c.is_string() && c.get<std::string>() == "auto") {
+                    e.settings.butterworthCutoffHz = 0.0;
+                } else if (c.is_number() && c.get<double>() > 0 && c.get<double>() < 50) {
+                    e.settings.butterworthCutoffHz = c.get<double>();
+                } else {
+                    return manifestError(path, "settings.butterworth_cutoff_hz",
+                                         "expected \"auto\" or a cut-off in Hz below 50, found " +
+                                             c.dump());
+                }
+            }
             e.settings.clusterFit = s.value("cluster_fit", "basis3");
             if (e.settings.clusterFit != "basis3" && e.settings.clusterFit != "svd") {
                 return manifestError(path, "settings.cluster_fit",
@@ -591,6 +603,8 @@ Status saveEdits(const Edits& e, const std::string& path) {
     settings["mb_level"] = e.settings.mbLevel;
     settings["kinect_level"] = e.settings.kinectLevel;
     settings["cluster_fit"] = e.settings.clusterFit;
+    settings["butterworth_cutoff_hz"] =
+        e.settings.butterworthCutoffHz > 0 ? json(e.settings.butterworthCutoffHz) : json("auto");
     j["settings"] = settings;
     return writeFileAtomically(path, j.dump(2) + "\n");
 }

@@ -393,9 +393,14 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
             {"branch", std::string(toString(st.selected[i].branch))}};
     }
     s["settings"] = {
+        // The keys of kinframe.json's settings (the run's values: the file's, or the flags').
         {"filter", d.options.filter},
-        {"mb_wavelet", {d.options.mbWavelet.wavelet, d.options.mbWavelet.level}},
-        {"kinect_wavelet", {d.options.kinectWavelet.wavelet, d.options.kinectWavelet.level}},
+        {"wavelet", d.options.mbWavelet.wavelet},
+        {"mb_level", d.options.mbWavelet.level},
+        {"kinect_level", d.options.kinectWavelet.level},
+        {"butterworth_cutoff_hz", d.options.butterworthCutoffHz > 0
+                                      ? nlohmann::json(d.options.butterworthCutoffHz)
+                                      : nlohmann::json("auto")},
         {"cluster_fit", d.options.clusterFit == ClusterFit::Svd ? "svd" : "basis3"},
         {"euler", st.euler.name()},
         {"band", st.band == BandMode::Thesis ? "thesis" : "between"},

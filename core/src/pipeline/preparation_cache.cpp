@@ -29,6 +29,7 @@ PreparationCache::PreparationCache(const io::Session& session, const ProcessingO
         .add(options.kinectWavelet.wavelet)
         .add(static_cast<int64_t>(options.kinectWavelet.level))
         .add(static_cast<int64_t>(options.clusterFit))
+        .add(options.filter == "butterworth" ? options.butterworthCutoffHz : 0.0)
         .add(static_cast<int64_t>(options.keepFullRate))
         .add(getFileSignature(session.folder + "/session.json"))
         .add(getFileSignature(getDefaultModelsDir() + "/body.json"))

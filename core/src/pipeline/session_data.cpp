@@ -917,6 +917,7 @@ ProcessingOptions makeProcessingOptions(const io::Edits& edits) {
     o.mbWavelet = {edits.settings.wavelet, edits.settings.mbLevel};
     o.kinectWavelet = {edits.settings.wavelet, edits.settings.kinectLevel};
     o.clusterFit = edits.settings.clusterFit == "svd" ? ClusterFit::Svd : ClusterFit::Basis3;
+    o.butterworthCutoffHz = edits.settings.butterworthCutoffHz;
     return o;
 }
 

@@ -45,11 +45,15 @@ Result<std::vector<double>> lowPassLanes(std::span<const double> x, size_t lanes
             for (size_t k = 0; k < n; ++k) {
                 one[k] = x[k * lanes + g];
             }
-            auto ra = calcResidualAnalysis(one, kRate);
-            if (!ra) {
-                return ra.error();
+            double cutoff = o.butterworthCutoffHz;
+            if (!(cutoff > 0)) {
+                auto ra = calcResidualAnalysis(one, kRate);
+                if (!ra) {
+                    return ra.error();
+                }
+                cutoff = ra->chosenHz;
             }
-            auto f = filtfilt(makeButterworthLowPass(ra->chosenHz, kRate), one);
+            auto f = filtfilt(makeButterworthLowPass(cutoff, kRate), one);
             if (!f) {
                 return f.error();
             }

@@ -27,8 +27,9 @@ struct ProcessingOptions {
     // keeps only 0-0.78 Hz and visibly lags a 3-5 s movement.
     WaveletFilter kinectWavelet{"db4", 5};
     ClusterFit clusterFit = ClusterFit::Basis3;
-    bool keepFullRate = false; // keep the 100 Hz streams (the GUI's playback)
-    int jobs = 0;              // 0: all cores
+    double butterworthCutoffHz = 0.0; // the Butterworth cut-off; 0: residual analysis per series
+    bool keepFullRate = false;        // keep the 100 Hz streams (the GUI's playback)
+    int jobs = 0;                     // 0: all cores
     /// Read and write the prepared-trial cache (trial_cache.h) in cacheDir, or in the
     /// session's own cache folder when cacheDir is empty.
     bool useCache = false;

@@ -26,6 +26,9 @@ struct Settings {
     int mbLevel = 3;
     int kinectLevel = 5;
     std::string clusterFit = "basis3";
+    /// The Butterworth low-pass cut-off (settings.butterworth_cutoff_hz): 0 for "auto" (Winter's
+    /// residual analysis per series), else Hz (below the 50 Hz Nyquist frequency of 100 Hz).
+    double butterworthCutoffHz = 0.0;
     bool operator==(const Settings&) const = default;
 };
 
