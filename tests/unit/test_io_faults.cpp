@@ -541,3 +541,33 @@ TEST(ReaderFaults, UiPrmdKinectPair) {
     EXPECT_NE(swapped.error().str().find("positions row"), std::string::npos)
         << swapped.error().str();
 }
+
+// The joint CSV (Azure Kinect, MediaPipe, any recorder's named joint columns): every mutation
+// of the files KinFrame's writers make is a recording or an error at the cell's line and column.
+TEST(ReaderFaults, JointCsvAzureAndMediaPipeLayouts) {
+    const Parser parse = [](std::string_view t, const std::string& n) {
+        return parseJointCsv(t, n);
+    };
+    Recording mp = makeMarkers(6, 4); // metres: read as metres (median |value| below 10)
+    const std::string mediapipe =
+        writeAndRead([&](const std::string& p) { return writeMediaPipeCsv(mp, p); }, "mp.csv");
+    auto m = parseJointCsv(mediapipe, "mp.csv");
+    ASSERT_TRUE(m.ok()) << m.error().str();
+    EXPECT_EQ(m->labels, mp.labels);
+    EXPECT_TRUE(m->isMissing(3, 1));
+    // Frame 1 (data line 3), joint 2's y: fields frame, time_s, then 4 per joint.
+    checkMutations(mediapipe, parse, "csv", {3, 2 + 4 * 2 + 1, ',', 1, 2});
+    const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/faults";
+    std::filesystem::create_directories(dir);
+    Recording az = makeMarkers(6, 4);
+    ASSERT_TRUE(
+        writeAzureKinectCsv(az, dir + "/az_positions.csv", dir + "/az_orientations.csv").ok());
+    const std::string azure = *readWholeFile(dir + "/az_positions.csv");
+    // Data line 2 (frame 0): timestamp, body_idx, then (c) x y z per joint: joint 2's x.
+    checkMutations(azure, parse, "csv", {2, 2 + 4 * 2 + 1, ';', 0, 2});
+    // Read through its path, the orientations partner comes with it.
+    auto pair = readJointCsv(dir + "/az_positions.csv");
+    ASSERT_TRUE(pair.ok()) << pair.error().str();
+    EXPECT_TRUE(pair->hasOrientations());
+    EXPECT_NEAR(pair->at(2, 2).x(), 0.2 + 0.002, 1e-9); // mm back to m
+}

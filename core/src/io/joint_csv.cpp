@@ -315,14 +315,14 @@ Result<Table> readTable(LineReader& in) {
             return in.makeErrorAt(1, std::to_string(L.columns) + " fields as in the header",
                                   std::to_string(f.size()));
         }
-        auto number = [&](int col, double& v) -> Status {
+        auto number = [&](int col, double& v, const char* what = "a number") -> Status {
             const std::string_view cell = unquote(f[static_cast<size_t>(col)]);
             if (cell.empty() || lower(cell) == "nan") {
                 v = NAN;
                 return Ok{};
             }
             if (!parseDouble(cell, v) || !std::isfinite(v)) {
-                return in.makeErrorAt(columnOf(line, f, static_cast<size_t>(col)), "a number",
+                return in.makeErrorAt(columnOf(line, f, static_cast<size_t>(col)), what,
                                       quote(cell));
             }
             return Ok{};
@@ -372,7 +372,7 @@ Result<Table> readTable(LineReader& in) {
             double v[4] = {NAN, NAN, NAN, NAN};
             for (size_t c = 0; c < 4; ++c) {
                 if (L.xyzw[j][c] >= 0) {
-                    if (auto st = number(L.xyzw[j][c], v[c]); !st) {
+                    if (auto st = number(L.xyzw[j][c], v[c], "a coordinate (a number)"); !st) {
                         return st.error();
                     }
                 }
