@@ -322,6 +322,9 @@ void NewSessionWizard::fillTrials() {
         if (!t.note.empty()) {
             kin->setToolTip(qs(t.note));
         }
+        if (!t.angles.empty()) {
+            kin->setText(kin->text() + tr(" + angles %1").arg(qs(t.angles)));
+        }
         m_trials->setItem(r, ColKinect, kin);
     }
     m_trials->resizeColumnsToContents();

@@ -301,6 +301,10 @@ TEST(CliInit, AMarkerTheLabLacksMakesItsSegmentUnavailableNotTheTrialFail) {
     ASSERT_EQ(full.size(), lacking.size());
     size_t knee = 0;
     for (size_t i = 0; i < full.size(); ++i) {
+        if (full[i].find(",IK,") != std::string::npos) {
+            EXPECT_EQ(lacking[i], full[i]); // the row of an angles file: none here, empty
+            continue;
+        }
         if (full[i].find(",R_knee,") == std::string::npos) {
             EXPECT_EQ(lacking[i], full[i]); // every other joint exactly as before
             continue;
@@ -448,4 +452,39 @@ TEST(CliInit, SessionFoldersSubjectsNamedTwiceAndSpacesBeforeTheRepetition) {
         runCli("init \"" + three + "\" --dry-run --pattern \"{subject}/{movement}[_{device}\"");
     EXPECT_NE(bad.code, 0);
     EXPECT_NE(bad.output.find("'[' without ']'"), std::string::npos) << bad.output;
+}
+
+// A .mot beside a trial's files (OpenCap's inverse kinematics) is found by content and becomes
+// the trial's "angles" file; a second one for a trial is listed with its reason.
+TEST(CliInit, AnOpenSimMotBesideATrialBecomesItsAnglesFile) {
+    const std::string mot = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/opencap/walk.mot";
+    if (!fs::exists(mot)) {
+        GTEST_SKIP() << "real sample not found: " << mot;
+    }
+    const io::Session& sim = simulated();
+    const std::string dir = tempDir("angles_files");
+    layOut(sim, dir, [](const std::string& s, const std::string& m, int rep, const std::string& d) {
+        return s + "/" + m + (rep > 0 ? "/" + std::to_string(rep) : std::string()) + "/" + d;
+    });
+    const auto& t = sim.subjects[0].trials[0];
+    const std::string folder =
+        dir + "/" + sim.subjects[0].id + "/" + t.movement + "/" + std::to_string(t.repetition);
+    fs::copy_file(mot, folder + "/ik.mot");
+    fs::copy_file(mot, folder + "/angles.sto");
+    const CliRun r = runCli("init \"" + dir + "\"");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("2 angles"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("a second angles file"), std::string::npos) << r.output;
+    auto s = io::loadSession(dir);
+    ASSERT_TRUE(s.ok()) << s.error().str();
+    size_t with = 0;
+    for (const auto& sub : s->subjects) {
+        for (const auto& tr : sub.trials) {
+            if (!tr.angles.empty()) {
+                ++with;
+                EXPECT_EQ(fs::path(tr.angles).parent_path(), fs::path(folder));
+            }
+        }
+    }
+    EXPECT_EQ(with, 1u);
 }

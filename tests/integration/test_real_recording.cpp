@@ -173,6 +173,10 @@ TEST(RealRecording, ElkWithTheLeftTargetsExchangedBackRunsEndToEnd) {
             for (int a = 0; a < 3; ++a) {
                 const pipeline::StatRow* r = p.find(joint, method, a);
                 ASSERT_NE(r, nullptr) << joint << " " << method;
+                if (method == "IK") {
+                    EXPECT_EQ(r->r.n, 0) << "no angles file: the IK row is empty";
+                    continue;
+                }
                 EXPECT_TRUE(std::isfinite(r->r.mean)) << joint << " " << method << " " << a;
                 EXPECT_TRUE(std::isfinite(r->geo.mean)) << joint << " " << method;
                 EXPECT_GE(r->geo.mean, 0.0);
@@ -185,7 +189,7 @@ TEST(RealRecording, ElkWithTheLeftTargetsExchangedBackRunsEndToEnd) {
     for (const auto& c : p.analysis->getTables().curves) {
         curves += c.system == "kinect" ? 1 : 0;
     }
-    EXPECT_EQ(curves, 4u * 3u * pipeline::kMethodRows.size());
+    EXPECT_EQ(curves, 4u * 3u * (pipeline::kMethodRows.size() - 1)); // IK: no angles file
     bool ksRanked = false;
     for (const auto& r : p.analysis->getTables().ranking) {
         ksRanked = ksRanked || (r.segment == "L_forearm" && r.method == "KS");

@@ -5,6 +5,7 @@
 
 #include "real_samples.h"
 
+#include "kinframe/io/angle_map.h"
 #include "kinframe/io/motion.h"
 #include "kinframe/io/readers.h"
 #include "kinframe/io/recording.h"
@@ -341,6 +342,25 @@ TEST(OpenSimStorage, TheSharedOpenCapMotAndItsFaults) {
     EXPECT_GE(t->findColumn("knee_angle_r"), 0);
     EXPECT_NEAR(t->times.back(), 3.6833333, 1e-6);
     EXPECT_NEAR(t->at(0, static_cast<size_t>(t->findColumn("pelvis_tilt"))), -14.47661079, 1e-9);
+    // The LaiArnold map: OpenSim's knee_angle (0 to 63° in this walk, positive in flexion)
+    // becomes KinFrame's knee ξ, negative in flexion.
+    auto map = io::findAngleMapFor(*t);
+    ASSERT_TRUE(map.ok()) << map.error().str();
+    EXPECT_EQ((*map)->id, "opencap_laiarnold");
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& e : (*map)->entries) {
+        if (e.joint == "R_knee" && e.axis == 0) {
+            for (size_t k = 0; k < t->rowCount(); ++k) {
+                lo = std::min(lo, io::getMappedAngle(*t, e, k));
+                hi = std::max(hi, io::getMappedAngle(*t, e, k));
+            }
+        }
+    }
+    EXPECT_NEAR(lo, -63.10, 0.01);
+    EXPECT_NEAR(hi, -0.09, 0.01);
+    io::MotionTable other = *t;
+    other.columns.assign(other.columns.size(), "x");
+    EXPECT_FALSE(io::findAngleMapFor(other).ok());
     auto bad =
         io::parseOpenSimStorage("x\nnRows=2\nendheader\ntime a b\n0 1 2\n0.1 1 q\n", "m.mot");
     ASSERT_FALSE(bad.ok());

@@ -28,6 +28,8 @@ std::string_view toString(Method m) {
         return "PT";
     case Method::KS:
         return "KS";
+    case Method::IK:
+        return "IK";
     }
     return "?";
 }

@@ -245,6 +245,17 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
                     }
                     t.truth = *tp;
                 }
+                if (tj.contains("angles")) {
+                    if (!tj.at("angles").is_string()) {
+                        return manifestError(file, tw + " angles",
+                                             "expected the path of an OpenSim .mot/.sto file");
+                    }
+                    auto ap = resolve(tj.at("angles").get<std::string>(), tw + " angles");
+                    if (!ap) {
+                        return ap.error();
+                    }
+                    t.angles = *ap;
+                }
                 sub.trials.push_back(t);
             }
             s.subjects.push_back(sub);
@@ -323,6 +334,11 @@ Status saveSession(const Session& s) {
                 tj["truth"] = rel(t.truth);
             } else {
                 tj.erase("truth");
+            }
+            if (!t.angles.empty()) {
+                tj["angles"] = rel(t.angles);
+            } else {
+                tj.erase("angles");
             }
             trials.push_back(tj);
         }

@@ -90,7 +90,11 @@ Device parseDevice(const std::string& raw) {
                                    "cam|camera)([12]?)(positions|pos|joints|keypoints|landmarks|"
                                    "skeleton)?$");
     static const std::regex mb("^(mb|qtm|mocap|marker|markers|vicon|optical|optitrack|c3d|trc)$");
+    static const std::regex angles("^(ik|angles|mot|sto|opensim|kinematics|ikangles)$");
     std::smatch m;
+    if (std::regex_match(d, angles)) {
+        return {"angles", 0};
+    }
     if (std::regex_match(d, m, kinect)) {
         return {"kinect", m[2].length() == 0 ? 1 : std::stoi(m[2].str())};
     }
@@ -118,6 +122,9 @@ std::pair<std::string, std::string> getContentDevice(const std::string& format,
     }
     if (mb.count(format) != 0) {
         return {"mb", ""};
+    }
+    if (format == "opensim-storage") {
+        return {"angles", ""}; // a trial's "angles" file (the method row IK)
     }
     if (kinect.count(format) != 0) {
         const std::string t = format == "azure-kinect-json" ? "azure_kinect"
@@ -253,8 +260,10 @@ Reading readPath(const std::string& stem, const std::vector<CompiledPattern>& pa
             }
             r.score += 1;
             if (r.named.kind != contentDevice) {
-                r.problem = "named " + r.device + " but holds a" +
-                            (contentDevice == "mb" ? "n MB" : " Kinect") + " recording";
+                r.problem = "named " + r.device + " but holds " +
+                            (contentDevice == "mb"       ? "an MB recording"
+                             : contentDevice == "angles" ? "joint angles"
+                                                         : "a Kinect recording");
                 r.score -= 8;
             }
         }
@@ -416,6 +425,7 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
     struct Group {
         std::vector<size_t> mb;
         std::map<int, std::vector<size_t>> kinect; // by index
+        std::vector<size_t> angles;                // .mot files
     };
     std::map<std::tuple<std::string, std::string, int>, Group> groups;
     std::vector<bool> unknownMovement; // per file
@@ -560,6 +570,8 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         auto& g = (isUnknown ? unknown : groups)[{f.subject, f.movement, f.repetition}];
         if (f.device == "mb") {
             g.mb.push_back(i);
+        } else if (f.device == "angles") {
+            g.angles.push_back(i);
         } else {
             g.kinect[f.kinectIndex].push_back(i);
         }
@@ -627,6 +639,12 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
             out.files[g.mb[j]].reason =
                 "a second MB file for " + name + " (first: " + out.files[g.mb[0]].path + ")";
         }
+        for (size_t j = 0; j < g.angles.size(); ++j) {
+            out.files[g.angles[j]].reason = j == 0 ? "angles file without its trial (" + name + ")"
+                                                   : "a second angles file for " + name +
+                                                         " (first: " + out.files[g.angles[0]].path +
+                                                         ")";
+        }
         if (g.mb.empty()) {
             for (auto& [k, list] : g.kinect) {
                 for (size_t i : list) {
@@ -649,6 +667,11 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
         for (const auto& [k, list] : g.kinect) {
             t.kinect.push_back(out.files[list[0]].path);
             out.files[list[0]].placed = true;
+        }
+        if (!g.angles.empty() && !t.isStatic) {
+            t.angles = out.files[g.angles[0]].path;
+            out.files[g.angles[0]].placed = true;
+            out.files[g.angles[0]].reason.clear();
         }
         if (numbered.count(g.mb[0]) != 0) {
             t.note = "repetition from file order";
@@ -814,6 +837,7 @@ Session makeInitSession(const InitResult& r, const std::string& sessionFolder,
             tr.repetition = t.repetition;
             tr.mb = r.folder + "/" + t.mb;
             tr.kinect = kinect;
+            tr.angles = t.angles.empty() ? std::string() : r.folder + "/" + t.angles;
             it->trials.push_back(tr);
         }
     }
@@ -859,8 +883,15 @@ Status assignInitFile(InitResult& r, size_t fileIndex, const std::string& subjec
     if (f.device == "kinect" && t.kinect.size() >= 2) {
         return makeError("the trial already has two Kinect files", f.path);
     }
+    if (f.device == "angles" && (isStatic || !t.angles.empty())) {
+        return makeError(isStatic ? "a static trial takes no angles file"
+                                  : "the trial already has the angles file " + t.angles,
+                         f.path);
+    }
     if (f.device == "mb") {
         t.mb = f.path;
+    } else if (f.device == "angles") {
+        t.angles = f.path;
     } else {
         t.kinect.push_back(f.path);
     }
@@ -883,16 +914,18 @@ Status assignInitFile(InitResult& r, size_t fileIndex, const std::string& subjec
 
 std::string formatInitReport(const InitResult& r) {
     std::ostringstream o;
-    size_t recordings = 0, mb = 0, other = 0;
+    size_t recordings = 0, mb = 0, angles = 0, other = 0;
     for (const FoundFile& f : r.files) {
         recordings += f.device.empty() ? 0 : 1;
         mb += f.device == "mb" ? 1 : 0;
+        angles += f.device == "angles" ? 1 : 0;
         other += f.device.empty() ? 1 : 0;
     }
     o << "Found in " << r.folder << ": " << recordings << " recording(s) (" << mb << " MB, "
-      << recordings - mb << " Kinect"
-      << (r.tracker != "kinect_v2" ? " side, tracker " + r.tracker : std::string()) << "), "
-      << other << " other file(s) ignored\n\n";
+      << recordings - mb - angles << " Kinect"
+      << (r.tracker != "kinect_v2" ? " side, tracker " + r.tracker : std::string())
+      << (angles > 0 ? ", " + std::to_string(angles) + " angles" : std::string()) << "), " << other
+      << " other file(s) ignored\n\n";
     auto pad = [](std::string s, size_t w) {
         if (s.size() < w) {
             s.resize(w, ' ');

@@ -1,12 +1,13 @@
 #include "kinframe/io/skeleton.h"
 
+#include "resource_folder.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 
 namespace kinframe::io {
 
@@ -205,39 +206,7 @@ std::string getDefaultSkeletonsDir() {
 }
 
 Result<const std::vector<Skeleton>*> getSkeletons() {
-    static std::once_flag once;
-    static std::vector<Skeleton> all;
-    static Error failure;
-    static bool failed = false;
-    std::call_once(once, [] {
-        std::error_code ec;
-        std::vector<std::string> files;
-        for (const auto& e : std::filesystem::directory_iterator(getDefaultSkeletonsDir(), ec)) {
-            if (e.path().extension() == ".json") {
-                files.push_back(e.path().string());
-            }
-        }
-        if (ec || files.empty()) {
-            failure =
-                makeError("no skeleton files (resources/skeletons)", getDefaultSkeletonsDir());
-            failed = true;
-            return;
-        }
-        std::sort(files.begin(), files.end());
-        for (const std::string& p : files) {
-            auto s = loadSkeleton(p);
-            if (!s) {
-                failure = s.error();
-                failed = true;
-                return;
-            }
-            all.push_back(std::move(*s));
-        }
-    });
-    if (failed) {
-        return failure;
-    }
-    return &all;
+    return detail::getResourceFolder<Skeleton>(getDefaultSkeletonsDir(), loadSkeleton);
 }
 
 Result<const Skeleton*> findSkeleton(const std::string& id) {

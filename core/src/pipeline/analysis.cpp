@@ -39,7 +39,9 @@ const std::vector<std::optional<Method>>& getRowMethods() {
     static const std::vector<std::optional<Method>> rows = [] {
         std::vector<std::optional<Method>> out;
         for (const std::string& row : kMethodRows) {
-            out.push_back(row == "selected" ? std::nullopt : findMethod(row));
+            out.push_back(row == "selected" ? std::nullopt
+                          : row == "IK"     ? std::optional<Method>(Method::IK)
+                                            : findMethod(row));
         }
         return out;
     }();
@@ -56,7 +58,9 @@ SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, size_t ro
 
 SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, const std::string& row) {
     SegmentSettings s = a.selected[segment];
-    if (row != "selected") {
+    if (row == "IK") {
+        s.method = Method::IK;
+    } else if (row != "selected") {
         s.method = *findMethod(row);
     }
     return s;
@@ -426,6 +430,43 @@ const Analysis::Series& Analysis::findOrCalcAngles(size_t trial, size_t joint,
     auto& cache = m_cache->trials[trial].angles[joint];
     const auto key = makePairKey(makeKey(ps), makeKey(cs));
     auto it = cache.find(key);
+    if (it == cache.end() && (ps.method == Method::IK || cs.method == Method::IK)) {
+        // The fixed row of the trial's own angles file: no frames, the file's angles as they
+        // are, and the geodesic error of the rotation they compose (an axis the map leaves
+        // out turning by 0, as the tool's model has no such degree of freedom) against the MB.
+        const PreparedTrial& t = m_data->trials[trial];
+        auto out = std::make_shared<std::vector<double>>(4 * kP, NAN);
+        const size_t S = m_data->model.segments.size();
+        if (t.ikAngles.size() == m_data->model.joints.size() * 3 * kP) {
+            std::copy_n(t.ikAngles.begin() + static_cast<long>(joint * 3 * kP), 3 * kP,
+                        out->begin());
+            const EulerSequence& seq = m_settings.euler;
+            for (size_t p = 0; p < kP && !seq.isProperEuler() && t.mbFrames.size() >= kP * S; ++p) {
+                std::array<double, 3> perAxis{}; // ξ ζ η, radians
+                bool any = false;
+                for (size_t k = 0; k < 3; ++k) {
+                    const double v = (*out)[k * kP + p];
+                    any = any || std::isfinite(v);
+                    perAxis[k] = std::isfinite(v) ? v / kRadToDeg : 0.0;
+                }
+                if (!any) {
+                    continue;
+                }
+                std::array<double, 3> ordered{}; // sequence order: axis x = η, y = ζ, z = ξ
+                for (size_t k = 0; k < 3; ++k) {
+                    ordered[k] = perAxis[static_cast<size_t>(2 - seq.axes[k])];
+                }
+                const Mat3 rel = composeEuler(ordered, seq);
+                const Mat3 mb = t.mbFrames[p * S + static_cast<size_t>(jd.parent)].transpose() *
+                                t.mbFrames[p * S + static_cast<size_t>(jd.child)];
+                if (mb.allFinite()) {
+                    const double c = ((mb.array() * rel.array()).sum() - 1.0) / 2.0;
+                    (*out)[3 * kP + p] = std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg;
+                }
+            }
+        }
+        it = cache.emplace(key, std::move(out)).first;
+    }
     if (it == cache.end()) {
         const auto& Rp = findOrCalcFrames(trial, static_cast<size_t>(jd.parent), ps);
         const auto& Rc = findOrCalcFrames(trial, static_cast<size_t>(jd.child), cs);
@@ -741,7 +782,14 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                     row.rmse = summarise(rmses);
                     row.geo = summarise(geos);
                     calcAgreement(keptK, keptMb, row);
-                    if (!keptK.empty()) {
+                    // The IK row of trials without an angles file has no curve to show.
+                    const bool emptyIk =
+                        kMethodRows[r] == "IK" &&
+                        std::none_of(keptK.begin(), keptK.end(), [](const auto& c) {
+                            return std::any_of(c.begin(), c.end(),
+                                               [](double v) { return std::isfinite(v); });
+                        });
+                    if (!keptK.empty() && !emptyIk) {
                         entry.curve =
                             CohortCurveRow{static_cast<int>(m),
                                            static_cast<int>(j),

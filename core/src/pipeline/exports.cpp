@@ -225,6 +225,9 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
                 };
                 emit(src.jointAngles(ti, -1, static_cast<size_t>(*joint)), "mb", "");
                 for (size_t r = 0; r < kMethodRows.size(); ++r) {
+                    if (kMethodRows[r] == "IK" && t.ikAngles.empty()) {
+                        continue; // no angles file: the row is empty, not written
+                    }
                     emit(src.jointAngles(ti, static_cast<int>(r), static_cast<size_t>(*joint)),
                          "kinect", kMethodRows[r]);
                 }

@@ -55,6 +55,7 @@ std::string PreparationCache::signTrial(const std::string& subjectSignature, con
     for (const auto& k : t.kinect) {
         s.add(getFileSignature(k));
     }
+    s.add(t.angles.empty() ? std::string() : getFileSignature(t.angles));
     if (const auto e = edits.events.find(key); e != edits.events.end()) {
         for (const auto& p : {e->second.mb, e->second.kinect1, e->second.kinect2}) {
             s.add(p ? p->startS : -1e300).add(p ? p->endS : -1e300);

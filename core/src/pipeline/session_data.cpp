@@ -1,5 +1,8 @@
 #include "kinframe/pipeline/session_data.h"
 
+#include "kinframe/io/angle_map.h"
+#include "kinframe/io/motion.h"
+
 #include "bodies.h"
 #include "preparation_cache.h"
 #include "streams.h"
@@ -681,6 +684,49 @@ void anchorAtRepetitionStart(const BodyModel& model, const UniformStream& ks,
     }
 }
 
+// A markerless tool's own joint angles (the trial's "angles" file, in the clock of its first
+// markerless stream) at the 101 normalised times of that stream's events, mapped to KinFrame's
+// joints and axes by resources/angles: joints × 3 × 101 degrees, NaN where the map has no
+// coordinate; and a note naming the map.
+Result<std::pair<std::vector<double>, std::string>>
+normaliseExternalAngles(const std::string& path, const BodyModel& model, const EventPair& events) {
+    auto table = io::readOpenSimStorage(path);
+    if (!table) {
+        return table.error();
+    }
+    auto map = io::findAngleMapFor(*table);
+    if (!map) {
+        return map.error();
+    }
+    auto plan = TimeNormalisation::make(table->times, events);
+    if (!plan) {
+        Error e = plan.error();
+        e.file = path;
+        return e;
+    }
+    const size_t J = model.joints.size();
+    std::vector<double> out(J * 3 * 101, NAN);
+    std::vector<double> column(table->rowCount()), norm(101);
+    size_t mapped = 0;
+    for (const io::AngleMapEntry& e : (*map)->entries) {
+        const auto joint = model.findJoint(e.joint);
+        if (!joint || table->findColumn(e.column) < 0) {
+            continue;
+        }
+        for (size_t k = 0; k < column.size(); ++k) {
+            column[k] = io::getMappedAngle(*table, e, k);
+        }
+        plan->evaluate(column, norm);
+        std::copy(norm.begin(), norm.end(),
+                  out.begin() +
+                      static_cast<long>(
+                          (static_cast<size_t>(*joint) * 3 + static_cast<size_t>(e.axis)) * 101));
+        ++mapped;
+    }
+    return std::make_pair(std::move(out), "angles " + path + ": " + std::to_string(mapped) +
+                                              " coordinates by the " + (*map)->id + " map (IK)");
+}
+
 Result<PreparedTrial>
 prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel& model,
              const std::vector<MovementDef>& movements, const PreparedSubject& subject,
@@ -846,6 +892,14 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
         return withContext(kN.error(), t.kinect[k], pt.key + " (Kinect events)");
     }
     pt.kinectNorm = std::move(*kN);
+    if (!t.angles.empty()) {
+        auto ik = normaliseExternalAngles(t.angles, model, pt.kinectEvents.front());
+        if (!ik) {
+            return withContext(ik.error(), t.angles, pt.key + " (its angles file)");
+        }
+        pt.ikAngles = std::move(ik->first);
+        pt.quality.notes.push_back(ik->second);
+    }
     // Marker-based frames: clusters for the limbs (static calibration), markers for the rest.
     pt.mbFrames.assign(101 * S, makeNanMatrix());
     pt.mbFlags.assign(101 * S, 0u);

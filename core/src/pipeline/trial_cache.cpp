@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 5\n";
+constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 6\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
 constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 2\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
@@ -261,6 +261,7 @@ template <class A, class Trial> void visitTrial(A& a, Trial& t) {
     a(t.mbFrames);
     a(t.mbFlags);
     a(t.kinectNorm);
+    a(t.ikAngles);
     a(t.quality.mbSamplesFilled);
     a(t.quality.kinectSamplesFilled);
     a(t.quality.kinectInferred);

@@ -11,8 +11,10 @@ namespace kinframe {
 
 /// TP three points; HH Householder; EB Eberly; SP square plate; SF spherical;
 /// PM projection matrix; PT parallel transport; KS the sensor's own joint orientation
-/// (METHODS.md §10), where the Kinect file has orientations.
-enum class Method { TP, HH, EB, SP, SF, PM, PT, KS };
+/// (METHODS.md §10), where the Kinect file has orientations. IK is no frame method: the fixed
+/// row of a markerless tool's own joint angles (a trial's "angles" file), never a segment's
+/// choice, so it is not in kAllMethods and findMethod does not name it.
+enum class Method { TP, HH, EB, SP, SF, PM, PT, KS, IK };
 
 inline constexpr Method kAllMethods[] = {Method::TP, Method::HH, Method::EB, Method::SP,
                                          Method::SF, Method::PM, Method::PT, Method::KS};

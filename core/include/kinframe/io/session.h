@@ -21,6 +21,9 @@ struct TrialRef {
     std::string mb;                  // absolute paths once loaded
     std::vector<std::string> kinect; // one or two streams
     std::string truth;               // optional
+    /// A markerless tool's own joint angles for the trial (`"angles": "walk.mot"`, an OpenSim
+    /// storage in the clock of the trial's first markerless stream): the method row IK.
+    std::string angles;
 };
 
 struct SubjectRef {

@@ -27,7 +27,7 @@ struct InitOptions {
 struct FoundFile {
     std::string path;    // relative to the folder
     std::string format;  // sniffFormat's name, "" when not a recording
-    std::string device;  // "mb" or "kinect" (from content), "" when not a recording
+    std::string device;  // "mb", "kinect" or "angles" (from content), "" when not a recording
     std::string tracker; // the markerless tracker of a Kinect-side file ("kinect_v2" …)
     std::string subject;
     std::string movement; // a movement id, "static", or the name as the path gives it
@@ -45,6 +45,7 @@ struct FoundTrial {
     int repetition = 1;
     std::string mb;                  // relative path
     std::vector<std::string> kinect; // relative paths, kinect1 first
+    std::string angles;              // a markerless tool's own angles (.mot), relative; or ""
     bool isStatic = false;
     bool excluded = false;
     std::string note; // "static by least motion", "repetition from file order"

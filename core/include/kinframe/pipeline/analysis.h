@@ -20,9 +20,10 @@
 
 namespace kinframe::pipeline {
 
-/// The statistics rows: every Kinect segment with one method, and "selected".
-inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP",      "SF",
-                                                     "PM", "PT", "KS", "selected"};
+/// The statistics rows: every Kinect segment with one method, the fixed row IK (a trial's own
+/// angles file, n/a without one) and "selected".
+inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP", "SF",
+                                                     "PM", "PT", "KS", "IK", "selected"};
 
 /// What the analysis depends on besides the prepared data.
 struct AnalysisSettings {

@@ -90,6 +90,10 @@ struct PreparedTrial {
     std::vector<Mat3> mbFrames;    // 101 × segments
     std::vector<unsigned> mbFlags; // 101 × segments
     std::vector<Vec3> kinectNorm;  // 101 × 25 (or 100 with orientations), the chosen sensor
+    /// The trial's "angles" file (a markerless tool's own inverse kinematics) at the normalised
+    /// times of its first stream's events: joints × 3 × 101 degrees, NaN where unmapped; empty
+    /// without such a file. The method row IK.
+    std::vector<double> ikAngles;
 
     TrialQuality quality;
     std::string truthPath;
