@@ -712,6 +712,55 @@ int runMotionInfo(const std::string& file, bool asJson) {
     return 0;
 }
 
+// `export SESSION --trial KEY --to mot|sto --out FILE`: one trial's angles as OpenSim storage.
+int runExport(const std::string& folder, const std::string& key, const std::string& to,
+              const std::string& out) {
+    using namespace kinframe;
+    const std::string ext = std::filesystem::path(out).extension().string();
+    if (ext != "." + to) {
+        std::cerr << "kinframe-cli export: --out " << out << " does not end in ." << to << " (--to "
+                  << to << ")\n";
+        return 2;
+    }
+    auto loaded = loadSessionAndEdits(folder, "export");
+    if (!loaded) {
+        return 1;
+    }
+    const io::Edits& edits = loaded->second;
+    const io::Session one =
+        loaded->first.selectTrials([&key](const std::string& k) { return k == key; });
+    if (one.subjects.empty()) {
+        std::cerr << "kinframe-cli export: no trial " << key << " in " << folder
+                  << " (SUBJECT/MOVEMENT/REPETITION, e.g. S01/knee_flexion/1)\n";
+        return 1;
+    }
+    pipeline::ProcessingOptions po = pipeline::makeProcessingOptions(edits);
+    po.useCache = true;
+    auto data = pipeline::prepareSession(one, edits, po);
+    if (!data) {
+        std::cerr << "kinframe-cli export: " << data.error().str() << '\n';
+        return 1;
+    }
+    auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
+    pipeline::Analysis analysis(shared);
+    analysis.recompute(pipeline::makeAnalysisSettings(shared->model, edits));
+    size_t trial = shared->trials.size();
+    for (size_t i = 0; i < shared->trials.size(); ++i) {
+        trial = shared->trials[i].key == key ? i : trial;
+    }
+    if (trial == shared->trials.size()) {
+        std::cerr << "kinframe-cli export: " << key << " was not prepared\n";
+        return 1;
+    }
+    if (auto st = io::writeFileAtomically(out, pipeline::formatTrialStorage(analysis, trial));
+        !st) {
+        std::cerr << "kinframe-cli export: " << st.error().str() << '\n';
+        return 1;
+    }
+    std::cout << "wrote " << out << ": the angles of " << key << " (" << to << ")\n";
+    return 0;
+}
+
 int runInfo(const std::string& file, bool asJson) {
     if (kinframe::io::sniffFormat(file) == "opensim-storage") {
         return runMotionInfo(file, asJson);
@@ -1167,6 +1216,18 @@ int runCli(int argc, char** argv) {
         ->check(CLI::IsMember({"kinect-csv", "trc", "c3d", "qtm-tsv"}));
     convert->add_option("--out", convertOut, "The file to write")->required();
 
+    auto* exportCmd = app.add_subcommand(
+        "export", "Write one trial's angle curves as an OpenSim .mot/.sto (MB and every method)");
+    std::string exportSession, exportTrial, exportTo, exportOut;
+    exportCmd->add_option("SESSION", exportSession, "Session folder or its session.json")
+        ->required();
+    exportCmd->add_option("--trial", exportTrial, "The trial: SUBJECT/MOVEMENT/REPETITION")
+        ->required();
+    exportCmd->add_option("--to", exportTo, "mot or sto")
+        ->required()
+        ->check(CLI::IsMember({"mot", "sto"}));
+    exportCmd->add_option("--out", exportOut, "The file to write (.mot or .sto)")->required();
+
     auto* import = app.add_subcommand("import", "Make a session from a dataset's own files");
     auto* importKeraal = import->add_subcommand(
         "keraal", "Pair the KERAAL Kinect and Vicon files of a folder into a session");
@@ -1329,6 +1390,9 @@ int runCli(int argc, char** argv) {
     }
     if (convert->parsed()) {
         return runConvert(convertFile, convertTo, convertOut);
+    }
+    if (exportCmd->parsed()) {
+        return runExport(exportSession, exportTrial, exportTo, exportOut);
     }
     if (importKeraal->parsed()) {
         return runImportKeraal(keraalDir, keraalOut, keraalForce);

@@ -3,6 +3,7 @@
 
 #include "cli_run.h"
 #include "kinframe/io/atomic_file.h"
+#include "kinframe/io/motion.h"
 #include "kinframe/io/session.h"
 #include "kinframe/model/movements.h"
 #include "kinframe/version.h"
@@ -17,6 +18,7 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 using kinframe::test::CliRun;
 using kinframe::test::runCli;
@@ -872,4 +874,57 @@ TEST(CliProcess, StreamedCachedAndWholeCohortExportsAgreeOnAMultiJointMovement) 
         EXPECT_EQ(quality[i], quality[0]) << "run " << i;
         EXPECT_EQ(stats[i], stats[0]) << "run " << i;
     }
+}
+
+// `export … --to mot` writes one trial's curves as OpenSim storage; KinFrame's own reader opens
+// it again with the very curves of curves.csv (to its 6 decimals), columns named
+// JOINT_AXIS_SYSTEM; a wrong extension is a usage error.
+TEST(CliExport, AMotOfOneTrialOpensAgainWithTheSameCurves) {
+    const std::string dir = tempDir("export_mot");
+    fs::remove_all(dir);
+    fs::copy(kMini, dir, fs::copy_options::recursive);
+    const CliRun p = runCli("process \"" + dir + "\" --out \"" + dir + "/out\" --quiet");
+    ASSERT_EQ(p.code, 0) << p.output;
+    const std::string mot = dir + "/knee.mot";
+    const CliRun e =
+        runCli("export \"" + dir + "\" --trial S01/knee_flexion/1 --to mot --out \"" + mot + "\"");
+    ASSERT_EQ(e.code, 0) << e.output;
+    auto t = kinframe::io::readOpenSimStorage(mot);
+    ASSERT_TRUE(t.ok()) << t.error().str();
+    EXPECT_EQ(t->rowCount(), 101u);
+    EXPECT_TRUE(t->inDegrees);
+    const int mbCol = t->findColumn("R_knee_xi_mb");
+    const int tpCol = t->findColumn("R_knee_xi_TP");
+    ASSERT_GE(mbCol, 0);
+    ASSERT_GE(tpCol, 0);
+    EXPECT_LT(t->findColumn("R_knee_xi_IK"), 0) << "no angles file: the n/a IK row is left out";
+    // The same numbers as curves.csv's rows of that trial.
+    size_t compared = 0;
+    std::ifstream curves(dir + "/out/curves.csv");
+    std::string line;
+    while (std::getline(curves, line)) {
+        for (const auto& [system, method, col] :
+             {std::tuple<std::string, std::string, int>{"mb", "", mbCol},
+              {"kinect", "TP", tpCol}}) {
+            const std::string prefix =
+                "S01,knee_flexion,1,R_knee," + system + "," + method + ",xi,";
+            if (line.rfind(prefix, 0) != 0) {
+                continue;
+            }
+            const std::string rest = line.substr(prefix.size());
+            const size_t percent = std::stoul(rest.substr(0, rest.find(',')));
+            const double v = std::stod(rest.substr(rest.find(',') + 1));
+            EXPECT_NEAR(t->at(percent, static_cast<size_t>(col)), v, 1e-4) << line;
+            ++compared;
+        }
+    }
+    EXPECT_EQ(compared, 202u);
+    EXPECT_EQ(runCli("export \"" + dir + "\" --trial S01/knee_flexion/1 --to mot --out \"" + dir +
+                     "/knee.txt\"")
+                  .code,
+              2);
+    const CliRun none = runCli(
+        "export \"" + dir + "\" --trial S09/knee_flexion/1 --to sto --out \"" + dir + "/x.sto\"");
+    EXPECT_EQ(none.code, 1);
+    EXPECT_NE(none.output.find("no trial S09/knee_flexion/1"), std::string::npos) << none.output;
 }

@@ -152,6 +152,71 @@ std::string formatStatsCsv(const Analysis& a) {
     return formatStatsCsvOf(a.getData(), a.getTables());
 }
 
+std::string formatTrialStorage(const Analysis& a, size_t trial) {
+    const SessionData& d = a.getData();
+    const PreparedTrial& t = d.trials[trial];
+    const BodyModel& model = d.model;
+    static const char* const kAxes[3] = {"xi", "zeta", "eta"};
+    std::vector<std::string> names;
+    std::vector<std::vector<double>> columns;
+    std::vector<std::string> leftOut;
+    auto add = [&](const std::string& name, const double* v) {
+        std::vector<double> c(v, v + 101);
+        if (std::all_of(c.begin(), c.end(), [](double x) { return std::isfinite(x); })) {
+            names.push_back(name);
+            columns.push_back(std::move(c));
+        } else {
+            leftOut.push_back(name);
+        }
+    };
+    const auto mb = a.getMbAngles(trial);
+    for (const std::string& jn : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
+        const auto joint = model.findJoint(jn);
+        if (!joint) {
+            continue;
+        }
+        const size_t j = static_cast<size_t>(*joint);
+        for (size_t ax = 0; ax < 3; ++ax) {
+            const std::string base = jn + "_" + kAxes[ax] + "_";
+            add(base + "mb", mb.data() + (j * 3 + ax) * 101);
+            for (const std::string& row : kMethodRows) {
+                add(base + row, a.getJointSeries(trial, row, j)->data() + ax * 101);
+            }
+        }
+    }
+    std::string out = t.key +
+                      "\nversion=1\nnRows=101\nnColumns=" + std::to_string(names.size() + 1) +
+                      "\ninDegrees=yes\n"
+                      "KinFrame joint angles of one trial: time over its marker-based events "
+                      "(101 normalised samples), degrees, per joint, axis and system (mb, the "
+                      "Kinect methods, selected).\n";
+    if (!leftOut.empty()) {
+        out += "Left out (n/a samples):";
+        for (const auto& n : leftOut) {
+            out += " " + n;
+        }
+        out += "\n";
+    }
+    out += "endheader\ntime";
+    for (const auto& n : names) {
+        out += "\t" + n;
+    }
+    out += "\n";
+    char buf[64];
+    for (size_t p = 0; p < 101; ++p) {
+        const double time = t.mbEvents.startS +
+                            static_cast<double>(p) / 100.0 * (t.mbEvents.endS - t.mbEvents.startS);
+        std::snprintf(buf, sizeof buf, "%.6f", time);
+        out += buf;
+        for (const auto& c : columns) {
+            std::snprintf(buf, sizeof buf, "\t%.6f", c[p]);
+            out += buf;
+        }
+        out += "\n";
+    }
+    return out;
+}
+
 Status writeExports(const Analysis& a, const std::string& outDir) {
     const ExportSource source{
         a.getData(),

@@ -30,6 +30,13 @@ Status writeExports(const ExportSource& source, const std::string& outDir);
 /// The statistics table as CSV text (also the GUI's "export table").
 std::string formatStatsCsv(const Analysis& analysis);
 
+/// One trial's angle curves as an OpenSim storage (.mot/.sto; README "The command line",
+/// `export`): `time` over the trial's MB events (101 normalised samples, s), then for each joint
+/// the trial's movement analyses, each axis and each system a column `R_knee_xi_mb`,
+/// `R_knee_xi_TP`, …, `R_knee_xi_selected`, degrees (`inDegrees=yes`). Columns with any n/a
+/// sample are left out and named in the header's comment line.
+std::string formatTrialStorage(const Analysis& analysis, size_t trial);
+
 /// agreement.csv (FORMATS.md Additions): Bland–Altman and ICC per movement × joint × method ×
 /// axis, n/a below 3 subjects.
 std::string formatAgreementCsv(const Analysis& analysis);
