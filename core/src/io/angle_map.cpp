@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 namespace kinframe::io {
 
@@ -15,41 +14,36 @@ namespace {
 
 using nlohmann::json;
 
+Result<AngleMap> parseAngleMap(const json& j, const std::string& path) {
+    if (j.value("format", "") != "kinframe-angle-map") {
+        return makeError("\"format\" must be \"kinframe-angle-map\"", path);
+    }
+    AngleMap m;
+    m.id = j.at("id").get<std::string>();
+    m.about = j.value("about", "");
+    m.recognise = j.at("recognise").get<std::vector<std::string>>();
+    const json entries = j.at("coordinates");
+    for (const json& e : entries) {
+        AngleMapEntry a;
+        a.joint = e.at("joint").get<std::string>();
+        const std::string axis = e.at("axis").get<std::string>();
+        a.axis = axis == "xi" ? 0 : axis == "zeta" ? 1 : axis == "eta" ? 2 : -1;
+        if (a.axis < 0) {
+            return makeError("coordinates: axis \"" + axis + "\" is not xi, zeta or eta", path);
+        }
+        a.column = e.at("column").get<std::string>();
+        a.sign = e.value("sign", 1.0);
+        a.offsetDeg = e.value("offset_deg", 0.0);
+        if (a.sign != 1.0 && a.sign != -1.0) {
+            return makeError("coordinates: sign must be 1 or -1", path);
+        }
+        m.entries.push_back(a);
+    }
+    return m;
+}
+
 Result<AngleMap> loadAngleMap(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-        return makeError("cannot open file", path);
-    }
-    try {
-        const json j = json::parse(f);
-        if (j.value("format", "") != "kinframe-angle-map") {
-            return makeError("\"format\" must be \"kinframe-angle-map\"", path);
-        }
-        AngleMap m;
-        m.id = j.at("id").get<std::string>();
-        m.about = j.value("about", "");
-        m.recognise = j.at("recognise").get<std::vector<std::string>>();
-        const json entries = j.at("coordinates");
-        for (const json& e : entries) {
-            AngleMapEntry a;
-            a.joint = e.at("joint").get<std::string>();
-            const std::string axis = e.at("axis").get<std::string>();
-            a.axis = axis == "xi" ? 0 : axis == "zeta" ? 1 : axis == "eta" ? 2 : -1;
-            if (a.axis < 0) {
-                return makeError("coordinates: axis \"" + axis + "\" is not xi, zeta or eta", path);
-            }
-            a.column = e.at("column").get<std::string>();
-            a.sign = e.value("sign", 1.0);
-            a.offsetDeg = e.value("offset_deg", 0.0);
-            if (a.sign != 1.0 && a.sign != -1.0) {
-                return makeError("coordinates: sign must be 1 or -1", path);
-            }
-            m.entries.push_back(a);
-        }
-        return m;
-    } catch (const json::exception& e) {
-        return makeError(std::string("not a valid angle map: ") + e.what(), path);
-    }
+    return detail::loadJsonFile(path, "angle map", parseAngleMap);
 }
 
 } // namespace

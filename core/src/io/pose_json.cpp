@@ -7,6 +7,7 @@
 // - OpenPose's per-image JSON (2D keypoints in pixels: named, never processed).
 
 #include "kinframe/io/recording.h"
+#include "kinframe/io/skeleton.h"
 #include "kinframe/io/text.h"
 
 #include <nlohmann/json.hpp>
@@ -20,28 +21,15 @@ namespace {
 
 using nlohmann::json;
 
-const std::vector<std::string>& azureJointNames() {
-    static const std::vector<std::string> names = {
-        "PELVIS",        "SPINE_NAVEL",    "SPINE_CHEST",    "NECK",        "CLAVICLE_LEFT",
-        "SHOULDER_LEFT", "ELBOW_LEFT",     "WRIST_LEFT",     "HAND_LEFT",   "HANDTIP_LEFT",
-        "THUMB_LEFT",    "CLAVICLE_RIGHT", "SHOULDER_RIGHT", "ELBOW_RIGHT", "WRIST_RIGHT",
-        "HAND_RIGHT",    "HANDTIP_RIGHT",  "THUMB_RIGHT",    "HIP_LEFT",    "KNEE_LEFT",
-        "ANKLE_LEFT",    "FOOT_LEFT",      "HIP_RIGHT",      "KNEE_RIGHT",  "ANKLE_RIGHT",
-        "FOOT_RIGHT",    "HEAD",           "NOSE",           "EYE_LEFT",    "EAR_LEFT",
-        "EYE_RIGHT",     "EAR_RIGHT"};
-    return names;
-}
-
-const std::vector<std::string>& blazePoseNames() {
-    static const std::vector<std::string> names = {
-        "NOSE",        "LEFT_EYE_INNER",  "LEFT_EYE",        "LEFT_EYE_OUTER", "RIGHT_EYE_INNER",
-        "RIGHT_EYE",   "RIGHT_EYE_OUTER", "LEFT_EAR",        "RIGHT_EAR",      "MOUTH_LEFT",
-        "MOUTH_RIGHT", "LEFT_SHOULDER",   "RIGHT_SHOULDER",  "LEFT_ELBOW",     "RIGHT_ELBOW",
-        "LEFT_WRIST",  "RIGHT_WRIST",     "LEFT_PINKY",      "RIGHT_PINKY",    "LEFT_INDEX",
-        "RIGHT_INDEX", "LEFT_THUMB",      "RIGHT_THUMB",     "LEFT_HIP",       "RIGHT_HIP",
-        "LEFT_KNEE",   "RIGHT_KNEE",      "LEFT_ANKLE",      "RIGHT_ANKLE",    "LEFT_HEEL",
-        "RIGHT_HEEL",  "LEFT_FOOT_INDEX", "RIGHT_FOOT_INDEX"};
-    return names;
+// The joints of a tracker in its own index order: its skeleton file's (resources/skeletons).
+Result<std::vector<std::string>> trackerJoints(const std::string& id, const std::string& name) {
+    auto s = findSkeleton(id);
+    if (!s) {
+        Error e = s.error();
+        e.file = name;
+        return e;
+    }
+    return (*s)->joints;
 }
 
 // The 1-based line and column of a byte offset.
@@ -109,13 +97,18 @@ Result<Recording> parseAzure(const json& j, const std::string& name) {
     Recording r;
     r.format = "azure-kinect-json";
     r.file = name;
-    r.labels = azureJointNames();
+    auto joints = trackerJoints("azure_kinect", name);
+    if (!joints) {
+        return joints.error();
+    }
+    r.labels = std::move(*joints);
     if (j.contains("joint_names")) {
         const json& names = j.at("joint_names");
-        if (!names.is_array() || names.size() != 32) {
-            return badField(name, "joint_names", "the 32 Azure Kinect joint names");
+        if (!names.is_array() || names.size() != r.labels.size()) {
+            return badField(name, "joint_names",
+                            "the " + std::to_string(r.labels.size()) + " Azure Kinect joint names");
         }
-        for (size_t i = 0; i < 32; ++i) {
+        for (size_t i = 0; i < r.labels.size(); ++i) {
             if (!names[i].is_string()) {
                 return badField(name, "joint_names", "strings");
             }
@@ -225,7 +218,12 @@ Result<Recording> parseMediaPipe(const json& j, const std::string& name) {
     Recording r;
     r.format = "mediapipe-json";
     r.file = name;
-    r.labels = blazePoseNames();
+    auto joints = trackerJoints("blazepose33", name);
+    if (!joints) {
+        return joints.error();
+    }
+    r.labels = std::move(*joints);
+    const size_t J = r.labels.size();
     const json& frames = j.at("frames");
     if (!frames.is_array()) {
         return badField(name, "frames", "an array of frames");
@@ -241,11 +239,11 @@ Result<Recording> parseMediaPipe(const json& j, const std::string& name) {
         times.push_back(t);
         const json none = json::array();
         const json& lm = f.contains("world_landmarks") ? f["world_landmarks"] : none;
-        if (!lm.is_array() || (!lm.empty() && lm.size() != 33)) {
+        if (!lm.is_array() || (!lm.empty() && lm.size() != J)) {
             return badField(name, where + ".world_landmarks",
-                            "33 landmarks (or none where no body was found)");
+                            std::to_string(J) + " landmarks (or none where no body was found)");
         }
-        for (size_t i = 0; i < 33; ++i) {
+        for (size_t i = 0; i < J; ++i) {
             Vec3 p = Vec3::Constant(NAN);
             int state = 0;
             if (!lm.empty()) {
@@ -300,12 +298,13 @@ Result<Recording> parseOpenPose(const json& j, const std::string& name) {
         }
         count = std::max(count, p["pose_keypoints_2d"].size() / 3);
     }
-    if (count == 25) {
+    auto body25b = trackerJoints("body25b", name);
+    if (!body25b) {
+        return body25b.error();
+    }
+    if (count == body25b->size()) {
         // BODY_25B order (Pose2Sim's; OpenPose's default BODY_25 has as many keypoints).
-        r.labels = {"Nose",   "LEye",    "REye",      "LEar",   "REar", "LShoulder", "RShoulder",
-                    "LElbow", "RElbow",  "LWrist",    "RWrist", "LHip", "RHip",      "LKnee",
-                    "RKnee",  "LAnkle",  "RAnkle",    "Neck",   "Head", "LBigToe",   "LSmallToe",
-                    "LHeel",  "RBigToe", "RSmallToe", "RHeel"};
+        r.labels = std::move(*body25b);
         r.tracker = "body25b";
         r.trackerMatch = "body25b (25 keypoints in BODY_25B order, as Pose2Sim writes them; "
                          "OpenPose's BODY_25 has as many: a session's \"tracker\" decides)";

@@ -4,13 +4,32 @@
 
 #include "kinframe/util/result.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <string>
 #include <vector>
 
 namespace kinframe::io::detail {
+
+/// One data file: parsed as JSON and built into an item by build(json, path); a file that
+/// cannot be opened or read is an error naming it ("not a valid WHAT: …").
+template <class Build>
+auto loadJsonFile(const std::string& path, const std::string& what, const Build& build)
+    -> decltype(build(nlohmann::json(), path)) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) {
+        return makeError("cannot open file", path);
+    }
+    try {
+        return build(nlohmann::json::parse(f), path);
+    } catch (const nlohmann::json::exception& e) {
+        return makeError("not a valid " + what + ": " + e.what(), path);
+    }
+}
 
 template <class T, class Load>
 Result<std::vector<T>> loadResourceFolder(const std::string& dir, const Load& load) {

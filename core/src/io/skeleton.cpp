@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 
 namespace kinframe::io {
 
@@ -106,6 +105,12 @@ Result<Skeleton> parseSkeleton(const json& j, const std::string& path) {
             s.aliases[static_cast<size_t>(i)] = list.get<std::vector<std::string>>();
         }
     }
+    for (size_t i = 0; i < s.joints.size(); ++i) {
+        s.keys.emplace_back(1, normaliseLabel(s.joints[i]));
+        for (const std::string& alias : s.aliases[i]) {
+            s.keys.back().push_back(normaliseLabel(alias));
+        }
+    }
     const std::vector<std::string>& v2 = getKinectJointNames();
     const json map = j.at("kinect_v2");
     for (const auto& [name, src] : map.items()) {
@@ -176,29 +181,16 @@ Result<Skeleton> parseSkeleton(const json& j, const std::string& path) {
 
 std::optional<int> Skeleton::findJoint(const std::string& label) const {
     const std::string n = normaliseLabel(label);
-    for (size_t i = 0; i < joints.size(); ++i) {
-        if (normaliseLabel(joints[i]) == n) {
+    for (size_t i = 0; i < keys.size(); ++i) {
+        if (std::find(keys[i].begin(), keys[i].end(), n) != keys[i].end()) {
             return static_cast<int>(i);
-        }
-        for (const std::string& a : aliases[i]) {
-            if (normaliseLabel(a) == n) {
-                return static_cast<int>(i);
-            }
         }
     }
     return std::nullopt;
 }
 
 Result<Skeleton> loadSkeleton(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-        return makeError("cannot open file", path);
-    }
-    try {
-        return parseSkeleton(json::parse(f), path);
-    } catch (const json::exception& e) {
-        return makeError(std::string("not a valid skeleton file: ") + e.what(), path);
-    }
+    return detail::loadJsonFile(path, "skeleton file", parseSkeleton);
 }
 
 std::string getDefaultSkeletonsDir() {

@@ -39,7 +39,9 @@ struct Skeleton {
     std::vector<std::string> joints;
     std::vector<int> parents;                      // −1 for a root
     std::vector<std::vector<std::string>> aliases; // per joint: other names files use
-    std::array<KinectV2Source, 25> kinect;         // by Kinect v2 JointType
+    /// Per joint, its name and aliases as findJoint compares them (made by loadSkeleton).
+    std::vector<std::vector<std::string>> keys;
+    std::array<KinectV2Source, 25> kinect; // by Kinect v2 JointType
 
     /// Index of a joint by its name or an alias, ignoring case and a "Subject:" prefix.
     [[nodiscard]] std::optional<int> findJoint(const std::string& label) const;
