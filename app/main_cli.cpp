@@ -3,6 +3,7 @@
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
 #include "kinframe/io/motion.h"
+#include "kinframe/io/readers.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/io/session_init.h"
@@ -678,7 +679,7 @@ int runConvert(const std::string& file, const std::string& to, const std::string
 
 // `info` of an OpenSim storage: its coordinates, rows and times.
 int runMotionInfo(const std::string& file, bool asJson) {
-    auto t = kinframe::io::readOpenSimStorage(file);
+    auto t = kinframe::io::readMotionTable(file);
     if (!t) {
         std::cerr << "kinframe-cli info: " << t.error().str() << '\n';
         return 1;
@@ -688,7 +689,7 @@ int runMotionInfo(const std::string& file, bool asJson) {
     if (asJson) {
         nlohmann::json j;
         j["file"] = kinframe::io::toUtf8(file);
-        j["format"] = "opensim-storage";
+        j["format"] = kinframe::io::sniffFormat(file);
         j["content"] = "joint angles";
         j["name"] = t->name;
         j["rate_hz"] = rate;
@@ -700,11 +701,12 @@ int runMotionInfo(const std::string& file, bool asJson) {
         return 0;
     }
     std::cout << file << '\n'
-              << "  format    opensim-storage (" << t->name << ")\n"
+              << "  format    " << kinframe::io::sniffFormat(file) << " (" << t->name << ")\n"
               << "  rate      " << rate << " Hz\n"
               << "  frames    " << t->rowCount() << " (" << duration << " s)\n"
               << "  content   joint angles (" << (t->inDegrees ? "degrees" : "radians")
-              << "; translations in m)\n"
+              << (kinframe::io::sniffFormat(file) == "opensim-storage" ? "; translations in m)\n"
+                                                                       : ")\n")
               << "  columns   " << t->columns.size() << '\n';
     for (const auto& c : t->columns) {
         std::cout << "    " << c << '\n';
@@ -762,7 +764,8 @@ int runExport(const std::string& folder, const std::string& key, const std::stri
 }
 
 int runInfo(const std::string& file, bool asJson) {
-    if (kinframe::io::sniffFormat(file) == "opensim-storage") {
+    if (const auto* entry = kinframe::io::findReader(kinframe::io::sniffFormat(file));
+        entry != nullptr && entry->parseMotion) {
         return runMotionInfo(file, asJson);
     }
     auto rec = kinframe::io::readRecording(file);

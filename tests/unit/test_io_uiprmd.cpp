@@ -3,6 +3,7 @@
 // numbers, the conventions the files were found to follow (camera space, SDK sides, the local
 // axis along each bone), the Vicon markers, and gzip read transparently and refused when damaged.
 
+#include "kinframe/io/readers.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 #include "real_samples.h"
@@ -238,6 +239,22 @@ TEST(UiPrmd, ViconPositionsAreThe39PlugInGaitMarkersInMetres) {
         auto a = readRecording(angles);
         ASSERT_FALSE(a.ok());
         EXPECT_NE(a.error().str().find("Vicon positions file"), std::string::npos);
+        // It is a table of angle channels: readMotionTable (and `info`) reads it, a row per
+        // positions frame, in degrees, its first value as the file has it.
+        auto t = readMotionTable(angles);
+        ASSERT_TRUE(t.ok()) << t.error().str();
+        EXPECT_EQ(t->columns.size(), 117u);
+        EXPECT_EQ(t->columns[45], "angle_45");
+        EXPECT_EQ(t->rowCount(), r->frameCount());
+        EXPECT_TRUE(t->inDegrees);
+        EXPECT_DOUBLE_EQ(t->at(0, 0), 2.403870);
+        const auto want = readCsvRows(angles);
+        ASSERT_EQ(want.size(), t->rowCount());
+        for (size_t c = 0; c < 117; ++c) {
+            EXPECT_DOUBLE_EQ(t->at(want.size() - 1, c), want.back()[c]) << c;
+        }
+        EXPECT_DOUBLE_EQ(t->times[1], 0.01);
+        EXPECT_FALSE(readMotionTable(path).ok()) << "a positions file is no table of angles";
     }
 }
 

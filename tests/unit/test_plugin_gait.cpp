@@ -5,6 +5,7 @@
 // same model.
 
 #include "kinframe/geometry/euler.h"
+#include "kinframe/io/motion.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 #include "kinframe/model/body_model.h"
@@ -150,29 +151,16 @@ TEST(PluginGait, HipAndKneeFlexionAgreeWithPluginGaitAngleChannels) {
             }
             auto rec = io::readUiPrmdVicon(pos);
             ASSERT_TRUE(rec.ok()) << rec.error().str();
-            auto angles = io::readMaybeGzip(ang);
-            ASSERT_TRUE(angles.ok());
-            std::vector<std::vector<double>> rows;
-            {
-                std::stringstream lines(*angles);
-                for (std::string l; std::getline(lines, l);) {
-                    std::vector<double> row;
-                    std::stringstream f(l);
-                    for (std::string x; std::getline(f, x, ',');) {
-                        row.push_back(std::strtod(x.c_str(), nullptr));
-                    }
-                    if (row.size() == 117) {
-                        rows.push_back(row);
-                    }
-                }
-            }
-            ASSERT_EQ(rows.size(), rec->frameCount()) << name;
+            auto angles = io::readUiPrmdViconAngles(ang);
+            ASSERT_TRUE(angles.ok()) << angles.error().str();
+            ASSERT_EQ(angles->columns.size(), 117u);
+            ASSERT_EQ(angles->rowCount(), rec->frameCount()) << name;
             ++trials;
             for (const Channel& ch : channels) {
                 const JointDef& j = m.joints[static_cast<size_t>(*m.findJoint(ch.joint))];
                 std::vector<double> ours, theirs;
                 for (size_t k = 0; k < rec->frameCount(); ++k) {
-                    const double* ref = &rows[k][static_cast<size_t>(ch.column)];
+                    const double* ref = &angles->values[k * 117 + static_cast<size_t>(ch.column)];
                     if (ref[0] == 0.0 && ref[1] == 0.0 && ref[2] == 0.0) {
                         continue;
                     }

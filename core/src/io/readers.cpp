@@ -121,12 +121,13 @@ std::vector<ReaderEntry> makeReaders() {
          [](const SniffInput& in) { return sniffUiPrmd(in.first) == "uiprmd-vicon-angles"; },
          [](const std::string& path) -> Result<Recording> {
              return makeError("a UI-PRMD Vicon angles file (model outputs, not markers): "
-                              "KinFrame reads the Vicon positions file beside it",
+                              "KinFrame reads the Vicon positions file beside it (info lists "
+                              "this file's angle channels)",
                               path);
          },
          {},
-         {},
-         ""});
+         parseUiPrmdViconAngles,
+         "uiprmd_vicon_angles"});
     add({"kinectreader-csv",
          "KinectReader CSV",
          {},
@@ -234,6 +235,20 @@ const ReaderEntry* findReader(const std::string& format) {
         }
     }
     return nullptr;
+}
+
+Result<MotionTable> readMotionTable(const std::string& path) {
+    const ReaderEntry* e = findReader(sniffFormat(path));
+    if (e == nullptr || !e->parseMotion) {
+        return makeError("not a table of joint angles (an OpenSim .mot/.sto or a UI-PRMD "
+                         "Vicon angles file)",
+                         path);
+    }
+    auto text = readMaybeGzip(path);
+    if (!text) {
+        return text.error();
+    }
+    return e->parseMotion(*text, path);
 }
 
 const ReaderEntry* findFuzzReader(const std::string& name) {

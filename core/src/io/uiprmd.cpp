@@ -10,6 +10,8 @@
 // All of this was checked on the files (tests/unit/test_io_uiprmd.cpp).
 
 #include "kinframe/io/recording.h"
+
+#include "kinframe/io/motion.h"
 #include "kinframe/io/text.h"
 #include "read_text.h"
 
@@ -354,6 +356,39 @@ Result<Recording> parseUiPrmdVicon(std::string_view text, const std::string& nam
     }
     r.nominalTimes = true;
     return finishRead(std::move(r));
+}
+
+Result<MotionTable> parseUiPrmdViconAngles(std::string_view text, const std::string& name) {
+    LineReader in = LineReader::fromMemory(text, name);
+    auto rows = readRows(in, kViconFields, "117 Plug-in Gait angle channels",
+                         "an angle in degrees (nan: not computed)", true, nullptr);
+    if (!rows) {
+        return rows.error();
+    }
+    MotionTable t;
+    t.file = name;
+    t.name = "UI-PRMD Vicon angles";
+    t.inDegrees = true;
+    for (size_t c = 0; c < kViconFields; ++c) {
+        t.columns.push_back("angle_" + std::to_string(c));
+    }
+    const size_t frames = rows->size() / kViconFields;
+    for (size_t k = 0; k < frames; ++k) {
+        t.times.push_back(static_cast<double>(k) / 100.0);
+    }
+    t.values = std::move(*rows);
+    if (t.times.empty()) {
+        return makeError("no rows of angles", name);
+    }
+    return t;
+}
+
+Result<MotionTable> readUiPrmdViconAngles(const std::string& path) {
+    auto text = readText(path);
+    if (!text) {
+        return text.error();
+    }
+    return parseUiPrmdViconAngles(*text, path);
 }
 
 Result<Recording> readUiPrmdVicon(const std::string& path) {

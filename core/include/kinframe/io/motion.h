@@ -32,4 +32,12 @@ Result<MotionTable> parseOpenSimStorage(std::string_view text, const std::string
 /// first lines, or "version=" / "nRows=" keys).
 bool sniffOpenSimStorage(std::string_view head);
 
+/// A UI-PRMD Vicon angles file (the dataset's Plug-in Gait model outputs beside its positions
+/// files): comma-separated rows of 117 numbers, no header, no times (nominal 100 Hz). The
+/// dataset names no channel, so the columns are angle_0 … angle_116 by their index (the hip
+/// and knee flexion channels KinFrame checks its Plug-in Gait preset against are 45, 48, 57
+/// and 60: README "A real cohort").
+Result<MotionTable> readUiPrmdViconAngles(const std::string& path);
+Result<MotionTable> parseUiPrmdViconAngles(std::string_view text, const std::string& name);
+
 } // namespace kinframe::io

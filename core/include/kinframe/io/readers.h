@@ -41,6 +41,9 @@ struct ReaderEntry {
 const std::vector<ReaderEntry>& getReaders();
 /// The entry of a format, or nullptr.
 const ReaderEntry* findReader(const std::string& format);
+/// A table of joint angles read by its entry's parseMotion (chosen by content): an OpenSim
+/// storage or a UI-PRMD Vicon angles file; an error for any other file.
+Result<MotionTable> readMotionTable(const std::string& path);
 /// The entry whose fuzzName is name, or nullptr.
 const ReaderEntry* findFuzzReader(const std::string& name);
 
