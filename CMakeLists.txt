@@ -38,6 +38,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
+# LM, the learned method: xgboost's C API (libxgboost-dev). Its CMake package in Debian 12 names
+# the xgboost command-line tool, which the library package does not install: found directly.
+find_library(KINFRAME_XGBOOST_LIBRARY xgboost REQUIRED)
+find_path(KINFRAME_XGBOOST_INCLUDE_DIR xgboost/c_api.h REQUIRED)
+add_library(kinframe_xgboost INTERFACE)
+target_link_libraries(kinframe_xgboost INTERFACE "${KINFRAME_XGBOOST_LIBRARY}")
+target_include_directories(kinframe_xgboost SYSTEM INTERFACE "${KINFRAME_XGBOOST_INCLUDE_DIR}")
 if(KINFRAME_USE_JEMALLOC)
   find_library(KINFRAME_JEMALLOC_LIBRARY NAMES jemalloc)
   find_path(KINFRAME_JEMALLOC_INCLUDE_DIR NAMES jemalloc/jemalloc.h)

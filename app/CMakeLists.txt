@@ -14,12 +14,12 @@ endif()
 # what they load (about 300 libraries, a quarter of a second). Its drawing commands (plot,
 # report, video, snapshot) run kinframe-cli-render beside it: the same source with the scene
 # and the widgets.
-add_executable(kinframe-cli main_cli.cpp)
+add_executable(kinframe-cli main_cli.cpp cli_train.cpp cli_train.h)
 target_link_libraries(kinframe-cli PRIVATE kinframe_allocator)
 target_link_libraries(kinframe-cli PRIVATE kinframe_core CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb kinframe_warnings)
 if(KINFRAME_BUILD_GUI)
   target_compile_definitions(kinframe-cli PRIVATE KINFRAME_RENDER_HELPER="kinframe-cli-render")
-  add_executable(kinframe-cli-render main_cli.cpp)
+  add_executable(kinframe-cli-render main_cli.cpp cli_train.cpp cli_train.h)
   target_link_libraries(kinframe-cli-render PRIVATE kinframe_allocator)
   target_link_libraries(kinframe-cli-render PRIVATE kinframe_core CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb kinframe_warnings)
   add_dependencies(kinframe-cli kinframe-cli-render)

@@ -7,6 +7,7 @@
 #include "Panels.h"
 #include "kinframe/geometry/euler.h"
 #include "kinframe/geometry/methods.h"
+#include "kinframe/learn/learned.h"
 #include "kinframe/version.h"
 #include "kinframe/widgets/CurvePlot.h"
 #include "kinframe/widgets/Timeline.h"
@@ -349,10 +350,16 @@ void MainWindow::fillMethods() {
         m_methods->setVerticalHeaderItem(r, new QTableWidgetItem(qs(model.segments[s].name)));
         auto* method = new QComboBox;
         for (Method m : kAllMethods) {
+            const MethodInfo& info = getMethodInfo(m);
             method->addItem(
-                QString::fromLatin1(toString(m).data(), static_cast<int>(toString(m).size())));
+                QString::fromLatin1(info.name.data(), static_cast<int>(info.name.size())));
+            method->setItemData(
+                method->count() - 1,
+                QString::fromUtf8(info.title.data(), static_cast<int>(info.title.size())),
+                Qt::ToolTipRole);
         }
-        method->setCurrentIndex(static_cast<int>(st.method));
+        method->setCurrentIndex(method->findText(QString::fromLatin1(
+            toString(st.method).data(), static_cast<int>(toString(st.method).size()))));
         auto* align = new QComboBox;
         align->addItems(
             {QStringLiteral("off"), QStringLiteral("quadrant"), QStringLiteral("static")});
@@ -383,8 +390,11 @@ void MainWindow::syncMethods() {
     for (size_t s = 0; s < d->model.segments.size(); ++s) {
         const SegmentSettings st =
             m_controller->getEdits().getSegmentSettings(d->model.segments[s].name);
-        const int values[3] = {static_cast<int>(st.method), static_cast<int>(st.align),
-                               static_cast<int>(st.branch)};
+        auto* methodBox = qobject_cast<QComboBox*>(m_methods->cellWidget(static_cast<int>(s), 0));
+        const std::string_view name = toString(st.method);
+        const int values[3] = {
+            methodBox->findText(QString::fromLatin1(name.data(), static_cast<int>(name.size()))),
+            static_cast<int>(st.align), static_cast<int>(st.branch)};
         for (int c = 0; c < 3; ++c) {
             auto* box = qobject_cast<QComboBox*>(m_methods->cellWidget(static_cast<int>(s), c));
             const QSignalBlocker block(box);
@@ -400,8 +410,10 @@ void MainWindow::onMethodEdited(int row) {
     const auto* d = m_controller->getData();
     io::Edits e = m_controller->getEdits();
     SegmentSettings st;
-    st.method = static_cast<Method>(
-        qobject_cast<QComboBox*>(m_methods->cellWidget(row, 0))->currentIndex());
+    st.method =
+        findMethod(
+            qobject_cast<QComboBox*>(m_methods->cellWidget(row, 0))->currentText().toStdString())
+            .value_or(Method::TP);
     st.align = static_cast<AlignMode>(
         qobject_cast<QComboBox*>(m_methods->cellWidget(row, 1))->currentIndex());
     st.branch = static_cast<BranchMode>(
@@ -410,6 +422,30 @@ void MainWindow::onMethodEdited(int row) {
     e.methods[seg] = st;
     m_controller->applyEdits(
         e, tr("%1: %2").arg(qs(seg)).arg(QString::fromLatin1(toString(st.method).data())));
+}
+
+bool MainWindow::setLearnedModel(const QString& path) {
+    if (m_controller->getData() == nullptr) {
+        return false;
+    }
+    io::Edits e = m_controller->getEdits();
+    if (!path.isEmpty()) {
+        const std::string abs = QFileInfo(path).absoluteFilePath().toStdString();
+        auto model = learn::loadModel(abs);
+        if (!model) {
+            QMessageBox::warning(this, tr("Learned model"),
+                                 tr("%1 is not a learned model KinFrame can use:\n%2")
+                                     .arg(path, qs(model.error().str())));
+            return false;
+        }
+        e.settings.learnedModel = abs;
+    } else {
+        e.settings.learnedModel.clear();
+    }
+    m_controller->applyEdits(e, path.isEmpty()
+                                    ? tr("No learned model")
+                                    : tr("Learned model %1").arg(QFileInfo(path).fileName()));
+    return true;
 }
 
 void MainWindow::recommend() {

@@ -362,6 +362,32 @@ void buildMainMenus(MainWindow& w) {
         });
     }
 
+    // LM's model (kinframe-cli train; settings.learned_model).
+    settingsMenu->addSeparator();
+    QAction* learned = settingsMenu->addAction(MainWindow::tr("Learned model…"));
+    learned->setObjectName(QStringLiteral("learnedModelAction"));
+    QObject::connect(learned, &QAction::triggered, self, [self] {
+        if (self->m_controller->getData() == nullptr) {
+            return;
+        }
+        const QString path =
+            QFileDialog::getOpenFileName(self, MainWindow::tr("Learned model (kinframe-cli train)"),
+                                         qs(self->m_controller->getData()->session.folder),
+                                         MainWindow::tr("KinFrame learned model (*.json)"));
+        if (!path.isEmpty()) {
+            self->setLearnedModel(path);
+        }
+    });
+    QAction* noLearned = settingsMenu->addAction(MainWindow::tr("No learned model"));
+    QObject::connect(noLearned, &QAction::triggered, self, [self] { self->setLearnedModel({}); });
+    QObject::connect(settingsMenu, &QMenu::aboutToShow, settingsMenu, [self, learned, noLearned] {
+        const std::string& now = self->m_controller->getEdits().settings.learnedModel;
+        learned->setText(
+            now.empty() ? MainWindow::tr("Learned model…")
+                        : MainWindow::tr("Learned model: %1…").arg(QFileInfo(qs(now)).fileName()));
+        noLearned->setEnabled(!now.empty());
+    });
+
     QMenu* view = self->menuBar()->addMenu(MainWindow::tr("&View"));
     const std::pair<QString, scene::CameraPreset> presets[] = {
         {MainWindow::tr("Front (1)"), scene::CameraPreset::Front},

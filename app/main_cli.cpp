@@ -9,6 +9,7 @@
 #include "kinframe/io/session_init.h"
 #include "kinframe/io/text.h"
 #include "kinframe/io/uiprmd.h"
+#include "kinframe/learn/learned.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/cohort_stream.h"
@@ -23,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_requests.h"
+#include "cli_train.h"
 #ifdef KINFRAME_WITH_PANELS
 #include "cli_panels.h"
 
@@ -140,6 +142,7 @@ struct ProcessArgs {
     int kinectLevel = 0;
     std::string clusterFit;
     std::string butterworthCutoff; // "auto" or Hz; empty: the session's
+    std::string learnedModel;      // the LM row's model; empty: the session's (learned_model)
     bool saveSettings = false;     // write this run's settings into kinframe.json
     bool keepGoing = false;
     bool quiet = false;
@@ -160,6 +163,7 @@ struct ProcessArgs {
                 {"kinect_level", kinectLevel},
                 {"cluster_fit", clusterFit},
                 {"butterworth_cutoff", butterworthCutoff},
+                {"learned_model", learnedModel},
                 {"keep_going", keepGoing},
                 {"no_twist_repair", noTwistRepair}};
     }
@@ -173,6 +177,7 @@ struct ProcessArgs {
         kinectLevel = j.at("kinect_level");
         clusterFit = j.at("cluster_fit");
         butterworthCutoff = j.value("butterworth_cutoff", "");
+        learnedModel = j.value("learned_model", "");
         keepGoing = j.at("keep_going");
         noTwistRepair = j.value("no_twist_repair", false);
     }
@@ -204,9 +209,8 @@ std::variant<ProcessSetup, int> setupProcess(const ProcessArgs& a, const char* c
         const auto eq = m.find('=');
         const auto method = eq == std::string::npos ? std::nullopt : findMethod(m.substr(eq + 1));
         if (!method) {
-            std::cerr << "kinframe-cli " << command
-                      << ": --method expects SEGMENT=METHOD (TP HH EB SP SF PM PT KS), found " << m
-                      << '\n';
+            std::cerr << "kinframe-cli " << command << ": --method expects SEGMENT=METHOD ("
+                      << getMethodNames() << "), found " << m << '\n';
             return 2;
         }
         // A segment of the session's model, or a side-less name (thigh) of one.
@@ -242,6 +246,18 @@ std::variant<ProcessSetup, int> setupProcess(const ProcessArgs& a, const char* c
     }
     if (a.noTwistRepair) {
         edits->settings.ksTwistRepair = false;
+    }
+    if (!a.learnedModel.empty()) {
+        edits->settings.learnedModel =
+            std::filesystem::absolute(a.learnedModel).lexically_normal().string();
+    }
+    if (!edits->settings.learnedModel.empty()) {
+        // A model that cannot be read is an error here, not an n/a row later.
+        if (auto m = learn::loadModel(edits->settings.learnedModel); !m) {
+            std::cerr << "kinframe-cli " << command << ": learned model: " << m.error().str()
+                      << '\n';
+            return 1;
+        }
     }
     pipeline::ProcessingOptions& options = setup.options;
     options = pipeline::makeProcessingOptions(*edits);
@@ -297,6 +313,7 @@ std::variant<ProcessSetup, int> setupProcess(const ProcessArgs& a, const char* c
         s.euler = edits->settings.euler;
         s.band = edits->settings.band;
         s.ksTwistRepair = edits->settings.ksTwistRepair;
+        s.learnedModel = edits->settings.learnedModel;
         if (auto st = io::saveEdits(*onFile, session->getEditsPath()); !st) {
             std::cerr << "kinframe-cli " << command << ": " << st.error().str() << '\n';
             return 1;
@@ -1125,7 +1142,8 @@ int runCli(int argc, char** argv) {
                      "Output folder for curves, cohort, stats, ranking, quality, summary")
         ->required();
     proc->add_option("--method", pa.methods,
-                     "SEGMENT=METHOD, e.g. R_thigh=EB or thigh=EB (repeatable)");
+                     "SEGMENT=METHOD, e.g. R_thigh=EB or thigh=EB (repeatable); METHOD one of " +
+                         kinframe::getMethodNames());
     proc->add_option("--filter", pa.filter, "wavelet (default) or butterworth")
         ->check(CLI::IsMember({"wavelet", "butterworth"}));
     proc->add_option("--band", pa.band,
@@ -1148,9 +1166,12 @@ int runCli(int argc, char** argv) {
     proc->add_option("--butterworth-cutoff", pa.butterworthCutoff,
                      "auto (residual analysis per series) or the cut-off in Hz, with --filter "
                      "butterworth (default: settings.butterworth_cutoff_hz)");
+    proc->add_option("--learned-model", pa.learnedModel,
+                     "A model written by `train`: adds the LM row (default: kinframe.json "
+                     "settings.learned_model)");
     proc->add_flag("--save-settings", pa.saveSettings,
                    "Write this run's settings (filter, wavelet, levels, cut-off, cluster fit, "
-                   "Euler, band, twist repair) into the session's kinframe.json");
+                   "Euler, band, twist repair, learned model) into the session's kinframe.json");
     proc->add_option("--jobs", pa.jobs, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 256));
     proc->add_flag("--keep-going", pa.keepGoing,
@@ -1168,6 +1189,10 @@ int runCli(int argc, char** argv) {
     proc->add_option("--shard", pa.shard,
                      "I/N: prepare only the subjects of shard I of N into the part folder --out "
                      "(then `merge`)");
+
+    TrainArgs trainArgs;
+    CLI::App* trainCmd = nullptr;
+    addTrainCommand(app, trainArgs, trainCmd);
 
     auto* merge = app.add_subcommand(
         "merge", "Combine the part folders of a sharded `process` into the session's exports");
@@ -1381,6 +1406,9 @@ int runCli(int argc, char** argv) {
 
     if (info->parsed()) {
         return runInfo(infoFile, infoJson);
+    }
+    if (trainCmd->parsed()) {
+        return runTrain(trainArgs);
     }
     if (merge->parsed()) {
         return runMerge(mergeParts, mergeArgs);

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev
   zlib1g-dev
   libopencv-dev
+  libxgboost-dev
   libtbb-dev
   libjemalloc-dev
   nlohmann-json3-dev

@@ -214,14 +214,15 @@ TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
         << firstLine(out + "/stats.csv");
     EXPECT_EQ(firstLine(out + "/stats.csv"),
               "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers,geo_mean,"
-              "geo_sd,jump_trials");
+              "geo_sd,jump_trials,impossible");
     EXPECT_EQ(firstLine(out + "/ranking.csv"),
               "segment,joint,movement,method,r_mean,rmse_mean,geo_mean,rank_r,rank_rmse,rank_geo,"
               "rank,recommended,note");
     EXPECT_EQ(firstLine(out + "/quality.csv").rfind("subject,movement,repetition", 0), 0u);
     const std::string qualityHead = firstLine(out + "/quality.csv");
     const std::string tail = ",unavailable_segments,angle_jumps,sync_r,twist_repairs,"
-                             "registration_rms_mm,align_samples_skipped,notes";
+                             "registration_rms_mm,align_samples_skipped,pw_switches,"
+                             "impossible_samples,notes";
     ASSERT_GT(qualityHead.size(), tail.size());
     EXPECT_EQ(qualityHead.substr(qualityHead.size() - tail.size()), tail);
     // Only what was computed: no zeros for segments no movement ranks (empty fields, no
@@ -274,7 +275,7 @@ TEST(CliProcess, AgreementAndSpmExportsMatchTheGoldenScripts) {
         text.append(buf, n);
     }
     EXPECT_EQ(pclose(p), 0) << text;
-    EXPECT_NE(text.find("81 cells recomputed, 0 mismatches"), std::string::npos) << text;
+    EXPECT_NE(text.find("90 cells recomputed, 0 mismatches"), std::string::npos) << text;
 }
 
 namespace {

@@ -150,8 +150,9 @@ TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShou
         EXPECT_TRUE(fs::exists(kTemp + "/demo_out/" + std::string(f))) << f;
     }
     const auto& tables = base.analysis->getTables();
-    // Rows only for what was computed: each of the 10 movements analyses one joint.
-    EXPECT_EQ(tables.stats.size(), 10u * 1u * pipeline::kMethodRows.size() * 3u);
+    // Rows only for what was computed: each of the 10 movements analyses one joint; every
+    // method row but LM (no learned model).
+    EXPECT_EQ(tables.stats.size(), 10u * 1u * (pipeline::kMethodRows.size() - 1) * 3u);
     for (const auto& row : tables.stats) {
         const auto& mv = base.data->movements[static_cast<size_t>(row.movement)];
         EXPECT_TRUE(mv.analyses(base.data->model.joints[static_cast<size_t>(row.joint)].name))

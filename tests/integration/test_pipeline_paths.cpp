@@ -246,7 +246,9 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
         return out;
     };
     const auto thighBefore = scores(before.analysis->getTables(), "R_thigh");
-    ASSERT_EQ(thighBefore.size(), std::size(kAllMethods));
+    // Every method but LM, which needs a learned model.
+    ASSERT_EQ(thighBefore.size(), std::size(kAllMethods) - 1);
+    ASSERT_EQ(thighBefore.count("LM"), 0u);
     const std::string shaken =
         copySession(clean, "shaken_left_hip",
                     [](const io::Recording&, const std::string& path) { return path; });
@@ -284,6 +286,10 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
         if (method == "KS") {
             EXPECT_TRUE(std::isfinite(score[0])); // the simulator writes orientations
             EXPECT_GT(std::abs(got[2] - score[2]), 1e-6) << "KS is aligned to the shaken TP frame";
+            continue;
+        }
+        if (method == "PW") { // it follows TP where TP is well conditioned
+            EXPECT_GT(std::abs(got[2] - score[2]), 1e-6) << "PW reads the shaken TP frame";
             continue;
         }
         if (method == "TP" || method == "PT") {

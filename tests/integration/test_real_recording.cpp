@@ -172,6 +172,10 @@ TEST(RealRecording, ElkWithTheLeftTargetsExchangedBackRunsEndToEnd) {
         for (const auto& method : pipeline::kMethodRows) {
             for (int a = 0; a < 3; ++a) {
                 const pipeline::StatRow* r = p.find(joint, method, a);
+                if (method == "LM") { // no learned model: no row
+                    EXPECT_EQ(r, nullptr) << joint;
+                    continue;
+                }
                 ASSERT_NE(r, nullptr) << joint << " " << method;
                 if (method == "IK") {
                     EXPECT_EQ(r->r.n, 0) << "no angles file: the IK row is empty";
@@ -189,7 +193,8 @@ TEST(RealRecording, ElkWithTheLeftTargetsExchangedBackRunsEndToEnd) {
     for (const auto& c : p.analysis->getTables().curves) {
         curves += c.system == "kinect" ? 1 : 0;
     }
-    EXPECT_EQ(curves, 4u * 3u * (pipeline::kMethodRows.size() - 1)); // IK: no angles file
+    // IK: no angles file; LM: no learned model.
+    EXPECT_EQ(curves, 4u * 3u * (pipeline::kMethodRows.size() - 2));
     bool ksRanked = false;
     for (const auto& r : p.analysis->getTables().ranking) {
         ksRanked = ksRanked || (r.segment == "L_forearm" && r.method == "KS");

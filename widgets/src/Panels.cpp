@@ -283,7 +283,17 @@ void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTabl
             .arg(QString::fromStdString(d.movements[static_cast<size_t>(t.movementIndex)].name))
             .arg(QString::fromStdString(jd.name)) +
         unavailable);
-    const auto& rows = pipeline::kMethodRows;
+    // The method rows the tables have (LM only with a learned model), in their order.
+    std::vector<std::string> rows;
+    for (const std::string& row : pipeline::kMethodRows) {
+        const bool present =
+            std::any_of(tables.stats.begin(), tables.stats.end(), [&](const auto& s) {
+                return s.movement == t.movementIndex && s.joint == joint && s.method == row;
+            });
+        if (present) {
+            rows.push_back(row);
+        }
+    }
     m_table->clear();
     m_table->setRowCount(static_cast<int>(rows.size()));
     m_table->setColumnCount(8);

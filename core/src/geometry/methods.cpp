@@ -10,28 +10,17 @@
 
 namespace kinframe {
 
-std::string_view toString(Method m) {
-    switch (m) {
-    case Method::TP:
-        return "TP";
-    case Method::HH:
-        return "HH";
-    case Method::EB:
-        return "EB";
-    case Method::SP:
-        return "SP";
-    case Method::SF:
-        return "SF";
-    case Method::PM:
-        return "PM";
-    case Method::PT:
-        return "PT";
-    case Method::KS:
-        return "KS";
-    case Method::IK:
-        return "IK";
+const MethodInfo& getMethodInfo(Method m) {
+    for (const MethodInfo& info : kMethodTable) {
+        if (info.method == m) {
+            return info;
+        }
     }
-    return "?";
+    throw std::logic_error("method missing from kMethodTable");
+}
+
+std::string_view toString(Method m) {
+    return getMethodInfo(m).name;
 }
 
 std::optional<Method> findMethod(std::string_view s) {
@@ -47,6 +36,14 @@ std::optional<Method> findMethod(std::string_view s) {
         }
     }
     return std::nullopt;
+}
+
+std::string getMethodNames() {
+    std::string out;
+    for (Method m : kAllMethods) {
+        out += (out.empty() ? "" : " ") + std::string(toString(m));
+    }
+    return out;
 }
 
 bool isTwoPointFormula(Method m) {

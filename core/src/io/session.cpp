@@ -474,7 +474,7 @@ Result<Edits> loadEdits(const std::string& path) {
             const auto branch = findBranchMode(m.value("branch", "exact"));
             if (!method) {
                 return manifestError(path, where + ".method",
-                                     "expected one of TP HH EB SP SF PM PT");
+                                     "expected one of " + getMethodNames());
             }
             if (!align) {
                 return manifestError(path, where + ".align", "expected off, quadrant or static");
@@ -553,6 +553,19 @@ Result<Edits> loadEdits(const std::string& path) {
                                              c.dump());
                 }
             }
+            if (s.contains("learned_model")) {
+                const json& m = s.at("learned_model");
+                if (!m.is_string()) {
+                    return manifestError(path, "settings.learned_model",
+                                         "expected the path of a learned model, found " + m.dump());
+                }
+                // Kept absolute in memory, written relative to the session's folder again.
+                std::filesystem::path mp(m.get<std::string>());
+                if (!mp.empty() && mp.is_relative()) {
+                    mp = std::filesystem::absolute(std::filesystem::path(path).parent_path() / mp);
+                }
+                e.settings.learnedModel = mp.lexically_normal().string();
+            }
             e.settings.clusterFit = s.value("cluster_fit", "basis3");
             if (e.settings.clusterFit != "basis3" && e.settings.clusterFit != "svd") {
                 return manifestError(path, "settings.cluster_fit",
@@ -621,6 +634,15 @@ Status saveEdits(const Edits& e, const std::string& path) {
     settings["cluster_fit"] = e.settings.clusterFit;
     settings["butterworth_cutoff_hz"] =
         e.settings.butterworthCutoffHz > 0 ? json(e.settings.butterworthCutoffHz) : json("auto");
+    if (e.settings.learnedModel.empty()) {
+        settings.erase("learned_model");
+    } else {
+        const auto folder = std::filesystem::absolute(std::filesystem::path(path).parent_path());
+        const auto rel = std::filesystem::path(e.settings.learnedModel).lexically_relative(folder);
+        settings["learned_model"] = !rel.empty() && rel.string().rfind("..", 0) != 0
+                                        ? rel.generic_string()
+                                        : e.settings.learnedModel;
+    }
     j["settings"] = settings;
     return writeFileAtomically(path, j.dump(2) + "\n");
 }

@@ -2,6 +2,9 @@
 
 #include "kinframe/geometry/fit.h"
 
+#include <Eigen/Geometry>
+#include <optional>
+
 namespace kinframe {
 
 Mat3 calcKsFrame(const SegmentDef& seg, std::span<const Vec3> sample) {
@@ -74,6 +77,16 @@ FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3>
                                     const StaticReference& staticRef, bool ksTwistRepair) {
     const size_t perSample = samples == 0 ? 0 : joints.size() / samples;
     FrameSeries out;
+    if (settings.method == Method::PW) {
+        (void)calcSwitchingSeries(seg, joints, samples, staticRef, out);
+        return out;
+    }
+    if (settings.method == Method::LM || settings.method == Method::IK) {
+        // LM needs a learned model (learn::calcLearnedSeries); IK has no frames.
+        out.R.assign(samples, makeNanMatrix());
+        out.flags.assign(samples, kFlagInvalid);
+        return out;
+    }
     if (settings.method == Method::KS) {
         // KS (§10): the SDK orientation of the distal joint, statically aligned about ζ to the
         // TP frame at the reference sample (the static trial's, else the trial's first).
@@ -162,6 +175,88 @@ FrameSeries calcKinectSegmentSeries(const SegmentDef& seg, std::span<const Vec3>
     return out;
 }
 
+double calcEbMarginDeg(const Vec3& n) {
+    return std::asin(std::min(1.0, std::abs(std::abs(n.x()) - std::abs(n.y())) / std::sqrt(2.0))) *
+           180.0 / M_PI;
+}
+
+double calcHhMarginDeg(const Vec3& n) {
+    return std::asin(std::min(1.0, std::abs(n.x()))) * 180.0 / M_PI;
+}
+
+std::vector<Method> calcSwitchingSeries(const SegmentDef& seg, std::span<const Vec3> joints,
+                                        size_t samples, const StaticReference& ref,
+                                        FrameSeries& out) {
+    const size_t perSample = samples == 0 ? 0 : joints.size() / samples;
+    const FrameSeries tp = calcKinectSegmentSeries(seg, joints, samples, {Method::TP}, ref);
+    const SegmentSettings two{Method::EB, AlignMode::Static, BranchMode::Exact};
+    const FrameSeries eb = calcKinectSegmentSeries(seg, joints, samples, two, ref);
+    const FrameSeries hh = calcKinectSegmentSeries(
+        seg, joints, samples, {Method::HH, AlignMode::Static, BranchMode::Exact}, ref);
+    auto series = [&](Method m) -> const FrameSeries& {
+        return m == Method::TP ? tp : m == Method::EB ? eb : hh;
+    };
+    out.R.assign(samples, makeNanMatrix());
+    out.flags.assign(samples, kFlagInvalid);
+    std::vector<Method> chosen(samples, Method::TP);
+    // The rule at sample k given the method followed so far (METHODS.md §11).
+    auto decide = [&](size_t k, std::optional<Method> current) {
+        const auto sample = sampleAt(joints, k, perSample);
+        const double cond = calcThreePoint(seg.kinect.zeta.calc(sample), seg.kinect.a.calc(sample),
+                                           seg.kinect.kind, seg.kinect.s)
+                                .conditioning;
+        const bool tpOk = tp.R[k].allFinite();
+        const double take = current == Method::TP ? kPwTpLeave : kPwTpTake;
+        if (tpOk && cond >= take) {
+            return Method::TP;
+        }
+        const Vec3 n = calcTwoPointDirection(seg, sample);
+        if (!n.allFinite()) {
+            return current.value_or(Method::EB);
+        }
+        const double ebMargin = calcEbMarginDeg(n);
+        const double ebTake = current == Method::HH ? kPwMarginTakeDeg : kPwMarginLeaveDeg;
+        if (ebMargin < ebTake && calcHhMarginDeg(n) > ebMargin && hh.R[k].allFinite()) {
+            return Method::HH;
+        }
+        return Method::EB;
+    };
+    std::optional<Method> current;
+    size_t handOverEnd = 0; // no switch is decided before a hand-over ends
+    Method from = Method::TP;
+    size_t switchAt = 0;
+    for (size_t k = 0; k < samples; ++k) {
+        if (!current || k >= handOverEnd) {
+            const Method next = decide(k, current);
+            if (current && next != *current) {
+                from = *current;
+                switchAt = k;
+                handOverEnd = k + kPwHandOver;
+                out.flags[k] |= kFlagMethodSwitch;
+            }
+            current = next;
+        }
+        chosen[k] = *current;
+        const Mat3& target = series(*current).R[k];
+        if (!target.allFinite()) {
+            continue;
+        }
+        unsigned flags = series(*current).flags[k] & ~kFlagIllConditioned;
+        Mat3 R = target;
+        if (k < handOverEnd && series(from).R[k].allFinite()) {
+            // Slerp from the old method's frame to the new one's: weight 1/(w+1) … w/(w+1).
+            const double alpha =
+                static_cast<double>(k - switchAt + 1) / static_cast<double>(kPwHandOver + 1);
+            const Eigen::Quaterniond qa(series(from).R[k]);
+            const Eigen::Quaterniond qb(target);
+            R = qa.slerp(alpha, qb).normalized().toRotationMatrix();
+        }
+        out.R[k] = R;
+        out.flags[k] = (out.flags[k] & kFlagMethodSwitch) | flags;
+    }
+    return chosen;
+}
+
 FrameQuality summariseFlags(std::span<const unsigned> flags) {
     FrameQuality q;
     q.samples = static_cast<int>(flags.size());
@@ -172,6 +267,7 @@ FrameQuality summariseFlags(std::span<const unsigned> flags) {
         q.held += (f & kFlagHeld) ? 1 : 0;
         q.gimbal += (f & kFlagGimbal) ? 1 : 0;
         q.twistRepairs += (f & kFlagTwistRepaired) ? 1 : 0;
+        q.methodSwitches += (f & kFlagMethodSwitch) ? 1 : 0;
     }
     return q;
 }

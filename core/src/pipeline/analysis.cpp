@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <tuple>
 
 namespace kinframe::pipeline {
@@ -39,9 +40,13 @@ const std::vector<std::optional<Method>>& getRowMethods() {
     static const std::vector<std::optional<Method>> rows = [] {
         std::vector<std::optional<Method>> out;
         for (const std::string& row : kMethodRows) {
-            out.push_back(row == "selected" ? std::nullopt
-                          : row == "IK"     ? std::optional<Method>(Method::IK)
-                                            : findMethod(row));
+            std::optional<Method> m;
+            for (const MethodInfo& info : kMethodTable) {
+                if (info.name == row) {
+                    m = info.method;
+                }
+            }
+            out.push_back(m);
         }
         return out;
     }();
@@ -57,13 +62,12 @@ SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, size_t ro
 }
 
 SegmentSettings rowSettings(const AnalysisSettings& a, size_t segment, const std::string& row) {
-    SegmentSettings s = a.selected[segment];
-    if (row == "IK") {
-        s.method = Method::IK;
-    } else if (row != "selected") {
-        s.method = *findMethod(row);
+    const auto& rows = kMethodRows;
+    const auto it = std::find(rows.begin(), rows.end(), row);
+    if (it == rows.end()) {
+        throw std::invalid_argument("unknown method row " + row);
     }
-    return s;
+    return rowSettings(a, segment, static_cast<size_t>(it - rows.begin()));
 }
 
 // The joint whose child the ranking varies for segment s: the last analysed joint with s as
@@ -168,9 +172,13 @@ RankingRow makeRankingRow(const std::string& segment, const std::string& joint,
 std::optional<std::string> appendOverallRows(const std::string& segment, const std::string& joint,
                                              const OverallScores& o,
                                              const std::string& unavailableNote,
+                                             const AnalysisSettings& settings,
                                              std::vector<RankingRow>& rows) {
     std::vector<MethodScore> overall;
     for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
+        if (!isRowComputed(settings, toString(kAllMethods[mi]))) {
+            continue;
+        }
         MethodScore m;
         m.method = std::string(toString(kAllMethods[mi]));
         if (o.n[mi] > 0) {
@@ -217,6 +225,10 @@ AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& e
     a.euler = findEulerSequence(edits.settings.euler).value_or(EulerSequence{});
     a.band = edits.settings.band;
     a.ksTwistRepair = edits.settings.ksTwistRepair;
+    a.limits = getDefaultJointLimits();
+    if (!edits.settings.learnedModel.empty()) {
+        a.learned = learn::findLoadedModel(edits.settings.learnedModel);
+    }
     return a;
 }
 
@@ -249,6 +261,7 @@ struct Analysis::Cache {
     int band = -1;
     bool excludeOutliers = true;
     int ksTwistRepair = -1;
+    std::string learned, limits; // the signatures the frames and angles were computed with
 };
 
 Analysis::Analysis(std::shared_ptr<const SessionData> data)
@@ -357,16 +370,29 @@ const std::vector<Mat3>& Analysis::findOrCalcFrames(size_t trial, size_t segment
         return it->second.R;
     }
     const PreparedTrial& t = m_data->trials[trial];
-    const PreparedSubject& subj = m_data->subjects[static_cast<size_t>(t.subjectIndex)];
-    StaticReference ref;
-    if (static_cast<size_t>(t.chosenKinect) < subj.staticRef.size()) {
-        ref = subj.staticRef[static_cast<size_t>(t.chosenKinect)][segment];
-    } else if (segment < t.restRef.size()) {
-        ref = t.restRef[segment]; // no Kinect static: the trial's rest windows
-    }
-    FrameSeries fs = calcKinectSegmentSeries(m_data->model.segments[segment], t.kinectNorm, kP, s,
-                                             ref, m_settings.ksTwistRepair);
+    const StaticReference ref = getKinectReference(*m_data, trial, segment);
+    const SegmentDef& seg = m_data->model.segments[segment];
+    FrameSeries fs =
+        s.method == Method::LM && m_settings.learned
+            ? learn::calcLearnedSeries(*m_settings.learned, seg, t.kinectNorm, kP, ref)
+            : calcKinectSegmentSeries(seg, t.kinectNorm, kP, s, ref, m_settings.ksTwistRepair);
     return cache.emplace(makeKey(s), std::move(fs)).first->second.R;
+}
+
+bool isRowComputed(const AnalysisSettings& s, std::string_view row) {
+    return row != "LM" || s.learned != nullptr;
+}
+
+StaticReference getKinectReference(const SessionData& d, size_t trial, size_t segment) {
+    const PreparedTrial& t = d.trials[trial];
+    const PreparedSubject& subj = d.subjects[static_cast<size_t>(t.subjectIndex)];
+    if (static_cast<size_t>(t.chosenKinect) < subj.staticRef.size()) {
+        return subj.staticRef[static_cast<size_t>(t.chosenKinect)][segment];
+    }
+    if (segment < t.restRef.size()) {
+        return t.restRef[segment]; // no Kinect static: the trial's rest windows
+    }
+    return {};
 }
 
 int Analysis::getTwistRepairCount(size_t trial) const {
@@ -396,6 +422,14 @@ FrameQuality Analysis::getKinectQuality(size_t trial) const {
         total.held += q.held;
     }
     total.twistRepairs = getTwistRepairCount(trial);
+    // PW's hand-overs over every segment (the PW row, whatever the segments' choice).
+    for (size_t s = 0; s < m_data->model.segments.size(); ++s) {
+        SegmentSettings pw = m_settings.selected[s];
+        pw.method = Method::PW;
+        (void)findOrCalcFrames(trial, s, pw);
+        total.methodSwitches +=
+            summariseFlags(m_cache->trials[trial].frames[s].at(makeKey(pw)).flags).methodSwitches;
+    }
     return total;
 }
 
@@ -481,9 +515,19 @@ const Analysis::Series& Analysis::findOrCalcAngles(size_t trial, size_t joint,
             mbRel[p] = t.mbFrames[p * S + static_cast<size_t>(jd.parent)].transpose() *
                        t.mbFrames[p * S + static_cast<size_t>(jd.child)];
         }
-        it = cache
-                 .emplace(key, std::make_shared<const std::vector<double>>(calcAngles(
-                                   Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr, &mbRel)))
+        std::vector<double> angles =
+            calcAngles(Rp, 1, 0, Rc, 1, 0, m_settings.euler, nullptr, &mbRel);
+        // PW and LM never leave the joint's limits (docs/METHODS.md §16): their angles are
+        // clamped into them (per axis; sequences that turn twice about one axis are left).
+        const bool bounded = ps.method == Method::PW || ps.method == Method::LM ||
+                             cs.method == Method::PW || cs.method == Method::LM;
+        if (bounded && m_settings.limits && !m_settings.euler.isProperEuler()) {
+            for (int a = 0; a < 3; ++a) {
+                m_settings.limits->clamp(
+                    jd.name, a, std::span<double>(angles).subspan(static_cast<size_t>(a) * kP, kP));
+            }
+        }
+        it = cache.emplace(key, std::make_shared<const std::vector<double>>(std::move(angles)))
                  .first;
     }
     return it->second;
@@ -737,6 +781,9 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                 continue;
             }
             for (size_t r = 0; r < kMethodRows.size(); ++r) {
+                if (!isRowComputed(settings, kMethodRows[r])) {
+                    continue;
+                }
                 const uint64_t key =
                     (static_cast<uint64_t>(a) << 60) |
                     makePairKey(makeKey(rowSettings(settings, static_cast<size_t>(jd.parent), r)),
@@ -774,8 +821,11 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                     }
                     for (const auto& trials : p.bySubject[m]) {
                         for (size_t ti : trials) {
-                            row.jumpTrials +=
-                                hasAngleJump(p.curveOf(ti, static_cast<int>(r), j, a)) ? 1 : 0;
+                            const auto curve = p.curveOf(ti, static_cast<int>(r), j, a);
+                            row.jumpTrials += hasAngleJump(curve) ? 1 : 0;
+                            if (settings.limits && !settings.euler.isProperEuler()) {
+                                row.impossible += settings.limits->countOutside(jd.name, a, curve);
+                            }
                         }
                     }
                     row.r = summarise(rs);
@@ -882,6 +932,9 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                 mb.ids.empty() ? std::vector<bool>{} : findOutlierCurves(mb.mean);
             std::vector<MethodScore> scores;
             for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
+                if (!isRowComputed(settings, toString(kAllMethods[mi]))) {
+                    continue;
+                }
                 const auto series = [&](size_t ti, long block) {
                     const auto& src = *rankAngles[ti].at(joint)[mi];
                     return std::vector<double>(src.begin() + block * static_cast<long>(kP),
@@ -925,7 +978,8 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                 entry.rows.push_back(row);
             }
         }
-        entry.recommended = appendOverallRows(seg, jname, overall, unavailableNote, entry.rows);
+        entry.recommended =
+            appendOverallRows(seg, jname, overall, unavailableNote, settings, entry.rows);
         apply(s, m_cache->ranking.emplace(key, std::move(entry)).first->second);
     }
 }
@@ -982,7 +1036,7 @@ CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings
             }
         }
         const auto recommended =
-            appendOverallRows(seg, jd.name, overall, unavailableNote, out.ranking);
+            appendOverallRows(seg, jd.name, overall, unavailableNote, settings, out.ranking);
         out.recommendation[seg] =
             recommended.value_or(std::string(toString(settings.selected[s].method)));
     }
@@ -1024,8 +1078,13 @@ void Analysis::applySettings(const AnalysisSettings& settings) {
         m_cache->band = static_cast<int>(settings.band);
         m_cache->excludeOutliers = settings.excludeOutliers;
     }
-    const bool twistChanged = m_cache->ksTwistRepair != static_cast<int>(settings.ksTwistRepair);
-    if (twistChanged) { // every KS frame and what was computed from it
+    const std::string learned = settings.learned ? settings.learned->signature : "";
+    const std::string limits = settings.limits ? settings.limits->signature : "";
+    const bool twistChanged = m_cache->ksTwistRepair != static_cast<int>(settings.ksTwistRepair) ||
+                              m_cache->learned != learned || m_cache->limits != limits;
+    m_cache->learned = learned;
+    m_cache->limits = limits;
+    if (twistChanged) { // every KS (LM, PW) frame and what was computed from it
         m_cache->stats.assign(d.movements.size() * J, {});
         m_cache->ranking.clear();
         for (auto& t : m_cache->trials) {
@@ -1067,6 +1126,8 @@ std::string getAnalysisSignature(const SessionData& d, const AnalysisSettings& s
     Signature sig;
     sig.add(d.signature).add(s.euler.name()).add(static_cast<int64_t>(s.band));
     sig.add(static_cast<int64_t>(s.excludeOutliers)).add(static_cast<int64_t>(s.ksTwistRepair));
+    sig.add(s.learned ? s.learned->signature : std::string("no learned model"));
+    sig.add(s.limits ? s.limits->signature : std::string("no joint limits"));
     for (const SegmentSettings& seg : s.selected) {
         sig.add(static_cast<int64_t>(seg.method)).add(static_cast<int64_t>(seg.align));
         sig.add(static_cast<int64_t>(seg.branch));

@@ -131,7 +131,7 @@ std::string formatSpmClustersCsv(const Analysis& a) {
 namespace {
 std::string formatStatsCsvOf(const SessionData& d, const CohortTables& tables) {
     std::string out = "movement,joint,method,axis,r_mean,r_sd,rmse_mean,rmse_sd,n,n_na,outliers,"
-                      "geo_mean,geo_sd,jump_trials\n";
+                      "geo_mean,geo_sd,jump_trials,impossible\n";
     for (const StatRow& s : tables.stats) {
         std::string outl;
         for (const auto& o : s.outliers) {
@@ -142,7 +142,8 @@ std::string formatStatsCsvOf(const SessionData& d, const CohortTables& tables) {
                axisName(s.axis) + "," + num(s.r.mean) + "," + num(s.r.sd) + "," + num(s.rmse.mean) +
                "," + num(s.rmse.sd) + "," + std::to_string(s.r.n) + "," +
                std::to_string(s.r.excluded) + "," + outl + "," + num(s.geo.mean) + "," +
-               num(s.geo.sd) + "," + std::to_string(s.jumpTrials) + "\n";
+               num(s.geo.sd) + "," + std::to_string(s.jumpTrials) + "," +
+               std::to_string(s.impossible) + "\n";
     }
     return out;
 }
@@ -180,6 +181,9 @@ std::string formatTrialStorage(const Analysis& a, size_t trial) {
             const std::string base = jn + "_" + kAxes[ax] + "_";
             add(base + "mb", mb.data() + (j * 3 + ax) * 101);
             for (const std::string& row : kMethodRows) {
+                if (!isRowComputed(a.getSettings(), row)) {
+                    continue;
+                }
                 add(base + row, a.getJointSeries(trial, row, j)->data() + ax * 101);
             }
         }
@@ -290,8 +294,9 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
                 };
                 emit(src.jointAngles(ti, -1, static_cast<size_t>(*joint)), "mb", "");
                 for (size_t r = 0; r < kMethodRows.size(); ++r) {
-                    if (kMethodRows[r] == "IK" && t.ikAngles.empty()) {
-                        continue; // no angles file: the row is empty, not written
+                    if ((kMethodRows[r] == "IK" && t.ikAngles.empty()) ||
+                        !isRowComputed(src.settings, kMethodRows[r])) {
+                        continue; // no angles file or no model: the row is empty, not written
                     }
                     emit(src.jointAngles(ti, static_cast<int>(r), static_cast<size_t>(*joint)),
                          "kinect", kMethodRows[r]);
@@ -368,7 +373,7 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         "chosen,"
         "kinect_correlation,choice_overridden,events,excluded,kinect_lag_s,reference,warnings,"
         "unavailable_segments,angle_jumps,sync_r,twist_repairs,registration_rms_mm,"
-        "align_samples_skipped,notes\n";
+        "align_samples_skipped,pw_switches,impossible_samples,notes\n";
     nlohmann::json trialsJson = nlohmann::json::array();
     for (size_t ti = 0; ti < d.trials.size(); ++ti) {
         const PreparedTrial& t = d.trials[ti];
@@ -402,6 +407,21 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
                 unavailableJson[d.model.segments[s].name] = t.unavailable[s];
             }
         }
+        // Samples of the selected methods' angles (analysed joints × axes × 101) outside the
+        // joints' limits.
+        int impossible = 0;
+        const size_t selectedRow = kMethodRows.size() - 1;
+        for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
+            const auto joint = model.findJoint(name);
+            if (!joint || !src.settings.limits || src.settings.euler.isProperEuler()) {
+                continue;
+            }
+            const double* a = src.jointAngles(ti, static_cast<int>(selectedRow), *joint);
+            for (int k = 0; k < 3; ++k) {
+                impossible += src.settings.limits->countOutside(
+                    name, k, std::span<const double>(a + k * 101, 101));
+            }
+        }
         // Curves (method row × analysed joint × axis) of the trial with an angle jump.
         int jumps = 0;
         for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
@@ -416,7 +436,8 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         quality += buf + warnings + "\",\"" + describeUnavailableSegments(d.model, t) + "\"," +
                    std::to_string(jumps) + "," + num(t.syncR, 4) + "," +
                    std::to_string(fq.twistRepairs) + "," + num(t.registrationRmsMm, 1) + "," +
-                   std::to_string(t.alignSamplesSkipped) + ",\"" + notes + "\"\n";
+                   std::to_string(t.alignSamplesSkipped) + "," + std::to_string(fq.methodSwitches) +
+                   "," + std::to_string(impossible) + ",\"" + notes + "\"\n";
         nlohmann::json tj;
         tj["key"] = t.key;
         tj["events"] = {{"mb", {t.mbEvents.startS, t.mbEvents.endS}},
@@ -437,6 +458,8 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         tj["notes"] = t.quality.notes;
         tj["angle_jumps"] = jumps;
         tj["twist_repairs"] = fq.twistRepairs;
+        tj["pw_switches"] = fq.methodSwitches;
+        tj["impossible_samples"] = impossible;
         tj["registration_rms_mm"] = std::isfinite(t.registrationRmsMm)
                                         ? nlohmann::json(t.registrationRmsMm)
                                         : nlohmann::json(nullptr);
@@ -494,6 +517,7 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
                              {"n_na", r.r.excluded},
                              {"outliers", r.outliers},
                              {"jump_trials", r.jumpTrials},
+                             {"impossible", r.impossible},
                              {"geo_mean", val(r.geo.mean)},
                              {"geo_sd", val(r.geo.sd)}});
     }

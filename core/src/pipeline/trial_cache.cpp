@@ -15,7 +15,7 @@ namespace {
 
 constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 6\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
-constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 2\n";
+constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 3\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
 
 // Appends values in the machine's byte order (a cache is read where it was written).
@@ -343,6 +343,7 @@ template <class A, class T> void visitStatRow(A& a, T& r) {
     visitSummary(a, r.geo);
     a(r.outliers);
     a(r.jumpTrials);
+    a(r.impossible);
     visitBlandAltman(a, r.pooled);
     visitBlandAltman(a, r.rom);
     for (auto* icc : {&r.romIcc.icc21, &r.romIcc.icc31}) {

@@ -27,6 +27,7 @@ enum FrameFlag : unsigned {
     kFlagHeld = 1u << 3,           // singular (SF pole): previous frame held
     kFlagGimbal = 1u << 4,         // Euler decomposition near gimbal lock
     kFlagTwistRepaired = 1u << 5,  // KS: the SDK's twist flip undone (closest to the previous)
+    kFlagMethodSwitch = 1u << 6,   // PW: the method changed here (a hand-over starts)
 };
 
 /// Rotations of a series with a flag per sample.

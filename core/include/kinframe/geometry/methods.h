@@ -3,27 +3,80 @@
 
 #include "kinframe/geometry/frame.h"
 
+#include <array>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace kinframe {
 
-/// TP three points; HH Householder; EB Eberly; SP square plate; SF spherical;
-/// PM projection matrix; PT parallel transport; KS the sensor's own joint orientation
-/// (METHODS.md §10), where the Kinect file has orientations. IK is no frame method: the fixed
-/// row of a markerless tool's own joint angles (a trial's "angles" file), never a segment's
-/// choice, so it is not in kAllMethods and findMethod does not name it.
-enum class Method { TP, HH, EB, SP, SF, PM, PT, KS, IK };
+/// TP three points; HH Householder; EB Eberly; SP square plate; SF spherical; PM projection
+/// matrix; PT parallel transport; KS the sensor's own joint orientation (METHODS.md §10), where
+/// the Kinect file has orientations; PW the switching method (per sample the best-conditioned of
+/// TP and the two-point methods, docs/METHODS.md §14); LM the learned method (a trained correction
+/// of the EB frame, docs/METHODS.md §15), where a learned model is loaded. IK is no frame method:
+/// the fixed row of a markerless tool's own joint angles (a trial's "angles" file), never a
+/// segment's choice.
+enum class Method { TP, HH, EB, SP, SF, PM, PT, KS, PW, LM, IK };
 
-inline constexpr Method kAllMethods[] = {Method::TP, Method::HH, Method::EB, Method::SP,
-                                         Method::SF, Method::PM, Method::PT, Method::KS};
+/// One method row: the only list of the methods. Its order is the order of every table, CSV,
+/// combo box and help text.
+struct MethodInfo {
+    Method method;
+    std::string_view name;  // two capital letters, as in every file
+    std::string_view title; // what it is, for help texts and tooltips
+    bool choosable;         // a segment's choice (every frame method; not IK)
+};
+
+inline constexpr MethodInfo kMethodTable[] = {
+    {Method::TP, "TP", "three points", true},
+    {Method::HH, "HH", "Householder", true},
+    {Method::EB, "EB", "Eberly", true},
+    {Method::SP, "SP", "square plate", true},
+    {Method::SF, "SF", "spherical", true},
+    {Method::PM, "PM", "projection matrix", true},
+    {Method::PT, "PT", "parallel transport", true},
+    {Method::KS, "KS", "the sensor's joint orientations", true},
+    {Method::PW, "PW", "switching, per sample the best-conditioned method", true},
+    {Method::LM, "LM", "learned correction of EB (needs a learned model)", true},
+    {Method::IK, "IK", "the tracker's own joint angles (a trial's angles file)", false},
+};
+
+namespace detail {
+constexpr size_t countChoosable() {
+    size_t n = 0;
+    for (const MethodInfo& m : kMethodTable) {
+        n += m.choosable ? 1 : 0;
+    }
+    return n;
+}
+template <size_t N> constexpr std::array<Method, N> listChoosable() {
+    std::array<Method, N> out{};
+    size_t i = 0;
+    for (const MethodInfo& m : kMethodTable) {
+        if (m.choosable) {
+            out[i++] = m.method;
+        }
+    }
+    return out;
+}
+} // namespace detail
+
+/// The methods a segment can use, in table order.
+inline constexpr auto kAllMethods = detail::listChoosable<detail::countChoosable()>();
 
 /// The method's two-letter name ("TP", "HH", …).
 std::string_view toString(Method m);
 
-/// The method named by s (exact, upper case), or nullopt.
+/// The method's row of kMethodTable.
+const MethodInfo& getMethodInfo(Method m);
+
+/// The choosable method named by s (case-insensitive), or nullopt.
 std::optional<Method> findMethod(std::string_view s);
+
+/// The choosable methods' names separated by spaces ("TP HH … LM"), for help and errors.
+std::string getMethodNames();
 
 /// True for the methods that build a frame from n alone by a per-sample formula (HH EB SP SF PM).
 bool isTwoPointFormula(Method m);

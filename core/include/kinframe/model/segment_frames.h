@@ -59,6 +59,31 @@ constexpr double kTwistFlipDeg = 45.0;
 /// (R·R_y(φ*)), and flagged kFlagTwistRepaired. Invalid frames are skipped.
 void repairTwist(std::vector<Mat3>& R, std::vector<unsigned>& flags);
 
+/// PW, the switching method (docs/METHODS.md §14): TP while its frame is well conditioned, else the
+/// statically aligned EB frame, or HH where EB is near its branch boundary; each change is
+/// handed over by slerp over kPwHandOver samples.
+/// TP is left when |ζ̂ × u(a)| < kPwTpLeave and taken again when it is ≥ kPwTpTake.
+inline constexpr double kPwTpLeave = 0.17364817766693033; // sin 10°
+inline constexpr double kPwTpTake = 0.34202014332566871;  // sin 20°
+/// EB is left for HH when n is within kPwMarginLeaveDeg of EB's branch boundary |nx| = |ny|
+/// (and HH's own margin, the angle to nx = 0, is larger), and taken again beyond
+/// kPwMarginTakeDeg.
+inline constexpr double kPwMarginLeaveDeg = 5.0;
+inline constexpr double kPwMarginTakeDeg = 10.0;
+/// Samples over which a switch blends the old frame into the new (of 101).
+inline constexpr size_t kPwHandOver = 5;
+
+/// The method PW follows at each sample (TP, EB or HH; the target of a hand-over), as
+/// calcKinectSegmentSeries computes it for Method::PW; out gets the frames.
+std::vector<Method> calcSwitchingSeries(const SegmentDef& seg, std::span<const Vec3> joints,
+                                        size_t samples, const StaticReference& ref,
+                                        FrameSeries& out);
+
+/// The angle (degrees) of unit n to EB's branch boundary (the planes |nx| = |ny|) and to HH's
+/// (the plane nx = 0).
+double calcEbMarginDeg(const Vec3& n);
+double calcHhMarginDeg(const Vec3& n);
+
 /// Counts of the flags of a series (the quality report).
 struct FrameQuality {
     int samples = 0;
@@ -67,6 +92,7 @@ struct FrameQuality {
     int branchSwitches = 0;
     int held = 0;
     int twistRepairs = 0;
+    int methodSwitches = 0; // PW hand-overs (quality.csv pw_switches)
     int gimbal = 0;
 };
 

@@ -5,6 +5,8 @@
 // depends on it.
 
 #include "kinframe/geometry/euler.h"
+#include "kinframe/learn/learned.h"
+#include "kinframe/model/joint_limits.h"
 #include "kinframe/pipeline/agreement.h"
 #include "kinframe/pipeline/session_data.h"
 #include "kinframe/pipeline/spm.h"
@@ -20,10 +22,16 @@
 
 namespace kinframe::pipeline {
 
-/// The statistics rows: every Kinect segment with one method, the fixed row IK (a trial's own
-/// angles file, n/a without one) and "selected".
-inline const std::vector<std::string> kMethodRows = {"TP", "HH", "EB", "SP", "SF",
-                                                     "PM", "PT", "KS", "IK", "selected"};
+/// The statistics rows: every method of kMethodTable, in its order (the segment methods, then
+/// the fixed row IK, a trial's own angles file, n/a without one), then "selected".
+inline const std::vector<std::string> kMethodRows = [] {
+    std::vector<std::string> rows;
+    for (const MethodInfo& m : kMethodTable) {
+        rows.emplace_back(m.name);
+    }
+    rows.emplace_back("selected");
+    return rows;
+}();
 
 /// What the analysis depends on besides the prepared data.
 struct AnalysisSettings {
@@ -32,7 +40,19 @@ struct AnalysisSettings {
     BandMode band = BandMode::Thesis;
     bool excludeOutliers = true;
     bool ksTwistRepair = true; // KS frames: twist flips undone (repairTwist)
+    /// The learned model of the LM row (null: LM is n/a) and the joint limits that clamp the
+    /// angles of PW and LM (null: none).
+    std::shared_ptr<const learn::LearnedModel> learned;
+    std::shared_ptr<const JointLimits> limits;
 };
+
+/// Whether the analysis computes a method row under these settings: LM only with a learned
+/// model (without one it has no statistics, ranking or curve rows).
+bool isRowComputed(const AnalysisSettings& s, std::string_view row);
+
+/// The Kinect anchor of a segment in a trial, as every method uses it (§4.4): the subject's
+/// static reference of the trial's sensor, else the trial's rest reference.
+StaticReference getKinectReference(const SessionData& d, size_t trial, size_t segment);
 
 /// Settings from the session's edits (per-segment choices, Euler sequence, band).
 AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& edits);
@@ -56,6 +76,9 @@ struct StatRow {
     Summary geo; // geodesic error of the joint (degrees), the same on its three axis rows
     std::vector<std::string> outliers; // subjects left out
     int jumpTrials = 0; // the movement's trials whose curve of this row has an angle jump
+    // The movement's samples (trials × 101) of this row and axis outside the joint's limits
+    // (resources/joint_limits.json, docs/METHODS.md §16); 0 without limits for the joint.
+    int impossible = 0;
     // Agreement over the same subjects (METHODS.md §10, agreement.csv): Bland–Altman on the
     // pooled samples of the subject-mean curves and on per-subject range of motion, and the
     // ICCs of range of motion; NaN below 3 subjects.

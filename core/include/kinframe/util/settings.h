@@ -29,6 +29,9 @@ struct Settings {
     /// The Butterworth low-pass cut-off (settings.butterworth_cutoff_hz): 0 for "auto" (Winter's
     /// residual analysis per series), else Hz (below the 50 Hz Nyquist frequency of 100 Hz).
     double butterworthCutoffHz = 0.0;
+    /// The learned model of the LM row (settings.learned_model): a file written by
+    /// `kinframe-cli train`, relative to the session's folder or absolute; "" for none.
+    std::string learnedModel;
     bool operator==(const Settings&) const = default;
 };
 
