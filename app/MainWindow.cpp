@@ -424,7 +424,7 @@ void MainWindow::onMethodEdited(int row) {
         e, tr("%1: %2").arg(qs(seg)).arg(QString::fromLatin1(toString(st.method).data())));
 }
 
-bool MainWindow::setLearnedModel(const QString& path) {
+bool MainWindow::setLearnedModel(const QString& path, QString* error) {
     if (m_controller->getData() == nullptr) {
         return false;
     }
@@ -433,9 +433,13 @@ bool MainWindow::setLearnedModel(const QString& path) {
         const std::string abs = QFileInfo(path).absoluteFilePath().toStdString();
         auto model = learn::loadModel(abs);
         if (!model) {
-            QMessageBox::warning(this, tr("Learned model"),
-                                 tr("%1 is not a learned model KinFrame can use:\n%2")
-                                     .arg(path, qs(model.error().str())));
+            const QString why = tr("%1 is not a learned model KinFrame can use:\n%2")
+                                    .arg(path, qs(model.error().str()));
+            if (error != nullptr) {
+                *error = why;
+            } else {
+                QMessageBox::warning(this, tr("Learned model"), why);
+            }
             return false;
         }
         e.settings.learnedModel = abs;

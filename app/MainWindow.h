@@ -59,9 +59,9 @@ class MainWindow : public QMainWindow {
     [[nodiscard]] QTableWidget* getMethodsTable() const { return m_methods; }
     [[nodiscard]] PlaybackBar* getPlayback() const { return m_playback; }
     /// Settings ▸ Learned model…: the LM row from the model file at path (empty: none), an
-    /// undoable edit of kinframe.json's learned_model. A file that is no model is refused with
-    /// a message; returns whether the model was taken.
-    bool setLearnedModel(const QString& path);
+    /// undoable edit of kinframe.json's learned_model. A file that is no model is refused:
+    /// why goes into *error when given, else into a message box; returns whether it was taken.
+    bool setLearnedModel(const QString& path, QString* error = nullptr);
 
   protected:
     void closeEvent(class QCloseEvent* e) override;

@@ -77,8 +77,11 @@ int drawPanel(const io::Session& session, const io::Edits& edits, const PanelReq
         // The window's default view: cohort scope, the analysed joint, the "selected" row.
         const widgets::AngleSource source = widgets::makeAnalysisAngleSource(analysis);
         auto p = std::make_unique<widgets::AnglePlots>();
-        p->show(*data, analysis.getTables(), source, edits.settings.band, trial,
-                pipeline::Scope::Cohort, joint, {"selected"});
+        const pipeline::Scope scope = r.scope == "trial"     ? pipeline::Scope::Trial
+                                      : r.scope == "subject" ? pipeline::Scope::Subject
+                                                             : pipeline::Scope::Cohort;
+        p->show(*data, analysis.getTables(), source, edits.settings.band, trial, scope, joint,
+                r.rows.empty() ? std::vector<std::string>{"selected"} : r.rows);
         panel = std::move(p);
     } else if (r.panel == "sync") {
         auto p = std::make_unique<widgets::SyncPlots>();

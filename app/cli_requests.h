@@ -14,7 +14,8 @@ struct PanelRequest {
     int repetition = 1;
     std::string panel = "angles";  // angles, sync, statistics, agreement
     std::string axis = "xi";       // agreement: the axis shown
-    std::vector<std::string> rows; // agreement: the method rows (empty: "selected")
+    std::vector<std::string> rows; // angles, agreement: the method rows (empty: "selected")
+    std::string scope = "cohort";  // angles: cohort, subject or trial
     std::string joint;             // angles, statistics, agreement: empty = the analysed joint
     int width = 1200;
     int height = 400;

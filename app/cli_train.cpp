@@ -126,6 +126,7 @@ int runTrain(const TrainArgs& a) {
     options.maxDepth = a.depth;
     options.eta = a.eta;
     options.smoothing = a.smoothing;
+    options.base = findMethod(a.base).value_or(Method::EB);
     options.threads = a.jobs;
     std::vector<const pipeline::SessionData*> all;
     for (const Loaded& l : sessions) {
@@ -287,15 +288,18 @@ void addTrainCommand(CLI::App& app, TrainArgs& a, CLI::App*& cmd) {
                     "against the best fixed method on each held-out group");
     cmd->add_option("--learner", a.learner, "xgboost (default) or ridge (the baseline)")
         ->check(CLI::IsMember({"xgboost", "ridge"}));
-    cmd->add_option("--rounds", a.rounds, "xgboost boosting rounds (default 200)")
+    cmd->add_option("--rounds", a.rounds, "xgboost boosting rounds (default 100)")
         ->check(CLI::Range(1, 5000));
-    cmd->add_option("--depth", a.depth, "xgboost tree depth (default 4)")->check(CLI::Range(1, 12));
+    cmd->add_option("--depth", a.depth, "xgboost tree depth (default 3)")->check(CLI::Range(1, 12));
     cmd->add_option("--eta", a.eta, "xgboost learning rate (default 0.1)")
         ->check(CLI::Range(0.001, 1.0));
     cmd->add_option("--smoothing", a.smoothing,
                     "Samples (of 101) of the moving average of the predicted corrections "
-                    "(default 5)")
+                    "(default 21)")
         ->check(CLI::Range(1, 51));
+    cmd->add_option("--base", a.base,
+                    "The frame LM corrects: PT (default), EB (statically aligned), PW or TP")
+        ->check(CLI::IsMember({"EB", "PT", "PW", "TP"}));
     cmd->add_option("--jobs", a.jobs, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 256));
     cmd->add_flag("--no-cache", a.noCache, "Neither read nor write the prepared-trial cache");

@@ -11,10 +11,11 @@ struct TrainArgs {
     std::string out;
     std::string cv; // "", "subject" or "movement"
     std::string learner = "xgboost";
-    int rounds = 200;
-    int depth = 4;
+    int rounds = 100;
+    int depth = 3;
     double eta = 0.1;
-    int smoothing = 5;
+    int smoothing = 21;
+    std::string base = "PT";
     int jobs = 0;
     bool noCache = false;
 };

@@ -1314,7 +1314,10 @@ int runCli(int argc, char** argv) {
         ->check(CLI::IsMember({"xi", "zeta", "eta"}))
         ->capture_default_str();
     plot->add_option("--rows", pr.rows,
-                     "Agreement panel: method rows side by side (default: selected)");
+                     "Angles and agreement panels: the method rows shown (default: selected)");
+    plot->add_option("--scope", pr.scope,
+                     "Angles panel: cohort (default), subject (its repetitions) or trial")
+        ->check(CLI::IsMember({"cohort", "subject", "trial"}));
     plot->add_option("--joint", pr.joint,
                      "Angles, statistics and agreement panels: one of the joints the movement "
                      "analyses (default: its first)");

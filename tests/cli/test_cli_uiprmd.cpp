@@ -8,6 +8,7 @@
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
+#include "kinframe/learn/learned.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -191,6 +192,95 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
 // `convert`: a recording KinFrame reads written in one of its formats and read back as the same
 // points; the UI-PRMD skeleton as a Kinect CSV has the 25 SDK joints, those it does not have
 // (the hands) state 0 with empty coordinates; markers cannot become a Kinect CSV (exit 2).
+// LM from the command line on real recordings: train with leave-one-subject-out, the model's
+// record, process with it (the LM row in the exports), the session setting, and a file that is
+// no model.
+TEST(CliLearned, TrainCrossValidateAndProcessOnRealSubjects) {
+    if (!fs::exists(kUiPrmd + "/Kinect/Positions/" + name(1, "s01", 1, "positions"))) {
+        GTEST_SKIP() << "real sample not found: " << kUiPrmd;
+    }
+    const std::string dir = (fs::temp_directory_path() / "kinframe_cli_learned").string();
+    fs::remove_all(dir);
+    const std::string in = dir + "/UI-PRMD";
+    for (const char* s : {"s01", "s02", "s03"}) {
+        for (int e = 1; e <= 3; ++e) {
+            linkRepetition(in, 1, s, s, e, true); // the deep squat: hips and knees move
+        }
+    }
+    const std::string session = dir + "/session";
+    ASSERT_EQ(runCli("import uiprmd \"" + in + "\" --out \"" + session + "\"").code, 0);
+    ASSERT_EQ(runCli("events auto \"" + session + "\"").code, 0);
+    const std::string model = dir + "/lm.json";
+    const CliRun train =
+        runCli("train \"" + session + "\" --out \"" + model + "\" --cv subject --learner ridge");
+    ASSERT_EQ(train.code, 0) << train.output;
+    for (const char* fold : {"  s01: LM r", "  s02: LM r", "  s03: LM r", "  all folds: LM r"}) {
+        EXPECT_NE(train.output.find(fold), std::string::npos) << fold << "\n" << train.output;
+    }
+    EXPECT_NE(train.output.find("best fixed"), std::string::npos);
+    const auto m = nlohmann::json::parse(*kinframe::io::readWholeFile(model));
+    EXPECT_EQ(m.at("format"), "kinframe learned model");
+    EXPECT_EQ(m.at("model"), "plugin_gait");
+    EXPECT_EQ(m.at("sessions").size(), 1u);
+    EXPECT_EQ(m.at("sessions").at(0).at("subjects").size(), 3u);
+    EXPECT_EQ(m.at("features").size(), kinframe::learn::getFeatureNames().size());
+    const auto& cv = m.at("cross_validation");
+    EXPECT_EQ(cv.at("scheme"), "leave-one-subject-out");
+    ASSERT_EQ(cv.at("folds").size(), 3u);
+    for (const auto& f : cv.at("folds")) {
+        bool lm = false;
+        for (const auto& s : f.at("methods")) {
+            lm = lm || (s.at("method") == "LM" && s.at("rows").get<int>() > 0 &&
+                        s.at("mean_r").is_number());
+        }
+        EXPECT_TRUE(lm) << f.dump();
+        EXPECT_FALSE(f.at("best_fixed").get<std::string>().empty());
+    }
+
+    const std::string out = dir + "/out";
+    const CliRun proc = runCli("process \"" + session + "\" --out \"" + out +
+                               "\" --quiet --learned-model \"" + model + "\"");
+    ASSERT_EQ(proc.code, 0) << proc.output;
+    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    ASSERT_TRUE(stats.ok());
+    // The rows in the one order: … KS, PW, LM, IK, selected.
+    const size_t ks = stats->find("m01,R_knee,KS,xi,");
+    const size_t pw = stats->find("m01,R_knee,PW,xi,");
+    const size_t lm = stats->find("m01,R_knee,LM,xi,");
+    const size_t ik = stats->find("m01,R_knee,IK,xi,");
+    ASSERT_NE(lm, std::string::npos);
+    EXPECT_TRUE(ks < pw && pw < lm && lm < ik) << *stats;
+    const std::string lmRow = stats->substr(lm, stats->find('\n', lm) - lm);
+    const double r = std::stod(lmRow.substr(std::string("m01,R_knee,LM,xi,").size()));
+    EXPECT_GT(r, 0.5) << lmRow;
+    const auto ranking = kinframe::io::readWholeFile(out + "/ranking.csv");
+    EXPECT_NE(ranking->find(",LM,"), std::string::npos);
+    const auto curves = kinframe::io::readWholeFile(out + "/curves.csv");
+    EXPECT_NE(curves->find(",kinect,LM,"), std::string::npos);
+
+    // The setting: saved relative to the session, and used by a plain process.
+    ASSERT_EQ(runCli("process \"" + session + "\" --out \"" + out +
+                     "2\" --quiet --learned-model \"" + model + "\" --save-settings")
+                  .code,
+              0);
+    const auto edits =
+        nlohmann::json::parse(*kinframe::io::readWholeFile(session + "/kinframe.json"));
+    EXPECT_EQ(edits.at("settings").at("learned_model"), "../lm.json");
+    ASSERT_EQ(runCli("process \"" + session + "\" --out \"" + out + "3\" --quiet").code, 0);
+    EXPECT_EQ(*kinframe::io::readWholeFile(out + "3/stats.csv"), *stats);
+
+    // A file that is no model: a clear error naming it, before any processing.
+    ASSERT_TRUE(kinframe::io::writeFileAtomically(dir + "/bad.json", "{\"format\": 1}").ok());
+    const CliRun bad = runCli("process \"" + session + "\" --out \"" + out +
+                              "4\" --quiet "
+                              "--learned-model \"" +
+                              dir + "/bad.json\"");
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_NE(bad.output.find("bad.json"), std::string::npos) << bad.output;
+    EXPECT_NE(bad.output.find("learned model"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(out + "4/stats.csv"));
+}
+
 TEST(CliConvert, UiPrmdRecordingsToEveryFormatAndBack) {
     const std::string kinect = kUiPrmd + "/Kinect/Positions/" + name(1, "s01", 1, "positions");
     const std::string vicon = kUiPrmd + "/Vicon/Positions/" + name(1, "s01", 1, "positions");

@@ -8,6 +8,8 @@
 #include "SessionController.h"
 #include "gui_test_support.h"
 #include "kinframe/io/atomic_file.h"
+#include "kinframe/learn/learned.h"
+#include "kinframe/pipeline/learning.h"
 #include "kinframe/scene/trial_scene.h"
 #include "kinframe/sim/simulator.h"
 #include "simulated.h"
@@ -31,6 +33,7 @@
 #include <QTreeWidgetItemIterator>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 
@@ -549,4 +552,72 @@ TEST(Gui, NewSessionWizardPlacesAFileByHand) {
     wiz.next();
     EXPECT_EQ(wiz.currentId(), app::NewSessionWizard::ModelPage);
     wiz.reject();
+}
+
+// Settings ▸ Learned model…: a model file refused with the reason, a model taken (the LM row in
+// the tables and in the methods' combos, chosen by name for a segment), the setting saved
+// relative to the session, and undone.
+TEST(Gui, ALearnedModelAddsTheLmRowAndASegmentCanUseIt) {
+    sim::SimulationOptions o;
+    o.subjects = 3;
+    o.repetitions = 2;
+    o.seed = 11;
+    o.movements = {"knee_flexion"};
+    o.name = "learned";
+    const std::string dir = kTemp + "/gui/learned";
+    ASSERT_TRUE(test::simulateOnce(o, dir));
+    fs::remove(dir + "/kinframe.json");
+    // A ridge model of the session itself (training is the CLI's; here its core function).
+    const std::string modelPath = kTemp + "/gui/learned_model.json";
+    {
+        auto session = io::loadSession(dir);
+        ASSERT_TRUE(session.ok());
+        auto data = pipeline::prepareSession(*session, {}, pipeline::makeProcessingOptions({}));
+        ASSERT_TRUE(data.ok());
+        learn::TrainOptions t;
+        t.learner = "ridge";
+        auto model = pipeline::trainLearnedModel({&*data}, {}, t);
+        ASSERT_TRUE(model.ok()) << model.error().str();
+        ASSERT_TRUE(learn::saveModel(*model, modelPath).ok());
+    }
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    auto* c = w.getController();
+    ASSERT_TRUE(std::isnan(statOf(*c, "knee_flexion", "R_knee", "LM", 0))) << "no model, no row";
+
+    const std::string bad = kTemp + "/gui/not_a_model.json";
+    ASSERT_TRUE(io::writeFileAtomically(bad, "[1, 2, 3]").ok());
+    QString why;
+    EXPECT_FALSE(w.setLearnedModel(QString::fromStdString(bad), &why));
+    EXPECT_TRUE(why.contains(QStringLiteral("not_a_model.json"))) << why.toStdString();
+    EXPECT_TRUE(c->getEdits().settings.learnedModel.empty());
+
+    ASSERT_TRUE(w.setLearnedModel(QString::fromStdString(modelPath), &why)) << why.toStdString();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_TRUE(std::isfinite(statOf(*c, "knee_flexion", "R_knee", "LM", 0)));
+    // The methods table's combo offers LM by name; choosing it sets the segment's method.
+    QTableWidget* methods = w.getMethodsTable();
+    int legRow = -1;
+    for (int r = 0; r < methods->rowCount(); ++r) {
+        legRow = methods->verticalHeaderItem(r)->text() == QStringLiteral("R_leg") ? r : legRow;
+    }
+    ASSERT_GE(legRow, 0);
+    auto* combo = qobject_cast<QComboBox*>(methods->cellWidget(legRow, 0));
+    ASSERT_NE(combo, nullptr);
+    const int lm = combo->findText(QStringLiteral("LM"));
+    ASSERT_GE(lm, 0);
+    EXPECT_EQ(combo->findText(QStringLiteral("PW")), lm - 1); // the table's order
+    combo->setCurrentIndex(lm);
+    emit combo->activated(lm);
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_EQ(c->getEdits().getSegmentSettings("R_leg").method, Method::LM);
+    const auto saved = nlohmann::json::parse(*io::readWholeFile(dir + "/kinframe.json"));
+    EXPECT_EQ(saved.at("settings").at("learned_model"), "../learned_model.json");
+    EXPECT_EQ(saved.at("methods").at("R_leg").at("method"), "LM");
+    // Undo both: no method LM, no model.
+    c->getUndoStack()->undo();
+    c->getUndoStack()->undo();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_TRUE(c->getEdits().settings.learnedModel.empty());
+    EXPECT_NE(c->getEdits().getSegmentSettings("R_leg").method, Method::LM);
 }

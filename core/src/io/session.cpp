@@ -639,9 +639,7 @@ Status saveEdits(const Edits& e, const std::string& path) {
     } else {
         const auto folder = std::filesystem::absolute(std::filesystem::path(path).parent_path());
         const auto rel = std::filesystem::path(e.settings.learnedModel).lexically_relative(folder);
-        settings["learned_model"] = !rel.empty() && rel.string().rfind("..", 0) != 0
-                                        ? rel.generic_string()
-                                        : e.settings.learnedModel;
+        settings["learned_model"] = rel.empty() ? e.settings.learnedModel : rel.generic_string();
     }
     j["settings"] = settings;
     return writeFileAtomically(path, j.dump(2) + "\n");

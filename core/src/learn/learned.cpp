@@ -455,10 +455,16 @@ const std::vector<std::string>& getFeatureNames() {
     return names;
 }
 
+bool isLearnedBase(Method m) {
+    return m == Method::EB || m == Method::PT || m == Method::PW || m == Method::TP;
+}
+
 FrameSeries calcBaseSeries(const SegmentDef& seg, std::span<const Vec3> joints, size_t samples,
-                           const StaticReference& ref) {
-    return calcKinectSegmentSeries(seg, joints, samples,
-                                   {Method::EB, AlignMode::Static, BranchMode::Exact}, ref);
+                           const StaticReference& ref, Method base) {
+    const SegmentSettings s =
+        base == Method::EB ? SegmentSettings{Method::EB, AlignMode::Static, BranchMode::Exact}
+                           : SegmentSettings{base};
+    return calcKinectSegmentSeries(seg, joints, samples, s, ref);
 }
 
 Vec3 toRotationVector(const Mat3& R) {
@@ -475,14 +481,14 @@ Mat3 fromRotationVector(const Vec3& v) {
 }
 
 std::vector<float> calcFeatures(const SegmentDef& seg, std::span<const Vec3> joints, size_t samples,
-                                const StaticReference& ref) {
+                                const StaticReference& ref, Method baseMethod) {
     const size_t F = getFeatureNames().size();
     std::vector<float> out(samples * F, NAN);
     const size_t perSample = samples == 0 ? 0 : joints.size() / samples;
     if (perSample < kKinectJoints) {
         return out;
     }
-    const FrameSeries base = calcBaseSeries(seg, joints, samples, ref);
+    const FrameSeries base = calcBaseSeries(seg, joints, samples, ref, baseMethod);
     const FrameSeries tp = calcKinectSegmentSeries(seg, joints, samples, {Method::TP}, ref);
     const FrameSeries pt = calcKinectSegmentSeries(seg, joints, samples, {Method::PT}, ref);
     const FrameSeries ks = calcKinectSegmentSeries(seg, joints, samples, {Method::KS}, ref);
@@ -569,6 +575,7 @@ Status saveModel(const LearnedModel& model, const std::string& path) {
     j["learner"] = model.learner;
     j["model"] = model.bodyModel;
     j["smoothing_samples"] = model.smoothing;
+    j["base"] = toString(model.base);
     j["features"] = getFeatureNames();
     json segs = json::array(); // in the model's order
     for (size_t i = 0; i < model.segments.size(); ++i) {
@@ -591,13 +598,17 @@ Result<std::shared_ptr<const LearnedModel>> loadModel(const std::string& path) {
     } catch (const json::exception& e) {
         return makeError(std::string("not JSON: ") + e.what(), path);
     }
-    if (!j.is_object() || j.value("format", "") != "kinframe learned model") {
+    const auto isString = [&j](const char* key) {
+        return j.contains(key) && j.at(key).is_string();
+    };
+    if (!j.is_object() || !isString("format") ||
+        j.at("format").get<std::string>() != "kinframe learned model") {
         return makeError("expected a KinFrame learned model (\"format\": \"kinframe learned "
                          "model\", written by kinframe-cli train)",
                          path);
     }
-    if (j.value("version", 0) != 1) {
-        return makeError("learned model version " + j.value("version", json(0)).dump() +
+    if (!j.contains("version") || j.at("version") != json(1)) {
+        return makeError("learned model version " + j.value("version", json()).dump() +
                              ": this KinFrame reads version 1",
                          path);
     }
@@ -609,9 +620,18 @@ Result<std::shared_ptr<const LearnedModel>> loadModel(const std::string& path) {
     }
     auto model = std::make_shared<LearnedModel>();
     try {
+        if (!isString("learner") || !j.at("segments").is_array()) {
+            return makeError("a learned model needs \"learner\" and a list \"segments\"", path);
+        }
         model->learner = j.at("learner").get<std::string>();
         model->bodyModel = j.value("model", "");
         model->smoothing = j.value("smoothing_samples", 5);
+        const auto base = findMethod(j.value("base", "EB"));
+        if (!base || !isLearnedBase(*base)) {
+            return makeError(
+                "base: expected EB, PT, PW or TP, found " + j.value("base", json()).dump(), path);
+        }
+        model->base = *base;
         if (model->smoothing < 1 || model->smoothing > 101) {
             return makeError("smoothing_samples: expected 1 … 101", path);
         }
@@ -669,8 +689,8 @@ FrameSeries calcLearnedSeries(const LearnedModel& model, const SegmentDef& seg,
     if (reg == nullptr || samples == 0) {
         return out;
     }
-    const FrameSeries base = calcBaseSeries(seg, joints, samples, ref);
-    const std::vector<float> x = calcFeatures(seg, joints, samples, ref);
+    const FrameSeries base = calcBaseSeries(seg, joints, samples, ref, model.base);
+    const std::vector<float> x = calcFeatures(seg, joints, samples, ref, model.base);
     const std::vector<double> y = reg->predict(x, samples);
     // A centred moving average of the rotation vectors over the valid samples.
     const size_t half = static_cast<size_t>(std::max(1, model.smoothing)) / 2;

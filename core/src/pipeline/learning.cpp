@@ -46,7 +46,8 @@ Status attachLearnedModel(AnalysisSettings& settings, const std::string& path,
     return Ok{};
 }
 
-std::vector<learn::TrainingSet> collectTrainingSets(const SessionData& d, const TrialFilter& keep) {
+std::vector<learn::TrainingSet> collectTrainingSets(const SessionData& d, const TrialFilter& keep,
+                                                    const learn::TrainOptions& options) {
     const size_t S = d.model.segments.size();
     const size_t F = learn::getFeatureNames().size();
     std::vector<size_t> trials;
@@ -67,8 +68,8 @@ std::vector<learn::TrainingSet> collectTrainingSets(const SessionData& d, const 
         const PreparedTrial& t = d.trials[trials[i]];
         const SegmentDef& seg = d.model.segments[s];
         const StaticReference ref = getKinectReference(d, trials[i], s);
-        const FrameSeries base = learn::calcBaseSeries(seg, t.kinectNorm, kP, ref);
-        const std::vector<float> x = learn::calcFeatures(seg, t.kinectNorm, kP, ref);
+        const FrameSeries base = learn::calcBaseSeries(seg, t.kinectNorm, kP, ref, options.base);
+        const std::vector<float> x = learn::calcFeatures(seg, t.kinectNorm, kP, ref, options.base);
         const Mat3 Gt = t.kinectToMb.R.transpose();
         learn::TrainingSet& out = parts[i][s];
         for (size_t k = 0; k < kP; ++k) {
@@ -112,7 +113,7 @@ Result<learn::LearnedModel> trainLearnedModel(const std::vector<const SessionDat
             return makeError("train: the sessions use the segment presets " + model.name + " and " +
                              d.model.name + "; a model learns one preset's frames");
         }
-        auto part = collectTrainingSets(d, i < keep.size() ? keep[i] : TrialFilter{});
+        auto part = collectTrainingSets(d, i < keep.size() ? keep[i] : TrialFilter{}, options);
         for (size_t s = 0; s < sets.size(); ++s) {
             sets[s].x.insert(sets[s].x.end(), part[s].x.begin(), part[s].x.end());
             sets[s].y.insert(sets[s].y.end(), part[s].y.begin(), part[s].y.end());
@@ -123,6 +124,7 @@ Result<learn::LearnedModel> trainLearnedModel(const std::vector<const SessionDat
     out.learner = options.learner;
     out.bodyModel = model.name;
     out.smoothing = options.smoothing;
+    out.base = options.base;
     nlohmann::json rows = nlohmann::json::object();
     for (size_t s = 0; s < sets.size(); ++s) {
         // A segment needs enough rows to learn anything: a few trials' worth.
@@ -146,7 +148,8 @@ Result<learn::LearnedModel> trainLearnedModel(const std::vector<const SessionDat
     info["options"] = {
         {"learner", options.learner},          {"rounds", options.rounds},
         {"max_depth", options.maxDepth},       {"eta", options.eta},
-        {"ridge_lambda", options.ridgeLambda}, {"smoothing_samples", options.smoothing}};
+        {"ridge_lambda", options.ridgeLambda}, {"smoothing_samples", options.smoothing},
+        {"base", toString(options.base)}};
     out.info = info.dump();
     return out;
 }

@@ -23,11 +23,14 @@ const std::vector<std::string>& getFeatureNames();
 /// feature cannot be computed. ref is the segment's anchor, as for every method (§4.4). The
 /// features read these joints and nothing else.
 std::vector<float> calcFeatures(const SegmentDef& seg, std::span<const Vec3> joints, size_t samples,
-                                const StaticReference& ref);
+                                const StaticReference& ref, Method base = Method::EB);
 
-/// The frame LM corrects: EB, statically aligned to TP at the anchor, exact branch correction.
+/// The frame LM corrects: EB (the default), PT, PW or TP, each as its method row computes it,
+/// except that EB is statically aligned to TP at the anchor with the exact branch correction.
 FrameSeries calcBaseSeries(const SegmentDef& seg, std::span<const Vec3> joints, size_t samples,
-                           const StaticReference& ref);
+                           const StaticReference& ref, Method base = Method::EB);
+/// The methods calcBaseSeries accepts.
+bool isLearnedBase(Method m);
 
 /// The rotation vector (axis · angle, radians) of a rotation, and back.
 Vec3 toRotationVector(const Mat3& R);
@@ -54,12 +57,13 @@ struct TrainingSet {
 
 struct TrainOptions {
     std::string learner = "xgboost"; // or "ridge"
-    int rounds = 200;                // xgboost boosting rounds
-    int maxDepth = 4;
+    int rounds = 100;                // xgboost boosting rounds
+    int maxDepth = 3;
     double eta = 0.1;
     double ridgeLambda = 10.0; // on standardised features
     int threads = 0;           // 0: the machine's
-    int smoothing = 5;         // samples of the predictions' moving average (odd, ≥ 1)
+    int smoothing = 21;        // samples of the predictions' moving average (odd, ≥ 1)
+    Method base = Method::PT;  // the frame the model corrects
 };
 
 /// Trains one segment's regressor.
@@ -68,8 +72,9 @@ Result<std::unique_ptr<Regressor>> train(const TrainingSet& set, const TrainOpti
 /// A learned model: a regressor per segment it was trained for, and what it was trained on.
 struct LearnedModel {
     std::string learner;
-    std::string bodyModel; // the segment preset the frames were defined by
-    int smoothing = 5;     // samples of the centred moving average of the predicted corrections
+    std::string bodyModel;    // the segment preset the frames were defined by
+    int smoothing = 5;        // samples of the centred moving average of the predicted corrections
+    Method base = Method::EB; // the frame the regressors correct
     std::vector<std::string> segments;
     std::vector<std::unique_ptr<Regressor>> regressors; // per segment
     std::string info;      // the manifest without the regressors: sessions, features, scores (JSON)

@@ -22,8 +22,10 @@ using TrialFilter = std::function<bool(const PreparedTrial&)>;
 /// The training rows of every segment of the model (index as model.segments): at each of the
 /// 101 samples of each kept trial, not excluded, with a valid registration, the features of
 /// the Kinect data and the target rotvec(R_baseᵀ · Gᵀ · R_mb) (G the trial's Kinect-to-MB
-/// registration). Rows whose base or reference frame is invalid are left out.
-std::vector<learn::TrainingSet> collectTrainingSets(const SessionData& d, const TrialFilter& keep);
+/// registration, R_base the options' base frame). Rows whose base or reference frame is invalid are
+/// left out.
+std::vector<learn::TrainingSet> collectTrainingSets(const SessionData& d, const TrialFilter& keep,
+                                                    const learn::TrainOptions& options = {});
 
 /// The sets of several sessions joined per segment name; sessions must share the segment
 /// preset.
