@@ -17,6 +17,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDesktopServices>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFile>
@@ -26,6 +27,7 @@
 #include <QHeaderView>
 #include <QKeyEvent>
 #include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
@@ -40,6 +42,7 @@
 #include <QToolButton>
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
+#include <QUrl>
 #include <QVBoxLayout>
 #include <functional>
 
@@ -165,6 +168,16 @@ void MainWindow::buildDocks() {
     }
     treeDock->setWidget(m_tree);
     addDockWidget(Qt::LeftDockWidgetArea, treeDock);
+    m_tree->setContextMenuPolicy(Qt::CustomContextMenu);
+    connect(m_tree, &QWidget::customContextMenuRequested, this, [this](const QPoint& at) {
+        QTreeWidgetItem* item = m_tree->itemAt(at);
+        if (item == nullptr || !item->data(0, Qt::UserRole).isValid()) {
+            return;
+        }
+        QMenu* menu = makeTrialMenu(item->data(0, Qt::UserRole).toInt());
+        menu->setAttribute(Qt::WA_DeleteOnClose);
+        menu->popup(m_tree->viewport()->mapToGlobal(at));
+    });
     connect(m_tree, &QTreeWidget::currentItemChanged, this, [this](QTreeWidgetItem* item) {
         if (item != nullptr && item->data(0, Qt::UserRole).isValid()) {
             selectTrial(item->data(0, Qt::UserRole).toInt());
@@ -510,8 +523,87 @@ void MainWindow::updateScene() {
     }
 }
 
+void MainWindow::toggleTrialExcluded(int trial) {
+    const auto* d = m_controller->getData();
+    if (d == nullptr || trial < 0 || static_cast<size_t>(trial) >= d->trials.size()) {
+        return;
+    }
+    io::Edits e = m_controller->getEdits();
+    const std::string key = d->trials[static_cast<size_t>(trial)].key;
+    auto& ex = e.excludedTrials;
+    const auto it = std::find(ex.begin(), ex.end(), key);
+    const bool exclude = it == ex.end();
+    exclude ? ex.push_back(key) : static_cast<void>(ex.erase(it));
+    m_controller->applyEdits(e, (exclude ? tr("Exclude %1") : tr("Include %1")).arg(qs(key)));
+}
+
+QMenu* MainWindow::makeTrialMenu(int trial) {
+    auto* menu = new QMenu(this);
+    const auto* d = m_controller->getData();
+    if (d == nullptr || trial < 0 || static_cast<size_t>(trial) >= d->trials.size()) {
+        return menu;
+    }
+    const auto& t = d->trials[static_cast<size_t>(trial)];
+    const auto& ex = m_controller->getEdits().excludedTrials;
+    const bool excluded = std::find(ex.begin(), ex.end(), t.key) != ex.end();
+    connect(menu->addAction(excluded ? tr("Include this trial") : tr("Exclude this trial")),
+            &QAction::triggered, this, [this, trial] { toggleTrialExcluded(trial); });
+    const auto& exs = m_controller->getEdits().excludedSubjects;
+    const bool subjectOut = std::find(exs.begin(), exs.end(), t.subject) != exs.end();
+    const std::string subject = t.subject;
+    connect(
+        menu->addAction(
+            (subjectOut ? tr("Include subject %1") : tr("Exclude subject %1")).arg(qs(subject))),
+        &QAction::triggered, this, [this, subject] {
+            io::Edits e = m_controller->getEdits();
+            auto& list = e.excludedSubjects;
+            const auto it = std::find(list.begin(), list.end(), subject);
+            it == list.end() ? list.push_back(subject) : static_cast<void>(list.erase(it));
+            m_controller->applyEdits(e, tr("Exclude/include %1").arg(qs(subject)));
+        });
+    const std::string key = t.key;
+    connect(menu->addAction(tr("Events auto for this trial")), &QAction::triggered, this,
+            [this, key] {
+                io::Edits e = m_controller->getEdits();
+                e.events.erase(key); // absent events are proposed
+                m_controller->applyEdits(e, tr("Events auto for %1").arg(qs(key)));
+            });
+    // The folder of the trial's marker file (else its first Kinect file).
+    std::string file;
+    for (const auto& s : d->session.subjects) {
+        for (const auto& tr : s.trials) {
+            if (io::Session::makeTrialKey(s.id, tr) == key) {
+                file = !tr.mb.empty() ? tr.mb : (tr.kinect.empty() ? "" : tr.kinect.front());
+            }
+        }
+    }
+    QAction* open = menu->addAction(tr("Open the folder of its files"));
+    open->setEnabled(!file.empty());
+    const QString folder = QFileInfo(qs(file)).absolutePath();
+    open->setData(folder);
+    connect(open, &QAction::triggered, this,
+            [folder] { QDesktopServices::openUrl(QUrl::fromLocalFile(folder)); });
+    return menu;
+}
+
+QString MainWindow::getShortcutsText() {
+    return tr("Space\tplay / pause\n"
+              "← →\tone sample back / forward\n"
+              "S\tstart event of the shown trial at the playback's time (and the chosen "
+              "Kinect's at the same instant)\n"
+              "E\tend event, the same way\n"
+              "1 2 3 0\tcamera front, side, top, oblique\n"
+              "Ctrl+E\texclude / include the shown trial\n"
+              "Ctrl+Z, Ctrl+Shift+Z\tundo, redo\n"
+              "Ctrl+O\topen a session\n"
+              "Ctrl+Q\tquit");
+}
+
 void MainWindow::keyPressEvent(QKeyEvent* e) {
-    if (e->key() == Qt::Key_Space) {
+    if ((e->key() == Qt::Key_S || e->key() == Qt::Key_E) && e->modifiers() == Qt::NoModifier &&
+        m_trial >= 0) {
+        m_sync->setEventAt(e->key() == Qt::Key_S ? 0 : 1, m_playback->getTime());
+    } else if (e->key() == Qt::Key_Space) {
         m_playback->togglePlay();
     } else if (e->key() == Qt::Key_Right || e->key() == Qt::Key_Left) {
         m_playback->step(e->key() == Qt::Key_Right ? 1 : -1);

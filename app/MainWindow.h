@@ -62,6 +62,14 @@ class MainWindow : public QMainWindow {
     /// undoable edit of kinframe.json's learned_model. A file that is no model is refused:
     /// why goes into *error when given, else into a message box; returns whether it was taken.
     bool setLearnedModel(const QString& path, QString* error = nullptr);
+    /// Edit ▸ Exclude / include this trial (and the tree's context menu): an undoable edit of
+    /// kinframe.json's excluded.trials.
+    void toggleTrialExcluded(int trial);
+    /// The session tree's context menu for a trial (built when asked; for tests).
+    [[nodiscard]] class QMenu* makeTrialMenu(int trial);
+    /// Help ▸ Keyboard shortcuts: the text it shows.
+    [[nodiscard]] static QString getShortcutsText();
+    [[nodiscard]] QTreeWidget* getTree() const { return m_tree; }
 
   protected:
     void closeEvent(class QCloseEvent* e) override;

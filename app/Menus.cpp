@@ -17,6 +17,7 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
+#include <QDialog>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -26,7 +27,9 @@
 #include <QProgressDialog>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTextBrowser>
 #include <QUndoStack>
+#include <QVBoxLayout>
 
 #include <algorithm>
 #include <functional>
@@ -228,6 +231,11 @@ void buildMainMenus(MainWindow& w) {
             self->m_controller->applyEdits(e, MainWindow::tr("Exclude/include %1").arg(qs(id)));
         });
 
+    QAction* excludeTrial = edit->addAction(MainWindow::tr("Exclude / include this trial"));
+    excludeTrial->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+    QObject::connect(excludeTrial, &QAction::triggered, self,
+                     [self] { self->toggleTrialExcluded(self->m_trial); });
+
     // Session settings (kinframe.json "settings"), undoable like every edit.
     QMenu* settingsMenu = self->menuBar()->addMenu(MainWindow::tr("&Settings"));
     QMenu* band = settingsMenu->addMenu(MainWindow::tr("SD band"));
@@ -418,6 +426,15 @@ void buildMainMenus(MainWindow& w) {
            self->m_sceneOptions.sideBySide);
 
     QMenu* help = self->menuBar()->addMenu(MainWindow::tr("&Help"));
+    QObject::connect(help->addAction(MainWindow::tr("&Keyboard shortcuts")), &QAction::triggered,
+                     self, [self] {
+                         QMessageBox box(self);
+                         box.setWindowTitle(MainWindow::tr("Keyboard shortcuts"));
+                         box.setText(MainWindow::getShortcutsText());
+                         box.exec();
+                     });
+    QObject::connect(help->addAction(MainWindow::tr("&User guide")), &QAction::triggered, self,
+                     [self] { showUserGuide(self); });
     QObject::connect(
         help->addAction(MainWindow::tr("&About KinFrame")), &QAction::triggered, self, [self] {
             QMessageBox::about(
@@ -426,6 +443,31 @@ void buildMainMenus(MainWindow& w) {
                     "KinFrame %1\nKinect segment frames against a marker-based reference.")
                     .arg(QString::fromLatin1(kVersion)));
         });
+}
+
+QString getUserGuidePath() {
+    return QStringLiteral(KINFRAME_RESOURCES_DIR "/../README.md");
+}
+
+void showUserGuide(QWidget* parent) {
+    auto* dialog = new QDialog(parent);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->setObjectName(QStringLiteral("userGuide"));
+    dialog->setWindowTitle(MainWindow::tr("KinFrame user guide"));
+    auto* layout = new QVBoxLayout(dialog);
+    auto* browser = new QTextBrowser;
+    QFile f(getUserGuidePath());
+    if (f.open(QIODevice::ReadOnly)) {
+        browser->setSearchPaths({QFileInfo(f).absolutePath()});
+        browser->setMarkdown(QString::fromUtf8(f.readAll()));
+    } else {
+        browser->setPlainText(
+            MainWindow::tr("The user guide (README.md) is not at %1.").arg(getUserGuidePath()));
+    }
+    browser->setOpenExternalLinks(true);
+    layout->addWidget(browser);
+    dialog->resize(900, 700);
+    dialog->show();
 }
 
 } // namespace kinframe::app

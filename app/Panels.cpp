@@ -88,6 +88,26 @@ SyncTab::SyncTab(SessionController* c, QWidget* parent) : QWidget(parent), m_c(c
     bar->addWidget(m_choice, 1);
     bar->addWidget(m_override);
     layout->addLayout(bar);
+    // The events as typed times (s, each system's own clock); S and E set them at the cursor.
+    auto* times = new QHBoxLayout;
+    const QString labels[4] = {tr("MB start"), tr("MB end"), tr("Kinect start"), tr("Kinect end")};
+    for (int f = 0; f < 4; ++f) {
+        auto* box = new QDoubleSpinBox;
+        box->setRange(-1e6, 1e6);
+        box->setDecimals(3);
+        box->setSingleStep(0.01);
+        box->setSuffix(tr(" s"));
+        box->setKeyboardTracking(false);
+        box->setObjectName(QStringLiteral("eventTime%1").arg(f));
+        box->setToolTip(tr("Type the event's time and press Enter (S and E set the start and "
+                           "end at the playback's time)"));
+        times->addWidget(new QLabel(labels[f]));
+        times->addWidget(box);
+        connect(box, &QDoubleSpinBox::editingFinished, this, [this, f] { onTimeTyped(f); });
+        m_times.push_back(box);
+    }
+    times->addStretch(1);
+    layout->addLayout(times);
     m_plots = new widgets::SyncPlots;
     connect(m_plots, &widgets::SyncPlots::eventMoved, this, &SyncTab::onEventMoved);
     layout->addWidget(m_plots, 1);
@@ -125,10 +145,37 @@ void SyncTab::showTrial(int trial) {
                           .arg(t.choiceOverridden ? tr(" (override)") : QString())
                           .arg(t.eventsAuto ? tr("proposed automatically") : tr("marked"))
                           .arg(corr));
+    const EventPair* kinect = static_cast<size_t>(t.chosenKinect) < t.kinectEvents.size()
+                                  ? &t.kinectEvents[static_cast<size_t>(t.chosenKinect)]
+                                  : nullptr;
+    const double values[4] = {t.mbEvents.startS, t.mbEvents.endS,
+                              kinect != nullptr ? kinect->startS : NAN,
+                              kinect != nullptr ? kinect->endS : NAN};
+    for (int f = 0; f < 4; ++f) {
+        const QSignalBlocker block(m_times[static_cast<size_t>(f)]);
+        m_times[static_cast<size_t>(f)]->setEnabled(std::isfinite(values[f]));
+        m_times[static_cast<size_t>(f)]->setValue(std::isfinite(values[f]) ? values[f] : 0.0);
+    }
+    m_times[2]->setPrefix(tr("K%1 ").arg(t.chosenKinect + 1));
+    m_times[3]->setPrefix(tr("K%1 ").arg(t.chosenKinect + 1));
     const auto it = m_c->getEdits().kinectChoice.find(t.key);
     m_override->setCurrentIndex(
         it == m_c->getEdits().kinectChoice.end() ? 0 : (it->second == "kinect1" ? 1 : 2));
 }
+
+namespace {
+// A trial's events as they are, marked as the user's (the start of an edit of one of them).
+io::TrialEvents getManualEvents(const pipeline::PreparedTrial& t) {
+    io::TrialEvents ev;
+    ev.mb = t.mbEvents;
+    ev.kinect1 =
+        t.kinectEvents.size() > 0 ? std::optional<EventPair>(t.kinectEvents[0]) : std::nullopt;
+    ev.kinect2 =
+        t.kinectEvents.size() > 1 ? std::optional<EventPair>(t.kinectEvents[1]) : std::nullopt;
+    ev.source = "manual";
+    return ev;
+}
+} // namespace
 
 void SyncTab::onEventMoved(int stream, int index, double x) {
     const auto* d = m_c->getData();
@@ -137,13 +184,7 @@ void SyncTab::onEventMoved(int stream, int index, double x) {
     }
     const auto& t = d->trials[static_cast<size_t>(m_trial)];
     io::Edits e = m_c->getEdits();
-    io::TrialEvents ev;
-    ev.mb = t.mbEvents;
-    ev.kinect1 =
-        t.kinectEvents.size() > 0 ? std::optional<EventPair>(t.kinectEvents[0]) : std::nullopt;
-    ev.kinect2 =
-        t.kinectEvents.size() > 1 ? std::optional<EventPair>(t.kinectEvents[1]) : std::nullopt;
-    ev.source = "manual";
+    io::TrialEvents ev = getManualEvents(t);
     std::optional<EventPair>& target = stream == 0 ? ev.mb : stream == 1 ? ev.kinect1 : ev.kinect2;
     if (!target) {
         return;
@@ -157,6 +198,49 @@ void SyncTab::onEventMoved(int stream, int index, double x) {
     m_c->applyEdits(e, tr("Move %1 event of %2")
                            .arg(index == 0 ? tr("start") : tr("end"))
                            .arg(QString::fromStdString(t.key)));
+}
+
+void SyncTab::onTimeTyped(int f) {
+    const auto* d = m_c->getData();
+    if (d == nullptr || m_trial < 0) {
+        return;
+    }
+    const auto& t = d->trials[static_cast<size_t>(m_trial)];
+    const double v = m_times[static_cast<size_t>(f)]->value();
+    const EventPair* now = f < 2 ? &t.mbEvents
+                           : static_cast<size_t>(t.chosenKinect) < t.kinectEvents.size()
+                               ? &t.kinectEvents[static_cast<size_t>(t.chosenKinect)]
+                               : nullptr;
+    if (now == nullptr || std::abs((f % 2 == 0 ? now->startS : now->endS) - v) < 5e-4) {
+        return; // unchanged (the field shows 3 decimals)
+    }
+    onEventMoved(f < 2 ? 0 : 1 + t.chosenKinect, f % 2, v);
+}
+
+void SyncTab::setEventAt(int index, double time) {
+    const auto* d = m_c->getData();
+    if (d == nullptr || m_trial < 0) {
+        return;
+    }
+    const auto& t = d->trials[static_cast<size_t>(m_trial)];
+    io::TrialEvents ev = getManualEvents(t);
+    (index == 0 ? ev.mb->startS : ev.mb->endS) = time;
+    std::optional<EventPair>& k = t.chosenKinect == 0 ? ev.kinect1 : ev.kinect2;
+    if (k) {
+        (index == 0 ? k->startS : k->endS) = time + t.kinectLagS;
+    }
+    if (!(ev.mb->endS > ev.mb->startS + 0.05) || (k && !(k->endS > k->startS + 0.05))) {
+        m_choice->setText(tr("%1 event at %2 s refused: the end must come after the start")
+                              .arg(index == 0 ? tr("Start") : tr("End"))
+                              .arg(time, 0, 'f', 3));
+        return;
+    }
+    io::Edits e = m_c->getEdits();
+    e.events[t.key] = ev;
+    m_c->applyEdits(e, tr("Set %1 event of %2 at %3 s")
+                           .arg(index == 0 ? tr("start") : tr("end"))
+                           .arg(QString::fromStdString(t.key))
+                           .arg(time, 0, 'f', 3));
 }
 
 void SyncTab::autoDetect() {

@@ -5,6 +5,7 @@
 #include "SessionController.h"
 #include "Views.h"
 
+#include <QDoubleSpinBox>
 #include <QWidget>
 
 class QComboBox;
@@ -29,9 +30,16 @@ class SyncTab : public QWidget {
     void showTrial(int trial);
     /// The MB, Kinect 1 and Kinect 2 plots (for tests).
     [[nodiscard]] const std::vector<widgets::CurvePlot*>& getPlots() const;
+    /// The S and E keys: the start (index 0) or end (1) event of the shown trial at MB-clock
+    /// time t, and the chosen Kinect's same event at t + the trial's lag, in one edit.
+    void setEventAt(int index, double t);
+    /// The typed times: MB start, MB end, chosen Kinect start, chosen Kinect end (for tests).
+    [[nodiscard]] const std::vector<QDoubleSpinBox*>& getTimeFields() const { return m_times; }
 
   private:
     void onEventMoved(int stream, int index, double x);
+    /// One typed time (field f of getTimeFields) taken as its event's time.
+    void onTimeTyped(int f);
     void autoDetect();
     void overrideKinect(int index);
     SessionController* m_c;
@@ -42,6 +50,7 @@ class SyncTab : public QWidget {
     size_t m_plottedTrial = 0;
     QLabel* m_choice = nullptr;
     QComboBox* m_override = nullptr;
+    std::vector<QDoubleSpinBox*> m_times;
 };
 
 class AnglesTab : public QWidget {

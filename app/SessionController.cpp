@@ -431,52 +431,20 @@ void SessionController::startRecompute(std::vector<std::string> reprepare) {
                 if (!prepared && *cancelFlag) {
                     ok = false;
                 } else {
-                    auto copy = std::make_shared<pipeline::SessionData>(*data);
                     std::vector<pipeline::TrialFailure> failed;
-                    if (prepared) {
-                        failed = prepared->failures;
-                    } else {
+                    if (!prepared) {
                         for (const auto& key : reprepare) {
                             failed.push_back({key, prepared.error()});
                         }
                     }
-                    std::erase_if(copy->failures,
-                                  [&](const pipeline::TrialFailure& f) { return inPart(f.key); });
-                    for (const auto& f : failed) {
-                        std::erase_if(copy->trials, [&](const pipeline::PreparedTrial& t) {
-                            return t.key == f.key;
-                        });
-                        copy->failures.push_back(f);
-                        failures += QString::fromStdString(f.error.str()) + QLatin1Char('\n');
-                    }
-                    if (prepared) {
-                        for (auto& pt : prepared->trials) {
-                            bool replaced = false;
-                            for (auto& old : copy->trials) {
-                                if (old.key == pt.key) {
-                                    const int subjectIndex = old.subjectIndex;
-                                    old = std::move(pt);
-                                    old.subjectIndex = subjectIndex;
-                                    replaced = true;
-                                    break;
-                                }
-                            }
-                            if (!replaced) {
-                                // A trial that had failed before and now prepares: find its
-                                // subject in the session data.
-                                for (size_t s = 0; s < copy->subjects.size(); ++s) {
-                                    if (copy->subjects[s].id == pt.subject) {
-                                        pt.subjectIndex = static_cast<int>(s);
-                                        copy->trials.push_back(std::move(pt));
-                                        break;
-                                    }
-                                }
-                            }
+                    auto copy =
+                        std::make_shared<pipeline::SessionData>(pipeline::mergePreparedTrials(
+                            *data, reprepare, prepared ? &*prepared : nullptr, failed));
+                    for (const auto& f : copy->failures) {
+                        if (inPart(f.key)) {
+                            failures += QString::fromStdString(f.error.str()) + QLatin1Char('\n');
                         }
                     }
-                    // Signed again from its trials' own signatures: the tables saved for
-                    // these data are found by the next open of the same edits.
-                    copy->signature = pipeline::signPreparedData(*copy);
                     useData = copy;
                     useAnalysis = std::make_shared<pipeline::Analysis>(useData);
                 }

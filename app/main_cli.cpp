@@ -755,10 +755,31 @@ int runExport(const std::string& folder, const std::string& key, const std::stri
     }
     pipeline::ProcessingOptions po = pipeline::makeProcessingOptions(edits);
     po.useCache = true;
+    po.keepFullRate = to == "c3d"; // the 100 Hz streams the C3D holds
     auto data = pipeline::prepareSession(one, edits, po);
     if (!data) {
         std::cerr << "kinframe-cli export: " << data.error().str() << '\n';
         return 1;
+    }
+    if (to == "c3d") {
+        size_t i = data->trials.size();
+        for (size_t k = 0; k < data->trials.size(); ++k) {
+            i = data->trials[k].key == key ? k : i;
+        }
+        auto rec = i < data->trials.size()
+                       ? pipeline::makeTrialRecording(*data, i)
+                       : Result<io::Recording>(makeError(key + " was not prepared"));
+        if (!rec) {
+            std::cerr << "kinframe-cli export: " << rec.error().str() << '\n';
+            return 1;
+        }
+        if (auto st = io::writeC3d(*rec, out); !st) {
+            std::cerr << "kinframe-cli export: " << st.error().str() << '\n';
+            return 1;
+        }
+        std::cout << "wrote " << out << ": " << key << " as C3D (" << rec->labels.size()
+                  << " points, " << rec->frameCount() << " frames at 100 Hz)\n";
+        return 0;
     }
     auto shared = std::make_shared<const pipeline::SessionData>(std::move(*data));
     pipeline::Analysis analysis(shared);
@@ -1251,10 +1272,12 @@ int runCli(int argc, char** argv) {
         ->required();
     exportCmd->add_option("--trial", exportTrial, "The trial: SUBJECT/MOVEMENT/REPETITION")
         ->required();
-    exportCmd->add_option("--to", exportTo, "mot or sto")
+    exportCmd
+        ->add_option("--to", exportTo,
+                     "mot or sto (the angle curves) or c3d (the markers and the Kinect joints)")
         ->required()
-        ->check(CLI::IsMember({"mot", "sto"}));
-    exportCmd->add_option("--out", exportOut, "The file to write (.mot or .sto)")->required();
+        ->check(CLI::IsMember({"mot", "sto", "c3d"}));
+    exportCmd->add_option("--out", exportOut, "The file to write (.mot, .sto or .c3d)")->required();
 
     auto* import = app.add_subcommand("import", "Make a session from a dataset's own files");
     auto* importKeraal = import->add_subcommand(

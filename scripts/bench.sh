@@ -132,3 +132,22 @@ if [ -d "$uiprmd/Kinect/Positions" ]; then
 else
   echo "skipped: no UI-PRMD folder at $uiprmd (KINFRAME_UIPRMD_DIR)"
 fi
+
+echo "== LM: training on the real cohort (train, xgboost and ridge; median of three) and the model's size"
+if [ -f "$build/bench/real_cohort/session/session.json" ]; then
+  for learner in xgboost ridge; do
+    runs=""
+    for _ in 1 2 3; do
+      start=$(date +%s.%N)
+      "$build/app/kinframe-cli" train "$build/bench/real_cohort/session" --learner "$learner" \
+        --out "$build/bench/lm_$learner.json" > /dev/null
+      end=$(date +%s.%N)
+      runs="$runs$(echo "$end - $start" | bc -l)"$'\n'
+    done
+    printf '%s: train %.1f s (median of three, preparation from the cache included), model %.0f kB\n' \
+      "$learner" "$(printf '%s' "$runs" | sort -n | sed -n 2p)" \
+      "$(stat -c %s "$build/bench/lm_$learner.json" | awk '{print $1 / 1000}')"
+  done
+else
+  echo "skipped: no real cohort session (it needs the UI-PRMD folder above)"
+fi

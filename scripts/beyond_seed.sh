@@ -34,6 +34,7 @@ done
 "$cli" train "$part/session" --out "$part/lm.json" | tail -n 1
 edits="$work/session/kinframe.json"
 cp "$edits" "$edits.before"
+trap 'mv "$edits.before" "$edits"' EXIT # the session's own settings back, whatever happens
 /usr/bin/python3 - "$edits" "$part/lm.json" <<'PY'
 import json, sys
 e = json.load(open(sys.argv[1]))
@@ -45,5 +46,4 @@ for joint in R_knee R_hip; do
     --scope subject --rows TP LM --joint "$joint" --size 1500x420 \
     --out "$here/docs/lm_${joint}_${held}.png"
 done
-mv "$edits.before" "$edits"
 echo "pictures: $here/docs/lm_R_knee_$held.png $here/docs/lm_R_hip_$held.png"

@@ -46,7 +46,7 @@ gtest_discover_tests(test_core PROPERTIES ENVIRONMENT "${KINFRAME_TEST_ENV}" LAB
 # End-to-end pipeline tests against the simulator's ground truth.
 add_executable(test_pipeline integration/test_pipeline.cpp integration/test_pipeline_paths.cpp
                integration/test_real_recording.cpp integration/test_trackers_pipeline.cpp
-               integration/test_learned.cpp)
+               integration/test_learned.cpp integration/test_merge.cpp)
 target_link_libraries(test_pipeline PRIVATE kinframe_core GTest::gtest_main kinframe_warnings)
 # The preparation steps' own header (streams.h), for the test of preparing one Kinect joint.
 target_include_directories(test_pipeline PRIVATE "${CMAKE_SOURCE_DIR}/core/src/pipeline")

@@ -4,6 +4,7 @@
 #include "cli_run.h"
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/motion.h"
+#include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/model/movements.h"
 #include "kinframe/version.h"
@@ -928,4 +929,73 @@ TEST(CliExport, AMotOfOneTrialOpensAgainWithTheSameCurves) {
         "export \"" + dir + "\" --trial S09/knee_flexion/1 --to sto --out \"" + dir + "/x.sto\"");
     EXPECT_EQ(none.code, 1);
     EXPECT_NE(none.output.find("no trial S09/knee_flexion/1"), std::string::npos) << none.output;
+}
+
+// `export … --to c3d` writes one trial's markers and the chosen Kinect's joints as C3D points:
+// KinFrame's own C3D reader opens it; the markers lie where the marker file has them (after the
+// low-pass filter, within a few mm) and the Kinect knee near the marker-based knee.
+TEST(CliExport, AC3dOfOneTrialHoldsTheMarkersAndTheKinectJoints) {
+    const std::string dir = tempDir("export_c3d");
+    fs::remove_all(dir);
+    fs::copy(kMini, dir, fs::copy_options::recursive);
+    const std::string c3d = dir + "/knee.c3d";
+    const CliRun e =
+        runCli("export \"" + dir + "\" --trial S01/knee_flexion/1 --to c3d --out \"" + c3d + "\"");
+    ASSERT_EQ(e.code, 0) << e.output;
+    auto r = kinframe::io::readRecording(c3d);
+    ASSERT_TRUE(r.ok()) << r.error().str();
+    EXPECT_EQ(r->format, "c3d");
+    EXPECT_NEAR(r->rateHz, 100.0, 1e-9);
+    auto find = [&](const std::string& name) {
+        const auto it = std::find(r->labels.begin(), r->labels.end(), name);
+        return it == r->labels.end() ? -1 : static_cast<int>(it - r->labels.begin());
+    };
+    const int kneeK = find("K_KneeRight");
+    ASSERT_GE(kneeK, 0) << "the Kinect joints as points";
+    // The session's own marker file, read as it is.
+    auto session = kinframe::io::loadSession(dir);
+    ASSERT_TRUE(session.ok());
+    std::string mbPath;
+    for (const auto& t : session->subjects.at(0).trials) {
+        if (t.movement == "knee_flexion" && t.repetition == 1) {
+            mbPath = t.mb;
+        }
+    }
+    auto raw = kinframe::io::readRecording(mbPath);
+    ASSERT_TRUE(raw.ok()) << raw.error().str();
+    const std::string marker = raw->labels.at(0);
+    const int m = find(marker);
+    ASSERT_GE(m, 0) << marker;
+    double worst = 0;
+    int compared = 0;
+    for (size_t f = 0; f < raw->frameCount(); f += 10) {
+        const double t = raw->times[f];
+        const double pos = (t - r->times.front()) * 100.0;
+        if (pos < 5 || pos > static_cast<double>(r->frameCount()) - 6 || raw->isMissing(f, 0)) {
+            continue;
+        }
+        const auto k = static_cast<size_t>(std::lround(pos));
+        if (std::abs(r->times[k] - t) > 1e-6 || r->isMissing(k, static_cast<size_t>(m))) {
+            continue; // compare at shared instants only
+        }
+        worst = std::max(worst, (r->at(k, static_cast<size_t>(m)) - raw->at(f, 0)).norm());
+        ++compared;
+    }
+    EXPECT_GT(compared, 10);
+    EXPECT_LT(worst, 0.005) << marker;
+    // The Kinect knee in the marker world, near the MB knee centre on average.
+    const int kneeMb = find("RKJC") >= 0 ? find("RKJC") : find("RKNE");
+    ASSERT_GE(kneeMb, 0);
+    double sum = 0;
+    int n = 0;
+    for (size_t k = 0; k < r->frameCount(); ++k) {
+        if (!r->isMissing(k, static_cast<size_t>(kneeK)) &&
+            !r->isMissing(k, static_cast<size_t>(kneeMb))) {
+            sum += (r->at(k, static_cast<size_t>(kneeK)) - r->at(k, static_cast<size_t>(kneeMb)))
+                       .norm();
+            ++n;
+        }
+    }
+    ASSERT_GT(n, 100);
+    EXPECT_LT(sum / n, 0.10);
 }

@@ -2,6 +2,7 @@
 // undo/redo, autosave and reopen; the main window on the mini session as a snapshot.
 
 #include "MainWindow.h"
+#include "Menus.h"
 #include "NewSessionWizard.h"
 #include "Panels.h"
 #include "Playback.h"
@@ -19,8 +20,12 @@
 #include "kinframe/widgets/Panels.h"
 #include <QApplication>
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileInfo>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QMenu>
+#include <QMenuBar>
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QPushButton>
@@ -620,4 +625,95 @@ TEST(Gui, ALearnedModelAddsTheLmRowAndASegmentCanUseIt) {
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_TRUE(c->getEdits().settings.learnedModel.empty());
     EXPECT_NE(c->getEdits().getSegmentSettings("R_leg").method, Method::LM);
+}
+
+// One trial excluded from the tree's context menu (and back with Edit's Ctrl+E), the S and E
+// keys setting the events at the playback's time, a typed event time, and Help's texts.
+TEST(Gui, ATrialIsExcludedFromTheTreeAndEventsAreSetByKeyAndByTypedTime) {
+    const std::string dir = copyMini("trial_edits");
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    auto* c = w.getController();
+    w.selectTrial(1);
+    const std::string key = c->getData()->trials.at(1).key;
+    QMenu* menu = w.makeTrialMenu(1);
+    QStringList texts;
+    for (QAction* a : menu->actions()) {
+        texts << a->text();
+    }
+    ASSERT_TRUE(texts.contains(QStringLiteral("Exclude this trial")))
+        << texts.join("|").toStdString();
+    EXPECT_TRUE(texts.contains(QStringLiteral("Events auto for this trial")));
+    EXPECT_TRUE(texts.contains(QStringLiteral("Open the folder of its files")));
+    menu->actions().at(0)->trigger();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_TRUE(c->getData()->trials.at(1).excluded);
+    EXPECT_FALSE(c->getData()->trials.at(0).excluded) << "only that trial";
+    EXPECT_EQ(c->getEdits().excludedTrials, std::vector<std::string>{key});
+    QMenu* again = w.makeTrialMenu(1);
+    EXPECT_EQ(again->actions().at(0)->text(), QStringLiteral("Include this trial"));
+    // Edit ▸ Exclude / include this trial (Ctrl+E) on the shown trial brings it back.
+    QAction* editExclude = nullptr;
+    for (QAction* menu : w.menuBar()->actions()) {
+        for (QAction* a : menu->menu() != nullptr ? menu->menu()->actions() : QList<QAction*>{}) {
+            editExclude =
+                a->text() == QStringLiteral("Exclude / include this trial") ? a : editExclude;
+        }
+    }
+    ASSERT_NE(editExclude, nullptr);
+    EXPECT_EQ(editExclude->shortcut(), QKeySequence(Qt::CTRL | Qt::Key_E));
+    editExclude->trigger();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_FALSE(c->getData()->trials.at(1).excluded);
+    EXPECT_TRUE(c->getEdits().excludedTrials.empty());
+
+    // S at a playback time: the MB start there, the chosen Kinect's at the same instant.
+    const auto before = c->getData()->trials.at(1);
+    const double t = before.mbEvents.startS + 0.25;
+    w.getPlayback()->setTime(t);
+    QTest::keyClick(&w, Qt::Key_S);
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    const auto& ev = c->getEdits().events.at(key);
+    ASSERT_TRUE(ev.mb.has_value());
+    EXPECT_NEAR(ev.mb->startS, w.getPlayback()->getTime(), 1e-9);
+    EXPECT_NEAR(ev.mb->endS, before.mbEvents.endS, 1e-9) << "E was not pressed";
+    const auto& k = before.chosenKinect == 0 ? ev.kinect1 : ev.kinect2;
+    ASSERT_TRUE(k.has_value());
+    EXPECT_NEAR(k->startS, w.getPlayback()->getTime() + before.kinectLagS, 1e-9);
+    EXPECT_EQ(ev.source, "manual");
+    // E before the start is refused: nothing changes.
+    w.getPlayback()->setTime(before.mbEvents.startS);
+    QTest::keyClick(&w, Qt::Key_E);
+    QTest::qWait(300);
+    EXPECT_NEAR(c->getEdits().events.at(key).mb->endS, before.mbEvents.endS, 1e-9);
+
+    // A typed MB end time.
+    w.showTab(QStringLiteral("Sync"));
+    QDoubleSpinBox* end = w.getSyncTab()->getTimeFields().at(1);
+    const double typed = before.mbEvents.endS - 0.5;
+    end->setValue(typed);
+    emit end->editingFinished();
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    EXPECT_NEAR(c->getEdits().events.at(key).mb->endS, typed, 1e-9);
+    EXPECT_NEAR(c->getData()->trials.at(1).mbEvents.endS, typed, 1e-9);
+
+    // Help: the shortcuts name S and E; the user guide is the README.
+    EXPECT_TRUE(app::MainWindow::getShortcutsText().contains(QStringLiteral("S\tstart event")));
+    EXPECT_TRUE(QFileInfo::exists(app::getUserGuidePath()));
+}
+
+// The Agreement tab below 3 subjects says n/a on its plots instead of drawing empty axes.
+TEST(Gui, AgreementTabBelowThreeSubjectsSaysNa) {
+    const std::string dir = copyMini("agreement_na");
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    w.selectTrial(0);
+    w.showTab(QStringLiteral("Agreement"));
+    QTest::qWait(200);
+    const auto& plots = w.getAgreementTab()->getPlots();
+    ASSERT_EQ(plots.size(), 2u);
+    for (auto* plot : plots) {
+        EXPECT_TRUE(plot->chart()->title().contains(QStringLiteral("n/a: fewer than 3 subjects")))
+            << plot->chart()->title().toStdString();
+    }
 }

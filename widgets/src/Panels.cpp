@@ -445,7 +445,7 @@ AgreementPanel::AgreementPanel(QWidget* parent) : QWidget(parent) {
     plots->setContentsMargins(0, 0, 0, 0);
     auto* ba = new CurvePlot;
     ba->setTitle(tr("Bland–Altman of ROM per subject"));
-    ba->setAxisTitles(tr("mean of Kinect and MB ROM (°)"), tr("Kinect − MB ROM (°)"));
+    ba->setAxisTitles(tr("mean of Kinect and MB ROM (°)"), tr("Kinect − MB (°)"));
     auto* spm = new CurvePlot;
     spm->setTitle(tr("SPM{t} of Kinect − MB"));
     spm->setAxisTitles(tr("% of movement"), tr("SPM{t}"));
@@ -519,6 +519,15 @@ void AgreementPanel::show(const pipeline::SessionData& d, const pipeline::Cohort
     }
     m_plots[0]->setCurves(ba);
     m_plots[1]->setCurves(spm);
+    // Below 3 subjects the figures are n/a: the plots say so instead of showing empty axes.
+    int subjects = 0;
+    for (const pipeline::StatRow* s : found) {
+        subjects = std::max(subjects, s->r.n);
+    }
+    const QString na =
+        subjects < 3 ? tr(" — n/a: fewer than 3 subjects (n = %1)").arg(subjects) : QString();
+    m_plots[0]->setTitle(tr("Bland–Altman of ROM per subject") + na);
+    m_plots[1]->setTitle(tr("SPM{t} of Kinect − MB") + na);
 
     m_table->clear();
     m_table->setRowCount(static_cast<int>(found.size()));

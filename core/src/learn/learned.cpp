@@ -661,7 +661,10 @@ Result<std::shared_ptr<const LearnedModel>> loadModel(const std::string& path) {
 
 std::shared_ptr<const LearnedModel> findLoadedModel(const std::string& path) {
     static std::mutex mutex;
-    static std::map<std::string, std::pair<std::string, std::shared_ptr<const LearnedModel>>> cache;
+    // Never destroyed: at exit xgboost's own globals may already be gone, and freeing a booster
+    // then writes into freed memory.
+    static auto& cache =
+        *new std::map<std::string, std::pair<std::string, std::shared_ptr<const LearnedModel>>>();
     std::error_code ec;
     const auto size = std::filesystem::file_size(path, ec);
     const auto time = std::filesystem::last_write_time(path, ec);

@@ -546,4 +546,66 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
                                    false);
 }
 
+Result<io::Recording> makeTrialRecording(const SessionData& d, size_t trial) {
+    if (trial >= d.trials.size()) {
+        return makeError("no trial " + std::to_string(trial));
+    }
+    const PreparedTrial& t = d.trials[trial];
+    const UniformStream& mb = t.mbFull;
+    if (mb.samples == 0 || mb.points == 0) {
+        return makeError(t.key + ": no full-rate marker stream (prepared without keepFullRate)");
+    }
+    io::Recording r;
+    r.format = "c3d";
+    r.rateHz = 100.0;
+    r.labels = d.model.mbLabels;
+    r.labels.resize(std::min(r.labels.size(), mb.points));
+    const size_t M = r.labels.size();
+    const UniformStream* k = static_cast<size_t>(t.chosenKinect) < t.kinectFull.size()
+                                 ? &t.kinectFull[static_cast<size_t>(t.chosenKinect)]
+                                 : nullptr;
+    const bool withKinect =
+        k != nullptr && k->samples > 1 && k->points >= kKinectJoints && t.kinectToMb.valid;
+    if (withKinect) {
+        for (const std::string& name : d.model.kinectSdkNames) {
+            r.labels.push_back("K_" + name);
+        }
+    }
+    const size_t L = r.labels.size();
+    r.times.resize(mb.samples);
+    r.samples.assign(mb.samples * L, Vec3::Constant(NAN));
+    r.missing.assign(mb.samples * L, 1);
+    const RigidFit& g = t.kinectToMb;
+    for (size_t f = 0; f < mb.samples; ++f) {
+        r.times[f] = mb.timeAt(f);
+        for (size_t p = 0; p < M; ++p) {
+            const Vec3& v = mb.data[f * mb.points + p];
+            if (v.allFinite()) {
+                r.samples[f * L + p] = v;
+                r.missing[f * L + p] = 0;
+            }
+        }
+        if (!withKinect) {
+            continue;
+        }
+        const double pos = (r.times[f] + t.kinectLagS - k->t0) * 100.0;
+        if (pos < 0 || pos > static_cast<double>(k->samples - 1)) {
+            continue;
+        }
+        const auto i0 = std::min(static_cast<size_t>(pos), k->samples - 2);
+        const double w = pos - static_cast<double>(i0);
+        for (size_t j = 0; j < kKinectJoints; ++j) {
+            const Vec3 a = k->data[i0 * k->points + j];
+            const Vec3 b = k->data[(i0 + 1) * k->points + j];
+            const Vec3 v = g.scale * (g.R * ((1.0 - w) * a + w * b)) + g.t;
+            if (v.allFinite()) {
+                r.samples[f * L + M + j] = v;
+                r.missing[f * L + M + j] = 0;
+            }
+        }
+    }
+    r.events = {{"start", t.mbEvents.startS}, {"end", t.mbEvents.endS}};
+    return r;
+}
+
 } // namespace kinframe::pipeline

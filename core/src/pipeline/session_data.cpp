@@ -1376,4 +1376,47 @@ Result<PreparedTrial> prepareDisplayTrial(const SessionData& d, size_t trial,
     return full;
 }
 
+SessionData mergePreparedTrials(const SessionData& d, const std::vector<std::string>& keys,
+                                SessionData* part, const std::vector<TrialFailure>& failed) {
+    auto inPart = [&keys](const std::string& key) {
+        return std::find(keys.begin(), keys.end(), key) != keys.end();
+    };
+    SessionData copy = d;
+    std::erase_if(copy.failures, [&](const TrialFailure& f) { return inPart(f.key); });
+    std::vector<TrialFailure> now = failed;
+    if (part != nullptr) {
+        now.insert(now.end(), part->failures.begin(), part->failures.end());
+    }
+    for (const auto& f : now) {
+        std::erase_if(copy.trials, [&](const PreparedTrial& t) { return t.key == f.key; });
+        copy.failures.push_back(f);
+    }
+    if (part != nullptr) {
+        for (auto& pt : part->trials) {
+            bool replaced = false;
+            for (auto& old : copy.trials) {
+                if (old.key == pt.key) {
+                    const int subjectIndex = old.subjectIndex;
+                    old = std::move(pt);
+                    old.subjectIndex = subjectIndex;
+                    replaced = true;
+                    break;
+                }
+            }
+            if (!replaced) {
+                // A trial that had failed before and now prepares: its subject in the data.
+                for (size_t s = 0; s < copy.subjects.size(); ++s) {
+                    if (copy.subjects[s].id == pt.subject) {
+                        pt.subjectIndex = static_cast<int>(s);
+                        copy.trials.push_back(std::move(pt));
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    copy.signature = signPreparedData(copy);
+    return copy;
+}
+
 } // namespace kinframe::pipeline

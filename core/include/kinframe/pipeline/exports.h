@@ -2,6 +2,7 @@
 // The exports of `kinframe-cli process --out DIR` (FORMATS.md): curves.csv, cohort.csv,
 // stats.csv, agreement.csv, ranking.csv, quality.csv and summary.json, each written atomically.
 
+#include "kinframe/io/recording.h"
 #include "kinframe/pipeline/analysis.h"
 
 #include <functional>
@@ -36,6 +37,13 @@ std::string formatStatsCsv(const Analysis& analysis);
 /// `R_knee_xi_TP`, …, `R_knee_xi_selected`, degrees (`inDegrees=yes`). Columns with any n/a
 /// sample are left out and named in the header's comment line.
 std::string formatTrialStorage(const Analysis& analysis, size_t trial);
+
+/// One trial as a C3D recording (`export --to c3d`): the MB points (markers and derived
+/// points) of its full-rate stream at 100 Hz over the stream, then the chosen Kinect's joints
+/// named `K_SpineBase` … placed in the MB world by the trial's registration, at the MB times
+/// plus the trial's lag (linear between Kinect samples; missing outside its stream), and the
+/// MB events as C3D events. Needs data prepared with keepFullRate.
+Result<io::Recording> makeTrialRecording(const SessionData& d, size_t trial);
 
 /// agreement.csv (FORMATS.md Additions): Bland–Altman and ICC per movement × joint × method ×
 /// axis, n/a below 3 subjects.

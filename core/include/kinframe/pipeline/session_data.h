@@ -191,6 +191,15 @@ struct SessionData {
 /// for re-prepared ones are signed again with it.
 std::string signPreparedData(const SessionData& d);
 
+/// The session data after some of its trials (keys) were prepared again into part (null when
+/// the whole preparation failed; then failed names why for each key): each re-prepared trial
+/// replaces the old one and keeps its subject index, a trial that had failed and now prepares
+/// joins its subject, a trial that fails now is taken out and listed in failures (never kept
+/// stale), old failures of the keys are dropped, and the result is signed again from its
+/// trials' own signatures (signPreparedData). d is left as it is.
+SessionData mergePreparedTrials(const SessionData& d, const std::vector<std::string>& keys,
+                                SessionData* part, const std::vector<TrialFailure>& failed);
+
 /// Loads and prepares every trial. With keepGoing, a trial that fails is reported in
 /// failures and the rest are prepared; otherwise the first failure is returned. cancel may be
 /// null; when it becomes true the load stops with an error "cancelled".
