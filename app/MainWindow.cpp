@@ -32,6 +32,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
@@ -162,7 +163,7 @@ void MainWindow::buildDocks() {
     m_tree->setHeaderLabels(
         {tr("Subject / movement / trial"), tr("Events"), tr("Kinect"), tr("Quality")});
     m_tree->header()->setStretchLastSection(false);
-    m_tree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+    m_tree->header()->setSectionResizeMode(0, QHeaderView::Stretch); // until a session fills it
     for (int c = 1; c < 4; ++c) {
         m_tree->header()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
     }
@@ -345,6 +346,22 @@ void MainWindow::fillTree() {
     for (const auto& f : d->failures) {
         auto* item = new QTreeWidgetItem(m_tree, {qs(f.key), tr("failed")});
         item->setToolTip(0, qs(f.error.str()));
+    }
+    fitTreeDock();
+}
+
+void MainWindow::fitTreeDock() {
+    // Every column as wide as its contents, and the dock as wide as the columns (up to 40 % of
+    // the window; beyond that the tree scrolls): no label is cut.
+    m_tree->header()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+    int need = 2 * m_tree->frameWidth() + m_tree->verticalScrollBar()->sizeHint().width() + 8;
+    for (int c = 0; c < m_tree->columnCount(); ++c) {
+        m_tree->resizeColumnToContents(c);
+        need += m_tree->header()->sectionSize(c);
+    }
+    auto* dock = qobject_cast<QDockWidget*>(m_tree->parentWidget());
+    if (dock != nullptr && dock->width() < need) {
+        resizeDocks({dock}, {std::min(need, width() * 2 / 5)}, Qt::Horizontal);
     }
 }
 

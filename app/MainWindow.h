@@ -82,6 +82,7 @@ class MainWindow : public QMainWindow {
     void onLoaded();
     void onAnalysisUpdated();
     void fillTree();
+    void fitTreeDock();
     void fillMethods();
     void syncMethods();
     void onMethodEdited(int row);

@@ -22,6 +22,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFileInfo>
+#include <QHeaderView>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QMenu>
@@ -716,4 +717,30 @@ TEST(Gui, AgreementTabBelowThreeSubjectsSaysNa) {
         EXPECT_TRUE(plot->chart()->title().contains(QStringLiteral("n/a: fewer than 3 subjects")))
             << plot->chart()->title().toStdString();
     }
+}
+
+// The session tree shows its labels whole: every column as wide as its contents and the dock
+// as wide as the columns.
+TEST(Gui, TheSessionTreeCutsNoLabel) {
+    const std::string dir = copyMini("tree_widths");
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    QTest::qWait(200);
+    QTreeWidget* tree = w.getTree();
+    int total = 0;
+    const QFontMetrics fm(tree->font());
+    for (int c = 0; c < tree->columnCount(); ++c) {
+        int widest = 0;
+        for (QTreeWidgetItemIterator it(tree); *it != nullptr; ++it) {
+            int depth = 0;
+            for (QTreeWidgetItem* p = (*it)->parent(); p != nullptr; p = p->parent()) {
+                ++depth;
+            }
+            widest = std::max(widest, fm.horizontalAdvance((*it)->text(c)) +
+                                          (c == 0 ? tree->indentation() * (depth + 1) : 0));
+        }
+        EXPECT_GE(tree->header()->sectionSize(c), widest) << "column " << c;
+        total += tree->header()->sectionSize(c);
+    }
+    EXPECT_GE(tree->viewport()->width(), total) << "the dock widened to the columns";
 }
