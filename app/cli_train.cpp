@@ -177,7 +177,10 @@ int runTrain(const TrainArgs& a) {
         std::vector<pipeline::RowValue> pooled;
         std::vector<std::pair<std::string, int>> jointNames; // name, index (first session's)
         nlohmann::json perFold = nlohmann::json::array();
-        for (const auto& [name, held] : folds) {
+        for (const auto& fold : folds) {
+            // Named copies: clang 14 cannot capture structured bindings in lambdas.
+            const std::string& name = fold.first;
+            const auto& held = fold.second;
             std::vector<pipeline::TrialFilter> trainOn;
             for (size_t i = 0; i < sessions.size(); ++i) {
                 trainOn.push_back(
