@@ -151,6 +151,11 @@ QWidget* MainWindow::buildCentre() {
     connect(m_playback, &PlaybackBar::timeChanged, this, [this](double t) {
         m_time = t;
         updateScene();
+        // One time cursor: the Sync and Angles plots follow the playback.
+        if (m_sync != nullptr) {
+            m_sync->setPlaybackTime(t);
+            m_angles->setPlaybackTime(t);
+        }
     });
     return centre;
 }
@@ -206,6 +211,9 @@ void MainWindow::buildDocks() {
     m_tabs = new QTabWidget;
     m_sync = new SyncTab(m_controller);
     m_angles = new AnglesTab(m_controller);
+    // Clicking a plot seeks the playback (and so the 3D view and every cursor).
+    connect(m_sync, &SyncTab::seekRequested, m_playback, &PlaybackBar::setTime);
+    connect(m_angles, &AnglesTab::seekRequested, m_playback, &PlaybackBar::setTime);
     m_stats = new StatsTab(m_controller);
     m_agreement = new AgreementTab(m_controller);
     m_quality = new QualityTab(m_controller);
@@ -218,7 +226,7 @@ void MainWindow::buildDocks() {
     tabsDock->setWidget(m_tabs);
     addDockWidget(Qt::BottomDockWidgetArea, tabsDock);
     resizeDocks({treeDock, methodsDock}, {280, 330}, Qt::Horizontal);
-    resizeDocks({tabsDock}, {380}, Qt::Vertical);
+    resizeDocks({tabsDock}, {440}, Qt::Vertical); // the plots readable, the 3D view above
 }
 
 void MainWindow::openSession(const QString& path) {

@@ -55,6 +55,7 @@ class MainWindow : public QMainWindow {
     void showTab(const QString& title);
     /// Panels, for tests that drive the window as a user does.
     [[nodiscard]] SyncTab* getSyncTab() const { return m_sync; }
+    [[nodiscard]] AnglesTab* getAnglesTab() const { return m_angles; }
     [[nodiscard]] AgreementTab* getAgreementTab() const { return m_agreement; }
     [[nodiscard]] QTableWidget* getMethodsTable() const { return m_methods; }
     [[nodiscard]] PlaybackBar* getPlayback() const { return m_playback; }

@@ -110,6 +110,7 @@ SyncTab::SyncTab(SessionController* c, QWidget* parent) : QWidget(parent), m_c(c
     layout->addLayout(times);
     m_plots = new widgets::SyncPlots;
     connect(m_plots, &widgets::SyncPlots::eventMoved, this, &SyncTab::onEventMoved);
+    connect(m_plots, &widgets::SyncPlots::seekRequested, this, &SyncTab::seekRequested);
     layout->addWidget(m_plots, 1);
     connect(detect, &QPushButton::clicked, this, &SyncTab::autoDetect);
     connect(m_override, qOverload<int>(&QComboBox::activated), this, &SyncTab::overrideKinect);
@@ -200,6 +201,10 @@ void SyncTab::onEventMoved(int stream, int index, double x) {
                            .arg(QString::fromStdString(t.key)));
 }
 
+void SyncTab::setPlaybackTime(double t) {
+    m_plots->setPlaybackTime(t);
+}
+
 void SyncTab::onTimeTyped(int f) {
     const auto* d = m_c->getData();
     if (d == nullptr || m_trial < 0) {
@@ -287,6 +292,25 @@ AnglesTab::AnglesTab(SessionController* c, QWidget* parent) : QWidget(parent), m
     connect(m_scope, qOverload<int>(&QComboBox::currentIndexChanged), this, &AnglesTab::refresh);
     connect(m_joint, qOverload<int>(&QComboBox::currentIndexChanged), this, &AnglesTab::refresh);
     connect(m_overlay, &QListWidget::itemChanged, this, &AnglesTab::refresh);
+    connect(m_plots, &widgets::AnglePlots::seekRequested, this, [this](double pct) {
+        const auto* d = m_c->getData();
+        if (d != nullptr && m_trial >= 0) {
+            const EventPair& ev = d->trials[static_cast<size_t>(m_trial)].mbEvents;
+            emit seekRequested(ev.startS +
+                               std::clamp(pct, 0.0, 100.0) / 100.0 * (ev.endS - ev.startS));
+        }
+    });
+}
+
+void AnglesTab::setPlaybackTime(double t) {
+    m_time = t;
+    const auto* d = m_c->getData();
+    if (d == nullptr || m_trial < 0) {
+        return;
+    }
+    const EventPair& ev = d->trials[static_cast<size_t>(m_trial)].mbEvents;
+    m_plots->setCursorPercent(ev.endS > ev.startS ? 100.0 * (t - ev.startS) / (ev.endS - ev.startS)
+                                                  : NAN);
 }
 
 void AnglesTab::showTrial(int trial) {
@@ -307,6 +331,7 @@ void AnglesTab::refresh() {
     m_plots->show(*m_c->getData(), *m_c->getSnapshot().tables, makeAngleSource(*m_c),
                   m_c->getEdits().settings.band, static_cast<size_t>(m_trial),
                   static_cast<pipeline::Scope>(m_scope->currentIndex()), joint, rows);
+    setPlaybackTime(m_time);
 }
 
 const std::vector<widgets::CurvePlot*>& AnglesTab::getPlots() const {
@@ -405,7 +430,7 @@ void AgreementTab::refresh() {
     const int joint = chosenJoint(m_joint, *m_c, m_trial);
     m_panel->show(*d, *m_c->getSnapshot().tables,
                   d->trials[static_cast<size_t>(m_trial)].movementIndex, joint,
-                  m_axis->currentIndex(), rows);
+                  m_axis->currentIndex(), rows, makeAngleSource(*m_c).selected);
 }
 
 const std::vector<widgets::CurvePlot*>& AgreementTab::getPlots() const {

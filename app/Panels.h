@@ -8,6 +8,8 @@
 #include <QDoubleSpinBox>
 #include <QWidget>
 
+#include <cmath>
+
 class QComboBox;
 class QLabel;
 class QListWidget;
@@ -35,6 +37,12 @@ class SyncTab : public QWidget {
     void setEventAt(int index, double t);
     /// The typed times: MB start, MB end, chosen Kinect start, chosen Kinect end (for tests).
     [[nodiscard]] const std::vector<QDoubleSpinBox*>& getTimeFields() const { return m_times; }
+    /// The time cursor at the playback's MB-clock time.
+    void setPlaybackTime(double t);
+
+  signals:
+    /// A plot was clicked: seek the playback to MB-clock time t.
+    void seekRequested(double t);
 
   private:
     void onEventMoved(int stream, int index, double x);
@@ -59,11 +67,18 @@ class AnglesTab : public QWidget {
     AnglesTab(SessionController* c, QWidget* parent = nullptr);
     void showTrial(int trial);
     [[nodiscard]] const std::vector<widgets::CurvePlot*>& getPlots() const;
+    /// The time cursor at the playback's MB-clock time, as % of the shown trial's movement.
+    void setPlaybackTime(double t);
+
+  signals:
+    /// A plot was clicked: seek the playback to MB-clock time t.
+    void seekRequested(double t);
 
   private:
     void refresh();
     SessionController* m_c;
     int m_trial = -1;
+    double m_time = NAN;
     QComboBox* m_scope = nullptr;
     QComboBox* m_joint = nullptr;
     QListWidget* m_overlay = nullptr;

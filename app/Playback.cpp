@@ -1,5 +1,7 @@
 #include "Playback.h"
 
+#include <algorithm>
+
 #include "kinframe/widgets/Timeline.h"
 
 #include <QComboBox>
@@ -70,6 +72,11 @@ void PlaybackBar::clear() {
 void PlaybackBar::setTime(double t) {
     if (m_trial == nullptr) {
         return;
+    }
+    // Within the trial's frames (a click on a plot may land beyond them).
+    if (m_trial->mbFull.samples > 0) {
+        t = std::clamp(t, m_trial->mbFull.timeAt(0),
+                       m_trial->mbFull.timeAt(m_trial->mbFull.samples - 1));
     }
     m_time = t;
     {

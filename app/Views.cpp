@@ -12,6 +12,11 @@ widgets::AngleSource makeAngleSource(const SessionController& c) {
         return joint < 0 ? nullptr
                          : c.getSnapshot().getJointSeries(trial, row, static_cast<size_t>(joint));
     };
+    if (c.getData() != nullptr) {
+        for (const auto& seg : c.getData()->model.segments) {
+            s.selected.emplace_back(toString(c.getEdits().getSegmentSettings(seg.name).method));
+        }
+    }
     return s;
 }
 

@@ -91,7 +91,8 @@ int drawPanel(const io::Session& session, const io::Edits& edits, const PanelReq
         auto p = std::make_unique<widgets::AgreementPanel>();
         const int axis = r.axis == "xi" ? 0 : r.axis == "zeta" ? 1 : 2;
         p->show(*data, analysis.getTables(), data->trials[trial].movementIndex, joint, axis,
-                r.rows.empty() ? std::vector<std::string>{"selected"} : r.rows);
+                r.rows.empty() ? std::vector<std::string>{"selected"} : r.rows,
+                widgets::makeAnalysisAngleSource(analysis).selected);
         panel = std::move(p);
     } else {
         auto p = std::make_unique<widgets::StatsPanel>();

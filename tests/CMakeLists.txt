@@ -120,7 +120,8 @@ if(KINFRAME_BUILD_GUI)
   add_executable(test_gui snapshot/test_gui.cpp)
   target_link_libraries(test_gui PRIVATE kinframe_app kinframe_snapshot Qt6::Test GTest::gtest kinframe_warnings)
   target_compile_definitions(test_gui PRIVATE ${KINFRAME_SNAPSHOT_DEFS}
-    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions")
+    KINFRAME_SAMPLE_SESSIONS_DIR="${CMAKE_SOURCE_DIR}/sample_sessions"
+    KINFRAME_REAL_SAMPLES_DIR="${KINFRAME_REAL_SAMPLES_DIR}")
   target_include_directories(test_gui PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/integration")
   gtest_discover_tests(test_gui PROPERTIES ENVIRONMENT "${KINFRAME_TEST_ENV}" LABELS widgets DISCOVERY_TIMEOUT 60 TIMEOUT 600)
 

@@ -9,6 +9,7 @@
 #include "SessionController.h"
 #include "gui_test_support.h"
 #include "kinframe/io/atomic_file.h"
+#include "kinframe/io/keraal.h"
 #include "kinframe/learn/learned.h"
 #include "kinframe/pipeline/learning.h"
 #include "kinframe/scene/trial_scene.h"
@@ -37,6 +38,8 @@
 #include <QTimer>
 #include <QTreeWidget>
 #include <QTreeWidgetItemIterator>
+#include <QWheelEvent>
+#include <QXYSeries>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -297,6 +300,31 @@ TEST(Gui, AgreementTabComparesMethodsAndFollowsAMethodChange) {
     ASSERT_GE(rowOf(QStringLiteral("KS")), 0);
     for (auto* plot : tab->getPlots()) {
         EXPECT_GE(plot->chart()->series().size(), 3); // each row's points or curve, and lines
+        EXPECT_TRUE(plot->getPlaceholder().isEmpty());
+        EXPECT_TRUE(plot->isLegendWhole());
+        // The y axis's title is whole: no longer than the plot area is high.
+        auto* y = plot->chart()->axes(Qt::Vertical).front();
+        EXPECT_LE(QFontMetrics(y->titleFont()).horizontalAdvance(y->titleText()),
+                  plot->chart()->plotArea().height())
+            << y->titleText().toStdString();
+    }
+    // Every Bland–Altman point whole: its centre at least a marker's radius inside the area.
+    {
+        auto* ba = tab->getPlots()[0];
+        const QRectF area = ba->chart()->plotArea();
+        int points = 0;
+        for (auto* series : ba->chart()->series()) {
+            if (series->type() != QAbstractSeries::SeriesTypeScatter) {
+                continue;
+            }
+            for (const QPointF& p : static_cast<QXYSeries*>(series)->points()) {
+                const QPointF at = ba->chart()->mapToPosition(p, series);
+                EXPECT_GE(at.y(), area.top() + 4.0) << p.y();
+                EXPECT_LE(at.y(), area.bottom() - 4.0) << p.y();
+                ++points;
+            }
+        }
+        EXPECT_EQ(points, 3 * 4); // three rows, four subjects
     }
     const QString sfIcc = table->item(sf, 1)->text();
     EXPECT_NE(sfIcc, QStringLiteral("n/a"));
@@ -716,6 +744,164 @@ TEST(Gui, AgreementTabBelowThreeSubjectsSaysNa) {
     for (auto* plot : plots) {
         EXPECT_TRUE(plot->chart()->title().contains(QStringLiteral("n/a: fewer than 3 subjects")))
             << plot->chart()->title().toStdString();
+        // Across the plot area, with no lone point or empty axes behind it.
+        EXPECT_TRUE(plot->getPlaceholder().startsWith(QStringLiteral("n/a: fewer than 3")));
+        EXPECT_TRUE(plot->getLegendEntries().isEmpty());
+    }
+}
+
+namespace {
+// A mouse event sent to a plot's viewport at a widget position.
+void sendMouse(widgets::CurvePlot* plot, QEvent::Type type, const QPoint& at,
+               Qt::MouseButton button, Qt::MouseButtons buttons) {
+    QMouseEvent e(type, QPointF(at), plot->viewport()->mapToGlobal(QPointF(at)), button, buttons,
+                  Qt::NoModifier);
+    QApplication::sendEvent(plot->viewport(), &e);
+}
+} // namespace
+
+// The plots read off as in Visual3D: hovering shows the curves' values under the mouse, the
+// wheel zooms about it, a drag pans, a double click goes back to the whole data, a click seeks.
+TEST(Gui, APlotReadsOffZoomsPansAndResets) {
+    widgets::CurvePlot plot;
+    plot.setAxisTitles(QStringLiteral("% of movement"), QStringLiteral("angle (°)"));
+    widgets::PlotCurve a{QStringLiteral("MB (n = 3 trials)"), Qt::darkGray, {}, {}, {}, false};
+    widgets::PlotCurve b{QStringLiteral("TP"), Qt::blue, {}, {}, {}, true};
+    for (int p = 0; p <= 100; ++p) {
+        a.x.push_back(p);
+        a.mean.push_back(40.0 * std::sin(p * 0.05));
+        a.sd.push_back(2.0 + 0.01 * p);
+        b.x.push_back(p);
+        b.mean.push_back(-0.3 * p + 7.0);
+    }
+    plot.setCurves({a, b});
+    plot.resize(600, 360);
+    plot.show();
+    QTest::qWait(50);
+    // Hover at 30 %: each curve's value there, to one decimal, with the SD of the banded one.
+    const auto [ylo, yhi] = plot.getYRange();
+    sendMouse(&plot, QEvent::MouseMove, plot.mapToWidget(30, 0.5 * (ylo + yhi)), Qt::NoButton,
+              Qt::NoButton);
+    const QString shown = plot.getShownReadout();
+    EXPECT_TRUE(shown.startsWith(QStringLiteral("30 %"))) << shown.toStdString();
+    EXPECT_TRUE(shown.contains(
+        QStringLiteral("MB: %1 ± %2°").arg(40.0 * std::sin(1.5), 0, 'f', 1).arg(2.3, 0, 'f', 1)))
+        << shown.toStdString();
+    EXPECT_TRUE(shown.contains(QStringLiteral("TP: %1°").arg(-2.0, 0, 'f', 1)))
+        << shown.toStdString();
+    // The wheel zooms in about the mouse: a narrower range that still holds 30 %.
+    const auto [x0, x1] = plot.getXRange();
+    const QPoint at = plot.mapToWidget(30, 0.5 * (ylo + yhi));
+    QWheelEvent wheel(QPointF(at), plot.viewport()->mapToGlobal(QPointF(at)), QPoint(),
+                      QPoint(0, 240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(plot.viewport(), &wheel);
+    const auto [z0, z1] = plot.getXRange();
+    EXPECT_TRUE(plot.isZoomed());
+    EXPECT_LT(z1 - z0, 0.7 * (x1 - x0));
+    EXPECT_LT(z0, 30.0);
+    EXPECT_GT(z1, 30.0);
+    EXPECT_NEAR((30.0 - z0) / (z1 - z0), (30.0 - x0) / (x1 - x0), 0.02); // about the mouse
+    // A drag to the right by a quarter of the plot pans the view left, and seeks nowhere.
+    QSignalSpy seeks(&plot, &widgets::CurvePlot::seekRequested);
+    const QPoint from = plot.mapToWidget(z0 + 0.4 * (z1 - z0), 0.5 * (ylo + yhi));
+    const QPoint to = plot.mapToWidget(z0 + 0.65 * (z1 - z0), 0.5 * (ylo + yhi));
+    sendMouse(&plot, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+    sendMouse(&plot, QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton);
+    sendMouse(&plot, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+    const auto [p0, p1] = plot.getXRange();
+    EXPECT_NEAR(p0, z0 - 0.25 * (z1 - z0), 0.03 * (z1 - z0));
+    EXPECT_NEAR(p1 - p0, z1 - z0, 1e-6);
+    EXPECT_EQ(seeks.count(), 0);
+    // A double click: the whole data again.
+    QTest::mouseDClick(plot.viewport(), Qt::LeftButton, Qt::NoModifier, to);
+    EXPECT_FALSE(plot.isZoomed());
+    EXPECT_NEAR(plot.getXRange().first, x0, 1e-9);
+    EXPECT_NEAR(plot.getXRange().second, x1, 1e-9);
+    // A click (no move) seeks to its x.
+    seeks.clear();
+    const QPoint click = plot.mapToWidget(62, 0.5 * (ylo + yhi));
+    sendMouse(&plot, QEvent::MouseButtonPress, click, Qt::LeftButton, Qt::LeftButton);
+    sendMouse(&plot, QEvent::MouseButtonRelease, click, Qt::LeftButton, Qt::NoButton);
+    ASSERT_EQ(seeks.count(), 1);
+    EXPECT_NEAR(seeks.at(0).at(0).toDouble(), 62.0, 0.5);
+}
+
+// One time cursor: the playback moves the cursor of the Sync plots (each at its own clock's
+// time through the events) and of the Angles plots (at % of the movement); clicking an
+// Angles plot seeks the playback, and so the 3D view.
+TEST(Gui, OneTimeCursorIsSharedByThePlaybackAndThePlots) {
+    const std::string dir = copyMini("time_cursor");
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    w.selectTrial(0);
+    QTest::qWait(200);
+    const auto& t = w.getController()->getData()->trials[0];
+    const double start = t.mbEvents.startS, end = t.mbEvents.endS;
+    const double at = start + 0.25 * (end - start);
+    w.getPlayback()->setTime(at);
+    const auto& sync = w.getSyncTab()->getPlots();
+    EXPECT_NEAR(sync[0]->getTimeCursor(), at, 1e-9);
+    const auto& k = t.kinectEvents[static_cast<size_t>(t.chosenKinect)];
+    const size_t kplot = 1 + static_cast<size_t>(t.chosenKinect);
+    ASSERT_LT(kplot, sync.size());
+    EXPECT_NEAR(sync[kplot]->getTimeCursor(), k.startS + 0.25 * (k.endS - k.startS), 1e-6);
+    const auto& angles = w.getAnglesTab()->getPlots();
+    ASSERT_EQ(angles.size(), 4u);
+    for (auto* p : angles) {
+        EXPECT_NEAR(p->getTimeCursor(), 25.0, 1e-6);
+    }
+    // A click at 70 % of the movement on the ζ plot seeks there.
+    w.showTab(QStringLiteral("Angles"));
+    QTest::qWait(100);
+    auto* zeta = angles[1];
+    const auto [ylo, yhi] = zeta->getYRange();
+    const QPoint click = zeta->mapToWidget(70, 0.5 * (ylo + yhi));
+    sendMouse(zeta, QEvent::MouseButtonPress, click, Qt::LeftButton, Qt::LeftButton);
+    sendMouse(zeta, QEvent::MouseButtonRelease, click, Qt::LeftButton, Qt::NoButton);
+    EXPECT_NEAR(w.getPlayback()->getTime(), start + 0.7 * (end - start), 0.02);
+    EXPECT_NEAR(angles[0]->getTimeCursor(), 70.0, 1.5);
+    EXPECT_NEAR(sync[0]->getTimeCursor(), w.getPlayback()->getTime(), 1e-9);
+    // The 3D view's caption follows: the same frame.
+    const scene::SceneContent c =
+        scene::makeTrialScene(w.getTrialView(), w.getPlayback()->getTime());
+    EXPECT_NE(c.caption.find("70 % of movement"), std::string::npos) << c.caption;
+}
+
+// Every legend whole at the window's size, naming what "selected" is and counting in English.
+TEST(Gui, LegendsAreWholeAndNameTheSelectedMethod) {
+    const std::string dir = copyMini("legends");
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    auto* c = w.getController();
+    io::Edits e = c->getEdits();
+    e.methods["R_thigh"].method = Method::EB; // the knee: thigh EB, leg TP
+    c->applyEdits(e, QStringLiteral("EB thigh"));
+    ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
+    const auto* d = c->getData();
+    int knee = -1;
+    for (size_t i = 0; i < d->trials.size(); ++i) {
+        if (d->movements[static_cast<size_t>(d->trials[i].movementIndex)].joint == "R_knee") {
+            knee = static_cast<int>(i);
+            break;
+        }
+    }
+    ASSERT_GE(knee, 0);
+    w.selectTrial(knee);
+    w.showTab(QStringLiteral("Angles"));
+    QTest::qWait(200);
+    const auto& plots = w.getAnglesTab()->getPlots();
+    for (size_t i = 0; i < plots.size(); ++i) {
+        const QStringList entries = plots[i]->getLegendEntries();
+        EXPECT_TRUE(plots[i]->isLegendWhole()) << "plot " << i;
+        EXPECT_TRUE(std::any_of(entries.begin(), entries.end(),
+                                [](const QString& entry) {
+                                    return entry.startsWith(
+                                        QStringLiteral("selected (R_thigh EB · R_leg TP)"));
+                                }))
+            << "plot " << i << ": " << entries.join(QStringLiteral(" | ")).toStdString();
+        for (const QString& entry : entries) {
+            EXPECT_FALSE(entry.contains(QStringLiteral("n = 1 trials"))) << entry.toStdString();
+        }
     }
 }
 
@@ -743,4 +929,103 @@ TEST(Gui, TheSessionTreeCutsNoLabel) {
         total += tree->header()->sectionSize(c);
     }
     EXPECT_GE(tree->viewport()->width(), total) << "the dock widened to the columns";
+}
+
+namespace {
+// The points of a trial's scene that a camera placement leaves out of view (a pinhole of
+// vertical view angle c.viewAngle and aspect width/height), over every 5th MB frame.
+std::string findPointsOutOfView(const scene::TrialView& v, scene::CameraPreset preset,
+                                double aspect) {
+    const auto& t = v.data->trials[v.trial];
+    const double tanV = std::tan(15.0 * M_PI / 180.0), tanH = tanV * aspect;
+    size_t outside = 0, seen = 0;
+    std::string first;
+    for (size_t k = 0; k < t.mbFull.samples; k += 5) {
+        scene::SceneContent content = scene::makeTrialScene(v, t.mbFull.timeAt(k));
+        EXPECT_TRUE(content.hasExtent);
+        const scene::CameraPlacement c = scene::placeCamera(preset, content, aspect);
+        const Vec3 forward = (c.focal - c.position).normalized();
+        const Vec3 right = forward.cross(c.up).normalized();
+        const Vec3 up = right.cross(forward);
+        for (const auto& sk : content.skeletons) {
+            for (const Vec3& p : sk.points) {
+                if (!p.allFinite()) {
+                    continue;
+                }
+                ++seen;
+                const Vec3 d = p - c.position;
+                const double depth = d.dot(forward);
+                if (depth <= 0 || std::abs(d.dot(right) / depth) > tanH ||
+                    std::abs(d.dot(up) / depth) > tanV) {
+                    if (outside++ == 0) {
+                        first = "frame " + std::to_string(k) + " point (" + std::to_string(p.x()) +
+                                ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ")";
+                    }
+                }
+            }
+        }
+    }
+    return seen == 0 ? "no point drawn"
+           : outside == 0
+               ? std::string()
+               : std::to_string(outside) + " of " + std::to_string(seen) + " out, first " + first;
+}
+} // namespace
+
+// The camera presets frame the whole playback: the side view (key 2) keeps a raised arm, the
+// front view (key 1) of the KERAAL ELK trial keeps the feet, in a view as wide as it is high,
+// 4:3 and 16:9.
+TEST(Gui, TheCameraPresetsKeepTheWholeTrialInView) {
+    const std::string dir = copyMini("camera");
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    const auto* d = w.getController()->getData();
+    int shoulder = -1;
+    for (size_t i = 0; i < d->trials.size(); ++i) {
+        if (d->movements[static_cast<size_t>(d->trials[i].movementIndex)].id ==
+            "shoulder_flexion") {
+            shoulder = static_cast<int>(i);
+            break;
+        }
+    }
+    ASSERT_GE(shoulder, 0);
+    w.selectTrial(shoulder);
+    QTest::qWait(200);
+    for (const double aspect : {4.0 / 3.0, 1.0, 16.0 / 9.0}) {
+        for (auto preset : {scene::CameraPreset::Side, scene::CameraPreset::Front,
+                            scene::CameraPreset::Oblique, scene::CameraPreset::Top}) {
+            EXPECT_EQ(findPointsOutOfView(w.getTrialView(), preset, aspect), "")
+                << "mini shoulder flexion, preset " << static_cast<int>(preset) << ", aspect "
+                << aspect;
+        }
+    }
+    // The overlay: the trial, the time and frame, and the colours' legend.
+    const scene::SceneContent c = scene::makeTrialScene(
+        w.getTrialView(), d->trials[static_cast<size_t>(shoulder)].mbEvents.startS);
+    EXPECT_NE(c.caption.find(d->trials[static_cast<size_t>(shoulder)].key), std::string::npos);
+    EXPECT_NE(c.caption.find("0 % of movement"), std::string::npos) << c.caption;
+    EXPECT_NE(c.caption.find("frame "), std::string::npos) << c.caption;
+    ASSERT_GE(c.legend.size(), 2u);
+    EXPECT_EQ(c.legend[0].first, "MB markers and joint centres");
+
+    const std::string keraal = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/keraal";
+    if (!fs::exists(keraal)) {
+        GTEST_SKIP() << "real sample not found: " << keraal;
+    }
+    const std::string elk = kTemp + "/gui/camera_elk";
+    fs::remove_all(elk);
+    fs::create_directories(elk);
+    auto session = io::makeKeraalSession(keraal, elk);
+    ASSERT_TRUE(session.ok()) << session.error().str();
+    ASSERT_TRUE(io::saveSession(*session).ok());
+    app::MainWindow we;
+    ASSERT_TRUE(openInWindow(we, elk));
+    we.selectTrial(0);
+    QTest::qWait(200);
+    EXPECT_EQ(findPointsOutOfView(we.getTrialView(), scene::CameraPreset::Front, 4.0 / 3.0), "");
+    EXPECT_EQ(findPointsOutOfView(we.getTrialView(), scene::CameraPreset::Side, 4.0 / 3.0), "");
+    // A 6-DoF reference has no marker points: the legend names its bodies instead.
+    const scene::SceneContent ce = scene::makeTrialScene(we.getTrialView(), 0.0);
+    ASSERT_FALSE(ce.legend.empty());
+    EXPECT_EQ(ce.legend[0].first, "MB rigid bodies (6 DoF)");
 }

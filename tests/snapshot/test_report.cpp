@@ -333,3 +333,43 @@ TEST(Report, TheRecommendationReadsTheSameInRankingCsvTheReportAndTheStatisticsT
               "");
     expectTheSameRecommendation(work + "/session", work);
 }
+
+// The report reads whole: no header split mid-word ("recommen ded"), every axis plot's legend
+// names the selected methods (the ξ and η plots had lost their entry to a cut legend), no word
+// runs past the right margin, and the agreement table's note cells do not repeat.
+TEST(Report, TheWordsAreWholeTheLegendsCompleteAndInsideTheMargins) {
+    std::string dir;
+    const Processed p = processSession(dir);
+    ASSERT_NE(p.analysis, nullptr);
+    const std::string pdf = kTemp + "/report/words.pdf";
+    widgets::ReportOptions o;
+    o.out = pdf;
+    ASSERT_TRUE(widgets::writeReport(*p.data, p.analysis->getTables(),
+                                     widgets::makeAnalysisAngleSource(*p.analysis), p.edits, o, {})
+                    .ok());
+    const std::string page1 = run("pdftotext -f 1 -l 1 -raw '" + pdf + "' -");
+    EXPECT_NE(page1.find("recommended"), std::string::npos) << page1;
+    EXPECT_EQ(page1.find("recommen\n"), std::string::npos) << page1;
+    // Page 2 (elbow flexion): the three axis plots, the geodesic plot and the agreement's
+    // legends each name "selected (TP)", the segments' method.
+    const std::string page2 = run("pdftotext -f 2 -l 2 -raw '" + pdf + "' -");
+    size_t named = 0;
+    for (size_t at = page2.find("selected (TP)"); at != std::string::npos;
+         at = page2.find("selected (TP)", at + 1)) {
+        ++named;
+    }
+    EXPECT_GE(named, 5u) << page2;
+    // Every word inside the page's margins (36 pt each side), on every page.
+    const std::string boxes = run("pdftotext -bbox '" + pdf + "' -");
+    size_t words = 0;
+    for (size_t at = boxes.find("xMax=\""); at != std::string::npos;
+         at = boxes.find("xMax=\"", at + 1)) {
+        const double xMax = std::stod(boxes.substr(at + 6, 16));
+        const size_t end = boxes.find("</word>", at);
+        const size_t open = boxes.rfind('>', end);
+        EXPECT_LE(xMax, 595.0 - 36.0 + 1.0)
+            << boxes.substr(open + 1, end - open - 1) << " ends at " << xMax << " pt";
+        ++words;
+    }
+    EXPECT_GT(words, 200u);
+}

@@ -55,6 +55,36 @@ int getAnalysedJoint(const pipeline::SessionData& d, size_t trial) {
     return d.model.findJoint(mv.joint).value_or(0);
 }
 
+QString formatRowName(const pipeline::SessionData& d, const AngleSource& source,
+                      const std::string& row, int joint) {
+    const QString name = QString::fromStdString(row);
+    if (row != "selected" || joint < 0 || static_cast<size_t>(joint) >= d.model.joints.size()) {
+        return name;
+    }
+    const auto& j = d.model.joints[static_cast<size_t>(joint)];
+    const auto method = [&](int seg) {
+        return seg >= 0 && static_cast<size_t>(seg) < source.selected.size()
+                   ? source.selected[static_cast<size_t>(seg)]
+                   : std::string();
+    };
+    const std::string p = method(j.parent), c = method(j.child);
+    if (p.empty() || c.empty()) {
+        return name;
+    }
+    if (p == c) {
+        return QObject::tr("selected (%1)").arg(QString::fromStdString(p));
+    }
+    return QObject::tr("selected (%1 %2 · %3 %4)")
+        .arg(QString::fromStdString(d.model.segments[static_cast<size_t>(j.parent)].name),
+             QString::fromStdString(p),
+             QString::fromStdString(d.model.segments[static_cast<size_t>(j.child)].name),
+             QString::fromStdString(c));
+}
+
+QString formatTrialCount(size_t n) {
+    return n == 1 ? QObject::tr(" (n = 1 trial)") : QObject::tr(" (n = %1 trials)").arg(n);
+}
+
 namespace {
 // A curve's legend note when some of its trials have an angle jump (> 90° between two
 // consecutive samples: a change of Euler branch or a flip, not a movement).
@@ -104,8 +134,8 @@ std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
             for (const auto& row : tables.curves) {
                 if (row.movement == t.movementIndex && row.joint == joint && row.axis == axis &&
                     row.system == "kinect" && row.method == rows[r]) {
-                    add(QString::fromStdString(rows[r]) + jumpNote(jumps), rowColor(r), row.curve,
-                        r > 0);
+                    add(formatRowName(d, source, rows[r], joint) + jumpNote(jumps), rowColor(r),
+                        row.curve, r > 0);
                 }
             }
         }
@@ -116,7 +146,7 @@ std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
     for (size_t i : trials) {
         mb.push_back(source.mb(i));
     }
-    add(QObject::tr("MB (n = %1)").arg(mb.size()), kReference,
+    add(QStringLiteral("MB") + formatTrialCount(mb.size()), kReference,
         pipeline::calcScopeCurve(mb, joint, axis), false);
     for (size_t r = 0; r < rows.size(); ++r) {
         std::vector<const std::vector<double>*> k;
@@ -129,7 +159,7 @@ std::vector<PlotCurve> makeAngleCurves(const pipeline::SessionData& d,
                     ? 1
                     : 0;
         }
-        add(QString::fromStdString(rows[r]) + jumpNote(jumps), rowColor(r),
+        add(formatRowName(d, source, rows[r], joint) + jumpNote(jumps), rowColor(r),
             pipeline::calcScopeCurveAt(k, static_cast<size_t>(axis) * 101), r > 0);
     }
     return out;
@@ -155,9 +185,7 @@ std::vector<PlotCurve> makeGeodesicCurves(const pipeline::SessionData& d, const 
         }
         // As for the angles: a single trial has no band.
         const MeanSdCurve m = pipeline::calcScopeCurveAt(g, 3 * 101);
-        out.push_back({QObject::tr("%1 (n = %2 trials)")
-                           .arg(QString::fromStdString(rows[r]))
-                           .arg(trials.size()),
+        out.push_back({formatRowName(d, source, rows[r], joint) + formatTrialCount(trials.size()),
                        r == 0 ? QColor(150, 60, 160) : kOverlay[r % 8], x, m.mean, m.sd, r > 0});
     }
     return out;
@@ -179,6 +207,15 @@ AnglePlots::AnglePlots(QWidget* parent) : QWidget(parent) {
     g->setAxisTitles(tr("% of movement"), tr("error (°)"));
     layout->addWidget(g, 1);
     m_plots.push_back(g);
+    for (CurvePlot* p : m_plots) {
+        connect(p, &CurvePlot::seekRequested, this, &AnglePlots::seekRequested);
+    }
+}
+
+void AnglePlots::setCursorPercent(double pct) {
+    for (CurvePlot* p : m_plots) {
+        p->setTimeCursor(pct);
+    }
 }
 
 void AnglePlots::show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
@@ -199,6 +236,9 @@ SyncPlots::SyncPlots(QWidget* parent) : QWidget(parent) {
         p->setAxisTitles(tr("time (s, own clock)"), tr("position (m)"));
         connect(p, &CurvePlot::eventMoved, this,
                 [this, s](int i, double x) { emit eventMoved(s, i, x); });
+        connect(p, &CurvePlot::seekRequested, this, [this, s](double x) {
+            emit seekRequested(mapToMbTime(static_cast<size_t>(s), x));
+        });
         layout->addWidget(p);
         m_plots.push_back(p);
     }
@@ -227,6 +267,29 @@ void SyncPlots::show(const std::vector<pipeline::SyncTrace>& traces) {
             {{name, i == 0 ? kReference : QColor(230, 130, 30), t.t, t.v, {}, false}});
         m_plots[i]->setEventLines({t.startS, t.endS}, true);
     }
+}
+
+namespace {
+// Time t of the clock whose events are from as the time of the clock whose events are to.
+double mapThroughEvents(const std::vector<double>& from, const std::vector<double>& to, double t) {
+    if (from.size() < 2 || to.size() < 2 || !(from[1] > from[0])) {
+        return t;
+    }
+    return to[0] + (t - from[0]) * (to[1] - to[0]) / (from[1] - from[0]);
+}
+} // namespace
+
+void SyncPlots::setPlaybackTime(double mbTimeS) {
+    const std::vector<double> mb = m_plots[0]->getEventLines();
+    for (CurvePlot* p : m_plots) {
+        p->setTimeCursor(mapThroughEvents(mb, p->getEventLines(), mbTimeS));
+    }
+}
+
+double SyncPlots::mapToMbTime(size_t plot, double t) const {
+    return plot == 0 || plot >= m_plots.size()
+               ? t
+               : mapThroughEvents(m_plots[plot]->getEventLines(), m_plots[0]->getEventLines(), t);
 }
 
 StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {
@@ -444,8 +507,9 @@ AgreementPanel::AgreementPanel(QWidget* parent) : QWidget(parent) {
     auto* plots = new QHBoxLayout(plotArea);
     plots->setContentsMargins(0, 0, 0, 0);
     auto* ba = new CurvePlot;
-    ba->setTitle(tr("Bland–Altman of ROM per subject"));
-    ba->setAxisTitles(tr("mean of Kinect and MB ROM (°)"), tr("Kinect − MB (°)"));
+    ba->setTitle(tr("Bland–Altman of ROM per subject (Kinect − MB)"));
+    // The y title short enough for the plot's height ("Kinect − MB" is in the plot's title).
+    ba->setAxisTitles(tr("mean of Kinect and MB ROM (°)"), tr("K − MB (°)"));
     auto* spm = new CurvePlot;
     spm->setTitle(tr("SPM{t} of Kinect − MB"));
     spm->setAxisTitles(tr("% of movement"), tr("SPM{t}"));
@@ -462,19 +526,25 @@ AgreementPanel::AgreementPanel(QWidget* parent) : QWidget(parent) {
 }
 
 void AgreementPanel::show(const pipeline::SessionData& d, const pipeline::CohortTables& tables,
-                          int movement, int joint, int axis, const std::vector<std::string>& rows) {
+                          int movement, int joint, int axis, const std::vector<std::string>& rows,
+                          const std::vector<std::string>& selected) {
     const auto found = findStatRows(tables, movement, joint, axis, rows);
+    AngleSource names; // only the selected row's methods, for the legends
+    names.selected = selected;
+    // One line of title (the plots keep the height); how to read them is the tooltip's.
     m_title->setText(
-        tr("%1 — %2 %3: agreement of Kinect with MB over subjects. Bland–Altman: bias (line) and "
-           "95 % limits (dashed); SPM{t}: ±t* at α = 0.05 (dashed), clusters shaded.")
+        tr("%1 — %2 %3: agreement of Kinect with MB over subjects")
             .arg(QString::fromStdString(d.movements[static_cast<size_t>(movement)].name))
             .arg(QString::fromStdString(d.model.joints[static_cast<size_t>(joint)].name))
             .arg(tr(kAxisLabels[axis])));
+    m_title->setToolTip(tr("Bland–Altman: bias (line) and 95 % limits of agreement (dashed). "
+                           "SPM{t}: ±t* at α = 0.05 (dashed), supra-threshold clusters shaded."));
+
     std::vector<PlotCurve> ba, spm;
     for (size_t i = 0; i < found.size(); ++i) {
         const pipeline::StatRow& s = *found[i];
         const QColor color = i == 0 ? QColor(150, 60, 160) : kOverlay[i % 8];
-        const QString name = QString::fromStdString(s.method);
+        const QString name = formatRowName(d, names, s.method, joint);
         PlotCurve pts{name, color, {}, {}, {}, false, true};
         for (size_t k = 0; k < s.romKinect.size() && k < s.romMb.size(); ++k) {
             pts.x.push_back(0.5 * (s.romKinect[k] + s.romMb[k]));
@@ -517,17 +587,23 @@ void AgreementPanel::show(const pipeline::SessionData& d, const pipeline::Cohort
         spm.push_back(makeLevel({}, color, 0, 100, -s.spm.threshold, true));
         spm.push_back(std::move(t));
     }
-    m_plots[0]->setCurves(ba);
-    m_plots[1]->setCurves(spm);
-    // Below 3 subjects the figures are n/a: the plots say so instead of showing empty axes.
+    // Below 3 subjects the figures are n/a: the plots say so across their area instead of
+    // showing a lone point or empty axes.
     int subjects = 0;
     for (const pipeline::StatRow* s : found) {
         subjects = std::max(subjects, s->r.n);
     }
     const QString na =
-        subjects < 3 ? tr(" — n/a: fewer than 3 subjects (n = %1)").arg(subjects) : QString();
-    m_plots[0]->setTitle(tr("Bland–Altman of ROM per subject") + na);
-    m_plots[1]->setTitle(tr("SPM{t} of Kinect − MB") + na);
+        subjects < 3 ? tr("n/a: fewer than 3 subjects (n = %1)").arg(subjects) : QString();
+    m_plots[0]->setCurves(na.isEmpty() ? ba : std::vector<PlotCurve>{});
+    m_plots[1]->setCurves(na.isEmpty() ? spm : std::vector<PlotCurve>{});
+    m_plots[0]->setTitle(tr("Bland–Altman of ROM per subject (Kinect − MB)") +
+                         (na.isEmpty() ? QString() : QStringLiteral(" — ") + na));
+    m_plots[1]->setTitle(tr("SPM{t} of Kinect − MB") +
+                         (na.isEmpty() ? QString() : QStringLiteral(" — ") + na));
+    for (CurvePlot* plot : m_plots) {
+        plot->setPlaceholder(na);
+    }
 
     m_table->clear();
     m_table->setRowCount(static_cast<int>(found.size()));
@@ -564,12 +640,12 @@ void AgreementPanel::show(const pipeline::SessionData& d, const pipeline::Cohort
         }
     }
     m_table->resizeColumnsToContents();
-    // Every row shown (the nine method rows at most) before the plots take the rest.
+    // The rows shown up to about two (the report's one always) before the plots take the rest.
     int h = m_table->horizontalHeader()->sizeHint().height() + 2 * m_table->frameWidth() + 2;
     for (int r = 0; r < m_table->rowCount(); ++r) {
         h += m_table->rowHeight(r);
     }
-    m_table->setMinimumHeight(std::min(h, 320));
+    m_table->setMinimumHeight(std::min(h, 100)); // more rows scroll: the plots keep their height
 }
 
 QString AgreementPanel::toCsv() const {

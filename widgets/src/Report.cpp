@@ -8,12 +8,15 @@
 #include "kinframe/widgets/CurvePlot.h"
 
 #include <QAbstractScrollArea>
+#include <QAbstractTextDocumentLayout>
 #include <QApplication>
 #include <QBuffer>
 #include <QDateTime>
 #include <QPageSize>
 #include <QPainter>
 #include <QPdfWriter>
+#include <QSplitter>
+#include <QSplitterHandle>
 #include <QTableWidget>
 #include <QTextDocument>
 
@@ -45,6 +48,13 @@ void layOut(QWidget& w, const QSizeF& size) {
         area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
         area->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     }
+    // A splitter's handle is a control of the screen (its grip's dots), not of paper.
+    for (auto* split : w.findChildren<QSplitter*>()) {
+        split->setHandleWidth(0);
+        for (int i = 0; i < split->count(); ++i) {
+            split->handle(i)->setVisible(false);
+        }
+    }
     w.resize(static_cast<int>(size.width() * kWidgetScale),
              static_cast<int>(size.height() * kWidgetScale));
     w.show();
@@ -68,7 +78,10 @@ void drawWidget(QPainter& p, QWidget& w, const QRectF& rect) {
 // HTML drawn into a rectangle; returns the height it took.
 double drawHtml(QPainter& p, const QString& html, const QPointF& at, double width) {
     QTextDocument doc;
-    doc.setDefaultFont(QFont(QStringLiteral("DejaVu Sans"), 8));
+    // Laid out with the metrics of the page it is drawn on: laid out for the screen (96 dpi)
+    // and drawn at the PDF's 72, words outgrew their cells ("recommen ded") and the margins.
+    doc.documentLayout()->setPaintDevice(p.device());
+    doc.setDefaultFont(QFont(QStringLiteral("DejaVu Sans"), 9));
     doc.setHtml(html);
     doc.setTextWidth(width);
     p.save();
@@ -153,9 +166,12 @@ QString recommendationHtml(const pipeline::SessionData& d, const pipeline::Cohor
         "over the movements that analyse the segment's joint (ties: the higher r); no other "
         "method is better on all three. The runner-up and the gap to it are the evidence.</p>");
     html +=
-        QStringLiteral("<table border=1 cellspacing=0 cellpadding=3 width=100%><tr><th>segment</th>"
-                       "<th>joint</th><th>recommended</th><th>mean r</th><th>mean RMSE (°)</th>"
-                       "<th>mean geodesic (°)</th><th>runner-up (r, RMSE, geodesic)</th></tr>");
+        // Each column as wide as its longest word ("recommended" whole); the runner-up wraps.
+        QStringLiteral("<table border=1 cellspacing=0 cellpadding=3 width=100%><tr>"
+                       "<th width=\"12%\">segment</th><th width=\"13%\">joint</th>"
+                       "<th width=\"17%\">recommended</th><th width=\"9%\">mean r</th>"
+                       "<th width=\"11%\">mean RMSE (°)</th><th width=\"13%\">mean geodesic "
+                       "(°)</th><th width=\"25%\">runner-up (r, RMSE, geodesic)</th></tr>");
     std::map<std::string, std::vector<const pipeline::RankingRow*>> bySegment;
     for (const auto& r : t.ranking) {
         if (r.movement.empty()) {
@@ -217,6 +233,9 @@ AngleSource makeAnalysisAngleSource(const pipeline::Analysis& analysis) {
         return joint < 0 ? nullptr
                          : analysis.getJointSeries(t, row, static_cast<size_t>(joint)).get();
     };
+    for (const SegmentSettings& seg : analysis.getSettings().selected) {
+        s.selected.emplace_back(toString(seg.method));
+    }
     return s;
 }
 
@@ -322,7 +341,7 @@ Result<std::vector<ReportFigure>> writeReport(const pipeline::SessionData& d,
         figures.push_back({page, QStringLiteral("statistics table"), statsRect});
         y += statsRect.height() + 4;
         AgreementPanel agreement;
-        agreement.show(d, tables, m, joint, 0, {"selected"});
+        agreement.show(d, tables, m, joint, 0, {"selected"}, source.selected);
         const QRectF agreementRect(kMargin, y, kContentW, kPageH - 34 - y);
         drawWidget(p, agreement, agreementRect);
         figures.push_back({page, QStringLiteral("agreement"), agreementRect});

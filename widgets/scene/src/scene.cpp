@@ -16,6 +16,8 @@
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkSphereSource.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
 #include <vtkTubeFilter.h>
@@ -205,10 +207,85 @@ vtkSmartPointer<vtkActor> makeTriads(const std::vector<Triad>& triads) {
 struct Scene::Impl {
     vtkNew<vtkRenderer> renderer;
     std::vector<vtkSmartPointer<vtkActor>> actors;
+    // The caption (top left) and the colour legend's lines (bottom left), 2D overlays.
+    vtkNew<vtkTextActor> caption;
+    std::vector<vtkSmartPointer<vtkTextActor>> legend;
+    SceneContent framed; // the extent the camera was last placed for (with its preset)
+    CameraPreset preset = CameraPreset::Oblique;
+    bool placed = false;
 };
+
+namespace {
+void styleText(vtkTextActor* a, const Color& c, int size) {
+    vtkTextProperty* p = a->GetTextProperty();
+    p->SetFontSize(size);
+    p->SetColor(c.r, c.g, c.b);
+    p->SetShadow(1);
+    p->SetFontFamilyToArial();
+}
+
+bool sameExtent(const SceneContent& a, const SceneContent& b) {
+    return a.hasExtent == b.hasExtent && (a.extentMin - b.extentMin).norm() < 1e-9 &&
+           (a.extentMax - b.extentMax).norm() < 1e-9;
+}
+} // namespace
+
+CameraPlacement placeCamera(CameraPreset preset, const SceneContent& content, double aspect) {
+    // Lab frame: Z up; the subject faces +X, so its right is −Y.
+    CameraPlacement c;
+    Vec3 dir = Vec3::UnitX();
+    switch (preset) {
+    case CameraPreset::Front:
+        dir = Vec3(1, 0, 0);
+        break;
+    case CameraPreset::Side:
+        dir = Vec3(0, -1, 0);
+        break;
+    case CameraPreset::Top:
+        dir = Vec3(0, 0, 1);
+        c.up = Vec3::UnitX();
+        break;
+    case CameraPreset::Oblique:
+        dir = Vec3(1.0, -0.8, 0.45).normalized();
+        break;
+    }
+    if (!content.hasExtent) {
+        // A fixed distance frames a standing adult (about 2.3 m of height in view at 30°).
+        constexpr double kDistance = 4.3;
+        c.focal = Vec3(0.0, 0.0, 0.9);
+        c.position = c.focal + kDistance * dir;
+        return c;
+    }
+    // The box's corners in the camera's axes (right, up, towards the camera) about its centre:
+    // the distance is the largest that any corner needs in height or width, plus 12 %.
+    const Vec3 centre = 0.5 * (content.extentMin + content.extentMax);
+    const Vec3 right = c.up.cross(dir).normalized();
+    const Vec3 up = dir.cross(right).normalized();
+    const double tanV = std::tan(0.5 * c.viewAngle * 3.14159265358979323846 / 180.0);
+    const double tanH = tanV * std::max(aspect, 0.1);
+    double distance = 0.5;
+    for (int k = 0; k < 8; ++k) {
+        const Vec3 corner((k & 1) ? content.extentMax.x() : content.extentMin.x(),
+                          (k & 2) ? content.extentMax.y() : content.extentMin.y(),
+                          (k & 4) ? content.extentMax.z() : content.extentMin.z());
+        const Vec3 d = corner - centre;
+        const double towards = d.dot(dir); // a corner nearer the camera needs more distance
+        distance = std::max({distance, towards + std::abs(d.dot(up)) * 1.12 / tanV,
+                             towards + std::abs(d.dot(right)) * 1.12 / tanH});
+    }
+    c.focal = centre;
+    c.position = centre + distance * dir;
+    c.up = up;
+    return c;
+}
 
 Scene::Scene() : m_impl(std::make_unique<Impl>()) {
     auto* r = m_impl->renderer.Get();
+    styleText(m_impl->caption, Color{0.92, 0.92, 0.92}, 15);
+    m_impl->caption->GetTextProperty()->SetVerticalJustificationToTop();
+    m_impl->caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    m_impl->caption->SetPosition(0.012, 0.985);
+    r->AddActor2D(m_impl->caption);
     r->GradientBackgroundOn();
     r->SetBackground(0.11, 0.12, 0.14);
     r->SetBackground2(0.27, 0.29, 0.33);
@@ -247,37 +324,55 @@ void Scene::setContent(const SceneContent& content) {
     for (auto& a : m_impl->actors) {
         r->AddActor(a);
     }
+    m_impl->caption->SetInput(content.caption.c_str());
+    for (auto& a : m_impl->legend) {
+        r->RemoveActor2D(a);
+    }
+    m_impl->legend.clear();
+    // The legend's lines down from the top-right corner (above the subject's head, where the
+    // presets leave room), right-aligned, a line every 3.2 % of the height.
+    for (size_t i = 0; i < content.legend.size(); ++i) {
+        const auto& [text, color] = content.legend[i];
+        auto a = vtkSmartPointer<vtkTextActor>::New();
+        styleText(a, color, 13);
+        a->GetTextProperty()->SetJustificationToRight();
+        a->GetTextProperty()->SetVerticalJustificationToTop();
+        a->SetInput(text.c_str());
+        a->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+        a->GetPositionCoordinate()->SetValue(0.988, 0.985 - 0.032 * static_cast<double>(i));
+        r->AddActor2D(a);
+        m_impl->legend.push_back(a);
+    }
+    // A new extent (another trial) is framed again by the last preset; the same extent keeps
+    // the camera where the user turned it.
+    if (!sameExtent(m_impl->framed, content)) {
+        m_impl->framed.hasExtent = content.hasExtent;
+        m_impl->framed.extentMin = content.extentMin;
+        m_impl->framed.extentMax = content.extentMax;
+        if (m_impl->placed) {
+            setCamera(m_impl->preset);
+        }
+    }
 }
 
 void Scene::setCamera(CameraPreset preset) {
     auto* r = m_impl->renderer.Get();
-    vtkCamera* cam = r->GetActiveCamera();
-    // Lab frame: Z up; the subject faces +X, so its right is −Y.
-    Vec3 dir = Vec3::UnitX();
-    Vec3 up = Vec3::UnitZ();
-    switch (preset) {
-    case CameraPreset::Front:
-        dir = Vec3(1, 0, 0);
-        break;
-    case CameraPreset::Side:
-        dir = Vec3(0, -1, 0);
-        break;
-    case CameraPreset::Top:
-        dir = Vec3(0, 0, 1);
-        up = Vec3::UnitX();
-        break;
-    case CameraPreset::Oblique:
-        dir = Vec3(1.0, -0.8, 0.45).normalized();
-        break;
+    double aspect = 4.0 / 3.0;
+    if (vtkRenderWindow* w = r->GetRenderWindow(); w != nullptr) {
+        const int* size = w->GetSize();
+        if (size[0] > 0 && size[1] > 0) {
+            aspect = static_cast<double>(size[0]) / size[1];
+        }
     }
-    // A fixed distance frames a standing adult (about 2.3 m of height in view at 30°).
-    constexpr double kDistance = 4.3;
-    constexpr double kCentreHeight = 0.9;
-    cam->SetFocalPoint(0.0, 0.0, kCentreHeight);
-    cam->SetPosition(dir.x() * kDistance, dir.y() * kDistance, kCentreHeight + dir.z() * kDistance);
-    cam->SetViewUp(up.x(), up.y(), up.z());
-    cam->SetViewAngle(30.0);
+    const CameraPlacement c = placeCamera(preset, m_impl->framed, aspect);
+    vtkCamera* cam = r->GetActiveCamera();
+    cam->SetFocalPoint(c.focal.x(), c.focal.y(), c.focal.z());
+    cam->SetPosition(c.position.x(), c.position.y(), c.position.z());
+    cam->SetViewUp(c.up.x(), c.up.y(), c.up.z());
+    cam->SetViewAngle(c.viewAngle);
     r->ResetCameraClippingRange();
+    m_impl->preset = preset;
+    m_impl->placed = true;
 }
 
 SceneContent makeDemoScene() {

@@ -1,14 +1,17 @@
 #include "kinframe/scene/trial_scene.h"
 
 #include "kinframe/geometry/fit.h"
+#include "kinframe/io/skeleton.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace kinframe::scene {
@@ -28,6 +31,62 @@ size_t sampleAt(double t0, size_t samples, double t) {
     const double k = std::round((t - t0) * 100.0);
     return static_cast<size_t>(
         std::clamp(k, 0.0, static_cast<double>(samples == 0 ? 0 : samples - 1)));
+}
+
+// The trial's extent (TrialView::hasExtent): every finite MB point and body origin, and each
+// registered Kinect joint between its 1 and 99 % quantiles over the frames shown (a joint
+// flung by the tracker for a few frames does not widen the view; a raised hand does).
+void setTrialExtent(TrialView& v) {
+    const pipeline::PreparedTrial& t = v.data->trials[v.trial];
+    Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+    auto add = [&lo, &hi](const Vec3& p) {
+        if (p.allFinite()) {
+            lo = lo.cwiseMin(p);
+            hi = hi.cwiseMax(p);
+        }
+    };
+    for (const Vec3& p : t.mbFull.data) {
+        add(p);
+    }
+    v.hasMbPoints = lo.x() <= hi.x();
+    const pipeline::UniformStream& bs = t.bodiesFull;
+    for (size_t k = 0; k < bs.samples; ++k) {
+        for (size_t b = 0; 4 * b + 3 < bs.points; ++b) {
+            add(bs.data[k * bs.points + 4 * b]);
+        }
+    }
+    // The Kinect samples that the MB frames show (its recording may run longer).
+    if (v.kinectSamples > 0 && t.mbFull.samples > 0 &&
+        static_cast<size_t>(t.chosenKinect) < t.kinectFull.size()) {
+        const pipeline::UniformStream& ks = t.kinectFull[static_cast<size_t>(t.chosenKinect)];
+        const size_t first = sampleAt(ks.t0, ks.samples, mapToKinectTime(t, t.mbFull.timeAt(0)));
+        const size_t last = sampleAt(ks.t0, ks.samples, mapToKinectTime(t, t.mbFull.endTime()));
+        for (size_t j = 0; j < 25 && j < ks.points; ++j) { // the joints (then orientations)
+            std::array<std::vector<double>, 3> track;
+            for (size_t k = first; k <= last && k < ks.samples; ++k) {
+                const Vec3& p = v.kinectLab[k * ks.points + j];
+                for (long a = 0; a < 3 && p.allFinite(); ++a) {
+                    track[static_cast<size_t>(a)].push_back(p[a]);
+                }
+            }
+            for (long a = 0; a < 3 && !track[0].empty(); ++a) {
+                auto& x = track[static_cast<size_t>(a)];
+                const auto n = static_cast<double>(x.size() - 1);
+                const auto i0 = static_cast<long>(std::floor(0.01 * n));
+                const auto i1 = static_cast<long>(std::ceil(0.99 * n));
+                std::nth_element(x.begin(), x.begin() + i0, x.end());
+                lo[a] = std::min(lo[a], x[static_cast<size_t>(i0)]);
+                std::nth_element(x.begin(), x.begin() + i1, x.end());
+                hi[a] = std::max(hi[a], x[static_cast<size_t>(i1)]);
+            }
+        }
+    }
+    if (!(lo.x() <= hi.x())) {
+        return;
+    }
+    v.extentMin = lo;
+    v.extentMax = hi;
+    v.hasExtent = true;
 }
 
 } // namespace
@@ -68,6 +127,7 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
         v.registration = t.kinectToMb; // no static: the registration of the body check
     }
     if (k >= t.kinectFull.size()) {
+        setTrialExtent(v);
         return v;
     }
     const pipeline::UniformStream& ks = t.kinectFull[k];
@@ -94,6 +154,7 @@ TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,
                 v.registration.valid ? Mat3(v.registration.R * fs.R[i]) : fs.R[i];
         }
     }
+    setTrialExtent(v);
     return v;
 }
 
@@ -110,6 +171,36 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
     const size_t L = model.mbLabels.size();
     const size_t S = model.segments.size();
     const Vec3 shift = o.sideBySide ? Vec3(0.0, 1.0, 0.0) : Vec3::Zero();
+    c.hasExtent = v.hasExtent;
+    c.extentMin = v.extentMin;
+    c.extentMax = v.extentMax + (v.kinectSamples > 0 ? shift : Vec3::Zero());
+    // The overlay: where in the trial this frame is, and what the colours are.
+    {
+        char line[160];
+        const size_t frame =
+            t.mbFull.samples > 0 ? sampleAt(t.mbFull.t0, t.mbFull.samples, mbTimeS) : 0;
+        const double span = t.mbEvents.endS - t.mbEvents.startS;
+        std::snprintf(line, sizeof line, "t = %.2f s   frame %zu / %zu   %.0f %% of movement",
+                      mbTimeS, frame + 1, t.mbFull.samples,
+                      span > 0 ? 100.0 * (mbTimeS - t.mbEvents.startS) / span : 0.0);
+        c.caption = t.key + "\n" + line;
+        const std::string device = io::getTrackerDeviceName(d.session.tracker);
+        c.legend.clear();
+        if (v.hasMbPoints) {
+            c.legend.push_back({"MB markers and joint centres", kReferenceGrey});
+        }
+        if (t.bodiesFull.samples > 0) {
+            c.legend.push_back({"MB rigid bodies (6 DoF)", kReferenceGrey});
+        }
+        c.legend.push_back({device + " " + std::to_string(t.chosenKinect + 1) +
+                                (o.sideBySide ? " (shifted 1 m left)" : ""),
+                            kKinectColor});
+        if (o.showTriads) {
+            c.legend.push_back({"triads: eta (anterior)", kEtaColor});
+            c.legend.push_back({"zeta (long axis)", kZetaColor});
+            c.legend.push_back({"xi (flexion axis)", kXiColor});
+        }
+    }
 
     // Marker-based skeleton at the nearest 100 Hz sample.
     if (t.mbFull.samples > 0) {

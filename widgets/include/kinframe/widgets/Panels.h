@@ -31,7 +31,16 @@ struct AngleSource {
     std::function<const std::vector<double>*(size_t trial)> mb;
     std::function<const std::vector<double>*(size_t trial, const std::string& row, int joint)>
         kinect;
+    /// The method each segment of the model uses in the "selected" row (empty: not named).
+    std::vector<std::string> selected;
 };
+
+/// A method row's name in a legend: "selected" says which method each segment of the joint
+/// uses ("selected (R_thigh TP · R_leg EB)", one name when both use the same).
+QString formatRowName(const pipeline::SessionData& d, const AngleSource& source,
+                      const std::string& row, int joint);
+/// " (n = 1 trial)", " (n = 4 trials)".
+QString formatTrialCount(size_t n);
 
 /// The curves of one axis: MB then each method row, over the scope around trial. Cohort scope
 /// takes the tables' cohort curves (the MB band over the subjects of the first row's cell).
@@ -50,6 +59,12 @@ class AnglePlots : public QWidget {
               const AngleSource& source, BandMode band, size_t trial, pipeline::Scope scope,
               int joint, const std::vector<std::string>& rows);
     [[nodiscard]] const std::vector<CurvePlot*>& getPlots() const { return m_plots; }
+    /// The time cursor of every plot at pct % of the movement (NaN: hidden).
+    void setCursorPercent(double pct);
+
+  signals:
+    /// A plot was clicked at pct % of the movement.
+    void seekRequested(double pct);
 
   private:
     std::vector<CurvePlot*> m_plots;
@@ -67,10 +82,17 @@ class SyncPlots : public QWidget {
     explicit SyncPlots(QWidget* parent = nullptr);
     void show(const std::vector<pipeline::SyncTrace>& traces);
     [[nodiscard]] const std::vector<CurvePlot*>& getPlots() const { return m_plots; }
+    /// The time cursor at MB-clock time t: on each Kinect's plot at its own clock's time,
+    /// linear through the plots' event lines (the synchronisation as it stands).
+    void setPlaybackTime(double mbTimeS);
+    /// A plot's own-clock time as MB-clock time (through the event lines).
+    [[nodiscard]] double mapToMbTime(size_t plot, double t) const;
 
   signals:
     /// An event line was dragged: stream 0 MB, 1-2 Kinect; index 0 start, 1 end.
     void eventMoved(int stream, int index, double x);
+    /// A plot was clicked: seek to MB-clock time t.
+    void seekRequested(double mbTimeS);
 
   private:
     std::vector<CurvePlot*> m_plots;
@@ -106,8 +128,10 @@ class AgreementPanel : public QWidget {
     Q_OBJECT
   public:
     explicit AgreementPanel(QWidget* parent = nullptr);
+    /// selected: the method of each segment in the "selected" row (its legend names them).
     void show(const pipeline::SessionData& d, const pipeline::CohortTables& tables, int movement,
-              int joint, int axis, const std::vector<std::string>& rows);
+              int joint, int axis, const std::vector<std::string>& rows,
+              const std::vector<std::string>& selected = {});
     /// The Bland–Altman and SPM plots.
     [[nodiscard]] const std::vector<CurvePlot*>& getPlots() const { return m_plots; }
     [[nodiscard]] QTableWidget* getTable() const { return m_table; }

@@ -51,9 +51,32 @@ struct SceneContent {
     double floorStep = 0.25;    // metres
     std::vector<Skeleton> skeletons;
     std::vector<Triad> triads;
+    /// Text over the view's top-left corner (the time, the frame, the % of the movement).
+    std::string caption;
+    /// The colour legend in the bottom-left corner: a line of text per entry, in its colour.
+    std::vector<std::pair<std::string, Color>> legend;
+    /// The box that every point of the content stays in over its whole playback (a trial's
+    /// markers and joints at every frame): the camera presets frame it. Unset: the presets'
+    /// standing adult at the origin.
+    bool hasExtent = false;
+    Vec3 extentMin = Vec3::Zero();
+    Vec3 extentMax = Vec3::Zero();
 };
 
 enum class CameraPreset { Front, Side, Top, Oblique };
+
+/// Where a preset puts the camera (lab frame), its vertical view angle in degrees.
+struct CameraPlacement {
+    Vec3 focal = Vec3::Zero();
+    Vec3 position = Vec3::Zero();
+    Vec3 up = Vec3::UnitZ();
+    double viewAngle = 30.0;
+};
+
+/// The camera of a preset for a content in a view of aspect width/height: looking from the
+/// preset's direction at the content's extent, far enough that the whole extent (every corner
+/// of its box, with a margin) is in view; without an extent, a standing adult at the origin.
+CameraPlacement placeCamera(CameraPreset preset, const SceneContent& content, double aspect);
 
 /// A fixed scene for checks of the renderer: grid, global axes, a stick figure and triads.
 SceneContent makeDemoScene();

@@ -21,6 +21,13 @@ struct TrialView {
     size_t kinectSamples = 0;
     std::vector<std::pair<int, int>> mbSticks;    // MB label indices joined by sticks
     std::vector<std::pair<int, int>> kinectBones; // Kinect joint indices joined by bones
+    // The box the trial's MB points, bodies and registered Kinect joints stay in over every
+    // frame (each Kinect joint between its 1 and 99 % quantiles: a flung joint does not widen
+    // it); whether the MB stream has any point (a 6-DoF-only reference has none).
+    bool hasExtent = false;
+    bool hasMbPoints = false;
+    Vec3 extentMin = Vec3::Zero();
+    Vec3 extentMax = Vec3::Zero();
 };
 
 /// Precomputes a trial's display data; requires SessionData prepared with keepFullRate.
@@ -33,7 +40,9 @@ struct TrialSceneOptions {
     bool sideBySide = false; // Kinect skeleton shifted 1 m to the subject's left
 };
 
-/// The scene at a time of the MB clock; the Kinect sample is found through the events.
+/// The scene at a time of the MB clock; the Kinect sample is found through the events. Its
+/// caption says the trial, the time, the frame and the % of the movement; its legend the
+/// colours (MB, the Kinect, the triads' axes); its extent is the view's.
 SceneContent makeTrialScene(const TrialView& view, double mbTimeS,
                             const TrialSceneOptions& options = {});
 
