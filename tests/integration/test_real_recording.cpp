@@ -150,6 +150,19 @@ TEST(RealRecording, ElkAsShippedFlagsTheSwappedLeftTargets) {
     EXPECT_TRUE(mentions(w, "body left_forearm does not ride on L_forearm"));
     EXPECT_TRUE(mentions(w, "bodies left_arm and left_forearm look swapped"));
     EXPECT_FALSE(mentions(w, "does not ride on R_"));
+    // The fix first, as its own warning (not at the end of the evidence).
+    ASSERT_FALSE(w.empty());
+    EXPECT_EQ(w.front().rfind("bodies left_arm and left_forearm look swapped", 0), 0u) << w.front();
+    // The two segments are listed as unavailable, with why (quality.csv unavailable_segments).
+    const auto& t = p.data->trials.at(0);
+    for (const char* seg : {"L_arm", "L_forearm"}) {
+        const auto s = p.data->model.findSegment(seg);
+        ASSERT_TRUE(s.has_value());
+        EXPECT_NE(t.unavailable.at(static_cast<size_t>(*s)).find("does not ride on it"),
+                  std::string::npos)
+            << seg;
+    }
+    EXPECT_EQ(t.unavailable.at(static_cast<size_t>(*p.data->model.findSegment("R_arm"))), "");
     // Never silently used: the left elbow and shoulder are n/a, the right ones are not.
     for (int a = 0; a < 3; ++a) {
         EXPECT_EQ(p.find("L_elbow", "TP", a)->r.n, 0);

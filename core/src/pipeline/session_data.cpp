@@ -505,11 +505,34 @@ Status applyBodies(const io::Session& session, const BodyModel& model,
     if (report.kinectToMb.valid) {
         pt.kinectToMb = report.kinectToMb;
     }
+    // Two bodies that each ride on the other's segment: their labels are swapped. Said first,
+    // as its own warning (the fix), before each body's evidence.
+    for (const BodyCheck& c : report.checks) {
+        for (const BodyCheck& o : report.checks) {
+            if (!c.rides && !o.rides && c.segment < o.segment && c.closestSegment == o.segment &&
+                o.closestSegment == c.segment) {
+                pt.quality.warnings.insert(
+                    pt.quality.warnings.begin(),
+                    "bodies " + streams.bodyLabels[static_cast<size_t>(c.body)] + " and " +
+                        streams.bodyLabels[static_cast<size_t>(o.body)] + " look swapped: map " +
+                        model.segments[static_cast<size_t>(c.segment)].name + " to " +
+                        streams.bodyLabels[static_cast<size_t>(o.body)] + " and " +
+                        model.segments[static_cast<size_t>(o.segment)].name + " to " +
+                        streams.bodyLabels[static_cast<size_t>(c.body)] +
+                        " in session.json bodies");
+            }
+        }
+    }
     for (const BodyCheck& c : report.checks) {
         if (c.rides) {
             continue;
         }
         const std::string& seg = model.segments[static_cast<size_t>(c.segment)].name;
+        // The segment is n/a in this trial: quality.csv's unavailable_segments says why.
+        if (static_cast<size_t>(c.segment) < pt.unavailable.size()) {
+            pt.unavailable[static_cast<size_t>(c.segment)] =
+                "body " + streams.bodyLabels[static_cast<size_t>(c.body)] + " does not ride on it";
+        }
         char buf[400];
         std::snprintf(buf, sizeof buf,
                       "body %s does not ride on %s, the segment it is mapped to: it stays "
@@ -520,21 +543,6 @@ Status applyBodies(const io::Session& session, const BodyModel& model,
                       model.segments[static_cast<size_t>(c.closestSegment)].name.c_str(),
                       seg.c_str());
         pt.quality.warnings.emplace_back(buf);
-    }
-    // Two bodies that each ride on the other's segment: their labels are swapped.
-    for (const BodyCheck& c : report.checks) {
-        for (const BodyCheck& o : report.checks) {
-            if (!c.rides && !o.rides && c.segment < o.segment && c.closestSegment == o.segment &&
-                o.closestSegment == c.segment) {
-                pt.quality.warnings.push_back(
-                    "bodies " + streams.bodyLabels[static_cast<size_t>(c.body)] + " and " +
-                    streams.bodyLabels[static_cast<size_t>(o.body)] + " look swapped: map " +
-                    model.segments[static_cast<size_t>(c.segment)].name + " to " +
-                    streams.bodyLabels[static_cast<size_t>(o.body)] + " and " +
-                    model.segments[static_cast<size_t>(o.segment)].name + " to " +
-                    streams.bodyLabels[static_cast<size_t>(c.body)] + " in session.json bodies");
-            }
-        }
     }
     for (const BodyCheck& c : report.checks) {
         if (!c.rides) {

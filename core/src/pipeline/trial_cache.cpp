@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 6\n";
+constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 7\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
 constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 3\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
