@@ -1,6 +1,7 @@
 // kinframe: the desktop program.
 
 #include "MainWindow.h"
+#include "Playback.h"
 #include "Render.h"
 #include "allocator.h"
 #include "kinframe/util/allocator.h"
@@ -12,6 +13,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -68,6 +70,10 @@ int runGui(int argc, char** argv) {
     QCommandLineOption trial(QStringLiteral("trial"),
                              QStringLiteral("Trial to select (0-based index)."),
                              QStringLiteral("N"));
+    QCommandLineOption percent(
+        QStringLiteral("percent"),
+        QStringLiteral("Playback (and time cursor) at P % of the trial's movement."),
+        QStringLiteral("P"));
     QCommandLineOption bench(
         QStringLiteral("benchmark"),
         QStringLiteral(
@@ -77,6 +83,7 @@ int runGui(int argc, char** argv) {
     parser.addOption(size);
     parser.addOption(tab);
     parser.addOption(trial);
+    parser.addOption(percent);
     parser.addPositionalArgument(QStringLiteral("SESSION"),
                                  QStringLiteral("Session folder to open."),
                                  QStringLiteral("[SESSION]"));
@@ -117,6 +124,7 @@ int runGui(int argc, char** argv) {
     if (parser.isSet(smoke)) {
         const QString out = parser.value(smoke);
         const int trialIndex = parser.value(trial).toInt();
+        const double pct = parser.isSet(percent) ? parser.value(percent).toDouble() : NAN;
         auto shoot = [&window, out] {
             QTimer::singleShot(700, &window, [&window, out] {
                 const QPixmap shot = window.grab();
@@ -132,8 +140,20 @@ int runGui(int argc, char** argv) {
         } else {
             auto* c = window.getController();
             QObject::connect(c, &kinframe::app::SessionController::loaded, &window,
-                             [&window, trialIndex, shoot] {
+                             [&window, trialIndex, pct, shoot] {
                                  window.selectTrial(trialIndex);
+                                 // After the trial's playback is set up (it starts at the start
+                                 // event), before the picture.
+                                 QTimer::singleShot(300, &window, [&window, trialIndex, pct] {
+                                     const auto* d = window.getController()->getData();
+                                     if (std::isfinite(pct) && d != nullptr && trialIndex >= 0 &&
+                                         static_cast<size_t>(trialIndex) < d->trials.size()) {
+                                         const auto& ev =
+                                             d->trials[static_cast<size_t>(trialIndex)].mbEvents;
+                                         window.getPlayback()->setTime(
+                                             ev.startS + pct / 100.0 * (ev.endS - ev.startS));
+                                     }
+                                 });
                                  shoot();
                              });
             QObject::connect(c, &kinframe::app::SessionController::failed, &window,
