@@ -31,7 +31,8 @@ if(KINFRAME_BUILD_GUI)
   add_library(kinframe_app STATIC
     MainWindow.cpp MainWindow.h SessionController.cpp SessionController.h
     Menus.cpp Menus.h Panels.cpp Panels.h Playback.cpp Playback.h Views.cpp Views.h
-    Render.cpp Render.h NewSessionWizard.cpp NewSessionWizard.h)
+    Render.cpp Render.h NewSessionWizard.cpp NewSessionWizard.h
+    SessionMapsDialog.cpp SessionMapsDialog.h)
   target_include_directories(kinframe_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(kinframe_app PUBLIC kinframe_widgets Qt6::Widgets Qt6::Charts Qt6::Svg PRIVATE TBB::tbb kinframe_warnings)
   add_executable(kinframe main_gui.cpp)

@@ -3,6 +3,7 @@
 
 #include "Menus.h"
 #include "Playback.h"
+#include "SessionMapsDialog.h"
 
 #include "Panels.h"
 #include "kinframe/geometry/euler.h"
@@ -608,6 +609,19 @@ QMenu* MainWindow::makeTrialMenu(int trial) {
     open->setData(folder);
     connect(open, &QAction::triggered, this,
             [folder] { QDesktopServices::openUrl(QUrl::fromLocalFile(folder)); });
+    // Where the body check proposes a swap: the editor, its proposal ready to apply.
+    const bool proposes =
+        std::any_of(t.quality.warnings.begin(), t.quality.warnings.end(),
+                    [](const std::string& w) { return pipeline::parseBodySwapWarning(w); });
+    if (proposes || !d->session.bodies.empty()) {
+        connect(menu->addAction(proposes ? tr("Fix the swapped bodies…")
+                                         : tr("Bodies and marker map…")),
+                &QAction::triggered, this, [this, trial] {
+                    auto* dialog = new SessionMapsDialog(m_controller, trial, this);
+                    dialog->setAttribute(Qt::WA_DeleteOnClose);
+                    dialog->open();
+                });
+    }
     return menu;
 }
 

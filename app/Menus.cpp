@@ -2,6 +2,7 @@
 // (band, Euler sequence, filter), View (camera presets, what the 3D view shows) and Help.
 
 #include "Menus.h"
+#include "SessionMapsDialog.h"
 
 #include "MainWindow.h"
 #include "Panels.h"
@@ -235,6 +236,19 @@ void buildMainMenus(MainWindow& w) {
     excludeTrial->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
     QObject::connect(excludeTrial, &QAction::triggered, self,
                      [self] { self->toggleTrialExcluded(self->m_trial); });
+    edit->addSeparator();
+    // session.json's maps, as the new-session wizard edits them; the body check's swap is one
+    // button; undone like every edit (the session reloads each way).
+    QObject::connect(edit->addAction(MainWindow::tr("Bodies and marker map…")), &QAction::triggered,
+                     self, [self] {
+                         if (self->m_controller->getData() == nullptr) {
+                             return;
+                         }
+                         auto* dialog =
+                             new SessionMapsDialog(self->m_controller, self->m_trial, self);
+                         dialog->setAttribute(Qt::WA_DeleteOnClose);
+                         dialog->open();
+                     });
 
     // Session settings (kinframe.json "settings"), undoable like every edit.
     QMenu* settingsMenu = self->menuBar()->addMenu(MainWindow::tr("&Settings"));

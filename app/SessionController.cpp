@@ -32,6 +32,22 @@ class EditsCommand : public QUndoCommand {
     io::Edits m_after;
 };
 
+// A change of session.json's maps: written and reloaded each way.
+class MapsCommand : public QUndoCommand {
+  public:
+    MapsCommand(SessionController* c, SessionMaps before, SessionMaps after, const QString& text)
+        : QUndoCommand(text), m_c(c), m_serial(c->getSessionSerial()), m_before(std::move(before)),
+          m_after(std::move(after)) {}
+    void undo() override { m_c->setSessionMapsNow(m_before, m_serial); }
+    void redo() override { m_c->setSessionMapsNow(m_after, m_serial); }
+
+  private:
+    SessionController* m_c;
+    uint64_t m_serial;
+    SessionMaps m_before;
+    SessionMaps m_after;
+};
+
 // The snapshot of an analysis: the tables and pointers to the analysis's cached series (no
 // copy of the cohort's angles). The fixed method rows (TP … KS) depend on the prepared data,
 // the Euler sequence and each segment's alignment and branch mode, not on the methods chosen:
@@ -342,6 +358,40 @@ void SessionController::setEditsNow(const io::Edits& edits, uint64_t serial) {
     // atomic save, fsync included, then runs beside it instead of before it.
     reconcile();
     save();
+}
+
+SessionMaps SessionController::getSessionMaps() const {
+    if (!m_data) {
+        return {};
+    }
+    return {m_data->session.bodies, m_data->session.markerMap};
+}
+
+void SessionController::applySessionMaps(const SessionMaps& maps, const QString& text) {
+    if (!m_data || maps == getSessionMaps()) {
+        return;
+    }
+    m_undo.push(new MapsCommand(this, getSessionMaps(), maps, text));
+}
+
+bool SessionController::setSessionMapsNow(const SessionMaps& maps, uint64_t serial) {
+    if (!m_data || serial != m_sessionSerial) {
+        return false; // maps of a session no longer shown
+    }
+    auto session = io::loadSession(m_folder.toStdString());
+    if (!session) {
+        emit saveFailed(QString::fromStdString(session.error().str()));
+        return false;
+    }
+    session->bodies = maps.bodies;
+    session->markerMap = maps.markers;
+    if (auto st = io::saveSession(*session); !st) {
+        emit saveFailed(QString::fromStdString(st.error().str()));
+        return false;
+    }
+    emit saved(QString::fromStdString(session->folder + "/session.json"));
+    startLoad(m_folder, true); // every trial prepared again under the new maps
+    return true;
 }
 
 void SessionController::reconcile() {

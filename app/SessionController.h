@@ -16,6 +16,8 @@
 #include <QString>
 #include <QUndoStack>
 
+#include <map>
+
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -47,6 +49,14 @@ struct AnalysisSnapshot {
     /// Only "selected" of the Kinect rows (an open from the analysis cache, before the other
     /// rows are computed in the background): the fixed rows' series are null.
     bool partial = false;
+};
+
+/// What session.json says of where the segments' data come from: segment → 6-DoF body
+/// (`bodies`) and KinFrame marker label → the lab's label (`marker_map`).
+struct SessionMaps {
+    std::map<std::string, std::string> bodies;
+    std::map<std::string, std::string> markers;
+    bool operator==(const SessionMaps&) const = default;
 };
 
 class SessionController : public QObject {
@@ -87,6 +97,15 @@ class SessionController : public QObject {
     /// Applied by the undo commands (not for direct use): the edits of session `serial`,
     /// ignored when another session is shown.
     void setEditsNow(const io::Edits& edits, uint64_t serial);
+
+    /// The shown session's maps, as its session.json has them.
+    [[nodiscard]] SessionMaps getSessionMaps() const;
+    /// Replaces the maps through the undo stack: session.json is written (atomically, every
+    /// other key kept) and the session reloaded with them; undo writes the old maps back.
+    void applySessionMaps(const SessionMaps& maps, const QString& text);
+    /// Applied by the undo commands (not for direct use); false (and saveFailed) when
+    /// session.json could not be read or written.
+    bool setSessionMapsNow(const SessionMaps& maps, uint64_t serial);
 
   signals:
     void progress(int done, int total, const QString& what);

@@ -153,6 +153,13 @@ TEST(RealRecording, ElkAsShippedFlagsTheSwappedLeftTargets) {
     // The fix first, as its own warning (not at the end of the evidence).
     ASSERT_FALSE(w.empty());
     EXPECT_EQ(w.front().rfind("bodies left_arm and left_forearm look swapped", 0), 0u) << w.front();
+    // The fix, read back from the warning as the bodies editor does; other text proposes none.
+    const auto swap = pipeline::parseBodySwapWarning(w.front());
+    ASSERT_TRUE(swap.has_value()) << w.front();
+    EXPECT_EQ(*swap, (pipeline::BodySwap{"L_arm", "left_arm", "L_forearm", "left_forearm"}));
+    EXPECT_EQ(pipeline::formatBodySwapWarning(*swap), w.front());
+    EXPECT_FALSE(pipeline::parseBodySwapWarning(w.front() + " now"));
+    EXPECT_FALSE(pipeline::parseBodySwapWarning(w.back()));
     // The two segments are listed as unavailable, with why (quality.csv unavailable_segments).
     const auto& t = p.data->trials.at(0);
     for (const char* seg : {"L_arm", "L_forearm"}) {

@@ -7,6 +7,7 @@
 #include "Panels.h"
 #include "Playback.h"
 #include "SessionController.h"
+#include "SessionMapsDialog.h"
 #include "gui_test_support.h"
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
@@ -1028,4 +1029,68 @@ TEST(Gui, TheCameraPresetsKeepTheWholeTrialInView) {
     const scene::SceneContent ce = scene::makeTrialScene(we.getTrialView(), 0.0);
     ASSERT_FALSE(ce.legend.empty());
     EXPECT_EQ(ce.legend[0].first, "MB rigid bodies (6 DoF)");
+}
+
+// Edit > Bodies and marker map: the KERAAL ELK file's left arm and forearm targets are swapped;
+// the editor reads the body check's proposal, one button applies it, and after the reload the
+// left elbow is computed and the warning gone; undo writes session.json back and the warning
+// returns.
+TEST(Gui, TheBodiesEditorAppliesTheProposedSwapWithUndo) {
+    const std::string keraal = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/keraal";
+    if (!fs::exists(keraal)) {
+        GTEST_SKIP() << "real sample not found: " << keraal;
+    }
+    const std::string elk = kTemp + "/gui/bodies_editor";
+    fs::remove_all(elk);
+    fs::create_directories(elk);
+    auto session = io::makeKeraalSession(keraal, elk);
+    ASSERT_TRUE(session.ok()) << session.error().str();
+    ASSERT_TRUE(io::saveSession(*session).ok());
+    const auto original = session->bodies;
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, elk));
+    auto* c = w.getController();
+    w.selectTrial(0);
+    auto swapped = [c] {
+        for (const auto& warning : c->getData()->trials.at(0).quality.warnings) {
+            if (warning.find("look swapped") != std::string::npos) {
+                return true;
+            }
+        }
+        return false;
+    };
+    ASSERT_TRUE(swapped());
+    {
+        app::SessionMapsDialog dialog(c, 0, &w);
+        ASSERT_EQ(dialog.getProposedSwaps().size(), 1u);
+        EXPECT_TRUE(dialog.getSwapButton()->isEnabled());
+        EXPECT_EQ(dialog.getMaps().bodies, original); // nothing changed by opening it
+        dialog.getSwapButton()->click();
+        const auto maps = dialog.getMaps();
+        EXPECT_EQ(maps.bodies.at("L_arm"), original.at("L_forearm"));
+        EXPECT_EQ(maps.bodies.at("L_forearm"), original.at("L_arm"));
+        dialog.apply();
+    }
+    ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
+    auto onDisk = io::loadSession(elk);
+    ASSERT_TRUE(onDisk.ok());
+    EXPECT_EQ(onDisk->bodies.at("L_arm"), original.at("L_forearm"));
+    EXPECT_EQ(onDisk->movements.size(), session->movements.size()); // the rest kept
+    EXPECT_FALSE(swapped());
+    const auto seg = c->getData()->model.findSegment("L_arm");
+    ASSERT_TRUE(seg.has_value());
+    EXPECT_EQ(c->getData()->trials.at(0).unavailable.at(static_cast<size_t>(*seg)), "");
+    EXPECT_EQ(c->getUndoStack()->undoText(),
+              QStringLiteral("Swap the bodies of L_arm and L_forearm"));
+    // Undo: the file's old map, and the diagnosis again.
+    c->getUndoStack()->undo();
+    ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
+    onDisk = io::loadSession(elk);
+    ASSERT_TRUE(onDisk.ok());
+    EXPECT_EQ(onDisk->bodies, original);
+    EXPECT_TRUE(swapped());
+    // Redo: swapped again.
+    c->getUndoStack()->redo();
+    ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
+    EXPECT_FALSE(swapped());
 }

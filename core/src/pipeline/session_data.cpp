@@ -461,6 +461,52 @@ struct ReferencePool {
     }
 };
 
+// The body swap's warning: its fixed words, between which the names go.
+constexpr std::string_view kSwapWords[] = {"bodies ", " and ", " look swapped: map ",    " to ",
+                                           " and ",   " to ",  " in session.json bodies"};
+
+} // namespace
+
+std::string formatBodySwapWarning(const BodySwap& s) {
+    const std::string* parts[] = {&s.bodyA, &s.bodyB, &s.segmentA, &s.bodyB, &s.segmentB, &s.bodyA};
+    std::string out(kSwapWords[0]);
+    for (size_t i = 0; i < 6; ++i) {
+        out += *parts[i];
+        out += kSwapWords[i + 1];
+    }
+    return out;
+}
+
+std::optional<BodySwap> parseBodySwapWarning(const std::string& warning) {
+    // The six names between the seven fixed words, in order.
+    std::vector<std::string> names;
+    if (warning.rfind(kSwapWords[0], 0) != 0) {
+        return std::nullopt;
+    }
+    size_t at = kSwapWords[0].size();
+    for (size_t i = 1; i < 7; ++i) {
+        const size_t next = warning.find(kSwapWords[i], at);
+        if (next == std::string::npos || next == at) {
+            return std::nullopt;
+        }
+        names.push_back(warning.substr(at, next - at));
+        at = next + kSwapWords[i].size();
+    }
+    if (at != warning.size() || names[1] != names[3] || names[0] != names[5]) {
+        return std::nullopt;
+    }
+    return BodySwap{names[2], names[0], names[4], names[1]};
+}
+
+io::Session applyBodySwap(const io::Session& session, const BodySwap& s) {
+    io::Session out = session;
+    out.bodies[s.segmentA] = s.bodyB;
+    out.bodies[s.segmentB] = s.bodyA;
+    return out;
+}
+
+namespace {
+
 // 6-DoF body references: each mapped segment's MB frames are its body's rotations times a
 // constant alignment (static trial, else rest windows against markers or the Kinect TP frame),
 // after the check that the body rides on the segment.
@@ -511,15 +557,12 @@ Status applyBodies(const io::Session& session, const BodyModel& model,
         for (const BodyCheck& o : report.checks) {
             if (!c.rides && !o.rides && c.segment < o.segment && c.closestSegment == o.segment &&
                 o.closestSegment == c.segment) {
-                pt.quality.warnings.insert(
-                    pt.quality.warnings.begin(),
-                    "bodies " + streams.bodyLabels[static_cast<size_t>(c.body)] + " and " +
-                        streams.bodyLabels[static_cast<size_t>(o.body)] + " look swapped: map " +
-                        model.segments[static_cast<size_t>(c.segment)].name + " to " +
-                        streams.bodyLabels[static_cast<size_t>(o.body)] + " and " +
-                        model.segments[static_cast<size_t>(o.segment)].name + " to " +
-                        streams.bodyLabels[static_cast<size_t>(c.body)] +
-                        " in session.json bodies");
+                const BodySwap swap{model.segments[static_cast<size_t>(c.segment)].name,
+                                    streams.bodyLabels[static_cast<size_t>(c.body)],
+                                    model.segments[static_cast<size_t>(o.segment)].name,
+                                    streams.bodyLabels[static_cast<size_t>(o.body)]};
+                pt.quality.warnings.insert(pt.quality.warnings.begin(),
+                                           formatBodySwapWarning(swap));
             }
         }
     }

@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -224,6 +225,20 @@ Result<SessionData> prepareSessionByMovement(const io::Session& session, const i
                                              const MovementConsumer& consume,
                                              const ProgressFn& progress = {},
                                              const std::atomic<bool>* cancel = nullptr);
+
+/// Two segments whose 6-DoF bodies each ride on the other's segment (the body check's
+/// diagnosis): mapping segmentA to bodyB and segmentB to bodyA is the fix it proposes.
+struct BodySwap {
+    std::string segmentA, bodyA; // as mapped now
+    std::string segmentB, bodyB;
+    bool operator==(const BodySwap&) const = default;
+};
+/// The warning that says so ("bodies left_arm and left_forearm look swapped: map …").
+std::string formatBodySwapWarning(const BodySwap& s);
+/// The swap a warning of formatBodySwapWarning proposes; nullopt for any other text.
+std::optional<BodySwap> parseBodySwapWarning(const std::string& warning);
+/// The session with the swap applied to its bodies map (segmentA → bodyB, segmentB → bodyA).
+io::Session applyBodySwap(const io::Session& session, const BodySwap& s);
 
 /// A trial's unavailable segments with the markers each lacks: "R_leg: no RANKM; L_leg: no
 /// LANKM" ("" when every segment is available).
