@@ -359,3 +359,31 @@ TEST(AtomicFile, AWholeFileReadIsTheFileOrAnErrorNamingIt) {
     EXPECT_NE(folder.error().str().find("folder.c3d"), std::string::npos) << folder.error().str();
     EXPECT_FALSE(io::readWholeFile(dir + "/none.bin").ok());
 }
+
+// SEGMENT=METHOD as `process --method` and the window's method choice resolve it: a segment or
+// its side-less name, the method in any case, the alignment and branch kept; anything else
+// refused with what was expected.
+TEST(Edits, AMethodAssignmentNamesASegmentOrBothSidesAndAMethod) {
+    const std::vector<std::string> segments = {"pelvis", "R_thigh", "L_thigh", "R_leg"};
+    io::Edits e;
+    e.methods["R_leg"].align = AlignMode::Static;
+    ASSERT_TRUE(e.setMethodAssignment("R_leg=eb", segments, "thesis").ok());
+    EXPECT_EQ(e.getSegmentSettings("R_leg").method, Method::EB);
+    EXPECT_EQ(e.getSegmentSettings("R_leg").align, AlignMode::Static); // kept
+    ASSERT_TRUE(e.setMethodAssignment("thigh=KS", segments, "thesis").ok());
+    EXPECT_EQ(e.getSegmentSettings("R_thigh").method, Method::KS);
+    EXPECT_EQ(e.getSegmentSettings("L_thigh").method, Method::KS);
+    EXPECT_EQ(e.getSegmentSettings("pelvis").method, Method::TP); // untouched
+    const auto noMethod = e.setMethodAssignment("R_leg=XX", segments, "thesis");
+    ASSERT_FALSE(noMethod.ok());
+    EXPECT_NE(noMethod.error().message.find("--method expects SEGMENT=METHOD (TP"),
+              std::string::npos)
+        << noMethod.error().message;
+    EXPECT_FALSE(e.setMethodAssignment("R_leg", segments, "thesis").ok());
+    const auto noSegment = e.setMethodAssignment("shin=TP", segments, "thesis");
+    ASSERT_FALSE(noSegment.ok());
+    EXPECT_EQ(noSegment.error().message,
+              "--method names an unknown segment \"shin\" (the thesis model has pelvis R_thigh "
+              "L_thigh R_leg)");
+    EXPECT_EQ(e.methods.count("shin"), 0u);
+}

@@ -404,6 +404,36 @@ SegmentSettings Edits::getSegmentSettings(const std::string& segment) const {
     return {};
 }
 
+Status Edits::setMethodAssignment(const std::string& assignment,
+                                  const std::vector<std::string>& segments,
+                                  const std::string& modelName) {
+    const auto eq = assignment.find('=');
+    const auto method =
+        eq == std::string::npos ? std::nullopt : findMethod(assignment.substr(eq + 1));
+    if (!method) {
+        return makeError("--method expects SEGMENT=METHOD (" + getMethodNames() + "), found " +
+                         assignment);
+    }
+    // A segment of the model, or a side-less name (thigh) of one.
+    const std::string segment = assignment.substr(0, eq);
+    bool known = false;
+    std::string names;
+    for (const std::string& name : segments) {
+        const auto us = name.find('_');
+        known =
+            known || name == segment || (us != std::string::npos && name.substr(us + 1) == segment);
+        names += " " + name;
+    }
+    if (!known) {
+        return makeError("--method names an unknown segment \"" + segment + "\" (the " + modelName +
+                         " model has" + names + ")");
+    }
+    SegmentSettings st = getSegmentSettings(segment);
+    st.method = *method;
+    methods[segment] = st;
+    return Ok{};
+}
+
 namespace {
 Result<EventPair> readPair(const json& j, const std::string& file, const std::string& where) {
     if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number()) {

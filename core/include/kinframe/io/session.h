@@ -108,6 +108,13 @@ struct Edits {
 
     /// The settings for a segment: its own entry, else the side-less one, else the default.
     [[nodiscard]] SegmentSettings getSegmentSettings(const std::string& segment) const;
+    /// "SEGMENT=METHOD" (`kinframe-cli process --method`, the GUI's method choice): a segment
+    /// of segments (R_thigh) or a side-less name of one (thigh: both sides), the method by its
+    /// name in any case (tp). Sets the method, the segment's alignment and branch kept. The
+    /// error says what was expected (modelName names the model in it).
+    Status setMethodAssignment(const std::string& assignment,
+                               const std::vector<std::string>& segments,
+                               const std::string& modelName);
     /// The same edits (what the file preserves and why it is read-only are not edits).
     bool operator==(const Edits& o) const {
         return events == o.events && methods == o.methods && kinectChoice == o.kinectChoice &&

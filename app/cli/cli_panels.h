@@ -7,6 +7,7 @@
 #include "kinframe/io/session.h"
 #include "kinframe/widgets/Report.h"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,10 @@ int drawPanel(const io::Session& session, const io::Edits& edits, const PanelReq
 /// per page unless quiet. Needs a QApplication. Returns 0, or 1 with a message on stderr.
 int writeReportFile(const io::Session& session, const io::Edits& edits,
                     const ReportRequest& request, bool quiet);
+
+/// plot and report: the session and its edits loaded, then draw under an offscreen
+/// QApplication (without the two lines of Qt's that every offscreen drawing printed).
+int runWithPanels(const std::string& folder, const char* command, char** argv,
+                  const std::function<int(const io::Session&, const io::Edits&)>& draw);
 
 } // namespace kinframe::cli

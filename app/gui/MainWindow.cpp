@@ -448,16 +448,23 @@ void MainWindow::onMethodEdited(int row) {
     }
     const auto* d = m_controller->getData();
     io::Edits e = m_controller->getEdits();
-    SegmentSettings st;
-    st.method =
-        findMethod(
-            qobject_cast<QComboBox*>(m_methods->cellWidget(row, 0))->currentText().toStdString())
-            .value_or(Method::TP);
+    const std::string seg = d->model.segments[static_cast<size_t>(row)].name;
+    // The method by name, resolved as `process --method SEGMENT=METHOD` resolves it.
+    std::vector<std::string> segments;
+    for (const auto& sd : d->model.segments) {
+        segments.push_back(sd.name);
+    }
+    const std::string method =
+        qobject_cast<QComboBox*>(m_methods->cellWidget(row, 0))->currentText().toStdString();
+    if (auto ok = e.setMethodAssignment(seg + "=" + method, segments, d->session.model); !ok) {
+        statusBar()->showMessage(qs(ok.error().message));
+        return;
+    }
+    SegmentSettings st = e.methods[seg];
     st.align = static_cast<AlignMode>(
         qobject_cast<QComboBox*>(m_methods->cellWidget(row, 1))->currentIndex());
     st.branch = static_cast<BranchMode>(
         qobject_cast<QComboBox*>(m_methods->cellWidget(row, 2))->currentIndex());
-    const std::string seg = d->model.segments[static_cast<size_t>(row)].name;
     e.methods[seg] = st;
     m_controller->applyEdits(
         e, tr("%1: %2").arg(qs(seg)).arg(QString::fromLatin1(toString(st.method).data())));

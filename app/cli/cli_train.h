@@ -1,5 +1,6 @@
 #pragma once
-// kinframe-cli train: its options and its run (cli_train.cpp).
+// kinframe-cli train: its arguments and its run (cli_train.cpp; registered by
+// kinframe::cli::addTrainCommand, cli_common.h).
 
 #include <CLI/CLI.hpp>
 
@@ -20,7 +21,5 @@ struct TrainArgs {
     bool noCache = false;
 };
 
-/// Registers `train` on app; cmd gets the subcommand (parsed() after app.parse).
-void addTrainCommand(CLI::App& app, TrainArgs& a, CLI::App*& cmd);
 /// Runs it: 0 done, 1 bad input, 2 usage.
 int runTrain(const TrainArgs& a);

@@ -2,6 +2,8 @@
 // (docs/METHODS.md §15), and its cross-validation against the fixed methods.
 #include "cli_train.h"
 
+#include "cli_common.h"
+
 #include "kinframe/io/session.h"
 #include "kinframe/learn/learned.h"
 #include "kinframe/pipeline/learning.h"
@@ -19,6 +21,7 @@
 namespace {
 
 using namespace kinframe;
+using kinframe::cli::secondsSince;
 
 struct Loaded {
     std::string folder;
@@ -26,10 +29,6 @@ struct Loaded {
     io::Edits edits;
     std::vector<pipeline::MovingRow> moving;
 };
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 nlohmann::json toJson(const pipeline::MethodScore& s) {
     auto val = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
@@ -281,9 +280,14 @@ int runTrain(const TrainArgs& a) {
     return 0;
 }
 
-void addTrainCommand(CLI::App& app, TrainArgs& a, CLI::App*& cmd) {
-    cmd = app.add_subcommand("train", "Learn LM's model from sessions with a marker-based "
-                                      "reference (docs/METHODS.md §15)");
+namespace kinframe::cli {
+
+void addTrainCommand(CLI::App& app, Commands& commands) {
+    auto args = std::make_shared<TrainArgs>();
+    TrainArgs& a = *args;
+    CLI::App* cmd =
+        app.add_subcommand("train", "Learn LM's model from sessions with a marker-based "
+                                    "reference (docs/METHODS.md §15)");
     cmd->add_option("SESSION", a.sessions, "Session folders (or their session.json)")->required();
     cmd->add_option("--out", a.out, "The model file to write (JSON)")->required();
     cmd->add_option("--cv", a.cv,
@@ -306,4 +310,7 @@ void addTrainCommand(CLI::App& app, TrainArgs& a, CLI::App*& cmd) {
     cmd->add_option("--jobs", a.jobs, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 256));
     cmd->add_flag("--no-cache", a.noCache, "Neither read nor write the prepared-trial cache");
+    commands.push_back({cmd, [args] { return runTrain(*args); }});
 }
+
+} // namespace kinframe::cli

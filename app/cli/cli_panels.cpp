@@ -1,5 +1,7 @@
 #include "cli_panels.h"
 
+#include "cli_common.h"
+
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/session_data.h"
 #include "kinframe/pipeline/views.h"
@@ -139,6 +141,38 @@ int writeReportFile(const io::Session& session, const io::Edits& edits,
                     figures->empty() ? 0 : figures->back().page + 1);
     }
     return 0;
+}
+
+namespace {
+// The offscreen platform's two warnings that say nothing to a user of plot and report
+// ("QStandardPaths: XDG_RUNTIME_DIR not set, defaulting to …" and "This plugin does not
+// support propagateSizeHints()"); every other message goes where it went.
+QtMessageHandler gQtHandler = nullptr;
+void dropOffscreenNoise(QtMsgType type, const QMessageLogContext& context, const QString& msg) {
+    if (type == QtWarningMsg &&
+        (msg.startsWith(QStringLiteral("QStandardPaths: XDG_RUNTIME_DIR not set")) ||
+         msg == QStringLiteral("This plugin does not support propagateSizeHints()"))) {
+        return;
+    }
+    if (gQtHandler != nullptr) {
+        gQtHandler(type, context, msg);
+    } else {
+        std::fprintf(stderr, "%s\n", msg.toLocal8Bit().constData());
+    }
+}
+} // namespace
+
+int runWithPanels(const std::string& folder, const char* command, char** argv,
+                  const std::function<int(const io::Session&, const io::Edits&)>& draw) {
+    auto loaded = loadSessionAndEdits(folder, command);
+    if (!loaded) {
+        return 1;
+    }
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    gQtHandler = qInstallMessageHandler(dropOffscreenNoise);
+    int qargc = 1;
+    QApplication qapp(qargc, argv);
+    return draw(loaded->first, loaded->second);
 }
 
 } // namespace kinframe::cli
