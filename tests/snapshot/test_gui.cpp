@@ -11,6 +11,7 @@
 #include "gui_test_support.h"
 #include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
+#include "kinframe/io/uiprmd.h"
 #include "kinframe/learn/learned.h"
 #include "kinframe/pipeline/learning.h"
 #include "kinframe/scene/trial_scene.h"
@@ -827,6 +828,27 @@ TEST(Gui, APlotReadsOffZoomsPansAndResets) {
     EXPECT_NEAR(seeks.at(0).at(0).toDouble(), 62.0, 0.5);
 }
 
+// A scatter's extreme points stay whole even where they fall on a tick (the lowest
+// Bland–Altman point was cut in half at the axis): half a marker of room at either end.
+TEST(Gui, AScattersExtremePointsAreWhole) {
+    widgets::CurvePlot plot;
+    plot.setAxisTitles(QStringLiteral("mean (°)"), QStringLiteral("K − MB (°)"));
+    widgets::PlotCurve pts{
+        QStringLiteral("TP"), Qt::blue, {100, 110, 120, 130}, {-30, 0, 15, 30}, {}, false, true};
+    plot.setCurves({pts});
+    plot.resize(500, 360);
+    plot.show();
+    QTest::qWait(50);
+    const QRectF area = plot.chart()->plotArea();
+    for (size_t i = 0; i < pts.x.size(); ++i) {
+        const QPointF at = plot.chart()->mapToPosition(QPointF(pts.x[i], pts.mean[i]));
+        EXPECT_GE(at.y(), area.top() + 4.0) << pts.mean[i];
+        EXPECT_LE(at.y(), area.bottom() - 4.0) << pts.mean[i];
+        EXPECT_GE(at.x(), area.left() + 4.0) << pts.x[i];
+        EXPECT_LE(at.x(), area.right() - 4.0) << pts.x[i];
+    }
+}
+
 // One time cursor: the playback moves the cursor of the Sync plots (each at its own clock's
 // time through the events) and of the Angles plots (at % of the movement); clicking an
 // Angles plot seeks the playback, and so the 3D view.
@@ -1025,6 +1047,23 @@ TEST(Gui, TheCameraPresetsKeepTheWholeTrialInView) {
     QTest::qWait(200);
     EXPECT_EQ(findPointsOutOfView(we.getTrialView(), scene::CameraPreset::Front, 4.0 / 3.0), "");
     EXPECT_EQ(findPointsOutOfView(we.getTrialView(), scene::CameraPreset::Side, 4.0 / 3.0), "");
+    // A real cohort's trial (UI-PRMD, Vicon's lab frame) too.
+    const std::string uiprmd = std::string(KINFRAME_REAL_SAMPLES_DIR) + "/ui_prmd";
+    if (fs::exists(uiprmd)) {
+        const std::string dirU = kTemp + "/gui/camera_uiprmd";
+        fs::remove_all(dirU);
+        fs::create_directories(dirU);
+        auto su = io::makeUiPrmdSession(uiprmd, dirU);
+        ASSERT_TRUE(su.ok()) << su.error().str();
+        ASSERT_TRUE(io::saveSession(*su).ok());
+        app::MainWindow wu;
+        ASSERT_TRUE(openInWindow(wu, dirU));
+        wu.selectTrial(0);
+        QTest::qWait(200);
+        for (auto preset : {scene::CameraPreset::Front, scene::CameraPreset::Side}) {
+            EXPECT_EQ(findPointsOutOfView(wu.getTrialView(), preset, 4.0 / 3.0), "");
+        }
+    }
     // A 6-DoF reference has no marker points: the legend names its bodies instead.
     const scene::SceneContent ce = scene::makeTrialScene(we.getTrialView(), 0.0);
     ASSERT_FALSE(ce.legend.empty());
