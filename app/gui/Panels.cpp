@@ -296,8 +296,7 @@ AnglesTab::AnglesTab(SessionController* c, QWidget* parent) : QWidget(parent), m
         const auto* d = m_c->getData();
         if (d != nullptr && m_trial >= 0) {
             const EventPair& ev = d->trials[static_cast<size_t>(m_trial)].mbEvents;
-            emit seekRequested(ev.startS +
-                               std::clamp(pct, 0.0, 100.0) / 100.0 * (ev.endS - ev.startS));
+            emit seekRequested(ev.atPercent(std::clamp(pct, 0.0, 100.0)));
         }
     });
 }
@@ -309,8 +308,7 @@ void AnglesTab::setPlaybackTime(double t) {
         return;
     }
     const EventPair& ev = d->trials[static_cast<size_t>(m_trial)].mbEvents;
-    m_plots->setCursorPercent(ev.endS > ev.startS ? 100.0 * (t - ev.startS) / (ev.endS - ev.startS)
-                                                  : NAN);
+    m_plots->setCursorPercent(ev.toPercent(t));
 }
 
 void AnglesTab::showTrial(int trial) {

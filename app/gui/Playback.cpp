@@ -84,7 +84,7 @@ void PlaybackBar::setTime(double t) {
         m_slider->setValue(static_cast<int>(std::lround((t - m_trial->mbFull.t0) * 100.0)));
     }
     const auto& ev = m_trial->mbEvents;
-    const double pct = 100.0 * (t - ev.startS) / (ev.endS - ev.startS);
+    const double pct = ev.toPercent(t);
     m_label->setText(tr("%1 s · %2 %").arg(t, 0, 'f', 2).arg(pct, 0, 'f', 0));
     emit timeChanged(t);
 }

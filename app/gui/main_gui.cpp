@@ -150,8 +150,7 @@ int runGui(int argc, char** argv) {
                                          static_cast<size_t>(trialIndex) < d->trials.size()) {
                                          const auto& ev =
                                              d->trials[static_cast<size_t>(trialIndex)].mbEvents;
-                                         window.getPlayback()->setTime(
-                                             ev.startS + pct / 100.0 * (ev.endS - ev.startS));
+                                         window.getPlayback()->setTime(ev.atPercent(pct));
                                      }
                                  });
                                  shoot();

@@ -179,10 +179,9 @@ SceneContent makeTrialScene(const TrialView& v, double mbTimeS, const TrialScene
         char line[160];
         const size_t frame =
             t.mbFull.samples > 0 ? sampleAt(t.mbFull.t0, t.mbFull.samples, mbTimeS) : 0;
-        const double span = t.mbEvents.endS - t.mbEvents.startS;
+        const double pct = t.mbEvents.toPercent(mbTimeS);
         std::snprintf(line, sizeof line, "t = %.2f s   frame %zu / %zu   %.0f %% of movement",
-                      mbTimeS, frame + 1, t.mbFull.samples,
-                      span > 0 ? 100.0 * (mbTimeS - t.mbEvents.startS) / span : 0.0);
+                      mbTimeS, frame + 1, t.mbFull.samples, std::isfinite(pct) ? pct : 0.0);
         c.caption = t.key + "\n" + line;
         const std::string device = io::getTrackerDeviceName(d.session.tracker);
         c.legend.clear();

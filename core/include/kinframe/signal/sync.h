@@ -6,6 +6,7 @@
 #include "kinframe/signal/spline.h"
 #include "kinframe/util/result.h"
 
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -68,6 +69,15 @@ struct EventPair {
     double startS = 0.0;
     double endS = 0.0;
     bool operator==(const EventPair&) const = default;
+    /// Time t as % of the movement from start (0) to end (100); NaN for an empty span.
+    [[nodiscard]] double toPercent(double t) const {
+        return endS > startS ? 100.0 * (t - startS) / (endS - startS)
+                             : std::numeric_limits<double>::quiet_NaN();
+    }
+    /// The time at pct % of the movement.
+    [[nodiscard]] double atPercent(double pct) const {
+        return startS + pct / 100.0 * (endS - startS);
+    }
 };
 
 /// Proposes events on a representative point sampled at times: the displacement from the mean
