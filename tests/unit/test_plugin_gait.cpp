@@ -15,7 +15,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -194,4 +196,215 @@ TEST(PluginGait, HipAndKneeFlexionAgreeWithPluginGaitAngleChannels) {
         }
     }
     EXPECT_GE(trials, 50); // m01–m06 × 10 repetitions of s01
+}
+
+namespace {
+
+double pearson(const std::vector<double>& a, const std::vector<double>& b) {
+    const double n = static_cast<double>(a.size());
+    const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n;
+    const double mb = std::accumulate(b.begin(), b.end(), 0.0) / n;
+    double sab = 0.0, saa = 0.0, sbb = 0.0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        sab += (a[i] - ma) * (b[i] - mb);
+        saa += (a[i] - ma) * (a[i] - ma);
+        sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return saa > 0.0 && sbb > 0.0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+double calcSd(const std::vector<double>& a) {
+    const double n = static_cast<double>(a.size());
+    const double m = std::accumulate(a.begin(), a.end(), 0.0) / n;
+    double s = 0.0;
+    for (double v : a) {
+        s += (v - m) * (v - m);
+    }
+    return std::sqrt(s / n);
+}
+
+} // namespace
+
+// Every joint the preset defines, every axis, against the Plug-in Gait channel that carries it
+// (UI-PRMD s01's Vicon angles files, columns counted from 1, found on the data by correlating
+// each of KinFrame's joint angles with all 117 columns over m01–m10): hips 46–48 / 49–51,
+// knees 58–60 / 61–63, shoulders 82–84 / 85–87 (decomposed abduction–flexion–rotation, XZY in
+// KinFrame's axes, as Plug-in Gait's shoulder channels are), elbow flexion 88 / 91 (Plug-in
+// Gait's radius shares the humerus's flexion axis, so its elbow has no other channel, and no
+// pronation: KinFrame's ζ of the elbow is checked against nothing), the neck 10–12 (head in
+// thorax) and the
+// trunk 22–24 (thorax in pelvis). The other joints are decomposed flexion–abduction–rotation
+// (ZXY). The signs are Plug-in Gait's (its flexion forward, abduction lateral, on both sides)
+// against KinFrame's (ξ right on both sides). For each movement where the channel moves (SD of
+// at least 5° over the repetitions, over the frames where the sequence's middle angle is within
+// 60°, away from gimbal lock, and over at least half the frames), KinFrame's angle about the
+// named axis must follow it (Pearson r), follow it better than either other axis does (except
+// the shoulder rotation and the elbow flexion, which move with the shoulder's other angles in
+// these movements), and, for the offset-only channels
+// (`rmse`), stay within that RMSE once the constant offset (the subject measurements Plug-in
+// Gait had and KinFrame's defaults replace) is removed. The shoulder's rotation is judged where
+// it is the movement (m09); elsewhere it is small and follows how each model's thorax takes
+// its long-axis reference (r 0.4–0.9 in the squat and the extension).
+TEST(PluginGait, EveryJointAndAxisFollowsItsPluginGaitChannel) {
+    const std::string dir = sample("ui_prmd/Vicon");
+    REQUIRE_SAMPLE(dir + "/Angles/m09_s01_e01_angles.txt.gz");
+    const BodyModel m = loadPluginGait();
+    struct Channel {
+        const char* joint;
+        const char* sequence;
+        int axis;   // 0 ξ, 1 ζ, 2 η (reportPerAxis' order)
+        int column; // counted from 1
+        double sign;
+        double minR;
+        double maxRmse; // after the offset is removed; 0: r only
+        bool exclusive = true; // no other axis may follow the channel better
+        int onlyMovement = 0;  // judged on this movement only (0: every one where it moves)
+    };
+    const Channel channels[] = {
+        {"L_hip", "ZXY", 0, 46, 1, 0.95, 3},       {"L_hip", "ZXY", 2, 47, -1, 0.95, 3},
+        {"L_hip", "ZXY", 1, 48, -1, 0.85, 0},      {"R_hip", "ZXY", 0, 49, 1, 0.95, 3},
+        {"R_hip", "ZXY", 2, 50, 1, 0.95, 3},       {"R_hip", "ZXY", 1, 51, 1, 0.85, 0},
+        {"L_knee", "ZXY", 0, 58, -1, 0.95, 3},     {"L_knee", "ZXY", 2, 59, -1, 0.85, 0},
+        {"L_knee", "ZXY", 1, 60, -1, 0.95, 3},     {"R_knee", "ZXY", 0, 61, -1, 0.95, 3},
+        {"R_knee", "ZXY", 2, 62, 1, 0.85, 0},      {"R_knee", "ZXY", 1, 63, 1, 0.95, 3},
+        {"L_shoulder", "XZY", 0, 82, 1, 0.95, 4},
+        {"L_shoulder", "XZY", 2, 83, 1, 0.95, 4},
+        {"L_shoulder", "XZY", 1, 84, -1, 0.85, 0, false, 9},
+        {"R_shoulder", "XZY", 0, 85, 1, 0.95, 4},
+        {"R_shoulder", "XZY", 2, 86, -1, 0.95, 5},
+        {"R_shoulder", "XZY", 1, 87, 1, 0.95, 6, false, 9},
+        {"L_elbow", "ZXY", 0, 88, 1, 0.85, 7, false},
+        {"R_elbow", "ZXY", 0, 91, 1, 0.85, 7, false},
+        {"neck", "ZXY", 0, 10, -1, 0.95, 3},       {"neck", "ZXY", 2, 11, -1, 0.85, 0},
+        {"neck", "ZXY", 1, 12, 1, 0.85, 0},        {"trunk", "ZXY", 0, 22, -1, 0.95, 3},
+        {"trunk", "ZXY", 2, 23, -1, 0.85, 0},      {"trunk", "ZXY", 1, 24, 1, 0.85, 0},
+    };
+    std::map<std::string, int> checked; // joint -> movements where one of its channels moved
+    for (int mv = 1; mv <= 10; ++mv) {
+        std::vector<std::vector<Vec3>> frames; // the preset's points, every frame of s01's reps
+        std::vector<std::vector<double>> pig;
+        for (int e = 1; e <= 10; ++e) {
+            char name[64];
+            std::snprintf(name, sizeof name, "m%02d_s01_e%02d", mv, e);
+            const std::string pos = dir + "/Positions/" + name + "_positions.txt.gz";
+            const std::string ang = dir + "/Angles/" + name + "_angles.txt.gz";
+            if (!fs::exists(pos) || !fs::exists(ang)) {
+                continue;
+            }
+            auto rec = io::readUiPrmdVicon(pos);
+            ASSERT_TRUE(rec.ok()) << rec.error().str();
+            auto angles = io::readUiPrmdViconAngles(ang);
+            ASSERT_TRUE(angles.ok()) << angles.error().str();
+            ASSERT_EQ(angles->rowCount(), rec->frameCount()) << name;
+            for (size_t k = 0; k < rec->frameCount(); ++k) {
+                std::vector<Vec3> p(m.mbLabels.size(), Vec3::Zero());
+                for (size_t i = 0; i < rec->labelCount(); ++i) {
+                    p[static_cast<size_t>(*m.findMbIndex(rec->labels[i]))] =
+                        rec->samples[k * rec->labelCount() + i];
+                }
+                calcDerivedPoints(m, p);
+                frames.push_back(std::move(p));
+                pig.emplace_back(angles->values.begin() + static_cast<long>(k * 117),
+                                 angles->values.begin() + static_cast<long>((k + 1) * 117));
+            }
+        }
+        if (frames.empty()) {
+            continue;
+        }
+        for (const Channel& ch : channels) {
+            if (ch.onlyMovement != 0 && ch.onlyMovement != mv) {
+                continue;
+            }
+            const JointDef& j = m.joints[static_cast<size_t>(*m.findJoint(ch.joint))];
+            const EulerSequence seq = *findEulerSequence(ch.sequence);
+            const int triplet = (ch.column - 1) / 3 * 3;
+            std::array<std::vector<double>, 3> ours;
+            std::vector<double> theirs;
+            for (size_t k = 0; k < frames.size(); ++k) {
+                const double* ref = &pig[k][static_cast<size_t>(triplet)];
+                if (ch.column < 88 && ref[0] == 0.0 && ref[1] == 0.0 && ref[2] == 0.0) {
+                    continue; // Plug-in Gait computed nothing at this frame
+                }
+                unsigned flags = 0;
+                const Frame fp = calcThreePointFrame(m.segments[static_cast<size_t>(j.parent)].mb,
+                                                     frames[k], flags);
+                const Frame fc = calcThreePointFrame(m.segments[static_cast<size_t>(j.child)].mb,
+                                                     frames[k], flags);
+                const Mat3 rel = fp.R.transpose() * fc.R;
+                if (!rel.allFinite()) {
+                    continue;
+                }
+                const EulerAngles e = decomposeEuler(rel, seq);
+                if (std::abs(e.angles[1]) > 60.0 * M_PI / 180.0) {
+                    continue; // the first and third angles are not told apart near gimbal lock
+                }
+                const auto perAxis = reportPerAxis(e, seq);
+                for (int a = 0; a < 3; ++a) {
+                    ours[static_cast<size_t>(a)].push_back(perAxis[static_cast<size_t>(a)] *
+                                                           180.0 / M_PI);
+                }
+                theirs.push_back(ch.sign * pig[k][static_cast<size_t>(ch.column - 1)]);
+            }
+            if (theirs.size() < frames.size() / 2 || calcSd(theirs) < 5.0) {
+                continue; // the channel does not move in this movement
+            }
+            ++checked[ch.joint];
+            const auto& mine = ours[static_cast<size_t>(ch.axis)];
+            const double r = pearson(mine, theirs);
+            const std::string what = "m" + std::to_string(mv) + " " + ch.joint + " column " +
+                                     std::to_string(ch.column);
+            EXPECT_GE(r, ch.minR) << what;
+            for (int a = 0; a < 3 && ch.exclusive; ++a) {
+                if (a != ch.axis) {
+                    EXPECT_GT(r, std::abs(pearson(ours[static_cast<size_t>(a)], theirs)))
+                        << what << ": another axis follows the channel better";
+                }
+            }
+            if (ch.maxRmse > 0.0) {
+                std::vector<double> diff(mine.size());
+                for (size_t i = 0; i < mine.size(); ++i) {
+                    diff[i] = mine[i] - theirs[i];
+                }
+                EXPECT_LT(calcSd(diff), ch.maxRmse) << what << ": RMSE about the offset (deg)";
+            }
+        }
+    }
+    // Each joint was judged on at least one movement where it moved.
+    for (const char* joint : {"L_hip", "R_hip", "L_knee", "R_knee", "L_shoulder", "R_shoulder",
+                              "L_elbow", "R_elbow", "neck", "trunk"}) {
+        EXPECT_GE(checked[joint], 1) << joint;
+    }
+}
+
+// m09 s01 e01: the elbow is flexed through the repetition (Plug-in Gait's column 91 averages
+// 65.6°); the preset's flexion is on ξ, within the offset the default elbow width leaves.
+TEST(PluginGait, TheElbowFlexionIsOnXi) {
+    const std::string dir = sample("ui_prmd/Vicon");
+    const std::string pos = dir + "/Positions/m09_s01_e01_positions.txt.gz";
+    REQUIRE_SAMPLE(pos);
+    const BodyModel m = loadPluginGait();
+    auto rec = io::readUiPrmdVicon(pos);
+    ASSERT_TRUE(rec.ok());
+    const JointDef& j = m.joints[static_cast<size_t>(*m.findJoint("R_elbow"))];
+    const EulerSequence zxy = *findEulerSequence("ZXY");
+    double sumXi = 0.0, maxEta = 0.0;
+    for (size_t k = 0; k < rec->frameCount(); ++k) {
+        std::vector<Vec3> p(m.mbLabels.size(), Vec3::Zero());
+        for (size_t i = 0; i < rec->labelCount(); ++i) {
+            p[static_cast<size_t>(*m.findMbIndex(rec->labels[i]))] =
+                rec->samples[k * rec->labelCount() + i];
+        }
+        calcDerivedPoints(m, p);
+        unsigned flags = 0;
+        const Mat3 rel =
+            calcThreePointFrame(m.segments[static_cast<size_t>(j.parent)].mb, p, flags).R.transpose() *
+            calcThreePointFrame(m.segments[static_cast<size_t>(j.child)].mb, p, flags).R;
+        const auto a = reportPerAxis(decomposeEuler(rel, zxy), zxy);
+        sumXi += a[0] * 180.0 / M_PI;
+        maxEta = std::max(maxEta, std::abs(a[2]) * 180.0 / M_PI);
+    }
+    const double meanXi = sumXi / static_cast<double>(rec->frameCount());
+    EXPECT_GT(meanXi, 50.0);
+    EXPECT_LT(meanXi, 80.0);
+    EXPECT_LT(maxEta, 1e-6); // the forearm's axis lies in the humerus's flexion plane
 }
