@@ -276,6 +276,26 @@ TEST(Euler, GimbalLockIsFlaggedAndStillRecomposes) {
     }
 }
 
+// gimbal_samples counts a zone, not only the exact lock: a middle angle within 15° of the
+// singularity is near gimbal lock (UI-PRMD's m09 shoulder at η ≈ −76…−80° in ZXY counted 0
+// with the 1e-6 threshold alone); the decomposition is the same on both sides of the zone.
+TEST(Euler, TheZoneNearGimbalLockIsFlaggedWithoutChangingTheAngles) {
+    for (const auto& seq : makeAllEulerSequences()) {
+        const double lock = seq.isProperEuler() ? 0.0 : M_PI / 2;
+        for (const double deg : {5.0, 14.0, 16.0, 30.0}) {
+            const double mid = seq.isProperEuler() ? deg * M_PI / 180.0
+                                                   : lock - deg * M_PI / 180.0;
+            const std::array<double, 3> a{0.4, mid, 0.3};
+            const EulerAngles e = decomposeEuler(composeEuler(a, seq), seq);
+            EXPECT_EQ(e.nearGimbal, deg < kGimbalZoneDeg) << seq.name() << " " << deg;
+            EXPECT_FALSE(e.gimbal);
+            for (size_t k = 0; k < 3; ++k) {
+                EXPECT_NEAR(e.angles[k], a[k], 1e-9) << seq.name() << " " << deg;
+            }
+        }
+    }
+}
+
 TEST(Euler, ZyxIsTheSeedsEquation18AndReportsPerAxis) {
     const auto seq = findEulerSequence("ZYX").value();
     const Mat3 R = composeEuler({0.3, -0.2, 0.1}, seq);

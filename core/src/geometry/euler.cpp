@@ -54,6 +54,8 @@ std::array<EulerSequence, 12> makeAllEulerSequences() {
 }
 
 EulerAngles decomposeEuler(const Mat3& R, const EulerSequence& seq) {
+    // |cos β| (Cardan) or |sin β| (proper Euler) below sin 15°: within 15° of the singularity.
+    static const double kSinZone = std::sin(kGimbalZoneDeg * M_PI / 180.0);
     EulerAngles out;
     const int i = seq.axes[0];
     const int j = seq.axes[1];
@@ -65,6 +67,7 @@ EulerAngles decomposeEuler(const Mat3& R, const EulerSequence& seq) {
         const double sb = std::clamp(e * R(i, k), -1.0, 1.0);
         const double cb = std::hypot(R(i, i), R(i, j));
         out.angles[1] = std::atan2(sb, cb);
+        out.nearGimbal = cb < kSinZone;
         if (cb < kGimbalThreshold) {
             // c = 0: R e_j = cos a e_j + e sin a e_k.
             out.gimbal = true;
@@ -80,6 +83,7 @@ EulerAngles decomposeEuler(const Mat3& R, const EulerSequence& seq) {
         const double e = parity(i, j);
         const double sb = std::hypot(R(i, j), R(i, k));
         out.angles[1] = std::atan2(sb, std::clamp(R(i, i), -1.0, 1.0));
+        out.nearGimbal = sb < kSinZone;
         if (sb < kGimbalThreshold) {
             out.gimbal = true;
             out.angles[0] = std::atan2(e * R(k, j), R(j, j));

@@ -19,7 +19,7 @@ std::vector<MovementDef> getUiPrmdMovements() {
         const char* id;
         const char* name;
         bool upper;
-        int axis; // 0 ξ, 2 η
+        int axis; // 0 ξ, 1 ζ, 2 η
         const char* kinectJoint;
         const char* mbCluster;
     };
@@ -35,7 +35,7 @@ std::vector<MovementDef> getUiPrmdMovements() {
         {"m06", "standing active straight leg raise", false, 0, "RA", "RSK"},
         {"m07", "standing shoulder abduction", true, 2, "RW", "RFA"},
         {"m08", "standing shoulder extension", true, 0, "RW", "RFA"},
-        {"m09", "standing shoulder internal-external rotation", true, 0, "RW", "RFA"},
+        {"m09", "standing shoulder internal-external rotation", true, 1, "RW", "RFA"},
         {"m10", "standing shoulder scaption", true, 0, "RW", "RFA"},
     };
     std::vector<MovementDef> out;

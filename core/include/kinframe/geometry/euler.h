@@ -33,7 +33,14 @@ std::array<EulerSequence, 12> makeAllEulerSequences();
 struct EulerAngles {
     std::array<double, 3> angles{};
     bool gimbal = false;
+    /// Within kGimbalZoneDeg of the singularity (the middle angle within that of ±90° for a
+    /// Cardan sequence, of 0° or 180° for a proper Euler one): the first and third angles
+    /// trade places with little rotation there. The decomposition itself is unchanged.
+    bool nearGimbal = false;
 };
+
+/// The zone counted as near gimbal lock (gimbal_samples, METHODS §16.2), in degrees.
+inline constexpr double kGimbalZoneDeg = 15.0;
 
 /// Threshold on |cos β| (Cardan) or |sin β| (proper Euler) below which the sample is in gimbal
 /// lock.
