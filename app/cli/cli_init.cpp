@@ -35,14 +35,15 @@ namespace {
 
 struct InitArgs {
     std::string folder, pattern, model = "thesis", out;
-    bool strict = false, dryRun = false, force = false;
+    bool strict = false, dryRun = false, force = false, modelGiven = false;
 };
 
 int runInit(const InitArgs& a) {
     namespace fs = std::filesystem;
     const std::string cmd = "kinframe-cli init: ";
-    if (a.model != "thesis" && a.model != "isb") {
-        std::cerr << cmd << "--model must be thesis or isb, not " << a.model << '\n';
+    const auto& presets = kinframe::io::getModelPresets();
+    if (std::find(presets.begin(), presets.end(), a.model) == presets.end()) {
+        std::cerr << cmd << "--model must be thesis, isb or plugin_gait, not " << a.model << '\n';
         return 2;
     }
     // --out: the session folder, or its session.json.
@@ -68,9 +69,20 @@ int runInit(const InitArgs& a) {
     kinframe::io::InitOptions o;
     o.pattern = a.pattern;
     o.model = a.model;
+    o.proposeModel = !a.modelGiven;
     auto r = kinframe::io::scanRecordingsFolder(a.folder, o);
     if (!r) {
         std::cerr << cmd << r.error().str() << '\n';
+        return 1;
+    }
+    if (auto model = loadBodyModel(getDefaultModelsDir(), r->model);
+        model && !r->staticLabels.empty() &&
+        r->unavailableSegments.size() >= model->segments.size()) {
+        std::cout << kinframe::io::formatInitReport(*r);
+        std::cerr << cmd << "no segment of model " << r->model
+                  << " can be computed from these markers (every one lacks some: see the "
+                     "marker map above); nothing written. --model chooses another preset, a "
+                     "marker map in session.json maps other labels\n";
         return 1;
     }
     std::cout << kinframe::io::formatInitReport(*r);
@@ -107,6 +119,7 @@ int runInit(const InitArgs& a) {
 void addInitCommand(CLI::App& app, Commands& commands) {
     struct Args {
         InitArgs ia;
+        CLI::Option* modelOption = nullptr;
     };
     auto a = std::make_shared<Args>();
     auto& ia = a->ia;
@@ -119,13 +132,16 @@ void addInitCommand(CLI::App& app, Commands& commands) {
                      "Path layout, e.g. {subject}/{movement}/{repetition}/{device} (placeholders "
                      "{subject} {movement} {repetition} {device}; * any text); default: the "
                      "common layouts");
-    init->add_option("--model", ia.model, "Segment preset: thesis, isb or plugin_gait");
+    a->modelOption = init->add_option(
+        "--model", ia.model,
+        "Segment preset: thesis, isb or plugin_gait (default: the one the labels fit best)");
     init->add_option("--out", ia.out, "Session folder or its session.json (default: FOLDER)");
     init->add_flag("--strict", ia.strict, "Any file not placed is an error");
     init->add_flag("--dry-run", ia.dryRun, "Print what would be written; write nothing");
     init->add_flag("--force", ia.force, "Replace an existing session.json");
     commands.push_back({init, [a] {
                             auto& ia = a->ia;
+                            ia.modelGiven = a->modelOption->count() > 0;
                             return runInit(ia);
                         }});
 }

@@ -68,9 +68,9 @@ void addPlotCommand([[maybe_unused]] CLI::App& app, [[maybe_unused]] Commands& c
                      "Angles, statistics and agreement panels: one of the joints the movement "
                      "analyses (default: its first)");
     plot->add_option("--size", plotSize, "Picture size WxH")->capture_default_str();
-    plot->add_option("--out", pr.out, "Output .png or .svg")
+    plot->add_option("--out", pr.out, "Output .png, .svg or .jpg (.jpeg)")
         ->required()
-        ->check(makeExtensionCheck({".png", ".svg"}));
+        ->check(makeExtensionCheck({".png", ".svg", ".jpg", ".jpeg"}));
 #ifdef KINFRAME_RENDER_HELPER
     commands.push_back({plot, [a, ctx] {
                             static_cast<void>(

@@ -28,7 +28,7 @@ TEST(Cli, BadSizeIsAUsageError) {
 }
 
 // A picture's name says what it holds: plot --out x.jpg used to write PNG bytes into x.jpg and
-// exit 0. Every drawing command refuses a name its format does not have (exit 2, nothing
+// exit 0; it now writes a JPEG. Every drawing command refuses a name its format does not have (exit 2, nothing
 // written); the extension may be in any case.
 TEST(Cli, AnOutputNameItsFormatDoesNotHaveIsAUsageError) {
     std::filesystem::create_directories(kTemp);
@@ -38,7 +38,8 @@ TEST(Cli, AnOutputNameItsFormatDoesNotHaveIsAUsageError) {
         std::string args, out, expected;
     };
     const Case cases[] = {
-        {"plot \"" + session + "\"" + trial, kTemp + "/panel.jpg", ".png or .svg"},
+        {"plot \"" + session + "\"" + trial, kTemp + "/panel.bmp",
+         ".png or .svg or .jpg or .jpeg"},
         {"snapshot --demo-scene", kTemp + "/scene.jpeg", ".png"},
         {"report \"" + session + "\"", kTemp + "/report.png", ".pdf"},
         {"video \"" + session + "\"" + trial, kTemp + "/trial.avi", ".mp4"},
@@ -53,6 +54,17 @@ TEST(Cli, AnOutputNameItsFormatDoesNotHaveIsAUsageError) {
     }
     const CliRun upper = runCli("snapshot --demo-scene --out \"" + kTemp + "/SCENE.PNG\"");
     EXPECT_EQ(upper.code, 0) << upper.output;
+    // plot --out x.jpg writes a JPEG (its SOI marker FF D8 FF), as asked.
+    const std::string jpg = kTemp + "/panel.jpg";
+    std::filesystem::remove(jpg);
+    const CliRun j = runCli("plot \"" + session + "\"" + trial + " --out \"" + jpg + "\"");
+    ASSERT_EQ(j.code, 0) << j.output;
+    std::ifstream in(jpg, std::ios::binary);
+    unsigned char magic[3] = {0, 0, 0};
+    in.read(reinterpret_cast<char*>(magic), 3);
+    EXPECT_EQ(magic[0], 0xFF);
+    EXPECT_EQ(magic[1], 0xD8);
+    EXPECT_EQ(magic[2], 0xFF);
 }
 
 // plot printed Qt's offscreen noise on stderr ("QStandardPaths: XDG_RUNTIME_DIR not set", "This

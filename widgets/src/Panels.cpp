@@ -47,6 +47,10 @@ bool saveWidgetPicture(QWidget* widget, const QString& path) {
         widget->render(&painter);
         return painter.end();
     }
+    if (path.endsWith(QStringLiteral(".jpg"), Qt::CaseInsensitive) ||
+        path.endsWith(QStringLiteral(".jpeg"), Qt::CaseInsensitive)) {
+        return widget->grab().save(path, "JPG", 92);
+    }
     return widget->grab().save(path, "PNG");
 }
 

@@ -759,7 +759,37 @@ Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOpt
                             " trackers: the session's tracker is " + out.tracker);
     }
     proposeInitMarkers(out, options.model, *model, *synonyms);
+    if (options.proposeModel && !out.staticLabels.empty()) {
+        const size_t given = out.unavailableSegments.size();
+        InitResult best = out;
+        for (const std::string& name : getModelPresets()) {
+            if (name == options.model) {
+                continue;
+            }
+            auto other = loadBodyModel(getDefaultModelsDir(), name);
+            if (!other) {
+                return other.error();
+            }
+            InitResult trial = out;
+            proposeInitMarkers(trial, name, *other, *synonyms);
+            if (trial.unavailableSegments.size() < best.unavailableSegments.size()) {
+                best = std::move(trial);
+            }
+        }
+        if (best.model != out.model) {
+            best.notes.push_back("model " + best.model + " proposed from the labels (" +
+                                 options.model + " would leave " + std::to_string(given) + " of " +
+                                 std::to_string(model->segments.size()) +
+                                 " segments unavailable; --model chooses)");
+            out = std::move(best);
+        }
+    }
     return out;
+}
+
+const std::vector<std::string>& getModelPresets() {
+    static const std::vector<std::string> presets = {"thesis", "isb", "plugin_gait"};
+    return presets;
 }
 
 Result<std::map<std::string, std::string>>

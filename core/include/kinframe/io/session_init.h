@@ -20,6 +20,9 @@ struct InitOptions {
     /// common layouts (getDefaultInitPatterns).
     std::string pattern;
     std::string model = "thesis";
+    /// Propose the preset from the labels: of thesis, isb and plugin_gait the one that leaves
+    /// the fewest segments unavailable (model on a tie), with a note saying so.
+    bool proposeModel = false;
     std::vector<MovementDef> movements; // empty: resources/movements.json
 };
 
@@ -86,6 +89,9 @@ std::string matchMovementName(const std::string& name, const std::vector<Movemen
 /// Scans folder recursively. An error only when the folder cannot be read or the pattern is
 /// malformed; what cannot be placed is in files, with its reason.
 Result<InitResult> scanRecordingsFolder(const std::string& folder, const InitOptions& options);
+
+/// The presets a session can name (resources/models).
+const std::vector<std::string>& getModelPresets();
 
 /// Proposes the marker map again for another model preset (or after the labels changed), and
 /// the segments it leaves unavailable.
