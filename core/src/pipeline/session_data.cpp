@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 
@@ -219,6 +220,99 @@ std::vector<Vec3> getRepresentativeMb(const LoadedStreams& s, const io::Session&
         return getBodyOriginTrajectory(s.bodies, static_cast<size_t>(b));
     }
     return calcCentroidTrajectory(s.mb, model.clusters[static_cast<size_t>(cluster)]);
+}
+
+// How far a trajectory moves: the RMS distance of its finite samples from their mean (m).
+double calcMotionExtent(const std::vector<Vec3>& p) {
+    Vec3 mean = Vec3::Zero();
+    size_t n = 0;
+    for (const Vec3& v : p) {
+        if (v.allFinite()) {
+            mean += v;
+            ++n;
+        }
+    }
+    if (n < 2) {
+        return 0.0;
+    }
+    mean /= static_cast<double>(n);
+    double ss = 0.0;
+    for (const Vec3& v : p) {
+        if (v.allFinite()) {
+            ss += (v - mean).squaredNorm();
+        }
+    }
+    return std::sqrt(ss / static_cast<double>(n));
+}
+
+// "R…" ↔ "L…" (RFA ↔ LFA, RW ↔ LW); "" for a name of neither side.
+std::string mirrorSideName(const std::string& n) {
+    if (n.size() < 2 || (n[0] != 'R' && n[0] != 'L')) {
+        return "";
+    }
+    return (n[0] == 'R' ? "L" : "R") + n.substr(1);
+}
+
+// The side that moves (README "Sides", METHODS §12.4). A unilateral movement names one side's
+// representative points (UI-PRMD's: the right); a subject who performs it with the other limb
+// moves the mirrored cluster instead. Where the mirrored cluster (and Kinect joint) exists and
+// moves more than kMirrorRatio times as far in this trial's MB recording, the movement's
+// representative points are mirrored for this trial: its events, Kinect choice, lag and sync_r
+// follow the limb that moves, and a note says so. A representative point that moves less than
+// kStillExtentM is warned about whichever side it is.
+MovementDef findMovingSide(LoadedStreams& s, const io::Session& session, const BodyModel& model,
+                           const MovementDef& mv, const ProcessingOptions& o, TrialQuality& q) {
+    constexpr double kMirrorRatio = 1.5;
+    constexpr double kStillExtentM = 0.02;
+    const auto cluster = model.findCluster(mv.mbCluster);
+    if (!cluster) {
+        return mv;
+    }
+    const double given = calcMotionExtent(getRepresentativeMb(s, session, model, *cluster));
+    MovementDef out = mv;
+    double used = given;
+    const std::string mc = mirrorSideName(mv.mbCluster), mj = mirrorSideName(mv.kinectJoint);
+    const int mirrorCluster = mc.empty() ? -1 : model.findCluster(mc).value_or(-1);
+    const bool mirrorJoint = !mj.empty() && model.findKinectIndex(mj).has_value();
+    if (mirrorCluster >= 0 && mirrorJoint) {
+        const auto& markers = model.clusters[static_cast<size_t>(mirrorCluster)].markers;
+        const bool present =
+            !session.bodies.empty() ||
+            describeMissingMarkers(model, {markers.begin(), markers.end()}, s.markersPresent)
+                .empty();
+        const double mirrored =
+            present ? calcMotionExtent(getRepresentativeMb(s, session, model, mirrorCluster))
+                    : 0.0;
+        if (present && mirrored > kMirrorRatio * given) {
+            out.mbCluster = mc;
+            out.kinectJoint = mj;
+            used = mirrored;
+            char buf[256];
+            std::snprintf(buf, sizeof buf,
+                          "moving side: %s (%s moves %.0f mm RMS, %s %.0f mm): events, Kinect "
+                          "choice and sync follow %s and %s",
+                          mc[0] == 'L' ? "left" : "right", mc.c_str(), mirrored * 1000.0,
+                          mv.mbCluster.c_str(), given * 1000.0, mc.c_str(), mj.c_str());
+            q.notes.emplace_back(buf);
+            if (s.onlyKinectJoint >= 0) { // only the given side's joint was prepared
+                for (size_t k = 0; k < s.kinect.size(); ++k) {
+                    if (auto st = completeKinect(s, k, o); !st) {
+                        q.warnings.push_back(st.error().str());
+                    }
+                }
+                s.onlyKinectJoint = -1;
+            }
+        }
+    }
+    if (used < kStillExtentM) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "the representative point %s barely moves (%.0f mm RMS): its events, "
+                      "Kinect choice and sync_r may not follow the movement",
+                      out.mbCluster.c_str(), used * 1000.0);
+        q.warnings.emplace_back(buf);
+    }
+    return out;
 }
 
 // The movement's representative cluster drives the events and the Kinect choice: a trial
@@ -798,11 +892,11 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
         return makeError(pt.key + ": unknown movement \"" + t.movement + "\"",
                          session.folder + "/session.json");
     }
-    const MovementDef& mv = movements[static_cast<size_t>(pt.movementIndex)];
+    const MovementDef& mvGiven = movements[static_cast<size_t>(pt.movementIndex)];
     pt.excluded = isExcluded(edits, subject.id, pt.key);
     // Of two Kinects, only the representative joint until one is chosen: the other's other
     // joints are checked but never needed (unless full-rate streams are kept for display).
-    const auto repJoint = model.findKinectIndex(mv.kinectJoint);
+    const auto repJoint = model.findKinectIndex(mvGiven.kinectJoint);
     // (A segmented session's lag needs every joint of each.)
     const int onlyKinectJoint =
         !o.keepFullRate && !session.segmented && t.kinect.size() > 1 && repJoint
@@ -827,6 +921,9 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
                 model, getSegmentMarkers(model, model.segments[s], subject.calibrated[s]), present);
         }
     }
+    const MovementDef mv = findMovingSide(*streams, session, model, mvGiven, o, pt.quality);
+    pt.repCluster = mv.mbCluster;
+    pt.repKinectJoint = mv.kinectJoint;
     if (auto st = checkRepresentativeCluster(*streams, session, model, mv, pt.key, t.mb); !st) {
         return st.error();
     }
@@ -1382,12 +1479,13 @@ Result<io::TrialEvents> proposeTrialEvents(const io::Session& session, const Bod
     if (!streams) {
         return streams.error();
     }
-    if (auto st = checkRepresentativeCluster(*streams, session, model, *mv,
+    const MovementDef side = findMovingSide(*streams, session, model, *mv, options, q);
+    if (auto st = checkRepresentativeCluster(*streams, session, model, side,
                                              io::Session::makeTrialKey(subject, trial), trial.mb);
         !st) {
         return st.error();
     }
-    return autoEvents(*streams, session, model, *mv, trial);
+    return autoEvents(*streams, session, model, side, trial);
 }
 
 std::string describeUnavailableSegments(const BodyModel& model, const PreparedTrial& t) {

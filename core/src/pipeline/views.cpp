@@ -76,7 +76,11 @@ std::vector<SyncTrace> makeSyncTraces(const SessionData& d, size_t trial) {
         return out;
     }
     const PreparedTrial& t = d.trials[trial];
-    const MovementDef& mv = d.movements[static_cast<size_t>(t.movementIndex)];
+    MovementDef mv = d.movements[static_cast<size_t>(t.movementIndex)];
+    if (!t.repCluster.empty()) { // the side that moved in this trial
+        mv.mbCluster = t.repCluster;
+        mv.kinectJoint = t.repKinectJoint;
+    }
     const auto cluster = d.model.findCluster(mv.mbCluster);
     // A cluster whose segment is tracked by a body: the body's origin stands for it, found as
     // event proposal finds it.

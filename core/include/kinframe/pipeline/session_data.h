@@ -98,6 +98,9 @@ struct PreparedTrial {
 
     TrialQuality quality;
     std::string truthPath;
+    /// The representative points this trial's events, Kinect choice and sync followed: the
+    /// movement's, or their mirror where the other side moved (findMovingSide, METHODS §12.4).
+    std::string repCluster, repKinectJoint;
     /// What the MB frames come from (quality.csv `reference`): "markers", "bodies" (aligned by
     /// the static trial or by markers at rest), or "anchored to Kinect" (aligned to the Kinect
     /// TP frame at rest: TP then agrees at rest by construction).
