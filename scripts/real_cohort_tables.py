@@ -49,8 +49,8 @@ for mv in movements:
         if r["joint"] not in joints:
             joints.append(r["joint"])
     # The primary axis: the axis of the ranking's rows (ranking.csv has it per movement).
-    axis = "eta" if mv == "m07" else "xi"
-    lines += [f"## {mv} {names.get(mv, '')} (primary axis {'η' if axis == 'eta' else 'ξ'})", ""]
+    axis = {"m07": "eta", "m09": "zeta"}.get(mv, "xi")
+    lines += [f"## {mv} {names.get(mv, '')} (primary axis {dict(xi='ξ', eta='η', zeta='ζ')[axis]})", ""]
     lines += ["| method | " + " | ".join(f"{j} r | {j} RMSE | {j} geo | rank" for j in joints) + " |",
               "|---|" + "---|---|---|---|" * len(joints)]
     for m in methods:
@@ -66,16 +66,32 @@ for mv in movements:
                       f(row["geo_mean"], 1), rk["rank"] if rk and rk["rank"] else "n/a"]
         lines.append(f"| {m} | " + " | ".join(cells) + " |")
     lines.append("")
-lines += ["## Overall ranking per segment", "",
-          "The overall rows of `ranking.csv`: the three scores averaged over the segment's "
-          "movements, ranked; the first is the recommendation.", "",
-          "| segment | 1st (r / RMSE / geo) | 2nd | 3rd |", "|---|---|---|---|"]
-for seg in ["R_thigh", "L_thigh", "R_leg", "L_leg", "R_arm", "L_arm", "R_forearm", "L_forearm"]:
-    rows = sorted([r for r in ranking if r["segment"] == seg and r["movement"] == "" and r["rank"]],
-                  key=lambda r: int(r["rank"]))
-    cells = [f"{r['method']} ({f(r['r_mean'])} / {f(r['rmse_mean'], 1)} / {f(r['geo_mean'], 1)})"
-             for r in rows[:3]]
-    lines.append(f"| {seg} | " + " | ".join(cells + [""] * (3 - len(cells))) + " |")
+lines += ["## Recommendation per segment", "",
+          "The overall rows of `ranking.csv` (docs/METHODS.md §8.1): score: the sum, over the "
+          "joints the segment's method affects (each segment below at its best) and the rows "
+          "where the reference moves, of the mean geodesic error plus the primary-axis RMSE "
+          "(degrees); rank: 1 + the methods "
+          "whose score is lower by more than 1°; wins: the share of 200 bootstrap resamples of "
+          "the subjects in which the method is chosen; r / RMSE / geo: the movement rows' "
+          "means. The recommended method is marked ✓ (none where no method agrees).", "",
+          "| segment | 1st: score, rank, wins (r / RMSE / geo) | 2nd | 3rd | note |",
+          "|---|---|---|---|---|"]
+segments = []
+for r in ranking:
+    if r["movement"] == "" and r["segment"] not in segments:
+        segments.append(r["segment"])
+for seg in segments:
+    rows = [r for r in ranking if r["segment"] == seg and r["movement"] == "" and r["score_deg"]]
+    rows.sort(key=lambda r: float(r["score_deg"]))
+    if not rows:
+        kept = next(r for r in ranking if r["segment"] == seg and r["movement"] == "")
+        lines.append(f"| {seg} | {kept['method']} (kept) | | | {kept['note']} |")
+        continue
+    cells = [f"{'✓ ' if r['recommended'] == 'yes' else ''}{r['method']}: {f(r['score_deg'], 1)}, "
+             f"{r['rank']}, {f(r['bootstrap_wins'], 2)} "
+             f"({f(r['r_mean'])} / {f(r['rmse_mean'], 1)} / {f(r['geo_mean'], 1)})" for r in rows[:3]]
+    note = next((r["note"] for r in rows if r["note"].startswith("no method agrees")), "")
+    lines.append(f"| {seg} | " + " | ".join(cells + [""] * (3 - len(cells))) + f" | {note} |")
 lines += ["", "## Registration and synchronisation per subject", "",
           "registration: RMS (mm) of the Kinect joints against the Plug-in Gait joint centres "
           "after a rigid fit over each repetition (median over the subject's repetitions); lag: "
@@ -98,7 +114,7 @@ open(target, "w").write("\n".join(lines) + "\n")
 summary = ["| movement | joint | TP r | TP RMSE | TP geo | lowest RMSE | its r | its RMSE | its geo |",
            "|---|---|---|---|---|---|---|---|---|"]
 for mv in movements:
-    axis = "eta" if mv == "m07" else "xi"
+    axis = {"m07": "eta", "m09": "zeta"}.get(mv, "xi")
     for j in (["R_shoulder", "R_elbow"] if mv >= "m07" else ["R_hip", "R_knee"]):
         rows = [r for r in stats if r["movement"] == mv and r["joint"] == j and r["axis"] == axis
                 and r["method"] in methods]

@@ -218,7 +218,7 @@ TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
               "geo_sd,jump_trials,impossible");
     EXPECT_EQ(firstLine(out + "/ranking.csv"),
               "segment,joint,movement,method,r_mean,rmse_mean,geo_mean,rank_r,rank_rmse,rank_geo,"
-              "rank,recommended,note");
+              "rank,score_deg,bootstrap_wins,recommended,note");
     EXPECT_EQ(firstLine(out + "/quality.csv").rfind("subject,movement,repetition", 0), 0u);
     const std::string qualityHead = firstLine(out + "/quality.csv");
     const std::string tail = ",unavailable_segments,angle_jumps,sync_r,twist_repairs,"
@@ -231,12 +231,15 @@ TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
     const auto ranking = kinframe::io::readWholeFile(out + "/ranking.csv");
     ASSERT_TRUE(ranking.ok());
     EXPECT_EQ(ranking->find("0.000000"), std::string::npos) << *ranking;
-    for (const char* kept : {"\nhead,,,", "\nchest,,,"}) {
+    // The head: no joint of it is analysed. The chest, the parent of the analysed shoulder and
+    // elbow chain, is ranked like any segment (docs/METHODS.md §17).
+    for (const char* kept : {"\nhead,,,"}) {
         const size_t at = ranking->find(kept);
         ASSERT_NE(at, std::string::npos) << kept;
         const std::string row = ranking->substr(at + 1, ranking->find('\n', at + 1) - at - 1);
-        EXPECT_NE(row.find(",,,,,,,,,\"no movement analyses"), std::string::npos) << row;
+        EXPECT_NE(row.find(",,,,,,,,,,,\"no movement analyses"), std::string::npos) << row;
     }
+    EXPECT_NE(ranking->find("\nchest,,,TP,"), std::string::npos) << *ranking;
     const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
     ASSERT_TRUE(stats.ok());
     EXPECT_EQ(stats->find(",neck,"), std::string::npos);

@@ -160,21 +160,31 @@ TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShou
         EXPECT_TRUE(!std::isfinite(row.rmse.mean) || row.rmse.mean <= 180.0)
             << mv.id << " " << row.method;
     }
-    // Recommendations are never dominated: no other method of the segment's overall rows has a
-    // higher r, a lower RMSE and a lower geodesic error at once.
+    // A recommendation has the lowest score of its segment's overall rows within the stated
+    // tolerance, with the segments below it at their best (recommendation.h), and it is a fixed
+    // point: applied and computed again, it recommends the same.
+    int recommendedRows = 0;
     for (const auto& rec : tables.ranking) {
         if (!rec.recommended) {
             continue;
         }
+        ++recommendedRows;
         EXPECT_TRUE(rec.movement.empty());
         EXPECT_EQ(rec.rank, 1);
+        EXPECT_EQ(tables.recommendation.at(rec.segment), rec.method);
         for (const auto& o : tables.ranking) {
-            if (o.segment == rec.segment && o.movement.empty()) {
-                EXPECT_FALSE(o.meanR > rec.meanR && o.meanRmse < rec.meanRmse &&
-                             o.meanGeo < rec.meanGeo)
-                    << rec.segment << ": " << o.method << " dominates " << rec.method;
+            if (o.segment == rec.segment && o.movement.empty() && std::isfinite(o.score)) {
+                EXPECT_GE(o.score, rec.score - pipeline::kRecommendToleranceDeg)
+                    << rec.segment << ": " << o.method << " scores lower than " << rec.method;
             }
         }
+    }
+    EXPECT_GE(recommendedRows, 4);
+    {
+        pipeline::Analysis again(base.data);
+        again.recompute(pipeline::makeAnalysisSettings(
+            base.data->model, pipeline::applyRecommendation(io::Edits{}, tables)));
+        EXPECT_EQ(again.getTables().recommendation, tables.recommendation);
     }
     // Change the right thigh's method: only the "selected" rows of the joints with R_thigh change.
     io::Edits edits;

@@ -322,11 +322,13 @@ TEST(PipelineRanking, AnInputOnlyTpAndPtReadMovesTheRankingAsConstructed) {
         }
     }
 
-    // Recommend applies it: the hip's "selected" rows on each hip movement's primary axis are
-    // the recommended method's ranking scores of that movement.
-    const io::Edits recommended = pipeline::applyRecommendation(edits, t);
-    EXPECT_EQ(std::string(toString(recommended.getSegmentSettings("R_thigh").method)),
-              recommendedThigh);
+    // Recommend applies it: the hip's "selected" rows on each hip movement's primary axis, with
+    // the thigh by its recommended method (the abdomen kept, as the movement rows keep the
+    // parent), are the recommended method's ranking scores of that movement.
+    const io::Edits all = pipeline::applyRecommendation(edits, t);
+    EXPECT_EQ(std::string(toString(all.getSegmentSettings("R_thigh").method)), recommendedThigh);
+    io::Edits recommended = edits;
+    recommended.methods["R_thigh"] = all.getSegmentSettings("R_thigh");
     pipeline::Analysis applied(after.data);
     applied.recompute(pipeline::makeAnalysisSettings(after.data->model, recommended));
     const auto& d = *after.data;

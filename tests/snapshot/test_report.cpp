@@ -233,14 +233,15 @@ std::vector<Recommended> readRecommended(const std::string& path) {
     std::string line;
     std::getline(in, line);
     EXPECT_EQ(line, "segment,joint,movement,method,r_mean,rmse_mean,geo_mean,rank_r,rank_rmse,"
-                    "rank_geo,rank,recommended,note");
+                    "rank_geo,rank,score_deg,bootstrap_wins,recommended,note");
     while (std::getline(in, line)) {
         std::vector<std::string> f;
         std::stringstream ss(line);
-        for (std::string x; f.size() < 12 && std::getline(ss, x, ',');) {
+        for (std::string x; f.size() < 14 && std::getline(ss, x, ',');) {
             f.push_back(x);
         }
-        if (f.size() == 12 && f[11] == "yes") {
+        // A root of the chain (pelvis, thorax) has no joint of its own and no movement rows.
+        if (f.size() == 14 && f[13] == "yes" && !f[1].empty() && !f[4].empty()) {
             out.push_back(
                 {f[0], f[1], f[3], fixedText(f[4], 3), fixedText(f[5], 1), fixedText(f[6], 1)});
         }

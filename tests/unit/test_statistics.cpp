@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <span>
 #include <vector>
@@ -70,6 +71,23 @@ TEST(Statistics, MeanSdAndCohortBandsByHand) {
     EXPECT_NEAR(thesis.sd[0], (std::sqrt(2.0) + std::sqrt(8.0)) / 2, 1e-15);
     EXPECT_NEAR(between.sd[0], std::sqrt(2 * 2.5 * 2.5), 1e-15); // SD of {2, 7}
     EXPECT_TRUE(std::isnan(calcMeanSd(std::vector<std::vector<double>>{{1.0}}).sd[0]));
+}
+
+// A repetition whose reference is missing (UI-PRMD s05/m10/1 has no STRN, so no thorax) leaves
+// the mean and SD of the others, sample by sample, instead of erasing them.
+TEST(Statistics, AMissingCurveLeavesOnlyItsOwnSamples) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<std::vector<double>> curves = {{1, 2, 5}, {3, nan, 7}, {nan, nan, nan}};
+    const MeanSdCurve m = calcMeanSd(curves);
+    EXPECT_EQ(m.n, 2); // the curve without any value is not counted
+    EXPECT_DOUBLE_EQ(m.mean[0], 2.0);
+    EXPECT_DOUBLE_EQ(m.mean[1], 2.0);
+    EXPECT_DOUBLE_EQ(m.mean[2], 6.0);
+    EXPECT_NEAR(m.sd[0], std::sqrt(2.0), 1e-15); // numpy.nanstd(ddof=1) of {1, 3}
+    EXPECT_TRUE(std::isnan(m.sd[1]));             // one value: no SD
+    const MeanSdCurve none = calcMeanSd(std::vector<std::vector<double>>{{nan, nan}});
+    EXPECT_EQ(none.n, 0);
+    EXPECT_TRUE(std::isnan(none.mean[0]));
 }
 
 TEST(Statistics, OutliersAboveQ3PlusThreeIqr) {

@@ -238,6 +238,9 @@ struct Analysis::Cache {
         std::vector<std::map<uint64_t, Series>> angles; // per joint (makePairKey)
         Series mb;
         int mbGimbal = 0;
+        // The recommendation's pair scores of the trial (K × K mean geodesic errors, parent
+        // method × child method) per (joint, parent's and child's alignment and branch mode).
+        std::map<std::tuple<size_t, Key, Key>, std::vector<double>> pairGeo;
     };
     std::vector<Trial> trials;
     std::string euler;
@@ -297,7 +300,7 @@ std::vector<double> calcAngles(std::span<const Mat3> parent, size_t parentStride
             out[3 * kP + p] = std::acos(std::clamp(c, -1.0, 1.0)) * kRadToDeg;
         }
         const EulerAngles e = decomposeEuler(rel, seq);
-        if (e.gimbal && gimbal != nullptr) {
+        if (e.nearGimbal && gimbal != nullptr) {
             ++*gimbal;
         }
         const auto a = reportPerAxis(e, seq);
@@ -695,6 +698,78 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
                                              cs));
             }
         }
+        // The recommendation's pair scores: each analysed joint with every method of its parent
+        // and of its child, the trial's mean geodesic error (while every method's frames are
+        // here; kept per alignment and branch mode, so a change of method reuses them).
+        for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
+            const auto joint = model.findJoint(name);
+            if (!joint) {
+                continue;
+            }
+            const JointDef& jd = model.joints[static_cast<size_t>(*joint)];
+            const size_t ps = static_cast<size_t>(jd.parent), cs = static_cast<size_t>(jd.child);
+            const auto key = std::make_tuple(static_cast<size_t>(*joint),
+                                             getAlignAndBranch(makeKey(settings.selected[ps])),
+                                             getAlignAndBranch(makeKey(settings.selected[cs])));
+            if (c.pairGeo.count(key) > 0 || t.mbFrames.size() < kP * S) {
+                continue;
+            }
+            constexpr size_t K = std::size(kAllMethods);
+            // Per pair: the mean geodesic error and the RMSE on the movement's primary axis
+            // (wrapped differences, as calcAngleRmse) against the trial's MB curve.
+            std::vector<double> geo(2 * K * K, NAN);
+            std::vector<Mat3> a(kP);
+            const int axis =
+                std::clamp(d.movements[static_cast<size_t>(t.movementIndex)].primaryAxis, 0, 2);
+            const double* mbCurve =
+                c.mb->data() + (static_cast<size_t>(*joint) * 3 + static_cast<size_t>(axis)) * kP;
+            for (size_t pm = 0; pm < K; ++pm) {
+                if (!isRowComputed(settings, toString(kAllMethods[pm]))) {
+                    continue;
+                }
+                SegmentSettings pset = settings.selected[ps];
+                pset.method = kAllMethods[pm];
+                const std::vector<Mat3>& Rp = findOrCalcFrames(ti, ps, pset);
+                // A = Rp · R_mb,rel: then tr(R_mb,relᵀ · Rpᵀ Rc) = Σ A ∘ Rc.
+                for (size_t q = 0; q < kP; ++q) {
+                    a[q] = Rp[q] * (t.mbFrames[q * S + ps].transpose() * t.mbFrames[q * S + cs]);
+                }
+                for (size_t cm = 0; cm < K; ++cm) {
+                    if (!isRowComputed(settings, toString(kAllMethods[cm]))) {
+                        continue;
+                    }
+                    SegmentSettings cset = settings.selected[cs];
+                    cset.method = kAllMethods[cm];
+                    const std::vector<Mat3>& Rc = findOrCalcFrames(ti, cs, cset);
+                    double sum = 0.0, ss = 0.0;
+                    int n = 0, ne = 0;
+                    for (size_t q = 0; q < kP; ++q) {
+                        if (!a[q].allFinite() || !Rc[q].allFinite()) {
+                            continue;
+                        }
+                        const double cosine = ((a[q].array() * Rc[q].array()).sum() - 1.0) / 2.0;
+                        sum += std::acos(std::clamp(cosine, -1.0, 1.0));
+                        ++n;
+                        if (std::isfinite(mbCurve[q])) {
+                            const Mat3 rel = Rp[q].transpose() * Rc[q];
+                            const auto e = reportPerAxis(decomposeEuler(rel, settings.euler),
+                                                         settings.euler);
+                            const double diff = wrapDegrees(
+                                e[static_cast<size_t>(axis)] * kRadToDeg - mbCurve[q]);
+                            ss += diff * diff;
+                            ++ne;
+                        }
+                    }
+                    if (n > 0) {
+                        geo[pm * K + cm] = sum / n * kRadToDeg;
+                    }
+                    if (ne > 0) {
+                        geo[K * K + pm * K + cm] = std::sqrt(ss / ne);
+                    }
+                }
+            }
+            c.pairGeo.emplace(key, std::move(geo));
+        }
         // Frames are cheap to rebuild and large to keep: the selected ones stay cached, and
         // every method's frames of the segments the ranking varies (the children of the
         // movement's analysed joints), which a change of their parent's method needs again.
@@ -982,6 +1057,82 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
             appendOverallRows(seg, jname, overall, unavailableNote, settings, entry.rows);
         apply(s, m_cache->ranking.emplace(key, std::move(entry)).first->second);
     }
+    buildPairScores(p, tables);
+    std::map<std::string, std::string> unavailable;
+    for (size_t s = 0; s < S; ++s) {
+        unavailable[model.segments[s].name] = findUnavailableNote(d, static_cast<int>(s), s);
+    }
+    recommendFromPairScores(model, d.movements, settings, unavailable, tables);
+}
+
+// The recommendation's input: per movement, analysed joint whose reference moves and subject,
+// each method pair's mean over the subject's trials of their mean geodesic error.
+void Analysis::buildPairScores(const Pass& p, CohortTables& tables) const {
+    const SessionData& d = p.d;
+    const BodyModel& model = d.model;
+    const AnalysisSettings& settings = p.settings;
+    constexpr size_t K = std::size(kAllMethods);
+    for (size_t m = 0; m < p.M; ++m) {
+        const int a = std::clamp(d.movements[m].primaryAxis, 0, 2);
+        for (const std::string& name : d.movements[m].joints) {
+            const auto joint = model.findJoint(name);
+            if (!joint) {
+                continue;
+            }
+            const size_t j = static_cast<size_t>(*joint);
+            const JointDef& jd = model.joints[j];
+            // Does the reference move? The range of each subject's mean MB curve.
+            const Pass::SubjectCurves mb =
+                p.subjectCurves(m, [&](size_t ti) { return p.curveOf(ti, -1, j, a); });
+            double range = 0.0;
+            int n = 0;
+            for (const auto& c : mb.mean) {
+                double lo = INFINITY, hi = -INFINITY;
+                for (double v : c) {
+                    if (std::isfinite(v)) {
+                        lo = std::min(lo, v);
+                        hi = std::max(hi, v);
+                    }
+                }
+                if (hi >= lo) {
+                    range += hi - lo;
+                    ++n;
+                }
+            }
+            if (n == 0 || range / n < kRankMovingRangeDeg) {
+                continue;
+            }
+            const auto key = std::make_tuple(
+                j, getAlignAndBranch(makeKey(settings.selected[static_cast<size_t>(jd.parent)])),
+                getAlignAndBranch(makeKey(settings.selected[static_cast<size_t>(jd.child)])));
+            for (size_t s = 0; s < p.NS; ++s) {
+                std::vector<double> sum(2 * K * K, 0.0);
+                std::vector<int> count(2 * K * K, 0);
+                for (size_t ti : p.bySubject[m][s]) {
+                    const auto& cache = m_cache->trials[ti].pairGeo;
+                    const auto it = cache.find(key);
+                    if (it == cache.end()) {
+                        continue;
+                    }
+                    for (size_t pc = 0; pc < 2 * K * K; ++pc) {
+                        if (std::isfinite(it->second[pc])) {
+                            sum[pc] += it->second[pc];
+                            ++count[pc];
+                        }
+                    }
+                }
+                for (size_t pc = 0; pc < K * K; ++pc) {
+                    if (count[pc] > 0 && count[K * K + pc] > 0) {
+                        tables.pairScores.push_back(
+                            PairScore{static_cast<int>(m), static_cast<int>(j),
+                                      static_cast<int>(pc / K), static_cast<int>(pc % K),
+                                      d.subjects[s].id, sum[pc] / count[pc],
+                                      sum[K * K + pc] / count[K * K + pc]});
+                    }
+                }
+            }
+        }
+    }
 }
 
 CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings& settings,
@@ -1040,6 +1191,14 @@ CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings
         out.recommendation[seg] =
             recommended.value_or(std::string(toString(settings.selected[s].method)));
     }
+    for (CohortTables& p : parts) {
+        std::move(p.pairScores.begin(), p.pairScores.end(), std::back_inserter(out.pairScores));
+    }
+    std::map<std::string, std::string> unavailable;
+    for (size_t s = 0; s < model.segments.size(); ++s) {
+        unavailable[model.segments[s].name] = findUnavailableNote(whole, static_cast<int>(s), s);
+    }
+    recommendFromPairScores(model, whole.movements, settings, unavailable, out);
     return out;
 }
 
@@ -1094,6 +1253,7 @@ void Analysis::applySettings(const AnalysisSettings& settings) {
             for (auto& a : t.angles) {
                 a.clear();
             }
+            t.pairGeo.clear();
         }
         m_cache->ksTwistRepair = static_cast<int>(settings.ksTwistRepair);
     }

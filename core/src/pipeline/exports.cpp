@@ -358,13 +358,14 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
     }
     // ranking.csv
     std::string ranking = "segment,joint,movement,method,r_mean,rmse_mean,geo_mean,rank_r,"
-                          "rank_rmse,rank_geo,rank,recommended,note\n";
+                          "rank_rmse,rank_geo,rank,score_deg,bootstrap_wins,recommended,note\n";
     auto rank = [](int r) { return r > 0 ? std::to_string(r) : std::string(); };
     for (const RankingRow& r : tables.ranking) {
         ranking += r.segment + "," + r.joint + "," + r.movement + "," + r.method + "," +
                    num(r.meanR) + "," + num(r.meanRmse) + "," + num(r.meanGeo) + "," +
                    rank(r.rankR) + "," + rank(r.rankRmse) + "," + rank(r.rankGeo) + "," +
-                   rank(r.rank) + "," + (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
+                   rank(r.rank) + "," + num(r.score) + "," + num(r.bootstrapWins, 3) + "," +
+                   (r.recommended ? "yes" : "") + ",\"" + r.note + "\"\n";
     }
     // quality.csv
     std::string quality =

@@ -11,30 +11,41 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
 MeanSdCurve calcMeanSd(std::span<const std::vector<double>> curves) {
+    // Per sample over the curves that have a value there: a curve missing at some samples (a
+    // marker lost in one repetition) leaves only those samples, never the whole curve; n counts
+    // the curves with at least one value.
     MeanSdCurve out;
-    out.n = static_cast<int>(curves.size());
     if (curves.empty()) {
         return out;
     }
     const size_t len = curves.front().size();
-    out.mean.assign(len, 0.0);
+    out.mean.assign(len, kNaN);
     out.sd.assign(len, kNaN);
     for (const auto& c : curves) {
-        for (size_t i = 0; i < len; ++i) {
-            out.mean[i] += c[i];
+        out.n += std::any_of(c.begin(), c.end(), [](double v) { return std::isfinite(v); }) ? 1 : 0;
+    }
+    for (size_t i = 0; i < len; ++i) {
+        double sum = 0.0;
+        size_t k = 0;
+        for (const auto& c : curves) {
+            if (std::isfinite(c[i])) {
+                sum += c[i];
+                ++k;
+            }
         }
-    }
-    for (double& m : out.mean) {
-        m /= static_cast<double>(curves.size());
-    }
-    if (curves.size() >= 2) {
-        for (size_t i = 0; i < len; ++i) {
+        if (k == 0) {
+            continue;
+        }
+        const double mean = sum / static_cast<double>(k);
+        out.mean[i] = mean;
+        if (k >= 2) {
             double ss = 0.0;
             for (const auto& c : curves) {
-                const double d = c[i] - out.mean[i];
-                ss += d * d;
+                if (std::isfinite(c[i])) {
+                    ss += (c[i] - mean) * (c[i] - mean);
+                }
             }
-            out.sd[i] = std::sqrt(ss / static_cast<double>(curves.size() - 1));
+            out.sd[i] = std::sqrt(ss / static_cast<double>(k - 1));
         }
     }
     return out;
@@ -163,7 +174,10 @@ std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores) {
     auto ranked = [](const MethodScore& m) {
         return std::isfinite(m.meanR) && std::isfinite(m.meanRmse) && std::isfinite(m.meanGeo);
     };
-    // Competition rank of each ranked method on one score: 1 + how many are strictly better.
+    // Competition rank of each ranked method on one score: 1 + how many are better by more than
+    // the score's tolerance (r 0.005, RMSE and geodesic error 0.5°), so that differences no
+    // subject resolves — with ZXY a child's method barely changes the primary axis — tie, and
+    // ties keep the method table's order instead of floating-point noise.
     auto rankOn = [&](auto better, auto set) {
         for (MethodScore& a : scores) {
             if (!ranked(a)) {
@@ -176,11 +190,12 @@ std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores) {
             set(a, r);
         }
     };
-    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanR > a.meanR; },
+    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanR > a.meanR + 0.005; },
            [](MethodScore& a, int r) { a.rankR = r; });
-    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanRmse < a.meanRmse; },
-           [](MethodScore& a, int r) { a.rankRmse = r; });
-    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanGeo < a.meanGeo; },
+    rankOn(
+        [](const MethodScore& b, const MethodScore& a) { return b.meanRmse < a.meanRmse - 0.5; },
+        [](MethodScore& a, int r) { a.rankRmse = r; });
+    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanGeo < a.meanGeo - 0.5; },
            [](MethodScore& a, int r) { a.rankGeo = r; });
     std::stable_sort(scores.begin(), scores.end(), [&](const MethodScore& a, const MethodScore& b) {
         const bool fa = ranked(a);
@@ -193,16 +208,7 @@ std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores) {
         }
         const int sa = a.rankR + a.rankRmse + a.rankGeo;
         const int sb = b.rankR + b.rankRmse + b.rankGeo;
-        if (sa != sb) {
-            return sa < sb;
-        }
-        if (a.meanR != b.meanR) {
-            return a.meanR > b.meanR;
-        }
-        if (a.meanRmse != b.meanRmse) {
-            return a.meanRmse < b.meanRmse;
-        }
-        return a.meanGeo < b.meanGeo;
+        return sa < sb; // equal sums keep their order (stable)
     });
     for (size_t i = 0; i < scores.size(); ++i) {
         scores[i].rank = ranked(scores[i]) ? static_cast<int>(i + 1) : 0;
@@ -211,7 +217,8 @@ std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores) {
 }
 
 bool isDominated(const MethodScore& a, const MethodScore& b) {
-    return b.meanR > a.meanR && b.meanRmse < a.meanRmse && b.meanGeo < a.meanGeo;
+    return b.meanR > a.meanR + 0.005 && b.meanRmse < a.meanRmse - 0.5 &&
+           b.meanGeo < a.meanGeo - 0.5;
 }
 
 double wrapDegrees(double d) {

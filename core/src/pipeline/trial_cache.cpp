@@ -13,9 +13,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 7\n";
+constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 8\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
-constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 3\n";
+constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 4\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
 
 // Appends values in the machine's byte order (a cache is read where it was written).
@@ -270,6 +270,8 @@ template <class A, class Trial> void visitTrial(A& a, Trial& t) {
     a(t.quality.warnings);
     a(t.quality.notes);
     a(t.truthPath);
+    a(t.repCluster);
+    a(t.repKinectJoint);
     a(t.reference);
     a(t.kinectLagS);
     a(t.lagRefined);
@@ -387,8 +389,19 @@ template <class A, class Tables> void visitTables(A& a, Tables& t) {
         b(r.meanR);
         b(r.meanRmse);
         b(r.meanGeo);
+        b(r.score);
+        b(r.bootstrapWins);
         b(r.recommended);
         b(r.note);
+    });
+    visitList(a, t.pairScores, [](auto& b, auto& s) {
+        b(s.movement);
+        b(s.joint);
+        b(s.parentMethod);
+        b(s.childMethod);
+        b(s.subject);
+        b(s.geo);
+        b(s.rmse);
     });
     std::vector<std::pair<std::string, std::string>> pairs(t.recommendation.begin(),
                                                            t.recommendation.end());

@@ -8,6 +8,7 @@
 #include "kinframe/learn/learned.h"
 #include "kinframe/model/joint_limits.h"
 #include "kinframe/pipeline/agreement.h"
+#include "kinframe/pipeline/recommendation.h"
 #include "kinframe/pipeline/session_data.h"
 #include "kinframe/pipeline/spm.h"
 #include "kinframe/pipeline/statistics.h"
@@ -102,6 +103,12 @@ struct RankingRow {
     double meanR = NAN;
     double meanRmse = NAN;
     double meanGeo = NAN;
+    /// Overall rows: the recommendation's score of the method for this segment (deg, the sum
+    /// of the mean geodesic errors of the joints the choice affects, each segment below at its
+    /// best; pipeline/recommendation.h), and the share of bootstrap resamples of the subjects
+    /// in which it is chosen. NaN where not scored.
+    double score = NAN;
+    double bootstrapWins = NAN;
     bool recommended = false;
     std::string note;
 };
@@ -111,6 +118,7 @@ struct CohortTables {
     std::vector<StatRow> stats;         // every movement × joint × method × axis
     std::vector<RankingRow> ranking;
     std::map<std::string, std::string> recommendation; // segment → method
+    std::vector<PairScore> pairScores; // the recommendation's input (recommendation.h)
 };
 
 /// The edits with each segment's method set to the tables' recommendation (alignment and
@@ -192,6 +200,8 @@ class Analysis {
     /// Step 3: the ranking of each segment's methods and the recommendation (cached per
     /// segment and the settings it depends on).
     void buildRanking(const Pass& p, CohortTables& tables) const;
+    /// Step 3b: the recommendation's pair scores (pipeline/recommendation.h).
+    void buildPairScores(const Pass& p, CohortTables& tables) const;
     /// Takes settings, clearing the caches that a change of Euler sequence, band or outlier
     /// rule makes stale.
     void applySettings(const AnalysisSettings& settings);

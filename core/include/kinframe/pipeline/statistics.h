@@ -75,10 +75,12 @@ struct MethodScore {
 /// The ranking rule (KinFrame's replacement of METHODS.md §8's "highest mean r"): a method with
 /// all three scores is ranked by the sum of its ranks on r (descending), RMSE and geodesic error
 /// (ascending), ties broken by r, then RMSE, then geodesic error. Methods missing a score come
-/// last, unranked. The first is never dominated: no other method has a higher r, a lower RMSE and
-/// a lower geodesic error at once (each would give it a strictly better rank on all three).
+/// last, unranked. Each rank counts only differences beyond a tolerance (r 0.005, RMSE and
+/// geodesic error 0.5°); equal rank sums keep the input order. The first is never dominated:
+/// no other method is better beyond the tolerances on r, RMSE and geodesic error at once (each
+/// would give it a strictly better rank on all three).
 std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores);
-/// Whether a is dominated by b: b strictly better on r, RMSE and geodesic error.
+/// Whether a is dominated by b: b better beyond the tolerances on r, RMSE and geodesic error.
 bool isDominated(const MethodScore& a, const MethodScore& b);
 
 /// Dawson & Trapp label of |r|: none, poor, moderate to good, very good to excellent; "n/a" for
