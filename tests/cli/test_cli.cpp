@@ -28,8 +28,8 @@ TEST(Cli, BadSizeIsAUsageError) {
 }
 
 // A picture's name says what it holds: plot --out x.jpg used to write PNG bytes into x.jpg and
-// exit 0; it now writes a JPEG. Every drawing command refuses a name its format does not have (exit 2, nothing
-// written); the extension may be in any case.
+// exit 0; it now writes a JPEG. Every drawing command refuses a name its format does not have (exit
+// 2, nothing written); the extension may be in any case.
 TEST(Cli, AnOutputNameItsFormatDoesNotHaveIsAUsageError) {
     std::filesystem::create_directories(kTemp);
     const std::string session = std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini";
@@ -38,8 +38,7 @@ TEST(Cli, AnOutputNameItsFormatDoesNotHaveIsAUsageError) {
         std::string args, out, expected;
     };
     const Case cases[] = {
-        {"plot \"" + session + "\"" + trial, kTemp + "/panel.bmp",
-         ".png or .svg or .jpg or .jpeg"},
+        {"plot \"" + session + "\"" + trial, kTemp + "/panel.bmp", ".png or .svg or .jpg or .jpeg"},
         {"snapshot --demo-scene", kTemp + "/scene.jpeg", ".png"},
         {"report \"" + session + "\"", kTemp + "/report.png", ".pdf"},
         {"video \"" + session + "\"" + trial, kTemp + "/trial.avi", ".mp4"},

@@ -189,6 +189,75 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
     fs::remove_all(dir);
 }
 
+// What the real cohort found (README "A real cohort"): s02 performs the hurdle step (m02) with
+// the left leg, so its trials follow the left thigh and say so, while s01's follow the right;
+// s05's first scaption (m10 e01) has no STRN marker, so no thorax and no shoulder reference,
+// and it is left out of m10's curves sample by sample instead of emptying them (the cohort
+// reference had been NaN at all 101 samples with n = 2).
+TEST(CliUiPrmd, TheMovingSideIsFollowedAndAMissingMarkerLeavesOnlyItsRepetitionOut) {
+    if (!fs::exists(kUiPrmd + "/Vicon/Positions/" + name(10, "s05", 1, "positions"))) {
+        GTEST_SKIP() << "real sample not found: " << kUiPrmd;
+    }
+    const std::string dir = (fs::temp_directory_path() / "kinframe_cli_uiprmd_sides").string();
+    fs::remove_all(dir);
+    const std::string in = dir + "/UI-PRMD";
+    for (const char* s : {"s01", "s02"}) {
+        for (int e = 1; e <= 2; ++e) {
+            linkRepetition(in, 2, s, s, e, true);
+        }
+    }
+    for (const char* s : {"s01", "s05"}) {
+        for (int e = 1; e <= 2; ++e) {
+            linkRepetition(in, 10, s, s, e, true);
+        }
+    }
+    const std::string session = dir + "/session";
+    ASSERT_EQ(runCli("import uiprmd \"" + in + "\" --out \"" + session + "\"").code, 0);
+    ASSERT_EQ(runCli("events auto \"" + session + "\"").code, 0);
+    const std::string out = dir + "/out";
+    const CliRun pr = runCli("process \"" + session + "\" --out \"" + out + "\" --quiet");
+    ASSERT_EQ(pr.code, 0) << pr.output;
+    const auto trials = readTrials(out);
+    auto notes = [&](const std::string& key) {
+        std::string all;
+        for (const auto& n : trials.at(key).at("notes")) {
+            all += n.get<std::string>() + "\n";
+        }
+        return all;
+    };
+    for (int e = 1; e <= 2; ++e) {
+        const std::string rep = std::to_string(e);
+        EXPECT_NE(notes("s02/m02/" + rep).find("moving side: left"), std::string::npos)
+            << notes("s02/m02/" + rep);
+        EXPECT_EQ(notes("s01/m02/" + rep).find("moving side"), std::string::npos)
+            << notes("s01/m02/" + rep);
+        EXPECT_GT(trials.at("s02/m02/" + rep).at("sync_r").get<double>(), 0.8);
+    }
+    EXPECT_TRUE(trials.at("s05/m10/1").at("unavailable_segments").contains("chest"));
+    // m10's reference of the right shoulder on its primary axis: whole, over both subjects.
+    const auto cohort = kinframe::io::readWholeFile(out + "/cohort.csv");
+    ASSERT_TRUE(cohort.ok());
+    std::stringstream lines(*cohort);
+    int samples = 0;
+    for (std::string l; std::getline(lines, l);) {
+        if (l.rfind("m10,R_shoulder,mb,,xi,", 0) != 0) {
+            continue;
+        }
+        std::vector<std::string> f;
+        std::stringstream fields(l);
+        for (std::string x; std::getline(fields, x, ',');) {
+            f.push_back(x);
+        }
+        ASSERT_EQ(f.size(), 9u) << l;
+        EXPECT_FALSE(f[6].empty()) << l;
+        EXPECT_TRUE(std::isfinite(std::strtod(f[6].c_str(), nullptr))) << l;
+        EXPECT_EQ(f[8], "2") << l;
+        ++samples;
+    }
+    EXPECT_EQ(samples, 101);
+    fs::remove_all(dir);
+}
+
 // `convert`: a recording KinFrame reads written in one of its formats and read back as the same
 // points; the UI-PRMD skeleton as a Kinect CSV has the 25 SDK joints, those it does not have
 // (the hands) state 0 with empty coordinates; markers cannot become a Kinect CSV (exit 2).

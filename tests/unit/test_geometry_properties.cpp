@@ -283,8 +283,7 @@ TEST(Euler, TheZoneNearGimbalLockIsFlaggedWithoutChangingTheAngles) {
     for (const auto& seq : makeAllEulerSequences()) {
         const double lock = seq.isProperEuler() ? 0.0 : M_PI / 2;
         for (const double deg : {5.0, 14.0, 16.0, 30.0}) {
-            const double mid = seq.isProperEuler() ? deg * M_PI / 180.0
-                                                   : lock - deg * M_PI / 180.0;
+            const double mid = seq.isProperEuler() ? deg * M_PI / 180.0 : lock - deg * M_PI / 180.0;
             const std::array<double, 3> a{0.4, mid, 0.3};
             const EulerAngles e = decomposeEuler(composeEuler(a, seq), seq);
             EXPECT_EQ(e.nearGimbal, deg < kGimbalZoneDeg) << seq.name() << " " << deg;

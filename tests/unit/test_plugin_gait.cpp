@@ -17,10 +17,10 @@
 
 #include <array>
 #include <cmath>
-#include <map>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <sstream>
 
@@ -256,17 +256,23 @@ TEST(PluginGait, EveryJointAndAxisFollowsItsPluginGaitChannel) {
         int column; // counted from 1
         double sign;
         double minR;
-        double maxRmse; // after the offset is removed; 0: r only
+        double maxRmse;        // after the offset is removed; 0: r only
         bool exclusive = true; // no other axis may follow the channel better
         int onlyMovement = 0;  // judged on this movement only (0: every one where it moves)
     };
     const Channel channels[] = {
-        {"L_hip", "ZXY", 0, 46, 1, 0.95, 3},       {"L_hip", "ZXY", 2, 47, -1, 0.95, 3},
-        {"L_hip", "ZXY", 1, 48, -1, 0.85, 0},      {"R_hip", "ZXY", 0, 49, 1, 0.95, 3},
-        {"R_hip", "ZXY", 2, 50, 1, 0.95, 3},       {"R_hip", "ZXY", 1, 51, 1, 0.85, 0},
-        {"L_knee", "ZXY", 0, 58, -1, 0.95, 3},     {"L_knee", "ZXY", 2, 59, -1, 0.85, 0},
-        {"L_knee", "ZXY", 1, 60, -1, 0.95, 3},     {"R_knee", "ZXY", 0, 61, -1, 0.95, 3},
-        {"R_knee", "ZXY", 2, 62, 1, 0.85, 0},      {"R_knee", "ZXY", 1, 63, 1, 0.95, 3},
+        {"L_hip", "ZXY", 0, 46, 1, 0.95, 3},
+        {"L_hip", "ZXY", 2, 47, -1, 0.95, 3},
+        {"L_hip", "ZXY", 1, 48, -1, 0.85, 0},
+        {"R_hip", "ZXY", 0, 49, 1, 0.95, 3},
+        {"R_hip", "ZXY", 2, 50, 1, 0.95, 3},
+        {"R_hip", "ZXY", 1, 51, 1, 0.85, 0},
+        {"L_knee", "ZXY", 0, 58, -1, 0.95, 3},
+        {"L_knee", "ZXY", 2, 59, -1, 0.85, 0},
+        {"L_knee", "ZXY", 1, 60, -1, 0.95, 3},
+        {"R_knee", "ZXY", 0, 61, -1, 0.95, 3},
+        {"R_knee", "ZXY", 2, 62, 1, 0.85, 0},
+        {"R_knee", "ZXY", 1, 63, 1, 0.95, 3},
         {"L_shoulder", "XZY", 0, 82, 1, 0.95, 4},
         {"L_shoulder", "XZY", 2, 83, 1, 0.95, 4},
         {"L_shoulder", "XZY", 1, 84, -1, 0.85, 0, false, 9},
@@ -275,9 +281,12 @@ TEST(PluginGait, EveryJointAndAxisFollowsItsPluginGaitChannel) {
         {"R_shoulder", "XZY", 1, 87, 1, 0.95, 6, false, 9},
         {"L_elbow", "ZXY", 0, 88, 1, 0.85, 7, false},
         {"R_elbow", "ZXY", 0, 91, 1, 0.85, 7, false},
-        {"neck", "ZXY", 0, 10, -1, 0.95, 3},       {"neck", "ZXY", 2, 11, -1, 0.85, 0},
-        {"neck", "ZXY", 1, 12, 1, 0.85, 0},        {"trunk", "ZXY", 0, 22, -1, 0.95, 3},
-        {"trunk", "ZXY", 2, 23, -1, 0.85, 0},      {"trunk", "ZXY", 1, 24, 1, 0.85, 0},
+        {"neck", "ZXY", 0, 10, -1, 0.95, 3},
+        {"neck", "ZXY", 2, 11, -1, 0.85, 0},
+        {"neck", "ZXY", 1, 12, 1, 0.85, 0},
+        {"trunk", "ZXY", 0, 22, -1, 0.95, 3},
+        {"trunk", "ZXY", 2, 23, -1, 0.85, 0},
+        {"trunk", "ZXY", 1, 24, 1, 0.85, 0},
     };
     std::map<std::string, int> checked; // joint -> movements where one of its channels moved
     for (int mv = 1; mv <= 10; ++mv) {
@@ -340,8 +349,8 @@ TEST(PluginGait, EveryJointAndAxisFollowsItsPluginGaitChannel) {
                 }
                 const auto perAxis = reportPerAxis(e, seq);
                 for (int a = 0; a < 3; ++a) {
-                    ours[static_cast<size_t>(a)].push_back(perAxis[static_cast<size_t>(a)] *
-                                                           180.0 / M_PI);
+                    ours[static_cast<size_t>(a)].push_back(perAxis[static_cast<size_t>(a)] * 180.0 /
+                                                           M_PI);
                 }
                 theirs.push_back(ch.sign * pig[k][static_cast<size_t>(ch.column - 1)]);
             }
@@ -351,8 +360,8 @@ TEST(PluginGait, EveryJointAndAxisFollowsItsPluginGaitChannel) {
             ++checked[ch.joint];
             const auto& mine = ours[static_cast<size_t>(ch.axis)];
             const double r = pearson(mine, theirs);
-            const std::string what = "m" + std::to_string(mv) + " " + ch.joint + " column " +
-                                     std::to_string(ch.column);
+            const std::string what =
+                "m" + std::to_string(mv) + " " + ch.joint + " column " + std::to_string(ch.column);
             EXPECT_GE(r, ch.minR) << what;
             for (int a = 0; a < 3 && ch.exclusive; ++a) {
                 if (a != ch.axis) {
@@ -397,7 +406,8 @@ TEST(PluginGait, TheElbowFlexionIsOnXi) {
         calcDerivedPoints(m, p);
         unsigned flags = 0;
         const Mat3 rel =
-            calcThreePointFrame(m.segments[static_cast<size_t>(j.parent)].mb, p, flags).R.transpose() *
+            calcThreePointFrame(m.segments[static_cast<size_t>(j.parent)].mb, p, flags)
+                .R.transpose() *
             calcThreePointFrame(m.segments[static_cast<size_t>(j.child)].mb, p, flags).R;
         const auto a = reportPerAxis(decomposeEuler(rel, zxy), zxy);
         sumXi += a[0] * 180.0 / M_PI;

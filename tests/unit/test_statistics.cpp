@@ -84,7 +84,7 @@ TEST(Statistics, AMissingCurveLeavesOnlyItsOwnSamples) {
     EXPECT_DOUBLE_EQ(m.mean[1], 2.0);
     EXPECT_DOUBLE_EQ(m.mean[2], 6.0);
     EXPECT_NEAR(m.sd[0], std::sqrt(2.0), 1e-15); // numpy.nanstd(ddof=1) of {1, 3}
-    EXPECT_TRUE(std::isnan(m.sd[1]));             // one value: no SD
+    EXPECT_TRUE(std::isnan(m.sd[1]));            // one value: no SD
     const MeanSdCurve none = calcMeanSd(std::vector<std::vector<double>>{{nan, nan}});
     EXPECT_EQ(none.n, 0);
     EXPECT_TRUE(std::isnan(none.mean[0]));

@@ -752,10 +752,10 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
                         ++n;
                         if (std::isfinite(mbCurve[q])) {
                             const Mat3 rel = Rp[q].transpose() * Rc[q];
-                            const auto e = reportPerAxis(decomposeEuler(rel, settings.euler),
-                                                         settings.euler);
-                            const double diff = wrapDegrees(
-                                e[static_cast<size_t>(axis)] * kRadToDeg - mbCurve[q]);
+                            const auto e =
+                                reportPerAxis(decomposeEuler(rel, settings.euler), settings.euler);
+                            const double diff =
+                                wrapDegrees(e[static_cast<size_t>(axis)] * kRadToDeg - mbCurve[q]);
                             ss += diff * diff;
                             ++ne;
                         }
@@ -1123,11 +1123,10 @@ void Analysis::buildPairScores(const Pass& p, CohortTables& tables) const {
                 }
                 for (size_t pc = 0; pc < K * K; ++pc) {
                     if (count[pc] > 0 && count[K * K + pc] > 0) {
-                        tables.pairScores.push_back(
-                            PairScore{static_cast<int>(m), static_cast<int>(j),
-                                      static_cast<int>(pc / K), static_cast<int>(pc % K),
-                                      d.subjects[s].id, sum[pc] / count[pc],
-                                      sum[K * K + pc] / count[K * K + pc]});
+                        tables.pairScores.push_back(PairScore{
+                            static_cast<int>(m), static_cast<int>(j), static_cast<int>(pc / K),
+                            static_cast<int>(pc % K), d.subjects[s].id, sum[pc] / count[pc],
+                            sum[K * K + pc] / count[K * K + pc]});
                     }
                 }
             }

@@ -54,8 +54,8 @@ Cells collectCells(const std::vector<PairScore>& scores, double (*value)(const P
         }
         const size_t si = static_cast<size_t>(
             std::lower_bound(c.subjects.begin(), c.subjects.end(), s.subject) - c.subjects.begin());
-        const size_t pc = static_cast<size_t>(s.parentMethod) * kK +
-                          static_cast<size_t>(s.childMethod);
+        const size_t pc =
+            static_cast<size_t>(s.parentMethod) * kK + static_cast<size_t>(s.childMethod);
         row[pc * NS + si] = value(s);
     }
     return c;
@@ -96,7 +96,7 @@ std::map<int, std::vector<double>> calcJointScores(const Cells& c, const std::ve
 
 // The choice over the kinematic tree for one set of joint scores.
 struct Choice {
-    std::vector<int> method;              // per segment, -1 where no ranked joint has it
+    std::vector<int> method;               // per segment, -1 where no ranked joint has it
     std::vector<std::vector<double>> vals; // per segment: the score of each of its methods
 };
 
@@ -174,14 +174,14 @@ void recommendFromPairScores(const BodyModel& model, const std::vector<MovementD
                              const AnalysisSettings& settings,
                              const std::map<std::string, std::string>& unavailable,
                              CohortTables& tables) {
-    const Cells cells = collectCells(tables.pairScores,
-                                     [](const PairScore& s) { return s.geo + s.rmse; });
+    const Cells cells =
+        collectCells(tables.pairScores, [](const PairScore& s) { return s.geo + s.rmse; });
     const size_t NS = cells.subjects.size();
     const auto S = calcJointScores(cells, std::vector<int>(NS, 1));
     // The geodesic error alone, for the bound of agreement.
-    const auto G = calcJointScores(
-        collectCells(tables.pairScores, [](const PairScore& s) { return s.geo; }),
-        std::vector<int>(NS, 1));
+    const auto G =
+        calcJointScores(collectCells(tables.pairScores, [](const PairScore& s) { return s.geo; }),
+                        std::vector<int>(NS, 1));
     const Choice choice = solveTree(model, S);
     // How often each method is chosen for each segment when the subjects are resampled.
     std::vector<std::vector<int>> wins(model.segments.size(), std::vector<int>(kK, 0));
@@ -330,8 +330,8 @@ void recommendFromPairScores(const BodyModel& model, const std::vector<MovementD
                 }
                 if (bootstrap) {
                     note += "; chosen in " +
-                            std::to_string(static_cast<int>(std::lround(
-                                100.0 * wins[s][k] / kBootstrapResamples))) +
+                            std::to_string(static_cast<int>(
+                                std::lround(100.0 * wins[s][k] / kBootstrapResamples))) +
                             " % of " + std::to_string(kBootstrapResamples) +
                             " bootstrap resamples of the subjects";
                 }

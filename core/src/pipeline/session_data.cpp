@@ -281,8 +281,7 @@ MovementDef findMovingSide(LoadedStreams& s, const io::Session& session, const B
             describeMissingMarkers(model, {markers.begin(), markers.end()}, s.markersPresent)
                 .empty();
         const double mirrored =
-            present ? calcMotionExtent(getRepresentativeMb(s, session, model, mirrorCluster))
-                    : 0.0;
+            present ? calcMotionExtent(getRepresentativeMb(s, session, model, mirrorCluster)) : 0.0;
         if (present && mirrored > kMirrorRatio * given) {
             out.mbCluster = mc;
             out.kinectJoint = mj;

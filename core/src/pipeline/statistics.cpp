@@ -192,9 +192,8 @@ std::vector<MethodScore> rankMethods(std::vector<MethodScore> scores) {
     };
     rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanR > a.meanR + 0.005; },
            [](MethodScore& a, int r) { a.rankR = r; });
-    rankOn(
-        [](const MethodScore& b, const MethodScore& a) { return b.meanRmse < a.meanRmse - 0.5; },
-        [](MethodScore& a, int r) { a.rankRmse = r; });
+    rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanRmse < a.meanRmse - 0.5; },
+           [](MethodScore& a, int r) { a.rankRmse = r; });
     rankOn([](const MethodScore& b, const MethodScore& a) { return b.meanGeo < a.meanGeo - 0.5; },
            [](MethodScore& a, int r) { a.rankGeo = r; });
     std::stable_sort(scores.begin(), scores.end(), [&](const MethodScore& a, const MethodScore& b) {
