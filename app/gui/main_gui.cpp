@@ -15,7 +15,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <string>
 
 namespace {
 
@@ -36,7 +38,78 @@ class GuardedApplication : public QApplication {
     }
 };
 
+// The window's command line (also for --help without a display).
+struct GuiOptions {
+    QCommandLineOption smoke{QStringLiteral("smoke-test"),
+                             QStringLiteral("Open the window, render, save a screenshot of the "
+                                            "whole window to OUT.png and exit."),
+                             QStringLiteral("OUT.png")};
+    QCommandLineOption size{QStringLiteral("size"),
+                            QStringLiteral("Window size WxH (default 1400x900)."),
+                            QStringLiteral("WxH")};
+    QCommandLineOption tab{QStringLiteral("tab"),
+                           QStringLiteral("Bottom tab to show: Sync, Angles, Statistics, Quality."),
+                           QStringLiteral("NAME")};
+    QCommandLineOption trial{QStringLiteral("trial"),
+                             QStringLiteral("Trial to select (0-based index)."),
+                             QStringLiteral("N")};
+    QCommandLineOption percent{
+        QStringLiteral("percent"),
+        QStringLiteral("Playback (and time cursor) at P % of the trial's movement."),
+        QStringLiteral("P")};
+    QCommandLineOption bench{
+        QStringLiteral("benchmark"),
+        QStringLiteral(
+            "Print the GUI's timings on SESSION (open, method change, playback) and exit.")};
+};
+
+GuiOptions addGuiOptions(QCommandLineParser& parser) {
+    GuiOptions o;
+    parser.setApplicationDescription(QStringLiteral(
+        "KinFrame: Kinect segment frames and joint angles against a marker-based reference."));
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addOption(o.bench);
+    parser.addOption(o.smoke);
+    parser.addOption(o.size);
+    parser.addOption(o.tab);
+    parser.addOption(o.trial);
+    parser.addOption(o.percent);
+    parser.addPositionalArgument(QStringLiteral("SESSION"),
+                                 QStringLiteral("Session folder to open."),
+                                 QStringLiteral("[SESSION]"));
+    return o;
+}
+
+// --help and --version need no window: answered by a core application, so that they work
+// without a display (a QApplication aborts there).
+bool asksForHelpOrVersion(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "-h" || a == "--help" || a == "--help-all" || a == "-v" || a == "--version") {
+            return true;
+        }
+    }
+    return false;
+}
+
 int runGui(int argc, char** argv) {
+    if (asksForHelpOrVersion(argc, argv)) {
+        QCoreApplication core(argc, argv);
+        QCoreApplication::setApplicationName(QStringLiteral("kinframe"));
+        QCoreApplication::setApplicationVersion(QString::fromLatin1(kinframe::kVersion));
+        QCommandLineParser parser;
+        addGuiOptions(parser);
+        parser.process(core); // prints and exits
+        return 0;
+    }
+    const char* platform = std::getenv("QT_QPA_PLATFORM");
+    if (std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr &&
+        (platform == nullptr || std::string(platform).empty())) {
+        std::fprintf(stderr, "kinframe: no display to open a window on (DISPLAY is not set); "
+                             "run it under xvfb-run -a, or use kinframe-cli\n");
+        return 1;
+    }
     // VTK needs a core-profile 3.2 context with depth and stencil buffers.
     QSurfaceFormat fmt = QSurfaceFormat::defaultFormat();
     fmt.setRenderableType(QSurfaceFormat::OpenGL);
@@ -53,40 +126,9 @@ int runGui(int argc, char** argv) {
     QApplication::setApplicationVersion(QString::fromLatin1(kinframe::kVersion));
 
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "KinFrame: Kinect segment frames and joint angles against a marker-based reference."));
-    parser.addHelpOption();
-    parser.addVersionOption();
-    QCommandLineOption smoke(QStringLiteral("smoke-test"),
-                             QStringLiteral("Open the window, render, save a screenshot of the "
-                                            "whole window to OUT.png and exit."),
-                             QStringLiteral("OUT.png"));
-    QCommandLineOption size(QStringLiteral("size"),
-                            QStringLiteral("Window size WxH (default 1400x900)."),
-                            QStringLiteral("WxH"));
-    QCommandLineOption tab(QStringLiteral("tab"),
-                           QStringLiteral("Bottom tab to show: Sync, Angles, Statistics, Quality."),
-                           QStringLiteral("NAME"));
-    QCommandLineOption trial(QStringLiteral("trial"),
-                             QStringLiteral("Trial to select (0-based index)."),
-                             QStringLiteral("N"));
-    QCommandLineOption percent(
-        QStringLiteral("percent"),
-        QStringLiteral("Playback (and time cursor) at P % of the trial's movement."),
-        QStringLiteral("P"));
-    QCommandLineOption bench(
-        QStringLiteral("benchmark"),
-        QStringLiteral(
-            "Print the GUI's timings on SESSION (open, method change, playback) and exit."));
-    parser.addOption(bench);
-    parser.addOption(smoke);
-    parser.addOption(size);
-    parser.addOption(tab);
-    parser.addOption(trial);
-    parser.addOption(percent);
-    parser.addPositionalArgument(QStringLiteral("SESSION"),
-                                 QStringLiteral("Session folder to open."),
-                                 QStringLiteral("[SESSION]"));
+    const GuiOptions o = addGuiOptions(parser);
+    const QCommandLineOption &smoke = o.smoke, &size = o.size, &tab = o.tab, &trial = o.trial,
+                             &percent = o.percent, &bench = o.bench;
     parser.process(app);
 
     if (parser.isSet(bench)) {

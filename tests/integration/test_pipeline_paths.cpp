@@ -630,3 +630,47 @@ TEST(PipelineAgreement, EachCellAgreesOverItsOwnSubjects) {
               "icc21_ci_high,icc31,icc31_ci_low,icc31_ci_high");
     EXPECT_NE(csv.find("\nelbow_flexion,R_elbow,selected,xi,4,"), std::string::npos);
 }
+
+// A Kinect skeleton far from the markers' joint centres (here one trial's skeleton grown to
+// 1.8 times its size about its spine base, which no rigid fit removes) is "⚠ check": its
+// registration RMS is named in the warnings; the other trials have none of it.
+TEST(PipelineQuality, ARegistrationFarFromTheMarkersIsWarnedAbout) {
+    const std::string clean = idealMini();
+    const std::string grown =
+        copySession(clean, "grown_skeleton",
+                    [](const io::Recording&, const std::string& path) { return path; });
+    auto session = io::loadSession(grown);
+    ASSERT_TRUE(session.ok());
+    const std::string target = session->subjects.front().trials.front().kinect.front();
+    {
+        auto k = io::readRecording(target);
+        ASSERT_TRUE(k.ok()) << k.error().str();
+        const size_t J = k->labelCount();
+        for (size_t f = 0; f < k->times.size(); ++f) {
+            const Vec3 root = k->samples[f * J];
+            for (size_t j = 0; j < J; ++j) {
+                Vec3& p = k->samples[f * J + j];
+                p = root + 1.8 * (p - root);
+            }
+        }
+        ASSERT_TRUE(io::writeKinectCsv(*k, target).ok());
+    }
+    const Processed p = process(grown);
+    ASSERT_NE(p.data, nullptr);
+    int warned = 0;
+    for (const auto& t : p.data->trials) {
+        bool has = false;
+        for (const auto& w : t.quality.warnings) {
+            has = has || w.find("registration RMS") != std::string::npos;
+        }
+        const bool isTarget =
+            t.key == io::Session::makeTrialKey(session->subjects.front().id,
+                                               session->subjects.front().trials.front());
+        EXPECT_EQ(has, isTarget) << t.key << " registration " << t.registrationRmsMm << " mm";
+        if (isTarget) {
+            EXPECT_GT(t.registrationRmsMm, 150.0);
+        }
+        warned += has ? 1 : 0;
+    }
+    EXPECT_EQ(warned, 1);
+}

@@ -6,6 +6,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 namespace {
 const std::string kTemp = KINFRAME_TEST_TEMP;
@@ -33,4 +36,26 @@ TEST(WindowSnapshot, BadSizeIsAUsageError) {
     const int rc = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(rc));
     EXPECT_EQ(WEXITSTATUS(rc), 2);
+}
+
+// `kinframe --help` answers without a display (it aborted in Qt's platform plugin), and the
+// window without one says what to do instead of aborting.
+TEST(WindowSnapshot, HelpNeedsNoDisplayAndNoDisplayIsAClearError) {
+    const std::string env = "env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM ";
+    const std::string out = kTemp + "/help.txt";
+    std::filesystem::create_directories(kTemp);
+    const std::string help = env + "\"" + KINFRAME_GUI_EXE + "\" --help > \"" + out + "\" 2>&1";
+    const int rc = std::system(help.c_str());
+    ASSERT_TRUE(WIFEXITED(rc)) << help;
+    EXPECT_EQ(WEXITSTATUS(rc), 0);
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("--smoke-test"), std::string::npos) << text;
+    const std::string bare = env + "\"" + KINFRAME_GUI_EXE + "\" > \"" + out + "\" 2>&1";
+    const int rc2 = std::system(bare.c_str());
+    ASSERT_TRUE(WIFEXITED(rc2)) << bare;
+    EXPECT_EQ(WEXITSTATUS(rc2), 1);
+    std::ifstream in2(out);
+    const std::string said((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
+    EXPECT_NE(said.find("xvfb-run"), std::string::npos) << said;
 }

@@ -1088,6 +1088,17 @@ prepareTrial(const io::Session& session, const io::Edits& edits, const BodyModel
         if (fit.valid) {
             pt.registrationRmsMm = fit.rms * 1000.0;
             pt.kinectToMb = fit; // the body check's replaces it (applyBodies)
+            // A Kinect skeleton this far from the markers' joint centres is not the same body
+            // in the same pose (a wrong pairing, a swapped or lost skeleton): "⚠ check".
+            constexpr double kRegistrationWarnMm = 150.0;
+            if (pt.registrationRmsMm > kRegistrationWarnMm) {
+                char buf[200];
+                std::snprintf(buf, sizeof buf,
+                              "registration RMS %.0f mm (above %.0f mm): the Kinect skeleton does "
+                              "not sit on the markers' joint centres",
+                              pt.registrationRmsMm, kRegistrationWarnMm);
+                pt.quality.warnings.emplace_back(buf);
+            }
         }
     }
     if (k < subject.staticRef.size()) {
