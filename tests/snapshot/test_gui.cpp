@@ -764,6 +764,26 @@ void sendMouse(widgets::CurvePlot* plot, QEvent::Type type, const QPoint& at,
 
 // The plots read off as in Visual3D: hovering shows the curves' values under the mouse, the
 // wheel zooms about it, a drag pans, a double click goes back to the whole data, a click seeks.
+// An error plot (the geodesic error's) never runs below 0: its mean − SD band and its axis stop
+// there, while an angle plot of the same curve goes below.
+TEST(Gui, AnErrorPlotStopsAtZero) {
+    widgets::PlotCurve c{QStringLiteral("TP"), Qt::blue, {}, {}, {}, false};
+    for (int p = 0; p <= 100; ++p) {
+        c.x.push_back(p);
+        c.mean.push_back(3.0 + 0.05 * p);
+        c.sd.push_back(6.0);
+    }
+    widgets::CurvePlot angle, error;
+    angle.setAxisTitles(QStringLiteral("% of movement"), QStringLiteral("angle (°)"));
+    error.setAxisTitles(QStringLiteral("% of movement"), QStringLiteral("error (°)"));
+    error.setYFloor(0.0);
+    angle.setCurves({c});
+    error.setCurves({c});
+    EXPECT_LT(angle.getYRange().first, 0.0);
+    EXPECT_GT(error.getYRange().first, -1e-6);
+    EXPECT_GT(error.getYRange().second, 9.0);
+}
+
 TEST(Gui, APlotReadsOffZoomsPansAndResets) {
     widgets::CurvePlot plot;
     plot.setAxisTitles(QStringLiteral("% of movement"), QStringLiteral("angle (°)"));

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace kinframe;
 
@@ -96,4 +97,30 @@ TEST(Agreement, FewerThanThreeGiveNaNNeverNumbers) {
     EXPECT_TRUE(std::isnan(calcIcc(x).icc21.value));
     const std::vector<std::vector<double>> bad = {{1, 2}, {3, NAN}, {5, 6}};
     EXPECT_TRUE(std::isnan(calcIcc(bad).icc31.value));
+}
+
+// An ICC of two raters lies in [−1, 1], and so does its interval: ICC(A,1)'s lower bound left it
+// where the raters disagree strongly (the Agreement tab printed intervals below −1).
+TEST(Agreement, IccIntervalsStayWithinTheirRange) {
+    std::mt19937 rng(40);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    int strongDisagreement = 0;
+    for (int set = 0; set < 200; ++set) {
+        const int n = 3 + set % 8;
+        std::vector<std::vector<double>> x;
+        for (int i = 0; i < n; ++i) {
+            const double truth = 10.0 * noise(rng);
+            // The second rater reads the opposite, offset, with noise.
+            x.push_back({truth, -truth + 30.0 + 2.0 * noise(rng)});
+        }
+        const IccPair icc = calcIcc(x);
+        for (const Icc* c : {&icc.icc21, &icc.icc31}) {
+            ASSERT_TRUE(std::isfinite(c->value));
+            EXPECT_GE(c->ciLow, -1.0) << "set " << set;
+            EXPECT_LE(c->ciHigh, 1.0) << "set " << set;
+            EXPECT_LE(c->ciLow, c->ciHigh + 1e-9) << "set " << set;
+        }
+        strongDisagreement += icc.icc21.value < -0.5 ? 1 : 0;
+    }
+    EXPECT_GT(strongDisagreement, 10);
 }

@@ -155,6 +155,10 @@ void CurvePlot::setPlaceholder(const QString& text) {
     updateOverlays();
 }
 
+void CurvePlot::setYFloor(double floor) {
+    m_yFloor = floor;
+}
+
 void CurvePlot::setCurves(const std::vector<PlotCurve>& curves) {
     m_chart->removeAllSeries();
     m_eventSeries.clear();
@@ -189,11 +193,12 @@ void CurvePlot::setCurves(const std::vector<PlotCurve>& curves) {
             }
             line->append(c.x[i], c.mean[i]);
             const double sd = (upper != nullptr && std::isfinite(c.sd[i])) ? c.sd[i] : 0.0;
+            const double low = std::max(c.mean[i] - sd, m_yFloor);
             if (upper != nullptr) {
                 upper->append(c.x[i], c.mean[i] + sd);
-                lower->append(c.x[i], c.mean[i] - sd);
+                lower->append(c.x[i], low);
             }
-            lo = std::min(lo, c.mean[i] - sd);
+            lo = std::min(lo, low);
             hi = std::max(hi, c.mean[i] + sd);
             xlo = std::min(xlo, c.x[i]);
             xhi = std::max(xhi, c.x[i]);

@@ -209,6 +209,7 @@ AnglePlots::AnglePlots(QWidget* parent) : QWidget(parent) {
     auto* g = new CurvePlot;
     g->setTitle(tr("geodesic error"));
     g->setAxisTitles(tr("% of movement"), tr("error (°)"));
+    g->setYFloor(0.0); // an angle between two rotations is never negative
     layout->addWidget(g, 1);
     m_plots.push_back(g);
     for (CurvePlot* p : m_plots) {
@@ -394,11 +395,15 @@ void StatsPanel::show(const pipeline::SessionData& d, const pipeline::CohortTabl
                                .arg(s.jumpTrials));
         }
         m_table->setItem(r, 3 + s.axis, ei);
-        m_table->setItem(r, 6, new QTableWidgetItem(QString::number(s.r.n)));
-        auto* gi = new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.geo, 1)));
-        gi->setToolTip(tr("geodesic error (°): the angle between the MB and Kinect relative "
-                          "rotations of the joint, mean ± SD over subjects"));
-        m_table->setItem(r, 7, gi);
+        if (s.axis == primary) { // n and the geodesic error of the movement's own axis's row
+            m_table->setItem(r, 6, new QTableWidgetItem(QString::number(s.r.n)));
+            auto* gi =
+                new QTableWidgetItem(QString::fromStdString(pipeline::formatMeanSd(s.geo, 1)));
+            gi->setToolTip(tr("geodesic error (°): the angle between the MB and Kinect relative "
+                              "rotations of the joint, mean ± SD over the subjects of the %1 row")
+                               .arg(QString::fromUtf8(kSymbols[primary])));
+            m_table->setItem(r, 7, gi);
+        }
         if (s.method != "selected" && s.axis == primary) {
             MethodScore m;
             m.method = s.method;

@@ -1,5 +1,6 @@
 #include "kinframe/pipeline/agreement.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -210,6 +211,12 @@ IccPair calcIcc(std::span<const std::vector<double>> x) {
         const double fu = calcFQuantile(1 - alpha / 2, v, dfr);
         c.ciLow = N * (msr - fl * mse) / (fl * (K * msc + (K * N - K - N) * mse) + N * msr);
         c.ciHigh = N * (fu * msr - mse) / (K * msc + (K * N - K - N) * mse + N * fu * msr);
+    }
+    // An ICC of K raters lies in [−1/(K − 1), 1]: the interval's formulas can leave it (ICC(A,1)
+    // at strong disagreement, where its F bound goes negative), so they are clamped to it.
+    for (Icc* c : {&out.icc21, &out.icc31}) {
+        c->ciLow = std::clamp(c->ciLow, -1.0 / (K - 1), 1.0);
+        c->ciHigh = std::clamp(c->ciHigh, -1.0 / (K - 1), 1.0);
     }
     return out;
 }

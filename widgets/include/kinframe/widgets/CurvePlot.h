@@ -43,6 +43,9 @@ class CurvePlot : public QChartView {
     void setTitle(const QString& title);
     [[nodiscard]] QString getTitle() const;
     void setAxisTitles(const QString& x, const QString& y);
+    /// A lower bound of what the curves can be (an error is never below 0): bands and the
+    /// axis stop there.
+    void setYFloor(double floor);
     /// Replaces the curves (the view goes back to the whole data).
     void setCurves(const std::vector<PlotCurve>& curves);
     /// A message drawn across the plot area instead of data ("n/a: …"); empty: none.
@@ -106,6 +109,7 @@ class CurvePlot : public QChartView {
     double m_home[4] = {0, 100, 0, 1};
     bool m_degrees = false;
     bool m_zoomed = false;
+    double m_yFloor = -1e300;
     // A press that becomes a pan once it moves; a click (seek) when it does not.
     bool m_pressed = false;
     bool m_panning = false;
