@@ -387,3 +387,72 @@ TEST(Edits, AMethodAssignmentNamesASegmentOrBothSidesAndAMethod) {
               "L_thigh R_leg)");
     EXPECT_EQ(e.methods.count("shin"), 0u);
 }
+
+// A key one or two edits from a known one is a typo, named with the key it misses ("rates_hz"
+// written "rate_hz" used to leave the rates at their defaults silently; "kinnect" gave a raw
+// library error), while a user's own keys still survive.
+TEST(SessionFiles, AMisspeltKeyIsAnErrorNamingTheKnownOne) {
+    const std::string dir = tempDir("typos");
+    for (const char* f : {"a.tsv", "b.csv"}) {
+        ASSERT_TRUE(io::writeFileAtomically(dir + "/" + f, "x").ok());
+    }
+    auto session = [&](const std::string& top, const std::string& trial) {
+        EXPECT_TRUE(io::writeFileAtomically(
+                        dir + "/session.json",
+                        R"({"format": "kinframe-session", "version": 1, )" + top +
+                            R"("subjects": [{"id": "S01", "trials": [{"movement": "knee_flexion",
+                             "repetition": 1, "mb": "a.tsv", )" +
+                            trial + R"(}]}]})")
+                        .ok());
+        return io::loadSession(dir);
+    };
+    const auto good = session(R"("lab": "gait lab 2", )", R"("kinect": ["b.csv"])");
+    ASSERT_TRUE(good.ok()) << good.error().str();
+    const struct {
+        std::string top, trial, typo, known;
+    } cases[] = {
+        {R"("rate_hz": {"mb": 100}, )", R"("kinect": ["b.csv"])", "rate_hz", "rates_hz"},
+        {"", R"("kinnect": ["b.csv"], "kinect": [])", "kinnect", "kinect"},
+        {R"("segmentd": true, )", R"("kinect": ["b.csv"])", "segmentd", "segmented"},
+    };
+    for (const auto& c : cases) {
+        const auto r = session(c.top, c.trial);
+        ASSERT_FALSE(r.ok()) << c.typo;
+        EXPECT_EQ(r.error().file, dir + "/session.json");
+        EXPECT_NE(r.error().str().find("\"" + c.typo + "\""), std::string::npos) << r.error().str();
+        EXPECT_NE(r.error().str().find("\"" + c.known + "\""), std::string::npos)
+            << r.error().str();
+    }
+    const std::string edits = dir + "/kinframe.json";
+    ASSERT_TRUE(io::writeFileAtomically(edits, R"({"format": "kinframe-edits", "version": 1,
+                               "settings": {"kinect_levl": 6}})")
+                    .ok());
+    const auto e = io::loadEdits(edits);
+    ASSERT_FALSE(e.ok());
+    EXPECT_NE(e.error().str().find("\"kinect_level\""), std::string::npos) << e.error().str();
+    ASSERT_TRUE(io::writeFileAtomically(
+                    edits, R"({"format": "kinframe-edits", "version": 1, "lab_notes": {}})")
+                    .ok());
+    EXPECT_TRUE(io::loadEdits(edits).ok());
+}
+
+// A movement naming a joint the model does not have is refused with the model's joints, not
+// left silently out of every table.
+TEST(SessionFiles, AMovementJointTheModelLacksIsRefused) {
+    const std::string dir = tempDir("movement_joint");
+    for (const char* f : {"a.tsv", "b.csv"}) {
+        ASSERT_TRUE(io::writeFileAtomically(dir + "/" + f, "x").ok());
+    }
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json", R"({"format": "kinframe-session",
+        "version": 1, "movements": [{"id": "squat", "name": "squat", "joints": ["R_hipp"],
+        "primary_axis": "xi", "kinect_joint": "RK", "mb_cluster": "RTH"}],
+        "subjects": [{"id": "S01", "trials": [{"movement": "squat", "repetition": 1,
+        "mb": "a.tsv", "kinect": ["b.csv"]}]}]})")
+                    .ok());
+    const auto s = io::loadSession(dir);
+    ASSERT_TRUE(s.ok()) << s.error().str();
+    const auto d = pipeline::prepareSession(*s, io::Edits{}, pipeline::ProcessingOptions{});
+    ASSERT_FALSE(d.ok());
+    EXPECT_NE(d.error().str().find("\"R_hipp\""), std::string::npos) << d.error().str();
+    EXPECT_NE(d.error().str().find("R_hip,"), std::string::npos) << d.error().str();
+}

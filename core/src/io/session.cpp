@@ -57,6 +57,49 @@ Error manifestError(const std::string& file, const std::string& where, const std
     return e;
 }
 
+// Levenshtein distance of two short keys.
+size_t countEdits(std::string_view a, std::string_view b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) {
+        row[j] = j;
+    }
+    for (size_t i = 1; i <= a.size(); ++i) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+// Keys KinFrame does not know survive reading and saving (a user's or a newer KinFrame's
+// annotations), but a key one or two edits from a known one is a typo that would otherwise be
+// ignored ("rate_hz", "kinect_levl", "kinnect"): an error naming the known key.
+std::optional<Error> findMisspeltKey(const json& obj, std::initializer_list<std::string_view> known,
+                                     const std::string& file, const std::string& where) {
+    if (!obj.is_object()) {
+        return std::nullopt;
+    }
+    for (const auto& [key, value] : obj.items()) {
+        static_cast<void>(value);
+        if (std::find(known.begin(), known.end(), key) != known.end()) {
+            continue;
+        }
+        for (std::string_view k : known) {
+            const size_t edits = countEdits(key, k);
+            if (edits > 0 && edits <= (k.size() > 4 ? 2u : 1u)) {
+                return manifestError(file, where,
+                                     "unknown key \"" + key + "\": expected \"" + std::string(k) +
+                                         "\" (a typo?)");
+            }
+        }
+    }
+    return std::nullopt;
+}
+
 } // namespace
 
 std::string normaliseSessionFolder(const std::string& folder) {
@@ -103,6 +146,15 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
         if (j.value("version", 0) != 1) {
             return manifestError(file, "version",
                                  "expected 1, found " + j.value("version", json(nullptr)).dump());
+        }
+        if (auto typo =
+                findMisspeltKey(j,
+                                {"format", "version", "name", "model", "tracker", "marker_map",
+                                 "rates_hz", "streams_started_together", "bodies", "segmented",
+                                 "reference_anchor", "movements", "subjects"},
+                                file, "session.json");
+            typo) {
+            return *typo;
         }
         s.name = j.value("name", fs::path(s.folder).filename().string());
         s.model = j.value("model", "thesis");
@@ -200,6 +252,10 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
         }
         for (const auto& sj : j.at("subjects")) {
             SubjectRef sub;
+            if (auto typo = findMisspeltKey(sj, {"id", "static", "trials"}, file, "a subject");
+                typo) {
+                return *typo;
+            }
             sub.id = sj.at("id").get<std::string>();
             const std::string where = "subject " + sub.id;
             if (sj.contains("static")) {
@@ -220,6 +276,12 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
             }
             for (const auto& tj : sj.at("trials")) {
                 TrialRef t;
+                if (auto typo = findMisspeltKey(
+                        tj, {"movement", "repetition", "mb", "kinect", "truth", "angles"}, file,
+                        where + ", a trial");
+                    typo) {
+                    return *typo;
+                }
                 t.movement = tj.at("movement").get<std::string>();
                 t.repetition = tj.at("repetition").get<int>();
                 const std::string tw = Session::makeTrialKey(sub.id, t);
@@ -472,6 +534,13 @@ Result<Edits> loadEdits(const std::string& path) {
                                std::to_string(version) + "); it is read but never overwritten";
         }
         e.preservedJson = j.dump();
+        if (auto typo = findMisspeltKey(
+                j,
+                {"format", "version", "events", "methods", "kinect_choice", "excluded", "settings"},
+                path, "kinframe.json");
+            typo) {
+            return *typo;
+        }
         // Named copies: ranging over items() of a temporary would dangle.
         const json events = j.value("events", json::object());
         const json methods = j.value("methods", json::object());
@@ -531,6 +600,14 @@ Result<Edits> loadEdits(const std::string& path) {
         }
         if (j.contains("settings")) {
             const auto& s = j.at("settings");
+            if (auto typo = findMisspeltKey(
+                    s,
+                    {"filter", "band", "euler", "ks_twist_repair", "wavelet", "mb_level",
+                     "kinect_level", "butterworth_cutoff_hz", "learned_model", "cluster_fit"},
+                    path, "settings");
+                typo) {
+                return *typo;
+            }
             e.settings.filter = s.value("filter", "wavelet");
             if (e.settings.filter != "wavelet" && e.settings.filter != "butterworth") {
                 return manifestError(path, "settings.filter",

@@ -1399,6 +1399,22 @@ Result<SessionData> prepareParts(const io::Session& session, const io::Edits& ed
         return movements.error();
     }
     d.movements = session.movements.empty() ? std::move(*movements) : session.movements;
+    // A movement's joints and representative points must be the model's: a name it does not
+    // have ("R_hipp") would otherwise leave the joint silently out of every table.
+    for (const MovementDef& mv : d.movements) {
+        for (const std::string& name : mv.joints) {
+            if (!d.model.findJoint(name)) {
+                std::string joints;
+                for (const JointDef& j : d.model.joints) {
+                    joints += (joints.empty() ? "" : ", ") + j.name;
+                }
+                return makeError("movement " + mv.id + ": \"" + name +
+                                     "\" is no joint of the model " + session.model + " (" +
+                                     joints + ")",
+                                 session.folder + "/session.json");
+            }
+        }
+    }
     PreparationCache cache(session, options, d.cacheWarnings);
     d.cacheDir = cache.getDir();
     SessionPreparation run(session, edits, options, progress, cancel, d, cache);
