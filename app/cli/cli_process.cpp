@@ -242,6 +242,20 @@ int analyseAndExport(const ProcessArgs& a, kinframe::pipeline::SessionData&& dat
 // The session prepared, analysed and exported: movement by movement (analyseByMovement: one
 // movement's prepared trials in memory at a time), or the whole cohort at once when asked
 // (--whole-cohort) or when the analysis cache holds tables (read when they are current).
+// A trial that cannot be prepared stops the run unless --keep-going: say so, so that one damaged
+// file does not silently cost every export.
+void printPrepareError(const char* command, const kinframe::Error& e, bool keepGoing) {
+    std::cerr << "kinframe-cli " << command << ": " << e.str() << '\n';
+    const bool sessionWide = e.file.empty() ||
+                             std::filesystem::path(e.file).filename() == "session.json" ||
+                             std::filesystem::path(e.file).filename() == "kinframe.json";
+    if (!keepGoing && !sessionWide) {
+        std::cerr << "kinframe-cli " << command
+                  << ": nothing written; --keep-going processes the other trials and writes "
+                     "the exports without the ones that fail\n";
+    }
+}
+
 int prepareAnalyseExport(const ProcessArgs& a, const ProcessSetup& ps,
                          std::chrono::steady_clock::time_point t0, const char* command) {
     using namespace kinframe;
@@ -253,7 +267,7 @@ int prepareAnalyseExport(const ProcessArgs& a, const ProcessSetup& ps,
         auto data = pipeline::prepareSession(ps.session, ps.edits, ps.options, a.keepGoing,
                                              makeProgress(a.quiet));
         if (!data) {
-            std::cerr << "kinframe-cli " << command << ": " << data.error().str() << '\n';
+            printPrepareError(command, data.error(), a.keepGoing);
             return 1;
         }
         return analyseAndExport(a, std::move(*data), ps.edits, t0, secondsSince(t0), command);
@@ -261,7 +275,7 @@ int prepareAnalyseExport(const ProcessArgs& a, const ProcessSetup& ps,
     auto cohort = pipeline::analyseByMovement(ps.session, ps.edits, ps.options, a.keepGoing,
                                               makeProgress(a.quiet));
     if (!cohort) {
-        std::cerr << "kinframe-cli " << command << ": " << cohort.error().str() << '\n';
+        printPrepareError(command, cohort.error(), a.keepGoing);
         return 1;
     }
     const double streamedS = secondsSince(t0);

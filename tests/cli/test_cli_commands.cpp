@@ -1002,3 +1002,25 @@ TEST(CliExport, AC3dOfOneTrialHoldsTheMarkersAndTheKinectJoints) {
     ASSERT_GT(n, 100);
     EXPECT_LT(sum / n, 0.10);
 }
+
+// One damaged file stops `process` (nothing is written) and the message says how to go on
+// without it; with --keep-going the exports are written without the failing trial (exit 1
+// still).
+TEST(CliProcess, ADamagedFileSuggestsKeepGoing) {
+    const std::string dir = tempDir("damaged_mini");
+    const std::string session = dir + "/mini";
+    std::filesystem::copy(kMini, session, std::filesystem::copy_options::recursive);
+    std::filesystem::remove_all(session + "/.kinframe-cache");
+    {
+        std::ofstream bad(session + "/S01/shoulder_flexion/1/mb.tsv", std::ios::trunc);
+        bad << "not a recording\n";
+    }
+    const CliRun stop = runCli("process \"" + session + "\" --out \"" + dir + "/out\" --quiet");
+    EXPECT_EQ(stop.code, 1) << stop.output;
+    EXPECT_NE(stop.output.find("--keep-going"), std::string::npos) << stop.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out/ranking.csv"));
+    const CliRun go =
+        runCli("process \"" + session + "\" --out \"" + dir + "/out2\" --quiet --keep-going");
+    EXPECT_EQ(go.code, 1) << go.output;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out2/ranking.csv")) << go.output;
+}
