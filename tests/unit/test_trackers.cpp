@@ -9,12 +9,14 @@
 #include "kinframe/io/motion.h"
 #include "kinframe/io/readers.h"
 #include "kinframe/io/recording.h"
+#include "kinframe/io/session_init.h"
 #include "kinframe/io/skeleton.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 using namespace kinframe;
 
@@ -390,4 +392,20 @@ TEST(Readers, OneTableBehindSniffingAndFuzzing) {
             std::filesystem::is_directory(std::string(KINFRAME_FUZZ_REGRESSIONS_DIR) + "/" + f))
             << f;
     }
+}
+
+// Pose2Sim names its files S<session>_P<participant>_T<trial>_<name>: the subject is the
+// participant (P00), not Pose2Sim's session (S00), and T01 is the repetition.
+TEST(Trackers, Pose2SimNamesGiveTheParticipantAndTheTrial) {
+    const std::string p2s = test::sample("pose2sim/S00_P00_T01_BalancingTrial_0-100.trc");
+    REQUIRE_SAMPLE(p2s);
+    const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/pose2sim_names";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy_file(p2s, dir + "/S00_P00_T01_BalancingTrial_0-100.trc");
+    auto r = io::scanRecordingsFolder(dir, io::InitOptions{});
+    ASSERT_TRUE(r.ok()) << r.error().str();
+    ASSERT_EQ(r->files.size(), 1u);
+    EXPECT_EQ(r->files[0].subject, "P00");
+    EXPECT_EQ(r->files[0].repetition, 1);
 }

@@ -16,15 +16,17 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& getDefaultInitPatterns() {
     static const std::vector<std::string> patterns = {
-        "{subject}/{movement}/{repetition}/{device}", // S01/knee_flexion/3/mb.tsv
-        "{subject}/{movement}/{device}",              // S01/static/kinect1.csv
-        "{subject}/{movement}_{repetition}_{device}", // subject01/knee_flexion_03_kinect1.csv
-        "{subject}/{movement}_{device}",              // subject01/static_kinect1.csv
-        "{subject}/{movement}_{repetition}",          // subject01/knee_flexion_03.tsv
-        "{subject}/{movement}",                       // subject01/static.tsv
-        "{subject}_{movement}_{repetition}_{device}", // S01_knee_flexion_03_mb.tsv
-        "{subject}_{movement}_{device}",              // S01_static_mb.tsv
-        "{subject}_{movement}_{repetition}",          // S01_knee_flexion_03.tsv
+        // Pose2Sim's names: S = its session, P = the participant, T = the trial.
+        "S{session}_{subject}_T{repetition}_{movement}", // S00_P00_T01_BalancingTrial_0-100.trc
+        "{subject}/{movement}/{repetition}/{device}",    // S01/knee_flexion/3/mb.tsv
+        "{subject}/{movement}/{device}",                 // S01/static/kinect1.csv
+        "{subject}/{movement}_{repetition}_{device}",    // subject01/knee_flexion_03_kinect1.csv
+        "{subject}/{movement}_{device}",                 // subject01/static_kinect1.csv
+        "{subject}/{movement}_{repetition}",             // subject01/knee_flexion_03.tsv
+        "{subject}/{movement}",                          // subject01/static.tsv
+        "{subject}_{movement}_{repetition}_{device}",    // S01_knee_flexion_03_mb.tsv
+        "{subject}_{movement}_{device}",                 // S01_static_mb.tsv
+        "{subject}_{movement}_{repetition}",             // S01_knee_flexion_03.tsv
         // A session (visit, day) folder between the subject's and the files.
         "{subject}/{session}/{movement}_{repetition}_{device}", // P01/Session1/ElbowFlex_01_K1.csv
         "{subject}/{session}/{movement}_{repetition}",          // P01/Session1/ElbowFlex_01.tsv
