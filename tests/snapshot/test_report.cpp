@@ -374,3 +374,38 @@ TEST(Report, TheWordsAreWholeTheLegendsCompleteAndInsideTheMargins) {
     }
     EXPECT_GT(words, 200u);
 }
+
+// A movement page per joint the movement analyses: the KERAAL ELK movement analyses four, and
+// each has its own page with its name in the title (a movement page showed only its first).
+TEST(Report, EveryAnalysedJointHasItsPage) {
+    const std::string keraal = test::sample("keraal");
+    REQUIRE_SAMPLE(keraal);
+    const std::string work = kTemp + "/every_joint_elk";
+    fs::remove_all(work);
+    fs::create_directories(work + "/in");
+    for (const auto& e : fs::directory_iterator(keraal)) {
+        fs::copy_file(e.path(), work + "/in/" + e.path().filename().string());
+    }
+    const std::string cli = KINFRAME_CLI_EXE;
+    ASSERT_EQ(run("'" + cli + "' import keraal '" + work + "/in' --out '" + work +
+                  "/session' > /dev/null 2>&1; echo $?"),
+              "0\n");
+    auto loaded = io::loadSession(work + "/session");
+    ASSERT_TRUE(loaded.ok()) << loaded.error().str();
+    ASSERT_EQ(loaded->movements.size(), 1u);
+    const auto& joints = loaded->movements.front().joints;
+    ASSERT_GE(joints.size(), 2u);
+    const std::string pdf = work + "/report.pdf";
+    ASSERT_EQ(run("'" + cli + "' report '" + work + "/session' --out '" + pdf +
+                  "' --quiet > /dev/null 2>&1; echo $?"),
+              "0\n");
+    EXPECT_NE(
+        run("pdfinfo '" + pdf + "'").find("Pages:           " + std::to_string(1 + joints.size())),
+        std::string::npos)
+        << run("pdfinfo '" + pdf + "'");
+    for (size_t i = 0; i < joints.size(); ++i) {
+        const std::string page = run("pdftotext -f " + std::to_string(i + 2) + " -l " +
+                                     std::to_string(i + 2) + " -raw '" + pdf + "' -");
+        EXPECT_NE(page.find(joints[i]), std::string::npos) << joints[i] << ":\n" << page;
+    }
+}

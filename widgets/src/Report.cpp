@@ -20,6 +20,7 @@
 #include <QTableWidget>
 #include <QTextDocument>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 
@@ -270,7 +271,17 @@ Result<std::vector<ReportFigure>> writeReport(const pipeline::SessionData& d,
     pdf.setCreator(QStringLiteral("KinFrame ") + QString::fromLatin1(kVersion));
     QPainter p(&pdf);
     std::vector<ReportFigure> figures;
-    const int total = 1 + static_cast<int>(movements.size());
+    // One page per movement and joint it analyses (its knees and its left side too), in the
+    // movement's order of joints.
+    std::vector<std::pair<int, int>> pages;
+    for (const int m : movements) {
+        for (const std::string& name : d.movements[static_cast<size_t>(m)].joints) {
+            if (const auto j = d.model.findJoint(name)) {
+                pages.emplace_back(m, *j);
+            }
+        }
+    }
+    const int total = 1 + static_cast<int>(pages.size());
     auto footer = [&](int page) {
         p.setFont(QFont(QStringLiteral("DejaVu Sans"), 7));
         p.setPen(QColor(110, 110, 110));
@@ -298,16 +309,15 @@ Result<std::vector<ReportFigure>> writeReport(const pipeline::SessionData& d,
                        QRectF(QPointF(kMargin, recTop), QPointF(kPageW - kMargin, y))});
     footer(0);
 
-    for (size_t i = 0; i < movements.size(); ++i) {
+    for (size_t i = 0; i < pages.size(); ++i) {
         const int page = static_cast<int>(i) + 1;
         if (progress && !progress(page, total)) {
             p.end();
             return makeError("report cancelled", o.out);
         }
         pdf.newPage();
-        const int m = movements[i];
+        const auto [m, joint] = pages[i];
         const size_t trial = *findPageTrial(d, m, o.subject);
-        const int joint = getAnalysedJoint(d, trial);
         const auto& mv = d.movements[static_cast<size_t>(m)];
         y = kMargin;
         y += drawHtml(p,
@@ -341,7 +351,9 @@ Result<std::vector<ReportFigure>> writeReport(const pipeline::SessionData& d,
         figures.push_back({page, QStringLiteral("statistics table"), statsRect});
         y += statsRect.height() + 4;
         AgreementPanel agreement;
-        agreement.show(d, tables, m, joint, 0, {"selected"}, source.selected);
+        // About the movement's primary axis (m07's is η, not ξ).
+        agreement.show(d, tables, m, joint, std::clamp(mv.primaryAxis, 0, 2), {"selected"},
+                       source.selected);
         const QRectF agreementRect(kMargin, y, kContentW, kPageH - 34 - y);
         drawWidget(p, agreement, agreementRect);
         figures.push_back({page, QStringLiteral("agreement"), agreementRect});
