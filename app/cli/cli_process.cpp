@@ -92,6 +92,17 @@ std::variant<ProcessSetup, int> setupProcess(const ProcessArgs& a, const char* c
             return 1;
         }
     }
+    // LM without a learned model would silently leave the segment without frames.
+    if (edits->settings.learnedModel.empty()) {
+        for (const auto& [segment, st] : edits->methods) {
+            if (st.method == Method::LM) {
+                std::cerr << "kinframe-cli " << command << ": " << segment
+                          << " uses LM, which needs a learned model (--learned-model FILE, or "
+                             "kinframe.json settings.learned_model)\n";
+                return 2;
+            }
+        }
+    }
     pipeline::ProcessingOptions& options = setup.options;
     options = pipeline::makeProcessingOptions(*edits);
     if (!a.filter.empty()) {

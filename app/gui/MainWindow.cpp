@@ -36,6 +36,7 @@
 #include <QScrollBar>
 #include <QSettings>
 #include <QSlider>
+#include <QStandardItemModel>
 #include <QStatusBar>
 #include <QStyle>
 #include <QSvgGenerator>
@@ -374,6 +375,22 @@ void MainWindow::fitTreeDock() {
     }
 }
 
+namespace {
+// LM needs a learned model: without one it is shown but cannot be chosen (it would silently
+// leave the segment without frames).
+void enableLearnedMethod(QComboBox* box, bool haveModel) {
+    auto* items = qobject_cast<QStandardItemModel*>(box->model());
+    const int lm = box->findText(QStringLiteral("LM"));
+    if (items == nullptr || lm < 0) {
+        return;
+    }
+    QStandardItem* item = items->item(lm);
+    item->setEnabled(haveModel);
+    item->setToolTip(haveModel ? QObject::tr("learned correction of EB (the session's model)")
+                               : QObject::tr("needs a learned model: Settings ▸ Learned model"));
+}
+} // namespace
+
 void MainWindow::fillMethods() {
     const auto* d = m_controller->getData();
     if (d == nullptr) {
@@ -397,6 +414,7 @@ void MainWindow::fillMethods() {
                 QString::fromUtf8(info.title.data(), static_cast<int>(info.title.size())),
                 Qt::ToolTipRole);
         }
+        enableLearnedMethod(method, !m_controller->getEdits().settings.learnedModel.empty());
         method->setCurrentIndex(method->findText(QString::fromLatin1(
             toString(st.method).data(), static_cast<int>(toString(st.method).size()))));
         auto* align = new QComboBox;
@@ -430,6 +448,7 @@ void MainWindow::syncMethods() {
         const SegmentSettings st =
             m_controller->getEdits().getSegmentSettings(d->model.segments[s].name);
         auto* methodBox = qobject_cast<QComboBox*>(m_methods->cellWidget(static_cast<int>(s), 0));
+        enableLearnedMethod(methodBox, !m_controller->getEdits().settings.learnedModel.empty());
         const std::string_view name = toString(st.method);
         const int values[3] = {
             methodBox->findText(QString::fromLatin1(name.data(), static_cast<int>(name.size()))),

@@ -1024,3 +1024,13 @@ TEST(CliProcess, ADamagedFileSuggestsKeepGoing) {
     EXPECT_EQ(go.code, 1) << go.output;
     EXPECT_TRUE(std::filesystem::exists(dir + "/out2/ranking.csv")) << go.output;
 }
+
+// LM needs a learned model: --method SEGMENT=LM without one is a usage error, not a run whose
+// selected rows silently have no frames.
+TEST(CliProcess, LmWithoutALearnedModelIsAUsageError) {
+    const std::string out = tempDir("lm_without_model");
+    const CliRun r =
+        runCli("process \"" + kMini + "\" --out \"" + out + "\" --quiet --method R_leg=LM");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("needs a learned model"), std::string::npos) << r.output;
+}

@@ -35,6 +35,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QStandardItemModel>
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
@@ -620,6 +621,13 @@ TEST(Gui, ALearnedModelAddsTheLmRowAndASegmentCanUseIt) {
     ASSERT_TRUE(openInWindow(w, dir));
     auto* c = w.getController();
     ASSERT_TRUE(std::isnan(statOf(*c, "knee_flexion", "R_knee", "LM", 0))) << "no model, no row";
+    // Without a model LM is offered greyed out, never chosen.
+    auto lmEnabled = [&w] {
+        auto* box = qobject_cast<QComboBox*>(w.getMethodsTable()->cellWidget(0, 0));
+        auto* items = qobject_cast<QStandardItemModel*>(box->model());
+        return items->item(box->findText(QStringLiteral("LM")))->isEnabled();
+    };
+    EXPECT_FALSE(lmEnabled());
 
     const std::string bad = kTemp + "/gui/not_a_model.json";
     ASSERT_TRUE(io::writeFileAtomically(bad, "[1, 2, 3]").ok());
@@ -631,6 +639,7 @@ TEST(Gui, ALearnedModelAddsTheLmRowAndASegmentCanUseIt) {
     ASSERT_TRUE(w.setLearnedModel(QString::fromStdString(modelPath), &why)) << why.toStdString();
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_TRUE(std::isfinite(statOf(*c, "knee_flexion", "R_knee", "LM", 0)));
+    EXPECT_TRUE(lmEnabled());
     // The methods table's combo offers LM by name; choosing it sets the segment's method.
     QTableWidget* methods = w.getMethodsTable();
     int legRow = -1;
