@@ -27,13 +27,25 @@ int analysedJoint(const SessionController& c, int trial) {
     return widgets::getAnalysedJoint(*c.getData(), static_cast<size_t>(trial));
 }
 
-void fillJoints(QComboBox* box, const SessionController& c) {
+// The joints the trial's movement analyses (a joint it does not analyse has no curves to draw),
+// after "analysed joint"; the choice is kept where the new movement analyses it too.
+void fillJoints(QComboBox* box, const SessionController& c, int trial) {
+    const auto* d = c.getData();
+    const int was = box->currentData().isValid() ? box->currentData().toInt() : -1;
     box->clear();
     box->addItem(QObject::tr("analysed joint"), -1);
-    for (size_t j = 0; j < c.getData()->model.joints.size(); ++j) {
-        box->addItem(QString::fromStdString(c.getData()->model.joints[j].name),
-                     static_cast<int>(j));
+    if (d == nullptr || trial < 0 || static_cast<size_t>(trial) >= d->trials.size()) {
+        return;
     }
+    const auto& mv =
+        d->movements[static_cast<size_t>(d->trials[static_cast<size_t>(trial)].movementIndex)];
+    for (const std::string& name : mv.joints) {
+        if (const auto j = d->model.findJoint(name)) {
+            box->addItem(QString::fromStdString(name), *j);
+        }
+    }
+    const int at = box->findData(was);
+    box->setCurrentIndex(at >= 0 ? at : 0);
 }
 // The method rows as a checkable list, "selected" checked.
 QListWidget* makeMethodList(const QString& tip) {
@@ -313,9 +325,9 @@ void AnglesTab::setPlaybackTime(double t) {
 
 void AnglesTab::showTrial(int trial) {
     m_trial = trial;
-    if (m_joint->count() == 0 && m_c->getData() != nullptr) {
+    if (m_c->getData() != nullptr) {
         const QSignalBlocker block(m_joint);
-        fillJoints(m_joint, *m_c);
+        fillJoints(m_joint, *m_c, trial);
     }
     refresh();
 }
@@ -353,9 +365,9 @@ StatsTab::StatsTab(SessionController* c, QWidget* parent) : QWidget(parent), m_c
 
 void StatsTab::showTrial(int trial) {
     m_trial = trial;
-    if (m_joint->count() == 0 && m_c->getData() != nullptr) {
+    if (m_c->getData() != nullptr) {
         const QSignalBlocker block(m_joint);
-        fillJoints(m_joint, *m_c);
+        fillJoints(m_joint, *m_c, trial);
     }
     refresh();
 }
@@ -396,9 +408,9 @@ AgreementTab::AgreementTab(SessionController* c, QWidget* parent) : QWidget(pare
 
 void AgreementTab::showTrial(int trial) {
     m_trial = trial;
-    if (m_joint->count() == 0 && m_c->getData() != nullptr) {
+    if (m_c->getData() != nullptr) {
         const QSignalBlocker block(m_joint);
-        fillJoints(m_joint, *m_c);
+        fillJoints(m_joint, *m_c, trial);
     }
     refresh();
 }

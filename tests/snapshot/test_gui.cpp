@@ -1162,3 +1162,31 @@ TEST(Gui, TheBodiesEditorAppliesTheProposedSwapWithUndo) {
     ASSERT_TRUE(waitFor(c, SIGNAL(loaded())));
     EXPECT_FALSE(swapped());
 }
+
+// The Angles, Statistics and Agreement tabs offer the joints the trial's movement analyses
+// (one in the mini session's movements), not every joint of the model, whose plots would be
+// empty without a word.
+TEST(Gui, TheJointCombosOfferTheMovementsJoints) {
+    const std::string dir = copyMini("joint_combos");
+    app::MainWindow w;
+    ASSERT_TRUE(openInWindow(w, dir));
+    const auto* d = w.getController()->getData();
+    ASSERT_NE(d, nullptr);
+    w.selectTrial(0);
+    const auto& mv = d->movements[static_cast<size_t>(d->trials[0].movementIndex)];
+    for (QWidget* tab : std::initializer_list<QWidget*>{w.getAnglesTab()}) {
+        QComboBox* joints = nullptr;
+        for (auto* box : tab->findChildren<QComboBox*>()) {
+            joints = box->itemText(0) == QStringLiteral("analysed joint") ? box : joints;
+        }
+        ASSERT_NE(joints, nullptr);
+        ASSERT_EQ(joints->count(), 1 + static_cast<int>(mv.joints.size()));
+        for (int i = 1; i < joints->count(); ++i) {
+            EXPECT_NE(
+                std::find(mv.joints.begin(), mv.joints.end(), joints->itemText(i).toStdString()),
+                mv.joints.end())
+                << joints->itemText(i).toStdString();
+        }
+        EXPECT_LT(joints->count(), static_cast<int>(d->model.joints.size()));
+    }
+}
