@@ -111,6 +111,7 @@ int runInfo(const std::string& file, bool asJson) {
             j["events"].push_back({{"name", e.name}, {"time_s", e.timeS}});
         }
         j["warnings"] = warnings;
+        j["notes"] = r.trackerNotes;
         if (!r.sensor.empty()) {
             j["sensor"] = r.sensor;
         }
@@ -149,6 +150,9 @@ int runInfo(const std::string& file, bool asJson) {
     }
     for (const auto& w : warnings) {
         std::cout << "  warning   " << w << '\n';
+    }
+    for (const auto& n : r.trackerNotes) {
+        std::cout << "  note      " << n << '\n';
     }
     return 0;
 }

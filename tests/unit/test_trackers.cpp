@@ -409,3 +409,41 @@ TEST(Trackers, Pose2SimNamesGiveTheParticipantAndTheTrial) {
     EXPECT_EQ(r->files[0].subject, "P00");
     EXPECT_EQ(r->files[0].repetition, 1);
 }
+
+// The Kinect v2 log of the "Kinect Data Collection Tool": Timestamp, Session, Index, BodyID,
+// the 25 joints as Joint_X, _Y, _Z, _inferred, then Lean_X and Lean_Y, hand states, movement
+// and angle columns. Lean has no _Z: it is no joint, and the file is read, not refused; what was
+// left out is named in the notes.
+TEST(JointCsv, TheKinectDataCollectionToolsLogIsReadAndItsLeanIgnored) {
+    const auto& joints = io::getKinectJointNames();
+    std::string text = "Timestamp,Session,Index,BodyID";
+    for (const auto& j : joints) {
+        text += "," + j + "_X," + j + "_Y," + j + "_Z," + j + "_inferred";
+    }
+    text += ",Lean_X,Lean_Y,HandLeftState,HandRightState,Head_movement,KneeAngleLeft,FaceYaw\n";
+    for (int k = 0; k < 10; ++k) {
+        text += std::to_string(k / 30.0) + ",1," + std::to_string(k) + ",72057594037935000";
+        for (size_t j = 0; j < joints.size(); ++j) {
+            text += "," + std::to_string(0.1 * static_cast<double>(j)) + ",0.5," +
+                    std::to_string(2.0 + 0.01 * k) + "," + (j == 3 ? "1" : "0");
+        }
+        text += ",0.01,0.02,Open,Closed,0.1,170.5,3.2\n";
+    }
+    auto r = io::parseJointCsv(text, "kdct.csv");
+    ASSERT_TRUE(r.ok()) << r.error().str();
+    EXPECT_EQ(r->labels.size(), joints.size());
+    EXPECT_EQ(std::find(r->labels.begin(), r->labels.end(), "Lean"), r->labels.end());
+    bool named = false;
+    for (const auto& n : r->trackerNotes) {
+        named = named || n.find("Lean") != std::string::npos;
+    }
+    EXPECT_TRUE(named);
+    EXPECT_NEAR(r->at(1, 0).z(), 2.01, 1e-9);
+    // Its other columns are named as not used; BodyID is the body column.
+    bool unused = false;
+    for (const auto& n : r->trackerNotes) {
+        unused = unused || (n.find("HandLeftState") != std::string::npos &&
+                            n.find("BodyID") == std::string::npos);
+    }
+    EXPECT_TRUE(unused);
+}

@@ -134,8 +134,8 @@ bool isFrameColumn(const std::string& h) {
 }
 
 bool isBodyColumn(const std::string& h) {
-    return h == "body_idx" || h == "body" || h == "body_id" || h == "person" || h == "person_id" ||
-           h == "tracking_id";
+    return h == "body_idx" || h == "body" || h == "body_id" || h == "bodyid" || h == "person" ||
+           h == "person_id" || h == "tracking_id";
 }
 
 // "12:34:56", "12:34:56.789", "2026-01-01 12:34:56.5", "2026-01-01T12:34:56": seconds of the
@@ -177,6 +177,9 @@ struct Layout {
     std::vector<int> state;
     std::vector<Comp> stateKind;
     size_t columns = 0;
+    /// Names with some but not all of x, y, z (a recorder's Lean_X, Lean_Y): no joint, left out.
+    std::vector<std::string> ignored;
+    std::vector<std::string> unused; // columns of no joint, time, frame or body
 };
 
 char pickSeparator(std::string_view header) {
@@ -214,7 +217,10 @@ Result<Layout> readLayout(std::string_view header, const LineReader& in) {
         }
         const auto jc = splitJointColumn(h);
         if (!jc) {
-            continue; // a column KinFrame does not use
+            if (!h.empty()) {
+                L.unused.emplace_back(h); // a column KinFrame does not use
+            }
+            continue;
         }
         auto [it, added] = index.emplace(jc->first, L.joints.size());
         if (added) {
@@ -239,18 +245,31 @@ Result<Layout> readLayout(std::string_view header, const LineReader& in) {
             L.stateKind[j] = c;
         }
     }
-    for (size_t j = 0; j < L.joints.size(); ++j) {
+    // A name with some of x, y and z but not all three is no joint (the Kinect Data Collection
+    // Tool's Lean_X, Lean_Y beside its 25 joints): left out and named, not the whole file refused.
+    std::string firstIncomplete;
+    for (size_t j = L.joints.size(); j-- > 0;) {
         if (L.xyzw[j][0] < 0 || L.xyzw[j][1] < 0 || L.xyzw[j][2] < 0) {
-            Error e = in.makeErrorAt(1, "x, y and z columns for joint " + quote(L.joints[j]),
-                                     "only some of them");
-            return e;
+            firstIncomplete = L.joints[j];
+            L.ignored.insert(L.ignored.begin(), L.joints[j]);
+            L.joints.erase(L.joints.begin() + static_cast<long>(j));
+            L.xyzw.erase(L.xyzw.begin() + static_cast<long>(j));
+            L.state.erase(L.state.begin() + static_cast<long>(j));
+            L.stateKind.erase(L.stateKind.begin() + static_cast<long>(j));
         }
+    }
+    if (L.joints.empty() && !firstIncomplete.empty()) {
+        return in.makeErrorAt(1, "x, y and z columns for joint " + quote(firstIncomplete),
+                              "only some of them");
     }
     if (L.joints.size() < 3) {
         return in.makeErrorAt(1,
                               "named joint columns (NAME_x, NAME.x or NAME (x)) of 3 joints "
                               "or more",
-                              std::to_string(L.joints.size()));
+                              std::to_string(L.joints.size()) +
+                                  (firstIncomplete.empty() ? std::string()
+                                                           : " (and " + quote(firstIncomplete) +
+                                                                 " with only some of x, y and z)"));
     }
     return L;
 }
@@ -515,6 +534,23 @@ Result<Recording> parseTable(LineReader& in, LineReader* orient) {
     r.format = "joint-csv";
     r.file = in.name();
     r.labels = L.joints;
+    if (!L.ignored.empty()) {
+        std::string names;
+        for (const std::string& n : L.ignored) {
+            names += (names.empty() ? "" : ", ") + n;
+        }
+        r.trackerNotes.push_back("columns of no joint (not x, y and z) ignored: " + names);
+    }
+    if (!L.unused.empty()) {
+        std::string names;
+        for (size_t i = 0; i < L.unused.size() && i < 12; ++i) {
+            names += (i > 0 ? ", " : "") + L.unused[i];
+        }
+        if (L.unused.size() > 12) {
+            names += ", … (" + std::to_string(L.unused.size()) + " in all)";
+        }
+        r.trackerNotes.push_back("columns not used: " + names);
+    }
     r.firstFrame = t->firstFrame;
     r.firstDataLine = t->lines.front();
     setTimes(*t, r);
