@@ -83,6 +83,13 @@ nlohmann::json reportScores(const std::string& name,
 
 int runTrain(const TrainArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
+    // Progress on stderr (training a fold takes seconds to minutes): what is done, and when.
+    auto progress = [&](const std::string& what) {
+        if (!a.quiet) {
+            std::fprintf(stderr, "kinframe-cli train: %s (%.1f s)\n", what.c_str(),
+                         secondsSince(t0));
+        }
+    };
     if (a.cv != "" && a.cv != "subject" && a.cv != "movement") {
         std::cerr << "kinframe-cli train: --cv expects subject or movement, found " << a.cv << '\n';
         return 2;
@@ -103,7 +110,9 @@ int runTrain(const TrainArgs& a) {
         pipeline::ProcessingOptions po = pipeline::makeProcessingOptions(*edits);
         po.useCache = !a.noCache;
         po.jobs = a.jobs;
-        auto data = pipeline::prepareSession(*session, *edits, po, true);
+        progress("preparing " + folder);
+        auto data = pipeline::prepareSession(*session, *edits, po, true,
+                                             kinframe::cli::makeProgress(a.quiet));
         if (!data) {
             std::cerr << "kinframe-cli train: " << data.error().str() << '\n';
             return 1;
@@ -185,6 +194,8 @@ int runTrain(const TrainArgs& a) {
                 trainOn.push_back(
                     [i, &held](const pipeline::PreparedTrial& t) { return !held(i, t); });
             }
+            progress("fold " + name + ": training on the other " +
+                     std::to_string(folds.size() - 1) + " of " + std::to_string(folds.size()));
             auto model = pipeline::trainLearnedModel(all, trainOn, options);
             if (!model) {
                 std::cerr << "kinframe-cli train: fold " << name << ": " << model.error().str()
@@ -243,6 +254,7 @@ int runTrain(const TrainArgs& a) {
     }
 
     const auto t1 = std::chrono::steady_clock::now();
+    progress("training the model on every trial");
     auto model = pipeline::trainLearnedModel(all, {}, options);
     if (!model) {
         std::cerr << "kinframe-cli train: " << model.error().str() << '\n';
@@ -310,6 +322,7 @@ void addTrainCommand(CLI::App& app, Commands& commands) {
     cmd->add_option("--jobs", a.jobs, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 256));
     cmd->add_flag("--no-cache", a.noCache, "Neither read nor write the prepared-trial cache");
+    cmd->add_flag("--quiet", a.quiet, "No progress output");
     commands.push_back({cmd, [args] { return runTrain(*args); }});
 }
 

@@ -19,6 +19,7 @@ struct TrainArgs {
     std::string base = "PT";
     int jobs = 0;
     bool noCache = false;
+    bool quiet = false; // no progress lines on stderr
 };
 
 /// Runs it: 0 done, 1 bad input, 2 usage.

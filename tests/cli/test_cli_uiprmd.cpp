@@ -287,6 +287,12 @@ TEST(CliLearned, TrainCrossValidateAndProcessOnRealSubjects) {
         EXPECT_NE(train.output.find(fold), std::string::npos) << fold << "\n" << train.output;
     }
     EXPECT_NE(train.output.find("best fixed"), std::string::npos);
+    // Progress: each session prepared, each fold and the final model, with the time so far.
+    for (const char* step :
+         {"kinframe-cli train: preparing", "kinframe-cli train: fold s02: training",
+          "kinframe-cli train: training the model on every trial"}) {
+        EXPECT_NE(train.output.find(step), std::string::npos) << step << "\n" << train.output;
+    }
     const auto m = nlohmann::json::parse(*kinframe::io::readWholeFile(model));
     EXPECT_EQ(m.at("format"), "kinframe learned model");
     EXPECT_EQ(m.at("model"), "plugin_gait");
