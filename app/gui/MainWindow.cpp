@@ -121,8 +121,19 @@ MainWindow::MainWindow(QWidget* parent)
             }
         });
     });
-    connect(m_controller, &SessionController::failed, this,
-            [this](const QString& msg) { statusBar()->showMessage(msg); });
+    connect(m_controller, &SessionController::failed, this, [this](const QString& msg) {
+        // The status line cuts a long message (a broken kinframe.json's line and column): the
+        // whole of it in a message that does not block the window, and as the line's tooltip.
+        statusBar()->showMessage(msg);
+        statusBar()->setToolTip(msg);
+        if (m_failure == nullptr) {
+            m_failure = new QMessageBox(QMessageBox::Warning, tr("Could not open the session"),
+                                        QString(), QMessageBox::Ok, this);
+            m_failure->setModal(false);
+        }
+        m_failure->setText(msg);
+        m_failure->show();
+    });
     connect(m_controller, &SessionController::preparationFailed, this, [this](const QString& msg) {
         statusBar()->showMessage(tr("Trial(s) left out, marked failed in the tree: %1").arg(msg));
     });

@@ -11,6 +11,7 @@
 
 class QComboBox;
 class QLabel;
+class QMessageBox;
 class QProgressBar;
 class QPushButton;
 class QSlider;
@@ -58,6 +59,9 @@ class MainWindow : public QMainWindow {
     [[nodiscard]] AnglesTab* getAnglesTab() const { return m_angles; }
     [[nodiscard]] AgreementTab* getAgreementTab() const { return m_agreement; }
     [[nodiscard]] QTableWidget* getMethodsTable() const { return m_methods; }
+    /// The last failure to open or prepare a session, whole (a non-modal message; nullptr
+    /// before any).
+    [[nodiscard]] QMessageBox* getFailureMessage() const { return m_failure; }
     [[nodiscard]] PlaybackBar* getPlayback() const { return m_playback; }
     /// Settings ▸ Learned model…: the LM row from the model file at path (empty: none), an
     /// undoable edit of kinframe.json's learned_model. A file that is no model is refused:
@@ -108,6 +112,7 @@ class MainWindow : public QMainWindow {
     /// wavelet and levels, cluster fit and band the curves and tables are computed with.
     QLabel* m_settingsLabel = nullptr;
     QPushButton* m_cancel = nullptr;
+    QMessageBox* m_failure = nullptr;
     QMenu* m_recentMenu = nullptr;
     int m_trial = -1;
     double m_time = 0.0;

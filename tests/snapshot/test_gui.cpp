@@ -1190,3 +1190,26 @@ TEST(Gui, TheJointCombosOfferTheMovementsJoints) {
         EXPECT_LT(joints->count(), static_cast<int>(d->model.joints.size()));
     }
 }
+
+// A session whose kinframe.json is broken does not open, and the window says why whole — the
+// file and its line, which the status line cut — in a message that does not block it.
+TEST(Gui, ABrokenKinframeJsonIsShownWhole) {
+    const std::string dir = copyMini("broken_edits");
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/kinframe.json",
+                                        "{\"format\": \"kinframe-edits\", \"version\": 1,\n"
+                                        " \"settings\": {\"kinect_levl\": 6}}\n")
+                    .ok());
+    app::MainWindow w;
+    w.resize(800, 600);
+    w.show();
+    QSignalSpy failed(w.getController(), SIGNAL(failed(QString)));
+    w.openSession(QString::fromStdString(dir));
+    ASSERT_TRUE(failed.count() > 0 || failed.wait(120000));
+    QMessageBox* box = w.getFailureMessage();
+    ASSERT_NE(box, nullptr);
+    EXPECT_TRUE(box->isVisible());
+    EXPECT_FALSE(box->isModal());
+    const std::string text = box->text().toStdString();
+    EXPECT_NE(text.find("kinframe.json"), std::string::npos) << text;
+    EXPECT_NE(text.find("kinect_level"), std::string::npos) << text;
+}
