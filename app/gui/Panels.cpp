@@ -18,6 +18,7 @@
 
 #include <array>
 
+#include <algorithm>
 #include <cmath>
 
 namespace kinframe::app {
@@ -493,11 +494,12 @@ void QualityTab::refresh() {
     m_shown = m_c->getSharedData();
     m_table->clear();
     m_table->setRowCount(static_cast<int>(d->trials.size()));
-    m_table->setColumnCount(10);
-    m_table->setHorizontalHeaderLabels({tr("trial"), tr("MB filled"), tr("Kinect filled"),
-                                        tr("inferred"), tr("long gaps"), tr("ill-conditioned"),
-                                        tr("branch switches"), tr("gimbal"),
-                                        tr("unavailable segments"), tr("warnings")});
+    constexpr int kColumns = 13;
+    m_table->setColumnCount(kColumns);
+    m_table->setHorizontalHeaderLabels(
+        {tr("trial"), tr("MB filled"), tr("Kinect filled"), tr("inferred"), tr("long gaps"),
+         tr("ill-conditioned"), tr("branch switches"), tr("gimbal"), tr("sync r"), tr("lag (s)"),
+         tr("registration (mm)"), tr("unavailable segments"), tr("warnings")});
     // Units (quality.csv's, README "Numbers a reviewer accepts").
     const QString units[] = {
         tr("subject/movement/repetition"),
@@ -508,12 +510,20 @@ void QualityTab::refresh() {
         tr("segment frames (of 101 per segment) with an ill-conditioned definition, MB and "
            "Kinect"),
         tr("Kinect segment frames (of 101 per segment) where a method changed branch"),
-        tr("normalised MB samples near gimbal lock"),
+        tr("normalised MB samples within 15° of the Euler sequence's singularity"),
+        tr("sync_r: the representative points' correlation at the lag over the events (⚠ below "
+           "0.8)"),
+        tr("the Kinect's lag t_kinect − t_mb (s)"),
+        tr("RMS distance of the Kinect joints from the MB joint centres after a rigid fit (mm; "
+           "⚠ above 150)"),
         tr("segments without their markers: their joints are n/a"),
         tr("the trial's warnings and long gaps")};
-    for (int c = 0; c < 10; ++c) {
+    for (int c = 0; c < kColumns; ++c) {
         m_table->horizontalHeaderItem(c)->setToolTip(units[c]);
     }
+    auto number = [](double v, int decimals) {
+        return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("n/a");
+    };
     for (size_t i = 0; i < d->trials.size(); ++i) {
         const auto& t = d->trials[i];
         const int r = static_cast<int>(i);
@@ -538,13 +548,23 @@ void QualityTab::refresh() {
                                  fromAnalysis[0],
                                  fromAnalysis[1],
                                  fromAnalysis[2],
+                                 number(t.syncR, 3),
+                                 number(t.kinectLagS, 3),
+                                 number(t.registrationRmsMm, 0),
                                  unavailable,
                                  warnings};
-        for (int c = 0; c < 10; ++c) {
-            m_table->setItem(r, c, new QTableWidgetItem(cells[c]));
+        for (int c = 0; c < kColumns; ++c) {
+            auto* item = new QTableWidgetItem(cells[c]);
+            item->setToolTip(cells[c]); // the whole text where the column cuts it
+            m_table->setItem(r, c, item);
         }
     }
+    // Columns as wide as their contents, but no column wider than a third of the table: the
+    // warnings' text is read whole in its tooltip.
     m_table->resizeColumnsToContents();
+    for (int c = 0; c < kColumns; ++c) {
+        m_table->setColumnWidth(c, std::min(m_table->columnWidth(c), 320));
+    }
 }
 
 } // namespace kinframe::app

@@ -179,6 +179,21 @@ TEST(Gui, EditUndoRedoSaveReopenOnTheDemoSession) {
         }
     }
     ASSERT_NE(quality, nullptr);
+    // sync_r, the lag and the registration RMS are shown per trial, and no column is wider
+    // than 320 px (the warnings' column was 560 px of mostly nothing).
+    ASSERT_GE(quality->columnCount(), 11);
+    EXPECT_EQ(quality->horizontalHeaderItem(8)->text(), QStringLiteral("sync r"));
+    EXPECT_EQ(quality->horizontalHeaderItem(10)->text(), QStringLiteral("registration (mm)"));
+    {
+        const auto& t0 = c->getData()->trials.at(0);
+        EXPECT_EQ(quality->item(0, 9)->text(), QString::number(t0.kinectLagS, 'f', 3));
+        EXPECT_EQ(quality->item(0, 8)->text(), std::isfinite(t0.syncR)
+                                                   ? QString::number(t0.syncR, 'f', 3)
+                                                   : QStringLiteral("n/a"));
+    }
+    for (int col = 0; col < quality->columnCount(); ++col) {
+        EXPECT_LE(quality->columnWidth(col), 320) << col;
+    }
     auto qualityShown = [quality] {
         std::vector<QString> v;
         for (int r = 0; r < quality->rowCount(); ++r) {
