@@ -186,6 +186,26 @@ TEST(PipelineDemo, ProcessWritesEveryExportAndAMethodChangeChangesOnlyWhatItShou
             base.data->model, pipeline::applyRecommendation(io::Edits{}, tables)));
         EXPECT_EQ(again.getTables().recommendation, tables.recommendation);
     }
+    // Its pair scores follow a change of Euler sequence (their RMSE decomposes with it): an
+    // analysis that computed ZYX first gives, after XZY, what a fresh one gives.
+    {
+        io::Edits xzy;
+        xzy.settings.euler = "XZY";
+        const auto s = pipeline::makeAnalysisSettings(base.data->model, xzy);
+        pipeline::Analysis reused(base.data);
+        reused.recompute(pipeline::makeAnalysisSettings(base.data->model, io::Edits{}));
+        reused.recompute(s);
+        pipeline::Analysis fresh(base.data);
+        fresh.recompute(s);
+        const auto& a = reused.getTables().pairScores;
+        const auto& b = fresh.getTables().pairScores;
+        ASSERT_EQ(a.size(), b.size());
+        ASSERT_FALSE(a.empty());
+        for (size_t i = 0; i < a.size(); ++i) {
+            EXPECT_EQ(a[i].rmse, b[i].rmse) << i;
+            EXPECT_EQ(a[i].geo, b[i].geo) << i;
+        }
+    }
     // Change the right thigh's method: only the "selected" rows of the joints with R_thigh change.
     io::Edits edits;
     edits.methods["R_thigh"] = {Method::EB, AlignMode::Off, BranchMode::Exact};

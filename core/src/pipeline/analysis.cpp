@@ -95,16 +95,6 @@ std::set<int> findAnalysedJoints(const SessionData& d) {
     return out;
 }
 
-// The row of a segment no movement ranks: its selected method, kept.
-RankingRow makeKeptRow(const std::string& segment, Method selected) {
-    RankingRow row;
-    row.segment = segment;
-    row.method = std::string(toString(selected));
-    row.note = "no movement analyses a joint with this segment as child; the selected method is "
-               "kept";
-    return row;
-}
-
 // The mean of a curve's finite samples, NaN when none is.
 double meanOfFinite(const std::vector<double>& c) {
     double sum = 0;
@@ -132,22 +122,14 @@ std::string findUnavailableNote(const SessionData& d, int parent, size_t child) 
     return {};
 }
 
-// Per method (kAllMethods order), the sums over the joint's movements of each movement's mean r,
-// RMSE and geodesic error, and how many movements had all three.
-struct OverallScores {
-    std::vector<double> r = std::vector<double>(std::size(kAllMethods), 0.0);
-    std::vector<double> rmse = std::vector<double>(std::size(kAllMethods), 0.0);
-    std::vector<double> geo = std::vector<double>(std::size(kAllMethods), 0.0);
-    std::vector<int> n = std::vector<int>(std::size(kAllMethods), 0);
-    void add(size_t mi, double r_, double rmse_, double geo_) {
-        if (std::isfinite(r_) && std::isfinite(rmse_) && std::isfinite(geo_)) {
-            r[mi] += r_;
-            rmse[mi] += rmse_;
-            geo[mi] += geo_;
-            ++n[mi];
-        }
+// Per segment, why it may have no values (findUnavailableNote of the segment alone).
+std::map<std::string, std::string> findUnavailableNotes(const SessionData& d) {
+    std::map<std::string, std::string> out;
+    for (size_t s = 0; s < d.model.segments.size(); ++s) {
+        out[d.model.segments[s].name] = findUnavailableNote(d, static_cast<int>(s), s);
     }
-};
+    return out;
+}
 
 // A ranking row of one method's ranked score.
 RankingRow makeRankingRow(const std::string& segment, const std::string& joint,
@@ -165,44 +147,6 @@ RankingRow makeRankingRow(const std::string& segment, const std::string& joint,
     row.meanRmse = m.meanRmse;
     row.meanGeo = m.meanGeo;
     return row;
-}
-
-// The overall rows of a segment's ranking (over all the joint's movements) after its movements'
-// rows; returns the recommended method, if any ranks.
-std::optional<std::string> appendOverallRows(const std::string& segment, const std::string& joint,
-                                             const OverallScores& o,
-                                             const std::string& unavailableNote,
-                                             const AnalysisSettings& settings,
-                                             std::vector<RankingRow>& rows) {
-    std::vector<MethodScore> overall;
-    for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
-        if (!isRowComputed(settings, toString(kAllMethods[mi]))) {
-            continue;
-        }
-        MethodScore m;
-        m.method = std::string(toString(kAllMethods[mi]));
-        if (o.n[mi] > 0) {
-            m.meanR = o.r[mi] / o.n[mi];
-            m.meanRmse = o.rmse[mi] / o.n[mi];
-            m.meanGeo = o.geo[mi] / o.n[mi];
-        }
-        overall.push_back(m);
-    }
-    const auto ranked = rankMethods(overall);
-    for (const MethodScore& m : ranked) {
-        RankingRow row = makeRankingRow(segment, joint, "", m);
-        row.recommended = m.rank == 1;
-        row.note = m.rank == 1  ? "best sum of ranks on r, RMSE (primary axis) and geodesic "
-                                  "error over the joint's movements"
-                   : m.rank > 0 ? ""
-                                : (unavailableNote.empty() ? "no value: not ranked"
-                                                           : unavailableNote + ": not ranked");
-        rows.push_back(row);
-    }
-    if (ranked.front().rank == 1) {
-        return ranked.front().method;
-    }
-    return std::nullopt;
 }
 
 } // namespace
@@ -254,11 +198,10 @@ struct Analysis::Cache {
     std::vector<std::map<uint64_t, StatEntry>> stats; // M × J, key (axis, parent, child)
     std::vector<std::map<int, std::pair<std::vector<bool>, std::optional<CohortCurveRow>>>>
         mbStats; // per axis
-    // Ranking rows per (segment, parent's settings, own alignment, own branch mode); no
-    // recommendation when nothing ranks (the selected method is kept).
+    // Each movement's ranking rows per (segment, parent's settings, own alignment, own branch
+    // mode); the overall rows and the recommendation are recommendFromPairScores'.
     struct RankingEntry {
         std::vector<RankingRow> rows;
-        std::optional<std::string> recommended;
     };
     std::map<std::tuple<size_t, Key, int, int>, RankingEntry> ranking;
     int band = -1;
@@ -723,24 +666,31 @@ bool Analysis::fillCaches(Pass& p, const std::function<bool()>& cancelled) {
                 std::clamp(d.movements[static_cast<size_t>(t.movementIndex)].primaryAxis, 0, 2);
             const double* mbCurve =
                 c.mb->data() + (static_cast<size_t>(*joint) * 3 + static_cast<size_t>(axis)) * kP;
+            // A segment's frames by method m (nullptr for a row not computed: LM without a model).
+            auto framesBy = [&](size_t segment, size_t m) -> const std::vector<Mat3>* {
+                if (!isRowComputed(settings, toString(kAllMethods[m]))) {
+                    return nullptr;
+                }
+                SegmentSettings st = settings.selected[segment];
+                st.method = kAllMethods[m];
+                return &findOrCalcFrames(ti, segment, st);
+            };
             for (size_t pm = 0; pm < K; ++pm) {
-                if (!isRowComputed(settings, toString(kAllMethods[pm]))) {
+                const std::vector<Mat3>* parentFrames = framesBy(ps, pm);
+                if (parentFrames == nullptr) {
                     continue;
                 }
-                SegmentSettings pset = settings.selected[ps];
-                pset.method = kAllMethods[pm];
-                const std::vector<Mat3>& Rp = findOrCalcFrames(ti, ps, pset);
+                const std::vector<Mat3>& Rp = *parentFrames;
                 // A = Rp · R_mb,rel: then tr(R_mb,relᵀ · Rpᵀ Rc) = Σ A ∘ Rc.
                 for (size_t q = 0; q < kP; ++q) {
                     a[q] = Rp[q] * (t.mbFrames[q * S + ps].transpose() * t.mbFrames[q * S + cs]);
                 }
                 for (size_t cm = 0; cm < K; ++cm) {
-                    if (!isRowComputed(settings, toString(kAllMethods[cm]))) {
+                    const std::vector<Mat3>* childFrames = framesBy(cs, cm);
+                    if (childFrames == nullptr) {
                         continue;
                     }
-                    SegmentSettings cset = settings.selected[cs];
-                    cset.method = kAllMethods[cm];
-                    const std::vector<Mat3>& Rc = findOrCalcFrames(ti, cs, cset);
+                    const std::vector<Mat3>& Rc = *childFrames;
                     double sum = 0.0, ss = 0.0;
                     int n = 0, ne = 0;
                     for (size_t q = 0; q < kP; ++q) {
@@ -964,20 +914,15 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
     const auto& analysedJoints = p.analysedJoints;
     const auto& rankAngles = p.rankAngles;
     using SubjectCurves = Pass::SubjectCurves;
-    // A segment's rows and recommendation into the tables; nothing ranked: the selected method
-    // is kept, not a recommendation by default.
-    auto apply = [&](size_t s, const Cache::RankingEntry& e) {
+    // A segment's movement rows into the tables.
+    auto apply = [&](const Cache::RankingEntry& e) {
         tables.ranking.insert(tables.ranking.end(), e.rows.begin(), e.rows.end());
-        tables.recommendation[model.segments[s].name] =
-            e.recommended.value_or(std::string(toString(settings.selected[s].method)));
     };
     for (size_t s = 0; s < S; ++s) {
         const std::string& seg = model.segments[s].name;
         const int joint = findRankedJoint(model, analysedJoints, s);
         if (joint < 0) {
-            tables.ranking.push_back(makeKeptRow(seg, settings.selected[s].method));
-            tables.recommendation[seg] = tables.ranking.back().method;
-            continue;
+            continue; // no movement rows; recommendFromPairScores gives its overall row
         }
         const std::string& jname = model.joints[static_cast<size_t>(joint)].name;
         // The segment's rows depend on its parent's settings and its own alignment and branch
@@ -988,12 +933,11 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                             static_cast<int>(settings.selected[s].align),
                             static_cast<int>(settings.selected[s].branch));
         if (const auto it = m_cache->ranking.find(key); it != m_cache->ranking.end()) {
-            apply(s, it->second);
+            apply(it->second);
             continue;
         }
         Cache::RankingEntry entry;
         const std::string unavailableNote = findUnavailableNote(d, jd.parent, s);
-        OverallScores overall;
         for (size_t m = 0; m < M; ++m) {
             if (!d.movements[m].analyses(jname)) {
                 continue;
@@ -1043,7 +987,6 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                     const Summary g = summarise(gs);
                     score.meanGeo = g.n > 0 ? g.mean : NAN;
                 }
-                overall.add(mi, score.meanR, score.meanRmse, score.meanGeo);
                 scores.push_back(score);
             }
             for (const MethodScore& ms : rankMethods(scores)) {
@@ -1053,16 +996,10 @@ void Analysis::buildRanking(const Pass& p, CohortTables& tables) const {
                 entry.rows.push_back(row);
             }
         }
-        entry.recommended =
-            appendOverallRows(seg, jname, overall, unavailableNote, settings, entry.rows);
-        apply(s, m_cache->ranking.emplace(key, std::move(entry)).first->second);
+        apply(m_cache->ranking.emplace(key, std::move(entry)).first->second);
     }
     buildPairScores(p, tables);
-    std::map<std::string, std::string> unavailable;
-    for (size_t s = 0; s < S; ++s) {
-        unavailable[model.segments[s].name] = findUnavailableNote(d, static_cast<int>(s), s);
-    }
-    recommendFromPairScores(model, d.movements, settings, unavailable, tables);
+    recommendFromPairScores(model, d.movements, settings, findUnavailableNotes(d), tables);
 }
 
 // The recommendation's input: per movement, analysed joint whose reference moves and subject,
@@ -1148,19 +1085,17 @@ CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings
         std::move(p.curves.begin(), p.curves.end(), std::back_inserter(out.curves));
     }
     // The ranking: each movement's rows from its part (the other parts, without its trials,
-    // have no values for it), the overall rows from theirs, as Analysis::buildRanking sums them.
+    // have no values for it); the overall rows and the recommendation from every part's pair
+    // scores, as Analysis::buildRanking makes them.
     const std::set<int> analysedJoints = findAnalysedJoints(whole);
     for (size_t s = 0; s < model.segments.size(); ++s) {
         const std::string& seg = model.segments[s].name;
         const int joint = findRankedJoint(model, analysedJoints, s);
         if (joint < 0) {
-            out.ranking.push_back(makeKeptRow(seg, settings.selected[s].method));
-            out.recommendation[seg] = out.ranking.back().method;
             continue;
         }
         const JointDef& jd = model.joints[static_cast<size_t>(joint)];
         const std::string unavailableNote = findUnavailableNote(whole, jd.parent, s);
-        OverallScores overall;
         for (size_t m = 0; m < M; ++m) {
             if (!whole.movements[m].analyses(jd.name)) {
                 continue;
@@ -1177,27 +1112,12 @@ CohortTables joinMovementTables(const SessionData& whole, const AnalysisSettings
                     out.ranking.back().note = unavailableNote; // of the whole cohort's trials
                 }
             }
-            for (size_t mi = 0; mi < std::size(kAllMethods); ++mi) {
-                for (const RankingRow* r : rows) {
-                    if (r->method == toString(kAllMethods[mi])) {
-                        overall.add(mi, r->meanR, r->meanRmse, r->meanGeo);
-                    }
-                }
-            }
         }
-        const auto recommended =
-            appendOverallRows(seg, jd.name, overall, unavailableNote, settings, out.ranking);
-        out.recommendation[seg] =
-            recommended.value_or(std::string(toString(settings.selected[s].method)));
     }
     for (CohortTables& p : parts) {
         std::move(p.pairScores.begin(), p.pairScores.end(), std::back_inserter(out.pairScores));
     }
-    std::map<std::string, std::string> unavailable;
-    for (size_t s = 0; s < model.segments.size(); ++s) {
-        unavailable[model.segments[s].name] = findUnavailableNote(whole, static_cast<int>(s), s);
-    }
-    recommendFromPairScores(model, whole.movements, settings, unavailable, out);
+    recommendFromPairScores(model, whole.movements, settings, findUnavailableNotes(whole), out);
     return out;
 }
 
@@ -1262,6 +1182,7 @@ void Analysis::applySettings(const AnalysisSettings& settings) {
                 a.clear();
             }
             t.mb.reset();
+            t.pairGeo.clear(); // their primary-axis RMSE decomposes with the sequence
         }
         m_cache->euler = settings.euler.name();
     }
