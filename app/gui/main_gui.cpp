@@ -181,22 +181,27 @@ int runGui(int argc, char** argv) {
             shoot();
         } else {
             auto* c = window.getController();
-            QObject::connect(c, &kinframe::app::SessionController::loaded, &window,
-                             [&window, trialIndex, pct, shoot] {
-                                 window.selectTrial(trialIndex);
-                                 // After the trial's playback is set up (it starts at the start
-                                 // event), before the picture.
-                                 QTimer::singleShot(300, &window, [&window, trialIndex, pct] {
-                                     const auto* d = window.getController()->getData();
-                                     if (std::isfinite(pct) && d != nullptr && trialIndex >= 0 &&
-                                         static_cast<size_t>(trialIndex) < d->trials.size()) {
-                                         const auto& ev =
-                                             d->trials[static_cast<size_t>(trialIndex)].mbEvents;
-                                         window.getPlayback()->setTime(ev.atPercent(pct));
-                                     }
-                                 });
-                                 shoot();
-                             });
+            // Once loaded and every method row computed in the background (a cold open computes
+            // them after loaded()): the trial, the playback at the percent, then the picture.
+            auto* idle = new QTimer(&window);
+            idle->setInterval(100);
+            QObject::connect(
+                idle, &QTimer::timeout, &window, [&window, c, idle, trialIndex, pct, shoot] {
+                    if (c->isBusy() || c->getData() == nullptr) {
+                        return;
+                    }
+                    idle->stop();
+                    window.selectTrial(trialIndex);
+                    const auto* d = c->getData();
+                    if (std::isfinite(pct) && trialIndex >= 0 &&
+                        static_cast<size_t>(trialIndex) < d->trials.size()) {
+                        window.getPlayback()->setTime(
+                            d->trials[static_cast<size_t>(trialIndex)].mbEvents.atPercent(pct));
+                    }
+                    shoot();
+                });
+            QObject::connect(c, &kinframe::app::SessionController::loaded, idle,
+                             qOverload<>(&QTimer::start));
             QObject::connect(c, &kinframe::app::SessionController::failed, &window,
                              [](const QString& msg) {
                                  std::fprintf(stderr, "kinframe: %s\n", qPrintable(msg));

@@ -191,11 +191,42 @@ TEST(Learned, LmAndPwRowsInEveryTableWithAModelAndLmNowhereWithout) {
     EXPECT_EQ(lm[0], pw[0]);
     EXPECT_EQ(lm[1], pw[1]);
     EXPECT_GT(lm[2], 0u);
-    // PW's and LM's angles never leave the joints' limits.
+    // PW's and LM's angles never leave the joints' limits, and what their clamp moved is
+    // counted: per trial and joint, the samples the same rows give outside the limits when the
+    // analysis has no limits to clamp into.
     ASSERT_NE(settings.limits, nullptr);
-    for (const auto& s : a.getTables().stats) {
-        if (s.method == "PW" || s.method == "LM") {
-            EXPECT_EQ(s.impossible, 0) << s.method << " joint " << s.joint << " axis " << s.axis;
+    auto unclamped = settings;
+    unclamped.limits = nullptr;
+    pipeline::Analysis raw(p.data);
+    ASSERT_TRUE(raw.recompute(unclamped));
+    int clamped = 0;
+    for (size_t ti = 0; ti < p.data->trials.size(); ++ti) {
+        const auto& mv = p.data->movements[static_cast<size_t>(p.data->trials[ti].movementIndex)];
+        for (const std::string& name : mv.joints) {
+            const auto j = static_cast<size_t>(*p.data->model.findJoint(name));
+            for (const char* row : {"PW", "LM"}) {
+                const auto bounded = a.getJointSeries(ti, row, j);
+                const auto free = raw.getJointSeries(ti, row, j);
+                int outside = 0;
+                for (int ax = 0; ax < 3; ++ax) {
+                    const auto off = static_cast<size_t>(ax) * 101;
+                    EXPECT_EQ(settings.limits->countOutside(
+                                  name, ax, std::span<const double>(*bounded).subspan(off, 101)),
+                              0)
+                        << row << " " << name << " trial " << ti;
+                    outside += settings.limits->countOutside(
+                        name, ax, std::span<const double>(*free).subspan(off, 101));
+                }
+                EXPECT_EQ(a.countImpossible(ti, row, j), outside)
+                    << row << " " << name << " trial " << ti;
+                clamped += outside;
+            }
         }
     }
+    EXPECT_GT(clamped, 0); // the noisy cohort leaves the limits somewhere
+    int inStats = 0;
+    for (const auto& s : a.getTables().stats) {
+        inStats += s.method == "PW" || s.method == "LM" ? s.impossible : 0;
+    }
+    EXPECT_GT(inStats, 0);
 }

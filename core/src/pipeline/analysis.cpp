@@ -122,11 +122,18 @@ std::string findUnavailableNote(const SessionData& d, int parent, size_t child) 
     return {};
 }
 
-// Per segment, why it may have no values (findUnavailableNote of the segment alone).
+// Per segment unavailable in every trial kept, why (findUnavailableNote of the segment alone):
+// the reason it has no values. A segment some trials can compute is not named (a few trials
+// without CLAV do not say why a whole segment is not ranked).
 std::map<std::string, std::string> findUnavailableNotes(const SessionData& d) {
     std::map<std::string, std::string> out;
     for (size_t s = 0; s < d.model.segments.size(); ++s) {
-        out[d.model.segments[s].name] = findUnavailableNote(d, static_cast<int>(s), s);
+        const bool everywhere =
+            std::all_of(d.trials.begin(), d.trials.end(), [&](const PreparedTrial& t) {
+                return t.excluded || (s < t.unavailable.size() && !t.unavailable[s].empty());
+            });
+        out[d.model.segments[s].name] =
+            everywhere ? findUnavailableNote(d, static_cast<int>(s), s) : std::string();
     }
     return out;
 }
@@ -296,6 +303,27 @@ Analysis::Series Analysis::getJointSeries(size_t trial, const std::string& row,
     return findOrCalcAngles(trial, joint,
                             rowSettings(m_settings, static_cast<size_t>(jd.parent), row),
                             rowSettings(m_settings, static_cast<size_t>(jd.child), row));
+}
+
+int Analysis::countImpossible(const std::vector<double>& series, const AnalysisSettings& settings,
+                              const std::string& joint, int axis) {
+    if (!settings.limits || settings.euler.isProperEuler()) {
+        return 0;
+    }
+    if (series.size() >= 4 * kP + 3) { // clamped: what the clamp moved
+        return static_cast<int>(series[4 * kP + static_cast<size_t>(axis)]);
+    }
+    return settings.limits->countOutside(
+        joint, axis, std::span<const double>(series).subspan(static_cast<size_t>(axis) * kP, kP));
+}
+
+int Analysis::countImpossible(size_t trial, const std::string& row, size_t joint) const {
+    const Series s = getJointSeries(trial, row, joint);
+    int n = 0;
+    for (int a = 0; a < 3; ++a) {
+        n += countImpossible(*s, m_settings, m_data->model.joints[joint].name, a);
+    }
+    return n;
 }
 
 int Analysis::getMbGimbalCount(size_t trial) const {
@@ -468,10 +496,16 @@ const Analysis::Series& Analysis::findOrCalcAngles(size_t trial, size_t joint,
         const bool bounded = ps.method == Method::PW || ps.method == Method::LM ||
                              cs.method == Method::PW || cs.method == Method::LM;
         if (bounded && m_settings.limits && !m_settings.euler.isProperEuler()) {
+            // What the clamp moves is counted first (after the four blocks), so that the row's
+            // impossible samples say what the method produced, not 0 by construction.
+            std::array<double, 3> outside{};
             for (int a = 0; a < 3; ++a) {
-                m_settings.limits->clamp(
-                    jd.name, a, std::span<double>(angles).subspan(static_cast<size_t>(a) * kP, kP));
+                const auto axis =
+                    std::span<double>(angles).subspan(static_cast<size_t>(a) * kP, kP);
+                outside[static_cast<size_t>(a)] = m_settings.limits->countOutside(jd.name, a, axis);
+                m_settings.limits->clamp(jd.name, a, axis);
             }
+            angles.insert(angles.end(), outside.begin(), outside.end());
         }
         it = cache.emplace(key, std::make_shared<const std::vector<double>>(std::move(angles)))
                  .first;
@@ -848,9 +882,8 @@ void Analysis::buildStatistics(const Pass& p, CohortTables& tables) {
                         for (size_t ti : trials) {
                             const auto curve = p.curveOf(ti, static_cast<int>(r), j, a);
                             row.jumpTrials += hasAngleJump(curve) ? 1 : 0;
-                            if (settings.limits && !settings.euler.isProperEuler()) {
-                                row.impossible += settings.limits->countOutside(jd.name, a, curve);
-                            }
+                            row.impossible += Analysis::countImpossible(
+                                *p.rowAngles[(ti * p.R + r) * p.J + j], settings, jd.name, a);
                         }
                     }
                     row.r = summarise(rs);

@@ -47,6 +47,7 @@ Result<StreamedCohort> analyseByMovement(const io::Session& session, const io::E
                     for (const std::string& row : kMethodRows) {
                         const auto series = analysis.getJointSeries(ti, row, j);
                         r.rows.insert(r.rows.end(), series->begin(), series->begin() + kCurve);
+                        r.impossible.push_back(analysis.countImpossible(ti, row, j));
                     }
                 }
                 r.kinectQuality = analysis.getKinectQuality(ti);
@@ -101,6 +102,14 @@ ExportSource makeExportSource(const StreamedCohort& c) {
             return row < 0 ? t.mb.data() + q * kCurve
                            : t.rows.data() +
                                  (q * kMethodRows.size() + static_cast<size_t>(row)) * kCurve;
+        },
+        [&c](size_t trial, int row, size_t joint) {
+            const StreamedCohort::Trial& t = c.trials.at(trial);
+            const auto at = std::find(t.joints.begin(), t.joints.end(), joint);
+            const auto q = static_cast<size_t>(at - t.joints.begin());
+            return at == t.joints.end()
+                       ? 0
+                       : t.impossible.at(q * kMethodRows.size() + static_cast<size_t>(row));
         },
         [&c](size_t trial) { return c.trials.at(trial).kinectQuality; },
         [&c](size_t trial) { return c.trials.at(trial).mbGimbalCount; }};

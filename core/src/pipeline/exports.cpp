@@ -231,6 +231,9 @@ Status writeExports(const Analysis& a, const std::string& outDir) {
                            : a.getJointSeries(trial, kMethodRows[static_cast<size_t>(row)], joint)
                                  ->data(); // kept by the analysis's cache
         },
+        [&a](size_t trial, int row, size_t joint) {
+            return a.countImpossible(trial, kMethodRows[static_cast<size_t>(row)], joint);
+        },
         [&a](size_t trial) { return a.getKinectQuality(trial); },
         [&a](size_t trial) { return a.getMbGimbalCount(trial); }};
     return writeExports(source, outDir);
@@ -409,18 +412,13 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
             }
         }
         // Samples of the selected methods' angles (analysed joints × axes × 101) outside the
-        // joints' limits.
+        // joints' limits (for PW and LM, the samples their clamp moved).
         int impossible = 0;
         const size_t selectedRow = kMethodRows.size() - 1;
         for (const std::string& name : d.movements[static_cast<size_t>(t.movementIndex)].joints) {
-            const auto joint = model.findJoint(name);
-            if (!joint || !src.settings.limits || src.settings.euler.isProperEuler()) {
-                continue;
-            }
-            const double* a = src.jointAngles(ti, static_cast<int>(selectedRow), *joint);
-            for (int k = 0; k < 3; ++k) {
-                impossible += src.settings.limits->countOutside(
-                    name, k, std::span<const double>(a + k * 101, 101));
+            if (const auto joint = model.findJoint(name)) {
+                impossible += src.impossibleSamples(ti, static_cast<int>(selectedRow),
+                                                    static_cast<size_t>(*joint));
             }
         }
         // Curves (method row × analysed joint × axis) of the trial with an angle jump.

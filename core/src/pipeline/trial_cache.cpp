@@ -15,7 +15,7 @@ namespace {
 
 constexpr std::string_view kMagicTrial = "KINFRAME-TRIAL-CACHE 8\n";
 constexpr std::string_view kMagicSubject = "KINFRAME-SUBJECT-CACHE 2\n";
-constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 4\n";
+constexpr std::string_view kMagicTables = "KINFRAME-ANALYSIS-CACHE 5\n";
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Mat3) == 9 * sizeof(double));
 
 // Appends values in the machine's byte order (a cache is read where it was written).

@@ -157,6 +157,8 @@ class Analysis {
     [[nodiscard]] Series getMbAnglesShared(size_t trial) const;
     /// One joint of a trial for a method row ("TP" … "selected"): its three angles (degrees,
     /// index axis·101 + p) and then its geodesic error (index 3·101 + p), computed on first use.
+    /// A row clamped into the joint limits (PW or LM on either segment) carries three more
+    /// values: per axis, the samples that were outside the limits before the clamp.
     [[nodiscard]] Series getJointSeries(size_t trial, const std::string& methodRow,
                                         size_t joint) const;
     /// Kinect angles of a trial for a method row ("TP" … "selected"), same layout.
@@ -175,6 +177,15 @@ class Analysis {
     [[nodiscard]] int getTwistRepairCount(size_t trial) const;
     /// Gimbal-locked samples of the MB angles of a trial.
     [[nodiscard]] int getMbGimbalCount(size_t trial) const;
+    /// Samples (3 axes × 101) of a joint's angles of a method row outside the joint limits
+    /// (METHODS.md §16); for a clamped row (PW, LM), the samples its clamp moved. 0 without
+    /// limits or with a proper Euler sequence.
+    [[nodiscard]] int countImpossible(size_t trial, const std::string& methodRow,
+                                      size_t joint) const;
+    /// The same for one axis of a joint series as getJointSeries gives it.
+    [[nodiscard]] static int countImpossible(const std::vector<double>& series,
+                                             const AnalysisSettings& settings,
+                                             const std::string& joint, int axis);
 
   private:
     /// Per joint, blocks [first, first + count) of 101 values of the row's cached joint series

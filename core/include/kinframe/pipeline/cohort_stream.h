@@ -20,9 +20,10 @@ struct StreamedCohort {
     CohortTables tables;
     /// What the exports read of each trial's analysis (as data.trials).
     struct Trial {
-        std::vector<size_t> joints; // the joints the trial's movement analyses
-        std::vector<double> mb;     // per joint of joints: 3 × 101
-        std::vector<double> rows;   // per joint, each method row in kMethodRows order: 3 × 101
+        std::vector<size_t> joints;  // the joints the trial's movement analyses
+        std::vector<double> mb;      // per joint of joints: 3 × 101
+        std::vector<double> rows;    // per joint, each method row in kMethodRows order: 3 × 101
+        std::vector<int> impossible; // per joint and row: Analysis::countImpossible
         FrameQuality kinectQuality;
         int mbGimbalCount = 0;
     };

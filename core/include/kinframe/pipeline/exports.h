@@ -20,6 +20,9 @@ struct ExportSource {
     /// The three angles (index axis·101 + p, degrees) of joint in trial: MB when row < 0, else
     /// method row kMethodRows[row]; valid while the source is.
     std::function<const double*(size_t trial, int row, size_t joint)> jointAngles;
+    /// Samples of a joint's three angles of method row kMethodRows[row] outside the joint
+    /// limits (Analysis::countImpossible: for PW and LM, what their clamp moved).
+    std::function<int(size_t trial, int row, size_t joint)> impossibleSamples;
     std::function<FrameQuality(size_t trial)> kinectQuality;
     std::function<int(size_t trial)> mbGimbalCount;
 };
