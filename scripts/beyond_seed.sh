@@ -13,11 +13,14 @@ cli="$here/build/release/app/kinframe-cli"
 if [ ! -f "$work/session/session.json" ]; then
   bash "$here/scripts/real_cohort.sh" "$dir" "$work" > /dev/null
 fi
-"$cli" train "$work/session" --out "$work/lm_subject_xgboost.json" --cv subject | tail -n 1
-"$cli" train "$work/session" --out "$work/lm_subject_ridge.json" --cv subject --learner ridge | tail -n 1
-"$cli" train "$work/session" --out "$work/lm_movement_xgboost.json" --cv movement | tail -n 1
-/usr/bin/python3 "$here/scripts/beyond_seed_tables.py" "$work" "$here/docs/beyond_the_seed.md"
-echo "tables: $here/docs/beyond_the_seed.md"
+if [ -z "${KINFRAME_PICTURES_ONLY:-}" ]; then # scripts/pictures.sh redraws the pictures only
+  "$cli" train "$work/session" --out "$work/lm_subject_xgboost.json" --cv subject | tail -n 1
+  "$cli" train "$work/session" --out "$work/lm_subject_ridge.json" --cv subject --learner ridge |
+    tail -n 1
+  "$cli" train "$work/session" --out "$work/lm_movement_xgboost.json" --cv movement | tail -n 1
+  /usr/bin/python3 "$here/scripts/beyond_seed_tables.py" "$work" "$here/docs/beyond_the_seed.md"
+  echo "tables: $here/docs/beyond_the_seed.md"
+fi
 
 # The picture: one subject's repetitions, with LM trained on the other subjects only.
 held="${KINFRAME_HELD_SUBJECT:-s05}"
