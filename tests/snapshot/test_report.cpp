@@ -152,6 +152,28 @@ TEST(Report, PagesAndEveryFigureAreDrawn) {
     for (const auto& f : *figures) {
         EXPECT_EQ(checkFigure(pages[static_cast<size_t>(f.page)], f), "") << "page " << f.page + 1;
     }
+    // The statistics table is whole: its region's text (pdftotext over the figure's rectangle,
+    // in points) names every method row down to "selected", the last.
+    int tables = 0;
+    for (const auto& f : *figures) {
+        if (f.name != QStringLiteral("statistics table")) {
+            continue;
+        }
+        ++tables;
+        const std::string page = std::to_string(f.page + 1);
+        const std::string text =
+            run("pdftotext -r 72 -f " + page + " -l " + page + " -x " +
+                std::to_string(static_cast<int>(f.rect.x())) + " -y " +
+                std::to_string(static_cast<int>(f.rect.y())) + " -W " +
+                std::to_string(static_cast<int>(f.rect.width()) + 1) + " -H " +
+                std::to_string(static_cast<int>(f.rect.height()) + 1) + " '" + pdf + "' -");
+        for (const char* row : {"TP", "PW", "selected"}) {
+            EXPECT_NE(text.find(std::string("\n") + row), std::string::npos)
+                << "page " << page << ": no row " << row << " in\n"
+                << text;
+        }
+    }
+    EXPECT_EQ(tables, 2);
     // The check is not blind: any one figure blanked fails it.
     for (const auto& f : *figures) {
         cv::Mat blank = pages[static_cast<size_t>(f.page)].clone();
@@ -348,9 +370,22 @@ TEST(Report, TheWordsAreWholeTheLegendsCompleteAndInsideTheMargins) {
     ASSERT_TRUE(widgets::writeReport(*p.data, p.analysis->getTables(),
                                      widgets::makeAnalysisAngleSource(*p.analysis), p.edits, o, {})
                     .ok());
-    const std::string page1 = run("pdftotext -f 1 -l 1 -raw '" + pdf + "' -");
+    std::string page1 = run("pdftotext -f 1 -l 1 -raw '" + pdf + "' -");
     EXPECT_NE(page1.find("recommended"), std::string::npos) << page1;
     EXPECT_EQ(page1.find("recommen\n"), std::string::npos) << page1;
+    // The settings name the learned model (none here; its file name once set).
+    EXPECT_NE(page1.find("Learned model (LM) none"), std::string::npos) << page1;
+    io::Edits withModel = p.edits;
+    withModel.settings.learnedModel = "/somewhere/lm_cohort.json";
+    ASSERT_TRUE(widgets::writeReport(*p.data, p.analysis->getTables(),
+                                     widgets::makeAnalysisAngleSource(*p.analysis), withModel, o,
+                                     {})
+                    .ok());
+    EXPECT_NE(run("pdftotext -f 1 -l 1 -raw '" + pdf + "' -").find("lm_cohort.json"),
+              std::string::npos);
+    ASSERT_TRUE(widgets::writeReport(*p.data, p.analysis->getTables(),
+                                     widgets::makeAnalysisAngleSource(*p.analysis), p.edits, o, {})
+                    .ok());
     // Page 2 (elbow flexion): the three axis plots, the geodesic plot and the agreement's
     // legends each name "selected (TP)", the segments' method.
     const std::string page2 = run("pdftotext -f 2 -l 2 -raw '" + pdf + "' -");

@@ -12,6 +12,7 @@
 #include <QApplication>
 #include <QBuffer>
 #include <QDateTime>
+#include <QHeaderView>
 #include <QPageSize>
 #include <QPainter>
 #include <QPdfWriter>
@@ -21,6 +22,8 @@
 #include <QTextDocument>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 
@@ -156,23 +159,34 @@ QString settingsHtml(const pipeline::SessionData& d, const io::Edits& edits,
                    QStringLiteral("; ");
     }
     row(QObject::tr("Methods selected"), methods);
+    row(QObject::tr("Learned model (LM)"),
+        edits.settings.learnedModel.empty()
+            ? QObject::tr("none")
+            : esc(std::filesystem::path(edits.settings.learnedModel).filename().string()));
     html += QStringLiteral("</table>");
     return html;
 }
 
-QString recommendationHtml(const pipeline::SessionData& d, const pipeline::CohortTables& t) {
+QString recommendationHtml(const pipeline::SessionData& d, const pipeline::CohortTables& t,
+                           const io::Edits& edits) {
     QString html = QObject::tr(
-        "<h3>Recommendation per segment</h3><p>The method with the lowest sum of its ranks on "
-        "Pearson r and RMSE (each movement's primary axis) and on the geodesic error, averaged "
-        "over the movements that analyse the segment's joint (ties: the higher r); no other "
-        "method is better on all three. The runner-up and the gap to it are the evidence.</p>");
+        "<h3>Recommendation per segment</h3><p>The methods of all segments chosen together over "
+        "the kinematic tree: the lowest sum, over the joints where the reference moves at least "
+        "10°, of each joint's score (the mean geodesic error of the pair of methods plus the "
+        "RMSE on the movement's primary axis, °); scores within 1° count as equal. Score: the "
+        "segment's share of that sum with each segment below at its best. Chosen in: the share "
+        "of 200 bootstrap resamples of the subjects that choose the same method. Where no "
+        "method agrees (a mean geodesic error above 60°) the selected method is kept; "
+        "ranking.csv says why.</p>");
     html +=
         // Each column as wide as its longest word ("recommended" whole); the runner-up wraps.
-        QStringLiteral("<table border=1 cellspacing=0 cellpadding=3 width=100%><tr>"
-                       "<th width=\"12%\">segment</th><th width=\"13%\">joint</th>"
-                       "<th width=\"17%\">recommended</th><th width=\"9%\">mean r</th>"
-                       "<th width=\"11%\">mean RMSE (°)</th><th width=\"13%\">mean geodesic "
-                       "(°)</th><th width=\"25%\">runner-up (r, RMSE, geodesic)</th></tr>");
+        QStringLiteral("<div style=\"font-size:8pt\"><table border=1 cellspacing=0 "
+                       "cellpadding=3 width=100%><tr>"
+                       "<th width=\"11%\">segment</th><th width=\"12%\">joint</th>"
+                       "<th width=\"14%\">recommended</th><th width=\"7%\">r</th>"
+                       "<th width=\"9%\">RMSE (°)</th><th width=\"10%\">geodesic (°)</th>"
+                       "<th width=\"9%\">score (°)</th><th width=\"9%\">chosen in</th>"
+                       "<th width=\"19%\">runner-up (score)</th></tr>");
     std::map<std::string, std::vector<const pipeline::RankingRow*>> bySegment;
     for (const auto& r : t.ranking) {
         if (r.movement.empty()) {
@@ -186,27 +200,48 @@ QString recommendationHtml(const pipeline::SessionData& d, const pipeline::Cohor
         }
         const pipeline::RankingRow* best = nullptr;
         const pipeline::RankingRow* second = nullptr;
+        // The chosen method (the first of rank 1 when none is marked), then the runner-up:
+        // the lowest score of the others.
         for (const auto* r : it->second) {
-            if (r->rank == 1) {
+            if (r->recommended || (best == nullptr && r->rank == 1)) {
                 best = r;
-            } else if (r->rank == 2) {
+            }
+        }
+        for (const auto* r : it->second) {
+            if (r != best && std::isfinite(r->score) &&
+                (second == nullptr || r->score < second->score)) {
                 second = r;
             }
         }
         if (best == nullptr) {
             continue;
         }
-        html += QStringLiteral("<tr><td>%1</td><td>%2</td><td><b>%3</b></td><td>%4</td><td>%5</td>"
-                               "<td>%6</td><td>%7</td></tr>")
-                    .arg(esc(s.name), esc(best->joint), esc(best->method), fixed(best->meanR, 3),
-                         fixed(best->meanRmse, 1), fixed(best->meanGeo, 1),
-                         second == nullptr
-                             ? QStringLiteral("—")
-                             : QStringLiteral("%1 (%2, %3, %4)")
-                                   .arg(esc(second->method), fixed(second->meanR, 3),
-                                        fixed(second->meanRmse, 1), fixed(second->meanGeo, 1)));
+        // No method agrees (a mean geodesic error above 60°): none is recommended, the best
+        // is shown as the runner-up is.
+        const bool none =
+            !best->recommended && best->note.find("no method agrees") != std::string::npos;
+        const QString chosen =
+            none ? QObject::tr("none agrees (%1 kept)")
+                       .arg(QString::fromLatin1(
+                           toString(edits.getSegmentSettings(s.name).method).data()))
+                 : QStringLiteral("<b>%1</b>").arg(esc(best->method));
+        const QString wins =
+            std::isfinite(best->bootstrapWins)
+                ? QStringLiteral("%1 %").arg(100.0 * best->bootstrapWins, 0, 'f', 0)
+                : QStringLiteral("—");
+        html +=
+            QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td>%4</td><td>%5</td>"
+                           "<td>%6</td><td>%7</td><td>%8</td><td>%9</td></tr>")
+                .arg(
+                    esc(s.name), esc(best->joint), chosen, fixed(best->meanR, 3),
+                    fixed(best->meanRmse, 1), fixed(best->meanGeo, 1), fixed(best->score, 1), wins,
+                    none
+                        ? QObject::tr("best: %1 (%2)").arg(esc(best->method), fixed(best->score, 1))
+                    : second == nullptr ? QStringLiteral("—")
+                                        : QStringLiteral("%1 (%2)").arg(esc(second->method),
+                                                                        fixed(second->score, 1)));
     }
-    html += QStringLiteral("</table>");
+    html += QStringLiteral("</table></div>");
     return html;
 }
 
@@ -304,7 +339,7 @@ Result<std::vector<ReportFigure>> writeReport(const pipeline::SessionData& d,
     figures.push_back({0, QStringLiteral("session and settings"),
                        QRectF(settingsTop.topLeft(), QPointF(kPageW - kMargin, y))});
     const double recTop = y + 6;
-    y = recTop + drawHtml(p, recommendationHtml(d, tables), {kMargin, recTop}, kContentW);
+    y = recTop + drawHtml(p, recommendationHtml(d, tables, edits), {kMargin, recTop}, kContentW);
     figures.push_back({0, QStringLiteral("recommendation"),
                        QRectF(QPointF(kMargin, recTop), QPointF(kPageW - kMargin, y))});
     footer(0);
@@ -346,7 +381,15 @@ Result<std::vector<ReportFigure>> writeReport(const pipeline::SessionData& d,
         y += 2 * plotH + 4;
         StatsPanel stats;
         stats.show(d, tables, trial, joint);
-        const QRectF statsRect(kMargin, y, kContentW, 190);
+        // As tall as its rows need (LM, IK and selected below the fixed methods), laid out
+        // once at the page's width to measure them.
+        layOut(stats, QSizeF(kContentW, 600));
+        const QTableWidget* table = stats.getTable();
+        const int tableNeeds = table->horizontalHeader()->height() +
+                               table->verticalHeader()->length() + 2 * table->frameWidth();
+        const double statsH =
+            static_cast<double>(stats.height() - table->height() + tableNeeds) / kWidgetScale;
+        const QRectF statsRect(kMargin, y, kContentW, statsH);
         drawWidget(p, stats, statsRect);
         figures.push_back({page, QStringLiteral("statistics table"), statsRect});
         y += statsRect.height() + 4;
