@@ -122,9 +122,18 @@ MainWindow::MainWindow(QWidget* parent)
         });
     });
     connect(m_controller, &SessionController::failed, this, [this](const QString& msg) {
+        // The session shown before stays open, under its own name (the title named the folder
+        // being opened); the message says which one is still shown.
+        const bool kept = m_controller->getData() != nullptr;
+        setWindowTitle(
+            kept ? tr("KinFrame — %1").arg(QFileInfo(m_controller->getFolder()).fileName())
+                 : QStringLiteral("KinFrame"));
         // The status line cuts a long message (a broken kinframe.json's line and column): the
         // whole of it in a message that does not block the window, and as the line's tooltip.
-        statusBar()->showMessage(msg);
+        statusBar()->showMessage(
+            kept ? tr("%1 — %2 is still open")
+                       .arg(msg, QFileInfo(m_controller->getFolder()).fileName())
+                 : msg);
         statusBar()->setToolTip(msg);
         if (m_failure == nullptr) {
             m_failure = new QMessageBox(QMessageBox::Warning, tr("Could not open the session"),

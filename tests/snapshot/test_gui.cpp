@@ -36,6 +36,7 @@
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QStandardItemModel>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
@@ -655,6 +656,27 @@ TEST(Gui, ALearnedModelAddsTheLmRowAndASegmentCanUseIt) {
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_TRUE(std::isfinite(statOf(*c, "knee_flexion", "R_knee", "LM", 0)));
     EXPECT_TRUE(lmEnabled());
+    // Ticked in the Angles tab, LM is drawn on every plot, the geodesic error's included.
+    {
+        w.showTab(QStringLiteral("Angles"));
+        auto* tab = w.findChild<app::AnglesTab*>();
+        ASSERT_NE(tab, nullptr);
+        auto* list = tab->findChild<QListWidget*>();
+        ASSERT_NE(list, nullptr);
+        const auto lmItems = list->findItems(QStringLiteral("LM"), Qt::MatchExactly);
+        ASSERT_EQ(lmItems.size(), 1);
+        lmItems.front()->setCheckState(Qt::Checked);
+        QTest::qWait(300);
+        for (const widgets::CurvePlot* plot : tab->getPlots()) {
+            const QString readout = plot->formatReadout(50);
+            EXPECT_TRUE(plot->getLegendEntries().filter(QRegularExpression("^LM\\b")).size() == 1)
+                << plot->getTitle().toStdString() << ": "
+                << plot->getLegendEntries().join(QStringLiteral(" | ")).toStdString();
+            EXPECT_TRUE(readout.contains(QRegularExpression("LM[^,]* -?[0-9]")))
+                << plot->getTitle().toStdString() << ": " << readout.toStdString();
+        }
+        lmItems.front()->setCheckState(Qt::Unchecked);
+    }
     // The methods table's combo offers LM by name; choosing it sets the segment's method.
     QTableWidget* methods = w.getMethodsTable();
     int legRow = -1;
@@ -1227,4 +1249,33 @@ TEST(Gui, ABrokenKinframeJsonIsShownWhole) {
     const std::string text = box->text().toStdString();
     EXPECT_NE(text.find("kinframe.json"), std::string::npos) << text;
     EXPECT_NE(text.find("kinect_level"), std::string::npos) << text;
+}
+
+// A failed open leaves the session shown before open under its own name: the title and the
+// status line name it, its trials stay in the tree.
+TEST(Gui, AFailedOpenKeepsThePreviousSessionUnderItsOwnName) {
+    const std::string good = copyMini("kept_open");
+    const std::string broken = copyMini("kept_broken");
+    ASSERT_TRUE(
+        io::writeFileAtomically(broken + "/kinframe.json", "{\"format\": \"kinframe-edits\"").ok());
+    app::MainWindow w;
+    w.resize(800, 600);
+    w.show();
+    w.openSession(QString::fromStdString(good));
+    ASSERT_TRUE(waitFor(w.getController(), SIGNAL(loaded())));
+    const QString goodName = QFileInfo(QString::fromStdString(good)).fileName();
+    EXPECT_TRUE(w.windowTitle().endsWith(goodName)) << w.windowTitle().toStdString();
+    QTest::qWait(200);
+    const int trees = w.getTree()->topLevelItemCount();
+    ASSERT_GT(trees, 0);
+    QSignalSpy failed(w.getController(), SIGNAL(failed(QString)));
+    w.openSession(QString::fromStdString(broken));
+    EXPECT_TRUE(w.windowTitle().endsWith(QStringLiteral("kept_broken")));
+    ASSERT_TRUE(failed.count() > 0 || failed.wait(120000));
+    EXPECT_TRUE(w.windowTitle().endsWith(goodName)) << w.windowTitle().toStdString();
+    EXPECT_TRUE(
+        w.statusBar()->currentMessage().contains(goodName + QStringLiteral(" is still open")))
+        << w.statusBar()->currentMessage().toStdString();
+    EXPECT_EQ(QFileInfo(w.getController()->getFolder()).fileName(), goodName);
+    EXPECT_EQ(w.getTree()->topLevelItemCount(), trees);
 }
