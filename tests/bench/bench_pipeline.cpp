@@ -70,6 +70,32 @@ void BM_RecomputeAfterANewSetting(benchmark::State& state) {
     state.SetLabel("cold: a setting not cached (aim < 100 ms)");
 }
 
+// The window's case (kinframe --benchmark): R_forearm given a method it has not had, at its
+// alignment and branch mode, so that the method's frames exist already (its fixed row) and
+// only the "selected" row and the tables change; then every trial's selected series looked up
+// as the window's snapshot does.
+void BM_MethodChangeOfOneSegment(benchmark::State& state) {
+    Fixture* f = getFixture();
+    if (f == nullptr) {
+        state.SkipWithError("set KINFRAME_BENCH_SESSION");
+        return;
+    }
+    static int next = 0;
+    const size_t forearm = static_cast<size_t>(*f->data->model.findSegment("R_forearm"));
+    const Method methods[] = {Method::EB, Method::HH, Method::SP, Method::SF,
+                              Method::PM, Method::PT, Method::KS, Method::TP};
+    for (auto _ : state) {
+        f->settings.selected[forearm].method = methods[next++ % 8];
+        f->analysis->recompute(f->settings);
+        for (size_t t = 0; t < f->data->trials.size(); ++t) {
+            for (size_t j = 0; j < f->data->model.joints.size(); ++j) {
+                benchmark::DoNotOptimize(f->analysis->getJointSeries(t, "selected", j));
+            }
+        }
+    }
+    state.SetLabel("a method not chosen before, its frames computed (aim < 100 ms)");
+}
+
 // Going back and forth between two settings already computed: cache hits, for comparison.
 void BM_RecomputeBetweenTwoCachedSettings(benchmark::State& state) {
     Fixture* f = getFixture();
@@ -97,6 +123,11 @@ BENCHMARK(BM_RecomputeAfterANewSetting)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(9)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_MethodChangeOfOneSegment)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(7)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_RecomputeBetweenTwoCachedSettings)
     ->Unit(benchmark::kMillisecond)

@@ -186,6 +186,10 @@ AnalysisSettings makeAnalysisSettings(const BodyModel& model, const io::Edits& e
 struct Analysis::Cache {
     struct Trial {
         std::vector<std::map<Key, FrameSeries>> frames; // per segment
+        // Per segment, the flag counts of every frame series computed (a few integers; kept
+        // when the frames themselves are dropped, so that the quality counts of the window's
+        // every change do not rebuild KS and PW frames of every segment).
+        std::vector<std::map<Key, FrameQuality>> flags;
         std::vector<std::map<uint64_t, Series>> angles; // per joint (makePairKey)
         Series mb;
         int mbGimbal = 0;
@@ -222,6 +226,7 @@ Analysis::Analysis(std::shared_ptr<const SessionData> data)
     m_cache->trials.resize(m_data->trials.size());
     for (auto& t : m_cache->trials) {
         t.frames.resize(m_data->model.segments.size());
+        t.flags.resize(m_data->model.segments.size());
         t.angles.resize(m_data->model.joints.size());
     }
 }
@@ -350,7 +355,18 @@ const std::vector<Mat3>& Analysis::findOrCalcFrames(size_t trial, size_t segment
         s.method == Method::LM && m_settings.learned
             ? learn::calcLearnedSeries(*m_settings.learned, seg, t.kinectNorm, kP, ref)
             : calcKinectSegmentSeries(seg, t.kinectNorm, kP, s, ref, m_settings.ksTwistRepair);
+    m_cache->trials[trial].flags[segment][makeKey(s)] = summariseFlags(fs.flags);
     return cache.emplace(makeKey(s), std::move(fs)).first->second.R;
+}
+
+const FrameQuality& Analysis::findOrCalcFlags(size_t trial, size_t segment,
+                                              const SegmentSettings& s) const {
+    auto& flags = m_cache->trials[trial].flags[segment];
+    if (const auto it = flags.find(makeKey(s)); it != flags.end()) {
+        return it->second;
+    }
+    (void)findOrCalcFrames(trial, segment, s);
+    return flags.at(makeKey(s));
 }
 
 bool isRowComputed(const AnalysisSettings& s, std::string_view row) {
@@ -377,8 +393,7 @@ int Analysis::getTwistRepairCount(size_t trial) const {
         }
         SegmentSettings ks = m_settings.selected[s];
         ks.method = Method::KS;
-        (void)findOrCalcFrames(trial, s, ks);
-        n += summariseFlags(m_cache->trials[trial].frames[s].at(makeKey(ks)).flags).twistRepairs;
+        n += findOrCalcFlags(trial, s, ks).twistRepairs;
     }
     return n;
 }
@@ -386,9 +401,7 @@ int Analysis::getTwistRepairCount(size_t trial) const {
 FrameQuality Analysis::getKinectQuality(size_t trial) const {
     FrameQuality total;
     for (size_t s = 0; s < m_data->model.segments.size(); ++s) {
-        (void)findOrCalcFrames(trial, s, m_settings.selected[s]);
-        const auto& fs = m_cache->trials[trial].frames[s].at(makeKey(m_settings.selected[s]));
-        const FrameQuality q = summariseFlags(fs.flags);
+        const FrameQuality& q = findOrCalcFlags(trial, s, m_settings.selected[s]);
         total.samples += q.samples;
         total.invalid += q.invalid;
         total.illConditioned += q.illConditioned;
@@ -400,9 +413,7 @@ FrameQuality Analysis::getKinectQuality(size_t trial) const {
     for (size_t s = 0; s < m_data->model.segments.size(); ++s) {
         SegmentSettings pw = m_settings.selected[s];
         pw.method = Method::PW;
-        (void)findOrCalcFrames(trial, s, pw);
-        total.methodSwitches +=
-            summariseFlags(m_cache->trials[trial].frames[s].at(makeKey(pw)).flags).methodSwitches;
+        total.methodSwitches += findOrCalcFlags(trial, s, pw).methodSwitches;
     }
     return total;
 }
@@ -1200,6 +1211,9 @@ void Analysis::applySettings(const AnalysisSettings& settings) {
         m_cache->ranking.clear();
         for (auto& t : m_cache->trials) {
             for (auto& f : t.frames) {
+                f.clear();
+            }
+            for (auto& f : t.flags) {
                 f.clear();
             }
             for (auto& a : t.angles) {

@@ -201,6 +201,10 @@ class Analysis {
     /// Cached frames of a segment (computed on first use; a reference into the cache).
     const std::vector<Mat3>& findOrCalcFrames(size_t trial, size_t segment,
                                               const SegmentSettings& s) const;
+    /// The flag counts of a segment's frames (kept after the frames are dropped; the frames
+    /// computed only when they were never counted).
+    const FrameQuality& findOrCalcFlags(size_t trial, size_t segment,
+                                        const SegmentSettings& s) const;
     struct Cache;
     struct Pass; // what one recomputation shares between its steps
     /// Step 1: every trial's MB angles and the angle series of every method row and ranking
