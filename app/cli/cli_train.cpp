@@ -142,6 +142,7 @@ int runTrain(const TrainArgs& a) {
     }
 
     nlohmann::json cv;
+    std::vector<std::string> baseOnly; // the segments the cross-validation gates LM off
     if (!a.cv.empty()) {
         // The moving rows of each session, from its MB curves (no method needed).
         for (Loaded& l : sessions) {
@@ -183,7 +184,8 @@ int runTrain(const TrainArgs& a) {
                   << "movement × joint whose MB cohort-mean curve ranges over ≥ "
                   << pipeline::kMovingRangeDeg << "°, on that axis):\n";
         std::vector<pipeline::RowValue> pooled;
-        std::vector<std::pair<std::string, int>> jointNames; // name, index (first session's)
+        std::vector<std::vector<pipeline::RowValue>> foldValues; // per fold, for the gating
+        std::vector<std::pair<std::string, int>> jointNames;     // name, index (first session's)
         nlohmann::json perFold = nlohmann::json::array();
         for (const auto& fold : folds) {
             // Named copies: clang 14 cannot capture structured bindings in lambdas.
@@ -224,6 +226,7 @@ int runTrain(const TrainArgs& a) {
             }
             pooled.insert(pooled.end(), values.begin(), values.end());
             perFold.push_back(reportScores(name, pipeline::scoreMethods(values)));
+            foldValues.push_back(std::move(values));
         }
         std::cout << "overall:\n";
         nlohmann::json overall = reportScores("all folds", pipeline::scoreMethods(pooled));
@@ -244,13 +247,57 @@ int runTrain(const TrainArgs& a) {
                 continue;
             }
             nlohmann::json seg = reportScores(bm.segments[s].name, scores);
+            // The gate (METHODS.md §15): LM is used for the segment only where, on the held-out
+            // rows, it beats its base: a lower median geodesic error and a mean r no lower than
+            // the base's by more than 0.01. Elsewhere the model gives the base's frames.
+            const auto* base = findScore(scores, std::string(toString(options.base)));
+            const bool beats = base != nullptr && base->rows > 0 &&
+                               lm->medianGeo < base->medianGeo && lm->meanR >= base->meanR - 0.01;
+            seg["lm_used"] = beats;
+            if (!beats) {
+                baseOnly.push_back(bm.segments[s].name);
+            }
             perSegment.push_back(seg);
         }
+        // What the gated model gives on the same held-out rows: LM's values where it is used,
+        // its base's elsewhere. The gate was chosen on these rows, so this is optimistic.
+        std::vector<pipeline::RowValue> gated;
+        for (const auto& values : foldValues) {
+            for (pipeline::RowValue v : values) {
+                const auto child =
+                    static_cast<size_t>(bm.joints[static_cast<size_t>(v.joint)].child);
+                if (v.method == "LM" && std::find(baseOnly.begin(), baseOnly.end(),
+                                                  bm.segments[child].name) != baseOnly.end()) {
+                    for (const auto& b : values) {
+                        if (b.method == toString(options.base) && b.movement == v.movement &&
+                            b.joint == v.joint) {
+                            v.r = b.r;
+                            v.rmse = b.rmse;
+                            v.geo = b.geo;
+                        }
+                    }
+                }
+                gated.push_back(v);
+            }
+        }
+        std::cout << "LM gated to its base (" << toString(options.base) << ") on "
+                  << baseOnly.size() << " segment(s)" << (baseOnly.empty() ? std::string() : ": ")
+                  <<
+            [&] {
+                std::string s;
+                for (const auto& n : baseOnly) {
+                    s += (s.empty() ? "" : ", ") + n;
+                }
+                return s;
+            }() << "; over all folds with the gate (chosen on these rows):\n";
+        nlohmann::json gatedJson = reportScores("all folds, gated", pipeline::scoreMethods(gated));
         cv["scheme"] = "leave-one-" + a.cv + "-out";
         cv["moving_range_deg"] = pipeline::kMovingRangeDeg;
         cv["folds"] = perFold;
         cv["overall"] = overall;
         cv["per_segment"] = perSegment;
+        cv["overall_gated"] = gatedJson;
+        cv["base_only"] = baseOnly;
     }
 
     const auto t1 = std::chrono::steady_clock::now();
@@ -261,6 +308,7 @@ int runTrain(const TrainArgs& a) {
         return 1;
     }
     const double trainS = secondsSince(t1);
+    model->baseOnly = baseOnly;
     nlohmann::json info = nlohmann::json::parse(model->info);
     nlohmann::json trained = nlohmann::json::array();
     for (const Loaded& l : sessions) {

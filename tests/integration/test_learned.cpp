@@ -123,6 +123,51 @@ TEST(Learned, ModelFileRoundTripPredictsBitForBit) {
     EXPECT_NE(refused.error().str().find("learned model"), std::string::npos);
 }
 
+// A segment the cross-validation gates off (base_only) gets its base's frames, bit for bit
+// (the base computed as a fixed method row); the others keep LM's own; the gate survives the
+// file, and a gate naming a segment the model has no regressor for is refused.
+TEST(Learned, AGatedSegmentGetsItsBaseFramesAndTheGateIsKeptInTheFile) {
+    const Processed& p = getNoisy();
+    learn::LearnedModel m = trainOn(*p.data, "ridge");
+    m.baseOnly = {"R_leg"};
+    const std::string dir = kTemp + "/learned_gate";
+    std::filesystem::create_directories(dir);
+    ASSERT_TRUE(learn::saveModel(m, dir + "/gated.json").ok());
+    auto loaded = learn::loadModel(dir + "/gated.json");
+    ASSERT_TRUE(loaded.ok()) << loaded.error().str();
+    EXPECT_EQ((*loaded)->baseOnly, std::vector<std::string>{"R_leg"});
+    auto settings = pipeline::makeAnalysisSettings(p.data->model, {});
+    settings.learned = *loaded;
+    pipeline::Analysis a(p.data);
+    ASSERT_TRUE(a.recompute(settings));
+    for (const char* name : {"R_leg", "R_thigh"}) {
+        const size_t s = findSegment(p.data->model, name);
+        SegmentSettings lm = settings.selected[s], base = settings.selected[s];
+        lm.method = Method::LM;
+        base.method = (*loaded)->base;
+        const auto fl = a.getKinectFrames(0, s, lm);
+        const auto fb = a.getKinectFrames(0, s, base);
+        ASSERT_EQ(fl.size(), fb.size());
+        size_t same = 0;
+        for (size_t k = 0; k < fl.size(); ++k) {
+            same += std::memcmp(fl[k].data(), fb[k].data(), sizeof(double) * 9) == 0 ? 1 : 0;
+        }
+        if (std::string(name) == "R_leg") {
+            EXPECT_EQ(same, fl.size()) << "the gated segment is its base";
+        } else {
+            EXPECT_LT(same, fl.size() / 2) << "LM corrects the other segments";
+        }
+    }
+    std::string text = io::readWholeFile(dir + "/gated.json").value();
+    const auto at = text.find("\"R_leg\"", text.find("\"base_only\""));
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 7, "\"R_tail\"");
+    ASSERT_TRUE(io::writeFileAtomically(dir + "/bad_gate.json", text).ok());
+    auto refused = learn::loadModel(dir + "/bad_gate.json");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().str().find("base_only"), std::string::npos) << refused.error().str();
+}
+
 TEST(Learned, OnASubjectItNeverSawLmIsCloserToTheReferenceThanItsBaseFrame) {
     // Leave one subject out: the model learns the Kinect-to-marker offsets of the other two
     // subjects' segment frames; on the third, LM's geodesic error over the analysed joints must

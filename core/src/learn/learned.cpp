@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <xgboost/c_api.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -584,6 +585,7 @@ Status saveModel(const LearnedModel& model, const std::string& path) {
         segs.push_back(r);
     }
     j["segments"] = segs;
+    j["base_only"] = model.baseOnly;
     return io::writeFileAtomically(path, j.dump(1) + "\n");
 }
 
@@ -650,10 +652,25 @@ Result<std::shared_ptr<const LearnedModel>> loadModel(const std::string& path) {
             model->segments.push_back(name);
             model->regressors.push_back(std::move(*reg));
         }
+        if (j.contains("base_only")) {
+            if (!j.at("base_only").is_array()) {
+                return makeError("base_only: expected a list of segment names", path);
+            }
+            for (const json& s : j.at("base_only")) {
+                if (!s.is_string() || std::find(model->segments.begin(), model->segments.end(),
+                                                s.get<std::string>()) == model->segments.end()) {
+                    return makeError("base_only: " + s.dump() +
+                                         " is not a segment the model was trained for",
+                                     path);
+                }
+                model->baseOnly.push_back(s.get<std::string>());
+            }
+        }
     } catch (const json::exception& e) {
         return makeError(std::string("learned model: ") + e.what(), path);
     }
     j.erase("segments");
+    j.erase("base_only");
     model->info = j.dump();
     model->signature = hashBytes(*text);
     return std::shared_ptr<const LearnedModel>(std::move(model));
@@ -693,6 +710,9 @@ FrameSeries calcLearnedSeries(const LearnedModel& model, const SegmentDef& seg,
         return out;
     }
     const FrameSeries base = calcBaseSeries(seg, joints, samples, ref, model.base);
+    if (std::find(model.baseOnly.begin(), model.baseOnly.end(), seg.name) != model.baseOnly.end()) {
+        return base; // gated: the cross-validation found LM no better than its base here
+    }
     const std::vector<float> x = calcFeatures(seg, joints, samples, ref, model.base);
     const std::vector<double> y = reg->predict(x, samples);
     // A centred moving average of the rotation vectors over the valid samples.

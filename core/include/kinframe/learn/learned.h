@@ -77,6 +77,9 @@ struct LearnedModel {
     Method base = Method::EB; // the frame the regressors correct
     std::vector<std::string> segments;
     std::vector<std::unique_ptr<Regressor>> regressors; // per segment
+    /// Segments where the cross-validation found LM no better than its base (`train --cv`):
+    /// LM gives the base's frames there (the file's "base_only").
+    std::vector<std::string> baseOnly;
     std::string info;      // the manifest without the regressors: sessions, features, scores (JSON)
     std::string signature; // a hash of the file's bytes (the analysis cache's key)
 
@@ -95,7 +98,7 @@ std::shared_ptr<const LearnedModel> findLoadedModel(const std::string& path);
 
 /// LM's frames of a segment: the base frame times the predicted correction, the rotation
 /// vectors smoothed over the model's smoothing samples. NaN where the base is invalid; all NaN
-/// without a regressor for the segment.
+/// without a regressor for the segment; the base's frames for a segment of baseOnly.
 FrameSeries calcLearnedSeries(const LearnedModel& model, const SegmentDef& seg,
                               std::span<const Vec3> joints, size_t samples,
                               const StaticReference& ref);
