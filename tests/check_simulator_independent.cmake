@@ -49,6 +49,7 @@ foreach(l IN LISTS lines)
     continue() # a std:: or Eigen function instantiated on a KinFrame type
   endif()
   if(name MATCHES "^kinframe::sim::"
+     OR name MATCHES "^kinframe::util::(writeFileAtomically|AtomicFileWriter)"
      OR name MATCHES "^kinframe::io::(write[A-Za-z]+|saveSession|getKinectJointNames|Recording|Session|SubjectRef|TrialRef|findSkeleton|getSkeletons|Skeleton)"
      OR name MATCHES "^kinframe::(loadBodyModel|loadMovements|findMovement|getDefault[A-Za-z]+|makeError|Error|Result|BodyModel::find[A-Za-z]+|BodyModel|MovementDef|JointDef|ClusterDef|SegmentDef)"
      OR name MATCHES "^(std|Eigen|nlohmann|__gnu_cxx)::")

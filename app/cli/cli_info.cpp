@@ -3,7 +3,6 @@
 
 #include "cli_common.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
 #include "kinframe/io/motion.h"
 #include "kinframe/io/readers.h"
@@ -15,6 +14,7 @@
 #include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/exports.h"
+#include "kinframe/util/files.h"
 
 #include <nlohmann/json.hpp>
 

@@ -3,7 +3,6 @@
 
 #include "cli_common.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
 #include "kinframe/io/motion.h"
 #include "kinframe/io/readers.h"
@@ -15,6 +14,7 @@
 #include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/exports.h"
+#include "kinframe/util/files.h"
 
 #include <nlohmann/json.hpp>
 
@@ -360,8 +360,8 @@ int runProcess(const ProcessArgs& a) {
         subjects.push_back(s.id);
     }
     part["subjects"] = subjects;
-    if (auto st = io::writeFileAtomically((std::filesystem::path(a.out) / "part.json").string(),
-                                          part.dump(1) + "\n");
+    if (auto st = util::writeFileAtomically((std::filesystem::path(a.out) / "part.json").string(),
+                                            part.dump(1) + "\n");
         !st) {
         std::cerr << "kinframe-cli process: " << st.error().str() << '\n';
         return 1;
@@ -399,10 +399,10 @@ void addProcessCommand(CLI::App& app, Commands& commands) {
         "Daubechies wavelet db1 … db10 (default: kinframe.json settings.wavelet, db4)");
     proc->add_option("--mb-level", pa.mbLevel,
                      "Wavelet level for the marker data (default: settings.mb_level, 3)")
-        ->check(CLI::Range(1, 12));
+        ->check(CLI::Range(io::kMinWaveletLevel, io::kMaxWaveletLevel));
     proc->add_option("--kinect-level", pa.kinectLevel,
                      "Wavelet level for the Kinect data (default: settings.kinect_level, 5)")
-        ->check(CLI::Range(1, 12));
+        ->check(CLI::Range(io::kMinWaveletLevel, io::kMaxWaveletLevel));
     proc->add_option("--cluster-fit", pa.clusterFit,
                      "basis3 (the seed's 3-marker basis) or svd (all visible markers); default: "
                      "settings.cluster_fit")

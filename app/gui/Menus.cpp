@@ -274,56 +274,65 @@ void buildMainMenus(MainWindow& w) {
         {MainWindow::tr("SD of the subject means (between)"), BandMode::Between}};
     for (const auto& [name, mode] : bands) {
         const BandMode m = mode;
-        QObject::connect(band->addAction(name), &QAction::triggered, self, [editSettings, m] {
+        QAction* a = band->addAction(name);
+        a->setData(static_cast<int>(m));
+        QObject::connect(a, &QAction::triggered, self, [editSettings, m] {
             editSettings([m](io::Settings& s) { s.band = m; }, QObject::tr("SD band"));
         });
     }
     for (const auto& seq : makeAllEulerSequences()) {
         const std::string name = seq.name();
-        QObject::connect(euler->addAction(qs(name)), &QAction::triggered, self,
-                         [editSettings, name] {
-                             editSettings([name](io::Settings& s) { s.euler = name; },
-                                          QObject::tr("Euler sequence %1").arg(qs(name)));
-                         });
+        QAction* a = euler->addAction(qs(name));
+        a->setData(qs(name));
+        QObject::connect(a, &QAction::triggered, self, [editSettings, name] {
+            editSettings([name](io::Settings& s) { s.euler = name; },
+                         QObject::tr("Euler sequence %1").arg(qs(name)));
+        });
     }
     for (const char* f : {"wavelet", "butterworth"}) {
         const std::string name = f;
-        QObject::connect(filter->addAction(qs(name)), &QAction::triggered, self,
-                         [editSettings, name] {
-                             editSettings([name](io::Settings& s) { s.filter = name; },
-                                          QObject::tr("Filter %1").arg(qs(name)));
-                         });
+        QAction* a = filter->addAction(qs(name));
+        a->setData(qs(name));
+        QObject::connect(a, &QAction::triggered, self, [editSettings, name] {
+            editSettings([name](io::Settings& s) { s.filter = name; },
+                         QObject::tr("Filter %1").arg(qs(name)));
+        });
     }
     for (int n = 1; n <= 10; ++n) {
         const std::string name = "db" + std::to_string(n);
-        QObject::connect(wavelet->addAction(qs(name)), &QAction::triggered, self,
-                         [editSettings, name] {
-                             editSettings([name](io::Settings& s) { s.wavelet = name; },
-                                          QObject::tr("Wavelet %1").arg(qs(name)));
-                         });
+        QAction* a = wavelet->addAction(qs(name));
+        a->setData(qs(name));
+        QObject::connect(a, &QAction::triggered, self, [editSettings, name] {
+            editSettings([name](io::Settings& s) { s.wavelet = name; },
+                         QObject::tr("Wavelet %1").arg(qs(name)));
+        });
     }
-    for (int level = 1; level <= 8; ++level) {
-        QObject::connect(mbLevel->addAction(QString::number(level)), &QAction::triggered, self,
-                         [editSettings, level] {
-                             editSettings([level](io::Settings& s) { s.mbLevel = level; },
-                                          QObject::tr("Marker wavelet level %1").arg(level));
-                         });
-        QObject::connect(kinectLevel->addAction(QString::number(level)), &QAction::triggered, self,
-                         [editSettings, level] {
-                             editSettings([level](io::Settings& s) { s.kinectLevel = level; },
-                                          QObject::tr("Kinect wavelet level %1").arg(level));
-                         });
+    // Every level the session files and the command line accept (one range for all).
+    for (int level = io::kMinWaveletLevel; level <= io::kMaxWaveletLevel; ++level) {
+        QAction* m = mbLevel->addAction(QString::number(level));
+        m->setData(level);
+        QObject::connect(m, &QAction::triggered, self, [editSettings, level] {
+            editSettings([level](io::Settings& s) { s.mbLevel = level; },
+                         QObject::tr("Marker wavelet level %1").arg(level));
+        });
+        QAction* k = kinectLevel->addAction(QString::number(level));
+        k->setData(level);
+        QObject::connect(k, &QAction::triggered, self, [editSettings, level] {
+            editSettings([level](io::Settings& s) { s.kinectLevel = level; },
+                         QObject::tr("Kinect wavelet level %1").arg(level));
+        });
     }
     const std::pair<QString, const char*> fits[] = {
         {MainWindow::tr("basis3 (the seed's three-marker basis)"), "basis3"},
         {MainWindow::tr("svd (every visible marker)"), "svd"}};
     for (const auto& [label, id] : fits) {
         const std::string name = id;
-        QObject::connect(clusterFit->addAction(label), &QAction::triggered, self,
-                         [editSettings, name] {
-                             editSettings([name](io::Settings& s) { s.clusterFit = name; },
-                                          QObject::tr("Cluster fit %1").arg(qs(name)));
-                         });
+        QAction* a = clusterFit->addAction(label);
+        a->setData(qs(name));
+        QObject::connect(a, &QAction::triggered, self, [editSettings, name] {
+            editSettings([name](io::Settings& s) { s.clusterFit = name; },
+                         QObject::tr("Cluster fit %1").arg(qs(name)));
+        });
     }
     // "auto": Winter's residual analysis per series; else a fixed cut-off (with the Butterworth
     // filter; settings.butterworth_cutoff_hz).
@@ -332,54 +341,38 @@ void buildMainMenus(MainWindow& w) {
                       : MainWindow::tr("auto (residual analysis)");
     };
     for (double hz : {0.0, 3.0, 4.0, 6.0, 8.0, 10.0, 12.0}) {
-        QObject::connect(cutoff->addAction(cutoffLabel(hz)), &QAction::triggered, self,
-                         [editSettings, hz, cutoffLabel] {
-                             editSettings(
-                                 [hz](io::Settings& s) { s.butterworthCutoffHz = hz; },
-                                 QObject::tr("Butterworth cut-off %1").arg(cutoffLabel(hz)));
-                         });
+        QAction* a = cutoff->addAction(cutoffLabel(hz));
+        a->setData(hz);
+        QObject::connect(a, &QAction::triggered, self, [editSettings, hz, cutoffLabel] {
+            editSettings([hz](io::Settings& s) { s.butterworthCutoffHz = hz; },
+                         QObject::tr("Butterworth cut-off %1").arg(cutoffLabel(hz)));
+        });
     }
-    // Every submenu shows its current choice checked, from the edits of the moment it opens.
-    const auto current = [self](QMenu* menu) -> QString {
-        const io::Settings& s = self->m_controller->getEdits().settings;
-        if (menu->title() == MainWindow::tr("SD band")) {
-            return s.band == BandMode::Thesis
-                       ? MainWindow::tr("Mean of the subjects' SD curves (thesis)")
-                       : MainWindow::tr("SD of the subject means (between)");
-        }
-        if (menu->title() == MainWindow::tr("Euler/Cardan sequence")) {
-            return qs(s.euler);
-        }
-        if (menu->title() == MainWindow::tr("Low-pass filter")) {
-            return qs(s.filter);
-        }
-        if (menu->title() == MainWindow::tr("Wavelet")) {
-            return qs(s.wavelet);
-        }
-        if (menu->title() == MainWindow::tr("Marker wavelet level")) {
-            return QString::number(s.mbLevel);
-        }
-        if (menu->title() == MainWindow::tr("Kinect wavelet level")) {
-            return QString::number(s.kinectLevel);
-        }
-        if (menu->title() == MainWindow::tr("Butterworth cut-off")) {
-            return s.butterworthCutoffHz > 0 ? MainWindow::tr("%1 Hz").arg(s.butterworthCutoffHz)
-                                             : MainWindow::tr("auto (residual analysis)");
-        }
-        return s.clusterFit == "svd" ? MainWindow::tr("svd (every visible marker)")
-                                     : MainWindow::tr("basis3 (the seed's three-marker basis)");
-    };
-    for (QMenu* menu : {band, euler, filter, wavelet, mbLevel, kinectLevel, clusterFit, cutoff}) {
+    // Every submenu shows its current choice checked, from the edits of the moment it opens:
+    // the action whose value (its data) is the setting's, never by its translated title.
+    using Getter = std::function<QVariant(const io::Settings&)>;
+    const std::pair<QMenu*, Getter> menus[] = {
+        {band, [](const io::Settings& s) { return QVariant(static_cast<int>(s.band)); }},
+        {euler, [](const io::Settings& s) { return QVariant(qs(s.euler)); }},
+        {filter, [](const io::Settings& s) { return QVariant(qs(s.filter)); }},
+        {wavelet, [](const io::Settings& s) { return QVariant(qs(s.wavelet)); }},
+        {mbLevel, [](const io::Settings& s) { return QVariant(s.mbLevel); }},
+        {kinectLevel, [](const io::Settings& s) { return QVariant(s.kinectLevel); }},
+        {clusterFit, [](const io::Settings& s) { return QVariant(qs(s.clusterFit)); }},
+        {cutoff, [](const io::Settings& s) { return QVariant(s.butterworthCutoffHz); }}};
+    for (const auto& [menuOf, getOf] : menus) {
+        QMenu* menu = menuOf;
+        const Getter get = getOf;
         auto* group = new QActionGroup(menu);
         group->setExclusive(true);
         for (QAction* a : menu->actions()) {
             a->setCheckable(true);
             group->addAction(a);
         }
-        QObject::connect(menu, &QMenu::aboutToShow, menu, [menu, current] {
-            const QString now = current(menu);
+        QObject::connect(menu, &QMenu::aboutToShow, menu, [self, menu, get] {
+            const QVariant now = get(self->m_controller->getEdits().settings);
             for (QAction* a : menu->actions()) {
-                a->setChecked(a->text() == now);
+                a->setChecked(a->data() == now);
             }
         });
     }

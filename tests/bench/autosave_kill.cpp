@@ -4,8 +4,8 @@
 //
 //   autosave_kill DIR [ROUNDS]     (default 1000 rounds)
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/session.h"
+#include "kinframe/util/files.h"
 
 #include <csignal>
 #include <cstdio>
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "autosave_kill: cannot write %s\n", probe.c_str());
             return 1;
         }
-        states[*io::readWholeFile(probe)] = i;
+        states[*util::readWholeFile(probe)] = i;
     }
     fs::remove(dir + "/state.json");
     if (!io::saveEdits(makeState(0), path).ok()) {
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
         kill(pid, SIGKILL);
         int status = 0;
         waitpid(pid, &status, 0);
-        const auto text = io::readWholeFile(path);
+        const auto text = util::readWholeFile(path);
         const auto it = text ? states.find(*text) : states.end();
         if (it != states.end()) {
             ++whole;

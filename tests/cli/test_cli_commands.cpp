@@ -2,11 +2,11 @@
 // the address and undefined-behaviour sanitizers in CI).
 
 #include "cli_run.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/motion.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/model/movements.h"
+#include "kinframe/util/files.h"
 #include "kinframe/version.h"
 
 #include <gtest/gtest.h>
@@ -105,7 +105,7 @@ TEST(Cli, UnknownSubcommandIsAUsageError) {
 TEST(CliInfo, JsonKeepsALabelWrittenInWindows1252) {
     const std::string dir = tempDir("latin1");
     const std::string path = dir + "/latin1.tsv";
-    ASSERT_TRUE(kinframe::io::writeFileAtomically(
+    ASSERT_TRUE(kinframe::util::writeFileAtomically(
                     path, "NO_OF_FRAMES\t2\nNO_OF_MARKERS\t1\nFREQUENCY\t100\n"
                           "MARKER_NAMES\t\xC9paule\nFrame\tTime\tX\tY\tZ\n"
                           "1\t0.00\t1\t2\t3\n2\t0.01\t1\t2\t3\n")
@@ -142,13 +142,13 @@ TEST(CliInfo, EveryCraftedFileEndsWithExitOneAndItsNameNeverASignal) {
             if (++perFolder[f.parent_path()] > 8) {
                 continue;
             }
-            const auto bytes = kinframe::io::readWholeFile(f.string());
+            const auto bytes = kinframe::util::readWholeFile(f.string());
             ASSERT_TRUE(bytes.ok());
             for (size_t cut : {size_t{100}, size_t{700}, bytes->size() / 2}) {
                 const fs::path out =
                     fs::path(dir) / (std::to_string(cut) + "_" + f.filename().string());
                 ASSERT_TRUE(
-                    kinframe::io::writeFileAtomically(out.string(), bytes->substr(0, cut)).ok());
+                    kinframe::util::writeFileAtomically(out.string(), bytes->substr(0, cut)).ok());
                 files.push_back(out);
             }
         }
@@ -171,7 +171,7 @@ TEST(CliInfo, EveryCraftedFileEndsWithExitOneAndItsNameNeverASignal) {
 namespace {
 
 std::string firstLine(const std::string& path) {
-    const auto text = kinframe::io::readWholeFile(path);
+    const auto text = kinframe::util::readWholeFile(path);
     if (!text) {
         return "";
     }
@@ -181,7 +181,7 @@ std::string firstLine(const std::string& path) {
 // Rows of stats.csv as "movement,joint,method,axis" → the rest of the row.
 std::map<std::string, std::string> statsRows(const std::string& path) {
     std::map<std::string, std::string> rows;
-    const auto text = kinframe::io::readWholeFile(path);
+    const auto text = kinframe::util::readWholeFile(path);
     size_t start = text->find('\n') + 1;
     while (start < text->size()) {
         const size_t end = text->find('\n', start);
@@ -228,7 +228,7 @@ TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
     EXPECT_EQ(qualityHead.substr(qualityHead.size() - tail.size()), tail);
     // Only what was computed: no zeros for segments no movement ranks (empty fields, no
     // recommendation), no statistics rows for joints no movement analyses.
-    const auto ranking = kinframe::io::readWholeFile(out + "/ranking.csv");
+    const auto ranking = kinframe::util::readWholeFile(out + "/ranking.csv");
     ASSERT_TRUE(ranking.ok());
     EXPECT_EQ(ranking->find("0.000000"), std::string::npos) << *ranking;
     // The head: no joint of it is analysed. The chest, the parent of the analysed shoulder and
@@ -240,17 +240,17 @@ TEST(CliProcess, WritesTheSixExportsWithTheirColumns) {
         EXPECT_NE(row.find(",,,,,,,,,,,\"no movement analyses"), std::string::npos) << row;
     }
     EXPECT_NE(ranking->find("\nchest,,,TP,"), std::string::npos) << *ranking;
-    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    const auto stats = kinframe::util::readWholeFile(out + "/stats.csv");
     ASSERT_TRUE(stats.ok());
     EXPECT_EQ(stats->find(",neck,"), std::string::npos);
     EXPECT_EQ(stats->find(",R_hip,"), std::string::npos) << "the mini session has no hip movement";
-    const auto summary = kinframe::io::readWholeFile(out + "/summary.json");
+    const auto summary = kinframe::util::readWholeFile(out + "/summary.json");
     ASSERT_TRUE(summary.ok());
     const auto j = nlohmann::json::parse(*summary);
     EXPECT_TRUE(j.contains("kinframe_version"));
     EXPECT_TRUE(j.contains("settings"));
     // 6 trials of the mini session: 6 quality rows.
-    const auto quality = kinframe::io::readWholeFile(out + "/quality.csv");
+    const auto quality = kinframe::util::readWholeFile(out + "/quality.csv");
     EXPECT_EQ(std::count(quality->begin(), quality->end(), '\n'), 7);
 }
 
@@ -299,8 +299,8 @@ void expectSameExports(const std::string& a, const std::string& b) {
     size_t files = 0;
     for (const auto& e : fs::directory_iterator(a)) {
         const std::string name = e.path().filename().string();
-        const auto x = kinframe::io::readWholeFile(e.path().string());
-        const auto y = kinframe::io::readWholeFile(b + "/" + name);
+        const auto x = kinframe::util::readWholeFile(e.path().string());
+        const auto y = kinframe::util::readWholeFile(b + "/" + name);
         ASSERT_TRUE(x.ok() && y.ok()) << name;
         EXPECT_TRUE(*x == *y) << name << " differs between " << a << " and " << b;
         ++files;
@@ -354,8 +354,8 @@ TEST(CliCache, OnlyTheTrialWhoseInputChangedIsPreparedAgain) {
     r = process("method_again", "--method R_forearm=EB");
     EXPECT_NE(r.find("analysis tables read"), std::string::npos) << r;
     expectSameExports(dir + "/method", dir + "/method_again");
-    EXPECT_NE(*kinframe::io::readWholeFile(dir + "/method/stats.csv"),
-              *kinframe::io::readWholeFile(dir + "/second/stats.csv"));
+    EXPECT_NE(*kinframe::util::readWholeFile(dir + "/method/stats.csv"),
+              *kinframe::util::readWholeFile(dir + "/second/stats.csv"));
 
     // An excluded subject (kinframe.json) changes the data the tables are of, not a trial file.
     const std::string editsPath = session + "/kinframe.json";
@@ -398,7 +398,7 @@ TEST(CliCache, OnlyTheTrialWhoseInputChangedIsPreparedAgain) {
 
     // One MB file edited in place (a sample moved by 1 mm, the size kept): that trial only.
     const std::string mb = session + "/S03/knee_flexion/2/mb.tsv";
-    auto text = kinframe::io::readWholeFile(mb);
+    auto text = kinframe::util::readWholeFile(mb);
     ASSERT_TRUE(text.ok()) << mb;
     std::string edited = *text;
     const size_t line = edited.find('\n', edited.size() / 2) + 1;
@@ -410,7 +410,7 @@ TEST(CliCache, OnlyTheTrialWhoseInputChangedIsPreparedAgain) {
         ++digit;
     }
     edited[digit] = edited[digit] == '9' ? '8' : static_cast<char>(edited[digit] + 1);
-    ASSERT_TRUE(kinframe::io::writeFileAtomically(mb, edited).ok());
+    ASSERT_TRUE(kinframe::util::writeFileAtomically(mb, edited).ok());
     r = process("edited");
     EXPECT_NE(r.find("cache 34 read, 1 prepared"), std::string::npos) << r;
 
@@ -433,11 +433,11 @@ TEST(CliCache, OnlyTheTrialWhoseInputChangedIsPreparedAgain) {
     size_t changed = 0;
     for (const auto& e : fs::recursive_directory_iterator(cache)) {
         if (e.path().extension() == ".trial") {
-            auto bytes = kinframe::io::readWholeFile(e.path().string());
+            auto bytes = kinframe::util::readWholeFile(e.path().string());
             ASSERT_TRUE(bytes.ok());
             std::string other = *bytes;
             other[0] = other[0] == 'X' ? 'Y' : 'X';
-            ASSERT_TRUE(kinframe::io::writeFileAtomically(e.path().string(), other).ok());
+            ASSERT_TRUE(kinframe::util::writeFileAtomically(e.path().string(), other).ok());
             ++changed;
         }
     }
@@ -476,7 +476,7 @@ TEST(CliShards, ThreeShardsWithGnuParallelMergeIntoASingleRun) {
     ASSERT_NE(r.find("exit=0"), std::string::npos) << r;
     // Subjects [⌊(I−1)·5/3⌋, ⌊I·5/3⌋): S01 | S02 S03 | S04 S05.
     const auto part2 =
-        nlohmann::json::parse(*kinframe::io::readWholeFile(dir + "/part2/part.json"));
+        nlohmann::json::parse(*kinframe::util::readWholeFile(dir + "/part2/part.json"));
     EXPECT_EQ(part2.at("subjects"), nlohmann::json({"S02", "S03"}));
     r = runShell(cli + " merge \"" + dir + "/part1\" \"" + dir + "/part2\" \"" + dir +
                  "/part3\" --out \"" + dir + "/merged\" --quiet; echo exit=$?");
@@ -512,7 +512,7 @@ TEST(CliProcess, TheFilterSettingsOfKinframeJsonApplyAndAFlagOverridesThem) {
         const CliRun r =
             runCli("process \"" + dir + "\" --out \"" + out + "\" --quiet --no-cache " + flags);
         EXPECT_EQ(r.code, 0) << r.output;
-        return nlohmann::json::parse(*kinframe::io::readWholeFile(out + "/summary.json"))
+        return nlohmann::json::parse(*kinframe::util::readWholeFile(out + "/summary.json"))
             .at("settings");
     };
     const nlohmann::json fromFile = settingsOf("");
@@ -558,10 +558,10 @@ TEST(CliProcess, SaveSettingsReproducesTheRunAndTheButterworthCutOffIsASetting) 
     EXPECT_EQ(edits->methods.at("R_arm").method, kinframe::Method::EB);
     const CliRun again = runCli("process \"" + dir + "\" --out \"" + b + "\" --quiet --no-cache");
     ASSERT_EQ(again.code, 0) << again.output;
-    EXPECT_EQ(*kinframe::io::readWholeFile(a + "/stats.csv"),
-              *kinframe::io::readWholeFile(b + "/stats.csv"));
-    EXPECT_NE(*kinframe::io::readWholeFile(plain + "/stats.csv"),
-              *kinframe::io::readWholeFile(b + "/stats.csv"))
+    EXPECT_EQ(*kinframe::util::readWholeFile(a + "/stats.csv"),
+              *kinframe::util::readWholeFile(b + "/stats.csv"));
+    EXPECT_NE(*kinframe::util::readWholeFile(plain + "/stats.csv"),
+              *kinframe::util::readWholeFile(b + "/stats.csv"))
         << "level 6 must change the numbers, or the test proves nothing";
     // A fixed Butterworth cut-off, saved, differs from residual analysis and is in summary.json.
     const std::string c = dir + "/out_c", d = dir + "/out_d";
@@ -574,10 +574,10 @@ TEST(CliProcess, SaveSettingsReproducesTheRunAndTheButterworthCutOffIsASetting) 
                      "--save-settings")
                   .code,
               0);
-    EXPECT_NE(*kinframe::io::readWholeFile(c + "/stats.csv"),
-              *kinframe::io::readWholeFile(d + "/stats.csv"));
+    EXPECT_NE(*kinframe::util::readWholeFile(c + "/stats.csv"),
+              *kinframe::util::readWholeFile(d + "/stats.csv"));
     const auto summary =
-        nlohmann::json::parse(*kinframe::io::readWholeFile(d + "/summary.json")).at("settings");
+        nlohmann::json::parse(*kinframe::util::readWholeFile(d + "/summary.json")).at("settings");
     EXPECT_EQ(summary.at("butterworth_cutoff_hz"), 3.0);
     EXPECT_EQ(summary.at("filter"), "butterworth");
     auto reloaded = kinframe::io::loadEdits(dir + "/kinframe.json");
@@ -625,7 +625,7 @@ TEST(CliEvents, AutoProposesEventsForEveryTrialIntoKinframeJson) {
     fs::remove(dir + "/kinframe.json");
     const CliRun r = runCli("events auto \"" + dir + "\"");
     ASSERT_EQ(r.code, 0) << r.output;
-    const auto text = kinframe::io::readWholeFile(dir + "/kinframe.json");
+    const auto text = kinframe::util::readWholeFile(dir + "/kinframe.json");
     ASSERT_TRUE(text.ok()) << r.output;
     const auto j = nlohmann::json::parse(*text);
     ASSERT_EQ(j["events"].size(), 6u) << *text;
@@ -641,10 +641,10 @@ TEST(CliSimulate, WritesTheMiniPresetAsCommitted) {
     const std::string dir = tempDir("simulate_mini");
     const CliRun r = runCli("simulate --preset mini --out \"" + dir + "\"");
     ASSERT_EQ(r.code, 0) << r.output;
-    EXPECT_EQ(*kinframe::io::readWholeFile(dir + "/session.json"),
-              *kinframe::io::readWholeFile(kMini + "/session.json"));
-    EXPECT_EQ(*kinframe::io::readWholeFile(dir + "/S01/knee_flexion/2/mb.tsv"),
-              *kinframe::io::readWholeFile(kMini + "/S01/knee_flexion/2/mb.tsv"));
+    EXPECT_EQ(*kinframe::util::readWholeFile(dir + "/session.json"),
+              *kinframe::util::readWholeFile(kMini + "/session.json"));
+    EXPECT_EQ(*kinframe::util::readWholeFile(dir + "/S01/knee_flexion/2/mb.tsv"),
+              *kinframe::util::readWholeFile(kMini + "/S01/knee_flexion/2/mb.tsv"));
     const CliRun bad = runCli("simulate --preset nonsense --out \"" + dir + "\"");
     EXPECT_EQ(bad.code, 2) << bad.output;
 }
@@ -704,17 +704,18 @@ TEST(CliImport, KeraalThenEventsThenProcessWritesEveryExport) {
     const CliRun pr = runCli("process \"" + session + "\" --out \"" + out + "\" --quiet");
     ASSERT_EQ(pr.code, 0) << pr.output;
     EXPECT_NE(firstLine(out + "/stats.csv").find(",geo_mean,geo_sd"), std::string::npos);
-    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    const auto stats = kinframe::util::readWholeFile(out + "/stats.csv");
     ASSERT_TRUE(stats.ok());
     EXPECT_NE(stats->find("ELK,R_elbow,KS,xi,"), std::string::npos);
     EXPECT_NE(stats->find("ELK,L_shoulder,KS,eta,"), std::string::npos);
     const std::string qHeader = firstLine(out + "/quality.csv");
     EXPECT_NE(qHeader.find(",kinect_lag_s,reference,warnings"), std::string::npos) << qHeader;
-    const auto quality = kinframe::io::readWholeFile(out + "/quality.csv");
+    const auto quality = kinframe::util::readWholeFile(out + "/quality.csv");
     ASSERT_TRUE(quality.ok());
     EXPECT_NE(quality->find(",anchored to Kinect,"), std::string::npos);
     EXPECT_NE(quality->find("bodies left_arm and left_forearm look swapped"), std::string::npos);
-    const auto summary = nlohmann::json::parse(*kinframe::io::readWholeFile(out + "/summary.json"));
+    const auto summary =
+        nlohmann::json::parse(*kinframe::util::readWholeFile(out + "/summary.json"));
     ASSERT_EQ(summary.at("trials").size(), 1u);
     EXPECT_TRUE(summary.at("trials")[0].at("lag_refined").get<bool>());
     EXPECT_LT(std::abs(summary.at("trials")[0].at("kinect_lag_s").get<double>()), 0.2);
@@ -768,14 +769,14 @@ TEST(CliImport, KeraalEventsAutoThenProcessSucceedWithEitherStreamTrimmed) {
         ASSERT_EQ(ev.code, 0) << c.name << ": " << ev.output;
         const CliRun pr = runCli("process \"" + session + "\" --out \"" + out + "\" --quiet");
         ASSERT_EQ(pr.code, 0) << c.name << ": " << pr.output;
-        const auto quality = kinframe::io::readWholeFile(out + "/quality.csv");
+        const auto quality = kinframe::util::readWholeFile(out + "/quality.csv");
         ASSERT_TRUE(quality.ok());
         const bool clamped = quality->find("events clamped to the recordings") != std::string::npos;
         if (c.clamped) {
             EXPECT_TRUE(clamped) << c.name;
         }
         clampedSeen += clamped ? 1 : 0;
-        const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+        const auto stats = kinframe::util::readWholeFile(out + "/stats.csv");
         ASSERT_TRUE(stats.ok());
         std::stringstream rows(*stats);
         std::string row;
@@ -814,7 +815,7 @@ TEST(CliRoughEdges, UnknownCommandLowercaseMethodAndSessionMistakesSayWhat) {
     auto edited = [&](const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
         const std::string dir = tempDir(name);
         fs::copy(kMini, dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-        auto j = nlohmann::json::parse(*kinframe::io::readWholeFile(dir + "/session.json"));
+        auto j = nlohmann::json::parse(*kinframe::util::readWholeFile(dir + "/session.json"));
         edit(j);
         std::ofstream(dir + "/session.json") << j.dump(2);
         return dir;
@@ -838,7 +839,7 @@ TEST(CliRoughEdges, UnknownCommandLowercaseMethodAndSessionMistakesSayWhat) {
 
     const std::string cluster = edited("unknown_cluster", [](nlohmann::json& j) {
         auto movements = nlohmann::json::parse(
-            *kinframe::io::readWholeFile(kinframe::getDefaultMovementsPath()))["movements"];
+            *kinframe::util::readWholeFile(kinframe::getDefaultMovementsPath()))["movements"];
         for (auto& m : movements) {
             if (m["id"] == "knee_flexion") {
                 m["mb_cluster"] = "RFX";
@@ -872,8 +873,8 @@ TEST(CliProcess, StreamedCachedAndWholeCohortExportsAgreeOnAMultiJointMovement) 
         const CliRun r =
             runCli("process \"" + session + "\" --out \"" + out + "\" --quiet" + flags);
         ASSERT_EQ(r.code, 0) << flags << ": " << r.output;
-        quality.push_back(*kinframe::io::readWholeFile(out + "/quality.csv"));
-        stats.push_back(*kinframe::io::readWholeFile(out + "/stats.csv"));
+        quality.push_back(*kinframe::util::readWholeFile(out + "/quality.csv"));
+        stats.push_back(*kinframe::util::readWholeFile(out + "/stats.csv"));
     }
     for (size_t i = 1; i < quality.size(); ++i) {
         EXPECT_EQ(quality[i], quality[0]) << "run " << i;

@@ -5,9 +5,9 @@
 // "Subject:" prefix is reported as such and still processes.
 
 #include "cli_run.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
+#include "kinframe/util/files.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,6 +20,7 @@ using kinframe::test::CliRun;
 using kinframe::test::runCli;
 namespace fs = std::filesystem;
 namespace io = kinframe::io;
+namespace util = kinframe::util;
 
 namespace {
 const std::string kTemp = KINFRAME_TEST_TEMP;
@@ -248,11 +249,11 @@ TEST(CliInit, ReportsAnUnknownMovementAnOrphanKinectAndMapsPrefixedC3dLabels) {
 
     // --strict: the unplaced files are an error and nothing is written; an existing
     // session.json is not replaced without --force; --dry-run writes nothing.
-    const std::string before = *io::readWholeFile(dir + "/session.json");
+    const std::string before = *util::readWholeFile(dir + "/session.json");
     EXPECT_EQ(runCli("init \"" + dir + "\"").code, 1);
     EXPECT_EQ(runCli("init \"" + dir + "\" --force --strict").code, 1);
     EXPECT_EQ(runCli("init \"" + dir + "\" --force --dry-run").code, 0);
-    EXPECT_EQ(*io::readWholeFile(dir + "/session.json"), before);
+    EXPECT_EQ(*util::readWholeFile(dir + "/session.json"), before);
 }
 
 TEST(CliInit, NothingUsableIsExitOneAndWritesNothing) {
@@ -272,7 +273,7 @@ TEST(CliInit, NothingUsableIsExitOneAndWritesNothing) {
 namespace {
 std::vector<std::string> readLines(const std::string& path) {
     std::vector<std::string> out;
-    std::istringstream ss(*io::readWholeFile(path));
+    std::istringstream ss(*util::readWholeFile(path));
     for (std::string l; std::getline(ss, l);) {
         out.push_back(l);
     }
@@ -288,9 +289,9 @@ TEST(CliInit, AMarkerTheLabLacksMakesItsSegmentUnavailableNotTheTrialFail) {
              fs::copy_options::recursive);
     fs::copy(std::string(KINFRAME_SAMPLE_SESSIONS_DIR) + "/mini", dir + "/lacking",
              fs::copy_options::recursive);
-    auto j = nlohmann::json::parse(*io::readWholeFile(dir + "/lacking/session.json"));
+    auto j = nlohmann::json::parse(*util::readWholeFile(dir + "/lacking/session.json"));
     j["marker_map"] = {{"RANKM", "R_MEDIAL_MALLEOLUS"}};
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/lacking/session.json", j.dump(2)));
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/lacking/session.json", j.dump(2)));
     for (const char* s : {"full", "lacking"}) {
         const CliRun r = runCli("process \"" + dir + "/" + s + "\" --out \"" + dir + "/" + s +
                                 "/out\" --quiet --no-cache");

@@ -5,10 +5,10 @@
 // repetition follows a shift this test puts into one Vicon file.
 
 #include "cli_run.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 #include "kinframe/learn/learned.h"
+#include "kinframe/util/files.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -55,7 +55,7 @@ void linkRepetition(const std::string& dir, int m, const std::string& from, cons
 
 // Per trial key, summary.json's trial record.
 std::map<std::string, nlohmann::json> readTrials(const std::string& out) {
-    const auto text = kinframe::io::readWholeFile(out + "/summary.json");
+    const auto text = kinframe::util::readWholeFile(out + "/summary.json");
     std::map<std::string, nlohmann::json> trials;
     if (text.ok()) {
         const nlohmann::json summary = nlohmann::json::parse(*text); // outlives the loop
@@ -106,7 +106,7 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
     EXPECT_NE(imp.output.find("m03_s03_e01: no Vicon positions; left out"), std::string::npos)
         << imp.output;
     const auto manifest =
-        nlohmann::json::parse(*kinframe::io::readWholeFile(session + "/session.json"));
+        nlohmann::json::parse(*kinframe::util::readWholeFile(session + "/session.json"));
     EXPECT_EQ(manifest.at("model"), "plugin_gait");
     EXPECT_TRUE(manifest.at("segmented").get<bool>());
     EXPECT_EQ(manifest.at("rates_hz").at("kinect").get<double>(), 30.0);
@@ -117,7 +117,7 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
     ASSERT_EQ(ev.code, 0) << ev.output;
     EXPECT_NE(ev.output.find("proposed events for 13 trials"), std::string::npos) << ev.output;
     const auto edits =
-        nlohmann::json::parse(*kinframe::io::readWholeFile(session + "/kinframe.json"));
+        nlohmann::json::parse(*kinframe::util::readWholeFile(session + "/kinframe.json"));
     EXPECT_EQ(edits.at("settings").at("euler"), "ZXY");
     // The events are the overlap: the same length in both clocks.
     for (const auto& [key, e] : edits.at("events").items()) {
@@ -130,7 +130,7 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
     const std::string out = dir + "/out";
     const CliRun pr = runCli("process \"" + session + "\" --out \"" + out + "\" --quiet");
     ASSERT_EQ(pr.code, 0) << pr.output;
-    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    const auto stats = kinframe::util::readWholeFile(out + "/stats.csv");
     ASSERT_TRUE(stats.ok());
     // A finite primary-axis row of every method for each moving joint.
     std::stringstream rows(*stats);
@@ -162,7 +162,8 @@ TEST(CliUiPrmd, ImportEventsProcessOnTheDatasetLayout) {
     const double lag = trials.at("s01/m01/1").at("kinect_lag_s").get<double>();
     const double shifted = trials.at("s09/m01/1").at("kinect_lag_s").get<double>();
     EXPECT_NEAR(shifted - lag, 0.30, 0.02) << "lag " << lag << ", with 0.30 s cut: " << shifted;
-    const auto summary = nlohmann::json::parse(*kinframe::io::readWholeFile(out + "/summary.json"));
+    const auto summary =
+        nlohmann::json::parse(*kinframe::util::readWholeFile(out + "/summary.json"));
     EXPECT_EQ(summary.at("reference_anchor"), "repetition_start");
     EXPECT_TRUE(summary.at("segmented").get<bool>());
     int skipped = 0;
@@ -235,7 +236,7 @@ TEST(CliUiPrmd, TheMovingSideIsFollowedAndAMissingMarkerLeavesOnlyItsRepetitionO
     }
     EXPECT_TRUE(trials.at("s05/m10/1").at("unavailable_segments").contains("chest"));
     // m10's reference of the right shoulder on its primary axis: whole, over both subjects.
-    const auto cohort = kinframe::io::readWholeFile(out + "/cohort.csv");
+    const auto cohort = kinframe::util::readWholeFile(out + "/cohort.csv");
     ASSERT_TRUE(cohort.ok());
     std::stringstream lines(*cohort);
     int samples = 0;
@@ -293,7 +294,7 @@ TEST(CliLearned, TrainCrossValidateAndProcessOnRealSubjects) {
           "kinframe-cli train: training the model on every trial"}) {
         EXPECT_NE(train.output.find(step), std::string::npos) << step << "\n" << train.output;
     }
-    const auto m = nlohmann::json::parse(*kinframe::io::readWholeFile(model));
+    const auto m = nlohmann::json::parse(*kinframe::util::readWholeFile(model));
     EXPECT_EQ(m.at("format"), "kinframe learned model");
     EXPECT_EQ(m.at("model"), "plugin_gait");
     EXPECT_EQ(m.at("sessions").size(), 1u);
@@ -316,7 +317,7 @@ TEST(CliLearned, TrainCrossValidateAndProcessOnRealSubjects) {
     const CliRun proc = runCli("process \"" + session + "\" --out \"" + out +
                                "\" --quiet --learned-model \"" + model + "\"");
     ASSERT_EQ(proc.code, 0) << proc.output;
-    const auto stats = kinframe::io::readWholeFile(out + "/stats.csv");
+    const auto stats = kinframe::util::readWholeFile(out + "/stats.csv");
     ASSERT_TRUE(stats.ok());
     // The rows in the one order: … KS, PW, LM, IK, selected.
     const size_t ks = stats->find("m01,R_knee,KS,xi,");
@@ -328,9 +329,9 @@ TEST(CliLearned, TrainCrossValidateAndProcessOnRealSubjects) {
     const std::string lmRow = stats->substr(lm, stats->find('\n', lm) - lm);
     const double r = std::stod(lmRow.substr(std::string("m01,R_knee,LM,xi,").size()));
     EXPECT_GT(r, 0.5) << lmRow;
-    const auto ranking = kinframe::io::readWholeFile(out + "/ranking.csv");
+    const auto ranking = kinframe::util::readWholeFile(out + "/ranking.csv");
     EXPECT_NE(ranking->find(",LM,"), std::string::npos);
-    const auto curves = kinframe::io::readWholeFile(out + "/curves.csv");
+    const auto curves = kinframe::util::readWholeFile(out + "/curves.csv");
     EXPECT_NE(curves->find(",kinect,LM,"), std::string::npos);
 
     // The setting: saved relative to the session, and used by a plain process.
@@ -339,13 +340,13 @@ TEST(CliLearned, TrainCrossValidateAndProcessOnRealSubjects) {
                   .code,
               0);
     const auto edits =
-        nlohmann::json::parse(*kinframe::io::readWholeFile(session + "/kinframe.json"));
+        nlohmann::json::parse(*kinframe::util::readWholeFile(session + "/kinframe.json"));
     EXPECT_EQ(edits.at("settings").at("learned_model"), "../lm.json");
     ASSERT_EQ(runCli("process \"" + session + "\" --out \"" + out + "3\" --quiet").code, 0);
-    EXPECT_EQ(*kinframe::io::readWholeFile(out + "3/stats.csv"), *stats);
+    EXPECT_EQ(*kinframe::util::readWholeFile(out + "3/stats.csv"), *stats);
 
     // A file that is no model: a clear error naming it, before any processing.
-    ASSERT_TRUE(kinframe::io::writeFileAtomically(dir + "/bad.json", "{\"format\": 1}").ok());
+    ASSERT_TRUE(kinframe::util::writeFileAtomically(dir + "/bad.json", "{\"format\": 1}").ok());
     const CliRun bad = runCli("process \"" + session + "\" --out \"" + out +
                               "4\" --quiet "
                               "--learned-model \"" +

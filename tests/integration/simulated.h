@@ -1,8 +1,8 @@
 #pragma once
 // Sessions simulated once into the build folder and reused by later tests of the same build.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/sim/simulator.h"
+#include "kinframe/util/files.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -38,7 +38,7 @@ inline bool simulateOnce(sim::SimulationOptions options, const std::string& dir)
     const std::string stamp =
         std::to_string(fs::last_write_time("/proc/self/exe").time_since_epoch().count());
     if (fs::exists(dir + "/session.json") && fs::exists(dir + "/.stamp")) {
-        const auto old = io::readWholeFile(dir + "/.stamp");
+        const auto old = util::readWholeFile(dir + "/.stamp");
         if (old.ok() && *old == stamp) {
             return true;
         }
@@ -49,7 +49,7 @@ inline bool simulateOnce(sim::SimulationOptions options, const std::string& dir)
     if (!sim::simulateSession(options).ok()) {
         return false;
     }
-    return io::writeFileAtomically(dir + "/.stamp", stamp).ok();
+    return util::writeFileAtomically(dir + "/.stamp", stamp).ok();
 }
 
 } // namespace kinframe::test

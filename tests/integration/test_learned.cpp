@@ -112,11 +112,11 @@ TEST(Learned, ModelFileRoundTripPredictsBitForBit) {
         // Written again from what was read: the same bytes.
         const std::string again = dir + "/" + learner + "_again.json";
         ASSERT_TRUE(learn::saveModel(**loaded, again).ok());
-        EXPECT_EQ(io::readWholeFile(path).value(), io::readWholeFile(again).value()) << learner;
+        EXPECT_EQ(util::readWholeFile(path).value(), util::readWholeFile(again).value()) << learner;
     }
     // Not a model: a clear error naming the file.
     const std::string bad = dir + "/not_a_model.json";
-    ASSERT_TRUE(io::writeFileAtomically(bad, "{\"format\": \"something else\"}").ok());
+    ASSERT_TRUE(util::writeFileAtomically(bad, "{\"format\": \"something else\"}").ok());
     auto refused = learn::loadModel(bad);
     ASSERT_FALSE(refused.ok());
     EXPECT_NE(refused.error().str().find("not_a_model.json"), std::string::npos);
@@ -158,11 +158,11 @@ TEST(Learned, AGatedSegmentGetsItsBaseFramesAndTheGateIsKeptInTheFile) {
             EXPECT_LT(same, fl.size() / 2) << "LM corrects the other segments";
         }
     }
-    std::string text = io::readWholeFile(dir + "/gated.json").value();
+    std::string text = util::readWholeFile(dir + "/gated.json").value();
     const auto at = text.find("\"R_leg\"", text.find("\"base_only\""));
     ASSERT_NE(at, std::string::npos);
     text.replace(at, 7, "\"R_tail\"");
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/bad_gate.json", text).ok());
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/bad_gate.json", text).ok());
     auto refused = learn::loadModel(dir + "/bad_gate.json");
     ASSERT_FALSE(refused.ok());
     EXPECT_NE(refused.error().str().find("base_only"), std::string::npos) << refused.error().str();

@@ -1,6 +1,5 @@
 // End-to-end tests against the simulator's ground truth (sessions generated in the build folder).
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
@@ -10,6 +9,7 @@
 #include "kinframe/pipeline/trial_cache.h"
 #include "kinframe/signal/gaps.h"
 #include "kinframe/sim/simulator.h"
+#include "kinframe/util/files.h"
 #include "pipeline_support.h"
 #include "streams.h"
 #include "truth.h"
@@ -62,8 +62,8 @@ TEST(PipelineIdeal, ProcessingTwiceGivesIdenticalExports) {
     ASSERT_TRUE(pipeline::writeExports(*b.analysis, kTemp + "/twice_b").ok());
     for (const char* f :
          {"curves.csv", "cohort.csv", "stats.csv", "ranking.csv", "quality.csv", "summary.json"}) {
-        EXPECT_EQ(*io::readWholeFile(kTemp + "/twice_a/" + f),
-                  *io::readWholeFile(kTemp + "/twice_b/" + f))
+        EXPECT_EQ(*util::readWholeFile(kTemp + "/twice_a/" + f),
+                  *util::readWholeFile(kTemp + "/twice_b/" + f))
             << f;
     }
 }
@@ -268,11 +268,11 @@ TEST(PipelineErrors, MissingFileAndMissingClusterMarker) {
     EXPECT_NE(missing.error().str().find("session.json"), std::string::npos);
     fs::copy(src + "/S01/knee_flexion/2/kinect2.csv", dir + "/S01/knee_flexion/2/kinect2.csv");
     // Rename a cluster marker in the static trial.
-    std::string text = *io::readWholeFile(dir + "/S01/static/mb.tsv");
+    std::string text = *util::readWholeFile(dir + "/S01/static/mb.tsv");
     for (size_t p = text.find("RTH3"); p != std::string::npos; p = text.find("RTH3", p)) {
         text.replace(p, 4, "XTH3");
     }
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/S01/static/mb.tsv", text).ok());
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/S01/static/mb.tsv", text).ok());
     auto session = io::loadSession(dir);
     ASSERT_TRUE(session.ok());
     // The static trial lacks a marker of the right thigh's cluster: the session is prepared,
@@ -310,8 +310,8 @@ TEST(Simulator, SameSeedSameBytes) {
     for (const char* f :
          {"S01/static/mb.tsv", "S01/elbow_flexion/1/mb.tsv", "S01/elbow_flexion/1/kinect1.csv",
           "S01/elbow_flexion/1/truth.csv", "S01/subject.json"}) {
-        EXPECT_EQ(*io::readWholeFile(kTemp + "/det_a/" + f),
-                  *io::readWholeFile(kTemp + "/det_b/" + f))
+        EXPECT_EQ(*util::readWholeFile(kTemp + "/det_a/" + f),
+                  *util::readWholeFile(kTemp + "/det_b/" + f))
             << f;
     }
 }
@@ -340,7 +340,8 @@ TEST(Simulator, CommittedMiniSessionMatchesTheSimulator) {
         if (rel == "session.json") {
             continue; // absolute folder differs; its content is checked by loading it
         }
-        EXPECT_EQ(*io::readWholeFile(e.path().string()), *io::readWholeFile(o->outDir + "/" + rel))
+        EXPECT_EQ(*util::readWholeFile(e.path().string()),
+                  *util::readWholeFile(o->outDir + "/" + rel))
             << rel;
         ++compared;
     }

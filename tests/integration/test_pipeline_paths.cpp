@@ -2,12 +2,12 @@
 // simulator's truth: C3D input in every byte order and number type, the Butterworth filter, the
 // svd cluster fit, and a non-ZYX Euler sequence.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/exports.h"
 #include "kinframe/pipeline/views.h"
+#include "kinframe/util/files.h"
 #include "pipeline_support.h"
 #include "truth.h"
 
@@ -486,7 +486,7 @@ TEST(PipelinePaths, StreamsWithoutTimeColumnsTakeTheSessionsNominalRate) {
             }
             text += "\n";
         }
-        ASSERT_TRUE(io::writeFileAtomically(path, text).ok());
+        ASSERT_TRUE(util::writeFileAtomically(path, text).ok());
     };
     const auto kinectSamples = [&](double rate) {
         const std::string dir =

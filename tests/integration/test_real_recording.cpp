@@ -1,9 +1,9 @@
 // The KERAAL pair of ../shared/real_samples end to end: import, processing, the body check and
 // the sensor's own orientations (README "A real recording").
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
 #include "kinframe/pipeline/analysis.h"
+#include "kinframe/util/files.h"
 
 #include "../unit/real_samples.h"
 
@@ -35,7 +35,7 @@ std::string makePairFolder(const std::string& name, size_t a, size_t b) {
     const std::string dir = tempDir(name);
     const std::string src = test::sample("keraal");
     fs::copy_file(src + "/" + kKinect, dir + "/" + kKinect);
-    const auto text = io::readWholeFile(src + "/" + kVicon);
+    const auto text = util::readWholeFile(src + "/" + kVicon);
     EXPECT_TRUE(text);
     std::ofstream out(dir + "/" + kVicon);
     std::istringstream in(*text);

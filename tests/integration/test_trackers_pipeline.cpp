@@ -141,7 +141,7 @@ TEST(TrackerAngles, AnOpenSimMotBecomesTheIkRow) {
                 continue;
             }
             const std::string path = std::filesystem::path(t.mb).parent_path().string() + "/ik.mot";
-            ASSERT_TRUE(io::writeFileAtomically(path, mot).ok());
+            ASSERT_TRUE(util::writeFileAtomically(path, mot).ok());
             t.angles = path;
         }
     }

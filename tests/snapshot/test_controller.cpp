@@ -7,9 +7,9 @@
 #include "SessionController.h"
 #include "gui_test_support.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/analysis.h"
+#include "kinframe/util/files.h"
 
 #include <QAction>
 #include <QApplication>
@@ -153,7 +153,12 @@ TEST(Controller, SnapshotRowsAreSharedOnlyWhenTheyCannotHaveChanged) {
                                              angles.begin() + static_cast<long>((j + 1) * 303));
                     want.insert(want.end(), geo.begin() + static_cast<long>(j * 101),
                                 geo.begin() + static_cast<long>((j + 1) * 101));
-                    EXPECT_TRUE(same(*got, want))
+                    // The angles and the geodesic error (a clamped row, PW or LM, carries its
+                    // clamp counts after them).
+                    const std::vector<double> head(
+                        got->begin(), got->begin() + static_cast<long>(std::min<size_t>(
+                                                         got->size(), want.size())));
+                    EXPECT_TRUE(same(head, want))
                         << when << ", trial " << t << ", row " << r << ", joint " << j;
                 }
             }
@@ -255,7 +260,7 @@ TEST(Controller, AFailedRepreparationIsShownNotKeptStale) {
     ASSERT_FALSE(mbPath.empty());
     const size_t before = c.getData()->trials.size();
     // The recording is damaged on disk after the load; then the user moves its start event.
-    ASSERT_TRUE(io::writeFileAtomically(mbPath, "NO_OF_FRAMES\t2\nnot a QTM file\n").ok());
+    ASSERT_TRUE(util::writeFileAtomically(mbPath, "NO_OF_FRAMES\t2\nnot a QTM file\n").ok());
     io::Edits e = c.getEdits();
     const io::TrialEvents ev = withMovedMbEvents(t, 0.05, 0.0);
     e.events[key] = ev;
@@ -301,8 +306,8 @@ TEST(Controller, ASessionWithNoTrialLeavesNoDanglingView) {
     fs::create_directories(empty + "/S01/static");
     fs::copy(mini + "/S01/static", empty + "/S01/static", fs::copy_options::recursive);
     ASSERT_TRUE(
-        io::writeFileAtomically(empty + "/session.json",
-                                R"({"format": "kinframe-session", "version": 1, "name": "empty",
+        util::writeFileAtomically(empty + "/session.json",
+                                  R"({"format": "kinframe-session", "version": 1, "name": "empty",
             "subjects": [{"id": "S01", "static": {"mb": "S01/static/mb.tsv",
                           "kinect": ["S01/static/kinect1.csv"]}, "trials": []}]})")
             .ok());
@@ -412,6 +417,30 @@ TEST(Controller, SettingsMenusShowTheChoiceAndAKinectLevelChangeIsSavedAndApplie
     auto saved = io::loadEdits(dir + "/kinframe.json");
     ASSERT_TRUE(saved.ok());
     EXPECT_DOUBLE_EQ(saved->settings.butterworthCutoffHz, 6.0);
+    // Every level kinframe.json and the command line accept (1 … 12) is offered: the session
+    // set to level 10 from the menu, checked, saved, and back to 6.
+    QMenu* mb = submenu(QStringLiteral("Marker wavelet level"));
+    ASSERT_NE(mb, nullptr);
+    for (QMenu* m : {mb, level}) {
+        ASSERT_EQ(m->actions().size(), io::kMaxWaveletLevel - io::kMinWaveletLevel + 1);
+        EXPECT_EQ(m->actions().back()->text(), QString::number(io::kMaxWaveletLevel));
+    }
+    auto choose = [](QMenu* m, const QString& text) {
+        for (QAction* a : m->actions()) {
+            if (a->text() == text) {
+                a->trigger();
+            }
+        }
+    };
+    choose(level, QStringLiteral("10"));
+    ASSERT_TRUE(waitIdle(*c));
+    EXPECT_EQ(checked(level), QStringList{QStringLiteral("10")});
+    EXPECT_EQ(c->getData()->options.kinectWavelet.level, 10);
+    EXPECT_EQ(io::loadEdits(dir + "/kinframe.json")->settings.kinectLevel, 10);
+    choose(level, QStringLiteral("6"));
+    ASSERT_TRUE(waitIdle(*c));
+    EXPECT_EQ(checked(level), QStringList{QStringLiteral("6")});
+    EXPECT_EQ(io::loadEdits(dir + "/kinframe.json")->settings.kinectLevel, 6);
 }
 
 int main(int argc, char** argv) {

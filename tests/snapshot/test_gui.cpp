@@ -9,13 +9,13 @@
 #include "SessionController.h"
 #include "SessionMapsDialog.h"
 #include "gui_test_support.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/keraal.h"
 #include "kinframe/io/uiprmd.h"
 #include "kinframe/learn/learned.h"
 #include "kinframe/pipeline/learning.h"
 #include "kinframe/scene/trial_scene.h"
 #include "kinframe/sim/simulator.h"
+#include "kinframe/util/files.h"
 #include "simulated.h"
 #include "snapshot.h"
 
@@ -528,13 +528,13 @@ TEST(Gui, PlaybackVideoReportsProgressAndACancelLeavesNoFile) {
     EXPECT_FALSE(fs::exists(out));
     EXPECT_FALSE(fs::exists(out + ".partial.mp4"));
     // An older file at the target stays whole until the new one is complete.
-    ASSERT_TRUE(io::writeFileAtomically(out, "an older video"));
+    ASSERT_TRUE(util::writeFileAtomically(out, "an older video"));
     calls = 0;
     const auto whole = scene::writeTrialVideo(
         view, 160, 120, scene::CameraPreset::Front, {}, out, nullptr, [&](size_t done, size_t) {
             ++calls;
             if (done == 3) {
-                EXPECT_EQ(*io::readWholeFile(out), "an older video");
+                EXPECT_EQ(*util::readWholeFile(out), "an older video");
             }
             return true;
         });
@@ -646,7 +646,7 @@ TEST(Gui, ALearnedModelAddsTheLmRowAndASegmentCanUseIt) {
     EXPECT_FALSE(lmEnabled());
 
     const std::string bad = kTemp + "/gui/not_a_model.json";
-    ASSERT_TRUE(io::writeFileAtomically(bad, "[1, 2, 3]").ok());
+    ASSERT_TRUE(util::writeFileAtomically(bad, "[1, 2, 3]").ok());
     QString why;
     EXPECT_FALSE(w.setLearnedModel(QString::fromStdString(bad), &why));
     EXPECT_TRUE(why.contains(QStringLiteral("not_a_model.json"))) << why.toStdString();
@@ -693,7 +693,7 @@ TEST(Gui, ALearnedModelAddsTheLmRowAndASegmentCanUseIt) {
     emit combo->activated(lm);
     ASSERT_TRUE(waitFor(c, SIGNAL(analysisUpdated())));
     EXPECT_EQ(c->getEdits().getSegmentSettings("R_leg").method, Method::LM);
-    const auto saved = nlohmann::json::parse(*io::readWholeFile(dir + "/kinframe.json"));
+    const auto saved = nlohmann::json::parse(*util::readWholeFile(dir + "/kinframe.json"));
     EXPECT_EQ(saved.at("settings").at("learned_model"), "../learned_model.json");
     EXPECT_EQ(saved.at("methods").at("R_leg").at("method"), "LM");
     // Undo both: no method LM, no model.
@@ -1232,9 +1232,9 @@ TEST(Gui, TheJointCombosOfferTheMovementsJoints) {
 // file and its line, which the status line cut — in a message that does not block it.
 TEST(Gui, ABrokenKinframeJsonIsShownWhole) {
     const std::string dir = copyMini("broken_edits");
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/kinframe.json",
-                                        "{\"format\": \"kinframe-edits\", \"version\": 1,\n"
-                                        " \"settings\": {\"kinect_levl\": 6}}\n")
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/kinframe.json",
+                                          "{\"format\": \"kinframe-edits\", \"version\": 1,\n"
+                                          " \"settings\": {\"kinect_levl\": 6}}\n")
                     .ok());
     app::MainWindow w;
     w.resize(800, 600);
@@ -1257,7 +1257,8 @@ TEST(Gui, AFailedOpenKeepsThePreviousSessionUnderItsOwnName) {
     const std::string good = copyMini("kept_open");
     const std::string broken = copyMini("kept_broken");
     ASSERT_TRUE(
-        io::writeFileAtomically(broken + "/kinframe.json", "{\"format\": \"kinframe-edits\"").ok());
+        util::writeFileAtomically(broken + "/kinframe.json", "{\"format\": \"kinframe-edits\"")
+            .ok());
     app::MainWindow w;
     w.resize(800, 600);
     w.show();

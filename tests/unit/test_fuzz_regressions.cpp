@@ -3,8 +3,8 @@
 // naming the file or a consistent recording (fuzz_check.h), never a crash.
 
 #include "fuzz_check.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/readers.h"
+#include "kinframe/util/files.h"
 
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ TEST(FuzzRegressions, EveryKeptInputIsHandled) {
             if (!f.is_regular_file() || f.path().filename().string().front() == '.') {
                 continue;
             }
-            const auto bytes = io::readWholeFile(f.path().string());
+            const auto bytes = util::readWholeFile(f.path().string());
             ASSERT_TRUE(bytes.ok()) << f.path();
             const std::string name = f.path().filename().string();
             EXPECT_EQ(fuzz::problemOf(*entry, *bytes, name), "") << reader << "/" << name;

@@ -2,8 +2,8 @@
 // garbage, wrong counts, NaN and huge numbers, BOM, CRLF, lying headers. Each gives a clear
 // error naming the file, or a recording with warnings; never a crash.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
+#include "kinframe/util/files.h"
 
 #include <gtest/gtest.h>
 
@@ -60,7 +60,7 @@ std::string writeAndRead(const std::function<Status(const std::string&)>& writer
     std::filesystem::create_directories(dir);
     const std::string path = dir + "/" + name;
     EXPECT_TRUE(writer(path).ok());
-    return *readWholeFile(path);
+    return *util::readWholeFile(path);
 }
 
 std::string ntuText() {
@@ -414,7 +414,7 @@ TEST(ReaderFaults, C3dTruncatedAndCorrupted) {
     if (!std::filesystem::exists(path)) {
         GTEST_SKIP() << "real sample not found: " << path;
     }
-    const std::string bytes = *readWholeFile(path);
+    const std::string bytes = *util::readWholeFile(path);
     auto full = parseC3d(bytes, "e.c3d");
     ASSERT_TRUE(full.ok());
     for (size_t cut = 0; cut < bytes.size(); cut += 997) {
@@ -562,7 +562,7 @@ TEST(ReaderFaults, JointCsvAzureAndMediaPipeLayouts) {
     Recording az = makeMarkers(6, 4);
     ASSERT_TRUE(
         writeAzureKinectCsv(az, dir + "/az_positions.csv", dir + "/az_orientations.csv").ok());
-    const std::string azure = *readWholeFile(dir + "/az_positions.csv");
+    const std::string azure = *util::readWholeFile(dir + "/az_positions.csv");
     // Data line 2 (frame 0): timestamp, body_idx, then (c) x y z per joint: joint 2's x.
     checkMutations(azure, parse, "csv", {2, 2 + 4 * 2 + 1, ';', 0, 2});
     // Read through its path, the orientations partner comes with it.

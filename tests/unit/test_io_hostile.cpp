@@ -5,10 +5,10 @@
 // line and column; never a crash, a hang or an allocation sized by a header alone.
 
 #include "c3d_builder.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 #include "kinframe/signal/gaps.h"
+#include "kinframe/util/files.h"
 
 #include <gtest/gtest.h>
 
@@ -24,7 +24,7 @@ std::string writeFile(const std::string& name, const std::string& text) {
     const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/hostile";
     std::filesystem::create_directories(dir);
     const std::string path = dir + "/" + name;
-    EXPECT_TRUE(writeFileAtomically(path, text).ok());
+    EXPECT_TRUE(util::writeFileAtomically(path, text).ok());
     return path;
 }
 

@@ -9,11 +9,11 @@
 //   random directions (median 0.5).
 // - A QTM 6D row gives both the matrix Rot[0..8] and the angles Yaw, Pitch, Roll.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/model/segment_frames.h"
+#include "kinframe/util/files.h"
 #include "real_samples.h"
 
 #include <Eigen/Geometry>
@@ -300,7 +300,7 @@ TEST(Orientations, KinframeKinectCsvRoundTripsOrientationColumns) {
     const std::string dir = std::string(KINFRAME_TEST_TEMP) + "/orient_csv";
     std::filesystem::create_directories(dir);
     ASSERT_TRUE(writeKinectCsv(r, dir + "/k.csv"));
-    const auto text = readWholeFile(dir + "/k.csv");
+    const auto text = util::readWholeFile(dir + "/k.csv");
     ASSERT_TRUE(text.ok());
     EXPECT_NE(text->find("ElbowRight.qw,ElbowRight.qx,ElbowRight.qy,ElbowRight.qz"),
               std::string::npos);

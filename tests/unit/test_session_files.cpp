@@ -1,8 +1,8 @@
 // session.json and kinframe.json: round trips, unknown keys kept, clear errors (FORMATS.md).
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/session.h"
 #include "kinframe/pipeline/session_data.h"
+#include "kinframe/util/files.h"
 
 #include <gtest/gtest.h>
 
@@ -25,7 +25,7 @@ std::string tempDir(const std::string& name) {
 TEST(Edits, RoundTripKeepsEverythingAndUnknownKeys) {
     const std::string dir = tempDir("roundtrip");
     const std::string path = dir + "/kinframe.json";
-    ASSERT_TRUE(io::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
+    ASSERT_TRUE(util::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
         "events": {"S01/knee_flexion/1": {"mb": [1.5, 4.25], "kinect1": [10.0, 12.5], "source": "auto"}},
         "methods": {"thigh": {"method": "EB", "align": "static", "branch": "thesis"}},
         "kinect_choice": {"S01/knee_flexion/1": "kinect2"},
@@ -49,8 +49,8 @@ TEST(Edits, RoundTripKeepsEverythingAndUnknownKeys) {
     auto again = io::loadEdits(path);
     ASSERT_TRUE(again.ok());
     EXPECT_EQ(*again, *e);
-    EXPECT_NE(io::readWholeFile(path)->find("\"lab_notes\""), std::string::npos);
-    EXPECT_NE(io::readWholeFile(path)->find("A. B."), std::string::npos);
+    EXPECT_NE(util::readWholeFile(path)->find("\"lab_notes\""), std::string::npos);
+    EXPECT_NE(util::readWholeFile(path)->find("A. B."), std::string::npos);
 }
 
 TEST(Edits, MissingFileIsTheDefaultsAndBadValuesAreNamed) {
@@ -59,7 +59,7 @@ TEST(Edits, MissingFileIsTheDefaultsAndBadValuesAreNamed) {
     ASSERT_TRUE(none.ok());
     EXPECT_TRUE(none->events.empty());
     ASSERT_TRUE(
-        io::writeFileAtomically(
+        util::writeFileAtomically(
             dir + "/kinframe.json",
             R"({"format": "kinframe-edits", "version": 1, "methods": {"R_arm": {"method": "XX"}}})")
             .ok());
@@ -68,7 +68,7 @@ TEST(Edits, MissingFileIsTheDefaultsAndBadValuesAreNamed) {
     EXPECT_NE(bad.error().str().find("methods.R_arm.method"), std::string::npos)
         << bad.error().str();
     ASSERT_TRUE(
-        io::writeFileAtomically(
+        util::writeFileAtomically(
             dir + "/kinframe.json",
             R"({"format": "kinframe-edits", "version": 1, "events": {"k": {"mb": [3, 2]}}})")
             .ok());
@@ -85,9 +85,9 @@ TEST(Edits, FilterSettingsAreReadCheckedWrittenBackAndApplied) {
     const std::string dir = tempDir("filter_settings");
     const std::string path = dir + "/kinframe.json";
     auto write = [&](const std::string& settings) {
-        EXPECT_TRUE(io::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
+        EXPECT_TRUE(util::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
                                                "settings": {)" +
-                                                      settings + "}}")
+                                                        settings + "}}")
                         .ok());
         return io::loadEdits(path);
     };
@@ -131,18 +131,18 @@ TEST(Edits, ANewerVersionIsReadButNeverOverwritten) {
     const std::string dir = tempDir("newer");
     const std::string path = dir + "/kinframe.json";
     const std::string text = R"({"format": "kinframe-edits", "version": 2, "future": true})";
-    ASSERT_TRUE(io::writeFileAtomically(path, text).ok());
+    ASSERT_TRUE(util::writeFileAtomically(path, text).ok());
     auto e = io::loadEdits(path);
     ASSERT_TRUE(e.ok());
     EXPECT_FALSE(e->readOnlyReason.empty());
     EXPECT_FALSE(io::saveEdits(*e, path).ok());
-    EXPECT_EQ(*io::readWholeFile(path), text);
+    EXPECT_EQ(*util::readWholeFile(path), text);
 }
 
 TEST(Session, ManifestErrorsNameTheEntry) {
     const std::string dir = tempDir("manifest");
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json",
-                                        R"({"format": "kinframe-session", "version": 1,
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/session.json",
+                                          R"({"format": "kinframe-session", "version": 1,
         "subjects": [{"id": "S01", "trials": [{"movement": "elbow_flexion", "repetition": 1,
         "mb": "S01/e/1/mb.tsv", "kinect": ["S01/e/1/k.csv"]}]}]})")
                     .ok());
@@ -158,7 +158,7 @@ TEST(Edits, UnknownKeysSurviveAtEveryDepth) {
     // parameter, a settings field, an exclusion reason.
     const std::string dir = tempDir("deep");
     const std::string path = dir + "/kinframe.json";
-    ASSERT_TRUE(io::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
+    ASSERT_TRUE(util::writeFileAtomically(path, R"({"format": "kinframe-edits", "version": 1,
         "events": {"S01/knee_flexion/1": {"mb": [1.5, 4.25], "source": "manual",
                                           "note": {"by": "A. B.", "confidence": 0.9}},
                    "S01/knee_flexion/2": {"mb": [1.0, 2.0], "note": "drop me with my event"}},
@@ -176,7 +176,7 @@ TEST(Edits, UnknownKeysSurviveAtEveryDepth) {
     e->excludedSubjects = {"S07"};
     e->settings.euler = "XZY";
     ASSERT_TRUE(io::saveEdits(*e, path).ok());
-    const auto j = nlohmann::json::parse(*io::readWholeFile(path));
+    const auto j = nlohmann::json::parse(*util::readWholeFile(path));
     EXPECT_EQ(j["events"]["S01/knee_flexion/1"]["note"]["by"], "A. B.");
     EXPECT_EQ(j["events"]["S01/knee_flexion/1"]["mb"][0], 2.0);
     EXPECT_FALSE(j["events"].contains("S01/knee_flexion/2"));
@@ -191,9 +191,9 @@ TEST(Edits, UnknownKeysSurviveAtEveryDepth) {
 TEST(Session, UnknownKeysSurviveAtEveryDepthOfTheManifest) {
     const std::string dir = tempDir("deep_session");
     for (const char* f : {"mb.tsv", "k1.csv", "smb.tsv", "sk1.csv"}) {
-        ASSERT_TRUE(io::writeFileAtomically(dir + "/" + f, "x").ok());
+        ASSERT_TRUE(util::writeFileAtomically(dir + "/" + f, "x").ok());
     }
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json", R"({
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/session.json", R"({
         "format": "kinframe-session", "version": 1, "name": "deep", "model": "thesis",
         "lab": {"site": "Lyon"},
         "subjects": [{"id": "S01", "height_m": 1.72,
@@ -205,7 +205,7 @@ TEST(Session, UnknownKeysSurviveAtEveryDepthOfTheManifest) {
     ASSERT_TRUE(s.ok()) << s.error().str();
     s->name = "renamed";
     ASSERT_TRUE(io::saveSession(*s).ok());
-    const auto j = nlohmann::json::parse(*io::readWholeFile(dir + "/session.json"));
+    const auto j = nlohmann::json::parse(*util::readWholeFile(dir + "/session.json"));
     EXPECT_EQ(j["name"], "renamed");
     EXPECT_EQ(j["lab"]["site"], "Lyon");
     EXPECT_EQ(j["subjects"][0]["height_m"], 1.72);
@@ -281,7 +281,7 @@ TEST(AtomicFile, AWriterInPiecesReplacesTheTargetOnlyOnCommit) {
     namespace fs = std::filesystem;
     const std::string dir = tempDir("pieces");
     const std::string path = dir + "/curves.csv";
-    ASSERT_TRUE(io::writeFileAtomically(path, "old\n").ok());
+    ASSERT_TRUE(util::writeFileAtomically(path, "old\n").ok());
     auto files = [&] {
         size_t n = 0;
         for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) {
@@ -291,15 +291,15 @@ TEST(AtomicFile, AWriterInPiecesReplacesTheTargetOnlyOnCommit) {
     };
     {
         // Abandoned half way (an export that fails later): the old file stays, no temporary.
-        auto w = io::AtomicFileWriter::open(path);
+        auto w = util::AtomicFileWriter::open(path);
         ASSERT_TRUE(w.ok()) << w.error().str();
         ASSERT_TRUE(w->append("new, ").ok());
         EXPECT_EQ(files(), 2u); // the target and the temporary file beside it
-        EXPECT_EQ(*io::readWholeFile(path), "old\n");
+        EXPECT_EQ(*util::readWholeFile(path), "old\n");
     }
     EXPECT_EQ(files(), 1u);
-    EXPECT_EQ(*io::readWholeFile(path), "old\n");
-    auto w = io::AtomicFileWriter::open(path);
+    EXPECT_EQ(*util::readWholeFile(path), "old\n");
+    auto w = util::AtomicFileWriter::open(path);
     ASSERT_TRUE(w.ok());
     std::string expected;
     for (int i = 0; i < 1000; ++i) {
@@ -307,15 +307,15 @@ TEST(AtomicFile, AWriterInPiecesReplacesTheTargetOnlyOnCommit) {
         ASSERT_TRUE(w->append(piece).ok());
         expected += piece;
     }
-    EXPECT_EQ(*io::readWholeFile(path), "old\n");
+    EXPECT_EQ(*util::readWholeFile(path), "old\n");
     ASSERT_TRUE(w->commit().ok());
-    EXPECT_EQ(*io::readWholeFile(path), expected);
+    EXPECT_EQ(*util::readWholeFile(path), expected);
     EXPECT_EQ(files(), 1u);
     EXPECT_FALSE(w->append("more").ok()); // committed: nothing more goes in
     EXPECT_FALSE(w->commit().ok());
-    EXPECT_EQ(*io::readWholeFile(path), expected);
+    EXPECT_EQ(*util::readWholeFile(path), expected);
     // A folder that does not exist: an error naming the file.
-    auto none = io::AtomicFileWriter::open(dir + "/missing/x.csv");
+    auto none = util::AtomicFileWriter::open(dir + "/missing/x.csv");
     ASSERT_FALSE(none.ok());
     EXPECT_NE(none.error().str().find("x.csv"), std::string::npos) << none.error().str();
 }
@@ -327,17 +327,17 @@ TEST(AtomicFile, ReadingIntoABufferReplacesItsContent) {
     for (size_t i = 0; i < big.size(); ++i) {
         big[i] = static_cast<char>(i * 7 + i / 256); // binary, NUL bytes included
     }
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/big.bin", big, false).ok());
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/small.bin", "abc", false).ok());
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/empty.bin", "", false).ok());
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/big.bin", big, false).ok());
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/small.bin", "abc", false).ok());
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/empty.bin", "", false).ok());
     std::string buffer = "left over";
-    ASSERT_TRUE(io::readWholeFileInto(dir + "/big.bin", buffer).ok());
+    ASSERT_TRUE(util::readWholeFileInto(dir + "/big.bin", buffer).ok());
     EXPECT_EQ(buffer, big);
-    ASSERT_TRUE(io::readWholeFileInto(dir + "/small.bin", buffer).ok());
+    ASSERT_TRUE(util::readWholeFileInto(dir + "/small.bin", buffer).ok());
     EXPECT_EQ(buffer, "abc");
-    ASSERT_TRUE(io::readWholeFileInto(dir + "/empty.bin", buffer).ok());
+    ASSERT_TRUE(util::readWholeFileInto(dir + "/empty.bin", buffer).ok());
     EXPECT_EQ(buffer, "");
-    const auto missing = io::readWholeFileInto(dir + "/none.bin", buffer);
+    const auto missing = util::readWholeFileInto(dir + "/none.bin", buffer);
     ASSERT_FALSE(missing.ok());
     EXPECT_NE(missing.error().str().find("none.bin"), std::string::npos) << missing.error().str();
 }
@@ -348,16 +348,16 @@ TEST(AtomicFile, AWholeFileReadIsTheFileOrAnErrorNamingIt) {
     for (size_t i = 0; i < bytes.size(); ++i) {
         bytes[i] = static_cast<char>(i % 251);
     }
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/data.bin", bytes, false).ok());
-    const auto read = io::readWholeFile(dir + "/data.bin");
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/data.bin", bytes, false).ok());
+    const auto read = util::readWholeFile(dir + "/data.bin");
     ASSERT_TRUE(read.ok());
     EXPECT_EQ(*read, bytes);
     // A folder opens but cannot be read: an error, not an empty file.
     std::filesystem::create_directories(dir + "/folder.c3d");
-    const auto folder = io::readWholeFile(dir + "/folder.c3d");
+    const auto folder = util::readWholeFile(dir + "/folder.c3d");
     ASSERT_FALSE(folder.ok());
     EXPECT_NE(folder.error().str().find("folder.c3d"), std::string::npos) << folder.error().str();
-    EXPECT_FALSE(io::readWholeFile(dir + "/none.bin").ok());
+    EXPECT_FALSE(util::readWholeFile(dir + "/none.bin").ok());
 }
 
 // SEGMENT=METHOD as `process --method` and the window's method choice resolve it: a segment or
@@ -394,10 +394,10 @@ TEST(Edits, AMethodAssignmentNamesASegmentOrBothSidesAndAMethod) {
 TEST(SessionFiles, AMisspeltKeyIsAnErrorNamingTheKnownOne) {
     const std::string dir = tempDir("typos");
     for (const char* f : {"a.tsv", "b.csv"}) {
-        ASSERT_TRUE(io::writeFileAtomically(dir + "/" + f, "x").ok());
+        ASSERT_TRUE(util::writeFileAtomically(dir + "/" + f, "x").ok());
     }
     auto session = [&](const std::string& top, const std::string& trial) {
-        EXPECT_TRUE(io::writeFileAtomically(
+        EXPECT_TRUE(util::writeFileAtomically(
                         dir + "/session.json",
                         R"({"format": "kinframe-session", "version": 1, )" + top +
                             R"("subjects": [{"id": "S01", "trials": [{"movement": "knee_flexion",
@@ -424,13 +424,13 @@ TEST(SessionFiles, AMisspeltKeyIsAnErrorNamingTheKnownOne) {
             << r.error().str();
     }
     const std::string edits = dir + "/kinframe.json";
-    ASSERT_TRUE(io::writeFileAtomically(edits, R"({"format": "kinframe-edits", "version": 1,
+    ASSERT_TRUE(util::writeFileAtomically(edits, R"({"format": "kinframe-edits", "version": 1,
                                "settings": {"kinect_levl": 6}})")
                     .ok());
     const auto e = io::loadEdits(edits);
     ASSERT_FALSE(e.ok());
     EXPECT_NE(e.error().str().find("\"kinect_level\""), std::string::npos) << e.error().str();
-    ASSERT_TRUE(io::writeFileAtomically(
+    ASSERT_TRUE(util::writeFileAtomically(
                     edits, R"({"format": "kinframe-edits", "version": 1, "lab_notes": {}})")
                     .ok());
     EXPECT_TRUE(io::loadEdits(edits).ok());
@@ -441,9 +441,9 @@ TEST(SessionFiles, AMisspeltKeyIsAnErrorNamingTheKnownOne) {
 TEST(SessionFiles, AMovementJointTheModelLacksIsRefused) {
     const std::string dir = tempDir("movement_joint");
     for (const char* f : {"a.tsv", "b.csv"}) {
-        ASSERT_TRUE(io::writeFileAtomically(dir + "/" + f, "x").ok());
+        ASSERT_TRUE(util::writeFileAtomically(dir + "/" + f, "x").ok());
     }
-    ASSERT_TRUE(io::writeFileAtomically(dir + "/session.json", R"({"format": "kinframe-session",
+    ASSERT_TRUE(util::writeFileAtomically(dir + "/session.json", R"({"format": "kinframe-session",
         "version": 1, "movements": [{"id": "squat", "name": "squat", "joints": ["R_hipp"],
         "primary_axis": "xi", "kinect_joint": "RK", "mb_cluster": "RTH"}],
         "subjects": [{"id": "S01", "trials": [{"movement": "squat", "repetition": 1,

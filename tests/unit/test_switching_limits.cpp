@@ -1,9 +1,9 @@
 // PW, the switching method (docs/METHODS.md §14), and the joint limits file (§16).
 
 #include "anatomical_pose.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/model/joint_limits.h"
 #include "kinframe/model/segment_frames.h"
+#include "kinframe/util/files.h"
 
 #include <gtest/gtest.h>
 
@@ -149,7 +149,7 @@ TEST(JointLimits, TheFileNamesItsSourceAndBoundsEveryJointOfTheBody) {
 TEST(JointLimits, ABadFileIsAClearError) {
     const std::string path = std::string(KINFRAME_TEST_TEMP) + "/bad_limits.json";
     ASSERT_TRUE(
-        io::writeFileAtomically(
+        util::writeFileAtomically(
             path, R"({"source": "x", "tolerance_deg": 5, "joints": {"R_knee": {"xi": [0, -10]}}})")
             .ok());
     auto l = loadJointLimits(path);

@@ -2,8 +2,8 @@
 
 #include "kinframe/io/skeleton.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/pipeline/exports.h"
+#include "kinframe/util/files.h"
 #include "kinframe/version.h"
 #include "kinframe/widgets/CurvePlot.h"
 
@@ -404,7 +404,7 @@ Result<std::vector<ReportFigure>> writeReport(const pipeline::SessionData& d,
     }
     p.end();
     buffer.close();
-    if (auto st = io::writeFileAtomically(
+    if (auto st = util::writeFileAtomically(
             o.out,
             std::string_view(buffer.data().constData(), static_cast<size_t>(buffer.data().size())));
         !st) {

@@ -1,8 +1,8 @@
 // C3D (c3d.org's "C3D file format" manual): header, parameter section, 3D point data.
 // Intel, DEC (VAX F-float) and MIPS (big-endian) processor types; int16 and float data.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
+#include "kinframe/util/files.h"
 
 #include <algorithm>
 #include <cmath>
@@ -402,7 +402,7 @@ Result<Recording> parseC3d(std::string_view data, const std::string& name) {
 }
 
 Result<Recording> readC3d(const std::string& path) {
-    auto bytes = readWholeFile(path);
+    auto bytes = util::readWholeFile(path);
     if (!bytes) {
         return bytes.error();
     }

@@ -2,8 +2,8 @@
 // the POINT, ANALOG and TRIAL groups, and 3D point data as int16 or float, in Intel, DEC or MIPS
 // byte order.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
+#include "kinframe/util/files.h"
 
 #include <algorithm>
 #include <cmath>
@@ -239,7 +239,7 @@ Status writeC3d(const Recording& r, const std::string& path, const C3dWriteOptio
     if (!bytes) {
         return bytes.error();
     }
-    return writeFileAtomically(path, *bytes);
+    return util::writeFileAtomically(path, *bytes);
 }
 
 } // namespace kinframe::io

@@ -6,8 +6,8 @@
 
 #include "kinframe/io/recording.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/text.h"
+#include "kinframe/util/files.h"
 
 #include <algorithm>
 #include <cctype>
@@ -737,10 +737,10 @@ Status writeAzureKinectCsv(const Recording& r, const std::string& positionsPath,
         pos += "\r\n";
         ori += "\r\n";
     }
-    if (auto st = writeFileAtomically(positionsPath, pos); !st) {
+    if (auto st = util::writeFileAtomically(positionsPath, pos); !st) {
         return st;
     }
-    return writeFileAtomically(orientationsPath, ori);
+    return util::writeFileAtomically(orientationsPath, ori);
 }
 
 Status writeMediaPipeCsv(const Recording& r, const std::string& path) {
@@ -764,7 +764,7 @@ Status writeMediaPipeCsv(const Recording& r, const std::string& path) {
         }
         out += "\n";
     }
-    return writeFileAtomically(path, out);
+    return util::writeFileAtomically(path, out);
 }
 
 } // namespace kinframe::io

@@ -1,9 +1,9 @@
 // Kinect v2 text recordings (FORMATS.md): KinFrame Kinect CSV (read and write), NTU RGB+D
 // .skeleton, Microsoft KinectReader CSV. Joints always in SDK JointType order.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
+#include "kinframe/util/files.h"
 #include "read_text.h"
 
 #include <algorithm>
@@ -570,7 +570,7 @@ Status writeKinectCsv(const Recording& r, const std::string& path) {
         }
         out += "\n";
     }
-    return writeFileAtomically(path, out);
+    return util::writeFileAtomically(path, out);
 }
 
 } // namespace kinframe::io

@@ -2,9 +2,9 @@
 
 #include "kinframe/io/recording.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/readers.h"
 #include "kinframe/io/skeleton.h"
+#include "kinframe/util/files.h"
 
 #include "kinframe/io/text.h"
 
@@ -273,7 +273,7 @@ Status writeQtmTsv(const Recording& r, const std::string& path) {
         }
         out += "\r\n";
     }
-    return writeFileAtomically(path, out);
+    return util::writeFileAtomically(path, out);
 }
 
 } // namespace kinframe::io

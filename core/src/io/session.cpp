@@ -3,7 +3,7 @@
 #include "kinframe/io/skeleton.h"
 
 #include "kinframe/geometry/euler.h"
-#include "kinframe/io/atomic_file.h"
+#include "kinframe/util/files.h"
 
 #include <nlohmann/json.hpp>
 
@@ -116,7 +116,7 @@ Result<Session> loadSession(const std::string& folderOrManifest) {
         manifest /= "session.json";
     }
     const std::string file = manifest.string();
-    auto text = readWholeFile(file);
+    auto text = util::readWholeFile(file);
     if (!text) {
         return makeError("no session manifest (session.json) here", file);
     }
@@ -450,7 +450,7 @@ Status saveSession(const Session& s) {
         }
         j["movements"] = list;
     }
-    return writeFileAtomically(s.folder + "/session.json", j.dump(2) + "\n");
+    return util::writeFileAtomically(s.folder + "/session.json", j.dump(2) + "\n");
 }
 
 SegmentSettings Edits::getSegmentSettings(const std::string& segment) const {
@@ -514,7 +514,7 @@ Result<Edits> loadEdits(const std::string& path) {
     if (!fs::exists(path)) {
         return e;
     }
-    auto text = readWholeFile(path);
+    auto text = util::readWholeFile(path);
     if (!text) {
         return text.error();
     }
@@ -642,9 +642,12 @@ Result<Edits> loadEdits(const std::string& path) {
                     continue;
                 }
                 const json& v = s.at(key);
-                if (!v.is_number_integer() || v.get<int>() < 1 || v.get<int>() > 12) {
-                    return manifestError(path, std::string("settings.") + key,
-                                         "expected a wavelet level 1 … 12, found " + v.dump());
+                if (!v.is_number_integer() || v.get<int>() < kMinWaveletLevel ||
+                    v.get<int>() > kMaxWaveletLevel) {
+                    return manifestError(
+                        path, std::string("settings.") + key,
+                        "expected a wavelet level " + std::to_string(kMinWaveletLevel) + " … " +
+                            std::to_string(kMaxWaveletLevel) + ", found " + v.dump());
                 }
                 *slot = v.get<int>();
             }
@@ -749,7 +752,7 @@ Status saveEdits(const Edits& e, const std::string& path) {
         settings["learned_model"] = rel.empty() ? e.settings.learnedModel : rel.generic_string();
     }
     j["settings"] = settings;
-    return writeFileAtomically(path, j.dump(2) + "\n");
+    return util::writeFileAtomically(path, j.dump(2) + "\n");
 }
 
 } // namespace kinframe::io

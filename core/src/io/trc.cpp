@@ -1,8 +1,8 @@
 // OpenSim / Motion Analysis TRC (FORMATS.md): 5 header lines, tab- (or comma-) separated.
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/text.h"
+#include "kinframe/util/files.h"
 
 #include <algorithm>
 #include <cmath>
@@ -301,7 +301,7 @@ Status writeTrc(const Recording& r, const std::string& path) {
         }
         out += "\n";
     }
-    return writeFileAtomically(path, out);
+    return util::writeFileAtomically(path, out);
 }
 
 } // namespace kinframe::io

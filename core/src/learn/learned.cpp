@@ -1,8 +1,9 @@
 #include "kinframe/learn/learned.h"
 
 #include "kinframe/geometry/fit.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/model/body_model.h"
+#include "kinframe/util/files.h"
+#include "kinframe/util/hash.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -68,16 +69,6 @@ void putVector(float* row, size_t& c, const Vec3& v) {
     for (int i = 0; i < 3; ++i) {
         row[c++] = static_cast<float>(v(i));
     }
-}
-
-std::string hashBytes(std::string_view bytes) {
-    uint64_t h = 1469598103934665603ull; // FNV-1a
-    for (unsigned char ch : bytes) {
-        h = (h ^ ch) * 1099511628211ull;
-    }
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    return buf;
 }
 
 constexpr char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -586,11 +577,11 @@ Status saveModel(const LearnedModel& model, const std::string& path) {
     }
     j["segments"] = segs;
     j["base_only"] = model.baseOnly;
-    return io::writeFileAtomically(path, j.dump(1) + "\n");
+    return util::writeFileAtomically(path, j.dump(1) + "\n");
 }
 
 Result<std::shared_ptr<const LearnedModel>> loadModel(const std::string& path) {
-    auto text = io::readWholeFile(path);
+    auto text = util::readWholeFile(path);
     if (!text) {
         return text.error();
     }
@@ -672,7 +663,7 @@ Result<std::shared_ptr<const LearnedModel>> loadModel(const std::string& path) {
     j.erase("segments");
     j.erase("base_only");
     model->info = j.dump();
-    model->signature = hashBytes(*text);
+    model->signature = util::hashBytes(*text);
     return std::shared_ptr<const LearnedModel>(std::move(model));
 }
 

@@ -1,6 +1,7 @@
 #include "kinframe/model/joint_limits.h"
 
-#include "kinframe/io/atomic_file.h"
+#include "kinframe/util/files.h"
+#include "kinframe/util/hash.h"
 
 #include <nlohmann/json.hpp>
 
@@ -52,7 +53,7 @@ void JointLimits::clamp(const std::string& joint, int axis, std::span<double> de
 
 Result<std::shared_ptr<const JointLimits>> loadJointLimits(const std::string& path) {
     using nlohmann::json;
-    auto text = io::readWholeFile(path);
+    auto text = util::readWholeFile(path);
     if (!text) {
         return text.error();
     }
@@ -84,13 +85,7 @@ Result<std::shared_ptr<const JointLimits>> loadJointLimits(const std::string& pa
     } catch (const json::exception& e) {
         return makeError(std::string("not a valid joint limits file: ") + e.what(), path);
     }
-    uint64_t h = 1469598103934665603ull;
-    for (unsigned char ch : *text) {
-        h = (h ^ ch) * 1099511628211ull;
-    }
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-    out->signature = buf;
+    out->signature = util::hashBytes(*text);
     return std::shared_ptr<const JointLimits>(std::move(out));
 }
 

@@ -1,7 +1,7 @@
 #include "kinframe/pipeline/analysis.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/pipeline/trial_cache.h"
+#include "kinframe/util/files.h"
 
 #include <tbb/parallel_for.h>
 
@@ -1275,8 +1275,8 @@ Status saveCachedTables(const SessionData& d, const AnalysisSettings& settings,
     if (sig.empty() || d.cacheDir.empty()) {
         return Ok{};
     }
-    return io::writeFileAtomically(getTablesCachePath(d.cacheDir), encodeCohortTables(tables, sig),
-                                   false);
+    return util::writeFileAtomically(getTablesCachePath(d.cacheDir),
+                                     encodeCohortTables(tables, sig), false);
 }
 
 std::shared_ptr<const CohortTables>
@@ -1291,7 +1291,7 @@ loadCachedTables(const SessionData& d, const AnalysisSettings& settings, std::st
         return nullptr;
     }
     std::string bytes;
-    if (!io::readWholeFileInto(path, bytes)) {
+    if (!util::readWholeFileInto(path, bytes)) {
         return nullptr;
     }
     auto tables = decodeCohortTables(bytes, sig);

@@ -1,6 +1,6 @@
 #include "kinframe/pipeline/exports.h"
 
-#include "kinframe/io/atomic_file.h"
+#include "kinframe/util/files.h"
 #include "kinframe/version.h"
 
 #include <nlohmann/json.hpp>
@@ -253,7 +253,7 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
     // curves.csv: every joint each trial's movement analyses, MB and every method row; millions of
     // rows, formatted in chunks of trials on every core (the prefix built once per curve, the
     // numbers written with to_chars) and written in order as they come, never whole in memory.
-    auto curvesFile = io::AtomicFileWriter::open((fs::path(outDir) / "curves.csv").string());
+    auto curvesFile = util::AtomicFileWriter::open((fs::path(outDir) / "curves.csv").string());
     if (!curvesFile) {
         return curvesFile.error();
     }
@@ -536,13 +536,13 @@ Status writeExports(const ExportSource& src, const std::string& outDir) {
         {"agreement.csv", &agreement},     {"spm.csv", &spm},
         {"spm_clusters.csv", &spmClusters}};
     for (const auto& [name, text] : files) {
-        if (auto r = io::writeFileAtomically((fs::path(outDir) / name).string(), *text, false);
+        if (auto r = util::writeFileAtomically((fs::path(outDir) / name).string(), *text, false);
             !r) {
             return r;
         }
     }
-    return io::writeFileAtomically((fs::path(outDir) / "summary.json").string(), s.dump(1) + "\n",
-                                   false);
+    return util::writeFileAtomically((fs::path(outDir) / "summary.json").string(), s.dump(1) + "\n",
+                                     false);
 }
 
 Result<io::Recording> makeTrialRecording(const SessionData& d, size_t trial) {

@@ -1,9 +1,9 @@
 #include "preparation_cache.h"
 
 #include "kinframe/build_id.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/model/movements.h"
+#include "kinframe/util/files.h"
 #include "kinframe/version.h"
 
 #include <algorithm>
@@ -71,7 +71,7 @@ std::string PreparationCache::signTrial(const std::string& subjectSignature, con
 bool PreparationCache::readBytes(const std::string& path, std::string& bytes) {
     std::error_code ec;
     return std::filesystem::exists(path, ec) &&
-           static_cast<bool>(io::readWholeFileInto(path, bytes));
+           static_cast<bool>(util::readWholeFileInto(path, bytes));
 }
 
 std::string PreparationCache::getExtraPath(size_t i, const std::string& path) const {
@@ -84,7 +84,7 @@ void PreparationCache::copyInto(const std::string& from, const std::string& to) 
 }
 
 void PreparationCache::write(const std::string& path, const std::string& bytes) {
-    if (auto st = io::writeFileAtomically(path, bytes, false); !st) {
+    if (auto st = util::writeFileAtomically(path, bytes, false); !st) {
         warn(path + ": not written (" + st.error().message + ")");
     }
 }
@@ -96,14 +96,14 @@ void PreparationCache::warn(const std::string& w) {
 
 void ReadAhead::advance(const std::vector<size_t>& group, size_t gi) const {
     if (gi + kAhead < group.size()) {
-        io::adviseWillNeed(m_paths(group[gi + kAhead]));
+        util::adviseWillNeed(m_paths(group[gi + kAhead]));
     }
 }
 
 void ReadAhead::start(const std::vector<size_t>& group) const {
     for (size_t from : {size_t(0), group.size() / 2}) {
         for (size_t gi = from; gi < std::min(group.size(), from + kAhead); ++gi) {
-            io::adviseWillNeed(m_paths(group[gi]));
+            util::adviseWillNeed(m_paths(group[gi]));
         }
     }
 }

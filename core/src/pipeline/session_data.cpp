@@ -10,10 +10,10 @@
 #include "kinframe/signal/correlation.h"
 
 #include "kinframe/build_id.h"
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/model/marker_match.h"
 #include "kinframe/pipeline/trial_cache.h"
+#include "kinframe/util/files.h"
 #include "kinframe/version.h"
 
 #include <tbb/parallel_for.h>

@@ -8,12 +8,12 @@
 #include "trackers.h"
 #include "truth.h"
 
-#include "kinframe/io/atomic_file.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/model/movements.h"
 #include "kinframe/sim/rng.h"
+#include "kinframe/util/files.h"
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -506,8 +506,8 @@ Status simulateSession(const SimulationOptions& o) {
         ref.id = subject.id;
         const fs::path sdir = fs::path(session.folder) / subject.id;
         fs::create_directories(sdir / "static");
-        if (auto st = io::writeFileAtomically((sdir / "subject.json").string(),
-                                              describeSubject(subject).dump(2) + "\n");
+        if (auto st = util::writeFileAtomically((sdir / "subject.json").string(),
+                                                describeSubject(subject).dump(2) + "\n");
             !st) {
             return st;
         }
@@ -546,7 +546,7 @@ Status simulateSession(const SimulationOptions& o) {
                 }
             }
             if (!t.truthCsv.empty()) {
-                if (auto st = io::writeFileAtomically((dir / "truth.csv").string(), t.truthCsv);
+                if (auto st = util::writeFileAtomically((dir / "truth.csv").string(), t.truthCsv);
                     !st) {
                     return st.error();
                 }

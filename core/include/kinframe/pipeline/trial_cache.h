@@ -10,6 +10,7 @@
 
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/session_data.h"
+#include "kinframe/util/hash.h"
 
 #include <cstdint>
 #include <string>
@@ -17,20 +18,7 @@
 
 namespace kinframe::pipeline {
 
-/// A 64-bit hash of what is fed to it: eight bytes at a time (multiply and fold), FNV-1a for the
-/// tail, each piece length-delimited.
-class Signature {
-  public:
-    Signature& add(std::string_view bytes);
-    Signature& add(double v);
-    Signature& add(int64_t v);
-    [[nodiscard]] uint64_t getValue() const { return m_h; }
-    /// 16 hexadecimal digits.
-    [[nodiscard]] std::string getHex() const;
-
-  private:
-    uint64_t m_h = 1469598103934665603ull;
-};
+using util::Signature; // the one hash of cache signatures and signed files
 
 /// A file's size, modification time and a hash of its first and last 64 KiB, as text; the
 /// path itself when the file cannot be read (the preparation will then report why).

@@ -12,6 +12,11 @@ enum class BandMode { Thesis, Between };
 
 namespace io {
 
+/// The valid wavelet levels (settings.mb_level and kinect_level, `process --mb-level` and
+/// `--kinect-level`, the window's Settings menu): one range for all of them.
+inline constexpr int kMinWaveletLevel = 1;
+inline constexpr int kMaxWaveletLevel = 12;
+
 struct Settings {
     std::string filter = "wavelet"; // or "butterworth"
     BandMode band = BandMode::Thesis;

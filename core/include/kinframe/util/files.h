@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-namespace kinframe::io {
+namespace kinframe::util {
 
 /// A file written piece by piece and put in place atomically by commit(), with the guarantees
 /// of writeFileAtomically: until then the target keeps its old content, and a writer destroyed
@@ -54,4 +54,4 @@ Status readWholeFileInto(const std::string& path, std::string& buffer);
 /// opened are passed over (their reader reports them).
 void adviseWillNeed(const std::vector<std::string>& paths);
 
-} // namespace kinframe::io
+} // namespace kinframe::util

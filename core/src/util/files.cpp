@@ -1,4 +1,4 @@
-#include "kinframe/io/atomic_file.h"
+#include "kinframe/util/files.h"
 
 #include <cerrno>
 #include <cstring>
@@ -8,7 +8,7 @@
 #include <unistd.h>
 #include <vector>
 
-namespace kinframe::io {
+namespace kinframe::util {
 
 Result<AtomicFileWriter> AtomicFileWriter::open(const std::string& path) {
     namespace fs = std::filesystem;
@@ -188,4 +188,4 @@ void adviseWillNeed(const std::vector<std::string>& paths) {
     }
 }
 
-} // namespace kinframe::io
+} // namespace kinframe::util
