@@ -582,3 +582,16 @@ TEST(GapFill, KinectUntrackedJointsAreGapsAndInferredAreCounted) {
     EXPECT_EQ(mask, (std::vector<unsigned char>{0, 1, 1, 0}));
     EXPECT_EQ(inferred, 1u);
 }
+
+// The one time map through two event pairs (the sync plots' cursors, the 3D view's Kinect
+// sample, the rest windows of preparation): start onto start, end onto end, linear between.
+TEST(Sync, MapThroughEventsTakesStartToStartAndEndToEnd) {
+    const EventPair from{1.0, 3.0}, to{10.0, 20.0};
+    EXPECT_DOUBLE_EQ(mapThroughEvents(from, to, 1.0), 10.0);
+    EXPECT_DOUBLE_EQ(mapThroughEvents(from, to, 3.0), 20.0);
+    EXPECT_DOUBLE_EQ(mapThroughEvents(from, to, 2.0), 15.0);
+    EXPECT_DOUBLE_EQ(mapThroughEvents(from, to, 0.0), 5.0); // beyond the events, the same line
+    EXPECT_DOUBLE_EQ(mapThroughEvents(to, from, mapThroughEvents(from, to, 2.7)), 2.7);
+    // A pair that spans no time: only the starts are matched.
+    EXPECT_DOUBLE_EQ(mapThroughEvents({2.0, 2.0}, to, 5.0), 13.0);
+}

@@ -275,26 +275,27 @@ void SyncPlots::show(const std::vector<pipeline::SyncTrace>& traces) {
 }
 
 namespace {
-// Time t of the clock whose events are from as the time of the clock whose events are to.
-double mapThroughEvents(const std::vector<double>& from, const std::vector<double>& to, double t) {
-    if (from.size() < 2 || to.size() < 2 || !(from[1] > from[0])) {
+// Time t of the plot whose event lines are from as a time of the plot whose lines are to (t
+// itself while either has no pair of lines).
+double mapThroughLines(const std::vector<double>& from, const std::vector<double>& to, double t) {
+    if (from.size() < 2 || to.size() < 2) {
         return t;
     }
-    return to[0] + (t - from[0]) * (to[1] - to[0]) / (from[1] - from[0]);
+    return mapThroughEvents({from[0], from[1]}, {to[0], to[1]}, t);
 }
 } // namespace
 
 void SyncPlots::setPlaybackTime(double mbTimeS) {
     const std::vector<double> mb = m_plots[0]->getEventLines();
     for (CurvePlot* p : m_plots) {
-        p->setTimeCursor(mapThroughEvents(mb, p->getEventLines(), mbTimeS));
+        p->setTimeCursor(mapThroughLines(mb, p->getEventLines(), mbTimeS));
     }
 }
 
 double SyncPlots::mapToMbTime(size_t plot, double t) const {
     return plot == 0 || plot >= m_plots.size()
                ? t
-               : mapThroughEvents(m_plots[plot]->getEventLines(), m_plots[0]->getEventLines(), t);
+               : mapThroughLines(m_plots[plot]->getEventLines(), m_plots[0]->getEventLines(), t);
 }
 
 StatsPanel::StatsPanel(QWidget* parent) : QWidget(parent) {

@@ -697,8 +697,7 @@ Status applyBodies(const io::Session& session, const BodyModel& model,
         if (!inRest) {
             continue;
         }
-        const double tk = ke.startS + (tm - me.startS) * (ke.endS - ke.startS) /
-                                          std::max(1e-9, me.endS - me.startS);
+        const double tk = mapThroughEvents(me, ke, tm);
         const long j = std::lround((tk - ks.t0) * 100.0);
         if (j >= 0 && j < static_cast<long>(ks.samples)) {
             restMb.push_back(i);

@@ -218,6 +218,13 @@ int findLargestRangeAxis(std::span<const Vec3> p) {
     return axis;
 }
 
+double mapThroughEvents(const EventPair& from, const EventPair& to, double t) {
+    if (!(from.endS > from.startS)) {
+        return to.startS + (t - from.startS);
+    }
+    return to.startS + (t - from.startS) * (to.endS - to.startS) / (from.endS - from.startS);
+}
+
 std::vector<double> makeNormalisedTimes(const EventPair& e) {
     std::vector<double> t(101);
     for (int p = 0; p <= 100; ++p) {

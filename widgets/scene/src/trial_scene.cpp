@@ -92,10 +92,8 @@ void setTrialExtent(TrialView& v) {
 } // namespace
 
 double mapToKinectTime(const pipeline::PreparedTrial& t, double mbTimeS) {
-    const EventPair& m = t.mbEvents;
-    const EventPair& k = t.kinectEvents[static_cast<size_t>(t.chosenKinect)];
-    const double scale = (k.endS - k.startS) / (m.endS - m.startS);
-    return k.startS + (mbTimeS - m.startS) * scale;
+    return mapThroughEvents(t.mbEvents, t.kinectEvents[static_cast<size_t>(t.chosenKinect)],
+                            mbTimeS);
 }
 
 TrialView makeTrialView(const pipeline::SessionData& data, size_t trial,

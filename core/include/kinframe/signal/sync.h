@@ -122,4 +122,9 @@ Result<std::vector<double>> normaliseTime(std::span<const double> times,
 /// The 101 times of time normalisation for an event pair.
 std::vector<double> makeNormalisedTimes(const EventPair& events);
 
+/// Time t of the clock whose events are `from` as a time of the clock whose events are `to`:
+/// the linear map through the two pairs (start onto start, end onto end). Where `from` spans no
+/// time, only the starts are matched (a shift).
+double mapThroughEvents(const EventPair& from, const EventPair& to, double t);
+
 } // namespace kinframe
