@@ -51,7 +51,15 @@ Result<Recording> parseUiPrmdPair(std::string_view bytes, const std::string& nam
 
 std::vector<ReaderEntry> makeReaders() {
     std::vector<ReaderEntry> r;
-    auto add = [&r](ReaderEntry e) { r.push_back(std::move(e)); };
+    // Each entry with its side in a session: "mb" (the reference), "kinect" (the markerless
+    // tracker, with its default tracker), "angles" (a trial's own angles, the IK row), "content"
+    // (a TRC or joint CSV: the markerless side when its labels are a tracker's joints), or ""
+    // (a file no session takes as it is: UI-PRMD's, imported by `import uiprmd`).
+    auto add = [&r](ReaderEntry e, const char* side, const char* tracker) {
+        e.side = side;
+        e.defaultTracker = tracker;
+        r.push_back(std::move(e));
+    };
     add({"c3d",
          "C3D",
          {"c3d"},
@@ -61,7 +69,8 @@ std::vector<ReaderEntry> makeReaders() {
          readC3d,
          parseC3d,
          {},
-         "c3d"});
+         "c3d"},
+        "mb", "");
     add({"trc",
          "TRC (OpenSim, Pose2Sim, OpenCap)",
          {"trc"},
@@ -69,7 +78,8 @@ std::vector<ReaderEntry> makeReaders() {
          readTrc,
          parseTrc,
          {},
-         "trc"});
+         "trc"},
+        "content", "");
     add({"kinframe-kinect",
          "KinFrame Kinect CSV",
          {},
@@ -80,7 +90,8 @@ std::vector<ReaderEntry> makeReaders() {
          readKinectCsv,
          parseKinectCsv,
          {},
-         "kinect_csv"});
+         "kinect_csv"},
+        "kinect", "kinect_v2");
     add({"qtm-6d",
          "QTM 6D TSV",
          {},
@@ -90,7 +101,8 @@ std::vector<ReaderEntry> makeReaders() {
          readQtmTsv,
          {},
          {},
-         ""});
+         ""},
+        "mb", "");
     add({"qtm-tsv",
          "QTM TSV",
          {"tsv"},
@@ -98,7 +110,8 @@ std::vector<ReaderEntry> makeReaders() {
          readQtmTsv,
          parseQtmTsv,
          {},
-         "qtm_tsv"});
+         "qtm_tsv"},
+        "mb", "");
     add({"uiprmd-kinect",
          "UI-PRMD Kinect positions and angles",
          {},
@@ -106,7 +119,8 @@ std::vector<ReaderEntry> makeReaders() {
          readUiPrmdKinect,
          parseUiPrmdPair,
          {},
-         "uiprmd_kinect"});
+         "uiprmd_kinect"},
+        "", "");
     add({"uiprmd-vicon",
          "UI-PRMD Vicon positions",
          {},
@@ -114,7 +128,8 @@ std::vector<ReaderEntry> makeReaders() {
          readUiPrmdVicon,
          parseUiPrmdVicon,
          {},
-         "uiprmd_vicon"});
+         "uiprmd_vicon"},
+        "", "");
     add({"uiprmd-vicon-angles",
          "UI-PRMD Vicon angles",
          {},
@@ -127,7 +142,8 @@ std::vector<ReaderEntry> makeReaders() {
          },
          {},
          parseUiPrmdViconAngles,
-         "uiprmd_vicon_angles"});
+         "uiprmd_vicon_angles"},
+        "", "");
     add({"kinectreader-csv",
          "KinectReader CSV",
          {},
@@ -139,7 +155,8 @@ std::vector<ReaderEntry> makeReaders() {
          readKinectReaderCsv,
          parseKinectReaderCsv,
          {},
-         "kinectreader_csv"});
+         "kinectreader_csv"},
+        "kinect", "kinect_v2");
     add({"ntu-skeleton",
          "NTU RGB+D .skeleton",
          {"skeleton"},
@@ -150,7 +167,8 @@ std::vector<ReaderEntry> makeReaders() {
          [](const std::string& p) { return readNtuSkeleton(p); },
          [](std::string_view t, const std::string& n) { return parseNtuSkeleton(t, n); },
          {},
-         "ntu_skeleton"});
+         "ntu_skeleton"},
+        "kinect", "kinect_v2");
     add({"keraal-kinect",
          "KERAAL Kinect text",
          {},
@@ -158,7 +176,8 @@ std::vector<ReaderEntry> makeReaders() {
          readKeraalKinect,
          parseKeraalKinect,
          {},
-         "keraal_kinect"});
+         "keraal_kinect"},
+        "kinect", "kinect_v2");
     add({"keraal-vicon",
          "KERAAL Vicon text",
          {},
@@ -166,7 +185,8 @@ std::vector<ReaderEntry> makeReaders() {
          readKeraalVicon,
          parseKeraalVicon,
          {},
-         "keraal_vicon"});
+         "keraal_vicon"},
+        "mb", "");
     add({"kinect-sdk-text",
          "Kinect SDK text",
          {},
@@ -177,7 +197,8 @@ std::vector<ReaderEntry> makeReaders() {
          readKinectSdkText,
          parseKinectSdkText,
          {},
-         "kinect_sdk_text"});
+         "kinect_sdk_text"},
+        "kinect", "kinect_v2");
     add({"joint-csv",
          "joint CSV (Azure Kinect, MediaPipe, any recorder's named joint columns)",
          {"csv"},
@@ -185,7 +206,8 @@ std::vector<ReaderEntry> makeReaders() {
          readJointCsv,
          [](std::string_view t, const std::string& n) { return parseJointCsv(t, n); },
          {},
-         "joint_csv"});
+         "joint_csv"},
+        "content", "");
     add({"azure-kinect-json",
          "Azure Kinect offline_processor JSON",
          {},
@@ -193,7 +215,8 @@ std::vector<ReaderEntry> makeReaders() {
          readPoseJson,
          parsePoseJson,
          {},
-         "pose_json"});
+         "pose_json"},
+        "kinect", "azure_kinect");
     add({"openpose-json",
          "OpenPose 2D keypoint JSON (named, not processed)",
          {},
@@ -201,7 +224,8 @@ std::vector<ReaderEntry> makeReaders() {
          readPoseJson,
          {},
          {},
-         ""});
+         ""},
+        "", "");
     add({"mediapipe-json",
          "MediaPipe Pose JSON",
          {"json"},
@@ -209,7 +233,8 @@ std::vector<ReaderEntry> makeReaders() {
          readPoseJson,
          {},
          {},
-         ""});
+         ""},
+        "kinect", "blazepose33");
     add({"opensim-storage",
          "OpenSim .mot/.sto joint angles",
          {"mot", "sto"},
@@ -217,7 +242,8 @@ std::vector<ReaderEntry> makeReaders() {
          {},
          {},
          parseOpenSimStorage,
-         "opensim_storage"});
+         "opensim_storage"},
+        "angles", "");
     return r;
 }
 

@@ -1,5 +1,6 @@
 #include "kinframe/io/session_init.h"
 
+#include "kinframe/io/readers.h"
 #include "kinframe/io/recording.h"
 
 #include <algorithm>
@@ -110,11 +111,11 @@ Device parseDevice(const std::string& raw) {
 // side when its labels are a tracker's joints (Pose2Sim, OpenCap, Azure Kinect), else markers.
 std::pair<std::string, std::string> getContentDevice(const std::string& format,
                                                      const std::string& path) {
-    static const std::set<std::string> mb = {"qtm-tsv", "qtm-6d", "c3d", "keraal-vicon"};
-    static const std::set<std::string> kinect = {
-        "kinframe-kinect", "ntu-skeleton",      "kinectreader-csv", "keraal-kinect",
-        "kinect-sdk-text", "azure-kinect-json", "mediapipe-json"};
-    if (format == "trc" || format == "joint-csv") {
+    const ReaderEntry* reader = findReader(format);
+    if (reader == nullptr) {
+        return {"", ""};
+    }
+    if (reader->side == "content") {
         auto rec = readRecording(path);
         if (!rec) {
             return {"", ""};
@@ -122,19 +123,8 @@ std::pair<std::string, std::string> getContentDevice(const std::string& format,
         return rec->tracker.empty() ? std::make_pair(std::string("mb"), std::string())
                                     : std::make_pair(std::string("kinect"), rec->tracker);
     }
-    if (mb.count(format) != 0) {
-        return {"mb", ""};
-    }
-    if (format == "opensim-storage") {
-        return {"angles", ""}; // a trial's "angles" file (the method row IK)
-    }
-    if (kinect.count(format) != 0) {
-        const std::string t = format == "azure-kinect-json" ? "azure_kinect"
-                              : format == "mediapipe-json"  ? "blazepose33"
-                                                            : "kinect_v2";
-        return {"kinect", t};
-    }
-    return {"", ""};
+    // "mb", "kinect" (with its tracker), "angles" (the method row IK) or "" (not placed).
+    return {reader->side, reader->defaultTracker};
 }
 
 struct CompiledPattern {

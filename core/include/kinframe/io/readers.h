@@ -35,6 +35,11 @@ struct ReaderEntry {
     /// The name of its fuzz target and its folder of kept inputs (tests/fuzz/regressions/),
     /// "" when parse is shared with another entry.
     std::string fuzzName;
+    /// Its side in a session (session_init places files by it): "mb", "kinect", "angles",
+    /// "content" (a TRC or joint CSV, placed by its labels) or "" (no session takes it as it is).
+    std::string side;
+    /// The tracker of a "kinect" file ("kinect_v2", "azure_kinect", "blazepose33").
+    std::string defaultTracker;
 };
 
 /// Every reader in the order sniffing tries them.
