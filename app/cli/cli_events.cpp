@@ -71,10 +71,13 @@ int runEventsAuto(const std::string& folder) {
         }
     }
     // Each proposal checked as `process` will use it: a trial that cannot be prepared with its
-    // proposed events is reported and its events are not written.
+    // proposed events is reported and its events are not written. The preparation is kept in
+    // the prepared-trial cache, under the signature `process` will look for, so that the run
+    // after this one reads it instead of preparing every trial again.
     if (!proposedKeys.empty()) {
-        auto checked = pipeline::prepareSession(*session, *edits,
-                                                pipeline::makeProcessingOptions(*edits), true);
+        pipeline::ProcessingOptions options = pipeline::makeProcessingOptions(*edits);
+        options.useCache = true;
+        auto checked = pipeline::prepareSession(*session, *edits, options, true);
         if (!checked) {
             std::cerr << "kinframe-cli events auto: " << checked.error().str() << '\n';
             return 1;

@@ -1035,3 +1035,32 @@ TEST(CliProcess, LmWithoutALearnedModelIsAUsageError) {
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("needs a learned model"), std::string::npos) << r.output;
 }
+
+// events auto checks its proposals by preparing the trials as process will; that preparation is
+// kept in the prepared-trial cache, so the process after it prepares nothing again.
+TEST(CliEvents, AutoLeavesThePreparedTrialsInTheCacheForProcess) {
+    const std::string dir = kTemp + "/events_auto_cache";
+    const std::string cache = dir + "_cache";
+    std::filesystem::remove_all(dir);
+    std::filesystem::remove_all(cache);
+    ASSERT_EQ(runCli("simulate --subjects 1 --repetitions 2 --movements knee_flexion --seed 3 "
+                     "--quiet --out \"" +
+                     dir + "\"")
+                  .code,
+              0);
+    const char* before = std::getenv("KINFRAME_CACHE_DIR");
+    const std::string saved = before != nullptr ? before : "";
+    ::setenv("KINFRAME_CACHE_DIR", cache.c_str(), 1);
+    const CliRun events = runCli("events auto \"" + dir + "\"");
+    const CliRun process =
+        runCli("process \"" + dir + "\" --out \"" + dir + "/out\" --quiet --timing");
+    if (before != nullptr) {
+        ::setenv("KINFRAME_CACHE_DIR", saved.c_str(), 1);
+    } else {
+        ::unsetenv("KINFRAME_CACHE_DIR");
+    }
+    ASSERT_EQ(events.code, 0) << events.output;
+    ASSERT_EQ(process.code, 0) << process.output;
+    EXPECT_NE(process.output.find(" read, 0 prepared"), std::string::npos) << process.output;
+    EXPECT_EQ(process.output.find("cache 0 read"), std::string::npos) << process.output;
+}
