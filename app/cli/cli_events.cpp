@@ -2,14 +2,12 @@
 
 #include "cli_common.h"
 
-#include "kinframe/io/keraal.h"
 #include "kinframe/io/motion.h"
 #include "kinframe/io/readers.h"
 #include "kinframe/io/recording.h"
 #include "kinframe/io/session.h"
 #include "kinframe/io/session_init.h"
 #include "kinframe/io/text.h"
-#include "kinframe/io/uiprmd.h"
 #include "kinframe/model/body_model.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/pipeline/exports.h"

@@ -1,7 +1,7 @@
 // The KERAAL pair of ../shared/real_samples end to end: import, processing, the body check and
 // the sensor's own orientations (README "A real recording").
 
-#include "kinframe/io/keraal.h"
+#include "kinframe/io/keraal_import.h"
 #include "kinframe/pipeline/analysis.h"
 #include "kinframe/util/files.h"
 

@@ -2,7 +2,7 @@
 // files of one trial, G<g>-Kinect-<EX>-P<p>T<t>….txt and G<g>-Vicon-<EX>-P<p>T<t>….txt, become
 // one trial of subject P<p>, movement <EX>, repetition <t>.
 
-#include "kinframe/io/keraal.h"
+#include "kinframe/io/keraal_import.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -2,7 +2,7 @@
 // Kinect/Angles and Vicon/Positions hold mMM_sSS_eEE_{positions,angles}.txt.gz, one file per
 // repetition and system.
 
-#include "kinframe/io/uiprmd.h"
+#include "kinframe/io/uiprmd_import.h"
 
 #include <algorithm>
 #include <filesystem>
