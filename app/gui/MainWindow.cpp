@@ -24,6 +24,7 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QKeyEvent>
@@ -33,6 +34,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScreen>
 #include <QScrollBar>
 #include <QSettings>
 #include <QSlider>
@@ -151,7 +153,12 @@ MainWindow::MainWindow(QWidget* parent)
     connect(m_controller, &SessionController::loaded, this, &MainWindow::onLoaded);
     connect(m_controller, &SessionController::analysisUpdated, this,
             &MainWindow::onAnalysisUpdated);
-    resize(1400, 900);
+    // 1400 × 900, or what the screen has room for (a laptop's 1366 × 768): never larger than it.
+    QSize size(1400, 900);
+    if (const QScreen* screen = QGuiApplication::primaryScreen(); screen != nullptr) {
+        size = size.boundedTo(screen->availableGeometry().size());
+    }
+    resize(size);
     QSettings settings;
     restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
     restoreState(settings.value(QStringLiteral("window/state")).toByteArray());

@@ -30,6 +30,30 @@ TEST(WindowSnapshot, EmptyMainWindowMatchesBaseline) {
     EXPECT_TRUE(outcome.passed) << outcome.message;
 }
 
+// On a 1366 × 768 screen (a common laptop's) the window opens within it: its default size is
+// bounded by the screen, and what it shows still fits (the picture is the whole window).
+TEST(WindowSnapshot, TheWindowFitsASmallLaptopScreen) {
+    const std::string dir = kTemp + "/small_screen";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir + "/config");
+    const std::string out = dir + "/window.png";
+    const std::string cmd = "xvfb-run -a -s \"-screen 0 1366x768x24 -nolisten tcp\" env "
+                            "XDG_CONFIG_HOME=\"" +
+                            dir + "/config\" \"" + KINFRAME_GUI_EXE + "\" --smoke-test \"" + out +
+                            "\" > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::ifstream in(out, std::ios::binary);
+    unsigned char header[24] = {};
+    in.read(reinterpret_cast<char*>(header), sizeof header);
+    ASSERT_TRUE(in) << out;
+    auto be32 = [&](int at) {
+        return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3];
+    };
+    EXPECT_LE(be32(16), 1366) << "width";
+    EXPECT_LE(be32(20), 768) << "height";
+    EXPECT_GE(be32(16), 1000) << "the room the screen has is used";
+}
+
 TEST(WindowSnapshot, BadSizeIsAUsageError) {
     const std::string cmd =
         std::string("\"") + KINFRAME_GUI_EXE + "\" --smoke-test x.png --size 12 2>/dev/null";
