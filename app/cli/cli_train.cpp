@@ -364,9 +364,15 @@ void addTrainCommand(CLI::App& app, Commands& commands) {
                     "Samples (of 101) of the moving average of the predicted corrections "
                     "(default 21)")
         ->check(CLI::Range(1, 51));
+    std::string bases;
+    for (const std::string& n : learn::getLearnedBaseNames()) {
+        bases += (bases.empty() ? "" : ", ") + n;
+    }
     cmd->add_option("--base", a.base,
-                    "The frame LM corrects: PT (default), EB (statically aligned), PW or TP")
-        ->check(CLI::IsMember({"EB", "PT", "PW", "TP"}));
+                    "The frame LM corrects: one of " + bases +
+                        " (default PT; EB statically "
+                        "aligned)")
+        ->check(CLI::IsMember(learn::getLearnedBaseNames()));
     cmd->add_option("--jobs", a.jobs, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 256));
     cmd->add_flag("--no-cache", a.noCache, "Neither read nor write the prepared-trial cache");

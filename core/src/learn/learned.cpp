@@ -448,7 +448,22 @@ const std::vector<std::string>& getFeatureNames() {
 }
 
 bool isLearnedBase(Method m) {
-    return m == Method::EB || m == Method::PT || m == Method::PW || m == Method::TP;
+    for (const MethodInfo& info : kMethodTable) {
+        if (info.method == m) {
+            return info.learnableBase;
+        }
+    }
+    return false;
+}
+
+std::vector<std::string> getLearnedBaseNames() {
+    std::vector<std::string> out;
+    for (const MethodInfo& info : kMethodTable) {
+        if (info.learnableBase) {
+            out.emplace_back(info.name);
+        }
+    }
+    return out;
 }
 
 FrameSeries calcBaseSeries(const SegmentDef& seg, std::span<const Vec3> joints, size_t samples,
@@ -621,8 +636,13 @@ Result<std::shared_ptr<const LearnedModel>> loadModel(const std::string& path) {
         model->smoothing = j.value("smoothing_samples", 5);
         const auto base = findMethod(j.value("base", "EB"));
         if (!base || !isLearnedBase(*base)) {
-            return makeError(
-                "base: expected EB, PT, PW or TP, found " + j.value("base", json()).dump(), path);
+            std::string names;
+            for (const std::string& n : getLearnedBaseNames()) {
+                names += (names.empty() ? "" : ", ") + n;
+            }
+            return makeError("base: expected one of " + names + ", found " +
+                                 j.value("base", json()).dump(),
+                             path);
         }
         model->base = *base;
         if (model->smoothing < 1 || model->smoothing > 101) {

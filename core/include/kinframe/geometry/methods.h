@@ -27,20 +27,21 @@ struct MethodInfo {
     std::string_view name;  // two capital letters, as in every file
     std::string_view title; // what it is, for help texts and tooltips
     bool choosable;         // a segment's choice (every frame method; not IK)
+    bool learnableBase;     // a frame LM can be trained to correct (`train --base`)
 };
 
 inline constexpr MethodInfo kMethodTable[] = {
-    {Method::TP, "TP", "three points", true},
-    {Method::HH, "HH", "Householder", true},
-    {Method::EB, "EB", "Eberly", true},
-    {Method::SP, "SP", "square plate", true},
-    {Method::SF, "SF", "spherical", true},
-    {Method::PM, "PM", "projection matrix", true},
-    {Method::PT, "PT", "parallel transport", true},
-    {Method::KS, "KS", "the sensor's joint orientations", true},
-    {Method::PW, "PW", "switching, per sample the best-conditioned method", true},
-    {Method::LM, "LM", "learned correction of EB (needs a learned model)", true},
-    {Method::IK, "IK", "the tracker's own joint angles (a trial's angles file)", false},
+    {Method::TP, "TP", "three points", true, true},
+    {Method::HH, "HH", "Householder", true, false},
+    {Method::EB, "EB", "Eberly", true, true},
+    {Method::SP, "SP", "square plate", true, false},
+    {Method::SF, "SF", "spherical", true, false},
+    {Method::PM, "PM", "projection matrix", true, false},
+    {Method::PT, "PT", "parallel transport", true, true},
+    {Method::KS, "KS", "the sensor's joint orientations", true, false},
+    {Method::PW, "PW", "switching, per sample the best-conditioned method", true, true},
+    {Method::LM, "LM", "learned correction of a base frame (needs a learned model)", true, false},
+    {Method::IK, "IK", "the tracker's own joint angles (a trial's angles file)", false, false},
 };
 
 namespace detail {

@@ -31,6 +31,8 @@ FrameSeries calcBaseSeries(const SegmentDef& seg, std::span<const Vec3> joints, 
                            const StaticReference& ref, Method base = Method::EB);
 /// The methods calcBaseSeries accepts.
 bool isLearnedBase(Method m);
+/// The names of the methods LM can correct (the method table's learnable bases, in its order).
+std::vector<std::string> getLearnedBaseNames();
 
 /// The rotation vector (axis · angle, radians) of a rotation, and back.
 Vec3 toRotationVector(const Mat3& R);
