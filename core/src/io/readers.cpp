@@ -55,11 +55,7 @@ std::vector<ReaderEntry> makeReaders() {
     // tracker, with its default tracker), "angles" (a trial's own angles, the IK row), "content"
     // (a TRC or joint CSV: the markerless side when its labels are a tracker's joints), or ""
     // (a file no session takes as it is: UI-PRMD's, imported by `import uiprmd`).
-    auto add = [&r](ReaderEntry e, const char* side, const char* tracker) {
-        e.side = side;
-        e.defaultTracker = tracker;
-        r.push_back(std::move(e));
-    };
+    auto add = [&r](ReaderEntry e) { r.push_back(std::move(e)); };
     add({"c3d",
          "C3D",
          {"c3d"},
@@ -69,8 +65,9 @@ std::vector<ReaderEntry> makeReaders() {
          readC3d,
          parseC3d,
          {},
-         "c3d"},
-        "mb", "");
+         "c3d",
+         "mb",
+         ""});
     add({"trc",
          "TRC (OpenSim, Pose2Sim, OpenCap)",
          {"trc"},
@@ -78,8 +75,9 @@ std::vector<ReaderEntry> makeReaders() {
          readTrc,
          parseTrc,
          {},
-         "trc"},
-        "content", "");
+         "trc",
+         "content",
+         ""});
     add({"kinframe-kinect",
          "KinFrame Kinect CSV",
          {},
@@ -90,8 +88,9 @@ std::vector<ReaderEntry> makeReaders() {
          readKinectCsv,
          parseKinectCsv,
          {},
-         "kinect_csv"},
-        "kinect", "kinect_v2");
+         "kinect_csv",
+         "kinect",
+         "kinect_v2"});
     add({"qtm-6d",
          "QTM 6D TSV",
          {},
@@ -101,8 +100,9 @@ std::vector<ReaderEntry> makeReaders() {
          readQtmTsv,
          {},
          {},
-         ""},
-        "mb", "");
+         "",
+         "mb",
+         ""});
     add({"qtm-tsv",
          "QTM TSV",
          {"tsv"},
@@ -110,8 +110,9 @@ std::vector<ReaderEntry> makeReaders() {
          readQtmTsv,
          parseQtmTsv,
          {},
-         "qtm_tsv"},
-        "mb", "");
+         "qtm_tsv",
+         "mb",
+         ""});
     add({"uiprmd-kinect",
          "UI-PRMD Kinect positions and angles",
          {},
@@ -119,8 +120,9 @@ std::vector<ReaderEntry> makeReaders() {
          readUiPrmdKinect,
          parseUiPrmdPair,
          {},
-         "uiprmd_kinect"},
-        "", "");
+         "uiprmd_kinect",
+         "",
+         ""});
     add({"uiprmd-vicon",
          "UI-PRMD Vicon positions",
          {},
@@ -128,8 +130,9 @@ std::vector<ReaderEntry> makeReaders() {
          readUiPrmdVicon,
          parseUiPrmdVicon,
          {},
-         "uiprmd_vicon"},
-        "", "");
+         "uiprmd_vicon",
+         "",
+         ""});
     add({"uiprmd-vicon-angles",
          "UI-PRMD Vicon angles",
          {},
@@ -142,8 +145,9 @@ std::vector<ReaderEntry> makeReaders() {
          },
          {},
          parseUiPrmdViconAngles,
-         "uiprmd_vicon_angles"},
-        "", "");
+         "uiprmd_vicon_angles",
+         "",
+         ""});
     add({"kinectreader-csv",
          "KinectReader CSV",
          {},
@@ -155,8 +159,9 @@ std::vector<ReaderEntry> makeReaders() {
          readKinectReaderCsv,
          parseKinectReaderCsv,
          {},
-         "kinectreader_csv"},
-        "kinect", "kinect_v2");
+         "kinectreader_csv",
+         "kinect",
+         "kinect_v2"});
     add({"ntu-skeleton",
          "NTU RGB+D .skeleton",
          {"skeleton"},
@@ -167,8 +172,9 @@ std::vector<ReaderEntry> makeReaders() {
          [](const std::string& p) { return readNtuSkeleton(p); },
          [](std::string_view t, const std::string& n) { return parseNtuSkeleton(t, n); },
          {},
-         "ntu_skeleton"},
-        "kinect", "kinect_v2");
+         "ntu_skeleton",
+         "kinect",
+         "kinect_v2"});
     add({"keraal-kinect",
          "KERAAL Kinect text",
          {},
@@ -176,8 +182,9 @@ std::vector<ReaderEntry> makeReaders() {
          readKeraalKinect,
          parseKeraalKinect,
          {},
-         "keraal_kinect"},
-        "kinect", "kinect_v2");
+         "keraal_kinect",
+         "kinect",
+         "kinect_v2"});
     add({"keraal-vicon",
          "KERAAL Vicon text",
          {},
@@ -185,8 +192,9 @@ std::vector<ReaderEntry> makeReaders() {
          readKeraalVicon,
          parseKeraalVicon,
          {},
-         "keraal_vicon"},
-        "mb", "");
+         "keraal_vicon",
+         "mb",
+         ""});
     add({"kinect-sdk-text",
          "Kinect SDK text",
          {},
@@ -197,8 +205,9 @@ std::vector<ReaderEntry> makeReaders() {
          readKinectSdkText,
          parseKinectSdkText,
          {},
-         "kinect_sdk_text"},
-        "kinect", "kinect_v2");
+         "kinect_sdk_text",
+         "kinect",
+         "kinect_v2"});
     add({"joint-csv",
          "joint CSV (Azure Kinect, MediaPipe, any recorder's named joint columns)",
          {"csv"},
@@ -206,8 +215,9 @@ std::vector<ReaderEntry> makeReaders() {
          readJointCsv,
          [](std::string_view t, const std::string& n) { return parseJointCsv(t, n); },
          {},
-         "joint_csv"},
-        "content", "");
+         "joint_csv",
+         "content",
+         ""});
     add({"azure-kinect-json",
          "Azure Kinect offline_processor JSON",
          {},
@@ -215,8 +225,9 @@ std::vector<ReaderEntry> makeReaders() {
          readPoseJson,
          parsePoseJson,
          {},
-         "pose_json"},
-        "kinect", "azure_kinect");
+         "pose_json",
+         "kinect",
+         "azure_kinect"});
     add({"openpose-json",
          "OpenPose 2D keypoint JSON (named, not processed)",
          {},
@@ -224,8 +235,9 @@ std::vector<ReaderEntry> makeReaders() {
          readPoseJson,
          {},
          {},
-         ""},
-        "", "");
+         "",
+         "",
+         ""});
     add({"mediapipe-json",
          "MediaPipe Pose JSON",
          {"json"},
@@ -233,8 +245,9 @@ std::vector<ReaderEntry> makeReaders() {
          readPoseJson,
          {},
          {},
-         ""},
-        "kinect", "blazepose33");
+         "",
+         "kinect",
+         "blazepose33"});
     add({"opensim-storage",
          "OpenSim .mot/.sto joint angles",
          {"mot", "sto"},
@@ -242,8 +255,9 @@ std::vector<ReaderEntry> makeReaders() {
          {},
          {},
          parseOpenSimStorage,
-         "opensim_storage"},
-        "angles", "");
+         "opensim_storage",
+         "angles",
+         ""});
     return r;
 }
 
